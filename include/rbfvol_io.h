@@ -1,0 +1,166 @@
+/* rbfvol_io: particle file readers and colour maps for rbfvol (C99).
+ *
+ * Formats (docs/formats.md says exactly what is read): XYZ / extended XYZ,
+ * PDB, LAMMPS text dump, HDF5 snapshots (GADGET, SWIFT, AREPO), NumPy .npy.
+ * A reader fills an rbf_particle_data container; rbf_particle_data_apply hands
+ * it to a scene. Every function validates its arguments, returns RBF_OK or an
+ * error, and on error leaves *out empty (everything freed) and fills *err with
+ * the file, the line or record, and what is wrong, so the user can fix the file. */
+#ifndef RBFVOL_IO_H
+#define RBFVOL_IO_H
+
+#include "rbfvol.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Status codes beyond rbfvol.h's, returned as rbf_status (macros, as C enums cannot
+ * be extended). Readers also return
+ * RBF_ERR_NULL_ARGUMENT, RBF_ERR_BAD_PARAMETER (options), RBF_ERR_OUT_OF_MEMORY,
+ * RBF_ERR_NONFINITE_POSITION, RBF_ERR_NONFINITE_VALUE, RBF_ERR_BAD_RADIUS and
+ * RBF_ERR_NO_PARTICLES (a file or frame with no particles). */
+#define RBF_IO_ERR_OPEN ((rbf_status)64)   /* cannot open or read the file (reason from errno) */
+#define RBF_IO_ERR_FORMAT ((rbf_status)65) /* not this format: wrong magic, unsupported version/dtype */
+#define RBF_IO_ERR_PARSE ((rbf_status)66)  /* a line or field is malformed (bad number, ragged row) */
+#define RBF_IO_ERR_TRUNCATED ((rbf_status)67) /* the file ends before the data its header promises */
+#define RBF_IO_ERR_ENCODING ((rbf_status)68)  /* a text file holds bytes that are not UTF-8, or NUL */
+#define RBF_IO_ERR_UNKNOWN_ELEMENT ((rbf_status)69) /* element symbol (or its radius) not in the tables */
+#define RBF_IO_ERR_MISSING ((rbf_status)70)  /* a requested column, dataset, model or frame is absent */
+#define RBF_IO_ERR_TOO_LARGE ((rbf_status)71) /* a count exceeds the file's size or max_particles */
+#define RBF_IO_STATUS_END 72
+
+/* Where and why reading failed. line: 1-based text line, or for binary files the
+ * 1-based record (particle row); 0 when the problem is not tied to one. */
+typedef struct rbf_io_error {
+    rbf_status status;
+    unsigned long long line;
+    char file[256];
+    char message[256];
+} rbf_io_error;
+
+/* "file:line: message" (or "file: message") into buf; returns buf. */
+const char *rbf_io_error_format(const rbf_io_error *err, char *buf, size_t size);
+/* Symbolic name of any status, core or IO, e.g. "RBF_IO_ERR_PARSE". */
+const char *rbf_io_status_name(int status);
+
+/* ---------------------------------------------------------------- options */
+typedef enum rbf_format {
+    RBF_FORMAT_AUTO = 0, /* by extension: .xyz .extxyz .pdb .ent .lammpstrj .dump .h5 .hdf5 .npy */
+    RBF_FORMAT_XYZ, RBF_FORMAT_PDB, RBF_FORMAT_LAMMPS, RBF_FORMAT_HDF5, RBF_FORMAT_NPY
+} rbf_format;
+
+typedef enum rbf_radius_mode {
+    RBF_RADIUS_AUTO = 0,   /* covalent if elements are known, else smoothing length (HDF5),
+                              else a "radius" column / radii array, else constant */
+    RBF_RADIUS_COVALENT,   /* Cordero et al. 2008 */
+    RBF_RADIUS_VDW,        /* Bondi 1964, Alvarez 2013 where Bondi has none */
+    RBF_RADIUS_CONSTANT,   /* options.radius for every particle */
+    RBF_RADIUS_COLUMN,     /* column/dataset options.radius_column (npy: npy_radii) */
+    RBF_RADIUS_SMOOTHING   /* HDF5 SmoothingLength times options.smoothing_factor */
+} rbf_radius_mode;
+
+typedef enum rbf_value_mode {
+    RBF_VALUE_CONSTANT = 0, /* options.value for every particle */
+    RBF_VALUE_COLUMN,       /* column/dataset options.value_column (npy: npy_values) */
+    RBF_VALUE_MASS,         /* HDF5 Masses or Header/MassTable; text: column "mass" */
+    RBF_VALUE_DENSITY       /* HDF5 Density; text: column "density" */
+} rbf_value_mode;
+
+typedef enum rbf_field_mode {
+    RBF_FIELD_ONE = 0,   /* a single field */
+    RBF_FIELD_ELEMENT,   /* one field per element present, ordered by atomic number */
+    RBF_FIELD_TYPE       /* one per LAMMPS type, ordered by number; atom formats: as ELEMENT */
+} rbf_field_mode;
+
+/* Gaussian width per smoothing length for the cubic-spline (M4) kernel, matching the
+ * kernel's per-axis standard deviation. GADGET/AREPO store the support radius H:
+ * sigma = 0.27386 H. SWIFT stores h = H / 1.825742 (Dehnen & Aly 2012): sigma = h / 2. */
+#define RBF_SMOOTHING_FACTOR_GADGET 0.2738613f
+#define RBF_SMOOTHING_FACTOR_SWIFT 0.5f
+
+typedef struct rbf_read_options {
+    rbf_format format;
+    rbf_radius_mode radius_mode;
+    float radius;              /* constant radius, and the radius of unknown elements (1) */
+    float radius_scale;        /* multiplies every radius (1) */
+    const char *radius_column; /* for RBF_RADIUS_COLUMN (NULL: "radius") */
+    float smoothing_factor;    /* 0: auto (SWIFT files 0.5, others 0.27386) */
+    rbf_value_mode value_mode;
+    float value;               /* constant value (1) */
+    const char *value_column;  /* for RBF_VALUE_COLUMN */
+    rbf_field_mode field_mode;
+    int unknown_element_ok;    /* 1: an unknown element becomes "X" with radius `radius` */
+    unsigned frame;            /* 0-based: PDB MODEL, LAMMPS timestep, XYZ frame */
+    int hdf5_part_type;        /* N of PartTypeN (0 = gas) */
+    const char *hdf5_coordinates; /* dataset name (NULL: "Coordinates") */
+    const char *npy_values;    /* .npy file with N values (needs RBF_VALUE_COLUMN) */
+    const char *npy_radii;     /* .npy file with N radii (needs RBF_RADIUS_COLUMN or AUTO) */
+    size_t max_particles;      /* refuse more (default 2^31 - 1) */
+} rbf_read_options;
+
+rbf_read_options rbf_read_options_default(void);
+
+/* -------------------------------------------------------------- container */
+typedef struct rbf_particle_data {
+    size_t n;
+    float *xyz;             /* 3n, interleaved */
+    float *radius;          /* n, or NULL: every particle has const_radius */
+    float *value;           /* n, or NULL: every particle has const_value */
+    uint32_t *field;        /* n ids in [0, num_fields), or NULL when num_fields == 1 */
+    uint32_t num_fields;    /* >= 1 */
+    char **field_names;     /* num_fields names: "Si", "O", "type 1", or "all" */
+    float const_radius, const_value;
+    rbf_format format;      /* the format that was read */
+} rbf_particle_data;
+
+/* Reads a particle file. opt may be NULL (defaults). */
+rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
+                              rbf_particle_data *out, rbf_io_error *err);
+/* Reads from memory (text formats and .npy; opt->format must not be AUTO unless
+ * name has a known extension). name is used in error messages only. */
+rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *name,
+                                  const rbf_read_options *opt, rbf_particle_data *out,
+                                  rbf_io_error *err);
+void rbf_particle_data_free(rbf_particle_data *data); /* NULL ok; leaves it empty */
+/* Sets positions, radii, values and fields on the scene (not committed). */
+rbf_status rbf_particle_data_apply(const rbf_particle_data *data, rbf_scene *scene);
+
+rbf_format rbf_format_from_path(const char *path); /* RBF_FORMAT_AUTO if unknown */
+const char *rbf_format_name(rbf_format format);     /* "xyz", "pdb", ... */
+
+/* --------------------------------------------------------------- elements */
+/* Atomic number of a symbol ("Si", case-insensitive, or a number "14"); 0 if unknown. */
+int rbf_element_from_symbol(const char *symbol, size_t len);
+const char *rbf_element_symbol(int z);   /* "X" for 0 or out of range */
+float rbf_element_covalent_radius(int z); /* angstrom; 0 if the table has none */
+float rbf_element_vdw_radius(int z);      /* angstrom; 0 if the table has none */
+
+/* ------------------------------------------------------------- colour maps */
+typedef struct rbf_colormap {
+    int num_points;
+    rbf_tfn_point *points;  /* rbf_tfn-ready: x strictly increasing, A = opacity */
+    char name[64];
+} rbf_colormap;
+
+/* Built-in map "viridis", "inferno", "heat" or "grey" over [v0, v1] (v0 < v1), opacity
+ * rising linearly from a0 at v0 to a1 at v1. */
+rbf_status rbf_colormap_builtin(const char *name, float v0, float v1, float a0, float a1,
+                                rbf_colormap *out, rbf_io_error *err);
+/* ParaView colour-map JSON (a list of maps or one map object): RGBPoints gives the
+ * colours, Points (x, opacity, midpoint, sharpness) the opacity; without Points the
+ * opacity is a0..a1 as above. Takes the map named `name` (NULL: the first). If v0 < v1
+ * the map's x range is rescaled onto [v0, v1]. */
+rbf_status rbf_colormap_read_paraview(const char *path, const char *name, float v0,
+                                      float v1, float a0, float a1, rbf_colormap *out,
+                                      rbf_io_error *err);
+rbf_status rbf_colormap_parse_paraview(const char *json, size_t len, const char *name,
+                                       float v0, float v1, float a0, float a1,
+                                       rbf_colormap *out, rbf_io_error *err);
+void rbf_colormap_free(rbf_colormap *map); /* NULL ok */
+rbf_tfn rbf_colormap_tfn(const rbf_colormap *map); /* borrows map->points */
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,284 @@
+/* Colour maps as rbf_tfn control points: built-ins (viridis, inferno, heat, grey)
+ * and ParaView's colour-map JSON (File > Export of the colour map editor):
+ *   [{"Name": "...", "RGBPoints": [x, r, g, b, ...], "Points": [x, a, mid, sharp, ...]}]
+ * Midpoint/sharpness are ignored (opacity is linear between points). */
+#include "io_internal.h"
+
+#include <cjson/cJSON.h>
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "colormap_tables.h"
+
+#define IO_MAX_JSON (16u << 20)
+
+static const float heat_rgb[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, 1}};
+static const float grey_rgb[2][3] = {{0, 0, 0}, {1, 1, 1}};
+
+void rbf_colormap_free(rbf_colormap *map)
+{
+    if (!map)
+        return;
+    free(map->points);
+    memset(map, 0, sizeof *map);
+}
+
+rbf_tfn rbf_colormap_tfn(const rbf_colormap *map)
+{
+    rbf_tfn t;
+    t.points = map ? map->points : NULL;
+    t.num_points = map ? map->num_points : 0;
+    return t;
+}
+
+static rbf_status alloc_points(rbf_colormap *out, int n, rbf_io_error *err)
+{
+    out->points = (rbf_tfn_point *)calloc((size_t)n, sizeof(rbf_tfn_point));
+    if (!out->points)
+        return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
+    out->num_points = n;
+    return RBF_OK;
+}
+
+static int range_ok(float v0, float v1, float a0, float a1)
+{
+    return isfinite(v0) && isfinite(v1) && v0 < v1 && isfinite(a0) && isfinite(a1) &&
+           a0 >= 0 && a1 >= 0;
+}
+
+rbf_status rbf_colormap_builtin(const char *name, float v0, float v1, float a0, float a1,
+                                rbf_colormap *out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    const float(*rgb)[3];
+    int n, i;
+    rbf_status st;
+    if (!err)
+        err = &scratch;
+    io_error_reset(err, "colormap");
+    if (!name || !out)
+        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", name ? "out" : "name");
+    memset(out, 0, sizeof *out);
+    if (!range_ok(v0, v1, a0, a1))
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
+                       "need v0 < v1 and finite opacities >= 0");
+    if (io_streq_nocase(name, "viridis")) { rgb = rbf_cmap_viridis; n = 33; }
+    else if (io_streq_nocase(name, "inferno")) { rgb = rbf_cmap_inferno; n = 33; }
+    else if (io_streq_nocase(name, "heat")) { rgb = heat_rgb; n = 4; }
+    else if (io_streq_nocase(name, "grey") || io_streq_nocase(name, "gray")) { rgb = grey_rgb; n = 2; }
+    else
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
+                       "unknown colour map '%.32s' (viridis, inferno, heat, grey)", name);
+    if ((st = alloc_points(out, n, err)) != RBF_OK)
+        return st;
+    for (i = 0; i < n; i++) {
+        float t = (float)i / (float)(n - 1);
+        out->points[i].x = v0 + t * (v1 - v0);
+        memcpy(out->points[i].rgba, rgb[i], 3 * sizeof(float));
+        out->points[i].rgba[3] = a0 + t * (a1 - a0);
+    }
+    out->points[n - 1].x = v1; /* exact end despite rounding */
+    snprintf(out->name, sizeof out->name, "%s", name);
+    return RBF_OK;
+}
+
+/* Flattens a JSON number array with a multiple of `stride` entries. */
+static rbf_status number_array(const cJSON *arr, int stride, const char *what, float **vals,
+                               int *count, rbf_io_error *err)
+{
+    int n = cJSON_GetArraySize(arr), i = 0;
+    const cJSON *it;
+    if (!cJSON_IsArray(arr) || n < 2 * stride || n % stride != 0)
+        return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
+                       "%s must hold at least 2 groups of %d numbers", what, stride);
+    if (!(*vals = (float *)malloc((size_t)n * sizeof(float))))
+        return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
+    cJSON_ArrayForEach(it, arr) {
+        if (!cJSON_IsNumber(it) || !isfinite(it->valuedouble)) {
+            free(*vals);
+            return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
+                           "%s entry %d is not a finite number", what, i);
+        }
+        (*vals)[i++] = (float)it->valuedouble;
+    }
+    /* x must not decrease; equal x (a step) is nudged so x strictly increases. */
+    for (i = stride; i < n; i += stride) {
+        if ((*vals)[i] < (*vals)[i - stride]) {
+            free(*vals);
+            return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
+                           "%s x values decrease at entry %d", what, i);
+        }
+        if ((*vals)[i] == (*vals)[i - stride])
+            (*vals)[i] = nextafterf((*vals)[i - stride], INFINITY);
+    }
+    *count = n / stride;
+    return RBF_OK;
+}
+
+/* Linear interpolation of channel c (offset in a group of `stride`) at x. */
+static float interp(const float *v, int count, int stride, int c, float x)
+{
+    int i;
+    if (x <= v[0])
+        return v[c];
+    for (i = 1; i < count; i++) {
+        const float *a = v + (i - 1) * stride, *b = v + i * stride;
+        if (x <= b[0])
+            return a[c] + (b[c] - a[c]) * (x - a[0]) / (b[0] - a[0]);
+    }
+    return v[(count - 1) * stride + c];
+}
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+static rbf_status build(const float *rgb, int nrgb, const float *op, int nop, float v0, float v1,
+                        float a0, float a1, rbf_colormap *out, rbf_io_error *err)
+{
+    float *xs = (float *)malloc((size_t)(nrgb + nop) * sizeof(float));
+    float lo = rgb[0], hi = rgb[(nrgb - 1) * 4];
+    int n = 0, i;
+    rbf_status st;
+    if (!xs)
+        return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
+    for (i = 0; i < nrgb; i++)
+        xs[n++] = rgb[4 * i];
+    for (i = 0; i < nop; i++)
+        xs[n++] = op[4 * i];
+    qsort(xs, (size_t)n, sizeof(float), cmp_float);
+    for (i = 1; i < n;) { /* unique */
+        if (xs[i] == xs[i - 1]) {
+            memmove(xs + i, xs + i + 1, (size_t)(n - i - 1) * sizeof(float));
+            n--;
+        } else {
+            i++;
+        }
+    }
+    if (op) {
+        lo = lo < op[0] ? lo : op[0];
+        hi = hi > op[(nop - 1) * 4] ? hi : op[(nop - 1) * 4];
+    }
+    if ((st = alloc_points(out, n, err)) != RBF_OK) {
+        free(xs);
+        return st;
+    }
+    for (i = 0; i < n; i++) {
+        rbf_tfn_point *p = &out->points[i];
+        float t = hi > lo ? (xs[i] - lo) / (hi - lo) : 0.0f;
+        int c;
+        for (c = 0; c < 3; c++)
+            p->rgba[c] = interp(rgb, nrgb, 4, c + 1, xs[i]);
+        p->rgba[3] = op ? interp(op, nop, 4, 1, xs[i]) : a0 + t * (a1 - a0);
+        p->x = v0 < v1 ? v0 + t * (v1 - v0) : xs[i];
+        if (p->rgba[3] < 0)
+            p->rgba[3] = 0;
+    }
+    free(xs);
+    for (i = 1; i < n; i++) /* rescaling can merge near-equal x: keep them ordered */
+        if (!(out->points[i].x > out->points[i - 1].x))
+            out->points[i].x = nextafterf(out->points[i - 1].x, INFINITY);
+    return RBF_OK;
+}
+
+static unsigned long long line_of(const char *json, const char *at)
+{
+    unsigned long long line = 1;
+    for (; json < at; json++)
+        line += *json == '\n';
+    return line;
+}
+
+rbf_status rbf_colormap_parse_paraview(const char *json, size_t len, const char *name,
+                                       float v0, float v1, float a0, float a1,
+                                       rbf_colormap *out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    cJSON *root, *map = NULL;
+    float *rgb = NULL, *op = NULL;
+    int nrgb = 0, nop = 0;
+    rbf_status st;
+    if (!err)
+        err = &scratch;
+    if (err->file[0] == '\0')
+        io_error_reset(err, "colormap json");
+    if (!json || !out)
+        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", json ? "out" : "json");
+    memset(out, 0, sizeof *out);
+    if (!(isfinite(v0) && isfinite(v1)) || !range_ok(0, 1, a0, a1))
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "v0, v1 and opacities must be finite");
+    if (!(root = cJSON_ParseWithLength(json, len))) {
+        const char *at = cJSON_GetErrorPtr();
+        unsigned long long line = at && at >= json && at <= json + len ? line_of(json, at) : 0;
+        return io_fail(err, RBF_IO_ERR_PARSE, line, "not valid JSON");
+    }
+    if (cJSON_IsArray(root)) {
+        cJSON *it;
+        cJSON_ArrayForEach(it, root) {
+            const cJSON *nm = cJSON_GetObjectItemCaseSensitive(it, "Name");
+            if (cJSON_IsObject(it) && (!name || (cJSON_IsString(nm) && strcmp(nm->valuestring, name) == 0))) {
+                map = it;
+                break;
+            }
+        }
+    } else if (cJSON_IsObject(root)) {
+        map = root;
+    }
+    if (!map) {
+        st = io_fail(err, RBF_IO_ERR_MISSING, 0, "no colour map%s%.64s%s in the file",
+                     name ? " named '" : "", name ? name : "", name ? "'" : "");
+    } else if (!cJSON_GetObjectItemCaseSensitive(map, "RGBPoints")) {
+        st = io_fail(err, RBF_IO_ERR_MISSING, 0, "colour map has no RGBPoints");
+    } else if ((st = number_array(cJSON_GetObjectItemCaseSensitive(map, "RGBPoints"), 4,
+                                  "RGBPoints", &rgb, &nrgb, err)) == RBF_OK &&
+               (!cJSON_GetObjectItemCaseSensitive(map, "Points") ||
+                (st = number_array(cJSON_GetObjectItemCaseSensitive(map, "Points"), 4, "Points",
+                                   &op, &nop, err)) == RBF_OK)) {
+        st = build(rgb, nrgb, op, nop, v0, v1, a0, a1, out, err);
+        if (st == RBF_OK) {
+            const cJSON *nm = cJSON_GetObjectItemCaseSensitive(map, "Name");
+            snprintf(out->name, sizeof out->name, "%s",
+                     cJSON_IsString(nm) ? nm->valuestring : "paraview");
+        }
+    }
+    free(rgb);
+    free(op);
+    cJSON_Delete(root);
+    return st;
+}
+
+rbf_status rbf_colormap_read_paraview(const char *path, const char *name, float v0, float v1,
+                                      float a0, float a1, rbf_colormap *out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    io_source src;
+    char *buf;
+    size_t len;
+    rbf_status st;
+    if (!err)
+        err = &scratch;
+    io_error_reset(err, path);
+    if (!path || !out)
+        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
+    memset(out, 0, sizeof *out);
+    if ((st = io_source_open(&src, path, err)) != RBF_OK)
+        return st;
+    if (src.size_known && src.size > IO_MAX_JSON) {
+        io_source_close(&src);
+        return io_fail(err, RBF_IO_ERR_TOO_LARGE, 0, "colour-map file over 16 MiB");
+    }
+    if (!(buf = (char *)malloc(IO_MAX_JSON + 1))) {
+        io_source_close(&src);
+        return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
+    }
+    len = io_source_read(&src, buf, IO_MAX_JSON + 1);
+    io_source_close(&src);
+    st = len > IO_MAX_JSON ? io_fail(err, RBF_IO_ERR_TOO_LARGE, 0, "colour-map file over 16 MiB")
+                           : rbf_colormap_parse_paraview(buf, len, name, v0, v1, a0, a1, out, err);
+    free(buf);
+    return st;
+}

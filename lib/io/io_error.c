@@ -1,0 +1,57 @@
+/* Error reporting: every reader failure names the file, the line or record, and
+ * the problem in words a user can act on. */
+#include "io_internal.h"
+
+#include <stdarg.h>
+#include <string.h>
+
+void io_error_reset(rbf_io_error *err, const char *file)
+{
+    memset(err, 0, sizeof *err);
+    err->status = RBF_OK;
+    if (file) {
+        /* Keep the tail of long paths: the file name is what the user recognises. */
+        size_t len = strlen(file), keep = sizeof err->file - 1;
+        strcpy(err->file, len > keep ? file + (len - keep) : file);
+    }
+}
+
+rbf_status io_fail(rbf_io_error *err, rbf_status st, unsigned long long line,
+                   const char *fmt, ...)
+{
+    va_list ap;
+    err->status = st;
+    err->line = line;
+    va_start(ap, fmt);
+    vsnprintf(err->message, sizeof err->message, fmt, ap);
+    va_end(ap);
+    return st;
+}
+
+const char *rbf_io_error_format(const rbf_io_error *err, char *buf, size_t size)
+{
+    if (!buf || size == 0)
+        return buf;
+    if (!err) {
+        snprintf(buf, size, "(no error)");
+    } else if (err->line) {
+        snprintf(buf, size, "%s:%llu: %s", err->file[0] ? err->file : "(memory)",
+                 err->line, err->message);
+    } else {
+        snprintf(buf, size, "%s: %s", err->file[0] ? err->file : "(memory)", err->message);
+    }
+    return buf;
+}
+
+const char *rbf_io_status_name(int status)
+{
+    static const char *const names[] = {
+        "RBF_IO_ERR_OPEN", "RBF_IO_ERR_FORMAT", "RBF_IO_ERR_PARSE", "RBF_IO_ERR_TRUNCATED",
+        "RBF_IO_ERR_ENCODING", "RBF_IO_ERR_UNKNOWN_ELEMENT", "RBF_IO_ERR_MISSING",
+        "RBF_IO_ERR_TOO_LARGE"};
+    if (status >= (int)RBF_IO_ERR_OPEN && status < RBF_IO_STATUS_END)
+        return names[status - (int)RBF_IO_ERR_OPEN];
+    if (status >= 0 && status < RBF_STATUS_COUNT)
+        return rbf_status_name((rbf_status)status);
+    return "RBF_IO_UNKNOWN_STATUS";
+}

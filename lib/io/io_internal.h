@@ -1,0 +1,130 @@
+/* Shared plumbing of the readers: error filling, a streamed byte source (file or
+ * memory), a line reader, token helpers, and the builder that validates particles
+ * as they arrive and turns element/type keys into field ids at the end. */
+#ifndef RBFVOL_IO_INTERNAL_H
+#define RBFVOL_IO_INTERNAL_H
+
+#include "rbfvol_io.h"
+
+#include <stdio.h>
+
+#if defined(__GNUC__)
+#define IO_PRINTF(a, b) __attribute__((format(printf, a, b)))
+#else
+#define IO_PRINTF(a, b)
+#endif
+
+/* ------------------------------------------------------------------ errors */
+void io_error_reset(rbf_io_error *err, const char *file);
+/* Fills err (keeps err->file) and returns st, so readers can `return io_fail(...)`. */
+rbf_status io_fail(rbf_io_error *err, rbf_status st, unsigned long long line,
+                   const char *fmt, ...) IO_PRINTF(4, 5);
+
+/* ------------------------------------------------------------------ source */
+typedef struct io_source {
+    FILE *fp;                    /* owned when not NULL */
+    const unsigned char *mem;    /* or a borrowed buffer */
+    size_t mem_size, mem_pos;
+    unsigned long long size;     /* total bytes, when size_known */
+    int size_known;
+    unsigned long long consumed; /* bytes handed out so far */
+} io_source;
+
+rbf_status io_source_open(io_source *src, const char *path, rbf_io_error *err);
+void io_source_mem(io_source *src, const void *data, size_t size);
+/* Reads up to len bytes; returns the count (< len only at end of file or error). */
+size_t io_source_read(io_source *src, void *dst, size_t len);
+int io_source_failed(const io_source *src); /* a read error, not end of file */
+void io_source_close(io_source *src);
+
+/* ------------------------------------------------------------------- lines */
+#define IO_MAX_LINE (1u << 20)  /* longer lines are rejected: no text format needs them */
+
+typedef struct io_lines {
+    io_source *src;
+    char *line;                  /* current line, NUL-terminated, without "\r\n" */
+    size_t len, cap;
+    unsigned long long lineno;   /* 1-based number of the current line */
+    unsigned char chunk[1 << 16];
+    size_t chunk_len, chunk_pos;
+    int pushed_back, at_eof;
+} io_lines;
+
+void io_lines_init(io_lines *lr, io_source *src);
+/* 1: a line is in lr->line; 0: end of file; -1: error (filled in err, *st set). */
+int io_lines_next(io_lines *lr, rbf_io_error *err, rbf_status *st);
+void io_lines_unget(io_lines *lr); /* the next io_lines_next returns the same line */
+void io_lines_free(io_lines *lr);
+/* Bytes not yet consumed, when the size is known (for count plausibility checks). */
+unsigned long long io_lines_bytes_left(const io_lines *lr);
+
+/* ------------------------------------------------------------------ tokens */
+typedef struct io_tokens {
+    char *tok[256];
+    size_t count;      /* may exceed 256: only the first 256 are stored */
+} io_tokens;
+
+/* Splits s in place on blanks (space, tab). */
+void io_tokenize(char *s, io_tokens *t);
+/* Whole-string number parses; 0 on success. */
+int io_parse_double(const char *s, double *out);
+int io_parse_ulong(const char *s, unsigned long long *out);
+int io_streq_nocase(const char *a, const char *b);
+/* Copies columns [from, to] (1-based, inclusive) of a fixed-width line, trimmed. */
+void io_fixed_field(const char *line, size_t len, size_t from, size_t to, char *dst,
+                    size_t dst_size);
+
+/* ----------------------------------------------------------------- builder */
+typedef enum io_key_kind { IO_KEY_NONE = 0, IO_KEY_ELEMENT, IO_KEY_TYPE } io_key_kind;
+
+typedef struct io_builder {
+    const rbf_read_options *opt;
+    rbf_io_error *err;
+    rbf_radius_mode radius_mode;  /* resolved: never AUTO */
+    int per_radius, per_value;
+    io_key_kind key_kind;
+    size_t n, cap;
+    float *xyz, *radius, *value;
+    uint32_t *key;                /* atomic number or type; becomes the field id */
+} io_builder;
+
+/* One particle as a reader sees it. Radius/value are used per the resolved modes. */
+typedef struct io_atom {
+    double xyz[3];
+    int z;            /* atomic number, 0 = unknown/none */
+    uint32_t type;    /* LAMMPS type */
+    double radius;    /* raw column or smoothing length (before scale and factor) */
+    double value;
+} io_atom;
+
+void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *err,
+                     rbf_radius_mode radius_mode, int per_value, io_key_kind key_kind);
+/* Grows capacity to at least n (exact when n is a known count). */
+rbf_status io_builder_reserve(io_builder *b, size_t n);
+rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long line);
+/* Validates a per-particle radius (already in final units) / value / position. */
+rbf_status io_check_particle(io_builder *b, size_t i, unsigned long long record);
+/* Shrinks, maps keys to field ids, names the fields, moves everything into out. */
+rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data *out);
+void io_builder_free(io_builder *b);
+
+/* Radius for element z under the builder's mode (handles unknown_element_ok). */
+rbf_status io_element_radius(io_builder *b, int z, const char *symbol, unsigned long long line,
+                             float *r);
+/* Name of the radius column to read for RBF_RADIUS_COLUMN / AUTO ("radius"). */
+const char *io_radius_column(const rbf_read_options *opt);
+rbf_status io_check_options(const rbf_read_options *opt, rbf_io_error *err);
+
+/* ----------------------------------------------------------------- readers */
+rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                       rbf_io_error *err);
+rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                       rbf_io_error *err);
+rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                          rbf_io_error *err);
+rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options *opt,
+                       rbf_particle_data *out, rbf_io_error *err);
+rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
+                        rbf_io_error *err);
+
+#endif

@@ -1,0 +1,230 @@
+/* NumPy .npy (format versions 1-3): little-endian float32/float64 in C order;
+ * positions N x 3 from the main file, optional N values and N radii from files
+ * named in the options. Data is converted in 64 KiB chunks, so float64 input
+ * costs no double-size copy. */
+#include "io_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+typedef struct npy_array {
+    int elsize;                 /* 4 or 8 */
+    int ndim;
+    unsigned long long shape[2];
+} npy_array;
+
+/* Finds 'key': in the header dict and returns the text after the colon. */
+static const char *dict_value(const char *h, const char *key)
+{
+    const char *p = h;
+    size_t k = strlen(key);
+    while ((p = strstr(p, key)) != NULL) {
+        if (p > h && (p[-1] == '\'' || p[-1] == '"') && (p[k] == '\'' || p[k] == '"')) {
+            p += k + 1;
+            while (*p == ' ')
+                p++;
+            if (*p == ':') {
+                p++;
+                while (*p == ' ')
+                    p++;
+                return p;
+            }
+        }
+        p += k;
+    }
+    return NULL;
+}
+
+static rbf_status parse_dict(const char *h, npy_array *a, rbf_io_error *err)
+{
+    const char *d = dict_value(h, "descr"), *f = dict_value(h, "fortran_order"),
+               *s = dict_value(h, "shape");
+    if (!d || !f || !s || (*d != '\'' && *d != '"') || *s != '(')
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "npy header lacks descr, fortran_order or shape");
+    if (strncmp(d + 1, "<f4", 3) == 0 || strncmp(d + 1, "<f8", 3) == 0) {
+        a->elsize = d[3] - '0';
+    } else if (strncmp(d + 1, ">f", 2) == 0) {
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0,
+                       "big-endian array: save it with arr.astype('<f4')");
+    } else {
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0,
+                       "dtype %.8s is not float32 or float64 (use arr.astype('float32'))", d);
+    }
+    if (strncmp(f, "False", 5) != 0)
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0,
+                       "Fortran-order array: save np.ascontiguousarray(arr) instead");
+    a->ndim = 0;
+    for (s++;;) {
+        char *end;
+        unsigned long long v;
+        while (*s == ' ')
+            s++;
+        if (*s == ')')
+            break;
+        if (*s < '0' || *s > '9' || a->ndim == 2)
+            return io_fail(err, RBF_IO_ERR_FORMAT, 0, "shape must be (N,) or (N, k)");
+        v = strtoull(s, &end, 10);
+        a->shape[a->ndim++] = v;
+        s = end;
+        while (*s == ' ')
+            s++;
+        if (*s == ',')
+            s++;
+    }
+    if (a->ndim == 0)
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "scalar array: need (N,) or (N, k)");
+    if (a->ndim == 1)
+        a->shape[1] = 1;
+    return RBF_OK;
+}
+
+static unsigned long long le(const unsigned char *p, int n)
+{
+    unsigned long long v = 0;
+    while (n--)
+        v = (v << 8) | p[n];
+    return v;
+}
+
+static rbf_status read_header(io_source *src, const rbf_read_options *opt, npy_array *a,
+                              rbf_io_error *err)
+{
+    unsigned char pre[12];
+    unsigned long long hlen;
+    int lenbytes;
+    char *h;
+    rbf_status st;
+    if (io_source_read(src, pre, 8) != 8 || memcmp(pre, "\x93NUMPY", 6) != 0)
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "not a .npy file (wrong magic)");
+    if (pre[6] < 1 || pre[6] > 3)
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "npy format version %d is not 1, 2 or 3",
+                       pre[6]);
+    lenbytes = pre[6] == 1 ? 2 : 4;
+    if (io_source_read(src, pre + 8, (size_t)lenbytes) != (size_t)lenbytes)
+        return io_fail(err, RBF_IO_ERR_TRUNCATED, 0, "file ends inside the npy header");
+    hlen = le(pre + 8, lenbytes);
+    if (hlen > (1u << 20))
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "npy header of %llu bytes is implausible",
+                       hlen);
+    if (!(h = (char *)malloc((size_t)hlen + 1)))
+        return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
+    if (io_source_read(src, h, (size_t)hlen) != hlen) {
+        free(h);
+        return io_fail(err, RBF_IO_ERR_TRUNCATED, 0, "file ends inside the npy header");
+    }
+    h[hlen] = '\0';
+    st = parse_dict(h, a, err);
+    free(h);
+    if (st != RBF_OK)
+        return st;
+    if (a->shape[0] > opt->max_particles || a->shape[1] > 3)
+        return io_fail(err, RBF_IO_ERR_TOO_LARGE, 0, "shape (%llu, %llu) is too large",
+                       a->shape[0], a->shape[1]);
+    if (src->size_known &&
+        src->size - src->consumed < a->shape[0] * a->shape[1] * (unsigned)a->elsize)
+        return io_fail(err, RBF_IO_ERR_TRUNCATED, 0,
+                       "shape (%llu, %llu) needs %llu data bytes, the file has %llu",
+                       a->shape[0], a->shape[1], a->shape[0] * a->shape[1] * a->elsize,
+                       src->size - src->consumed);
+    return RBF_OK;
+}
+
+/* Reads count numbers into dst as float. */
+static rbf_status read_floats(io_source *src, const npy_array *a, float *dst, size_t count,
+                              rbf_io_error *err)
+{
+    unsigned char buf[1 << 16];
+    size_t per = sizeof buf / (size_t)a->elsize, done = 0;
+    while (done < count) {
+        size_t n = count - done < per ? count - done : per, i;
+        if (io_source_read(src, buf, n * (size_t)a->elsize) != n * (size_t)a->elsize)
+            return io_fail(err, RBF_IO_ERR_TRUNCATED, done / (a->shape[1] ? a->shape[1] : 1) + 1,
+                           "file ends inside the array data");
+        for (i = 0; i < n; i++) {
+            unsigned long long bits = le(buf + i * (size_t)a->elsize, a->elsize);
+            if (a->elsize == 4) {
+                uint32_t u = (uint32_t)bits;
+                memcpy(&dst[done + i], &u, 4);
+            } else {
+                double d;
+                memcpy(&d, &bits, 8);
+                dst[done + i] = (float)d;
+            }
+        }
+        done += n;
+    }
+    return RBF_OK;
+}
+
+/* Reads an N-vector from a second .npy file (values or radii); errors name it. */
+static rbf_status read_vector(const char *path, const rbf_read_options *opt, size_t n,
+                              float *dst, rbf_io_error *err)
+{
+    rbf_io_error e;
+    io_source src;
+    npy_array a;
+    rbf_status st;
+    io_error_reset(&e, path);
+    if ((st = io_source_open(&src, path, &e)) == RBF_OK) {
+        if ((st = read_header(&src, opt, &a, &e)) == RBF_OK) {
+            if (a.shape[1] != 1 || a.shape[0] != n)
+                st = io_fail(&e, RBF_ERR_SIZE_MISMATCH, 0,
+                             "shape (%llu, %llu) does not match %zu positions", a.shape[0],
+                             a.shape[1], n);
+            else
+                st = read_floats(&src, &a, dst, n, &e);
+        }
+        io_source_close(&src);
+    }
+    if (st != RBF_OK)
+        *err = e;
+    return st;
+}
+
+rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options *opt,
+                       rbf_particle_data *out, rbf_io_error *err)
+{
+    io_builder b;
+    npy_array a;
+    rbf_radius_mode rm = opt->radius_mode;
+    rbf_status st;
+    size_t i, n;
+    if (rm == RBF_RADIUS_AUTO)
+        rm = opt->npy_radii ? RBF_RADIUS_COLUMN : RBF_RADIUS_CONSTANT;
+    if (rm != RBF_RADIUS_CONSTANT && (rm != RBF_RADIUS_COLUMN || !opt->npy_radii))
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
+                       "npy radii come from options.npy_radii (or a constant)");
+    if (opt->value_mode != RBF_VALUE_CONSTANT && !opt->npy_values)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy values come from options.npy_values");
+    if (opt->field_mode != RBF_FIELD_ONE)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy input has no elements or types");
+    if (!path && (opt->npy_radii || opt->npy_values))
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy_radii/npy_values need files");
+    if ((st = read_header(src, opt, &a, err)) != RBF_OK)
+        return st;
+    if (a.shape[1] != 3)
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions must have shape (N, 3), not "
+                       "(%llu, %llu)", a.shape[0], a.shape[1]);
+    n = (size_t)a.shape[0];
+    io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT, IO_KEY_NONE);
+    if ((st = io_builder_reserve(&b, n)) == RBF_OK &&
+        (st = read_floats(src, &a, b.xyz, 3 * n, err)) == RBF_OK && b.per_radius)
+        st = read_vector(opt->npy_radii, opt, n, b.radius, err);
+    if (st == RBF_OK && b.per_value)
+        st = read_vector(opt->npy_values, opt, n, b.value, err);
+    for (i = 0; st == RBF_OK && i < n; i++) {
+        if (b.per_radius)
+            b.radius[i] *= opt->radius_scale;
+        st = io_check_particle(&b, i, (unsigned long long)i + 1);
+        if (st == RBF_ERR_BAD_RADIUS || st == RBF_ERR_NONFINITE_VALUE) {
+            rbf_io_error e = *err; /* name the file that holds the bad number */
+            io_error_reset(err, st == RBF_ERR_BAD_RADIUS ? opt->npy_radii : opt->npy_values);
+            io_fail(err, st, e.line, "%s", e.message);
+        }
+    }
+    b.n = n;
+    if (st == RBF_OK)
+        st = io_builder_finish(&b, RBF_FORMAT_NPY, out);
+    io_builder_free(&b);
+    return st;
+}

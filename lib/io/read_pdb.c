@@ -1,0 +1,158 @@
+/* PDB: fixed-column ATOM/HETATM records (x 31-38, y 39-46, z 47-54, occupancy
+ * 55-60, B-factor 61-66, element 77-78). Multi-model files: options.frame picks
+ * the MODEL. Alternate locations other than blank, 'A' or '1' are skipped so a
+ * residue with two conformers is not drawn twice. */
+#include "io_internal.h"
+
+#include <ctype.h>
+#include <string.h>
+
+/* Element from columns 77-78, else from the atom name (13-16): names are written
+ * with the element right-justified in 13-14, so " CA " is carbon and "CA  "
+ * calcium; 4-character hydrogen names ("HG21", "1HB2") start in column 13. */
+static int pdb_element(const char *line, size_t len, char sym[3])
+{
+    char name[5], el[3];
+    int z;
+    io_fixed_field(line, len, 77, 78, el, sizeof el);
+    if (el[0] && !isdigit((unsigned char)el[0])) {
+        strcpy(sym, el);
+        return rbf_element_from_symbol(el, strlen(el));
+    }
+    memset(name, ' ', 4);
+    name[4] = '\0';
+    if (len > 12)
+        memcpy(name, line + 12, len >= 16 ? 4 : len - 12);
+    sym[2] = '\0';
+    if (name[0] == ' ' || isdigit((unsigned char)name[0])) {
+        sym[0] = name[1];
+        sym[1] = '\0';
+        return rbf_element_from_symbol(sym, 1);
+    }
+    if (name[0] == 'H' && name[3] != ' ') {
+        strcpy(sym, "H");
+        return 1;
+    }
+    sym[0] = name[0];
+    sym[1] = name[1];
+    if (isalpha((unsigned char)name[1]) && (z = rbf_element_from_symbol(sym, 2)) != 0)
+        return z;
+    sym[1] = '\0';
+    return rbf_element_from_symbol(sym, 1);
+}
+
+static int column_of(const char *name)
+{
+    if (!name)
+        return 0;
+    if (io_streq_nocase(name, "occupancy"))
+        return 55;
+    if (io_streq_nocase(name, "bfactor") || io_streq_nocase(name, "tempfactor") ||
+        io_streq_nocase(name, "b"))
+        return 61;
+    return -1;
+}
+
+static rbf_status number(io_builder *b, const io_lines *lr, size_t from, const char *what,
+                         double *out)
+{
+    char f[16];
+    io_fixed_field(lr->line, lr->len, from, from + (from >= 55 ? 5 : 7), f, sizeof f);
+    if (io_parse_double(f, out))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "%s in columns %zu-%zu is '%s', not a number", what, from,
+                       from + (from >= 55 ? 5 : 7), f);
+    return RBF_OK;
+}
+
+static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int vcol)
+{
+    static const char *const axis[3] = {"x", "y", "z"};
+    io_atom a;
+    char sym[3];
+    int k;
+    rbf_status st;
+    if (lr->len > 16 && lr->line[16] != ' ' && lr->line[16] != 'A' && lr->line[16] != '1')
+        return RBF_OK; /* alternate location */
+    if (lr->len < 54)
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "ATOM/HETATM record has %zu columns, coordinates need 54", lr->len);
+    memset(&a, 0, sizeof a);
+    for (k = 0; k < 3; k++)
+        if ((st = number(b, lr, 31 + 8 * (size_t)k, axis[k], &a.xyz[k])) != RBF_OK)
+            return st;
+    if (rcol > 0 && (st = number(b, lr, (size_t)rcol, "radius column", &a.radius)) != RBF_OK)
+        return st;
+    if (vcol > 0 && (st = number(b, lr, (size_t)vcol, "value column", &a.value)) != RBF_OK)
+        return st;
+    a.z = pdb_element(lr->line, lr->len, sym);
+    if (a.z == 0 && !b->opt->unknown_element_ok &&
+        (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
+         b->radius_mode == RBF_RADIUS_VDW))
+        return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
+                       "unknown element '%s' (columns 77-78, or atom name 13-16)", sym);
+    a.type = (uint32_t)a.z;
+    return io_builder_add(b, &a, lr->lineno);
+}
+
+static rbf_status pdb_modes(const rbf_read_options *opt, rbf_radius_mode *rm, int *rcol,
+                            int *vcol, rbf_io_error *err)
+{
+    *rm = opt->radius_mode == RBF_RADIUS_AUTO ? RBF_RADIUS_COVALENT : opt->radius_mode;
+    *rcol = *rm == RBF_RADIUS_COLUMN ? column_of(io_radius_column(opt)) : 0;
+    *vcol = opt->value_mode == RBF_VALUE_COLUMN ? column_of(opt->value_column) : 0;
+    if (*rm == RBF_RADIUS_SMOOTHING)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "smoothing-length radii need HDF5");
+    if (*rcol < 0 || *vcol < 0 || opt->value_mode == RBF_VALUE_MASS ||
+        opt->value_mode == RBF_VALUE_DENSITY)
+        return io_fail(err, RBF_IO_ERR_MISSING, 0,
+                       "PDB columns are 'occupancy' and 'bfactor' (no mass or density)");
+    return RBF_OK;
+}
+
+rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                       rbf_io_error *err)
+{
+    io_lines lr;
+    io_builder b;
+    rbf_radius_mode rm;
+    rbf_status st;
+    int rcol, vcol, r;
+    unsigned models = 0;
+    int in_target = opt->frame == 0; /* atoms before any MODEL belong to model 0 */
+    if ((st = pdb_modes(opt, &rm, &rcol, &vcol, err)) != RBF_OK)
+        return st;
+    io_lines_init(&lr, src);
+    io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT,
+                    opt->field_mode == RBF_FIELD_ONE ? IO_KEY_NONE : IO_KEY_ELEMENT);
+    while ((r = io_lines_next(&lr, err, &st)) > 0) {
+        const char *l = lr.line;
+        if (strncmp(l, "MODEL ", 6) == 0 || strcmp(l, "MODEL") == 0) {
+            in_target = models == opt->frame;
+            models++;
+        } else if (strncmp(l, "ENDMDL", 6) == 0) {
+            if (in_target && b.n > 0)
+                break;
+            in_target = 0;
+        } else if (strncmp(l, "END", 3) == 0 && (l[3] == '\0' || l[3] == ' ')) {
+            break;
+        } else if (in_target && (strncmp(l, "ATOM  ", 6) == 0 ||
+                                 strncmp(l, "HETATM", 6) == 0)) {
+            if ((st = atom_record(&b, &lr, rcol, vcol)) != RBF_OK)
+                break;
+        }
+    }
+    if (r >= 0 && st == RBF_OK) {
+        if (b.n == 0 && opt->frame > 0 && opt->frame >= (models ? models : 1))
+            st = io_fail(err, RBF_IO_ERR_MISSING, 0, "model %u requested, the file has %u",
+                         opt->frame, models ? models : 1);
+        else if (b.n == 0)
+            st = io_fail(err, RBF_ERR_NO_PARTICLES, 0, "no ATOM or HETATM records%s",
+                         models ? " in the requested model" : "");
+        else
+            st = io_builder_finish(&b, RBF_FORMAT_PDB, out);
+    }
+    io_builder_free(&b);
+    io_lines_free(&lr);
+    return st;
+}
