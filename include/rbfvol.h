@@ -1,0 +1,206 @@
+/* rbfvol: direct volume rendering of Gaussian radial basis functions on CPUs.
+ *
+ * Method: Knoll et al., "RBF Volume Ray Casting on Multicore and Manycore CPUs",
+ * EuroVis 2014. Conventions (sample placement, blending, field mixing) follow
+ * shared/DESIGN.md; they are restated briefly next to each parameter.
+ *
+ * Life cycle (OSPRay-like):
+ *   rbf_scene_create -> rbf_scene_set_* -> rbf_scene_commit (builds the BVH)
+ *   -> rbf_render (many times, any parameters) -> rbf_scene_release.
+ * Every setter COPIES the caller's array; the caller may free it on return.
+ * Every function returns RBF_OK or an error code; rbf_last_error() gives a
+ * readable message (thread-local) naming the offending argument. On error the
+ * scene is left exactly as it was. */
+#ifndef RBFVOL_H
+#define RBFVOL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef enum rbf_status {
+    RBF_OK = 0,
+    RBF_ERR_NULL_ARGUMENT,        /* a required pointer is NULL */
+    RBF_ERR_NO_PARTICLES,         /* N = 0, or commit/render without positions */
+    RBF_ERR_NONFINITE_POSITION,   /* NaN or Inf in a position */
+    RBF_ERR_NONFINITE_VALUE,      /* NaN or Inf in a particle value */
+    RBF_ERR_BAD_RADIUS,           /* radius <= 0 or non-finite */
+    RBF_ERR_BAD_FIELD_ID,         /* field id >= number of fields, or 0 fields */
+    RBF_ERR_SIZE_MISMATCH,        /* an array's length differs from the positions' */
+    RBF_ERR_BAD_DT,               /* dt <= 0 or non-finite */
+    RBF_ERR_BAD_SIGMA,            /* sigma <= 0 or non-finite */
+    RBF_ERR_BAD_KAPPA,            /* kappa <= 0 or non-finite */
+    RBF_ERR_BAD_PARAMETER,        /* any other render/build parameter out of range */
+    RBF_ERR_BAD_IMAGE_SIZE,       /* width or height 0, or too large to allocate */
+    RBF_ERR_BAD_TRANSFER_FUNCTION,/* unordered / non-finite / too few control points */
+    RBF_ERR_BAD_CAMERA,           /* eye = look-at, up parallel to view, bad fov/height */
+    RBF_ERR_NOT_COMMITTED,        /* render before commit, or scene changed since */
+    RBF_ERR_OUT_OF_MEMORY,        /* an allocation failed */
+    RBF_ERR_ISA_UNSUPPORTED,      /* requested SIMD backend not supported by this CPU/OS */
+    RBF_ERR_BVH_BUILD,            /* Embree failed to build the BVH */
+    RBF_ERR_THREAD,               /* a worker thread could not be started */
+    RBF_STATUS_COUNT
+} rbf_status;
+
+/* Message describing the last error returned on the calling thread ("" if none). */
+const char *rbf_last_error(void);
+/* Stable symbolic name of a status code, e.g. "RBF_ERR_BAD_DT". */
+const char *rbf_status_name(rbf_status status);
+
+/* ---------------------------------------------------------------- backends */
+typedef enum rbf_isa {
+    RBF_ISA_AUTO = 0, /* widest backend the CPU and OS support; RBFVOL_ISA overrides */
+    RBF_ISA_SCALAR,   /* 1 lane, the reference for the SIMD backends */
+    RBF_ISA_SSE,      /* 4 lanes, SSE4.1 */
+    RBF_ISA_AVX2,     /* 8 lanes, AVX2 + FMA */
+    RBF_ISA_AVX512,   /* 16 lanes, AVX-512F */
+    RBF_ISA_COUNT
+} rbf_isa;
+
+/* Lower-case name ("scalar", "sse", "avx2", "avx512", "auto"). */
+const char *rbf_isa_name(rbf_isa isa);
+/* Parses a name as above; returns RBF_ERR_BAD_PARAMETER for an unknown one. */
+rbf_status rbf_isa_from_name(const char *name, rbf_isa *out);
+/* 1 if this CPU and OS can run the backend (cpuid + xgetbv), else 0. */
+int rbf_isa_supported(rbf_isa isa);
+/* The backend RBF_ISA_AUTO resolves to (honours the RBFVOL_ISA environment variable;
+ * an unknown or unsupported name there is an error). */
+rbf_status rbf_isa_resolve(rbf_isa requested, rbf_isa *out);
+/* Lanes and packet shape (rays wide x high) of a backend. */
+void rbf_isa_packet_shape(rbf_isa isa, int *lanes, int *width, int *height);
+
+/* ------------------------------------------------------------------ scenes */
+typedef struct rbf_scene rbf_scene;
+
+typedef enum rbf_bvh_quality {
+    RBF_BVH_LOW = 0,    /* Morton-code build: fastest */
+    RBF_BVH_MEDIUM,     /* binned SAH (default) */
+    RBF_BVH_HIGH        /* SAH with more effort; never spatial splits */
+} rbf_bvh_quality;
+
+rbf_status rbf_scene_create(rbf_scene **out);
+void rbf_scene_release(rbf_scene *scene); /* NULL is a no-op */
+
+/* n particle centres, xyz interleaved (3n floats). Replaces any earlier positions;
+ * per-particle radii/values/fields of a different length must be set again. */
+rbf_status rbf_scene_set_positions(rbf_scene *scene, const float *xyz, size_t n);
+/* One radius for all particles (default 1), or one per particle. */
+rbf_status rbf_scene_set_radius(rbf_scene *scene, float radius);
+rbf_status rbf_scene_set_radii(rbf_scene *scene, const float *radii, size_t n);
+/* One value k for all particles (default 1), or one per particle (any sign, finite). */
+rbf_status rbf_scene_set_value(rbf_scene *scene, float value);
+rbf_status rbf_scene_set_values(rbf_scene *scene, const float *values, size_t n);
+/* Field ids in [0, num_fields); NULL ids with num_fields = 1 clears them (one field). */
+rbf_status rbf_scene_set_fields(rbf_scene *scene, const uint32_t *ids, size_t n,
+                                uint32_t num_fields);
+/* BVH build options: quality and maximum particles per leaf (1..32, default 8). */
+rbf_status rbf_scene_set_bvh_options(rbf_scene *scene, rbf_bvh_quality quality,
+                                     int max_leaf_size);
+/* Validates that all arrays agree, centres the data, builds the BVH. */
+rbf_status rbf_scene_commit(rbf_scene *scene);
+
+typedef struct rbf_scene_info {
+    size_t num_particles;
+    uint32_t num_fields;
+    int per_particle_radius, per_particle_value;
+    double center[3];           /* positions are stored relative to this */
+    float bounds_lo[3], bounds_hi[3]; /* box of the particle centres (world) */
+    float max_radius;
+    size_t bvh_nodes, bvh_leaves, bvh_depth;
+    size_t bytes;               /* memory of particles + BVH held by the scene */
+    double build_ms;            /* last BVH build wall time */
+    unsigned builds;            /* number of BVH builds so far */
+} rbf_scene_info;
+rbf_status rbf_scene_get_info(const rbf_scene *scene, rbf_scene_info *info);
+
+/* ------------------------------------------------------------------ camera */
+typedef enum rbf_projection { RBF_PERSPECTIVE = 0, RBF_ORTHOGRAPHIC } rbf_projection;
+
+typedef struct rbf_camera {
+    rbf_projection projection;
+    double eye[3], look_at[3], up[3];
+    double fovy_degrees;   /* perspective: vertical field of view, (0, 180) */
+    double height;         /* orthographic: world height of the view, > 0 */
+} rbf_camera;
+
+/* A perspective camera (fov 45 degrees) looking from eye at look_at, up +y. */
+rbf_camera rbf_camera_default(void);
+
+/* --------------------------------------------------------- transfer function */
+/* Piecewise-linear RGBA over control points with increasing values x. Values
+ * below x[0] or above x[n-1] clamp to the end colours. A (times the opacity
+ * scale) is the extinction coefficient per unit length. */
+typedef struct rbf_tfn_point {
+    float x;
+    float rgba[4];
+} rbf_tfn_point;
+
+typedef struct rbf_tfn {
+    const rbf_tfn_point *points; /* borrowed for the duration of rbf_render */
+    int num_points;              /* >= 2; x strictly increasing, all finite, A >= 0 */
+} rbf_tfn;
+
+/* --------------------------------------------------------------- rendering */
+typedef enum rbf_exp_mode {
+    RBF_EXP_ACCURATE = 0, /* degree-6 polynomial, <= 2 ulp */
+    RBF_EXP_FAST          /* degree-3 polynomial, ~1e-4 relative */
+} rbf_exp_mode;
+
+typedef struct rbf_render_params {
+    int width, height;      /* image size in pixels */
+    float dt;               /* sample spacing along rays (world units), > 0 */
+    float sigma;            /* kernel truncation in radii (default 2) */
+    float kappa;            /* global value scale (default 1) */
+    float opacity_scale;    /* multiplies the transfer functions' A (default 1) */
+    float alpha_ext;        /* early termination opacity in (0, 1]; 1 disables (default 0.99) */
+    int buffer_len;         /* samples per ray per pass, K (default 32, 1..4096) */
+    int threads;            /* worker threads; 0 = one per core */
+    int tile_size;          /* tile edge in pixels (default 32) */
+    float background[4];    /* premultiplied RGBA; kept for writers, not blended here */
+    rbf_isa isa;            /* backend; RBF_ISA_AUTO picks the widest supported */
+    rbf_exp_mode exp_mode;
+} rbf_render_params;
+
+rbf_render_params rbf_render_params_default(void);
+
+typedef struct rbf_framebuffer rbf_framebuffer;
+/* Float RGBA, linear, premultiplied, row 0 at the top. */
+rbf_status rbf_framebuffer_create(int width, int height, rbf_framebuffer **out);
+void rbf_framebuffer_release(rbf_framebuffer *fb);
+const float *rbf_framebuffer_pixels(const rbf_framebuffer *fb); /* 4*w*h floats */
+void rbf_framebuffer_size(const rbf_framebuffer *fb, int *width, int *height);
+
+typedef struct rbf_render_stats {
+    double ms;                     /* wall time of the frame */
+    rbf_isa isa;                   /* backend that ran */
+    int threads;
+    uint64_t samples;              /* ray samples integrated */
+    uint64_t evaluations;          /* particle-sample kernel evaluations inside a support */
+    uint64_t particles_visited;    /* (packet, pass, particle) triples that were added */
+    uint64_t nodes_visited;        /* (packet, pass, node) triples entered */
+    uint64_t passes;               /* packet passes (windows) */
+} rbf_render_stats;
+
+/* Renders one frame. tfns has one transfer function per field (num_tfns must
+ * equal the scene's number of fields). fb must match params->width x height.
+ * stats may be NULL. */
+rbf_status rbf_render(const rbf_scene *scene, const rbf_camera *camera,
+                      const rbf_tfn *tfns, int num_tfns,
+                      const rbf_render_params *params, rbf_framebuffer *fb,
+                      rbf_render_stats *stats);
+
+/* The direct-method reference: every sample evaluated in double precision by
+ * summing all particles whose support contains it (found with a uniform grid,
+ * not the BVH). Early termination only if params->alpha_ext < 1. Slow. Writes
+ * float RGBA to fb like rbf_render. */
+rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera,
+                                const rbf_tfn *tfns, int num_tfns,
+                                const rbf_render_params *params, rbf_framebuffer *fb);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

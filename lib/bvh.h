@@ -1,0 +1,35 @@
+/* Our compact BVH: a depth-first array of binary nodes built by Embree's
+ * rtcBuildBVH. Each node keeps the box of the particle CENTRES below it and
+ * their maximum radius, so sigma is applied at traversal time (box grown by
+ * sigma * max_radius) and changing sigma never rebuilds. */
+#ifndef RBF_BVH_H
+#define RBF_BVH_H
+#include <stddef.h>
+#include <stdint.h>
+
+#include "rbfvol.h"
+
+typedef struct rbf_bvh_node {
+    float lo[3];
+    float max_radius;
+    float hi[3];
+    uint32_t count;   /* 0: inner node; else number of particles in the leaf */
+    uint32_t index;   /* inner: index of the second child (first is this + 1);
+                         leaf: first particle (particles are in leaf order) */
+} rbf_bvh_node;
+
+typedef struct rbf_bvh {
+    rbf_bvh_node *nodes;
+    size_t num_nodes, num_leaves, depth;
+} rbf_bvh;
+
+/* Builds the BVH over n particle centres with radii (radius NULL: radius_const).
+ * On success *order holds, for each leaf slot, the index of the particle placed
+ * there (the caller permutes its arrays with it). */
+rbf_status rbf_bvh_build(const float *x, const float *y, const float *z,
+                         const float *radius, float radius_const, size_t n,
+                         rbf_bvh_quality quality, int max_leaf_size,
+                         rbf_bvh *out, uint32_t **order);
+void rbf_bvh_free(rbf_bvh *bvh);
+
+#endif

@@ -1,0 +1,98 @@
+#include "camera.h"
+
+#include <math.h>
+
+#include "error.h"
+
+rbf_camera rbf_camera_default(void)
+{
+    rbf_camera c = {RBF_PERSPECTIVE, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 45.0, 2.0};
+    return c;
+}
+
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+static void cross3(const double a[3], const double b[3], double out[3])
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
+
+rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view *v)
+{
+    if (!cam)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "camera is NULL");
+    if (!finite3(cam->eye) || !finite3(cam->look_at) || !finite3(cam->up))
+        return rbf_fail(RBF_ERR_BAD_CAMERA, "camera eye, look_at and up must be finite");
+    double f[3] = {cam->look_at[0] - cam->eye[0], cam->look_at[1] - cam->eye[1],
+                   cam->look_at[2] - cam->eye[2]};
+    double flen = sqrt(dot3(f, f));
+    double scale = sqrt(dot3(cam->eye, cam->eye)) + sqrt(dot3(cam->look_at, cam->look_at));
+    if (!(flen > 1e-12 * (scale > 1.0 ? scale : 1.0)))
+        return rbf_fail(RBF_ERR_BAD_CAMERA, "camera eye equals look_at: no view direction");
+    for (int a = 0; a < 3; ++a)
+        f[a] /= flen;
+    double ulen = sqrt(dot3(cam->up, cam->up));
+    double r[3];
+    cross3(f, cam->up, r);
+    double rlen = sqrt(dot3(r, r));
+    if (!(ulen > 0.0) || !(rlen > 1e-9 * ulen))
+        return rbf_fail(RBF_ERR_BAD_CAMERA, "camera up is zero or parallel to the view direction");
+    for (int a = 0; a < 3; ++a)
+        r[a] /= rlen;
+    double u[3];
+    cross3(r, f, u);
+    double aspect = (double)width / (double)height, hh;
+    if (cam->projection == RBF_PERSPECTIVE) {
+        if (!(cam->fovy_degrees > 0.0 && cam->fovy_degrees < 180.0))
+            return rbf_fail(RBF_ERR_BAD_CAMERA, "fovy_degrees = %g must be in (0, 180)",
+                            cam->fovy_degrees);
+        hh = tan(0.5 * cam->fovy_degrees * 3.14159265358979323846 / 180.0);
+    } else if (cam->projection == RBF_ORTHOGRAPHIC) {
+        if (!(cam->height > 0.0 && isfinite(cam->height)))
+            return rbf_fail(RBF_ERR_BAD_CAMERA, "orthographic height = %g must be > 0", cam->height);
+        hh = 0.5 * cam->height;
+    } else {
+        return rbf_fail(RBF_ERR_BAD_CAMERA, "projection = %d is not an rbf_projection",
+                        (int)cam->projection);
+    }
+    double hw = aspect * hh;
+    for (int a = 0; a < 3; ++a) {
+        /* image-plane point of pixel corner (0, 0), and steps per pixel */
+        double corner = -hw * r[a] + hh * u[a];
+        double step_i = 2.0 * hw / width * r[a];
+        double step_j = -2.0 * hh / height * u[a];
+        if (cam->projection == RBF_PERSPECTIVE) {
+            v->o00[a] = cam->eye[a];
+            v->ou[a] = v->ov[a] = 0.0;
+            v->d00[a] = f[a] + corner;
+            v->du[a] = step_i;
+            v->dv[a] = step_j;
+        } else {
+            v->o00[a] = cam->eye[a] + corner;
+            v->ou[a] = step_i;
+            v->ov[a] = step_j;
+            v->d00[a] = f[a];
+            v->du[a] = v->dv[a] = 0.0;
+        }
+    }
+    return RBF_OK;
+}
+
+void rbf_view_ray(const rbf_view *v, int i, int j, double o[3], double d[3])
+{
+    const double si = i + 0.5, sj = j + 0.5;
+    for (int a = 0; a < 3; ++a) {
+        o[a] = v->o00[a] + si * v->ou[a] + sj * v->ov[a];
+        d[a] = v->d00[a] + si * v->du[a] + sj * v->dv[a];
+    }
+    double len = sqrt(dot3(d, d));
+    for (int a = 0; a < 3; ++a)
+        d[a] /= len;
+}

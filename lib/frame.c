@@ -1,0 +1,162 @@
+#include "frame.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "camera.h"
+#include "error.h"
+#include "framebuffer.h"
+#include "scene.h"
+
+rbf_render_params rbf_render_params_default(void)
+{
+    rbf_render_params p;
+    memset(&p, 0, sizeof p);
+    p.width = 512;
+    p.height = 512;
+    p.dt = 0.5f;
+    p.sigma = 2.0f;
+    p.kappa = 1.0f;
+    p.opacity_scale = 1.0f;
+    p.alpha_ext = 0.99f;
+    p.buffer_len = 32;
+    p.threads = 0;
+    p.tile_size = 32;
+    p.isa = RBF_ISA_AUTO;
+    p.exp_mode = RBF_EXP_ACCURATE;
+    return p;
+}
+
+static int positive_finite(float v) { return isfinite(v) && v > 0.0f; }
+
+rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
+                                 const rbf_tfn *tfns, int num_tfns,
+                                 const rbf_render_params *p, const rbf_framebuffer *fb)
+{
+    if (!scene) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (!camera) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "camera is NULL");
+    if (!tfns) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "tfns is NULL");
+    if (!p) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "params is NULL");
+    if (!fb) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "framebuffer is NULL");
+    if (!scene->committed)
+        return rbf_fail(RBF_ERR_NOT_COMMITTED, "scene has %s: call rbf_scene_commit first",
+                        scene->builds ? "changed since its last commit" : "never been committed");
+    rbf_status st = rbf_check_image_size(p->width, p->height);
+    if (st)
+        return st;
+    if (fb->width != p->width || fb->height != p->height)
+        return rbf_fail(RBF_ERR_BAD_IMAGE_SIZE, "framebuffer is %d x %d but params ask for %d x %d",
+                        fb->width, fb->height, p->width, p->height);
+    if (!positive_finite(p->dt))
+        return rbf_fail(RBF_ERR_BAD_DT, "dt = %g must be finite and > 0", (double)p->dt);
+    if (!positive_finite(p->sigma) || p->sigma > 1e3f)
+        return rbf_fail(RBF_ERR_BAD_SIGMA, "sigma = %g must be finite, > 0 and <= 1000", (double)p->sigma);
+    if (!positive_finite(p->kappa))
+        return rbf_fail(RBF_ERR_BAD_KAPPA, "kappa = %g must be finite and > 0", (double)p->kappa);
+    if (!(isfinite(p->opacity_scale) && p->opacity_scale >= 0.0f))
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "opacity_scale = %g must be finite and >= 0",
+                        (double)p->opacity_scale);
+    if (!(p->alpha_ext > 0.0f && p->alpha_ext <= 1.0f))
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "alpha_ext = %g must be in (0, 1]", (double)p->alpha_ext);
+    if (p->buffer_len < 1 || p->buffer_len > 4096)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "buffer_len = %d must be in [1, 4096]", p->buffer_len);
+    if (p->threads < 0 || p->threads > 1024)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "threads = %d must be in [0, 1024]", p->threads);
+    if (p->tile_size < 1 || p->tile_size > 4096)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "tile_size = %d must be in [1, 4096]", p->tile_size);
+    if ((int)p->isa < 0 || p->isa >= RBF_ISA_COUNT)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "isa = %d is not an rbf_isa", (int)p->isa);
+    if (p->exp_mode != RBF_EXP_ACCURATE && p->exp_mode != RBF_EXP_FAST)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "exp_mode = %d is not an rbf_exp_mode", (int)p->exp_mode);
+    for (int c = 0; c < 4; ++c)
+        if (!isfinite(p->background[c]))
+            return rbf_fail(RBF_ERR_BAD_PARAMETER, "background[%d] is not finite", c);
+    if (num_tfns != (int)scene->p.num_fields)
+        return rbf_fail(RBF_ERR_BAD_TRANSFER_FUNCTION,
+                        "num_tfns = %d but the scene has %u field(s): one transfer function per field",
+                        num_tfns, scene->p.num_fields);
+    for (int m = 0; m < num_tfns; ++m)
+        if ((st = rbf_tfn_validate(&tfns[m], m)))
+            return st;
+    rbf_view view;
+    if ((st = rbf_view_setup(camera, p->width, p->height, &view)))
+        return st;
+    /* Sample indices are carried in float lanes: exact below 2^24. */
+    const rbf_particles *q = &scene->p;
+    double grow = (double)p->sigma * q->max_radius, far = 0.0;
+    for (int corner = 0; corner < 8; ++corner) {
+        double d2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            double c = q->center[a] + ((corner >> a) & 1 ? q->hi[a] + grow : q->lo[a] - grow);
+            double e = c - camera->eye[a];
+            d2 += e * e;
+        }
+        far = d2 > far ? d2 : far;
+    }
+    if (sqrt(far) / p->dt > 16000000.0)
+        return rbf_fail(RBF_ERR_BAD_DT, "dt = %g is too small: rays would take more than 1.6e7 samples",
+                        (double)p->dt);
+    return RBF_OK;
+}
+
+rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
+                             const rbf_tfn *tfns, int num_tfns, const rbf_render_params *p,
+                             rbf_framebuffer *fb, rbf_frame_storage *out)
+{
+    memset(out, 0, sizeof *out);
+    rbf_frame *f = &out->frame;
+    const rbf_particles *q = &scene->p;
+    /* camera relative to the scene centre, so the kernels' floats stay small */
+    rbf_camera rel = *camera;
+    for (int a = 0; a < 3; ++a) {
+        rel.eye[a] -= q->center[a];
+        rel.look_at[a] -= q->center[a];
+    }
+    rbf_status st = rbf_view_setup(&rel, p->width, p->height, &f->view);
+    if (st)
+        return st;
+    out->tables = calloc((size_t)num_tfns, sizeof *out->tables);
+    if (!out->tables)
+        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate transfer function tables");
+    out->num_tables = num_tfns;
+    f->transparent_at_zero = 1;
+    for (int m = 0; m < num_tfns; ++m) {
+        if ((st = rbf_tfn_table_build(&tfns[m], p->opacity_scale, &out->tables[m]))) {
+            rbf_frame_release(out);
+            return st;
+        }
+        f->transparent_at_zero &= out->tables[m].transparent_at_zero;
+    }
+    const double grow = (double)p->sigma * q->max_radius;
+    for (int a = 0; a < 3; ++a) {
+        f->box_lo[a] = q->lo[a] - grow;
+        f->box_hi[a] = q->hi[a] + grow;
+    }
+    f->p = q;
+    f->nodes = scene->bvh.nodes;
+    f->width = p->width;
+    f->height = p->height;
+    f->dt = p->dt;
+    f->inv_dt = 1.0f / p->dt;
+    f->sigma = p->sigma;
+    f->kappa = p->kappa;
+    f->alpha_ext = p->alpha_ext;
+    /* base-2 exponent of exp(-sigma^2 / 2), clamped above exp2's underflow */
+    double cut = -0.5 * (double)p->sigma * p->sigma * 1.4426950408889634;
+    f->cut_exponent = (float)(cut < -125.0 ? -125.0 : cut);
+    f->K = p->buffer_len;
+    f->num_fields = (int)q->num_fields;
+    f->tfn = out->tables;
+    f->fast_exp = p->exp_mode == RBF_EXP_FAST;
+    f->rgba = fb->rgba;
+    return RBF_OK;
+}
+
+void rbf_frame_release(rbf_frame_storage *s)
+{
+    for (int m = 0; m < s->num_tables; ++m)
+        rbf_tfn_table_free(&s->tables[m]);
+    free(s->tables);
+    memset(s, 0, sizeof *s);
+}

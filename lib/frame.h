@@ -1,0 +1,24 @@
+/* Validation of one frame's inputs and their translation into the kernels'
+ * rbf_frame (scene-relative camera, sigma-expanded box, classification tables). */
+#ifndef RBF_FRAME_H
+#define RBF_FRAME_H
+#include "../simd/kernel_api.h"
+#include "rbfvol.h"
+
+typedef struct rbf_frame_storage {
+    rbf_frame frame;
+    rbf_tfn_table *tables;
+    int num_tables;
+} rbf_frame_storage;
+
+/* Checks every argument of rbf_render / rbf_render_reference. */
+rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
+                                 const rbf_tfn *tfns, int num_tfns,
+                                 const rbf_render_params *params, const rbf_framebuffer *fb);
+/* Builds the frame (after rbf_check_render_args succeeded). */
+rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
+                             const rbf_tfn *tfns, int num_tfns, const rbf_render_params *params,
+                             rbf_framebuffer *fb, rbf_frame_storage *out);
+void rbf_frame_release(rbf_frame_storage *s);
+
+#endif

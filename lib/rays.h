@@ -1,0 +1,14 @@
+/* Ray extent and sample range (DESIGN.md "Ray extent", "Samples"): the ray is
+ * clipped to the sigma-expanded box and t >= 0; sample k at (k + 0.5) dt is
+ * taken iff t_enter <= t_k < t_exit. Shared by the packet kernels (through
+ * rbf_ray_setup) and by the reference, so both take the same samples. */
+#ifndef RBF_RAYS_H
+#define RBF_RAYS_H
+
+/* Returns 0 when the ray misses the box; else [t_enter, t_exit]. */
+int rbf_ray_box(const double o[3], const double d[3], const double lo[3], const double hi[3],
+                double *t_enter, double *t_exit);
+/* First sample index >= t (k with (k + 0.5) dt >= t), t >= 0. */
+double rbf_first_sample_at_or_after(double t, double dt);
+
+#endif

@@ -1,0 +1,12 @@
+/* Entry points for the tests (not part of the public API). */
+#ifndef RBF_RENDER_INTERNAL_H
+#define RBF_RENDER_INTERNAL_H
+#include "../simd/kernel_api.h"
+#include "rbfvol.h"
+
+/* rbf_render with an observer of every packet's traversal (single thread). */
+rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
+                             int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
+                             rbf_render_stats *stats, const rbf_trace *trace);
+
+#endif

@@ -1,0 +1,369 @@
+/* Scene life cycle: validating setters (copy the caller's arrays, leave the
+ * scene untouched on error), commit (centre, BVH, leaf order), info. */
+#include "scene.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "error.h"
+
+/* Refuses sizes whose byte count would overflow size_t. */
+static void *alloc_array(size_t n, size_t elem)
+{
+    if (n == 0 || n > SIZE_MAX / elem)
+        return NULL;
+    return malloc(n * elem);
+}
+
+rbf_status rbf_scene_create(rbf_scene **out)
+{
+    if (!out)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "out is NULL");
+    rbf_scene *s = calloc(1, sizeof *s);
+    if (!s)
+        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate a scene");
+    s->radius_const = 1.0f;
+    s->value_const = 1.0f;
+    s->num_fields = 1;
+    s->quality = RBF_BVH_MEDIUM;
+    s->max_leaf_size = 8;
+    *out = s;
+    return rbf_ok();
+}
+
+static void free_committed(rbf_scene *s)
+{
+    free(s->p.x);
+    free(s->p.y);
+    free(s->p.z);
+    free(s->p.radius);
+    free(s->p.value);
+    free(s->p.field);
+    memset(&s->p, 0, sizeof s->p);
+    rbf_bvh_free(&s->bvh);
+    s->committed = 0;
+}
+
+void rbf_scene_release(rbf_scene *s)
+{
+    if (!s)
+        return;
+    free_committed(s);
+    free(s->xyz);
+    free(s->radii);
+    free(s->values);
+    free(s->fields);
+    free(s);
+}
+
+/* Copies n elements, or reports why it cannot. */
+static rbf_status copy_array(const void *src, size_t n, size_t elem, void **dst, const char *what)
+{
+    void *p = alloc_array(n, elem);
+    if (!p)
+        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %zu %s", n, what);
+    memcpy(p, src, n * elem);
+    *dst = p;
+    return RBF_OK;
+}
+
+rbf_status rbf_scene_set_positions(rbf_scene *s, const float *xyz, size_t n)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (!xyz)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "xyz is NULL");
+    if (n == 0)
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "n = 0: a scene needs at least one particle");
+    if (n > UINT32_MAX / 2 || n > SIZE_MAX / (3 * sizeof(float)))
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "n = %zu particles exceeds the limit of %u", n,
+                        (unsigned)(UINT32_MAX / 2));
+    for (size_t i = 0; i < 3 * n; ++i)
+        if (!isfinite(xyz[i]))
+            return rbf_fail(RBF_ERR_NONFINITE_POSITION, "xyz[%zu] (particle %zu, %c) is %g",
+                            i, i / 3, "xyz"[i % 3], (double)xyz[i]);
+    void *copy = NULL;
+    rbf_status st = copy_array(xyz, 3 * n, sizeof(float), &copy, "position floats");
+    if (st)
+        return st;
+    free(s->xyz);
+    s->xyz = copy;
+    s->n = n;
+    s->committed = 0;
+    return rbf_ok();
+}
+
+static rbf_status check_radius(float r, size_t i, int per_particle)
+{
+    if (isfinite(r) && r > 0.0f && isfinite(r * r))
+        return RBF_OK;
+    if (per_particle)
+        return rbf_fail(RBF_ERR_BAD_RADIUS, "radii[%zu] = %g must be finite and > 0", i, (double)r);
+    return rbf_fail(RBF_ERR_BAD_RADIUS, "radius = %g must be finite and > 0", (double)r);
+}
+
+rbf_status rbf_scene_set_radius(rbf_scene *s, float radius)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    rbf_status st = check_radius(radius, 0, 0);
+    if (st)
+        return st;
+    free(s->radii);
+    s->radii = NULL;
+    s->radii_n = 0;
+    s->radius_const = radius;
+    s->committed = 0;
+    return rbf_ok();
+}
+
+rbf_status rbf_scene_set_radii(rbf_scene *s, const float *radii, size_t n)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (!radii)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "radii is NULL");
+    if (n == 0)
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "n = 0 radii");
+    for (size_t i = 0; i < n; ++i) {
+        rbf_status st = check_radius(radii[i], i, 1);
+        if (st)
+            return st;
+    }
+    void *copy = NULL;
+    rbf_status st = copy_array(radii, n, sizeof(float), &copy, "radii");
+    if (st)
+        return st;
+    free(s->radii);
+    s->radii = copy;
+    s->radii_n = n;
+    s->committed = 0;
+    return rbf_ok();
+}
+
+rbf_status rbf_scene_set_value(rbf_scene *s, float value)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (!isfinite(value))
+        return rbf_fail(RBF_ERR_NONFINITE_VALUE, "value = %g must be finite", (double)value);
+    free(s->values);
+    s->values = NULL;
+    s->values_n = 0;
+    s->value_const = value;
+    s->committed = 0;
+    return rbf_ok();
+}
+
+rbf_status rbf_scene_set_values(rbf_scene *s, const float *values, size_t n)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (!values)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "values is NULL");
+    if (n == 0)
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "n = 0 values");
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(values[i]))
+            return rbf_fail(RBF_ERR_NONFINITE_VALUE, "values[%zu] = %g must be finite", i,
+                            (double)values[i]);
+    void *copy = NULL;
+    rbf_status st = copy_array(values, n, sizeof(float), &copy, "values");
+    if (st)
+        return st;
+    free(s->values);
+    s->values = copy;
+    s->values_n = n;
+    s->committed = 0;
+    return rbf_ok();
+}
+
+rbf_status rbf_scene_set_fields(rbf_scene *s, const uint32_t *ids, size_t n, uint32_t num_fields)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (num_fields == 0 || num_fields > 64)
+        return rbf_fail(RBF_ERR_BAD_FIELD_ID, "num_fields = %u must be in [1, 64]", num_fields);
+    if (!ids) {
+        if (num_fields != 1)
+            return rbf_fail(RBF_ERR_NULL_ARGUMENT, "ids is NULL with num_fields = %u", num_fields);
+        free(s->fields);
+        s->fields = NULL;
+        s->fields_n = 0;
+        s->num_fields = 1;
+        s->committed = 0;
+        return rbf_ok();
+    }
+    if (n == 0)
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "n = 0 field ids");
+    for (size_t i = 0; i < n; ++i)
+        if (ids[i] >= num_fields)
+            return rbf_fail(RBF_ERR_BAD_FIELD_ID, "ids[%zu] = %u is not below num_fields = %u", i,
+                            ids[i], num_fields);
+    void *copy = NULL;
+    rbf_status st = copy_array(ids, n, sizeof(uint32_t), &copy, "field ids");
+    if (st)
+        return st;
+    free(s->fields);
+    s->fields = copy;
+    s->fields_n = n;
+    s->num_fields = num_fields;
+    s->committed = 0;
+    return rbf_ok();
+}
+
+rbf_status rbf_scene_set_bvh_options(rbf_scene *s, rbf_bvh_quality quality, int max_leaf_size)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if ((int)quality < RBF_BVH_LOW || quality > RBF_BVH_HIGH)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "quality = %d is not an rbf_bvh_quality", (int)quality);
+    if (max_leaf_size < 1 || max_leaf_size > 32)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "max_leaf_size = %d must be in [1, 32]", max_leaf_size);
+    s->quality = quality;
+    s->max_leaf_size = max_leaf_size;
+    s->committed = 0;
+    return rbf_ok();
+}
+
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+/* Gathers src[order[i]] into a new array (leaf order). */
+static void *permute(const void *src, const uint32_t *order, size_t n, size_t elem)
+{
+    char *dst = alloc_array(n, elem);
+    if (!dst)
+        return NULL;
+    for (size_t i = 0; i < n; ++i)
+        memcpy(dst + i * elem, (const char *)src + (size_t)order[i] * elem, elem);
+    return dst;
+}
+
+rbf_status rbf_scene_commit(rbf_scene *s)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (!s->xyz || s->n == 0)
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "commit without positions: call rbf_scene_set_positions");
+    const size_t n = s->n;
+    if (s->radii && s->radii_n != n)
+        return rbf_fail(RBF_ERR_SIZE_MISMATCH, "%zu radii for %zu particles", s->radii_n, n);
+    if (s->values && s->values_n != n)
+        return rbf_fail(RBF_ERR_SIZE_MISMATCH, "%zu values for %zu particles", s->values_n, n);
+    if (s->fields && s->fields_n != n)
+        return rbf_fail(RBF_ERR_SIZE_MISMATCH, "%zu field ids for %zu particles", s->fields_n, n);
+
+    /* Centre = middle of the box of centres, in double; relative positions are
+     * then exact to float rounding of small numbers. */
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a) {
+            double v = s->xyz[3 * i + a];
+            lo[a] = v < lo[a] ? v : lo[a];
+            hi[a] = v > hi[a] ? v : hi[a];
+        }
+    rbf_particles p;
+    memset(&p, 0, sizeof p);
+    for (int a = 0; a < 3; ++a)
+        p.center[a] = 0.5 * (lo[a] + hi[a]);
+
+    float *rel[3] = {alloc_array(n, sizeof(float)), alloc_array(n, sizeof(float)),
+                     alloc_array(n, sizeof(float))};
+    rbf_status st = RBF_OK;
+    if (!rel[0] || !rel[1] || !rel[2]) {
+        st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %zu relative positions", n);
+        goto fail_rel;
+    }
+    for (size_t i = 0; i < n; ++i)
+        for (int a = 0; a < 3; ++a)
+            rel[a][i] = (float)(s->xyz[3 * i + a] - p.center[a]);
+
+    rbf_bvh bvh;
+    uint32_t *order = NULL;
+    double t0 = now_ms();
+    st = rbf_bvh_build(rel[0], rel[1], rel[2], s->radii, s->radius_const, n, s->quality,
+                       s->max_leaf_size, &bvh, &order);
+    double t1 = now_ms();
+    if (st)
+        goto fail_rel;
+
+    p.n = n;
+    p.num_fields = s->num_fields;
+    p.radius_const = s->radius_const;
+    p.value_const = s->value_const;
+    p.x = permute(rel[0], order, n, sizeof(float));
+    p.y = permute(rel[1], order, n, sizeof(float));
+    p.z = permute(rel[2], order, n, sizeof(float));
+    int ok = p.x && p.y && p.z;
+    if (s->radii)
+        ok = ok && (p.radius = permute(s->radii, order, n, sizeof(float)));
+    if (s->values)
+        ok = ok && (p.value = permute(s->values, order, n, sizeof(float)));
+    if (s->fields)
+        ok = ok && (p.field = permute(s->fields, order, n, sizeof(uint32_t)));
+    free(order);
+    if (!ok) {
+        free(p.x); free(p.y); free(p.z); free(p.radius); free(p.value); free(p.field);
+        rbf_bvh_free(&bvh);
+        st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the committed particle arrays");
+        goto fail_rel;
+    }
+    p.max_radius = s->radius_const;
+    if (p.radius) {
+        p.max_radius = 0.0f;
+        for (size_t i = 0; i < n; ++i)
+            p.max_radius = p.radius[i] > p.max_radius ? p.radius[i] : p.max_radius;
+    }
+    for (int a = 0; a < 3; ++a) {
+        p.lo[a] = bvh.nodes[0].lo[a];
+        p.hi[a] = bvh.nodes[0].hi[a];
+    }
+
+    free_committed(s);
+    s->p = p;
+    s->bvh = bvh;
+    s->build_ms = t1 - t0;
+    s->builds++;
+    s->committed = 1;
+fail_rel:
+    free(rel[0]);
+    free(rel[1]);
+    free(rel[2]);
+    return st ? st : rbf_ok();
+}
+
+rbf_status rbf_scene_get_info(const rbf_scene *s, rbf_scene_info *info)
+{
+    if (!s || !info)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "%s is NULL", s ? "info" : "scene");
+    memset(info, 0, sizeof *info);
+    info->num_particles = s->n;
+    info->num_fields = s->num_fields;
+    info->per_particle_radius = s->radii != NULL;
+    info->per_particle_value = s->values != NULL;
+    info->builds = s->builds;
+    info->build_ms = s->build_ms;
+    if (!s->committed)
+        return rbf_ok();
+    const rbf_particles *p = &s->p;
+    for (int a = 0; a < 3; ++a) {
+        info->center[a] = p->center[a];
+        info->bounds_lo[a] = (float)(p->lo[a] + p->center[a]);
+        info->bounds_hi[a] = (float)(p->hi[a] + p->center[a]);
+    }
+    info->max_radius = p->max_radius;
+    info->bvh_nodes = s->bvh.num_nodes;
+    info->bvh_leaves = s->bvh.num_leaves;
+    info->bvh_depth = s->bvh.depth;
+    size_t per = 3 * sizeof(float) + (p->radius ? sizeof(float) : 0) +
+                 (p->value ? sizeof(float) : 0) + (p->field ? sizeof(uint32_t) : 0);
+    info->bytes = p->n * per + s->bvh.num_nodes * sizeof(rbf_bvh_node);
+    return rbf_ok();
+}

@@ -1,0 +1,29 @@
+/* Transfer functions: validation, exact double evaluation (for the reference)
+ * and the table the kernels classify with. The table is exact piecewise-linear
+ * interpolation, not a resampling: a uniform grid of cells only finds the
+ * segment (its first candidate), then the value is c_j + (v - x_j) * slope_j. */
+#ifndef RBF_TFN_H
+#define RBF_TFN_H
+#include "rbfvol.h"
+
+typedef struct rbf_tfn_table {
+    float x_first, x_last;   /* value range: values are clamped to it */
+    float inv_cell;          /* cells per value unit */
+    float last_cell;         /* number of cells - 1 */
+    float *cell_segment;     /* per cell: first segment that may contain it */
+    float *x;                /* control point values (num_points) */
+    float *c[4];             /* RGBA at each control point; A times opacity scale */
+    float *slope[4];         /* per segment (num_points - 1), then a 0 pad */
+    int num_points;
+    int transparent_at_zero; /* A(0) == 0: an empty window changes nothing */
+    void *block;             /* the one allocation behind the arrays */
+} rbf_tfn_table;
+
+/* Checks points: >= 2, finite, x strictly increasing, colours finite, A >= 0. */
+rbf_status rbf_tfn_validate(const rbf_tfn *tfn, int index);
+rbf_status rbf_tfn_table_build(const rbf_tfn *tfn, float opacity_scale, rbf_tfn_table *out);
+void rbf_tfn_table_free(rbf_tfn_table *t);
+/* Exact piecewise-linear RGBA at v in double (A not scaled). */
+void rbf_tfn_eval(const rbf_tfn *tfn, double v, double rgba[4]);
+
+#endif

@@ -1,0 +1,65 @@
+/* AVX-512F backend: 16 lanes (standing in for the paper's 16-wide Xeon Phi),
+ * packets of 4x4 rays. Masks are k-registers, so masked adds are one
+ * instruction and need no blend. */
+#ifndef RBF_ISA_AVX512_H
+#define RBF_ISA_AVX512_H
+#if !defined(__AVX512F__)
+#error "isa_avx512.h needs -mavx512f"
+#endif
+#include <immintrin.h>
+
+#define RBF_LANES 16
+#define RBF_PACKET_W 4
+#define RBF_PACKET_H 4
+#define RBF_ISA_SUFFIX avx512
+#define RBF_ISA_ENUM RBF_ISA_AVX512
+
+typedef __m512 vfloat;
+typedef __mmask16 vmask;
+
+static inline vfloat vf_set1(float s) { return _mm512_set1_ps(s); }
+static inline vfloat vf_load(const float *p) { return _mm512_load_ps(p); }
+static inline void vf_store(float *p, vfloat a) { _mm512_store_ps(p, a); }
+static inline vfloat vf_add(vfloat a, vfloat b) { return _mm512_add_ps(a, b); }
+static inline vfloat vf_sub(vfloat a, vfloat b) { return _mm512_sub_ps(a, b); }
+static inline vfloat vf_mul(vfloat a, vfloat b) { return _mm512_mul_ps(a, b); }
+static inline vfloat vf_div(vfloat a, vfloat b) { return _mm512_div_ps(a, b); }
+static inline vfloat vf_min(vfloat a, vfloat b) { return _mm512_min_ps(a, b); }
+static inline vfloat vf_max(vfloat a, vfloat b) { return _mm512_max_ps(a, b); }
+static inline vfloat vf_sqrt(vfloat a) { return _mm512_sqrt_ps(a); }
+static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm512_fmadd_ps(a, b, c); }
+static inline vfloat vf_floor(vfloat a) { return _mm512_floor_ps(a); }
+static inline vfloat vf_ceil(vfloat a) { return _mm512_ceil_ps(a); }
+static inline vfloat vf_round(vfloat a)
+{
+    return _mm512_roundscale_ps(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+}
+static inline vfloat vf_pow2i(vfloat n)
+{
+    __m512i e = _mm512_add_epi32(_mm512_cvtps_epi32(n), _mm512_set1_epi32(127));
+    return _mm512_castsi512_ps(_mm512_slli_epi32(e, 23));
+}
+static inline vfloat vf_gather(const float *t, vfloat i)
+{
+    return _mm512_i32gather_ps(_mm512_cvttps_epi32(i), t, 4);
+}
+static inline vmask vf_lt(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ); }
+static inline vmask vf_le(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ); }
+static inline vmask vf_gt(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a, b, _CMP_GT_OQ); }
+static inline vmask vf_ge(vfloat a, vfloat b) { return _mm512_cmp_ps_mask(a, b, _CMP_GE_OQ); }
+static inline vmask vm_and(vmask a, vmask b) { return (vmask)(a & b); }
+static inline vmask vm_or(vmask a, vmask b) { return (vmask)(a | b); }
+static inline vmask vm_andnot(vmask a, vmask b) { return (vmask)(a & ~b); }
+static inline int vm_any(vmask m) { return m != 0; }
+static inline int vm_count(vmask m) { return __builtin_popcount((unsigned)m); }
+static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return _mm512_mask_blend_ps(m, b, a); }
+static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x) { return _mm512_mask_add_ps(acc, m, acc, x); }
+static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
+{
+    return _mm512_mask3_fmadd_ps(a, b, acc, m);
+}
+static inline float vf_hmin(vfloat a) { return _mm512_reduce_min_ps(a); }
+static inline float vf_hmax(vfloat a) { return _mm512_reduce_max_ps(a); }
+static inline float vf_hsum(vfloat a) { return _mm512_reduce_add_ps(a); }
+
+#endif

@@ -1,0 +1,60 @@
+/* Scalar backend: one lane. Plain C float arithmetic (no FMA contraction:
+ * -std=c99 sets -ffp-contract=off), the reference the SIMD backends are
+ * compared with. */
+#ifndef RBF_ISA_SCALAR_H
+#define RBF_ISA_SCALAR_H
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+
+#define RBF_LANES 1
+#define RBF_PACKET_W 1
+#define RBF_PACKET_H 1
+#define RBF_ISA_SUFFIX scalar
+#define RBF_ISA_ENUM RBF_ISA_SCALAR
+
+typedef float vfloat;
+typedef int vmask;
+
+static inline vfloat vf_set1(float s) { return s; }
+static inline vfloat vf_load(const float *p) { return *p; }
+static inline void vf_store(float *p, vfloat a) { *p = a; }
+static inline vfloat vf_add(vfloat a, vfloat b) { return a + b; }
+static inline vfloat vf_sub(vfloat a, vfloat b) { return a - b; }
+static inline vfloat vf_mul(vfloat a, vfloat b) { return a * b; }
+static inline vfloat vf_div(vfloat a, vfloat b) { return a / b; }
+static inline vfloat vf_min(vfloat a, vfloat b) { return a < b ? a : b; }
+static inline vfloat vf_max(vfloat a, vfloat b) { return a > b ? a : b; }
+static inline vfloat vf_sqrt(vfloat a) { return sqrtf(a); }
+static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return a * b + c; }
+static inline vfloat vf_floor(vfloat a) { return floorf(a); }
+static inline vfloat vf_ceil(vfloat a) { return ceilf(a); }
+static inline vfloat vf_round(vfloat a) { return rintf(a); }
+static inline vfloat vf_pow2i(vfloat n)
+{
+    uint32_t bits = (uint32_t)((int32_t)n + 127) << 23;
+    float r;
+    memcpy(&r, &bits, sizeof r);
+    return r;
+}
+static inline vfloat vf_gather(const float *t, vfloat i) { return t[(int)i]; }
+static inline vmask vf_lt(vfloat a, vfloat b) { return a < b; }
+static inline vmask vf_le(vfloat a, vfloat b) { return a <= b; }
+static inline vmask vf_gt(vfloat a, vfloat b) { return a > b; }
+static inline vmask vf_ge(vfloat a, vfloat b) { return a >= b; }
+static inline vmask vm_and(vmask a, vmask b) { return a && b; }
+static inline vmask vm_or(vmask a, vmask b) { return a || b; }
+static inline vmask vm_andnot(vmask a, vmask b) { return a && !b; }
+static inline int vm_any(vmask m) { return m; }
+static inline int vm_count(vmask m) { return m ? 1 : 0; }
+static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return m ? a : b; }
+static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x) { return m ? acc + x : acc; }
+static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
+{
+    return m ? a * b + acc : acc;
+}
+static inline float vf_hmin(vfloat a) { return a; }
+static inline float vf_hmax(vfloat a) { return a; }
+static inline float vf_hsum(vfloat a) { return a; }
+
+#endif

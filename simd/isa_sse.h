@@ -1,0 +1,85 @@
+/* SSE4.1 backend: 4 lanes, packets of 2x2 rays (the squarest 4-ray shape, so
+ * the rays of a packet stay close together deep into the volume). No FMA:
+ * vf_fma is a multiply and an add. */
+#ifndef RBF_ISA_SSE_H
+#define RBF_ISA_SSE_H
+#if !defined(__SSE4_1__)
+#error "isa_sse.h needs -msse4.1"
+#endif
+#include <smmintrin.h>
+
+#define RBF_LANES 4
+#define RBF_PACKET_W 2
+#define RBF_PACKET_H 2
+#define RBF_ISA_SUFFIX sse
+#define RBF_ISA_ENUM RBF_ISA_SSE
+
+typedef __m128 vfloat;
+typedef __m128 vmask;
+
+static inline vfloat vf_set1(float s) { return _mm_set1_ps(s); }
+static inline vfloat vf_load(const float *p) { return _mm_load_ps(p); }
+static inline void vf_store(float *p, vfloat a) { _mm_store_ps(p, a); }
+static inline vfloat vf_add(vfloat a, vfloat b) { return _mm_add_ps(a, b); }
+static inline vfloat vf_sub(vfloat a, vfloat b) { return _mm_sub_ps(a, b); }
+static inline vfloat vf_mul(vfloat a, vfloat b) { return _mm_mul_ps(a, b); }
+static inline vfloat vf_div(vfloat a, vfloat b) { return _mm_div_ps(a, b); }
+static inline vfloat vf_min(vfloat a, vfloat b) { return _mm_min_ps(a, b); }
+static inline vfloat vf_max(vfloat a, vfloat b) { return _mm_max_ps(a, b); }
+static inline vfloat vf_sqrt(vfloat a) { return _mm_sqrt_ps(a); }
+static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
+static inline vfloat vf_floor(vfloat a) { return _mm_floor_ps(a); }
+static inline vfloat vf_ceil(vfloat a) { return _mm_ceil_ps(a); }
+static inline vfloat vf_round(vfloat a)
+{
+    return _mm_round_ps(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+}
+static inline vfloat vf_pow2i(vfloat n)
+{
+    __m128i e = _mm_add_epi32(_mm_cvtps_epi32(n), _mm_set1_epi32(127));
+    return _mm_castsi128_ps(_mm_slli_epi32(e, 23));
+}
+static inline vfloat vf_gather(const float *t, vfloat i)
+{
+    __m128i k = _mm_cvttps_epi32(i);
+    return _mm_setr_ps(t[_mm_extract_epi32(k, 0)], t[_mm_extract_epi32(k, 1)],
+                       t[_mm_extract_epi32(k, 2)], t[_mm_extract_epi32(k, 3)]);
+}
+static inline vmask vf_lt(vfloat a, vfloat b) { return _mm_cmplt_ps(a, b); }
+static inline vmask vf_le(vfloat a, vfloat b) { return _mm_cmple_ps(a, b); }
+static inline vmask vf_gt(vfloat a, vfloat b) { return _mm_cmpgt_ps(a, b); }
+static inline vmask vf_ge(vfloat a, vfloat b) { return _mm_cmpge_ps(a, b); }
+static inline vmask vm_and(vmask a, vmask b) { return _mm_and_ps(a, b); }
+static inline vmask vm_or(vmask a, vmask b) { return _mm_or_ps(a, b); }
+static inline vmask vm_andnot(vmask a, vmask b) { return _mm_andnot_ps(b, a); }
+static inline int vm_any(vmask m) { return _mm_movemask_ps(m) != 0; }
+static inline int vm_count(vmask m) { return __builtin_popcount((unsigned)_mm_movemask_ps(m)); }
+static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return _mm_blendv_ps(b, a, m); }
+static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x)
+{
+    return _mm_add_ps(acc, _mm_and_ps(m, x));
+}
+static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
+{
+    return _mm_add_ps(acc, _mm_and_ps(m, _mm_mul_ps(a, b)));
+}
+static inline float vf_hmin(vfloat a)
+{
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+    a = _mm_min_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+    return _mm_cvtss_f32(a);
+}
+static inline float vf_hmax(vfloat a)
+{
+    a = _mm_max_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+    a = _mm_max_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+    return _mm_cvtss_f32(a);
+}
+static inline float vf_hsum(vfloat a)
+{
+    a = _mm_add_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(1, 0, 3, 2)));
+    a = _mm_add_ps(a, _mm_shuffle_ps(a, a, _MM_SHUFFLE(2, 3, 0, 1)));
+    return _mm_cvtss_f32(a);
+}
+
+#endif

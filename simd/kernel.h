@@ -1,0 +1,331 @@
+/* The packet kernel, written once against packet.h and compiled once per ISA
+ * by kernel_<isa>.c (which includes its isa_<name>.h first).
+ *
+ * Per packet of rays (DESIGN.md section 2):
+ *   1. rays are set up (shared scalar code, so every backend samples the same
+ *      points) with their sample index range [klo, khi);
+ *   2. window: the next K sample indices of the packet;
+ *   3. the BVH is traversed once by the whole packet; a node is entered when its
+ *      centre box grown by sigma * max radius overlaps some active lane's part
+ *      of the window; each leaf particle finds the lanes and sample rows its
+ *      support covers and adds its kernel to those buffer rows;
+ *   4. the buffer is classified and integrated front to back; lanes that reach
+ *      alpha_ext stop;
+ *   5. next window until every lane has stopped or left the volume.
+ *
+ * Specialised at compile time (constant flags of always-inline functions):
+ * per-particle radius or one radius; one field or many; fast or accurate exp. */
+#include <string.h>
+
+#include "kernel_api.h"
+#include "packet.h"
+
+#define RBF_INLINE static inline __attribute__((always_inline))
+#define RBF_LOG2E 1.4426950408889634f
+#define RBF_BIG 1.0e30f
+#define L RBF_LANES
+
+typedef struct RBF_FN(packet) {
+    /* lane rays */
+    float ox[L], oy[L], oz[L], dx[L], dy[L], dz[L], ix[L], iy[L], iz[L];
+    float klo[L], khi[L];
+    /* this pass: sample indices [plo, phi) and their t extent [tlo, thi] */
+    float plo[L], phi[L], tlo[L], thi[L];
+    float out[5][L];
+    rbf_ray rays[L];
+    int active[L];
+} __attribute__((aligned(64))) RBF_FN(packet);
+
+/* Adds the particles of one leaf to the window buffer; returns how many
+ * touched at least one sample of an active lane. */
+RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
+                                     const RBF_FN(packet) *pk, float kw, float *buf,
+                                     rbf_counters *cnt, const rbf_trace *trace,
+                                     const int per_radius, const int multi_field, const int fast)
+{
+    const rbf_particles *p = f->p;
+    const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
+    const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
+    const vfloat plo = vf_load(pk->plo), phi_last = vf_sub(vf_load(pk->phi), vf_set1(1.0f));
+    const vfloat inv_dt = vf_set1(f->inv_dt), half = vf_set1(0.5f);
+    const vfloat ecut = vf_set1(f->cut_exponent);
+    const float sigma2 = f->sigma * f->sigma;
+    const float rc = p->radius_const;
+    const float R2_const = sigma2 * rc * rc, a_const = -RBF_LOG2E / (2.0f * rc * rc);
+    const size_t field_stride = (size_t)f->K * L;
+    unsigned added = 0;
+
+    for (uint32_t j = leaf->index, end = leaf->index + leaf->count; j < end; ++j) {
+        const float w = f->kappa * (p->value ? p->value[j] : p->value_const);
+        if (w == 0.0f)
+            continue; /* contributes exactly nothing */
+        float R2 = R2_const, a = a_const;
+        if (per_radius) {
+            const float r = p->radius[j];
+            R2 = sigma2 * r * r;
+            a = -RBF_LOG2E / (2.0f * r * r);
+        }
+        const vfloat px = vf_sub(vf_set1(p->x[j]), ox);
+        const vfloat py = vf_sub(vf_set1(p->y[j]), oy);
+        const vfloat pz = vf_sub(vf_set1(p->z[j]), oz);
+        /* t of closest approach, and squared distance of the centre to the ray
+         * by a cross product (not |p|^2 - tc^2, which cancels catastrophically
+         * when the eye is far from a small particle). */
+        const vfloat tc = vf_fma(px, dx, vf_fma(py, dy, vf_mul(pz, dz)));
+        const vfloat cx = vf_sub(vf_mul(py, dz), vf_mul(pz, dy));
+        const vfloat cy = vf_sub(vf_mul(pz, dx), vf_mul(px, dz));
+        const vfloat cz = vf_sub(vf_mul(px, dy), vf_mul(py, dx));
+        const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
+        const vfloat L2 = vf_sub(vf_set1(R2), h2);
+        const vmask hit = vf_ge(L2, vf_set1(0.0f));
+        if (!vm_any(hit))
+            continue;
+        const vfloat half_chord = vf_sqrt(vf_max(L2, vf_set1(0.0f)));
+        const vfloat k0 = vf_max(vf_ceil(vf_sub(vf_mul(vf_sub(tc, half_chord), inv_dt), half)), plo);
+        const vfloat k1 = vf_min(vf_floor(vf_sub(vf_mul(vf_add(tc, half_chord), inv_dt), half)),
+                                 phi_last);
+        const vmask valid = vm_and(hit, vf_le(k0, k1));
+        if (!vm_any(valid))
+            continue;
+        if (trace && trace->particle)
+            trace->particle(trace->user, j);
+        ++added;
+        ++cnt->particles;
+        const int kmin = (int)vf_hmin(vf_select(valid, k0, vf_set1(RBF_BIG)));
+        const int kmax = (int)vf_hmax(vf_select(valid, k1, vf_set1(-RBF_BIG)));
+        cnt->evaluations += (uint64_t)vf_hsum(
+            vf_select(valid, vf_add(vf_sub(k1, k0), vf_set1(1.0f)), vf_set1(0.0f)));
+
+        /* exponent e = a (h^2 + u^2), u = t_k - tc, in base 2 with the Gaussian
+         * scale folded in; e >= a (sigma r)^2 is the support test, and the cut
+         * is clamped above exp2's underflow so masked lanes stay normal. */
+        const vfloat va = vf_set1(a), vw = vf_set1(w);
+        const vfloat c = vf_mul(va, h2);
+        float *b = buf + (multi_field ? p->field[j] * field_stride : 0) +
+                   (size_t)(kmin - (int)kw) * L;
+        const float dt = f->dt;
+        for (int k = kmin; k <= kmax; ++k, b += L) {
+            const vfloat u = vf_sub(vf_set1(((float)k + 0.5f) * dt), tc);
+            const vfloat e = vf_fma(vf_mul(va, u), u, c);
+            const vmask m = vf_ge(e, ecut);
+            const vfloat g = fast ? vf_exp2_fast(e) : vf_exp2_accurate(e);
+            vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+        }
+    }
+    return added;
+}
+
+/* One traversal of the BVH by the packet for the current window. */
+RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk, float kw,
+                                     float *buf, rbf_counters *cnt, const rbf_trace *trace,
+                                     const int per_radius, const int multi_field, const int fast)
+{
+    const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
+    const vfloat ix = vf_load(pk->ix), iy = vf_load(pk->iy), iz = vf_load(pk->iz);
+    const vfloat tlo = vf_load(pk->tlo), thi = vf_load(pk->thi);
+    const float sigma = f->sigma;
+    const rbf_bvh_node *nodes = f->nodes;
+    uint32_t stack[128];
+    int top = 0;
+    unsigned added = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const uint32_t ni = stack[--top];
+        const rbf_bvh_node *nd = &nodes[ni];
+        const float g = sigma * nd->max_radius;
+        const vfloat t0x = vf_mul(vf_sub(vf_set1(nd->lo[0] - g), ox), ix);
+        const vfloat t1x = vf_mul(vf_sub(vf_set1(nd->hi[0] + g), ox), ix);
+        const vfloat t0y = vf_mul(vf_sub(vf_set1(nd->lo[1] - g), oy), iy);
+        const vfloat t1y = vf_mul(vf_sub(vf_set1(nd->hi[1] + g), oy), iy);
+        const vfloat t0z = vf_mul(vf_sub(vf_set1(nd->lo[2] - g), oz), iz);
+        const vfloat t1z = vf_mul(vf_sub(vf_set1(nd->hi[2] + g), oz), iz);
+        const vfloat tn = vf_max(vf_max(vf_min(t0x, t1x), vf_min(t0y, t1y)),
+                                 vf_max(vf_min(t0z, t1z), tlo));
+        const vfloat tf = vf_min(vf_min(vf_max(t0x, t1x), vf_max(t0y, t1y)),
+                                 vf_min(vf_max(t0z, t1z), thi));
+        if (!vm_any(vf_le(tn, tf)))
+            continue;
+        ++cnt->nodes;
+        if (trace && trace->node)
+            trace->node(trace->user, ni);
+        if (nd->count) {
+            added += RBF_FN(add_leaf)(f, nd, pk, kw, buf, cnt, trace, per_radius, multi_field, fast);
+        } else {
+            /* Fixed order (first child first) keeps every lane's sum in the same
+             * order whatever the packet, tile or thread. */
+            stack[top++] = nd->index;
+            stack[top++] = ni + 1;
+        }
+    }
+    return added;
+}
+
+/* Exact piecewise-linear classification of v by one table. */
+RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4])
+{
+    const vfloat vc = vf_min(vf_max(v, vf_set1(t->x_first)), vf_set1(t->x_last));
+    const vfloat cell = vf_min(vf_floor(vf_mul(vf_sub(vc, vf_set1(t->x_first)), vf_set1(t->inv_cell))),
+                               vf_set1(t->last_cell));
+    vfloat seg = vf_gather(t->cell_segment, cell);
+    for (;;) { /* a cell may hold several kinks: step to the segment holding vc */
+        const vmask advance = vf_gt(vc, vf_gather(t->x, vf_add(seg, vf_set1(1.0f))));
+        if (!vm_any(advance))
+            break;
+        seg = vf_mask_add(advance, seg, vf_set1(1.0f));
+    }
+    const vfloat from = vf_sub(vc, vf_gather(t->x, seg));
+    for (int ch = 0; ch < 4; ++ch)
+        rgba[ch] = vf_fma(from, vf_gather(t->slope[ch], seg), vf_gather(t->c[ch], seg));
+}
+
+/* Integrates the window front to back; returns the lanes still alive. */
+RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk, int kw,
+                                   const float *buf, vmask alive, vfloat C[3], vfloat *A,
+                                   rbf_counters *cnt, const int multi_field)
+{
+    const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi);
+    const vfloat neg_dt_log2e = vf_set1(-f->dt * RBF_LOG2E), one = vf_set1(1.0f);
+    const vfloat alpha_ext = vf_set1(f->alpha_ext);
+    const size_t field_stride = (size_t)f->K * L;
+    for (int row = 0; row < f->K; ++row) {
+        const vfloat kf = vf_set1((float)(kw + row));
+        const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
+        if (!vm_any(act))
+            continue;
+        vfloat c[3], tau;
+        if (!multi_field) {
+            vfloat q[4];
+            RBF_FN(classify)(&f->tfn[0], vf_load(buf + (size_t)row * L), q);
+            c[0] = q[0], c[1] = q[1], c[2] = q[2], tau = q[3];
+        } else {
+            /* tau = sum tau_m, c = sum tau_m c_m / tau: independent of field order */
+            tau = c[0] = c[1] = c[2] = vf_set1(0.0f);
+            for (int m = 0; m < f->num_fields; ++m) {
+                vfloat q[4];
+                RBF_FN(classify)(&f->tfn[m], vf_load(buf + m * field_stride + (size_t)row * L), q);
+                tau = vf_add(tau, q[3]);
+                for (int ch = 0; ch < 3; ++ch)
+                    c[ch] = vf_fma(q[3], q[ch], c[ch]);
+            }
+            const vmask some = vf_gt(tau, vf_set1(0.0f));
+            const vfloat inv = vf_select(some, vf_div(one, tau), vf_set1(0.0f));
+            for (int ch = 0; ch < 3; ++ch)
+                c[ch] = vf_mul(c[ch], inv);
+        }
+        const vfloat alpha = vf_sub(one, vf_exp2_accurate_or_zero(vf_mul(tau, neg_dt_log2e)));
+        const vfloat weight = vf_mul(vf_sub(one, *A), alpha);
+        for (int ch = 0; ch < 3; ++ch)
+            C[ch] = vf_mask_fma(act, weight, c[ch], C[ch]);
+        *A = vf_mask_add(act, *A, weight);
+        cnt->samples += (uint64_t)vm_count(act);
+        alive = vm_andnot(alive, vm_and(act, vf_ge(*A, alpha_ext)));
+        if (!vm_any(alive))
+            break;
+    }
+    return alive;
+}
+
+RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1, int y1,
+                                      float *buf, rbf_counters *cnt, const rbf_trace *trace,
+                                      const int per_radius, const int multi_field, const int fast)
+{
+    RBF_FN(packet) pk;
+    for (int l = 0; l < L; ++l) {
+        const int i = px + l % RBF_PACKET_W, j = py + l / RBF_PACKET_W;
+        rbf_ray *r = &pk.rays[l];
+        rbf_ray_setup(f, i, j, r);
+        if (i >= x1 || j >= y1)
+            r->klo = r->khi = 0.0f; /* outside the tile: another packet owns it */
+        pk.ox[l] = r->o[0], pk.oy[l] = r->o[1], pk.oz[l] = r->o[2];
+        pk.dx[l] = r->d[0], pk.dy[l] = r->d[1], pk.dz[l] = r->d[2];
+        pk.ix[l] = r->inv_d[0], pk.iy[l] = r->inv_d[1], pk.iz[l] = r->inv_d[2];
+        pk.klo[l] = r->klo, pk.khi[l] = r->khi;
+    }
+    const vfloat klo = vf_load(pk.klo), khi = vf_load(pk.khi);
+    vmask alive = vf_lt(klo, khi);
+    vfloat C[3] = {vf_set1(0.0f), vf_set1(0.0f), vf_set1(0.0f)}, A = vf_set1(0.0f);
+    if (vm_any(alive)) {
+        const int kstart = (int)vf_hmin(vf_select(alive, klo, vf_set1(RBF_BIG)));
+        const int kend = (int)vf_hmax(vf_select(alive, khi, vf_set1(-RBF_BIG)));
+        const size_t buf_floats = (size_t)f->K * (size_t)f->num_fields * L;
+        const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
+        for (int kw = kstart; kw < kend; kw += f->K) {
+            const vfloat plo = vf_max(klo, vf_set1((float)kw));
+            const vfloat phi = vf_min(khi, vf_set1((float)(kw + f->K)));
+            const vmask in_pass = vm_and(alive, vf_lt(plo, phi));
+            if (!vm_any(in_pass))
+                continue;
+            vf_store(pk.plo, vf_select(in_pass, plo, vf_set1(RBF_BIG)));
+            vf_store(pk.phi, vf_select(in_pass, phi, vf_set1(-RBF_BIG)));
+            vf_store(pk.tlo, vf_select(in_pass, vf_mul(vf_add(plo, half), dt), vf_set1(RBF_BIG)));
+            vf_store(pk.thi, vf_select(in_pass, vf_mul(vf_sub(phi, half), dt), vf_set1(-RBF_BIG)));
+            if (trace && trace->pass) {
+                vf_store(pk.out[4], vf_select(in_pass, vf_set1(1.0f), vf_set1(0.0f)));
+                for (int l = 0; l < L; ++l)
+                    pk.active[l] = pk.out[4][l] != 0.0f;
+                trace->pass(trace->user, kw, f->K, L, pk.rays, pk.active);
+            }
+            memset(buf, 0, buf_floats * sizeof(float));
+            ++cnt->passes;
+            const unsigned added = RBF_FN(traverse)(f, &pk, (float)kw, buf, cnt, trace, per_radius,
+                                                    multi_field, fast);
+            if (added == 0 && f->transparent_at_zero) {
+                /* empty window, transparent at 0: nothing to blend */
+                cnt->samples += (uint64_t)vf_hsum(
+                    vf_select(in_pass, vf_sub(phi, plo), vf_set1(0.0f)));
+                continue;
+            }
+            alive = RBF_FN(integrate)(f, &pk, kw, buf, alive, C, &A, cnt, multi_field);
+            if (!vm_any(alive))
+                break;
+        }
+    }
+    for (int ch = 0; ch < 3; ++ch)
+        vf_store(pk.out[ch], C[ch]);
+    vf_store(pk.out[3], A);
+    for (int l = 0; l < L; ++l) {
+        const int i = px + l % RBF_PACKET_W, j = py + l / RBF_PACKET_W;
+        if (i >= x1 || j >= y1)
+            continue;
+        float *dst = f->rgba + ((size_t)j * (size_t)f->width + (size_t)i) * 4;
+        for (int ch = 0; ch < 4; ++ch)
+            dst[ch] = pk.out[ch][l];
+    }
+}
+
+#define RBF_TILE_VARIANT(per_radius, multi_field, fast)                                           \
+    static void RBF_FN(tile_##per_radius##multi_field##fast)(                                     \
+        const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf, rbf_counters *cnt,        \
+        const rbf_trace *trace)                                                                   \
+    {                                                                                             \
+        for (int py = y0; py < y1; py += RBF_PACKET_H)                                            \
+            for (int px = x0; px < x1; px += RBF_PACKET_W)                                        \
+                RBF_FN(render_packet)(f, px, py, x1, y1, buf, cnt, trace, per_radius,             \
+                                      multi_field, fast);                                         \
+    }
+RBF_TILE_VARIANT(0, 0, 0)
+RBF_TILE_VARIANT(0, 0, 1)
+RBF_TILE_VARIANT(0, 1, 0)
+RBF_TILE_VARIANT(0, 1, 1)
+RBF_TILE_VARIANT(1, 0, 0)
+RBF_TILE_VARIANT(1, 0, 1)
+RBF_TILE_VARIANT(1, 1, 0)
+RBF_TILE_VARIANT(1, 1, 1)
+
+/* Entry point: picks the leanest variant the scene allows, then renders. */
+static void RBF_FN(render_tile)(const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf,
+                                rbf_counters *cnt, const rbf_trace *trace)
+{
+    static const rbf_tile_fn variants[8] = {
+        RBF_FN(tile_000), RBF_FN(tile_001), RBF_FN(tile_010), RBF_FN(tile_011),
+        RBF_FN(tile_100), RBF_FN(tile_101), RBF_FN(tile_110), RBF_FN(tile_111),
+    };
+    const int idx = (f->p->radius != NULL) * 4 + (f->num_fields > 1) * 2 + (f->fast_exp != 0);
+    variants[idx](f, x0, y0, x1, y1, buf, cnt, trace);
+}
+
+const rbf_backend RBF_CAT(rbf_backend, RBF_ISA_SUFFIX) = {
+    RBF_ISA_ENUM, RBF_LANES, RBF_PACKET_W, RBF_PACKET_H, RBF_FN(render_tile),
+};
+
+#undef L

@@ -1,0 +1,73 @@
+/* What the ISA-independent renderer hands a kernel, and what a backend
+ * exports. Nothing here depends on the ISA. */
+#ifndef RBF_KERNEL_API_H
+#define RBF_KERNEL_API_H
+#include <stdint.h>
+
+#include "../lib/bvh.h"
+#include "../lib/camera.h"
+#include "../lib/particles.h"
+#include "../lib/tfn.h"
+
+/* One ray, set up in double and rounded, identical for every backend. klo and
+ * khi bound its sample indices: sample k (t = (k + 0.5) dt) is taken iff
+ * klo <= k < khi; klo = khi = 0 for a ray that misses the volume. */
+typedef struct rbf_ray {
+    float o[3], d[3], inv_d[3];
+    float klo, khi;
+} rbf_ray;
+
+typedef struct rbf_frame {
+    const rbf_particles *p;
+    const rbf_bvh_node *nodes;
+    int width, height;
+    rbf_view view;               /* camera, scene-relative */
+    double box_lo[3], box_hi[3]; /* sigma-expanded box, scene-relative */
+    float dt, inv_dt, sigma, kappa, alpha_ext;
+    float cut_exponent;          /* base-2 exponent at the truncation radius */
+    int K;                       /* samples per ray per pass */
+    int num_fields;
+    const rbf_tfn_table *tfn;    /* one per field */
+    int transparent_at_zero;     /* every field: A(0) == 0 */
+    int fast_exp;
+    float *rgba;                 /* width * height * 4 */
+} rbf_frame;
+
+typedef struct rbf_counters {
+    uint64_t samples, evaluations, particles, nodes, passes;
+} rbf_counters;
+
+/* Optional observer of one packet's traversal, for the tests. */
+typedef struct rbf_trace {
+    void *user;
+    /* a pass starts: window [kw, kw + K); lanes' rays (NULL-free arrays) */
+    void (*pass)(void *user, int kw, int K, int lanes, const rbf_ray *rays, const int *active);
+    void (*node)(void *user, uint32_t node);
+    void (*particle)(void *user, uint32_t particle);
+} rbf_trace;
+
+/* Renders pixels [x0, x1) x [y0, y1) (packet-aligned by the caller or not).
+ * scratch: rbf_kernel_scratch_floats() floats, 64-byte aligned. */
+typedef void (*rbf_tile_fn)(const rbf_frame *f, int x0, int y0, int x1, int y1, float *scratch,
+                            rbf_counters *counters, const rbf_trace *trace);
+
+typedef struct rbf_backend {
+    int isa;                 /* rbf_isa */
+    int lanes, packet_w, packet_h;
+    rbf_tile_fn render_tile;
+} rbf_backend;
+
+static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)
+{
+    return (size_t)K * (size_t)num_fields * (size_t)lanes + 64;
+}
+
+/* Shared, ISA-independent ray set-up (lib/rays.c). */
+void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray);
+
+extern const rbf_backend rbf_backend_scalar;
+extern const rbf_backend rbf_backend_sse;
+extern const rbf_backend rbf_backend_avx2;
+extern const rbf_backend rbf_backend_avx512;
+
+#endif

@@ -1,0 +1,86 @@
+/* The packet abstraction: the contract every backend implements, and the code
+ * written once on top of it (exp2).
+ *
+ * A backend header (isa_scalar.h, isa_sse.h, isa_avx2.h, isa_avx512.h) defines
+ *   RBF_LANES            lanes per vector = rays per packet
+ *   RBF_PACKET_W/_H      packet shape in pixels (W * H == RBF_LANES)
+ *   RBF_ISA_SUFFIX       token appended to the names of the kernel functions
+ *   RBF_ISA_ENUM         the rbf_isa value
+ *   vfloat               RBF_LANES floats
+ *   vmask                a per-lane boolean
+ * and these static inline operations (lane-wise unless said otherwise):
+ *   vf_set1(s) vf_load(p) vf_store(p, a)   p aligned to RBF_LANES*4 bytes
+ *   vf_add vf_sub vf_mul vf_div vf_min vf_max vf_sqrt
+ *   vf_fma(a, b, c)      a*b + c (fused where the ISA has FMA)
+ *   vf_floor vf_ceil vf_round (to nearest even)
+ *   vf_pow2i(n)          2^n for integer-valued n in [-126, 127]
+ *   vf_gather(t, i)      t[i] for integer-valued float indices i
+ *   vf_lt vf_le vf_ge vf_gt -> vmask
+ *   vm_and vm_or vm_andnot(a, b) = a & !b, vm_any, vm_count (set lanes)
+ *   vf_select(m, a, b)   m ? a : b
+ *   vf_mask_add(m, acc, x)      m ? acc + x : acc
+ *   vf_mask_fma(m, a, b, acc)   m ? a*b + acc : acc
+ *   vf_hmin vf_hmax vf_hsum     horizontal reductions to a float
+ *
+ * Every header starts with #error when compiled without its ISA flags, so a
+ * kernel cannot silently be built for the wrong target. */
+#ifndef RBF_SIMD_PACKET_INCLUDED
+#define RBF_SIMD_PACKET_INCLUDED
+
+#if !defined(RBF_LANES)
+#error "include one isa_<name>.h before packet.h"
+#endif
+
+#define RBF_CAT_(a, b) a##_##b
+#define RBF_CAT(a, b) RBF_CAT_(a, b)
+/* Name of a per-ISA function: RBF_FN(render_tile) -> render_tile_avx2. */
+#define RBF_FN(name) RBF_CAT(name, RBF_ISA_SUFFIX)
+
+/* Clamp of exp2 arguments: 2^-125 * p (p >= 0.707) is still a normal float, so
+ * clamped lanes never produce denormals (which are ~10x slower without FTZ). */
+#define RBF_EXP2_MIN_ARG (-125.0f)
+#define RBF_EXP2_MAX_ARG (127.0f)
+
+/* 2^x for x in [RBF_EXP2_MIN_ARG, RBF_EXP2_MAX_ARG] (clamped outside):
+ * x = n + f, f in [-1/2, 1/2], 2^f by a minimax polynomial (coefficients fitted
+ * for minimum max relative error by linear programming, see tests/test_exp.c).
+ * Accurate: degree 6, max relative error 8.6e-8 in float arithmetic (<= 2 ulp).
+ * Fast: degree 3, max relative error 1.02e-4. */
+static inline vfloat vf_exp2_accurate(vfloat x)
+{
+    x = vf_min(vf_max(x, vf_set1(RBF_EXP2_MIN_ARG)), vf_set1(RBF_EXP2_MAX_ARG));
+    vfloat n = vf_round(x);
+    vfloat f = vf_sub(x, n);
+    vfloat p = vf_set1(1.490251963e-04f);
+    p = vf_fma(p, f, vf_set1(1.338958209e-03f));
+    p = vf_fma(p, f, vf_set1(9.620017952e-03f));
+    p = vf_fma(p, f, vf_set1(5.550365183e-02f));
+    p = vf_fma(p, f, vf_set1(2.402263686e-01f));
+    p = vf_fma(p, f, vf_set1(6.931471833e-01f));
+    p = vf_fma(p, f, vf_set1(1.0f));
+    return vf_mul(p, vf_pow2i(n));
+}
+
+static inline vfloat vf_exp2_fast(vfloat x)
+{
+    x = vf_min(vf_max(x, vf_set1(RBF_EXP2_MIN_ARG)), vf_set1(RBF_EXP2_MAX_ARG));
+    vfloat n = vf_round(x);
+    vfloat f = vf_sub(x, n);
+    vfloat p = vf_set1(5.500905781e-02f);
+    p = vf_fma(p, f, vf_set1(2.422109747e-01f));
+    p = vf_fma(p, f, vf_set1(6.932828980e-01f));
+    p = vf_fma(p, f, vf_set1(1.0f));
+    return vf_mul(p, vf_pow2i(n));
+}
+
+/* As above, but arguments below the clamp give exactly 0 (true underflow). */
+static inline vfloat vf_exp2_accurate_or_zero(vfloat x)
+{
+    return vf_select(vf_lt(x, vf_set1(RBF_EXP2_MIN_ARG)), vf_set1(0.0f), vf_exp2_accurate(x));
+}
+static inline vfloat vf_exp2_fast_or_zero(vfloat x)
+{
+    return vf_select(vf_lt(x, vf_set1(RBF_EXP2_MIN_ARG)), vf_set1(0.0f), vf_exp2_fast(x));
+}
+
+#endif
