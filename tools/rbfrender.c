@@ -1,0 +1,760 @@
+/* rbfrender: render a built-in scene, a particle file or a JSON scene file to
+ * PNG/EXR/PFM and print timings. `rbfrender --help` lists the options;
+ * docs/tools.md documents them, the scene-file schema and the raw layout.
+ *
+ * Layering: scene preset (camera, transfer functions, dt, background chosen
+ * for the scene) < --scene-file < command-line options.
+ * Exit codes: 0 ok, 1 library or I/O error, 2 bad options or scene file. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "image_io.h"
+#include "raw_particles.h"
+#include "rbfvol.h"
+#include "scene_file.h"
+#include "scenes.h"
+#ifdef RBFVOL_HAVE_IO
+#include "rbfvol_io.h"
+#endif
+
+#define EXIT_LIB 1
+#define EXIT_USAGE 2
+#define MAX_FRAMES 10000
+
+/* The demo: a scene that looks good and renders 1 MP in well under a second. */
+#define DEMO_SCENE RBFT_SCENE_CLUSTERED
+#define DEMO_N 200000
+#define DEMO_SIZE 1024
+#define DEMO_FRAMES 3
+#define DEMO_OUTPUT "demo.png"
+
+typedef struct options {
+    rbft_desc d;            /* items given on the command line (set bits) */
+    const char *scene_file; /* --scene-file */
+    const char *save_scene; /* --save-scene */
+    const char *write_raw;  /* --write-raw */
+    const char *tf_name;    /* --tf */
+    int frames;             /* --frames, 0 = not given */
+    int demo, quiet;
+} options;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: rbfrender [options]\n"
+        "Renders particles as Gaussian RBF volumes (rbfvol) and prints timings.\n"
+        "\n"
+        "Scene (default: --scene clustered --n 200000 --seed 1):\n"
+        "  --scene NAME        built-in scene: uniform | clustered | nanosphere\n"
+        "  --n N               number of particles (1 .. 268435456)\n"
+        "  --seed S            generator seed (unsigned 64-bit)\n"
+        "  --file PATH         particle file instead of a built-in scene\n"
+        "  --format F          file format: auto (default) | raw"
+#ifdef RBFVOL_HAVE_IO
+        " | xyz | pdb | lammps | hdf5 | npy"
+#endif
+        "\n"
+        "                      (auto: .rbfp is raw"
+#ifdef RBFVOL_HAVE_IO
+        ", other extensions go to rbfvol_io"
+#endif
+        ")\n"
+        "  --scene-file F.json render description (docs/tools.md); options override it\n"
+        "  --save-scene F.json write what is rendered, to repeat the render exactly\n"
+        "  --write-raw PATH    write the particles as a raw .rbfp file (then exit\n"
+        "                      unless -o or --demo is given)\n"
+        "  --bvh-quality Q     low | medium | high   --leaf-size N   (1..32)\n"
+        "\n"
+        "Camera (default: the scene's preset, framing the particles):\n"
+        "  --projection P      perspective | orthographic\n"
+        "  --eye X,Y,Z  --look-at X,Y,Z  --up X,Y,Z\n"
+        "  --fovy DEG          perspective vertical field of view\n"
+        "  --ortho-height H    orthographic view height (world units)\n"
+        "\n"
+        "Classification and rendering:\n"
+        "  --tf NAME           ramp over the preset's value range: %s\n"
+        "  --dt DT             sample spacing (default: the scene's preset)\n"
+        "  --sigma S --kappa K --opacity SCALE --alpha-ext A\n"
+        "  --buffer-len K      samples per ray per pass\n"
+        "  --tile T            tile edge in pixels\n"
+        "  --threads N         worker threads (0 = one per core)\n"
+        "  --isa I             scalar | sse | avx2 | avx512 | auto\n"
+        "  --exp M             accurate | fast\n"
+        "  --width W --height H   image size (default 1024 x 1024)\n"
+        "  --background R,G,B,A   premultiplied background for the writers\n"
+        "  --frames N          render N frames; prints each, the median and min\n"
+        "  --reference         use rbf_render_reference (double precision, slow)\n"
+        "  -o, --output PATH   write the image: .png (8-bit sRGB) | .exr | .pfm\n"
+        "\n"
+        "Other:\n"
+        "  --demo              render the built-in demo (clustered, 200k particles,\n"
+        "                      1024 x 1024, 3 frames) to demo.png unless -o is given\n"
+        "  --quiet             print only the summary lines\n"
+        "  -h, --help          this text\n"
+        "\n"
+        "Exit status: 0 ok, 1 library or I/O error, 2 bad options or scene file.\n",
+        rbft_tfn_ramp_names());
+}
+
+static int usage_error(const char *fmt, const char *a, const char *b)
+{
+    fprintf(stderr, "rbfrender: ");
+    fprintf(stderr, fmt, a, b);
+    fprintf(stderr, "\nTry 'rbfrender --help'.\n");
+    return EXIT_USAGE;
+}
+
+/* ------------------------------------------------------------ arg parsing */
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    if (!s || !*s)
+        return 0;
+    errno = 0;
+    *out = strtod(s, &end);
+    return errno == 0 && *end == '\0';
+}
+
+static int parse_float(const char *s, float *out)
+{
+    double d;
+    if (!parse_double(s, &d))
+        return 0;
+    *out = (float)d;
+    return 1;
+}
+
+static int parse_int(const char *s, long lo, long hi, int *out)
+{
+    char *end;
+    long v;
+    if (!s || !*s)
+        return 0;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (errno || *end || v < lo || v > hi)
+        return 0;
+    *out = (int)v;
+    return 1;
+}
+
+static int parse_u64(const char *s, uint64_t *out)
+{
+    char *end;
+    unsigned long long v;
+    if (!s || !*s || strspn(s, "0123456789") != strlen(s))
+        return 0;
+    errno = 0;
+    v = strtoull(s, &end, 10);
+    if (errno || *end)
+        return 0;
+    *out = (uint64_t)v;
+    return 1;
+}
+
+static int parse_vec(const char *s, int n, double *out)
+{
+    char buf[256], *tok, *save = NULL;
+    int i = 0;
+    if (!s || strlen(s) >= sizeof buf)
+        return 0;
+    strcpy(buf, s);
+    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        if (i >= n || !parse_double(tok, &out[i]))
+            return 0;
+        ++i;
+    }
+    return i == n;
+}
+
+static int copy_path(char *dst, size_t cap, const char *src)
+{
+    if (strlen(src) >= cap)
+        return 0;
+    strcpy(dst, src);
+    return 1;
+}
+
+enum opt_id {
+    O_SCENE, O_N, O_SEED, O_FILE, O_FORMAT, O_SCENE_FILE, O_SAVE_SCENE, O_WRITE_RAW,
+    O_BVH_QUALITY, O_LEAF_SIZE, O_PROJECTION, O_EYE, O_LOOK_AT, O_UP, O_FOVY, O_ORTHO_HEIGHT,
+    O_TF, O_DT, O_SIGMA, O_KAPPA, O_OPACITY, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS,
+    O_ISA, O_EXP, O_WIDTH, O_HEIGHT, O_BACKGROUND, O_FRAMES, O_REFERENCE, O_OUTPUT, O_DEMO,
+    O_QUIET, O_HELP
+};
+
+typedef struct opt_def {
+    const char *name;
+    int id, has_arg;
+} opt_def;
+
+static const opt_def opt_defs[] = {
+    {"scene", O_SCENE, 1},           {"n", O_N, 1},
+    {"seed", O_SEED, 1},             {"file", O_FILE, 1},
+    {"format", O_FORMAT, 1},         {"scene-file", O_SCENE_FILE, 1},
+    {"save-scene", O_SAVE_SCENE, 1}, {"write-raw", O_WRITE_RAW, 1},
+    {"bvh-quality", O_BVH_QUALITY, 1}, {"leaf-size", O_LEAF_SIZE, 1},
+    {"projection", O_PROJECTION, 1}, {"eye", O_EYE, 1},
+    {"look-at", O_LOOK_AT, 1},       {"up", O_UP, 1},
+    {"fovy", O_FOVY, 1},             {"ortho-height", O_ORTHO_HEIGHT, 1},
+    {"tf", O_TF, 1},                 {"dt", O_DT, 1},
+    {"sigma", O_SIGMA, 1},           {"kappa", O_KAPPA, 1},
+    {"opacity", O_OPACITY, 1},       {"alpha-ext", O_ALPHA_EXT, 1},
+    {"buffer-len", O_BUFFER_LEN, 1}, {"tile", O_TILE, 1},
+    {"threads", O_THREADS, 1},       {"isa", O_ISA, 1},
+    {"exp", O_EXP, 1},               {"width", O_WIDTH, 1},
+    {"height", O_HEIGHT, 1},         {"background", O_BACKGROUND, 1},
+    {"frames", O_FRAMES, 1},         {"reference", O_REFERENCE, 0},
+    {"output", O_OUTPUT, 1},         {"demo", O_DEMO, 0},
+    {"quiet", O_QUIET, 0},           {"help", O_HELP, 0},
+};
+
+/* Applies one option; returns 0 or EXIT_USAGE. */
+static int apply_option(options *o, const opt_def *def, const char *arg)
+{
+    rbft_desc *d = &o->d;
+    rbft_error e;
+    double v[4];
+    int a;
+#define BAD() usage_error("bad value '%s' for --%s", arg, def->name)
+    switch (def->id) {
+    case O_SCENE:
+        if (rbft_scene_from_name(arg, &d->generator, &e) != RBFT_OK)
+            return usage_error("%s%s", e.message, "");
+        d->source = RBFT_SOURCE_GENERATOR;
+        d->set |= RBFT_SET_SOURCE;
+        break;
+    case O_N:
+        if (!parse_u64(arg, &d->n))
+            return BAD();
+        d->set |= RBFT_SET_N;
+        break;
+    case O_SEED:
+        if (!parse_u64(arg, &d->seed))
+            return BAD();
+        d->set |= RBFT_SET_SEED;
+        break;
+    case O_FILE:
+        if (!copy_path(d->file, sizeof d->file, arg))
+            return BAD();
+        d->source = RBFT_SOURCE_FILE;
+        d->set |= RBFT_SET_SOURCE;
+        break;
+    case O_FORMAT:
+        if (!copy_path(d->format, sizeof d->format, arg))
+            return BAD();
+        d->set |= RBFT_SET_FORMAT;
+        break;
+    case O_SCENE_FILE: o->scene_file = arg; break;
+    case O_SAVE_SCENE: o->save_scene = arg; break;
+    case O_WRITE_RAW: o->write_raw = arg; break;
+    case O_BVH_QUALITY:
+        if (rbft_bvh_quality_from_name(arg, &d->bvh_quality, &e) != RBFT_OK)
+            return usage_error("%s%s", e.message, "");
+        d->set |= RBFT_SET_BVH_QUALITY;
+        break;
+    case O_LEAF_SIZE:
+        if (!parse_int(arg, 1, 1024, &d->leaf_size))
+            return BAD();
+        d->set |= RBFT_SET_LEAF_SIZE;
+        break;
+    case O_PROJECTION:
+        if (rbft_projection_from_name(arg, &d->camera.projection, &e) != RBFT_OK)
+            return usage_error("%s%s", e.message, "");
+        d->set |= RBFT_SET_PROJECTION;
+        break;
+    case O_EYE:
+    case O_LOOK_AT:
+    case O_UP: {
+        double *dst = def->id == O_EYE ? d->camera.eye
+                      : def->id == O_LOOK_AT ? d->camera.look_at : d->camera.up;
+        if (!parse_vec(arg, 3, v))
+            return usage_error("--%s needs X,Y,Z, got '%s'", def->name, arg);
+        for (a = 0; a < 3; ++a)
+            dst[a] = v[a];
+        d->set |= def->id == O_EYE ? RBFT_SET_EYE
+                  : def->id == O_LOOK_AT ? RBFT_SET_LOOK_AT : RBFT_SET_UP;
+        break;
+    }
+    case O_FOVY:
+        if (!parse_double(arg, &d->camera.fovy_degrees))
+            return BAD();
+        d->set |= RBFT_SET_FOVY;
+        break;
+    case O_ORTHO_HEIGHT:
+        if (!parse_double(arg, &d->camera.height))
+            return BAD();
+        d->set |= RBFT_SET_ORTHO_HEIGHT;
+        break;
+    case O_TF: o->tf_name = arg; break;
+#define FLOAT_OPT(ID, FIELD, BIT)                 \
+    case ID:                                      \
+        if (!parse_float(arg, &d->params.FIELD))  \
+            return BAD();                         \
+        d->set |= BIT;                            \
+        break;
+    FLOAT_OPT(O_DT, dt, RBFT_SET_DT)
+    FLOAT_OPT(O_SIGMA, sigma, RBFT_SET_SIGMA)
+    FLOAT_OPT(O_KAPPA, kappa, RBFT_SET_KAPPA)
+    FLOAT_OPT(O_OPACITY, opacity_scale, RBFT_SET_OPACITY)
+    FLOAT_OPT(O_ALPHA_EXT, alpha_ext, RBFT_SET_ALPHA_EXT)
+#undef FLOAT_OPT
+#define INT_OPT(ID, FIELD, LO, HI, BIT)                   \
+    case ID:                                              \
+        if (!parse_int(arg, LO, HI, &d->params.FIELD))    \
+            return BAD();                                 \
+        d->set |= BIT;                                    \
+        break;
+    INT_OPT(O_BUFFER_LEN, buffer_len, 1, 1 << 20, RBFT_SET_BUFFER_LEN)
+    INT_OPT(O_TILE, tile_size, 1, 65536, RBFT_SET_TILE)
+    INT_OPT(O_THREADS, threads, 0, 4096, RBFT_SET_THREADS)
+    INT_OPT(O_WIDTH, width, 1, 65536, RBFT_SET_WIDTH)
+    INT_OPT(O_HEIGHT, height, 1, 65536, RBFT_SET_HEIGHT)
+#undef INT_OPT
+    case O_ISA:
+        if (rbf_isa_from_name(arg, &d->params.isa) != RBF_OK)
+            return usage_error("unknown --isa '%s'%s (expected scalar, sse, avx2, avx512, auto)",
+                               arg, "");
+        d->set |= RBFT_SET_ISA;
+        break;
+    case O_EXP:
+        if (rbft_exp_mode_from_name(arg, &d->params.exp_mode, &e) != RBFT_OK)
+            return usage_error("%s%s", e.message, "");
+        d->set |= RBFT_SET_EXP;
+        break;
+    case O_BACKGROUND:
+        if (!parse_vec(arg, 4, v))
+            return usage_error("--%s needs R,G,B,A, got '%s'", def->name, arg);
+        for (a = 0; a < 4; ++a)
+            d->params.background[a] = (float)v[a];
+        d->set |= RBFT_SET_BACKGROUND;
+        break;
+    case O_FRAMES:
+        if (!parse_int(arg, 1, MAX_FRAMES, &o->frames))
+            return BAD();
+        break;
+    case O_REFERENCE:
+        d->reference = 1;
+        d->set |= RBFT_SET_REFERENCE;
+        break;
+    case O_OUTPUT:
+        if (!copy_path(d->output, sizeof d->output, arg))
+            return BAD();
+        d->set |= RBFT_SET_OUTPUT;
+        break;
+    case O_DEMO: o->demo = 1; break;
+    case O_QUIET: o->quiet = 1; break;
+    case O_HELP: usage(stdout); exit(0);
+    }
+#undef BAD
+    return 0;
+}
+
+static int parse_args(int argc, char **argv, options *o)
+{
+    int i;
+    for (i = 1; i < argc; ++i) {
+        const char *arg = argv[i], *name, *val = NULL;
+        size_t len, k;
+        const opt_def *def = NULL;
+        int rc;
+        if (strcmp(arg, "-o") == 0) {
+            name = "output";
+            len = strlen(name);
+        } else if (strcmp(arg, "-h") == 0) {
+            name = "help";
+            len = strlen(name);
+        } else if (strncmp(arg, "--", 2) == 0 && arg[2]) {
+            const char *eq = strchr(arg + 2, '=');
+            name = arg + 2;
+            len = eq ? (size_t)(eq - name) : strlen(name);
+            if (eq)
+                val = eq + 1;
+        } else {
+            return usage_error("unexpected argument '%s'%s", arg, "");
+        }
+        for (k = 0; k < sizeof opt_defs / sizeof opt_defs[0]; ++k)
+            if (strlen(opt_defs[k].name) == len && strncmp(opt_defs[k].name, name, len) == 0)
+                def = &opt_defs[k];
+        if (!def)
+            return usage_error("unknown option '%s'%s", arg, "");
+        if (def->has_arg && !val) {
+            if (i + 1 >= argc)
+                return usage_error("option '%s' needs a value%s", arg, "");
+            val = argv[++i];
+        } else if (!def->has_arg && val) {
+            return usage_error("option '--%s' takes no value%s", def->name, "");
+        }
+        rc = apply_option(o, def, val);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- helpers */
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int lib_error(const char *what, rbf_status st)
+{
+    fprintf(stderr, "rbfrender: %s failed: %s (%s)\n", what, rbf_last_error(),
+            rbf_status_name(st));
+    return EXIT_LIB;
+}
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && strcmp(s + n - m, suffix) == 0;
+}
+
+/* Loaded particles: owned arrays (generated / raw) or a view of io data. */
+typedef struct loaded {
+    rbft_particles p;
+    int is_view;
+#ifdef RBFVOL_HAVE_IO
+    rbf_particle_data io;
+#endif
+} loaded;
+
+static void loaded_free(loaded *l)
+{
+#ifdef RBFVOL_HAVE_IO
+    if (l->is_view) {
+        rbf_particle_data_free(&l->io);
+        memset(&l->p, 0, sizeof l->p);
+        return;
+    }
+#endif
+    rbft_particles_free(&l->p);
+}
+
+/* Returns 0, EXIT_USAGE or EXIT_LIB. */
+static int load_particles(const rbft_desc *d, loaded *l)
+{
+    rbft_error e;
+    rbft_status st;
+    memset(l, 0, sizeof *l);
+    if (d->source == RBFT_SOURCE_GENERATOR) {
+        st = rbft_scene_generate(d->generator, d->n, d->seed, &l->p, &e);
+        if (st != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            return st == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
+        }
+        return 0;
+    }
+    if (strcmp(d->format, "raw") == 0 ||
+        (strcmp(d->format, "auto") == 0 && ends_with(d->file, ".rbfp"))) {
+        st = rbft_raw_read(d->file, &l->p, &e);
+        if (st != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            return EXIT_LIB;
+        }
+        return 0;
+    }
+#ifdef RBFVOL_HAVE_IO
+    {
+        rbf_read_options opt = rbf_read_options_default();
+        rbf_io_error ioe;
+        rbf_status rs;
+        static const struct { const char *name; rbf_format f; } fmts[] = {
+            {"auto", RBF_FORMAT_AUTO}, {"xyz", RBF_FORMAT_XYZ},   {"pdb", RBF_FORMAT_PDB},
+            {"lammps", RBF_FORMAT_LAMMPS}, {"hdf5", RBF_FORMAT_HDF5}, {"npy", RBF_FORMAT_NPY}};
+        size_t k;
+        int found = 0;
+        for (k = 0; k < sizeof fmts / sizeof fmts[0]; ++k)
+            if (strcmp(d->format, fmts[k].name) == 0) {
+                opt.format = fmts[k].f;
+                found = 1;
+            }
+        if (!found) {
+            fprintf(stderr, "rbfrender: unknown --format '%s'\n", d->format);
+            return EXIT_USAGE;
+        }
+        memset(&ioe, 0, sizeof ioe);
+        rs = rbf_read_particles(d->file, &opt, &l->io, &ioe);
+        if (rs != RBF_OK) {
+            char buf[600];
+            fprintf(stderr, "rbfrender: %s\n", rbf_io_error_format(&ioe, buf, sizeof buf));
+            return EXIT_LIB;
+        }
+        l->is_view = 1;
+        l->p.n = l->io.n;
+        l->p.xyz = l->io.xyz;
+        l->p.radii = l->io.radius;
+        l->p.radius = l->io.const_radius;
+        l->p.values = l->io.value;
+        l->p.value = l->io.const_value;
+        l->p.fields = l->io.field;
+        l->p.num_fields = l->io.num_fields;
+        return 0;
+    }
+#else
+    fprintf(stderr,
+            "rbfrender: format '%s' of '%s' needs rbfvol_io (not built); use a raw .rbfp file\n",
+            d->format, d->file);
+    return EXIT_USAGE;
+#endif
+}
+
+static void print_scene(const rbft_desc *d, const rbft_particles *p, const rbf_scene_info *info)
+{
+    if (d->source == RBFT_SOURCE_GENERATOR)
+        printf("scene       %s, n %llu, seed %llu\n", rbft_scene_name(d->generator),
+               (unsigned long long)d->n, (unsigned long long)d->seed);
+    else
+        printf("scene       file %s (%s)\n", d->file, d->format);
+    printf("particles   %zu, fields %u, radius %s, value %s\n", info->num_particles,
+           info->num_fields, p->radii ? "per particle" : "constant",
+           p->values ? "per particle" : "constant");
+    printf("bvh         %.2f ms build, %zu nodes, %zu leaves, depth %zu, %.1f MB (%.1f B/particle)\n",
+           info->build_ms, info->bvh_nodes, info->bvh_leaves, info->bvh_depth,
+           (double)info->bytes / 1e6,
+           info->num_particles ? (double)info->bytes / (double)info->num_particles : 0.0);
+}
+
+static void print_params(const rbft_desc *d)
+{
+    const rbf_render_params *p = &d->params;
+    printf("render      %dx%d, dt %g, sigma %g, kappa %g, opacity %g, alpha_ext %g, "
+           "K %d, tile %d, exp %s%s\n",
+           p->width, p->height, (double)p->dt, (double)p->sigma, (double)p->kappa,
+           (double)p->opacity_scale, (double)p->alpha_ext, p->buffer_len, p->tile_size,
+           rbft_exp_mode_name(p->exp_mode), d->reference ? ", reference" : "");
+}
+
+/* ------------------------------------------------------------------- main */
+int main(int argc, char **argv)
+{
+    options o;
+    rbft_desc file_d, d;
+    loaded l;
+    rbft_preset preset;
+    rbft_error e;
+    rbf_scene *scene = NULL;
+    rbf_scene_info info;
+    rbf_framebuffer *fb = NULL;
+    rbf_render_stats stats;
+    rbf_tfn views[RBFT_MAX_FIELDS];
+    double *frame_ms = NULL;
+    rbf_status st;
+    int rc, num_tfns, frames, i, want_render;
+
+    memset(&o, 0, sizeof o);
+    rbft_desc_init(&o.d);
+    rc = parse_args(argc, argv, &o);
+    if (rc)
+        return rc;
+
+    /* Scene file, then the command line on top (source items only, for now). */
+    rbft_desc_init(&file_d);
+    if (o.scene_file && rbft_desc_read(o.scene_file, &file_d, &e) != RBFT_OK) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        return e.status == RBFT_ERR_IO ? EXIT_LIB : EXIT_USAGE;
+    }
+    if (o.demo) {
+        rbft_desc demo;
+        rbft_desc_init(&demo);
+        demo.source = RBFT_SOURCE_GENERATOR;
+        demo.generator = DEMO_SCENE;
+        demo.n = DEMO_N;
+        demo.seed = 1;
+        demo.params.width = demo.params.height = DEMO_SIZE;
+        strcpy(demo.output, DEMO_OUTPUT);
+        demo.set = RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_WIDTH |
+                   RBFT_SET_HEIGHT | RBFT_SET_OUTPUT;
+        rbft_desc_merge(&demo, &o.d); /* the command line still wins */
+        o.d = demo;
+        if (!o.frames)
+            o.frames = DEMO_FRAMES;
+    }
+    rbft_desc_init(&d);
+    rbft_desc_merge(&d, &file_d);
+    rbft_desc_merge(&d, &o.d);
+
+    rc = load_particles(&d, &l);
+    if (rc)
+        return rc;
+
+    /* Preset < scene file < command line. */
+    if (d.source == RBFT_SOURCE_GENERATOR)
+        rc = rbft_scene_preset(d.generator, &l.p, &preset, &e) != RBFT_OK;
+    else
+        rc = rbft_particles_preset(&l.p, &preset, &e) != RBFT_OK;
+    if (rc) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        loaded_free(&l);
+        return EXIT_LIB;
+    }
+    {
+        rbft_desc base = d;
+        base.camera = preset.camera;
+        base.tfns = preset.tfns;
+        base.params.dt = preset.dt;
+        memcpy(base.params.background, preset.background, sizeof preset.background);
+        base.params.width = base.params.height = DEMO_SIZE;
+        base.set = d.set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT);
+        rbft_desc_merge(&base, &file_d);
+        rbft_desc_merge(&base, &o.d);
+        d = base;
+    }
+    if (o.tf_name) {
+        int f;
+        d.tfns.count = (int)(l.p.num_fields < RBFT_MAX_FIELDS ? l.p.num_fields : RBFT_MAX_FIELDS);
+        for (f = 0; f < d.tfns.count; ++f) {
+            if (rbft_tfn_ramp(o.tf_name, preset.tf_x0, preset.tf_x1, preset.tf_amax,
+                              d.tfns.points[f], &d.tfns.num_points[f], &e) != RBFT_OK) {
+                loaded_free(&l);
+                return usage_error("%s%s", e.message, "");
+            }
+        }
+        d.set |= RBFT_SET_TFNS;
+    }
+    if ((uint32_t)d.tfns.count != l.p.num_fields) {
+        fprintf(stderr, "rbfrender: %d transfer function(s) for a scene with %u field(s)\n",
+                d.tfns.count, l.p.num_fields);
+        loaded_free(&l);
+        return EXIT_USAGE;
+    }
+
+    if (o.write_raw) {
+        if (rbft_raw_write(o.write_raw, &l.p, &e) != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            loaded_free(&l);
+            return EXIT_LIB;
+        }
+        printf("wrote       %s (%zu particles, raw)\n", o.write_raw, l.p.n);
+    }
+    want_render = !o.write_raw || d.output[0] || o.demo;
+    if (!want_render) {
+        loaded_free(&l);
+        return 0;
+    }
+
+    /* Build the scene. */
+    st = rbf_scene_create(&scene);
+    if (st != RBF_OK) {
+        loaded_free(&l);
+        return lib_error("rbf_scene_create", st);
+    }
+    st = rbft_particles_apply(&l.p, scene);
+    if (st == RBF_OK && (d.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
+        st = rbf_scene_set_bvh_options(scene, d.bvh_quality, d.leaf_size);
+    if (st == RBF_OK)
+        st = rbf_scene_commit(scene);
+    if (st == RBF_OK)
+        st = rbf_scene_get_info(scene, &info);
+    if (st != RBF_OK) {
+        rc = lib_error("scene set-up", st);
+        goto out;
+    }
+    print_scene(&d, &l.p, &info);
+
+    /* Record exactly what will be rendered, with the backend resolved. */
+    if (o.save_scene) {
+        rbft_desc rec = d;
+        rbf_isa isa;
+        if (!d.reference && rbf_isa_resolve(d.params.isa, &isa) == RBF_OK)
+            rec.params.isa = isa;
+        if (rbft_desc_write(o.save_scene, &rec, &e) != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            rc = EXIT_LIB;
+            goto out;
+        }
+        printf("saved       %s\n", o.save_scene);
+    }
+
+    st = rbf_framebuffer_create(d.params.width, d.params.height, &fb);
+    if (st != RBF_OK) {
+        rc = lib_error("rbf_framebuffer_create", st);
+        goto out;
+    }
+    num_tfns = rbft_tfns_view(&d.tfns, views);
+    frames = o.frames > 0 ? o.frames : 1;
+    frame_ms = (double *)malloc((size_t)frames * sizeof *frame_ms);
+    if (!frame_ms) {
+        fprintf(stderr, "rbfrender: out of memory\n");
+        rc = EXIT_LIB;
+        goto out;
+    }
+    print_params(&d);
+    memset(&stats, 0, sizeof stats);
+    for (i = 0; i < frames; ++i) {
+        if (d.reference) {
+            double t0 = now_ms();
+            st = rbf_render_reference(scene, &d.camera, views, num_tfns, &d.params, fb);
+            frame_ms[i] = now_ms() - t0;
+        } else {
+            st = rbf_render(scene, &d.camera, views, num_tfns, &d.params, fb, &stats);
+            frame_ms[i] = stats.ms;
+        }
+        if (st != RBF_OK) {
+            rc = lib_error(d.reference ? "rbf_render_reference" : "rbf_render", st);
+            goto out;
+        }
+        if (!o.quiet)
+            printf("frame %-5d %.2f ms\n", i + 1, frame_ms[i]);
+    }
+    {
+        double med, mn, *sorted = (double *)malloc((size_t)frames * sizeof *sorted);
+        if (!sorted) {
+            fprintf(stderr, "rbfrender: out of memory\n");
+            rc = EXIT_LIB;
+            goto out;
+        }
+        memcpy(sorted, frame_ms, (size_t)frames * sizeof *sorted);
+        qsort(sorted, (size_t)frames, sizeof *sorted, cmp_double);
+        mn = sorted[0];
+        med = frames % 2 ? sorted[frames / 2]
+                         : 0.5 * (sorted[frames / 2 - 1] + sorted[frames / 2]);
+        free(sorted);
+        if (frames > 1)
+            printf("frames      %d: median %.2f ms, min %.2f ms\n", frames, med, mn);
+        if (d.reference) {
+            printf("reference   %.2f ms/frame (no sample counts)\n", med);
+        } else {
+            double sec = med * 1e-3;
+            printf("samples     %llu (%.3g /s)\n", (unsigned long long)stats.samples,
+                   sec > 0 ? (double)stats.samples / sec : 0.0);
+            printf("evaluations %llu (%.3g /s = %.3f G/s)\n",
+                   (unsigned long long)stats.evaluations,
+                   sec > 0 ? (double)stats.evaluations / sec : 0.0,
+                   sec > 0 ? (double)stats.evaluations / sec * 1e-9 : 0.0);
+            printf("backend     %s, threads %d\n", rbf_isa_name(stats.isa), stats.threads);
+        }
+    }
+    if (d.output[0]) {
+        if (rbft_image_write(d.output, d.params.width, d.params.height,
+                             rbf_framebuffer_pixels(fb), d.params.background, 0,
+                             &e) != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            rc = EXIT_LIB;
+            goto out;
+        }
+        printf("wrote       %s\n", d.output);
+    }
+    rc = 0;
+out:
+    free(frame_ms);
+    rbf_framebuffer_release(fb);
+    rbf_scene_release(scene);
+    loaded_free(&l);
+    return rc;
+}

@@ -1,0 +1,37 @@
+#include "rbft_error.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+
+rbft_status rbft_fail(rbft_error *err, rbft_status status, const char *fmt, ...)
+{
+    if (err) {
+        va_list ap;
+        va_start(ap, fmt);
+        vsnprintf(err->message, sizeof err->message, fmt, ap);
+        va_end(ap);
+        err->status = status;
+    }
+    return status;
+}
+
+void rbft_error_clear(rbft_error *err)
+{
+    if (err) {
+        err->status = RBFT_OK;
+        err->message[0] = '\0';
+    }
+}
+
+const char *rbft_status_name(rbft_status status)
+{
+    switch (status) {
+    case RBFT_OK: return "RBFT_OK";
+    case RBFT_ERR_ARGUMENT: return "RBFT_ERR_ARGUMENT";
+    case RBFT_ERR_MEMORY: return "RBFT_ERR_MEMORY";
+    case RBFT_ERR_IO: return "RBFT_ERR_IO";
+    case RBFT_ERR_FORMAT: return "RBFT_ERR_FORMAT";
+    case RBFT_ERR_LIBRARY: return "RBFT_ERR_LIBRARY";
+    }
+    return "RBFT_ERR_UNKNOWN";
+}

@@ -1,0 +1,771 @@
+/* JSON scene files (cJSON). Schema in docs/tools.md. */
+#include "scene_file.h"
+
+#include <cJSON.h>
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ------------------------------------------------------------------ names */
+static const char *const bvh_names[] = {"low", "medium", "high"};
+static const char *const exp_names[] = {"accurate", "fast"};
+static const char *const proj_names[] = {"perspective", "orthographic"};
+
+const char *rbft_bvh_quality_name(rbf_bvh_quality q)
+{
+    return (unsigned)q < 3 ? bvh_names[q] : "unknown";
+}
+const char *rbft_exp_mode_name(rbf_exp_mode m)
+{
+    return (unsigned)m < 2 ? exp_names[m] : "unknown";
+}
+const char *rbft_projection_name(rbf_projection p)
+{
+    return (unsigned)p < 2 ? proj_names[p] : "unknown";
+}
+
+static int find_name(const char *s, const char *const *names, int count)
+{
+    int i;
+    for (i = 0; s && i < count; ++i)
+        if (strcmp(s, names[i]) == 0)
+            return i;
+    return -1;
+}
+
+rbft_status rbft_bvh_quality_from_name(const char *s, rbf_bvh_quality *out, rbft_error *err)
+{
+    int i = find_name(s, bvh_names, 3);
+    if (i < 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "unknown BVH quality '%s' (expected low, medium or high)", s ? s : "");
+    *out = (rbf_bvh_quality)i;
+    return RBFT_OK;
+}
+rbft_status rbft_exp_mode_from_name(const char *s, rbf_exp_mode *out, rbft_error *err)
+{
+    int i = find_name(s, exp_names, 2);
+    if (i < 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "unknown exp mode '%s' (expected accurate or fast)", s ? s : "");
+    *out = (rbf_exp_mode)i;
+    return RBFT_OK;
+}
+rbft_status rbft_projection_from_name(const char *s, rbf_projection *out, rbft_error *err)
+{
+    int i = find_name(s, proj_names, 2);
+    if (i < 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "unknown projection '%s' (expected perspective or orthographic)",
+                         s ? s : "");
+    *out = (rbf_projection)i;
+    return RBFT_OK;
+}
+
+/* ------------------------------------------------------------ desc basics */
+void rbft_desc_init(rbft_desc *d)
+{
+    memset(d, 0, sizeof *d);
+    d->source = RBFT_SOURCE_GENERATOR;
+    d->generator = RBFT_SCENE_CLUSTERED;
+    d->n = 200000;
+    d->seed = 1;
+    strcpy(d->format, "auto");
+    d->bvh_quality = RBF_BVH_MEDIUM;
+    d->leaf_size = 8;
+    d->camera = rbf_camera_default();
+    d->params = rbf_render_params_default();
+}
+
+void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
+{
+    uint32_t s = src->set;
+    int a;
+    if (s & RBFT_SET_SOURCE) {
+        dst->source = src->source;
+        dst->generator = src->generator;
+        memcpy(dst->file, src->file, sizeof dst->file);
+    }
+    if (s & RBFT_SET_N) dst->n = src->n;
+    if (s & RBFT_SET_SEED) dst->seed = src->seed;
+    if (s & RBFT_SET_FORMAT) memcpy(dst->format, src->format, sizeof dst->format);
+    if (s & RBFT_SET_BVH_QUALITY) dst->bvh_quality = src->bvh_quality;
+    if (s & RBFT_SET_LEAF_SIZE) dst->leaf_size = src->leaf_size;
+    if (s & RBFT_SET_PROJECTION) dst->camera.projection = src->camera.projection;
+    for (a = 0; a < 3; ++a) {
+        if (s & RBFT_SET_EYE) dst->camera.eye[a] = src->camera.eye[a];
+        if (s & RBFT_SET_LOOK_AT) dst->camera.look_at[a] = src->camera.look_at[a];
+        if (s & RBFT_SET_UP) dst->camera.up[a] = src->camera.up[a];
+    }
+    if (s & RBFT_SET_FOVY) dst->camera.fovy_degrees = src->camera.fovy_degrees;
+    if (s & RBFT_SET_ORTHO_HEIGHT) dst->camera.height = src->camera.height;
+    if (s & RBFT_SET_TFNS) dst->tfns = src->tfns;
+    if (s & RBFT_SET_DT) dst->params.dt = src->params.dt;
+    if (s & RBFT_SET_SIGMA) dst->params.sigma = src->params.sigma;
+    if (s & RBFT_SET_KAPPA) dst->params.kappa = src->params.kappa;
+    if (s & RBFT_SET_OPACITY) dst->params.opacity_scale = src->params.opacity_scale;
+    if (s & RBFT_SET_ALPHA_EXT) dst->params.alpha_ext = src->params.alpha_ext;
+    if (s & RBFT_SET_BUFFER_LEN) dst->params.buffer_len = src->params.buffer_len;
+    if (s & RBFT_SET_TILE) dst->params.tile_size = src->params.tile_size;
+    if (s & RBFT_SET_THREADS) dst->params.threads = src->params.threads;
+    if (s & RBFT_SET_ISA) dst->params.isa = src->params.isa;
+    if (s & RBFT_SET_EXP) dst->params.exp_mode = src->params.exp_mode;
+    if (s & RBFT_SET_WIDTH) dst->params.width = src->params.width;
+    if (s & RBFT_SET_HEIGHT) dst->params.height = src->params.height;
+    if (s & RBFT_SET_BACKGROUND)
+        memcpy(dst->params.background, src->params.background, sizeof dst->params.background);
+    if (s & RBFT_SET_REFERENCE) dst->reference = src->reference;
+    if (s & RBFT_SET_OUTPUT) memcpy(dst->output, src->output, sizeof dst->output);
+    dst->set |= s;
+}
+
+/* ---------------------------------------------------------------- reading */
+typedef struct reader {
+    rbft_error *err;
+} reader;
+
+static rbft_status bad_type(reader *r, const char *sec, const char *key, const char *what)
+{
+    return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s%s%s' must be %s", sec,
+                     *sec ? "." : "", key, what);
+}
+
+/* Every member of obj must be one of names[]. */
+static rbft_status check_keys(reader *r, const cJSON *obj, const char *sec,
+                              const char *const *names)
+{
+    const cJSON *it;
+    for (it = obj->child; it; it = it->next) {
+        const char *const *n;
+        int ok = 0;
+        for (n = names; *n; ++n)
+            if (it->string && strcmp(it->string, *n) == 0)
+                ok = 1;
+        if (!ok)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: unknown key '%s%s%s'", sec,
+                             *sec ? "." : "", it->string ? it->string : "");
+    }
+    return RBFT_OK;
+}
+
+static const cJSON *member(const cJSON *obj, const char *key)
+{
+    return cJSON_GetObjectItemCaseSensitive(obj, key);
+}
+
+static rbft_status get_num(reader *r, const cJSON *obj, const char *sec, const char *key,
+                           double *out, int *present)
+{
+    const cJSON *it = member(obj, key);
+    *present = it != NULL;
+    if (!it)
+        return RBFT_OK;
+    if (!cJSON_IsNumber(it))
+        return bad_type(r, sec, key, "a number");
+    *out = it->valuedouble;
+    return RBFT_OK;
+}
+
+static rbft_status get_float(reader *r, const cJSON *obj, const char *sec, const char *key,
+                             float *out, uint32_t bit, uint32_t *set)
+{
+    double v = 0.0;
+    int present;
+    rbft_status st = get_num(r, obj, sec, key, &v, &present);
+    if (st == RBFT_OK && present) {
+        *out = (float)v;
+        *set |= bit;
+    }
+    return st;
+}
+
+static rbft_status get_int(reader *r, const cJSON *obj, const char *sec, const char *key,
+                           double lo, double hi, int *out, uint32_t bit, uint32_t *set)
+{
+    double v = 0.0;
+    int present;
+    rbft_status st = get_num(r, obj, sec, key, &v, &present);
+    if (st != RBFT_OK || !present)
+        return st;
+    if (v != floor(v) || v < lo || v > hi) {
+        char what[96];
+        snprintf(what, sizeof what, "an integer in [%.0f, %.0f]", lo, hi);
+        return bad_type(r, sec, key, what);
+    }
+    *out = (int)v;
+    *set |= bit;
+    return RBFT_OK;
+}
+
+static rbft_status get_str(reader *r, const cJSON *obj, const char *sec, const char *key,
+                           const char **out)
+{
+    const cJSON *it = member(obj, key);
+    *out = NULL;
+    if (!it)
+        return RBFT_OK;
+    if (!cJSON_IsString(it) || !it->valuestring)
+        return bad_type(r, sec, key, "a string");
+    *out = it->valuestring;
+    return RBFT_OK;
+}
+
+static rbft_status copy_str(reader *r, const char *sec, const char *key, const char *s,
+                            char *dst, size_t cap)
+{
+    if (strlen(s) >= cap)
+        return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s.%s' is too long (max %zu)",
+                         sec, key, cap - 1);
+    strcpy(dst, s);
+    return RBFT_OK;
+}
+
+/* An array of exactly n numbers. */
+static rbft_status get_vec(reader *r, const cJSON *obj, const char *sec, const char *key,
+                           int n, double *out, int *present)
+{
+    const cJSON *it = member(obj, key), *e;
+    char what[64];
+    int i = 0;
+    *present = it != NULL;
+    if (!it)
+        return RBFT_OK;
+    snprintf(what, sizeof what, "an array of %d numbers", n);
+    if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != n)
+        return bad_type(r, sec, key, what);
+    for (e = it->child; e; e = e->next, ++i) {
+        if (!cJSON_IsNumber(e))
+            return bad_type(r, sec, key, what);
+        out[i] = e->valuedouble;
+    }
+    return RBFT_OK;
+}
+
+/* An integer >= 0 up to 2^53 as a number, or any uint64 as a decimal string. */
+static rbft_status get_u64(reader *r, const cJSON *obj, const char *sec, const char *key,
+                           uint64_t lo, uint64_t hi, uint64_t *out, uint32_t bit,
+                           uint32_t *set)
+{
+    const cJSON *it = member(obj, key);
+    char what[128];
+    uint64_t v;
+    if (!it)
+        return RBFT_OK;
+    snprintf(what, sizeof what, "an integer in [%llu, %llu] (a number or a decimal string)",
+             (unsigned long long)lo, (unsigned long long)hi);
+    if (cJSON_IsNumber(it)) {
+        double d = it->valuedouble;
+        if (d != floor(d) || d < 0.0 || d > 9007199254740992.0)
+            return bad_type(r, sec, key, what);
+        v = (uint64_t)d;
+    } else if (cJSON_IsString(it) && it->valuestring && it->valuestring[0]) {
+        const char *s = it->valuestring;
+        char *end = NULL;
+        unsigned long long u;
+        if (strspn(s, "0123456789") != strlen(s))
+            return bad_type(r, sec, key, what);
+        errno = 0;
+        u = strtoull(s, &end, 10);
+        if (errno || *end)
+            return bad_type(r, sec, key, what);
+        v = (uint64_t)u;
+    } else {
+        return bad_type(r, sec, key, what);
+    }
+    if (v < lo || v > hi)
+        return bad_type(r, sec, key, what);
+    *out = v;
+    *set |= bit;
+    return RBFT_OK;
+}
+
+static rbft_status read_scene(reader *r, const cJSON *o, rbft_desc *d)
+{
+    static const char *const keys[] = {"generator", "n",         "seed", "file",
+                                       "format",    "bvh_quality", "leaf_size", NULL};
+    const char *gen, *file, *fmt, *q;
+    rbft_status st;
+    if (!cJSON_IsObject(o))
+        return bad_type(r, "", "scene", "an object");
+    if ((st = check_keys(r, o, "scene", keys)) != RBFT_OK ||
+        (st = get_str(r, o, "scene", "generator", &gen)) != RBFT_OK ||
+        (st = get_str(r, o, "scene", "file", &file)) != RBFT_OK ||
+        (st = get_str(r, o, "scene", "format", &fmt)) != RBFT_OK ||
+        (st = get_str(r, o, "scene", "bvh_quality", &q)) != RBFT_OK)
+        return st;
+    if (gen && file)
+        return rbft_fail(r->err, RBFT_ERR_FORMAT,
+                         "scene file: 'scene.generator' and 'scene.file' are exclusive");
+    if (gen) {
+        rbft_error e;
+        if (rbft_scene_from_name(gen, &d->generator, &e) != RBFT_OK)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'scene.generator': %s",
+                             e.message);
+        d->source = RBFT_SOURCE_GENERATOR;
+        d->set |= RBFT_SET_SOURCE;
+    }
+    if (file) {
+        if ((st = copy_str(r, "scene", "file", file, d->file, sizeof d->file)) != RBFT_OK)
+            return st;
+        d->source = RBFT_SOURCE_FILE;
+        d->set |= RBFT_SET_SOURCE;
+    }
+    if (fmt) {
+        if ((st = copy_str(r, "scene", "format", fmt, d->format, sizeof d->format)) != RBFT_OK)
+            return st;
+        d->set |= RBFT_SET_FORMAT;
+    }
+    if (q) {
+        rbft_error e;
+        if (rbft_bvh_quality_from_name(q, &d->bvh_quality, &e) != RBFT_OK)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'scene.bvh_quality': %s",
+                             e.message);
+        d->set |= RBFT_SET_BVH_QUALITY;
+    }
+    if ((st = get_u64(r, o, "scene", "n", 1, RBFT_MAX_PARTICLES, &d->n, RBFT_SET_N, &d->set)) !=
+            RBFT_OK ||
+        (st = get_u64(r, o, "scene", "seed", 0, UINT64_MAX, &d->seed, RBFT_SET_SEED,
+                      &d->set)) != RBFT_OK ||
+        (st = get_int(r, o, "scene", "leaf_size", 1, 1024, &d->leaf_size, RBFT_SET_LEAF_SIZE,
+                      &d->set)) != RBFT_OK)
+        return st;
+    return RBFT_OK;
+}
+
+static rbft_status read_camera(reader *r, const cJSON *o, rbft_desc *d)
+{
+    static const char *const keys[] = {"projection", "eye",  "look_at", "up",
+                                       "fovy",       "height", NULL};
+    const char *proj;
+    double v[3] = {0.0, 0.0, 0.0}, x = 0.0;
+    int present, a;
+    rbft_status st;
+    if (!cJSON_IsObject(o))
+        return bad_type(r, "", "camera", "an object");
+    if ((st = check_keys(r, o, "camera", keys)) != RBFT_OK ||
+        (st = get_str(r, o, "camera", "projection", &proj)) != RBFT_OK)
+        return st;
+    if (proj) {
+        rbft_error e;
+        if (rbft_projection_from_name(proj, &d->camera.projection, &e) != RBFT_OK)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'camera.projection': %s",
+                             e.message);
+        d->set |= RBFT_SET_PROJECTION;
+    }
+    if ((st = get_vec(r, o, "camera", "eye", 3, v, &present)) != RBFT_OK)
+        return st;
+    if (present) {
+        for (a = 0; a < 3; ++a)
+            d->camera.eye[a] = v[a];
+        d->set |= RBFT_SET_EYE;
+    }
+    if ((st = get_vec(r, o, "camera", "look_at", 3, v, &present)) != RBFT_OK)
+        return st;
+    if (present) {
+        for (a = 0; a < 3; ++a)
+            d->camera.look_at[a] = v[a];
+        d->set |= RBFT_SET_LOOK_AT;
+    }
+    if ((st = get_vec(r, o, "camera", "up", 3, v, &present)) != RBFT_OK)
+        return st;
+    if (present) {
+        for (a = 0; a < 3; ++a)
+            d->camera.up[a] = v[a];
+        d->set |= RBFT_SET_UP;
+    }
+    if ((st = get_num(r, o, "camera", "fovy", &x, &present)) != RBFT_OK)
+        return st;
+    if (present) {
+        d->camera.fovy_degrees = x;
+        d->set |= RBFT_SET_FOVY;
+    }
+    if ((st = get_num(r, o, "camera", "height", &x, &present)) != RBFT_OK)
+        return st;
+    if (present) {
+        d->camera.height = x;
+        d->set |= RBFT_SET_ORTHO_HEIGHT;
+    }
+    return RBFT_OK;
+}
+
+static rbft_status read_tfns(reader *r, const cJSON *arr, rbft_desc *d)
+{
+    static const char *const tf_keys[] = {"points", NULL};
+    static const char *const pt_keys[] = {"x", "rgba", NULL};
+    const cJSON *tf;
+    rbft_tfns set;
+    int f = 0;
+    rbft_status st;
+    if (!cJSON_IsArray(arr) || cJSON_GetArraySize(arr) < 1 ||
+        cJSON_GetArraySize(arr) > RBFT_MAX_FIELDS)
+        return rbft_fail(r->err, RBFT_ERR_FORMAT,
+                         "scene file: 'transfer_functions' must be an array of 1 to %d objects",
+                         RBFT_MAX_FIELDS);
+    memset(&set, 0, sizeof set);
+    for (tf = arr->child; tf; tf = tf->next, ++f) {
+        char sec[64];
+        const cJSON *pts, *pt;
+        int i = 0;
+        snprintf(sec, sizeof sec, "transfer_functions[%d]", f);
+        if (!cJSON_IsObject(tf))
+            return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s' must be an object", sec);
+        if ((st = check_keys(r, tf, sec, tf_keys)) != RBFT_OK)
+            return st;
+        pts = member(tf, "points");
+        if (!cJSON_IsArray(pts) || cJSON_GetArraySize(pts) < 2 ||
+            cJSON_GetArraySize(pts) > RBFT_MAX_TFN_POINTS)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT,
+                             "scene file: '%s.points' must be an array of 2 to %d points", sec,
+                             RBFT_MAX_TFN_POINTS);
+        for (pt = pts->child; pt; pt = pt->next, ++i) {
+            char psec[96];
+            double x = 0.0, rgba[4];
+            int present, c;
+            snprintf(psec, sizeof psec, "%s.points[%d]", sec, i);
+            if (!cJSON_IsObject(pt))
+                return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s' must be an object",
+                                 psec);
+            if ((st = check_keys(r, pt, psec, pt_keys)) != RBFT_OK ||
+                (st = get_num(r, pt, psec, "x", &x, &present)) != RBFT_OK)
+                return st;
+            if (!present)
+                return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s.x' is missing", psec);
+            if ((st = get_vec(r, pt, psec, "rgba", 4, rgba, &present)) != RBFT_OK)
+                return st;
+            if (!present)
+                return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s.rgba' is missing",
+                                 psec);
+            set.points[f][i].x = (float)x;
+            for (c = 0; c < 4; ++c)
+                set.points[f][i].rgba[c] = (float)rgba[c];
+        }
+        set.num_points[f] = i;
+    }
+    set.count = f;
+    d->tfns = set;
+    d->set |= RBFT_SET_TFNS;
+    return RBFT_OK;
+}
+
+static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
+{
+    static const char *const keys[] = {"width",     "height",   "dt",         "sigma",
+                                       "kappa",     "opacity_scale", "alpha_ext", "buffer_len",
+                                       "tile_size", "threads",  "isa",        "exp",
+                                       "background", "reference", NULL};
+    rbf_render_params *p = &d->params;
+    const char *isa, *ex;
+    const cJSON *ref;
+    double bg[4];
+    int present, c;
+    rbft_status st;
+    if (!cJSON_IsObject(o))
+        return bad_type(r, "", "render", "an object");
+    if ((st = check_keys(r, o, "render", keys)) != RBFT_OK ||
+        (st = get_int(r, o, "render", "width", 1, 65536, &p->width, RBFT_SET_WIDTH, &d->set)) ||
+        (st = get_int(r, o, "render", "height", 1, 65536, &p->height, RBFT_SET_HEIGHT,
+                      &d->set)) ||
+        (st = get_float(r, o, "render", "dt", &p->dt, RBFT_SET_DT, &d->set)) ||
+        (st = get_float(r, o, "render", "sigma", &p->sigma, RBFT_SET_SIGMA, &d->set)) ||
+        (st = get_float(r, o, "render", "kappa", &p->kappa, RBFT_SET_KAPPA, &d->set)) ||
+        (st = get_float(r, o, "render", "opacity_scale", &p->opacity_scale, RBFT_SET_OPACITY,
+                        &d->set)) ||
+        (st = get_float(r, o, "render", "alpha_ext", &p->alpha_ext, RBFT_SET_ALPHA_EXT,
+                        &d->set)) ||
+        (st = get_int(r, o, "render", "buffer_len", 1, 1 << 20, &p->buffer_len,
+                      RBFT_SET_BUFFER_LEN, &d->set)) ||
+        (st = get_int(r, o, "render", "tile_size", 1, 65536, &p->tile_size, RBFT_SET_TILE,
+                      &d->set)) ||
+        (st = get_int(r, o, "render", "threads", 0, 4096, &p->threads, RBFT_SET_THREADS,
+                      &d->set)) ||
+        (st = get_str(r, o, "render", "isa", &isa)) ||
+        (st = get_str(r, o, "render", "exp", &ex)))
+        return st;
+    if (isa) {
+        if (rbf_isa_from_name(isa, &p->isa) != RBF_OK)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT,
+                             "scene file: 'render.isa': unknown backend '%s' (expected scalar, "
+                             "sse, avx2, avx512 or auto)",
+                             isa);
+        d->set |= RBFT_SET_ISA;
+    }
+    if (ex) {
+        rbft_error e;
+        if (rbft_exp_mode_from_name(ex, &p->exp_mode, &e) != RBFT_OK)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'render.exp': %s", e.message);
+        d->set |= RBFT_SET_EXP;
+    }
+    if ((st = get_vec(r, o, "render", "background", 4, bg, &present)) != RBFT_OK)
+        return st;
+    if (present) {
+        for (c = 0; c < 4; ++c)
+            p->background[c] = (float)bg[c];
+        d->set |= RBFT_SET_BACKGROUND;
+    }
+    ref = member(o, "reference");
+    if (ref) {
+        if (!cJSON_IsBool(ref))
+            return bad_type(r, "render", "reference", "true or false");
+        d->reference = cJSON_IsTrue(ref) ? 1 : 0;
+        d->set |= RBFT_SET_REFERENCE;
+    }
+    return RBFT_OK;
+}
+
+rbft_status rbft_desc_parse(const char *json, rbft_desc *d, rbft_error *err)
+{
+    static const char *const keys[] = {"version", "scene",  "camera", "transfer_functions",
+                                       "render",  "output", NULL};
+    reader r;
+    cJSON *root;
+    const cJSON *it;
+    rbft_status st = RBFT_OK;
+    if (!json || !d)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: NULL argument");
+    r.err = err;
+    root = cJSON_Parse(json);
+    if (!root) {
+        const char *where = cJSON_GetErrorPtr();
+        long line = 1;
+        const char *c;
+        for (c = json; where && c < where && *c; ++c)
+            line += *c == '\n';
+        return rbft_fail(err, RBFT_ERR_FORMAT, "scene file: invalid JSON near line %ld", line);
+    }
+    if (!cJSON_IsObject(root)) {
+        st = rbft_fail(err, RBFT_ERR_FORMAT, "scene file: the top level must be an object");
+        goto done;
+    }
+    if ((st = check_keys(&r, root, "", keys)) != RBFT_OK)
+        goto done;
+    if ((it = member(root, "version")) != NULL) {
+        if (!cJSON_IsNumber(it) || it->valuedouble != RBFT_SCENE_FILE_VERSION) {
+            st = rbft_fail(err, RBFT_ERR_FORMAT, "scene file: 'version' must be %d",
+                           RBFT_SCENE_FILE_VERSION);
+            goto done;
+        }
+    }
+    if ((it = member(root, "scene")) && (st = read_scene(&r, it, d)) != RBFT_OK)
+        goto done;
+    if ((it = member(root, "camera")) && (st = read_camera(&r, it, d)) != RBFT_OK)
+        goto done;
+    if ((it = member(root, "transfer_functions")) && (st = read_tfns(&r, it, d)) != RBFT_OK)
+        goto done;
+    if ((it = member(root, "render")) && (st = read_render(&r, it, d)) != RBFT_OK)
+        goto done;
+    if ((it = member(root, "output")) != NULL) {
+        if (!cJSON_IsString(it) || !it->valuestring) {
+            st = bad_type(&r, "", "output", "a string");
+            goto done;
+        }
+        if (strlen(it->valuestring) >= sizeof d->output) {
+            st = rbft_fail(err, RBFT_ERR_FORMAT, "scene file: 'output' is too long");
+            goto done;
+        }
+        strcpy(d->output, it->valuestring);
+        d->set |= RBFT_SET_OUTPUT;
+    }
+done:
+    cJSON_Delete(root);
+    return st;
+}
+
+rbft_status rbft_desc_read(const char *path, rbft_desc *d, rbft_error *err)
+{
+    FILE *f;
+    char *text;
+    long len;
+    size_t got;
+    rbft_status st;
+    if (!path || !d)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: NULL argument");
+    f = fopen(path, "rb");
+    if (!f)
+        return rbft_fail(err, RBFT_ERR_IO, "cannot open scene file '%s': %s", path,
+                         strerror(errno));
+    if (fseek(f, 0, SEEK_END) != 0 || (len = ftell(f)) < 0 || fseek(f, 0, SEEK_SET) != 0 ||
+        len > (64L << 20)) {
+        fclose(f);
+        return rbft_fail(err, RBFT_ERR_IO, "scene file '%s': cannot read (or larger than 64 MiB)",
+                         path);
+    }
+    text = (char *)malloc((size_t)len + 1);
+    if (!text) {
+        fclose(f);
+        return rbft_fail(err, RBFT_ERR_MEMORY, "scene file '%s': out of memory", path);
+    }
+    got = fread(text, 1, (size_t)len, f);
+    fclose(f);
+    if (got != (size_t)len) {
+        free(text);
+        return rbft_fail(err, RBFT_ERR_IO, "scene file '%s': read error", path);
+    }
+    text[len] = '\0';
+    st = rbft_desc_parse(text, d, err);
+    free(text);
+    if (st != RBFT_OK && err) {
+        /* Prefix the path: "scene file 'x.json': unknown key ..." */
+        char msg[2 * RBFT_ERROR_LEN];
+        const char *rest = strncmp(err->message, "scene file: ", 12) == 0 ? err->message + 12
+                                                                          : err->message;
+        snprintf(msg, sizeof msg, "scene file '%s': %s", path, rest);
+        memcpy(err->message, msg, RBFT_ERROR_LEN - 1);
+        err->message[RBFT_ERROR_LEN - 1] = '\0';
+    }
+    return st;
+}
+
+/* ---------------------------------------------------------------- writing */
+static int add_vec(cJSON *obj, const char *key, const double *v, int n)
+{
+    cJSON *arr = cJSON_AddArrayToObject(obj, key);
+    int i;
+    if (!arr)
+        return 0;
+    for (i = 0; i < n; ++i) {
+        cJSON *x = cJSON_CreateNumber(v[i]);
+        if (!x || !cJSON_AddItemToArray(arr, x)) {
+            cJSON_Delete(x);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int add_fvec(cJSON *obj, const char *key, const float *v, int n)
+{
+    double d[4];
+    int i;
+    for (i = 0; i < n; ++i)
+        d[i] = v[i];
+    return add_vec(obj, key, d, n);
+}
+
+static int add_u64(cJSON *obj, const char *key, uint64_t v)
+{
+    if (v <= 9007199254740992ull)
+        return cJSON_AddNumberToObject(obj, key, (double)v) != NULL;
+    {
+        char buf[32];
+        snprintf(buf, sizeof buf, "%llu", (unsigned long long)v);
+        return cJSON_AddStringToObject(obj, key, buf) != NULL;
+    }
+}
+
+static cJSON *build_json(const rbft_desc *d)
+{
+    cJSON *root = cJSON_CreateObject(), *o, *tfs;
+    const rbf_render_params *p = &d->params;
+    int ok = root != NULL, f, i;
+    if (!ok)
+        return NULL;
+    ok = ok && cJSON_AddNumberToObject(root, "version", RBFT_SCENE_FILE_VERSION);
+
+    ok = ok && (o = cJSON_AddObjectToObject(root, "scene")) != NULL;
+    if (ok && d->source == RBFT_SOURCE_GENERATOR) {
+        ok = ok && cJSON_AddStringToObject(o, "generator", rbft_scene_name(d->generator));
+        ok = ok && add_u64(o, "n", d->n) && add_u64(o, "seed", d->seed);
+    } else if (ok) {
+        ok = ok && cJSON_AddStringToObject(o, "file", d->file);
+        ok = ok && cJSON_AddStringToObject(o, "format", d->format);
+    }
+    if (ok && (d->set & RBFT_SET_BVH_QUALITY))
+        ok = cJSON_AddStringToObject(o, "bvh_quality", rbft_bvh_quality_name(d->bvh_quality)) !=
+             NULL;
+    if (ok && (d->set & RBFT_SET_LEAF_SIZE))
+        ok = cJSON_AddNumberToObject(o, "leaf_size", d->leaf_size) != NULL;
+
+    ok = ok && (o = cJSON_AddObjectToObject(root, "camera")) != NULL;
+    ok = ok && cJSON_AddStringToObject(o, "projection", rbft_projection_name(d->camera.projection));
+    ok = ok && add_vec(o, "eye", d->camera.eye, 3) && add_vec(o, "look_at", d->camera.look_at, 3) &&
+         add_vec(o, "up", d->camera.up, 3);
+    ok = ok && cJSON_AddNumberToObject(o, "fovy", d->camera.fovy_degrees);
+    ok = ok && cJSON_AddNumberToObject(o, "height", d->camera.height);
+
+    ok = ok && (tfs = cJSON_AddArrayToObject(root, "transfer_functions")) != NULL;
+    for (f = 0; ok && f < d->tfns.count; ++f) {
+        cJSON *tf = cJSON_CreateObject(), *pts;
+        ok = tf && cJSON_AddItemToArray(tfs, tf);
+        if (!ok) {
+            cJSON_Delete(tf);
+            break;
+        }
+        ok = (pts = cJSON_AddArrayToObject(tf, "points")) != NULL;
+        for (i = 0; ok && i < d->tfns.num_points[f]; ++i) {
+            const rbf_tfn_point *pt = &d->tfns.points[f][i];
+            cJSON *po = cJSON_CreateObject();
+            ok = po && cJSON_AddItemToArray(pts, po);
+            if (!ok) {
+                cJSON_Delete(po);
+                break;
+            }
+            ok = cJSON_AddNumberToObject(po, "x", pt->x) && add_fvec(po, "rgba", pt->rgba, 4);
+        }
+    }
+
+    ok = ok && (o = cJSON_AddObjectToObject(root, "render")) != NULL;
+    ok = ok && cJSON_AddNumberToObject(o, "width", p->width) &&
+         cJSON_AddNumberToObject(o, "height", p->height) &&
+         cJSON_AddNumberToObject(o, "dt", p->dt) && cJSON_AddNumberToObject(o, "sigma", p->sigma) &&
+         cJSON_AddNumberToObject(o, "kappa", p->kappa) &&
+         cJSON_AddNumberToObject(o, "opacity_scale", p->opacity_scale) &&
+         cJSON_AddNumberToObject(o, "alpha_ext", p->alpha_ext) &&
+         cJSON_AddNumberToObject(o, "buffer_len", p->buffer_len) &&
+         cJSON_AddNumberToObject(o, "tile_size", p->tile_size) &&
+         cJSON_AddNumberToObject(o, "threads", p->threads) &&
+         cJSON_AddStringToObject(o, "isa", rbf_isa_name(p->isa)) &&
+         cJSON_AddStringToObject(o, "exp", rbft_exp_mode_name(p->exp_mode)) &&
+         add_fvec(o, "background", p->background, 4) &&
+         cJSON_AddBoolToObject(o, "reference", d->reference != 0);
+    ok = ok && cJSON_AddStringToObject(root, "output", d->output);
+    if (!ok) {
+        cJSON_Delete(root);
+        return NULL;
+    }
+    return root;
+}
+
+rbft_status rbft_desc_to_json(const rbft_desc *d, char **json, rbft_error *err)
+{
+    cJSON *root;
+    if (!d || !json)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: NULL argument");
+    *json = NULL;
+    root = build_json(d);
+    if (root) {
+        *json = cJSON_Print(root);
+        cJSON_Delete(root);
+    }
+    if (!*json)
+        return rbft_fail(err, RBFT_ERR_MEMORY, "scene file: out of memory");
+    return RBFT_OK;
+}
+
+rbft_status rbft_desc_write(const char *path, const rbft_desc *d, rbft_error *err)
+{
+    char *json = NULL;
+    FILE *f;
+    int ok;
+    rbft_status st;
+    if (!path)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: NULL path");
+    st = rbft_desc_to_json(d, &json, err);
+    if (st != RBFT_OK)
+        return st;
+    f = fopen(path, "wb");
+    if (!f) {
+        cJSON_free(json);
+        return rbft_fail(err, RBFT_ERR_IO, "cannot create scene file '%s': %s", path,
+                         strerror(errno));
+    }
+    ok = fputs(json, f) >= 0 && fputc('\n', f) != EOF;
+    if (fclose(f) != 0)
+        ok = 0;
+    cJSON_free(json);
+    if (!ok)
+        return rbft_fail(err, RBFT_ERR_IO, "error writing scene file '%s'", path);
+    return RBFT_OK;
+}

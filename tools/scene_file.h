@@ -1,0 +1,105 @@
+/* rbftools: a render description (scene source, camera, transfer functions,
+ * render parameters, output) and its JSON scene file (schema: docs/tools.md).
+ *
+ * Every item carries a "set" bit, so descriptions layer: rbfrender starts from
+ * the scene's preset, then merges the scene file, then the command line. The
+ * reader sets the bits of the keys present; the writer writes every item, so
+ * a written file repeats a render exactly. Unknown keys and wrong types are
+ * errors whose message names the key (e.g. "render.dt"). */
+#ifndef RBFT_SCENE_FILE_H
+#define RBFT_SCENE_FILE_H
+
+#include <stdint.h>
+
+#include "rbfvol.h"
+#include "rbft_error.h"
+#include "scenes.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define RBFT_PATH_LEN 4096
+#define RBFT_SCENE_FILE_VERSION 1
+
+/* Set bits, one per item. */
+enum {
+    RBFT_SET_SOURCE = 1u << 0,      /* generator or file (whichever `source` says) */
+    RBFT_SET_N = 1u << 1,
+    RBFT_SET_SEED = 1u << 2,
+    RBFT_SET_FORMAT = 1u << 3,
+    RBFT_SET_BVH_QUALITY = 1u << 4,
+    RBFT_SET_LEAF_SIZE = 1u << 5,
+    RBFT_SET_PROJECTION = 1u << 6,
+    RBFT_SET_EYE = 1u << 7,
+    RBFT_SET_LOOK_AT = 1u << 8,
+    RBFT_SET_UP = 1u << 9,
+    RBFT_SET_FOVY = 1u << 10,
+    RBFT_SET_ORTHO_HEIGHT = 1u << 11,
+    RBFT_SET_TFNS = 1u << 12,
+    RBFT_SET_DT = 1u << 13,
+    RBFT_SET_SIGMA = 1u << 14,
+    RBFT_SET_KAPPA = 1u << 15,
+    RBFT_SET_OPACITY = 1u << 16,
+    RBFT_SET_ALPHA_EXT = 1u << 17,
+    RBFT_SET_BUFFER_LEN = 1u << 18,
+    RBFT_SET_TILE = 1u << 19,
+    RBFT_SET_THREADS = 1u << 20,
+    RBFT_SET_ISA = 1u << 21,
+    RBFT_SET_EXP = 1u << 22,
+    RBFT_SET_WIDTH = 1u << 23,
+    RBFT_SET_HEIGHT = 1u << 24,
+    RBFT_SET_BACKGROUND = 1u << 25,
+    RBFT_SET_REFERENCE = 1u << 26,
+    RBFT_SET_OUTPUT = 1u << 27
+};
+
+typedef enum rbft_source { RBFT_SOURCE_GENERATOR = 0, RBFT_SOURCE_FILE } rbft_source;
+
+typedef struct rbft_desc {
+    uint32_t set;                 /* RBFT_SET_* bits of the items given */
+    /* scene source */
+    rbft_source source;
+    rbft_scene_kind generator;    /* source = generator */
+    uint64_t n, seed;
+    char file[RBFT_PATH_LEN];     /* source = file */
+    char format[32];              /* "auto" (.rbfp = raw, else rbfvol_io), "raw", ... */
+    rbf_bvh_quality bvh_quality;  /* applied only if its set bit is on */
+    int leaf_size;                /* applied only if its set bit is on */
+    /* view and classification */
+    rbf_camera camera;
+    rbft_tfns tfns;
+    /* rendering */
+    rbf_render_params params;     /* width, height, dt, ..., background, isa, exp_mode */
+    int reference;                /* 1: rbf_render_reference */
+    char output[RBFT_PATH_LEN];   /* "" = no image */
+} rbft_desc;
+
+/* Defaults: clustered, n 200000, seed 1, format "auto", rbf_camera_default(),
+ * rbf_render_params_default(), no transfer functions, set = 0. */
+void rbft_desc_init(rbft_desc *d);
+/* Copies into dst every item whose bit is set in src; dst->set |= src->set. */
+void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src);
+
+/* Parses JSON text / a file into d: only the keys present change (and get
+ * their set bit). d must be initialised. On error d may be partly updated. */
+rbft_status rbft_desc_parse(const char *json, rbft_desc *d, rbft_error *err);
+rbft_status rbft_desc_read(const char *path, rbft_desc *d, rbft_error *err);
+
+/* Writes every item of d as JSON (malloc'ed text; free with free()), or to a
+ * file. bvh_quality / leaf_size are written only when set. */
+rbft_status rbft_desc_to_json(const rbft_desc *d, char **json, rbft_error *err);
+rbft_status rbft_desc_write(const char *path, const rbft_desc *d, rbft_error *err);
+
+/* Names used in the schema. */
+const char *rbft_bvh_quality_name(rbf_bvh_quality q); /* "low" "medium" "high" */
+const char *rbft_exp_mode_name(rbf_exp_mode m);       /* "accurate" "fast" */
+const char *rbft_projection_name(rbf_projection p);   /* "perspective" "orthographic" */
+rbft_status rbft_bvh_quality_from_name(const char *s, rbf_bvh_quality *out, rbft_error *err);
+rbft_status rbft_exp_mode_from_name(const char *s, rbf_exp_mode *out, rbft_error *err);
+rbft_status rbft_projection_from_name(const char *s, rbf_projection *out, rbft_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
