@@ -1,0 +1,15 @@
+# CMocka tests of rbfvol_io, one executable per file, registered with CTest.
+find_package(cmocka REQUIRED) # sets CMOCKA_LIBRARIES and CMOCKA_INCLUDE_DIR
+find_package(HDF5 REQUIRED COMPONENTS C) # test_io_hdf5 writes its own snapshots
+
+foreach(name xyz pdb lammps npy hdf5 colormaps samples)
+  add_executable(test_io_${name} test_io_${name}.c)
+  target_include_directories(test_io_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
+  target_link_libraries(test_io_${name} PRIVATE rbfvol_io ${CMOCKA_LIBRARIES} m)
+  target_compile_definitions(test_io_${name} PRIVATE
+    IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  add_test(NAME io_${name} COMMAND test_io_${name})
+endforeach()
+target_include_directories(test_io_hdf5 PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(test_io_hdf5 PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(test_io_hdf5 PRIVATE ${HDF5_C_LIBRARIES})
