@@ -98,6 +98,7 @@ static rbf_status number_array(const cJSON *arr, int stride, const char *what, f
     cJSON_ArrayForEach(it, arr) {
         if (!cJSON_IsNumber(it) || !isfinite(it->valuedouble)) {
             free(*vals);
+            *vals = NULL;
             return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
                            "%s entry %d is not a finite number", what, i);
         }
@@ -107,6 +108,7 @@ static rbf_status number_array(const cJSON *arr, int stride, const char *what, f
     for (i = stride; i < n; i += stride) {
         if ((*vals)[i] < (*vals)[i - stride]) {
             free(*vals);
+            *vals = NULL;
             return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
                            "%s x values decrease at entry %d", what, i);
         }

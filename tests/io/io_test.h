@@ -28,9 +28,9 @@ static inline rbf_status read_text(const char *text, rbf_format f, rbf_read_opti
 /* A per-process temporary path; the file is removed by the caller or left in /tmp. */
 static inline const char *tmp_path(const char *name)
 {
-    static char buf[4][256];
+    static char buf[16][256];
     static int next;
-    char *p = buf[next++ & 3];
+    char *p = buf[next++ & 15];
     snprintf(p, 256, "/tmp/rbfvol_io_test_%ld_%s", (long)getpid(), name);
     return p;
 }

@@ -1,0 +1,143 @@
+/* HDF5 snapshots written by this test through libhdf5: GADGET and SWIFT layouts,
+ * smoothing-length radii, masses from MassTable, AREPO-style cell radii, errors. */
+#include "io_test.h"
+
+#include <hdf5.h>
+
+static void put(hid_t g, const char *name, hid_t type, int rank, hsize_t n, const void *data)
+{
+    hsize_t dims[2] = {n, 3};
+    hid_t s = H5Screate_simple(rank, dims, NULL);
+    hid_t d = H5Dcreate2(g, name, type, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    assert_true(H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) >= 0);
+    H5Dclose(d);
+    H5Sclose(s);
+}
+
+/* 3 gas particles (double coordinates), 2 DM particles with MassTable mass 0.5. */
+static const char *make_snapshot(const char *name, int swift, int with_hsml)
+{
+    const double xyz[9] = {0, 0, 0, 1, 2, 3, -1, 0.5, 4};
+    const float hsml[3] = {1, 2, 4}, mass[3] = {1, 2, 3}, rho[3] = {1, 8, 27};
+    const float dm[6] = {5, 5, 5, 6, 6, 6};
+    const double table[6] = {0, 0.5, 0, 0, 0, 0};
+    const char *p = tmp_path(name);
+    hid_t f = H5Fcreate(p, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), g, s, a;
+    hsize_t six = 6;
+    assert_true(f >= 0);
+    g = H5Gcreate2(f, "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    s = H5Screate_simple(1, &six, NULL);
+    a = H5Acreate2(g, "MassTable", H5T_NATIVE_DOUBLE, s, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, table);
+    H5Aclose(a);
+    H5Sclose(s);
+    H5Gclose(g);
+    if (swift)
+        H5Gclose(H5Gcreate2(f, "HydroScheme", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    g = H5Gcreate2(f, "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    put(g, "Coordinates", H5T_NATIVE_DOUBLE, 2, 3, xyz);
+    if (with_hsml)
+        put(g, "SmoothingLength", H5T_NATIVE_FLOAT, 1, 3, hsml);
+    put(g, "Masses", H5T_NATIVE_FLOAT, 1, 3, mass);
+    put(g, "Density", H5T_NATIVE_FLOAT, 1, 3, rho);
+    put(g, "Short", H5T_NATIVE_FLOAT, 1, 2, mass);
+    H5Gclose(g);
+    g = H5Gcreate2(f, "PartType1", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    put(g, "Coordinates", H5T_NATIVE_FLOAT, 2, 2, dm);
+    H5Gclose(g);
+    H5Fclose(f);
+    return p;
+}
+
+static void gadget_gas(void **state)
+{
+    const char *p = make_snapshot("g.hdf5", 0, 1);
+    rbf_read_options o = rbf_read_options_default();
+    rbf_particle_data d;
+    rbf_io_error e;
+    (void)state;
+    o.value_mode = RBF_VALUE_DENSITY;
+    assert_int_equal(rbf_read_particles(p, &o, &d, &e), RBF_OK);
+    assert_int_equal(d.n, 3);
+    assert_float_equal(d.xyz[5], 3.0f, 0);
+    assert_float_equal(d.xyz[7], 0.5f, 0);
+    assert_float_near(d.radius[1], 2.0 * RBF_SMOOTHING_FACTOR_GADGET, 1e-6);
+    assert_float_equal(d.value[2], 27.0f, 0);
+    assert_int_equal(d.format, RBF_FORMAT_HDF5);
+    rbf_particle_data_free(&d);
+    o.smoothing_factor = 1.0f;
+    o.value_mode = RBF_VALUE_COLUMN;
+    o.value_column = "Short";
+    assert_int_equal(rbf_read_particles(p, &o, &d, &e), RBF_ERR_SIZE_MISMATCH);
+    assert_non_null(strstr(e.message, "PartType0/Short has 2 rows"));
+    remove(p);
+}
+
+static void swift_factor_and_dm_masstable(void **state)
+{
+    const char *p = make_snapshot("s.hdf5", 1, 1);
+    rbf_read_options o = rbf_read_options_default();
+    rbf_particle_data d;
+    rbf_io_error e;
+    (void)state;
+    assert_int_equal(rbf_read_particles(p, &o, &d, &e), RBF_OK);
+    assert_float_near(d.radius[2], 4.0 * 0.5, 1e-6);
+    rbf_particle_data_free(&d);
+    o.hdf5_part_type = 1;
+    o.value_mode = RBF_VALUE_MASS;
+    assert_int_equal(rbf_read_particles(p, &o, &d, &e), RBF_OK);
+    assert_int_equal(d.n, 2);
+    assert_null(d.radius); /* no smoothing length: constant */
+    assert_float_equal(d.value[1], 0.5f, 0);
+    rbf_particle_data_free(&d);
+    o.radius_mode = RBF_RADIUS_SMOOTHING;
+    assert_int_equal(rbf_read_particles(p, &o, &d, &e), RBF_IO_ERR_MISSING);
+    o.hdf5_part_type = 4;
+    assert_int_equal(rbf_read_particles(p, &o, &d, &e), RBF_IO_ERR_MISSING);
+    assert_non_null(strstr(e.message, "part types present: 0 1"));
+    remove(p);
+}
+
+static void arepo_cells(void **state)
+{
+    const char *p = make_snapshot("a.hdf5", 0, 0);
+    rbf_particle_data d;
+    rbf_io_error e;
+    (void)state;
+    assert_int_equal(rbf_read_particles(p, NULL, &d, &e), RBF_OK);
+    /* m / rho = 2 / 8: R = (3 * 0.25 / (4 pi))^(1/3), sigma = R / sqrt(5) */
+    assert_float_near(d.radius[1], 0.4472136 * cbrt(0.75 / (4 * 3.14159265358979)), 1e-5);
+    rbf_particle_data_free(&d);
+    remove(p);
+}
+
+static void bad_files(void **state)
+{
+    rbf_particle_data d;
+    rbf_io_error e;
+    const char *p = write_tmp("not.hdf5", "hello world, not hdf5", 21);
+    char buf[1024];
+    FILE *f;
+    size_t n;
+    (void)state;
+    assert_int_equal(rbf_read_particles(p, NULL, &d, &e), RBF_IO_ERR_FORMAT);
+    assert_non_null(strstr(e.message, "wrong magic"));
+    p = make_snapshot("t.hdf5", 0, 1);
+    f = fopen(p, "rb");
+    n = fread(buf, 1, sizeof buf, f); /* keep the superblock, lose the rest */
+    fclose(f);
+    p = write_tmp("t.hdf5", buf, n);
+    assert_int_not_equal(rbf_read_particles(p, NULL, &d, &e), RBF_OK);
+    assert_null(d.xyz);
+    remove(p);
+    assert_int_equal(rbf_read_particles("/nonexistent/x.hdf5", NULL, &d, &e), RBF_IO_ERR_OPEN);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(gadget_gas), cmocka_unit_test(swift_factor_and_dm_masstable),
+        cmocka_unit_test(arepo_cells), cmocka_unit_test(bad_files),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
