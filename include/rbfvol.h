@@ -200,6 +200,15 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                                 const rbf_tfn *tfns, int num_tfns,
                                 const rbf_render_params *params, rbf_framebuffer *fb);
 
+/* ------------------------------------------------------------- diagnostics */
+/* The bare kernel rate of a backend: Gaussians added one at a time into an
+ * L1-resident block of samples with the renderer's inner loop and exp, no
+ * traversal, on `threads` threads (0 = one per core) for about `seconds`.
+ * Gives lane-sample evaluations per second: the ceiling that end-to-end
+ * rendering is measured against. */
+rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threads,
+                                   double seconds, double *evaluations_per_second);
+
 #ifdef __cplusplus
 }
 #endif

@@ -14,7 +14,7 @@
 #include "render_internal.h"
 #include "scene.h"
 
-static const rbf_backend *backend_for(rbf_isa isa)
+const rbf_backend *rbf_backend_for(rbf_isa isa)
 {
     switch (isa) {
     case RBF_ISA_SSE: return &rbf_backend_sse;
@@ -103,7 +103,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
     job jb;
     memset(&jb, 0, sizeof jb);
     jb.frame = &fs.frame;
-    jb.backend = backend_for(isa);
+    jb.backend = rbf_backend_for(isa);
     jb.trace = trace;
     jb.tile = params->tile_size;
     jb.tiles_x = (params->width + jb.tile - 1) / jb.tile;

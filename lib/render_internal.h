@@ -9,4 +9,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
                              int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
                              rbf_render_stats *stats, const rbf_trace *trace);
 
+/* The backend table entry of an ISA (any ISA, supported here or not). */
+const rbf_backend *rbf_backend_for(rbf_isa isa);
+
 #endif

@@ -81,9 +81,21 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         if (!vm_any(hit))
             continue;
         const vfloat half_chord = vf_sqrt(vf_max(L2, vf_set1(0.0f)));
-        const vfloat k0 = vf_max(vf_ceil(vf_sub(vf_mul(vf_sub(tc, half_chord), inv_dt), half)), plo);
-        const vfloat k1 = vf_min(vf_floor(vf_sub(vf_mul(vf_add(tc, half_chord), inv_dt), half)),
-                                 phi_last);
+        /* In a lane, sample k is inside the support iff its exponent e_k >= the
+         * cut; that test alone decides, so a lane's samples never depend on
+         * which other rays share its packet. The chord gives the range; the
+         * sqrt's rounding may miss one boundary sample on either side, so each
+         * end is extended by one when the exact test says so. */
+        const vfloat va = vf_set1(a), vw = vf_set1(w), dtv = vf_set1(f->dt), one = vf_set1(1.0f);
+        const vfloat c = vf_select(hit, vf_mul(va, h2), vf_set1(-RBF_BIG));
+        vfloat k0 = vf_ceil(vf_sub(vf_mul(vf_sub(tc, half_chord), inv_dt), half));
+        vfloat k1 = vf_floor(vf_sub(vf_mul(vf_add(tc, half_chord), inv_dt), half));
+        const vfloat u0 = vf_sub(vf_mul(vf_add(vf_sub(k0, one), half), dtv), tc);
+        const vfloat u1 = vf_sub(vf_mul(vf_add(vf_add(k1, one), half), dtv), tc);
+        k0 = vf_select(vf_ge(vf_fma(vf_mul(va, u0), u0, c), ecut), vf_sub(k0, one), k0);
+        k1 = vf_select(vf_ge(vf_fma(vf_mul(va, u1), u1, c), ecut), vf_add(k1, one), k1);
+        k0 = vf_max(k0, plo);
+        k1 = vf_min(k1, phi_last);
         const vmask valid = vm_and(hit, vf_le(k0, k1));
         if (!vm_any(valid))
             continue;
@@ -99,8 +111,6 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         /* exponent e = a (h^2 + u^2), u = t_k - tc, in base 2 with the Gaussian
          * scale folded in; e >= a (sigma r)^2 is the support test, and the cut
          * is clamped above exp2's underflow so masked lanes stay normal. */
-        const vfloat va = vf_set1(a), vw = vf_set1(w);
-        const vfloat c = vf_mul(va, h2);
         float *b = buf + (multi_field ? p->field[j] * field_stride : 0) +
                    (size_t)(kmin - (int)kw) * L;
         const float dt = f->dt;
@@ -324,8 +334,49 @@ static void RBF_FN(render_tile)(const rbf_frame *f, int x0, int y0, int x1, int 
     variants[idx](f, x0, y0, x1, y1, buf, cnt, trace);
 }
 
+static void RBF_FN(exp2_array)(const float *in, float *out, size_t n, int fast)
+{
+    float tmp[L] __attribute__((aligned(64)));
+    for (size_t i = 0; i < n; i += L) {
+        const size_t m = n - i < L ? n - i : L;
+        for (size_t l = 0; l < L; ++l)
+            tmp[l] = l < m ? in[i + l] : 0.0f;
+        const vfloat x = vf_load(tmp);
+        vf_store(tmp, fast ? vf_exp2_fast_or_zero(x) : vf_exp2_accurate_or_zero(x));
+        for (size_t l = 0; l < m; ++l)
+            out[i + l] = tmp[l];
+    }
+}
+
+/* Same body as add_leaf's inner loop, on synthetic particles whose lanes pass
+ * through the support at varied distances. */
+static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int fast)
+{
+    float lane_h2[L] __attribute__((aligned(64)));
+    for (int l = 0; l < L; ++l)
+        lane_h2[l] = 0.1f * (float)l / L;
+    const vfloat h2 = vf_load(lane_h2), ecut = vf_set1(-0.5f * 4.0f * RBF_LOG2E);
+    const float dt = 0.5f;
+    for (int i = 0; i < particles; ++i) {
+        const float r = 0.5f * rows * dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
+        const vfloat va = vf_set1(-RBF_LOG2E / (2.0f * r * r)), vw = vf_set1(1.0f + (float)(i & 7));
+        const vfloat tc = vf_set1(0.5f * rows * dt + 0.01f * (float)(i & 31));
+        const vfloat c = vf_mul(va, h2);
+        float *b = block;
+        for (int k = 0; k < rows; ++k, b += L) {
+            const vfloat u = vf_sub(vf_set1(((float)k + 0.5f) * dt), tc);
+            const vfloat e = vf_fma(vf_mul(va, u), u, c);
+            const vmask m = vf_ge(e, ecut);
+            const vfloat g = fast ? vf_exp2_fast(e) : vf_exp2_accurate(e);
+            vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+        }
+    }
+    return (uint64_t)rows * (uint64_t)particles * L;
+}
+
 const rbf_backend RBF_CAT(rbf_backend, RBF_ISA_SUFFIX) = {
     RBF_ISA_ENUM, RBF_LANES, RBF_PACKET_W, RBF_PACKET_H, RBF_FN(render_tile),
+    RBF_FN(exp2_array), RBF_FN(kernel_block),
 };
 
 #undef L

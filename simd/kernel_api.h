@@ -2,6 +2,7 @@
  * exports. Nothing here depends on the ISA. */
 #ifndef RBF_KERNEL_API_H
 #define RBF_KERNEL_API_H
+#include <stddef.h>
 #include <stdint.h>
 
 #include "../lib/bvh.h"
@@ -55,6 +56,12 @@ typedef struct rbf_backend {
     int isa;                 /* rbf_isa */
     int lanes, packet_w, packet_h;
     rbf_tile_fn render_tile;
+    /* out[i] = 2^in[i] with this backend's exp2 (underflow -> 0); for tests */
+    void (*exp2_array)(const float *in, float *out, size_t n, int fast);
+    /* The bare kernel, no traversal: adds `particles` Gaussians one at a time
+     * into a block of `rows` x lanes samples (L1-resident, 64-byte aligned),
+     * with the inner loop of the renderer. Returns lane-sample slots computed. */
+    uint64_t (*kernel_block)(float *block, int rows, int particles, int fast);
 } rbf_backend;
 
 static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)

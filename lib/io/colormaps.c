@@ -96,7 +96,8 @@ static rbf_status number_array(const cJSON *arr, int stride, const char *what, f
     if (!(*vals = (float *)malloc((size_t)n * sizeof(float))))
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
     cJSON_ArrayForEach(it, arr) {
-        if (!cJSON_IsNumber(it) || !isfinite(it->valuedouble)) {
+        /* finite as a float too: 1e60 would become inf and break the ordering */
+        if (!cJSON_IsNumber(it) || !isfinite((float)it->valuedouble)) {
             free(*vals);
             *vals = NULL;
             return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
@@ -114,6 +115,11 @@ static rbf_status number_array(const cJSON *arr, int stride, const char *what, f
         }
         if ((*vals)[i] == (*vals)[i - stride])
             (*vals)[i] = nextafterf((*vals)[i - stride], INFINITY);
+    }
+    if (!isfinite((*vals)[n - stride] - (*vals)[0])) {
+        free(*vals);
+        *vals = NULL;
+        return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0, "%s x range is too wide", what);
     }
     *count = n / stride;
     return RBF_OK;

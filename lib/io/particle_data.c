@@ -70,26 +70,3 @@ void rbf_particle_data_free(rbf_particle_data *d)
     free(d->field_names);
     memset(d, 0, sizeof *d);
 }
-
-rbf_status rbf_particle_data_apply(const rbf_particle_data *d, rbf_scene *scene)
-{
-    rbf_status st;
-    if (!d || !scene || !d->xyz)
-        return RBF_ERR_NULL_ARGUMENT;
-    if (d->n == 0)
-        return RBF_ERR_NO_PARTICLES;
-    if (d->num_fields > 1 && !d->field)
-        return RBF_ERR_BAD_FIELD_ID;
-    if ((st = rbf_scene_set_positions(scene, d->xyz, d->n)) != RBF_OK)
-        return st;
-    st = d->radius ? rbf_scene_set_radii(scene, d->radius, d->n)
-                   : rbf_scene_set_radius(scene, d->const_radius);
-    if (st != RBF_OK)
-        return st;
-    st = d->value ? rbf_scene_set_values(scene, d->value, d->n)
-                  : rbf_scene_set_value(scene, d->const_value);
-    if (st != RBF_OK)
-        return st;
-    return d->num_fields > 1 ? rbf_scene_set_fields(scene, d->field, d->n, d->num_fields)
-                             : rbf_scene_set_fields(scene, NULL, d->n, 1);
-}

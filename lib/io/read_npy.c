@@ -20,17 +20,17 @@ static const char *dict_value(const char *h, const char *key)
     size_t k = strlen(key);
     while ((p = strstr(p, key)) != NULL) {
         if (p > h && (p[-1] == '\'' || p[-1] == '"') && (p[k] == '\'' || p[k] == '"')) {
-            p += k + 1;
-            while (*p == ' ')
-                p++;
-            if (*p == ':') {
-                p++;
-                while (*p == ' ')
-                    p++;
-                return p;
+            const char *q = p + k + 1;
+            while (*q == ' ')
+                q++;
+            if (*q == ':') {
+                q++;
+                while (*q == ' ')
+                    q++;
+                return q;
             }
         }
-        p += k;
+        p += k; /* still inside the string: the whole key matched there */
     }
     return NULL;
 }

@@ -1,0 +1,36 @@
+# CMocka tests, registered with CTest. Backend-dependent tests run once per
+# backend (RBFVOL_ISA=scalar|sse|avx2|avx512); a backend the CPU lacks makes the
+# test print "SKIPPED" and report skip rather than pass.
+find_package(cmocka REQUIRED)
+
+add_library(rbf_test_util STATIC test_util.c)
+target_include_directories(rbf_test_util PUBLIC ${CMOCKA_INCLUDE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rbf_test_util PUBLIC rbfvol ${CMOCKA_LIBRARIES} m)
+
+set(RBFVOL_TEST_ISAS scalar sse avx2 avx512)
+
+# rbf_add_test(name PER_BACKEND|ONCE): test_<name>.c -> executable, CTest entries.
+function(rbf_add_test name mode)
+  add_executable(test_${name} test_${name}.c)
+  target_link_libraries(test_${name} PRIVATE rbf_test_util)
+  target_include_directories(test_${name} PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/simd)
+  target_compile_definitions(test_${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  if(mode STREQUAL "PER_BACKEND")
+    foreach(isa ${RBFVOL_TEST_ISAS})
+      add_test(NAME ${name}.${isa} COMMAND test_${name})
+      # cmocka prints "[  SKIPPED ]" for skip(); CTest shows it as skipped.
+      set_tests_properties(${name}.${isa} PROPERTIES ENVIRONMENT "RBFVOL_ISA=${isa}"
+                           SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    endforeach()
+  else()
+    add_test(NAME ${name} COMMAND test_${name})
+  endif()
+endfunction()
+
+rbf_add_test(render PER_BACKEND)
+
+foreach(sub io tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

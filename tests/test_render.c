@@ -1,0 +1,270 @@
+/* The packet renderer against the double-precision direct-method reference
+ * (independent: grid search, double arithmetic, no BVH, no packets), and the
+ * backend under test (RBFVOL_ISA) against the scalar backend. Bounds from the
+ * core issue at alpha_ext = 1: RMSE <= 1e-5, per-pixel max abs <= 2e-3 (a
+ * sample within float rounding of a support boundary may flip). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_util.h"
+
+#define RMSE_BOUND 1e-5
+#define MAX_BOUND 2e-3
+
+typedef struct scene_case {
+    const char *name;
+    size_t n;
+    double extent;
+    double offset[3];
+    float rmin, rmax, vmin, vmax;
+    uint32_t fields;
+    rbf_projection projection;
+    int size;
+    float dt, sigma;
+    float vmax_tf, amax_tf;
+} scene_case;
+
+static rbf_camera camera_for(const scene_case *c)
+{
+    rbf_camera cam = rbf_camera_default();
+    cam.projection = c->projection;
+    for (int a = 0; a < 3; ++a) {
+        cam.look_at[a] = c->offset[a];
+        cam.eye[a] = c->offset[a];
+    }
+    cam.eye[0] += 0.7 * c->extent;
+    cam.eye[1] += 0.9 * c->extent;
+    cam.eye[2] += 3.2 * c->extent;
+    cam.fovy_degrees = 40.0;
+    cam.height = 2.6 * c->extent;
+    return cam;
+}
+
+static void check_case(const scene_case *c)
+{
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud cloud = tu_cloud_random(c->n, 7 + c->n, c->extent, c->offset, c->rmin, c->rmax,
+                                     c->vmin, c->vmax, c->fields);
+    rbf_scene *s = tu_scene(&cloud);
+    rbf_camera cam = camera_for(c);
+    rbf_tfn_point pts[8][4];
+    rbf_tfn tf[8];
+    for (uint32_t m = 0; m < c->fields; ++m) {
+        tf[m] = tu_tfn_ramp(pts[m], c->vmax_tf, c->amax_tf);
+        pts[m][1].rgba[m % 3] = 0.2f; /* fields differ in colour */
+    }
+    rbf_render_params p = rbf_render_params_default();
+    p.width = p.height = c->size;
+    p.dt = c->dt;
+    p.sigma = c->sigma;
+    p.alpha_ext = 1.0f;
+    p.isa = isa;
+    rbf_framebuffer *ref = tu_reference(s, &cam, tf, (int)c->fields, &p);
+    rbf_render_stats stats;
+    rbf_framebuffer *fast = tu_render(s, &cam, tf, (int)c->fields, &p, &stats);
+    p.isa = RBF_ISA_SCALAR;
+    rbf_framebuffer *scalar = tu_render(s, &cam, tf, (int)c->fields, &p, NULL);
+    tu_diff dr = tu_compare(fast, ref), ds = tu_compare(fast, scalar);
+    printf("  %-28s %-6s vs reference: rmse %.2e max %.2e (mean A-ish %.4f); vs scalar: rmse %.2e "
+           "max %.2e; %llu evaluations\n",
+           c->name, rbf_isa_name(isa), dr.rmse, dr.max_abs, dr.mean_b, ds.rmse, ds.max_abs,
+           (unsigned long long)stats.evaluations);
+    assert_true(dr.mean_b > 0.01); /* the image is not empty: the comparison means something */
+    assert_true(stats.evaluations > 0);
+    assert_true(dr.rmse <= RMSE_BOUND);
+    assert_true(dr.max_abs <= MAX_BOUND);
+    assert_true(ds.rmse <= RMSE_BOUND);
+    assert_true(ds.max_abs <= MAX_BOUND);
+    rbf_framebuffer_release(ref);
+    rbf_framebuffer_release(fast);
+    rbf_framebuffer_release(scalar);
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
+static void small_varied_perspective(void **state)
+{
+    (void)state;
+    scene_case c = {"300 varied radii, persp", 300, 1.0, {0, 0, 0}, 0.05f, 0.2f, 0.3f, 1.5f, 1,
+                    RBF_PERSPECTIVE, 48, 0.01f, 2.0f, 3.0f, 6.0f};
+    check_case(&c);
+}
+
+static void medium_orthographic(void **state)
+{
+    (void)state;
+    /* sigma 3: with 10^4 small particles (r ~ 0.04) seen from 3.5 units away, sigma 2's
+     * 13.5% jump at the cut makes the few float-rounding flips at support
+     * boundaries (legitimate, see the file comment) alone exceed RMSE 1e-5. */
+    scene_case c = {"10^4 varied radii, ortho", 10000, 1.0, {0, 0, 0}, 0.02f, 0.06f, 0.5f, 1.0f, 1,
+                    RBF_ORTHOGRAPHIC, 40, 0.01f, 3.0f, 3.0f, 4.0f};
+    check_case(&c);
+}
+
+static void large_constant_radius(void **state)
+{
+    (void)state;
+    scene_case c = {"10^5 constant radius, persp", 100000, 1.0, {0, 0, 0}, 0.012f, 0.012f, 1.0f,
+                    1.0f, 1, RBF_PERSPECTIVE, 40, 0.006f, 2.5f, 4.0f, 3.0f};
+    check_case(&c);
+}
+
+static void negative_values_sigma3(void **state)
+{
+    (void)state;
+    scene_case c = {"2000 signed values, sigma 3", 2000, 1.0, {0, 0, 0}, 0.04f, 0.1f, -1.0f, 2.0f,
+                    1, RBF_PERSPECTIVE, 40, 0.01f, 3.0f, 3.0f, 5.0f};
+    check_case(&c);
+}
+
+static void three_fields(void **state)
+{
+    (void)state;
+    scene_case c = {"3000 in 3 fields", 3000, 1.0, {0, 0, 0}, 0.04f, 0.1f, 0.5f, 1.5f, 3,
+                    RBF_PERSPECTIVE, 40, 0.01f, 2.0f, 2.0f, 5.0f};
+    check_case(&c);
+}
+
+static void far_from_origin(void **state)
+{
+    (void)state;
+    /* unit radii at offsets of 1e6: positions are held relative to the centre */
+    scene_case c = {"500 unit radii at 1e6", 500, 10.0, {1e6, -1e6, 1e6}, 1.0f, 1.0f, 0.5f, 1.0f,
+                    1, RBF_PERSPECTIVE, 40, 0.1f, 2.0f, 2.0f, 0.6f};
+    check_case(&c);
+}
+
+/* The same cloud at the origin and at 2^20 renders the same image (floats
+ * near 2^20 are spaced 1/8 apart, so the cloud is built on that grid and both
+ * copies hold exactly the same relative positions). */
+static void offset_invariance(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud a = tu_cloud_random(400, 3, 8.0, NULL, 1.0f, 1.0f, 1.0f, 1.0f, 1);
+    tu_cloud b = tu_cloud_random(400, 3, 8.0, NULL, 1.0f, 1.0f, 1.0f, 1.0f, 1);
+    for (size_t i = 0; i < 3 * a.n; ++i) {
+        a.xyz[i] = roundf(a.xyz[i] * 8.0f) / 8.0f;
+        b.xyz[i] = a.xyz[i] + 1048576.0f; /* exactly representable */
+    }
+    rbf_scene *sa = tu_scene(&a), *sb = tu_scene(&b);
+    rbf_camera ca = rbf_camera_default(), cb;
+    ca.eye[0] = 3, ca.eye[1] = 4, ca.eye[2] = 30;
+    cb = ca;
+    for (int k = 0; k < 3; ++k)
+        cb.eye[k] += 1048576.0, cb.look_at[k] += 1048576.0;
+    rbf_tfn_point pts[4];
+    rbf_tfn tf = tu_tfn_ramp(pts, 2.0f, 0.8f);
+    rbf_render_params p = rbf_render_params_default();
+    p.width = p.height = 40;
+    p.dt = 0.1f;
+    p.alpha_ext = 1.0f;
+    p.isa = isa;
+    rbf_framebuffer *fa = tu_render(sa, &ca, &tf, 1, &p, NULL), *fb = tu_render(sb, &cb, &tf, 1, &p, NULL);
+    tu_diff d = tu_compare(fa, fb);
+    printf("  origin vs 2^20 offset: rmse %.2e max %.2e mean %.4f\n", d.rmse, d.max_abs, d.mean_a);
+    assert_true(d.mean_a > 0.01);
+    assert_true(d.rmse <= RMSE_BOUND && d.max_abs <= MAX_BOUND);
+    rbf_framebuffer_release(fa);
+    rbf_framebuffer_release(fb);
+    rbf_scene_release(sa);
+    rbf_scene_release(sb);
+    tu_cloud_free(&a);
+    tu_cloud_free(&b);
+}
+
+/* sigma and kappa are render parameters: no rebuild, and the new image is
+ * right (a stale sigma in the node growth would miss contributions). */
+static void sigma_kappa_without_rebuild(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud cloud = tu_cloud_random(1500, 11, 1.0, NULL, 0.03f, 0.09f, 0.5f, 1.0f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+    rbf_scene_info info;
+    TU_EXPECT(rbf_scene_get_info(s, &info), RBF_OK);
+    assert_int_equal(info.builds, 1);
+    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
+    rbf_camera cam = camera_for(&c);
+    rbf_tfn_point pts[4];
+    rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 5.0f);
+    const float sigmas[3] = {2.0f, 3.5f, 1.0f}, kappas[3] = {1.0f, 0.5f, 2.5f};
+    for (int k = 0; k < 3; ++k) {
+        rbf_render_params p = rbf_render_params_default();
+        p.width = p.height = 36;
+        p.dt = 0.01f;
+        p.alpha_ext = 1.0f;
+        p.sigma = sigmas[k];
+        p.kappa = kappas[k];
+        p.isa = isa;
+        rbf_framebuffer *ref = tu_reference(s, &cam, &tf, 1, &p), *fast = tu_render(s, &cam, &tf, 1, &p, NULL);
+        tu_diff d = tu_compare(fast, ref);
+        printf("  sigma %.1f kappa %.1f: rmse %.2e max %.2e\n", sigmas[k], kappas[k], d.rmse, d.max_abs);
+        assert_true(d.mean_b > 0.01);
+        assert_true(d.rmse <= RMSE_BOUND && d.max_abs <= MAX_BOUND);
+        rbf_framebuffer_release(ref);
+        rbf_framebuffer_release(fast);
+    }
+    TU_EXPECT(rbf_scene_get_info(s, &info), RBF_OK);
+    assert_int_equal(info.builds, 1);
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
+static void threads_and_tiles(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud cloud = tu_cloud_random(5000, 5, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.0f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
+    rbf_camera cam = camera_for(&c);
+    rbf_tfn_point pts[4];
+    rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 4.0f);
+    rbf_render_params p = rbf_render_params_default();
+    p.width = 70;
+    p.height = 50;
+    p.dt = 0.01f;
+    p.isa = isa;
+    p.threads = 1;
+    p.tile_size = 16;
+    rbf_framebuffer *one = tu_render(s, &cam, &tf, 1, &p, NULL);
+    const size_t bytes = (size_t)p.width * p.height * 4 * sizeof(float);
+    for (int t = 2; t <= 5; t += 3) {
+        p.threads = t;
+        rbf_framebuffer *many = tu_render(s, &cam, &tf, 1, &p, NULL);
+        assert_memory_equal(rbf_framebuffer_pixels(one), rbf_framebuffer_pixels(many), bytes);
+        rbf_framebuffer_release(many);
+    }
+    const int tiles[3] = {1, 13, 64};
+    for (int k = 0; k < 3; ++k) {
+        p.threads = 2;
+        p.tile_size = tiles[k];
+        rbf_framebuffer *other = tu_render(s, &cam, &tf, 1, &p, NULL);
+        tu_diff d = tu_compare(one, other);
+        printf("  tile %d vs 16: max %.2e\n", tiles[k], d.max_abs);
+        assert_true(d.max_abs <= 1e-6);
+        rbf_framebuffer_release(other);
+    }
+    rbf_framebuffer_release(one);
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(small_varied_perspective),
+        cmocka_unit_test(medium_orthographic),
+        cmocka_unit_test(large_constant_radius),
+        cmocka_unit_test(negative_values_sigma3),
+        cmocka_unit_test(three_fields),
+        cmocka_unit_test(far_from_origin),
+        cmocka_unit_test(offset_invariance),
+        cmocka_unit_test(sigma_kappa_without_rebuild),
+        cmocka_unit_test(threads_and_tiles),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
