@@ -28,6 +28,7 @@ function(rbf_add_test name mode)
 endfunction()
 
 rbf_add_test(render PER_BACKEND)
+rbf_add_test(traversal PER_BACKEND)
 
 foreach(sub io tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)

@@ -1,0 +1,23 @@
+# CMocka tests of the tools (tools/): scene generators, raw particle files,
+# JSON scene files, image output, and the rbfrender command line.
+# Added from tests/CMakeLists.txt with add_subdirectory(tools); needs the
+# rbftools target, i.e. RBFVOL_BUILD_TOOLS=ON.
+if(NOT TARGET rbftools)
+  return()
+endif()
+
+# Debian's cmocka config sets CMOCKA_INCLUDE_DIR and CMOCKA_LIBRARIES only.
+find_package(cmocka REQUIRED)
+
+foreach(name scenes raw_particles scene_file image_io)
+  add_executable(test_tools_${name} test_${name}.c)
+  target_include_directories(test_tools_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
+  target_link_libraries(test_tools_${name} PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
+  add_test(NAME tools_${name} COMMAND test_tools_${name})
+endforeach()
+
+if(TARGET rbfrender)
+  add_test(NAME tools_rbfrender_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfrender.sh $<TARGET_FILE:rbfrender>
+            ${CMAKE_CURRENT_BINARY_DIR}/rbfrender_cli)
+endif()

@@ -1,0 +1,57 @@
+#!/bin/sh
+# rbfrender's command line: --help, exit code 2 for bad options, a tiny render
+# to each format, --save-scene + --scene-file repeat the render bit for bit,
+# --write-raw + --file round trip.
+# usage: test_rbfrender.sh PATH/TO/rbfrender WORKDIR
+set -u
+R="$1"
+D="$2"
+rm -rf "$D" && mkdir -p "$D" || exit 1
+fails=0
+pass() { echo "ok   $1"; }
+fail() { echo "FAIL $1"; fails=$((fails + 1)); }
+expect_rc() { # expected-code name command...
+  want="$1"; name="$2"; shift 2
+  "$@" >"$D/out.txt" 2>&1
+  got=$?
+  if [ "$got" -eq "$want" ]; then pass "$name"; else fail "$name (exit $got, want $want)"; cat "$D/out.txt"; fi
+}
+SMALL="--scene uniform --n 2000 --width 48 --height 32 --threads 2"
+
+expect_rc 0 "help" "$R" --help
+grep -q -- "--scene-file" "$D/out.txt" || fail "help lists --scene-file"
+expect_rc 2 "unknown option" "$R" --bogus
+expect_rc 2 "missing value" "$R" --n
+expect_rc 2 "bad number" "$R" --n 12x
+expect_rc 2 "bad scene" "$R" --scene cube
+expect_rc 2 "bad isa" "$R" --isa neon
+expect_rc 2 "bad vector" "$R" --eye 1,2
+expect_rc 2 "absurd n" "$R" --scene uniform --n 100000000000
+expect_rc 2 "unknown tf" "$R" $SMALL --tf plasma
+echo '{"render": {"dtt": 1}}' >"$D/bad.json"
+expect_rc 2 "bad scene file" "$R" --scene-file "$D/bad.json"
+grep -q "render.dtt" "$D/out.txt" || fail "scene-file error names the key"
+expect_rc 1 "library error (dt < 0)" "$R" $SMALL --dt -1
+grep -qi "dt" "$D/out.txt" || fail "library error message names dt"
+
+for ext in png exr pfm; do
+  expect_rc 0 "render .$ext" "$R" $SMALL -o "$D/a.$ext"
+  [ -s "$D/a.$ext" ] || fail "wrote a.$ext"
+done
+grep -q "evaluations" "$D/out.txt" || fail "prints evaluations"
+
+expect_rc 0 "save scene" "$R" $SMALL --tf hot --frames 2 -o "$D/b.exr" --save-scene "$D/b.json"
+grep -q "median" "$D/out.txt" || fail "prints the median for frames > 1"
+expect_rc 0 "replay scene" "$R" --scene-file "$D/b.json" -o "$D/c.exr"
+if cmp -s "$D/b.exr" "$D/c.exr"; then pass "replay is bit-identical"; else fail "replay is bit-identical"; fi
+
+expect_rc 0 "write raw" "$R" --scene nanosphere --n 3000 --write-raw "$D/p.rbfp"
+[ -s "$D/p.rbfp" ] || fail "wrote p.rbfp"
+expect_rc 0 "render raw file" "$R" --file "$D/p.rbfp" --width 32 --height 32 -o "$D/p.png"
+printf 'XXXX' >"$D/bad.rbfp"
+expect_rc 1 "bad raw file" "$R" --file "$D/bad.rbfp" --width 32 --height 32
+
+echo "$((fails == 0 ? 1 : 0)) passed, $fails failed" >/dev/null
+if [ "$fails" -eq 0 ]; then echo "rbfrender cli: all passed"; exit 0; fi
+echo "rbfrender cli: $fails failed"
+exit 1

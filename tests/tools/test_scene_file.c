@@ -1,0 +1,297 @@
+/* JSON scene files: write-then-read round trips every item exactly; unknown
+ * keys and wrong types are rejected with a message naming the key. */
+#define _POSIX_C_SOURCE 200809L
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <cmocka.h>
+
+#include "scene_file.h"
+#include "test_util.h"
+
+/* A description with every item set to a non-default, awkward value. */
+static void make_full(rbft_desc *d)
+{
+    int f, i;
+    rbft_desc_init(d);
+    d->source = RBFT_SOURCE_GENERATOR;
+    d->generator = RBFT_SCENE_NANOSPHERE;
+    d->n = 123457;
+    d->seed = 18446744073709551557ull; /* > 2^53: written as a string */
+    d->bvh_quality = RBF_BVH_HIGH;
+    d->leaf_size = 17;
+    d->camera.projection = RBF_ORTHOGRAPHIC;
+    d->camera.eye[0] = 0.1;
+    d->camera.eye[1] = -2.0 / 3.0;
+    d->camera.eye[2] = 1e6 + 0.3;
+    d->camera.look_at[0] = 0.5;
+    d->camera.look_at[1] = 0.25;
+    d->camera.look_at[2] = 1.0 / 7.0;
+    d->camera.up[0] = 0.0;
+    d->camera.up[1] = 0.0;
+    d->camera.up[2] = 1.0;
+    d->camera.fovy_degrees = 33.3;
+    d->camera.height = 2.0 / 3.0;
+    d->tfns.count = 2;
+    for (f = 0; f < 2; ++f) {
+        d->tfns.num_points[f] = 3 + f;
+        for (i = 0; i < 3 + f; ++i) {
+            d->tfns.points[f][i].x = 0.1f * (float)i + 1.0f / 3.0f;
+            d->tfns.points[f][i].rgba[0] = 1.0f / (float)(i + 3);
+            d->tfns.points[f][i].rgba[1] = 0.7f;
+            d->tfns.points[f][i].rgba[2] = (float)f;
+            d->tfns.points[f][i].rgba[3] = 12.345678f * (float)i;
+        }
+    }
+    d->params.width = 321;
+    d->params.height = 123;
+    d->params.dt = 0.0123456789f;
+    d->params.sigma = 3.1f;
+    d->params.kappa = 0.7f;
+    d->params.opacity_scale = 1.7f;
+    d->params.alpha_ext = 0.95f;
+    d->params.buffer_len = 64;
+    d->params.tile_size = 16;
+    d->params.threads = 3;
+    d->params.isa = RBF_ISA_SSE;
+    d->params.exp_mode = RBF_EXP_FAST;
+    d->params.background[0] = 0.1f;
+    d->params.background[1] = 0.2f;
+    d->params.background[2] = 1.0f / 3.0f;
+    d->params.background[3] = 1.0f;
+    d->reference = 1;
+    strcpy(d->output, "out dir/ü.exr");
+    d->set = RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE;
+}
+
+/* Field by field: rbf_camera has padding after `projection`. */
+static void check_camera(const rbf_camera *a, const rbf_camera *b)
+{
+    int i;
+    assert_int_equal(a->projection, b->projection);
+    for (i = 0; i < 3; ++i) {
+        assert_true(a->eye[i] == b->eye[i]);
+        assert_true(a->look_at[i] == b->look_at[i]);
+        assert_true(a->up[i] == b->up[i]);
+    }
+    assert_true(a->fovy_degrees == b->fovy_degrees);
+    assert_true(a->height == b->height);
+}
+
+static void check_same(const rbft_desc *a, const rbft_desc *b)
+{
+    int f, i, c;
+    assert_int_equal(a->source, b->source);
+    if (a->source == RBFT_SOURCE_GENERATOR) {
+        assert_int_equal(a->generator, b->generator);
+        assert_true(a->n == b->n);
+        assert_true(a->seed == b->seed);
+    } else {
+        assert_string_equal(a->file, b->file);
+        assert_string_equal(a->format, b->format);
+    }
+    assert_int_equal(a->bvh_quality, b->bvh_quality);
+    assert_int_equal(a->leaf_size, b->leaf_size);
+    check_camera(&a->camera, &b->camera);
+    assert_int_equal(a->tfns.count, b->tfns.count);
+    for (f = 0; f < a->tfns.count; ++f) {
+        assert_int_equal(a->tfns.num_points[f], b->tfns.num_points[f]);
+        for (i = 0; i < a->tfns.num_points[f]; ++i) {
+            assert_true(a->tfns.points[f][i].x == b->tfns.points[f][i].x);
+            for (c = 0; c < 4; ++c)
+                assert_true(a->tfns.points[f][i].rgba[c] == b->tfns.points[f][i].rgba[c]);
+        }
+    }
+    assert_memory_equal(&a->params, &b->params, sizeof a->params);
+    assert_int_equal(a->reference, b->reference);
+    assert_string_equal(a->output, b->output);
+}
+
+static void test_round_trip_text(void **state)
+{
+    rbft_desc a, b;
+    char *json = NULL;
+    rbft_error err;
+    (void)state;
+    make_full(&a);
+    assert_int_equal(rbft_desc_to_json(&a, &json, &err), RBFT_OK);
+    rbft_desc_init(&b);
+    if (rbft_desc_parse(json, &b, &err) != RBFT_OK)
+        fail_msg("parse: %s\n%s", err.message, json);
+    free(json);
+    check_same(&a, &b);
+    /* Every item was written, so every set bit is on after reading. */
+    assert_true(b.set == ((RBFT_SET_OUTPUT << 1) - 1u));
+}
+
+static void test_round_trip_file_source(void **state)
+{
+    char dir[512], path[600];
+    rbft_desc a, b;
+    rbft_error err;
+    (void)state;
+    assert_true(make_temp_dir(dir, sizeof dir));
+    join_path(path, sizeof path, dir, "scene.json");
+    make_full(&a);
+    a.source = RBFT_SOURCE_FILE;
+    strcpy(a.file, "/data/atoms \"quoted\".rbfp");
+    strcpy(a.format, "raw");
+    a.set = 0; /* bvh options not written */
+    a.params.isa = RBF_ISA_AUTO;
+    assert_int_equal(rbft_desc_write(path, &a, &err), RBFT_OK);
+    rbft_desc_init(&b);
+    assert_int_equal(rbft_desc_read(path, &b, &err), RBFT_OK);
+    assert_false(b.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE));
+    b.bvh_quality = a.bvh_quality;
+    b.leaf_size = a.leaf_size;
+    check_same(&a, &b);
+    remove(path);
+    rmdir(dir);
+}
+
+static void test_partial_file_sets_only_its_keys(void **state)
+{
+    rbft_desc d, before;
+    rbft_error err;
+    (void)state;
+    rbft_desc_init(&d);
+    before = d;
+    assert_int_equal(rbft_desc_parse("{\"render\": {\"dt\": 0.5}, \"camera\": {\"fovy\": 20}}",
+                                     &d, &err),
+                     RBFT_OK);
+    assert_true(d.set == (RBFT_SET_DT | RBFT_SET_FOVY));
+    assert_true(d.params.dt == 0.5f);
+    assert_true(d.camera.fovy_degrees == 20.0);
+    d.params.dt = before.params.dt;
+    d.camera.fovy_degrees = before.camera.fovy_degrees;
+    d.set = 0;
+    assert_memory_equal(&d.params, &before.params, sizeof d.params);
+    check_camera(&d.camera, &before.camera);
+    assert_int_equal(rbft_desc_parse("{}", &d, &err), RBFT_OK);
+}
+
+static void test_merge_layers(void **state)
+{
+    rbft_desc base, file, cli;
+    rbft_error err;
+    (void)state;
+    rbft_desc_init(&base);
+    base.params.dt = 1.0f;
+    base.params.sigma = 5.0f;
+    rbft_desc_init(&file);
+    assert_int_equal(rbft_desc_parse("{\"render\": {\"dt\": 0.25, \"sigma\": 3}}", &file, &err),
+                     RBFT_OK);
+    rbft_desc_init(&cli);
+    cli.params.sigma = 4.0f;
+    cli.set = RBFT_SET_SIGMA;
+    rbft_desc_merge(&base, &file);
+    rbft_desc_merge(&base, &cli);
+    assert_true(base.params.dt == 0.25f);  /* file over base */
+    assert_true(base.params.sigma == 4.0f); /* command line over file */
+    assert_true(base.set == (RBFT_SET_DT | RBFT_SET_SIGMA));
+}
+
+typedef struct bad_case {
+    const char *json, *needle;
+} bad_case;
+
+static void test_rejects_bad_keys_and_types(void **state)
+{
+    static const bad_case cases[] = {
+        {"{\"bogus\": 1}", "unknown key 'bogus'"},
+        {"{\"camera\": {\"fov\": 40}}", "unknown key 'camera.fov'"},
+        {"{\"render\": {\"dtt\": 0.1}}", "unknown key 'render.dtt'"},
+        {"{\"scene\": {\"generator\": \"uniform\", \"size\": 3}}", "unknown key 'scene.size'"},
+        {"{\"transfer_functions\": [{\"points\": [{\"x\": 0, \"rgba\": [0,0,0,0], \"y\": 1},"
+         "{\"x\": 1, \"rgba\": [1,1,1,1]}]}]}",
+         "unknown key 'transfer_functions[0].points[0].y'"},
+        {"{\"transfer_functions\": [{\"pts\": []}]}", "unknown key 'transfer_functions[0].pts'"},
+        {"{\"render\": {\"dt\": \"0.1\"}}", "'render.dt' must be a number"},
+        {"{\"render\": {\"width\": 10.5}}", "'render.width' must be an integer"},
+        {"{\"render\": {\"width\": 0}}", "'render.width' must be an integer"},
+        {"{\"render\": {\"threads\": -1}}", "'render.threads'"},
+        {"{\"render\": {\"reference\": 1}}", "'render.reference' must be true or false"},
+        {"{\"render\": {\"isa\": \"neon\"}}", "'render.isa'"},
+        {"{\"render\": {\"exp\": 3}}", "'render.exp' must be a string"},
+        {"{\"render\": {\"background\": [0, 0, 0]}}", "'render.background' must be an array of 4"},
+        {"{\"render\": []}", "'render' must be an object"},
+        {"{\"camera\": {\"eye\": [0, 0]}}", "'camera.eye' must be an array of 3"},
+        {"{\"camera\": {\"eye\": [0, \"a\", 0]}}", "'camera.eye'"},
+        {"{\"camera\": {\"projection\": \"fisheye\"}}", "'camera.projection'"},
+        {"{\"scene\": {\"generator\": \"cube\"}}", "'scene.generator'"},
+        {"{\"scene\": {\"n\": 1.5}}", "'scene.n' must be an integer"},
+        {"{\"scene\": {\"n\": 0}}", "'scene.n' must be an integer"},
+        {"{\"scene\": {\"seed\": \"12x\"}}", "'scene.seed'"},
+        {"{\"scene\": {\"generator\": \"uniform\", \"file\": \"a.rbfp\"}}", "exclusive"},
+        {"{\"scene\": {\"leaf_size\": true}}", "'scene.leaf_size' must be a number"},
+        {"{\"transfer_functions\": {}}", "'transfer_functions' must be an array"},
+        {"{\"transfer_functions\": [{\"points\": [{\"x\": 0, \"rgba\": [0,0,0,0]}]}]}",
+         "'transfer_functions[0].points' must be an array of 2"},
+        {"{\"transfer_functions\": [{\"points\": [{\"rgba\": [0,0,0,0]}, {\"x\": 1, "
+         "\"rgba\": [1,1,1,1]}]}]}",
+         "'transfer_functions[0].points[0].x' is missing"},
+        {"{\"transfer_functions\": [{\"points\": [{\"x\": 0, \"rgba\": [0,0,0]}, {\"x\": 1, "
+         "\"rgba\": [1,1,1,1]}]}]}",
+         "'transfer_functions[0].points[0].rgba' must be an array of 4"},
+        {"{\"output\": 5}", "'output' must be a string"},
+        {"{\"version\": 2}", "'version' must be 1"},
+        {"[1, 2]", "top level must be an object"},
+        {"{\"render\": {\"dt\": 0.1,}}", "invalid JSON"},
+        {"{\n\n\"render\": }", "line 3"},
+    };
+    size_t i;
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        rbft_desc d;
+        rbft_error err;
+        rbft_status st;
+        rbft_desc_init(&d);
+        err.message[0] = '\0';
+        st = rbft_desc_parse(cases[i].json, &d, &err);
+        if (st != RBFT_ERR_FORMAT || !strstr(err.message, cases[i].needle))
+            fail_msg("case %zu %s: status %d, message '%s', expected '%s'", i, cases[i].json,
+                     (int)st, err.message, cases[i].needle);
+    }
+}
+
+static void test_read_errors_name_the_file(void **state)
+{
+    char dir[512], path[600];
+    rbft_desc d;
+    rbft_error err;
+    FILE *fp;
+    (void)state;
+    assert_true(make_temp_dir(dir, sizeof dir));
+    join_path(path, sizeof path, dir, "bad.json");
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs("{\"render\": {\"sigmaa\": 2}}", fp);
+    fclose(fp);
+    rbft_desc_init(&d);
+    assert_int_equal(rbft_desc_read(path, &d, &err), RBFT_ERR_FORMAT);
+    assert_non_null(strstr(err.message, "bad.json"));
+    assert_non_null(strstr(err.message, "render.sigmaa"));
+    remove(path);
+    join_path(path, sizeof path, dir, "missing.json");
+    assert_int_equal(rbft_desc_read(path, &d, &err), RBFT_ERR_IO);
+    rmdir(dir);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_round_trip_text),
+        cmocka_unit_test(test_round_trip_file_source),
+        cmocka_unit_test(test_partial_file_sets_only_its_keys),
+        cmocka_unit_test(test_merge_layers),
+        cmocka_unit_test(test_rejects_bad_keys_and_types),
+        cmocka_unit_test(test_read_errors_name_the_file),
+    };
+    return cmocka_run_group_tests_name("tools_scene_file", tests, NULL, NULL);
+}
