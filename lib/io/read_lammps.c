@@ -34,6 +34,7 @@ static rbf_status parse_columns(char *header, const rbf_read_options *opt, lmp_c
     io_tokens t;
     const char *vname = NULL;
     int s, k;
+    memset(c, 0, sizeof *c);
     io_tokenize(header, &t); /* "ITEM:" "ATOMS" col... */
     if (t.count > 256)
         return io_fail(err, RBF_IO_ERR_FORMAT, line, "more than 254 atom columns");
