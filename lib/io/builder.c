@@ -61,6 +61,11 @@ rbf_status io_builder_reserve(io_builder *b, size_t n)
     return n <= b->cap ? RBF_OK : resize(b, n ? n : 1);
 }
 
+size_t io_plausible_count(const io_source *src, unsigned long long count)
+{
+    return (size_t)(src->size_known || count < 65536 ? count : 65536);
+}
+
 rbf_status io_element_radius(io_builder *b, int z, const char *symbol, unsigned long long line,
                              float *r)
 {

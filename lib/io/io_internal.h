@@ -102,6 +102,9 @@ void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *e
 /* Grows capacity to at least n (exact when n is a known count). */
 rbf_status io_builder_reserve(io_builder *b, size_t n);
 rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long line);
+/* A header count to reserve: exact when the file size vouched for it, else (pipes)
+ * at most 64Ki, growing as rows arrive, so a lying header cannot reserve gigabytes. */
+size_t io_plausible_count(const io_source *src, unsigned long long count);
 /* Validates a per-particle radius (already in final units) / value / position. */
 rbf_status io_check_particle(io_builder *b, size_t i, unsigned long long record);
 /* Shrinks, maps keys to field ids, names the fields, moves everything into out. */

@@ -258,7 +258,7 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
                 break;
             }
             if ((st = start_frame(&b, opt, &c, head)) != RBF_OK ||
-                (st = io_builder_reserve(&b, (size_t)natoms)) != RBF_OK)
+                (st = io_builder_reserve(&b, io_plausible_count(src, natoms))) != RBF_OK)
                 break;
             for (i = 0; i < natoms && st == RBF_OK; i++) {
                 if ((r = io_lines_next(&lr, err, &st)) <= 0) {
