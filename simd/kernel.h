@@ -188,14 +188,37 @@ RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4
         rgba[ch] = vf_fma(from, vf_gather(t->slope[ch], seg), vf_gather(t->c[ch], seg));
 }
 
-/* Integrates the window front to back; returns the lanes still alive. */
+/* alpha = 1 - exp(-x), x = tau dt >= 0, accurate relative to alpha also for
+ * small x (thin media over many samples), where 1 - exp(-x) would cancel and
+ * exp's rounding near 1 would bias the product of thousands of factors:
+ * Taylor series (to x^7, error < 4e-9 relative) below x = 1/4. */
+RBF_INLINE vfloat RBF_FN(opacity)(vfloat x, vfloat neg_log2e)
+{
+    vfloat p = vf_set1(1.0f / 5040.0f);
+    p = vf_fma(p, x, vf_set1(-1.0f / 720.0f));
+    p = vf_fma(p, x, vf_set1(1.0f / 120.0f));
+    p = vf_fma(p, x, vf_set1(-1.0f / 24.0f));
+    p = vf_fma(p, x, vf_set1(1.0f / 6.0f));
+    p = vf_fma(p, x, vf_set1(-0.5f));
+    p = vf_fma(p, x, vf_set1(1.0f));
+    const vfloat series = vf_mul(p, x);
+    const vfloat direct = vf_sub(vf_set1(1.0f), vf_exp2_accurate_or_zero(vf_mul(x, neg_log2e)));
+    return vf_select(vf_lt(x, vf_set1(0.25f)), series, direct);
+}
+
+/* Integrates the window front to back; returns the lanes still alive.
+ * Blending keeps the transmittance T = 1 - A and multiplies it by each
+ * sample's exp(-tau dt): the same sums as DESIGN.md's C += (1 - A) alpha c,
+ * A += (1 - A) alpha, but T stays accurate relative to itself as the ray
+ * turns opaque, where 1 - A would cancel. */
 RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk, int kw,
-                                   const float *buf, vmask alive, vfloat C[3], vfloat *A,
+                                   const float *buf, vmask alive, vfloat C[3], vfloat *T,
                                    rbf_counters *cnt, const int multi_field)
 {
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi);
-    const vfloat neg_dt_log2e = vf_set1(-f->dt * RBF_LOG2E), one = vf_set1(1.0f);
-    const vfloat alpha_ext = vf_set1(f->alpha_ext);
+    const vfloat dt = vf_set1(f->dt), neg_log2e = vf_set1(-RBF_LOG2E), one = vf_set1(1.0f);
+    /* A >= alpha_ext  <=>  T <= 1 - alpha_ext (alpha_ext = 1: never, T > 0) */
+    const vfloat t_ext = vf_set1(1.0f - f->alpha_ext);
     const size_t field_stride = (size_t)f->K * L;
     for (int row = 0; row < f->K; ++row) {
         const vfloat kf = vf_set1((float)(kw + row));
@@ -222,13 +245,13 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
             for (int ch = 0; ch < 3; ++ch)
                 c[ch] = vf_mul(c[ch], inv);
         }
-        const vfloat alpha = vf_sub(one, vf_exp2_accurate_or_zero(vf_mul(tau, neg_dt_log2e)));
-        const vfloat weight = vf_mul(vf_sub(one, *A), alpha);
+        const vfloat weight = vf_mul(*T, RBF_FN(opacity)(vf_mul(tau, dt), neg_log2e)); /* (1 - A) alpha */
+        const vfloat T_next = vf_sub(*T, weight);
         for (int ch = 0; ch < 3; ++ch)
             C[ch] = vf_mask_fma(act, weight, c[ch], C[ch]);
-        *A = vf_mask_add(act, *A, weight);
+        *T = vf_select(act, T_next, *T);
         cnt->samples += (uint64_t)vm_count(act);
-        alive = vm_andnot(alive, vm_and(act, vf_ge(*A, alpha_ext)));
+        alive = vm_andnot(alive, vm_and(act, vf_le(*T, t_ext)));
         if (!vm_any(alive))
             break;
     }
@@ -253,7 +276,7 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
     }
     const vfloat klo = vf_load(pk.klo), khi = vf_load(pk.khi);
     vmask alive = vf_lt(klo, khi);
-    vfloat C[3] = {vf_set1(0.0f), vf_set1(0.0f), vf_set1(0.0f)}, A = vf_set1(0.0f);
+    vfloat C[3] = {vf_set1(0.0f), vf_set1(0.0f), vf_set1(0.0f)}, T = vf_set1(1.0f);
     if (vm_any(alive)) {
         const int kstart = (int)vf_hmin(vf_select(alive, klo, vf_set1(RBF_BIG)));
         const int kend = (int)vf_hmax(vf_select(alive, khi, vf_set1(-RBF_BIG)));
@@ -285,14 +308,14 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
                     vf_select(in_pass, vf_sub(phi, plo), vf_set1(0.0f)));
                 continue;
             }
-            alive = RBF_FN(integrate)(f, &pk, kw, buf, alive, C, &A, cnt, multi_field);
+            alive = RBF_FN(integrate)(f, &pk, kw, buf, alive, C, &T, cnt, multi_field);
             if (!vm_any(alive))
                 break;
         }
     }
     for (int ch = 0; ch < 3; ++ch)
         vf_store(pk.out[ch], C[ch]);
-    vf_store(pk.out[3], A);
+    vf_store(pk.out[3], vf_sub(vf_set1(1.0f), T));
     for (int l = 0; l < L; ++l) {
         const int i = px + l % RBF_PACKET_W, j = py + l / RBF_PACKET_W;
         if (i >= x1 || j >= y1)

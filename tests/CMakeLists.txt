@@ -29,6 +29,8 @@ endfunction()
 
 rbf_add_test(render PER_BACKEND)
 rbf_add_test(traversal PER_BACKEND)
+rbf_add_test(blending PER_BACKEND)
+rbf_add_test(kernel PER_BACKEND)
 
 foreach(sub io tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
