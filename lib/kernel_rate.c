@@ -29,7 +29,7 @@ static void *run(void *arg)
 {
     rate_job *j = arg;
     const unsigned saved = _mm_getcsr();
-    _mm_setcsr(saved | 0x8040u);
+    _mm_setcsr(RBF_WORKER_MXCSR);
     enum { ROWS = 32 };
     float *block = NULL;
     if (posix_memalign((void **)&block, 64, (size_t)ROWS * j->backend->lanes * sizeof(float)) == 0) {

@@ -40,16 +40,12 @@ typedef struct worker {
     pthread_t thread;
 } worker;
 
-/* Flush-to-zero and denormals-are-zero: exp underflow and tiny weights would
- * otherwise hit the ~100-cycle denormal path. */
-#define MXCSR_FTZ_DAZ 0x8040u
-
 static void *work(void *arg)
 {
     worker *w = arg;
     job *jb = w->job;
     const unsigned saved = _mm_getcsr();
-    _mm_setcsr(saved | MXCSR_FTZ_DAZ);
+    _mm_setcsr(RBF_WORKER_MXCSR);
     float *scratch = NULL;
     if (posix_memalign((void **)&scratch, 64, jb->scratch_floats * sizeof(float))) {
         w->failed = 1;

@@ -4,6 +4,12 @@
 #include "../simd/kernel_api.h"
 #include "rbfvol.h"
 
+/* MXCSR of render threads: round to nearest (whatever the caller set, so
+ * results do not depend on it), all exceptions masked, flush-to-zero and
+ * denormals-are-zero (exp underflow and tiny weights would otherwise take the
+ * ~100-cycle denormal path). The caller's MXCSR is restored afterwards. */
+#define RBF_WORKER_MXCSR 0x9FC0u
+
 /* rbf_render with an observer of every packet's traversal (single thread). */
 rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
                              int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
