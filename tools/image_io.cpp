@@ -6,6 +6,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -37,6 +40,30 @@ Format format_of(const std::string &path)
 float srgb_encode(float v)
 {
     return v <= 0.0031308f ? 12.92f * v : 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+
+// PFM: "PF\n<w> <h>\n-1\n" (negative scale = little-endian), then float RGB
+// rows from the bottom of the image to the top.
+rbft_status write_pfm(const char *path, int w, int h, const std::vector<float> &rgb,
+                      rbft_error *err)
+{
+    const uint32_t one = 1;
+    unsigned char first;
+    std::memcpy(&first, &one, 1);
+    const bool little = first == 1;
+    FILE *f = std::fopen(path, "wb");
+    if (!f)
+        return rbft_fail(err, RBFT_ERR_IO, "image '%s': cannot create: %s", path,
+                         std::strerror(errno));
+    bool ok = std::fprintf(f, "PF\n%d %d\n%s\n", w, h, little ? "-1.0" : "1.0") > 0;
+    for (int y = h - 1; ok && y >= 0; --y)
+        ok = std::fwrite(rgb.data() + (size_t)y * (size_t)w * 3, sizeof(float), (size_t)w * 3,
+                         f) == (size_t)w * 3;
+    if (std::fclose(f) != 0)
+        ok = false;
+    if (!ok)
+        return rbft_fail(err, RBFT_ERR_IO, "image '%s': write failed", path);
+    return RBFT_OK;
 }
 
 rbft_status write_image(const char *path, int w, int h, const float *rgba, const float *bg,
@@ -82,6 +109,9 @@ rbft_status write_image(const char *path, int w, int h, const float *rgba, const
                 fbuf[(size_t)nch * i + (size_t)c] = out[c];
         }
     }
+
+    if (fmt == Format::pfm) // OIIO 2.4 reads PFM but cannot write it
+        return write_pfm(path, w, h, fbuf, err);
 
     std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path);
     if (!out)

@@ -40,10 +40,11 @@ for ext in png exr pfm; do
 done
 grep -q "evaluations" "$D/out.txt" || fail "prints evaluations"
 
-expect_rc 0 "save scene" "$R" $SMALL --tf hot --frames 2 -o "$D/b.exr" --save-scene "$D/b.json"
+# PFM holds only the pixels (EXR and PNG writers add a capture date).
+expect_rc 0 "save scene" "$R" $SMALL --tf hot --frames 2 -o "$D/b.pfm" --save-scene "$D/b.json"
 grep -q "median" "$D/out.txt" || fail "prints the median for frames > 1"
-expect_rc 0 "replay scene" "$R" --scene-file "$D/b.json" -o "$D/c.exr"
-if cmp -s "$D/b.exr" "$D/c.exr"; then pass "replay is bit-identical"; else fail "replay is bit-identical"; fi
+expect_rc 0 "replay scene" "$R" --scene-file "$D/b.json" -o "$D/c.pfm"
+if cmp -s "$D/b.pfm" "$D/c.pfm"; then pass "replay is bit-identical"; else fail "replay is bit-identical"; fi
 
 expect_rc 0 "write raw" "$R" --scene nanosphere --n 3000 --write-raw "$D/p.rbfp"
 [ -s "$D/p.rbfp" ] || fail "wrote p.rbfp"

@@ -126,8 +126,9 @@ static void test_round_trip_text(void **state)
         fail_msg("parse: %s\n%s", err.message, json);
     free(json);
     check_same(&a, &b);
-    /* Every item was written, so every set bit is on after reading. */
-    assert_true(b.set == ((RBFT_SET_OUTPUT << 1) - 1u));
+    /* Every item was written, so every set bit is on after reading (a
+     * generator source has no file format). */
+    assert_true(b.set == (((RBFT_SET_OUTPUT << 1) - 1u) & ~(uint32_t)RBFT_SET_FORMAT));
 }
 
 static void test_round_trip_file_source(void **state)
