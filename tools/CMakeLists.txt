@@ -31,6 +31,10 @@ target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 if(RBFTOOLS_HAVE_IO)
   target_link_libraries(rbfrender PRIVATE rbfvol_io)
   target_compile_definitions(rbfrender PRIVATE RBFVOL_HAVE_IO=1)
+  # rbfload and friends (owned by the io engineer).
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-io.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-io.cmake)
+  endif()
 endif()
 
 # ---- rbfbench (owned by another engineer: edit this block freely) ----------

@@ -21,3 +21,9 @@ if(TARGET rbfrender)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfrender.sh $<TARGET_FILE:rbfrender>
             ${CMAKE_CURRENT_BINARY_DIR}/rbfrender_cli)
 endif()
+
+# rbfbench's command-line smoke test (the script is owned by the rbfbench engineer).
+if(TARGET rbfbench AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfbench_cli.sh)
+  add_test(NAME tools_rbfbench_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfbench_cli.sh $<TARGET_FILE:rbfbench>)
+endif()
