@@ -40,7 +40,7 @@ for ext in png exr pfm; do
 done
 grep -q "evaluations" "$D/out.txt" || fail "prints evaluations"
 
-# PFM holds only the pixels (EXR and PNG writers add a capture date).
+# PFM holds only the pixels (EXR files carry a capture date).
 expect_rc 0 "save scene" "$R" $SMALL --tf hot --frames 2 -o "$D/b.pfm" --save-scene "$D/b.json"
 grep -q "median" "$D/out.txt" || fail "prints the median for frames > 1"
 expect_rc 0 "replay scene" "$R" --scene-file "$D/b.json" -o "$D/c.pfm"
