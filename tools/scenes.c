@@ -547,8 +547,9 @@ rbft_status rbft_scene_preset(rbft_scene_kind kind, const rbft_particles *p,
         set_point(&t[6], 1.00f, 1.00f, 0.20f, 0.45f, 40.0f);
         return RBFT_OK;
     case RBFT_SCENE_NANOSPHERE: {
-        /* Per-species fields peak at 1 on each atom; opacity scales with 1/h so
-         * one atom has an optical depth of about 1 at any N. */
+        /* Per-species fields peak at 1 on each atom. Only the atom cores
+         * (field > 0.5) are coloured, so atoms show as distinct dots; opacity
+         * scales with 1/h so an atom's optical depth is the same at any N. */
         float h = p->radius / 0.30f, amax;
         if (p->radii) { /* species alternate: the smallest radius is 0.30 h */
             size_t i;
@@ -558,25 +559,25 @@ rbft_status rbft_scene_preset(rbft_scene_kind kind, const rbft_particles *p,
                     rmin = p->radii[i];
             h = rmin / 0.30f;
         }
-        amax = 2.5f / h;
-        out->camera = frame_box(lo, hi, 1.0);
+        amax = 3.0f / h;
+        out->camera = frame_box(lo, hi, 0.72); /* frames the sphere, not its box */
         out->dt = 0.3f * h;
-        out->tf_x0 = 0.15f;
+        out->tf_x0 = 0.5f;
         out->tf_x1 = 1.0f;
         out->tf_amax = amax;
         out->tfns.count = 2;
         out->tfns.num_points[0] = 4;
         t = out->tfns.points[0]; /* cation: warm */
-        set_point(&t[0], 0.15f, 0.9f, 0.3f, 0.05f, 0.0f);
-        set_point(&t[1], 0.40f, 1.0f, 0.45f, 0.10f, 0.25f * amax);
-        set_point(&t[2], 0.75f, 1.0f, 0.75f, 0.25f, 0.7f * amax);
-        set_point(&t[3], 1.00f, 1.0f, 0.95f, 0.70f, amax);
+        set_point(&t[0], 0.50f, 1.0f, 0.35f, 0.05f, 0.0f);
+        set_point(&t[1], 0.60f, 1.0f, 0.45f, 0.08f, 0.3f * amax);
+        set_point(&t[2], 0.85f, 1.0f, 0.70f, 0.20f, 0.8f * amax);
+        set_point(&t[3], 1.00f, 1.0f, 0.90f, 0.60f, amax);
         out->tfns.num_points[1] = 4;
-        t = out->tfns.points[1]; /* anion: cool */
-        set_point(&t[0], 0.15f, 0.05f, 0.3f, 0.8f, 0.0f);
-        set_point(&t[1], 0.40f, 0.10f, 0.55f, 1.0f, 0.25f * amax);
-        set_point(&t[2], 0.75f, 0.30f, 0.85f, 1.0f, 0.7f * amax);
-        set_point(&t[3], 1.00f, 0.75f, 1.0f, 1.0f, amax);
+        t = out->tfns.points[1]; /* anion: cool, larger, so a little less opaque */
+        set_point(&t[0], 0.50f, 0.05f, 0.35f, 0.90f, 0.0f);
+        set_point(&t[1], 0.60f, 0.10f, 0.45f, 1.00f, 0.2f * amax);
+        set_point(&t[2], 0.85f, 0.25f, 0.70f, 1.00f, 0.5f * amax);
+        set_point(&t[3], 1.00f, 0.60f, 0.90f, 1.00f, 0.7f * amax);
         return RBFT_OK;
     }
     default: break;
