@@ -153,7 +153,9 @@ rbf_status rbf_bvh_build(const float *x, const float *y, const float *z, const f
     args.buildQuality = q[quality];
     args.maxBranchingFactor = 2;
     args.maxDepth = 48;
-    args.minLeafSize = 1;
+    /* SAH with unit costs splits down to single particles; a leaf of up to
+     * max_leaf_size is cheap for the SIMD particle filter, so stop there. */
+    args.minLeafSize = (unsigned)max_leaf_size;
     args.maxLeafSize = (unsigned)max_leaf_size;
     args.bvh = bvh;
     args.primitives = prims;

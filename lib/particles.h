@@ -7,6 +7,9 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Arrays are padded by this many zero elements past n (one widest vector). */
+#define RBF_PARTICLE_PAD 16
+
 typedef struct rbf_particles {
     size_t n;
     float *x, *y, *z;     /* relative to center */

@@ -235,10 +235,12 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-/* Gathers src[order[i]] into a new array (leaf order). */
+/* Gathers src[order[i]] into a new array (leaf order), zero-padded by
+ * RBF_PARTICLE_PAD elements so the kernels may load whole vectors at a leaf's
+ * end. */
 static void *permute(const void *src, const uint32_t *order, size_t n, size_t elem)
 {
-    char *dst = alloc_array(n, elem);
+    char *dst = n > SIZE_MAX / elem - RBF_PARTICLE_PAD ? NULL : calloc(n + RBF_PARTICLE_PAD, elem);
     if (!dst)
         return NULL;
     for (size_t i = 0; i < n; ++i)

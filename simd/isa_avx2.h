@@ -19,6 +19,9 @@ typedef __m256 vmask;
 static inline vfloat vf_set1(float s) { return _mm256_set1_ps(s); }
 static inline vfloat vf_load(const float *p) { return _mm256_load_ps(p); }
 static inline void vf_store(float *p, vfloat a) { _mm256_store_ps(p, a); }
+static inline vfloat vf_loadu(const float *p) { return _mm256_loadu_ps(p); }
+static inline vfloat vf_lane_index(void) { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
+static inline unsigned vm_bits(vmask m) { return (unsigned)_mm256_movemask_ps(m); }
 static inline vfloat vf_add(vfloat a, vfloat b) { return _mm256_add_ps(a, b); }
 static inline vfloat vf_sub(vfloat a, vfloat b) { return _mm256_sub_ps(a, b); }
 static inline vfloat vf_mul(vfloat a, vfloat b) { return _mm256_mul_ps(a, b); }

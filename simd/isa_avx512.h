@@ -20,6 +20,12 @@ typedef __mmask16 vmask;
 static inline vfloat vf_set1(float s) { return _mm512_set1_ps(s); }
 static inline vfloat vf_load(const float *p) { return _mm512_load_ps(p); }
 static inline void vf_store(float *p, vfloat a) { _mm512_store_ps(p, a); }
+static inline vfloat vf_loadu(const float *p) { return _mm512_loadu_ps(p); }
+static inline vfloat vf_lane_index(void)
+{
+    return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+}
+static inline unsigned vm_bits(vmask m) { return (unsigned)m; }
 static inline vfloat vf_add(vfloat a, vfloat b) { return _mm512_add_ps(a, b); }
 static inline vfloat vf_sub(vfloat a, vfloat b) { return _mm512_sub_ps(a, b); }
 static inline vfloat vf_mul(vfloat a, vfloat b) { return _mm512_mul_ps(a, b); }

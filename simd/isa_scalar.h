@@ -19,6 +19,9 @@ typedef int vmask;
 static inline vfloat vf_set1(float s) { return s; }
 static inline vfloat vf_load(const float *p) { return *p; }
 static inline void vf_store(float *p, vfloat a) { *p = a; }
+static inline vfloat vf_loadu(const float *p) { return *p; }
+static inline vfloat vf_lane_index(void) { return 0.0f; }
+static inline unsigned vm_bits(vmask m) { return m ? 1u : 0u; }
 static inline vfloat vf_add(vfloat a, vfloat b) { return a + b; }
 static inline vfloat vf_sub(vfloat a, vfloat b) { return a - b; }
 static inline vfloat vf_mul(vfloat a, vfloat b) { return a * b; }

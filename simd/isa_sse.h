@@ -20,6 +20,9 @@ typedef __m128 vmask;
 static inline vfloat vf_set1(float s) { return _mm_set1_ps(s); }
 static inline vfloat vf_load(const float *p) { return _mm_load_ps(p); }
 static inline void vf_store(float *p, vfloat a) { _mm_store_ps(p, a); }
+static inline vfloat vf_loadu(const float *p) { return _mm_loadu_ps(p); }
+static inline vfloat vf_lane_index(void) { return _mm_setr_ps(0, 1, 2, 3); }
+static inline unsigned vm_bits(vmask m) { return (unsigned)_mm_movemask_ps(m); }
 static inline vfloat vf_add(vfloat a, vfloat b) { return _mm_add_ps(a, b); }
 static inline vfloat vf_sub(vfloat a, vfloat b) { return _mm_sub_ps(a, b); }
 static inline vfloat vf_mul(vfloat a, vfloat b) { return _mm_mul_ps(a, b); }

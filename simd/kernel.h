@@ -15,6 +15,7 @@
  *
  * Specialised at compile time (constant flags of always-inline functions):
  * per-particle radius or one radius; one field or many; fast or accurate exp. */
+#include <math.h>
 #include <string.h>
 
 #include "kernel_api.h"
@@ -31,103 +32,126 @@ typedef struct RBF_FN(packet) {
     float klo[L], khi[L];
     /* this pass: sample indices [plo, phi) and their t extent [tlo, thi] */
     float plo[L], phi[L], tlo[L], thi[L];
+    /* this pass: every active lane's ray over [ta, tb] lies within `spread`
+     * of the central ray co + t cd (plus rounding margin) */
+    float co[3], cd[3], ta, tb, spread;
     float out[5][L];
     rbf_ray rays[L];
     int active[L];
 } __attribute__((aligned(64))) RBF_FN(packet);
 
+/* Adds particle j to the window buffer; returns 1 if it touched a sample of
+ * an active lane. */
+RBF_INLINE unsigned RBF_FN(add_particle)(const rbf_frame *f, const RBF_FN(packet) *pk, uint32_t j,
+                                         int kw, float *buf, const float *tk, rbf_counters *cnt,
+                                         const rbf_trace *trace, const int per_radius,
+                                         const int multi_field, const int fast)
+{
+    const rbf_particles *p = f->p;
+    const float w = f->kappa * (p->value ? p->value[j] : p->value_const);
+    if (w == 0.0f)
+        return 0; /* contributes exactly nothing */
+    const float r = per_radius ? p->radius[j] : p->radius_const;
+    const float R2 = f->sigma * f->sigma * r * r, a = -RBF_LOG2E / (2.0f * r * r);
+    const vfloat px = vf_sub(vf_set1(p->x[j]), vf_load(pk->ox));
+    const vfloat py = vf_sub(vf_set1(p->y[j]), vf_load(pk->oy));
+    const vfloat pz = vf_sub(vf_set1(p->z[j]), vf_load(pk->oz));
+    const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
+    /* t of closest approach, and squared distance of the centre to the ray
+     * by a cross product (not |p|^2 - tc^2, which cancels catastrophically
+     * when the eye is far from a small particle). */
+    const vfloat tc = vf_fma(px, dx, vf_fma(py, dy, vf_mul(pz, dz)));
+    const vfloat cx = vf_sub(vf_mul(py, dz), vf_mul(pz, dy));
+    const vfloat cy = vf_sub(vf_mul(pz, dx), vf_mul(px, dz));
+    const vfloat cz = vf_sub(vf_mul(px, dy), vf_mul(py, dx));
+    const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
+    const vfloat L2 = vf_sub(vf_set1(R2), h2);
+    const vmask hit = vf_ge(L2, vf_set1(0.0f));
+    if (!vm_any(hit))
+        return 0;
+    const vfloat half = vf_set1(0.5f), one = vf_set1(1.0f), ecut = vf_set1(f->cut_exponent);
+    const vfloat half_chord = vf_sqrt(vf_max(L2, vf_set1(0.0f)));
+    /* In a lane, sample k is inside the support iff its exponent e_k >= the
+     * cut; that test alone decides, so a lane's samples never depend on
+     * which other rays share its packet. The chord gives the range; the
+     * sqrt's rounding may miss one boundary sample on either side, so each
+     * end is extended by one when the exact test says so. (t_k is computed
+     * exactly as in the tk table: ((float)k + 0.5f) * dt.) */
+    const vfloat va = vf_set1(a), vw = vf_set1(w), dtv = vf_set1(f->dt), inv_dt = vf_set1(f->inv_dt);
+    const vfloat c = vf_select(hit, vf_mul(va, h2), vf_set1(-RBF_BIG));
+    vfloat k0 = vf_ceil(vf_sub(vf_mul(vf_sub(tc, half_chord), inv_dt), half));
+    vfloat k1 = vf_floor(vf_sub(vf_mul(vf_add(tc, half_chord), inv_dt), half));
+    const vfloat u0 = vf_sub(vf_mul(vf_add(vf_sub(k0, one), half), dtv), tc);
+    const vfloat u1 = vf_sub(vf_mul(vf_add(vf_add(k1, one), half), dtv), tc);
+    k0 = vf_select(vf_ge(vf_fma(vf_mul(va, u0), u0, c), ecut), vf_sub(k0, one), k0);
+    k1 = vf_select(vf_ge(vf_fma(vf_mul(va, u1), u1, c), ecut), vf_add(k1, one), k1);
+    k0 = vf_max(k0, vf_load(pk->plo));
+    k1 = vf_min(k1, vf_sub(vf_load(pk->phi), one));
+    const vmask valid = vm_and(hit, vf_le(k0, k1));
+    if (!vm_any(valid))
+        return 0;
+    if (trace && trace->particle)
+        trace->particle(trace->user, j);
+    ++cnt->particles;
+    const int kmin = (int)vf_hmin(vf_select(valid, k0, vf_set1(RBF_BIG)));
+    const int kmax = (int)vf_hmax(vf_select(valid, k1, vf_set1(-RBF_BIG)));
+    cnt->evaluations += (uint64_t)vf_hsum(vf_select(valid, vf_add(vf_sub(k1, k0), one), vf_set1(0.0f)));
+
+    /* exponent e = a (h^2 + u^2), u = t_k - tc, in base 2 with the Gaussian
+     * scale folded in; e >= a (sigma r)^2 is the support test, and the cut
+     * is clamped above exp2's underflow so masked lanes stay normal. */
+    float *b = buf + (multi_field ? p->field[j] * (size_t)f->K * L : 0) + (size_t)(kmin - kw) * L;
+    for (int k = kmin - kw; k <= kmax - kw; ++k, b += L) {
+        const vfloat u = vf_sub(vf_set1(tk[k]), tc);
+        const vfloat e = vf_fma(vf_mul(va, u), u, c);
+        const vmask m = vf_ge(e, ecut);
+        const vfloat g = fast ? vf_exp2_fast(e) : vf_exp2_accurate(e);
+        vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    }
+    return 1;
+}
+
 /* Adds the particles of one leaf to the window buffer; returns how many
- * touched at least one sample of an active lane. */
+ * touched at least one sample of an active lane. Particles are first
+ * filtered RBF_LANES at a time (SIMD across particles) against the packet's
+ * bounding cylinder; only survivors pay for the per-lane set-up. */
 RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
-                                     const RBF_FN(packet) *pk, float kw, float *buf,
+                                     const RBF_FN(packet) *pk, int kw, float *buf, const float *tk,
                                      rbf_counters *cnt, const rbf_trace *trace,
                                      const int per_radius, const int multi_field, const int fast)
 {
     const rbf_particles *p = f->p;
-    const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
-    const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
-    const vfloat plo = vf_load(pk->plo), phi_last = vf_sub(vf_load(pk->phi), vf_set1(1.0f));
-    const vfloat inv_dt = vf_set1(f->inv_dt), half = vf_set1(0.5f);
-    const vfloat ecut = vf_set1(f->cut_exponent);
-    const float sigma2 = f->sigma * f->sigma;
-    const float rc = p->radius_const;
-    const float R2_const = sigma2 * rc * rc, a_const = -RBF_LOG2E / (2.0f * rc * rc);
-    const size_t field_stride = (size_t)f->K * L;
+    const vfloat cox = vf_set1(pk->co[0]), coy = vf_set1(pk->co[1]), coz = vf_set1(pk->co[2]);
+    const vfloat cdx = vf_set1(pk->cd[0]), cdy = vf_set1(pk->cd[1]), cdz = vf_set1(pk->cd[2]);
+    const vfloat ta = vf_set1(pk->ta), tb = vf_set1(pk->tb), spread = vf_set1(pk->spread);
+    const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(p->radius_const);
     unsigned added = 0;
-
-    for (uint32_t j = leaf->index, end = leaf->index + leaf->count; j < end; ++j) {
-        const float w = f->kappa * (p->value ? p->value[j] : p->value_const);
-        if (w == 0.0f)
-            continue; /* contributes exactly nothing */
-        float R2 = R2_const, a = a_const;
-        if (per_radius) {
-            const float r = p->radius[j];
-            R2 = sigma2 * r * r;
-            a = -RBF_LOG2E / (2.0f * r * r);
-        }
-        const vfloat px = vf_sub(vf_set1(p->x[j]), ox);
-        const vfloat py = vf_sub(vf_set1(p->y[j]), oy);
-        const vfloat pz = vf_sub(vf_set1(p->z[j]), oz);
-        /* t of closest approach, and squared distance of the centre to the ray
-         * by a cross product (not |p|^2 - tc^2, which cancels catastrophically
-         * when the eye is far from a small particle). */
-        const vfloat tc = vf_fma(px, dx, vf_fma(py, dy, vf_mul(pz, dz)));
-        const vfloat cx = vf_sub(vf_mul(py, dz), vf_mul(pz, dy));
-        const vfloat cy = vf_sub(vf_mul(pz, dx), vf_mul(px, dz));
-        const vfloat cz = vf_sub(vf_mul(px, dy), vf_mul(py, dx));
+    const uint32_t end = leaf->index + leaf->count;
+    for (uint32_t base = leaf->index; base < end; base += L) {
+        const vfloat px = vf_sub(vf_loadu(p->x + base), cox);
+        const vfloat py = vf_sub(vf_loadu(p->y + base), coy);
+        const vfloat pz = vf_sub(vf_loadu(p->z + base), coz);
+        const vfloat tc = vf_fma(px, cdx, vf_fma(py, cdy, vf_mul(pz, cdz)));
+        const vfloat cx = vf_sub(vf_mul(py, cdz), vf_mul(pz, cdy));
+        const vfloat cy = vf_sub(vf_mul(pz, cdx), vf_mul(px, cdz));
+        const vfloat cz = vf_sub(vf_mul(px, cdy), vf_mul(py, cdx));
         const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
-        const vfloat L2 = vf_sub(vf_set1(R2), h2);
-        const vmask hit = vf_ge(L2, vf_set1(0.0f));
-        if (!vm_any(hit))
-            continue;
-        const vfloat half_chord = vf_sqrt(vf_max(L2, vf_set1(0.0f)));
-        /* In a lane, sample k is inside the support iff its exponent e_k >= the
-         * cut; that test alone decides, so a lane's samples never depend on
-         * which other rays share its packet. The chord gives the range; the
-         * sqrt's rounding may miss one boundary sample on either side, so each
-         * end is extended by one when the exact test says so. */
-        const vfloat va = vf_set1(a), vw = vf_set1(w), dtv = vf_set1(f->dt), one = vf_set1(1.0f);
-        const vfloat c = vf_select(hit, vf_mul(va, h2), vf_set1(-RBF_BIG));
-        vfloat k0 = vf_ceil(vf_sub(vf_mul(vf_sub(tc, half_chord), inv_dt), half));
-        vfloat k1 = vf_floor(vf_sub(vf_mul(vf_add(tc, half_chord), inv_dt), half));
-        const vfloat u0 = vf_sub(vf_mul(vf_add(vf_sub(k0, one), half), dtv), tc);
-        const vfloat u1 = vf_sub(vf_mul(vf_add(vf_add(k1, one), half), dtv), tc);
-        k0 = vf_select(vf_ge(vf_fma(vf_mul(va, u0), u0, c), ecut), vf_sub(k0, one), k0);
-        k1 = vf_select(vf_ge(vf_fma(vf_mul(va, u1), u1, c), ecut), vf_add(k1, one), k1);
-        k0 = vf_max(k0, plo);
-        k1 = vf_min(k1, phi_last);
-        const vmask valid = vm_and(hit, vf_le(k0, k1));
-        if (!vm_any(valid))
-            continue;
-        if (trace && trace->particle)
-            trace->particle(trace->user, j);
-        ++added;
-        ++cnt->particles;
-        const int kmin = (int)vf_hmin(vf_select(valid, k0, vf_set1(RBF_BIG)));
-        const int kmax = (int)vf_hmax(vf_select(valid, k1, vf_set1(-RBF_BIG)));
-        cnt->evaluations += (uint64_t)vf_hsum(
-            vf_select(valid, vf_add(vf_sub(k1, k0), vf_set1(1.0f)), vf_set1(0.0f)));
-
-        /* exponent e = a (h^2 + u^2), u = t_k - tc, in base 2 with the Gaussian
-         * scale folded in; e >= a (sigma r)^2 is the support test, and the cut
-         * is clamped above exp2's underflow so masked lanes stay normal. */
-        float *b = buf + (multi_field ? p->field[j] * field_stride : 0) +
-                   (size_t)(kmin - (int)kw) * L;
-        const float dt = f->dt;
-        for (int k = kmin; k <= kmax; ++k, b += L) {
-            const vfloat u = vf_sub(vf_set1(((float)k + 0.5f) * dt), tc);
-            const vfloat e = vf_fma(vf_mul(va, u), u, c);
-            const vmask m = vf_ge(e, ecut);
-            const vfloat g = fast ? vf_exp2_fast(e) : vf_exp2_accurate(e);
-            vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
-        }
+        const vfloat R = vf_mul(sigma_v, per_radius ? vf_loadu(p->radius + base) : rc);
+        const vfloat rho = vf_add(R, spread);
+        vmask m = vf_lt(vf_lane_index(), vf_set1((float)(end - base)));
+        m = vm_and(m, vm_and(vf_ge(tc, vf_sub(ta, rho)), vf_le(tc, vf_add(tb, rho))));
+        m = vm_and(m, vf_le(h2, vf_mul(rho, rho)));
+        for (unsigned bits = vm_bits(m); bits; bits &= bits - 1)
+            added += RBF_FN(add_particle)(f, pk, base + (uint32_t)__builtin_ctz(bits), kw, buf, tk,
+                                          cnt, trace, per_radius, multi_field, fast);
     }
     return added;
 }
 
 /* One traversal of the BVH by the packet for the current window. */
-RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk, float kw,
-                                     float *buf, rbf_counters *cnt, const rbf_trace *trace,
+RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk, int kw,
+                                     float *buf, const float *tk, rbf_counters *cnt,
+                                     const rbf_trace *trace,
                                      const int per_radius, const int multi_field, const int fast)
 {
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
@@ -159,7 +183,8 @@ RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *p
         if (trace && trace->node)
             trace->node(trace->user, ni);
         if (nd->count) {
-            added += RBF_FN(add_leaf)(f, nd, pk, kw, buf, cnt, trace, per_radius, multi_field, fast);
+            added += RBF_FN(add_leaf)(f, nd, pk, kw, buf, tk, cnt, trace, per_radius, multi_field,
+                                      fast);
         } else {
             /* Fixed order (first child first) keeps every lane's sum in the same
              * order whatever the packet, tile or thread. */
@@ -258,6 +283,49 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
     return alive;
 }
 
+/* The packet's bounding cylinder for this pass (scalar: once per pass):
+ * central ray = mean of the active lanes' rays; every active ray stays within
+ * R0 + t R1 of it, R0 = max |o_l - co|, R1 = max |d_l - cd|, for t <= tb. */
+static void RBF_FN(bound_pass)(const rbf_frame *f, RBF_FN(packet) *pk, vmask in_pass)
+{
+    (void)f;
+    const unsigned bits = vm_bits(in_pass);
+    double o[3] = {0, 0, 0}, d[3] = {0, 0, 0};
+    int n = 0;
+    float ta = RBF_BIG, tb = -RBF_BIG;
+    for (int l = 0; l < L; ++l)
+        if (bits >> l & 1u) {
+            o[0] += pk->ox[l], o[1] += pk->oy[l], o[2] += pk->oz[l];
+            d[0] += pk->dx[l], d[1] += pk->dy[l], d[2] += pk->dz[l];
+            ta = pk->tlo[l] < ta ? pk->tlo[l] : ta;
+            tb = pk->thi[l] > tb ? pk->thi[l] : tb;
+            ++n;
+        }
+    const double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    double r0 = 0.0, r1 = 0.0, scale = 1.0;
+    for (int a = 0; a < 3; ++a) {
+        o[a] /= n;
+        d[a] /= dl;
+        pk->co[a] = (float)o[a];
+        pk->cd[a] = (float)d[a];
+        scale += fabs(o[a]);
+    }
+    for (int l = 0; l < L; ++l)
+        if (bits >> l & 1u) {
+            const double eo[3] = {pk->ox[l] - o[0], pk->oy[l] - o[1], pk->oz[l] - o[2]};
+            const double ed[3] = {pk->dx[l] - d[0], pk->dy[l] - d[1], pk->dz[l] - d[2]};
+            const double so = sqrt(eo[0] * eo[0] + eo[1] * eo[1] + eo[2] * eo[2]);
+            const double sd = sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]);
+            r0 = so > r0 ? so : r0;
+            r1 = sd > r1 ? sd : r1;
+        }
+    pk->ta = ta;
+    pk->tb = tb;
+    /* margins: relative for the spread, absolute for float rounding of the
+     * filter's own arithmetic at distances up to tb + |co| */
+    pk->spread = (float)((r0 + r1 * tb) * 1.0001 + 1e-6 * (scale + fabs(tb)));
+}
+
 RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1, int y1,
                                       float *buf, rbf_counters *cnt, const rbf_trace *trace,
                                       const int per_radius, const int multi_field, const int fast)
@@ -281,6 +349,7 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
         const int kstart = (int)vf_hmin(vf_select(alive, klo, vf_set1(RBF_BIG)));
         const int kend = (int)vf_hmax(vf_select(alive, khi, vf_set1(-RBF_BIG)));
         const size_t buf_floats = (size_t)f->K * (size_t)f->num_fields * L;
+        float *tk = buf + buf_floats; /* t of each window row */
         const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
         for (int kw = kstart; kw < kend; kw += f->K) {
             const vfloat plo = vf_max(klo, vf_set1((float)kw));
@@ -300,7 +369,10 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
             }
             memset(buf, 0, buf_floats * sizeof(float));
             ++cnt->passes;
-            const unsigned added = RBF_FN(traverse)(f, &pk, (float)kw, buf, cnt, trace, per_radius,
+            RBF_FN(bound_pass)(f, &pk, in_pass);
+            for (int row = 0; row < f->K; ++row)
+                tk[row] = ((float)(kw + row) + 0.5f) * f->dt;
+            const unsigned added = RBF_FN(traverse)(f, &pk, kw, buf, tk, cnt, trace, per_radius,
                                                     multi_field, fast);
             if (added == 0 && f->transparent_at_zero) {
                 /* empty window, transparent at 0: nothing to blend */

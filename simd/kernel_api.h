@@ -66,7 +66,7 @@ typedef struct rbf_backend {
 
 static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)
 {
-    return (size_t)K * (size_t)num_fields * (size_t)lanes + 64;
+    return (size_t)K * (size_t)num_fields * (size_t)lanes + (size_t)K + 64; /* + t table */
 }
 
 /* Shared, ISA-independent ray set-up (lib/rays.c). */

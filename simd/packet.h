@@ -10,13 +10,16 @@
  *   vmask                a per-lane boolean
  * and these static inline operations (lane-wise unless said otherwise):
  *   vf_set1(s) vf_load(p) vf_store(p, a)   p aligned to RBF_LANES*4 bytes
+ *   vf_loadu(p)          unaligned load
+ *   vf_lane_index()      0, 1, ..., RBF_LANES - 1
  *   vf_add vf_sub vf_mul vf_div vf_min vf_max vf_sqrt
  *   vf_fma(a, b, c)      a*b + c (fused where the ISA has FMA)
  *   vf_floor vf_ceil vf_round (to nearest even)
  *   vf_pow2i(n)          2^n for integer-valued n in [-126, 127]
  *   vf_gather(t, i)      t[i] for integer-valued float indices i
  *   vf_lt vf_le vf_ge vf_gt -> vmask
- *   vm_and vm_or vm_andnot(a, b) = a & !b, vm_any, vm_count (set lanes)
+ *   vm_and vm_or vm_andnot(a, b) = a & !b, vm_any, vm_count (set lanes),
+ *   vm_bits (lane l -> bit l)
  *   vf_select(m, a, b)   m ? a : b
  *   vf_mask_add(m, acc, x)      m ? acc + x : acc
  *   vf_mask_fma(m, a, b, acc)   m ? a*b + acc : acc
