@@ -725,7 +725,7 @@ int main(int argc, char **argv)
         med = frames % 2 ? sorted[frames / 2]
                          : 0.5 * (sorted[frames / 2 - 1] + sorted[frames / 2]);
         free(sorted);
-        if (frames > 1)
+        if (frames > 1 || o.quiet)
             printf("frames      %d: median %.2f ms, min %.2f ms\n", frames, med, mn);
         if (d.reference) {
             printf("reference   %.2f ms/frame (no sample counts)\n", med);
