@@ -1,0 +1,47 @@
+#!/bin/sh
+# Smoke test of rbfbench's command line (not a timing test: nothing here
+# asserts on speed). Usage: test_rbfbench_cli.sh PATH/TO/rbfbench
+# Checks: --help exits 0; bad options exit 2 with a usage message; a tiny run
+# of every supported backend exits 0 and writes a table, JSON and CSV; a tiny
+# sweep runs.
+set -u
+BENCH=${1:?usage: test_rbfbench_cli.sh PATH/TO/rbfbench}
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$BENCH" --help > "$TMP/help" || fail "--help exit status"
+grep -q '^usage: rbfbench' "$TMP/help" || fail "--help text"
+
+for bad in "--bogus" "--n" "--n 0" "--frames 0" "--backends foo" "--sweep nope" \
+           "--values 1" "--dt -1" "--alpha-ext 2" "--preset nope" "--exp slow" "stray"; do
+    # shellcheck disable=SC2086
+    "$BENCH" $bad > /dev/null 2> "$TMP/err"
+    rc=$?
+    [ "$rc" -eq 2 ] || fail "'$bad' exited $rc, not 2"
+    grep -q 'usage: rbfbench' "$TMP/err" || fail "'$bad' printed no usage"
+done
+
+SMALL="--scene clustered --n 2000 --width 40 --height 32 --frames 1 --kernel-seconds 0.01 \
+--error-size 24 --no-progress"
+# shellcheck disable=SC2086
+"$BENCH" $SMALL --json "$TMP/r.json" --csv "$TMP/r.csv" > "$TMP/table" \
+    || fail "small run exit status"
+grep -q '^backend ' "$TMP/table" || fail "no table"
+grep -q '^scalar ' "$TMP/table" || fail "no scalar row"
+grep -q 'PSNR' "$TMP/table" || fail "no error table"
+grep -q '"results"' "$TMP/r.json" || fail "no JSON results"
+[ "$(wc -l < "$TMP/r.csv")" -ge 2 ] || fail "CSV has no rows"
+if command -v python3 > /dev/null; then
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); assert d["results"]' \
+        "$TMP/r.json" || fail "JSON does not parse"
+fi
+# shellcheck disable=SC2086
+"$BENCH" $SMALL --sweep buffer-len --values 8,32 --backends scalar --csv - > "$TMP/s.csv" \
+    2> /dev/null || fail "sweep exit status"
+[ "$(wc -l < "$TMP/s.csv")" -eq 3 ] || fail "sweep CSV rows"
+# shellcheck disable=SC2086
+"$BENCH" $SMALL --sweep dt --values 0.01,0.02 --backends scalar --quiet --json - \
+    > "$TMP/d.json" 2> /dev/null || fail "dt sweep exit status"
+grep -q '"error_converged"' "$TMP/d.json" || fail "dt sweep has no converged error"
+echo "rbfbench CLI smoke test passed"

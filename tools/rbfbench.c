@@ -1,0 +1,1655 @@
+/* rbfbench: times one scene through every SIMD backend the CPU supports, in
+ * one process, alternating the backends frame by frame, and sets the result
+ * against each backend's bare kernel rate and the double-precision reference.
+ * `rbfbench --help` lists the options; docs/rbfbench.md explains the columns.
+ *
+ * Protocol (shared/BENCHMARKS.md): one warm-up frame per variant, then
+ * --frames rounds in which every variant renders one frame (round-robin), so
+ * that load from other tenants of the machine hits all variants alike; the
+ * table reports the median and the minimum, and ratios of medians.
+ *
+ * Exit codes: 0 ok, 1 library or I/O error, 2 bad options. */
+#define _POSIX_C_SOURCE 200809L
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "raw_particles.h"
+#include "rbfvol.h"
+#include "scenes.h"
+
+#define EXIT_LIB 1
+#define EXIT_USAGE 2
+#define MAX_FRAMES 1000
+#define MAX_VALUES 32
+#define KERNEL_REPS 3 /* kernel-rate measurements per backend, alternated; median */
+
+/* ----------------------------------------------------------------- options */
+typedef enum preset_id { PRESET_NONE = 0, PRESET_PEER, PRESET_CLUSTERED1M } preset_id;
+
+typedef enum sweep_id {
+    SWEEP_NONE = 0, SWEEP_DT, SWEEP_SIGMA, SWEEP_ALPHA_EXT, SWEEP_EXP, SWEEP_BUFFER_LEN,
+    SWEEP_LEAF_SIZE
+} sweep_id;
+
+static const char *const sweep_names[] = {"none", "dt", "sigma", "alpha-ext", "exp", "buffer-len",
+                                          "leaf-size"};
+
+typedef struct options {
+    preset_id preset;
+    rbft_scene_kind kind;
+    uint64_t n, seed;
+    const char *file;
+    int width, height, err_w, err_h, no_error;
+    double dt, sigma, kappa, alpha_ext, kernel_seconds;
+    int buffer_len, tile, threads, frames, leaf_size;
+    rbf_bvh_quality quality;
+    rbf_exp_mode exp_mode;
+    unsigned backends; /* bit per rbf_isa */
+    sweep_id sweep;
+    double values[MAX_VALUES];
+    int num_values;
+    const char *json, *csv;
+    int progress; /* -1 auto (stderr is a terminal), 0 off, 1 on */
+    int quiet;
+    /* which of the above were given (presets and scene defaults fill the rest) */
+    int set_kind, set_n, set_dt, set_sigma, set_kappa, set_alpha, set_buffer, set_tile,
+        set_leaf, set_quality, set_backends, set_width, set_height, set_err;
+} options;
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: rbfbench [options]\n"
+        "Times one scene through every supported SIMD backend (alternating them\n"
+        "frame by frame in one process) and reports ms/frame, speed-ups, samples/s,\n"
+        "evaluations/s, efficiency against the bare kernel rate, BVH build time,\n"
+        "memory, and error against the double-precision reference.\n"
+        "\n"
+        "Scene (default: --scene clustered --n 200000 --seed 1):\n"
+        "  --preset NAME       peer | clustered1m (docs/rbfbench.md); options override it\n"
+        "  --scene NAME        uniform | clustered | nanosphere\n"
+        "  --n N               number of particles (suffix k or M allowed: 1M)\n"
+        "  --seed S            generator seed\n"
+        "  --file PATH         raw particle file (.rbfp) instead of a built-in scene\n"
+        "  --bvh-quality Q     low | medium | high      --leaf-size N (1..32)\n"
+        "\n"
+        "Rendering (defaults: the scene's preset dt, sigma 2, kappa 1, alpha-ext 0.99):\n"
+        "  --width W --height H   image size (default 1024 x 1024)\n"
+        "  --dt DT --sigma S --kappa K --alpha-ext A\n"
+        "  --buffer-len K --tile T\n"
+        "  --threads N         worker threads (default 0 = one per core)\n"
+        "  --exp MODE          accurate | fast\n"
+        "\n"
+        "Measurement:\n"
+        "  --backends LIST     comma list of scalar,sse,avx2,avx512 or 'all'\n"
+        "                      (default all the CPU supports; sweeps: the widest)\n"
+        "  --frames N          timed frames per variant after one warm-up (default 7, >= 1)\n"
+        "  --kernel-seconds S  length of each bare-kernel measurement (default 0.3)\n"
+        "  --error-size W[xH]  resolution of the error check (default 128, same camera\n"
+        "                      and aspect)      --no-error   skip the error check\n"
+        "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size:\n"
+        "                      ms/frame and error for each value (speed/accuracy trade)\n"
+        "  --values LIST       sweep values (comma list; dt: world units)\n"
+        "\n"
+        "Output:\n"
+        "  --json PATH|-  --csv PATH|-   machine-readable results (- = stdout; the\n"
+        "                      text table then goes to stderr)\n"
+        "  --progress | --no-progress    progress line on stderr (default: if a tty)\n"
+        "  --quiet             no text table (with --json/--csv)\n"
+        "  -h, --help          this text\n"
+        "\n"
+        "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n");
+}
+
+static int usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    fprintf(stderr, "rbfbench: ");
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\n");
+    usage(stderr);
+    return EXIT_USAGE;
+}
+
+static int parse_double(const char *s, double *out)
+{
+    char *end;
+    if (!s || !*s)
+        return 0;
+    errno = 0;
+    *out = strtod(s, &end);
+    return errno == 0 && *end == '\0' && isfinite(*out);
+}
+
+static int parse_int(const char *s, long lo, long hi, int *out)
+{
+    char *end;
+    long v;
+    if (!s || !*s)
+        return 0;
+    errno = 0;
+    v = strtol(s, &end, 10);
+    if (errno || *end || v < lo || v > hi)
+        return 0;
+    *out = (int)v;
+    return 1;
+}
+
+/* Unsigned decimal with an optional k (1e3) or M (1e6) suffix. */
+static int parse_count(const char *s, uint64_t *out)
+{
+    char *end;
+    unsigned long long v, mul = 1;
+    size_t len;
+    if (!s || !*s || *s < '0' || *s > '9')
+        return 0;
+    len = strlen(s);
+    if (s[len - 1] == 'k' || s[len - 1] == 'K')
+        mul = 1000;
+    else if (s[len - 1] == 'm' || s[len - 1] == 'M')
+        mul = 1000000;
+    errno = 0;
+    v = strtoull(s, &end, 10);
+    if (errno || end != s + len - (mul > 1) || v > UINT64_MAX / mul)
+        return 0;
+    *out = (uint64_t)(v * mul);
+    return 1;
+}
+
+static int parse_size(const char *s, int *w, int *h)
+{
+    char buf[64], *x;
+    if (!s || strlen(s) >= sizeof buf)
+        return 0;
+    strcpy(buf, s);
+    x = strchr(buf, 'x');
+    if (!x)
+        x = strchr(buf, 'X');
+    if (!x) {
+        *h = 0; /* follow the image's aspect */
+        return parse_int(buf, 1, 65536, w);
+    }
+    *x = '\0';
+    return parse_int(buf, 1, 65536, w) && parse_int(x + 1, 1, 65536, h);
+}
+
+static int parse_backends(const char *s, unsigned *mask)
+{
+    char buf[256], *tok, *save = NULL;
+    if (!s || strlen(s) >= sizeof buf)
+        return 0;
+    strcpy(buf, s);
+    *mask = 0;
+    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        rbf_isa isa;
+        if (strcmp(tok, "all") == 0) {
+            *mask |= (1u << RBF_ISA_COUNT) - 2u; /* every backend but auto */
+            continue;
+        }
+        if (rbf_isa_from_name(tok, &isa) != RBF_OK || isa == RBF_ISA_AUTO)
+            return 0;
+        *mask |= 1u << isa;
+    }
+    return *mask != 0;
+}
+
+static int parse_exp(const char *s, rbf_exp_mode *out)
+{
+    if (strcmp(s, "accurate") == 0)
+        *out = RBF_EXP_ACCURATE;
+    else if (strcmp(s, "fast") == 0)
+        *out = RBF_EXP_FAST;
+    else
+        return 0;
+    return 1;
+}
+
+static int parse_values(const char *s, options *o)
+{
+    char buf[1024], *tok, *save = NULL;
+    if (!s || strlen(s) >= sizeof buf)
+        return 0;
+    strcpy(buf, s);
+    o->num_values = 0;
+    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        rbf_exp_mode m;
+        double v;
+        if (o->num_values == MAX_VALUES)
+            return 0;
+        if (parse_exp(tok, &m))
+            v = (double)m;
+        else if (!parse_double(tok, &v))
+            return 0;
+        o->values[o->num_values++] = v;
+    }
+    return o->num_values > 0;
+}
+
+enum opt_id {
+    O_PRESET, O_SCENE, O_N, O_SEED, O_FILE, O_BVH_QUALITY, O_LEAF_SIZE, O_WIDTH, O_HEIGHT, O_DT,
+    O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
+    O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
+    O_NO_PROGRESS, O_QUIET, O_HELP
+};
+
+typedef struct opt_def {
+    const char *name;
+    int id, has_arg;
+} opt_def;
+
+static const opt_def opt_defs[] = {
+    {"preset", O_PRESET, 1},       {"scene", O_SCENE, 1},
+    {"n", O_N, 1},                 {"seed", O_SEED, 1},
+    {"file", O_FILE, 1},           {"bvh-quality", O_BVH_QUALITY, 1},
+    {"leaf-size", O_LEAF_SIZE, 1}, {"width", O_WIDTH, 1},
+    {"height", O_HEIGHT, 1},       {"dt", O_DT, 1},
+    {"sigma", O_SIGMA, 1},         {"kappa", O_KAPPA, 1},
+    {"alpha-ext", O_ALPHA_EXT, 1}, {"buffer-len", O_BUFFER_LEN, 1},
+    {"tile", O_TILE, 1},           {"threads", O_THREADS, 1},
+    {"exp", O_EXP, 1},             {"backends", O_BACKENDS, 1},
+    {"frames", O_FRAMES, 1},       {"kernel-seconds", O_KERNEL_SECONDS, 1},
+    {"error-size", O_ERROR_SIZE, 1}, {"no-error", O_NO_ERROR, 0},
+    {"sweep", O_SWEEP, 1},         {"values", O_VALUES, 1},
+    {"json", O_JSON, 1},           {"csv", O_CSV, 1},
+    {"progress", O_PROGRESS, 0},   {"no-progress", O_NO_PROGRESS, 0},
+    {"quiet", O_QUIET, 0},         {"help", O_HELP, 0},
+};
+
+static int apply_option(options *o, const opt_def *def, const char *arg)
+{
+    rbft_error e;
+    int i;
+#define BAD() usage_error("bad value '%s' for --%s", arg, def->name)
+    switch (def->id) {
+    case O_PRESET:
+        if (strcmp(arg, "peer") == 0)
+            o->preset = PRESET_PEER;
+        else if (strcmp(arg, "clustered1m") == 0)
+            o->preset = PRESET_CLUSTERED1M;
+        else
+            return usage_error("unknown preset '%s' (peer | clustered1m)", arg);
+        break;
+    case O_SCENE:
+        if (rbft_scene_from_name(arg, &o->kind, &e) != RBFT_OK)
+            return usage_error("%s", e.message);
+        o->set_kind = 1;
+        break;
+    case O_N:
+        if (!parse_count(arg, &o->n) || o->n < 1 || o->n > RBFT_MAX_PARTICLES)
+            return BAD();
+        o->set_n = 1;
+        break;
+    case O_SEED:
+        if (!parse_count(arg, &o->seed))
+            return BAD();
+        break;
+    case O_FILE: o->file = arg; break;
+    case O_BVH_QUALITY:
+        if (strcmp(arg, "low") == 0)
+            o->quality = RBF_BVH_LOW;
+        else if (strcmp(arg, "medium") == 0)
+            o->quality = RBF_BVH_MEDIUM;
+        else if (strcmp(arg, "high") == 0)
+            o->quality = RBF_BVH_HIGH;
+        else
+            return BAD();
+        o->set_quality = 1;
+        break;
+    case O_LEAF_SIZE:
+        if (!parse_int(arg, 1, 32, &o->leaf_size))
+            return BAD();
+        o->set_leaf = 1;
+        break;
+    case O_WIDTH:
+        if (!parse_int(arg, 1, 65536, &o->width))
+            return BAD();
+        o->set_width = 1;
+        break;
+    case O_HEIGHT:
+        if (!parse_int(arg, 1, 65536, &o->height))
+            return BAD();
+        o->set_height = 1;
+        break;
+    case O_DT:
+        if (!parse_double(arg, &o->dt) || !(o->dt > 0.0))
+            return BAD();
+        o->set_dt = 1;
+        break;
+    case O_SIGMA:
+        if (!parse_double(arg, &o->sigma) || !(o->sigma > 0.0))
+            return BAD();
+        o->set_sigma = 1;
+        break;
+    case O_KAPPA:
+        if (!parse_double(arg, &o->kappa) || !(o->kappa > 0.0))
+            return BAD();
+        o->set_kappa = 1;
+        break;
+    case O_ALPHA_EXT:
+        if (!parse_double(arg, &o->alpha_ext) || !(o->alpha_ext > 0.0 && o->alpha_ext <= 1.0))
+            return BAD();
+        o->set_alpha = 1;
+        break;
+    case O_BUFFER_LEN:
+        if (!parse_int(arg, 1, 4096, &o->buffer_len))
+            return BAD();
+        o->set_buffer = 1;
+        break;
+    case O_TILE:
+        if (!parse_int(arg, 1, 4096, &o->tile))
+            return BAD();
+        o->set_tile = 1;
+        break;
+    case O_THREADS:
+        if (!parse_int(arg, 0, 1024, &o->threads))
+            return BAD();
+        break;
+    case O_EXP:
+        if (!parse_exp(arg, &o->exp_mode))
+            return BAD();
+        break;
+    case O_BACKENDS:
+        if (!parse_backends(arg, &o->backends))
+            return BAD();
+        o->set_backends = 1;
+        break;
+    case O_FRAMES:
+        if (!parse_int(arg, 1, MAX_FRAMES, &o->frames))
+            return BAD();
+        break;
+    case O_KERNEL_SECONDS:
+        if (!parse_double(arg, &o->kernel_seconds) ||
+            !(o->kernel_seconds > 0.0 && o->kernel_seconds <= 60.0))
+            return BAD();
+        break;
+    case O_ERROR_SIZE:
+        if (!parse_size(arg, &o->err_w, &o->err_h))
+            return BAD();
+        o->set_err = 1;
+        break;
+    case O_NO_ERROR: o->no_error = 1; break;
+    case O_SWEEP:
+        for (i = 1; i < (int)(sizeof sweep_names / sizeof *sweep_names); ++i)
+            if (strcmp(arg, sweep_names[i]) == 0)
+                o->sweep = (sweep_id)i;
+        if (o->sweep == SWEEP_NONE)
+            return BAD();
+        break;
+    case O_VALUES:
+        if (!parse_values(arg, o))
+            return BAD();
+        break;
+    case O_JSON: o->json = arg; break;
+    case O_CSV: o->csv = arg; break;
+    case O_PROGRESS: o->progress = 1; break;
+    case O_NO_PROGRESS: o->progress = 0; break;
+    case O_QUIET: o->quiet = 1; break;
+    default: break;
+    }
+    return 0;
+#undef BAD
+}
+
+/* Returns 0 to go on, -1 after --help, or EXIT_USAGE. */
+static int parse_args(int argc, char **argv, options *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    o->kind = RBFT_SCENE_CLUSTERED;
+    o->n = 200000;
+    o->seed = 1;
+    o->width = o->height = 1024;
+    o->err_w = o->err_h = 128;
+    o->sigma = 2.0;
+    o->kappa = 1.0;
+    o->alpha_ext = 0.99;
+    o->buffer_len = 32;
+    o->tile = 32;
+    o->frames = 7;
+    o->leaf_size = 8;
+    o->quality = RBF_BVH_MEDIUM;
+    o->kernel_seconds = 0.3;
+    o->progress = -1;
+    for (i = 1; i < argc; ++i) {
+        const char *a = argv[i], *arg = NULL, *eq;
+        char name[64];
+        size_t k, len;
+        const opt_def *def = NULL;
+        if (strcmp(a, "-h") == 0)
+            a = "--help";
+        if (strncmp(a, "--", 2) != 0)
+            return usage_error("unexpected argument '%s'", a);
+        a += 2;
+        eq = strchr(a, '=');
+        len = eq ? (size_t)(eq - a) : strlen(a);
+        if (len >= sizeof name)
+            return usage_error("unknown option '--%s'", a);
+        memcpy(name, a, len);
+        name[len] = '\0';
+        for (k = 0; k < sizeof opt_defs / sizeof *opt_defs; ++k)
+            if (strcmp(opt_defs[k].name, name) == 0)
+                def = &opt_defs[k];
+        if (!def)
+            return usage_error("unknown option '--%s'", name);
+        if (def->id == O_HELP) {
+            usage(stdout);
+            return -1;
+        }
+        if (def->has_arg) {
+            if (eq)
+                arg = eq + 1;
+            else if (i + 1 < argc)
+                arg = argv[++i];
+            else
+                return usage_error("--%s needs a value", name);
+        } else if (eq) {
+            return usage_error("--%s takes no value", name);
+        }
+        if (apply_option(o, def, arg))
+            return EXIT_USAGE;
+    }
+    if (o->file && (o->set_kind || o->set_n))
+        return usage_error("--file cannot be combined with --scene or --n");
+    if (o->file && o->preset != PRESET_NONE)
+        return usage_error("--file cannot be combined with --preset");
+    if (o->json && o->csv && strcmp(o->json, "-") == 0 && strcmp(o->csv, "-") == 0)
+        return usage_error("--json and --csv cannot both go to stdout");
+    if (o->num_values && o->sweep == SWEEP_NONE)
+        return usage_error("--values needs --sweep");
+    if (o->sweep == SWEEP_EXP)
+        for (i = 0; i < o->num_values; ++i)
+            if (o->values[i] != 0.0 && o->values[i] != 1.0)
+                return usage_error("--sweep exp takes the values accurate,fast");
+    return 0;
+}
+
+/* ---------------------------------------------------------------- machine */
+static double now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
+static void cpu_model(char *out, size_t cap)
+{
+    char line[512];
+    FILE *f = fopen("/proc/cpuinfo", "r");
+    snprintf(out, cap, "unknown");
+    if (!f)
+        return;
+    while (fgets(line, sizeof line, f)) {
+        if (strncmp(line, "model name", 10) == 0) {
+            char *c = strchr(line, ':'), *e;
+            if (c) {
+                c += 1 + strspn(c + 1, " \t");
+                e = c + strlen(c);
+                while (e > c && (e[-1] == '\n' || e[-1] == ' '))
+                    *--e = '\0';
+                snprintf(out, cap, "%s", c);
+            }
+            break;
+        }
+    }
+    fclose(f);
+}
+
+static int online_cpus(void)
+{
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n < 1 ? 1 : (int)n;
+}
+
+/* The 1-minute load average when the run starts: how busy the shared machine was. */
+static double load_average(void)
+{
+    double l = NAN;
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%lf", &l) != 1)
+            l = NAN;
+        fclose(f);
+    }
+    return l;
+}
+
+static long peak_rss_kb(void)
+{
+    struct rusage ru;
+    return getrusage(RUSAGE_SELF, &ru) == 0 ? ru.ru_maxrss : 0;
+}
+
+/* ---------------------------------------------------------------- progress */
+static int g_progress;
+
+static void progress(const char *fmt, ...)
+{
+    char line[160];
+    va_list ap;
+    if (!g_progress)
+        return;
+    va_start(ap, fmt);
+    vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    fprintf(stderr, "\r%-78.78s", line);
+    fflush(stderr);
+}
+
+static void progress_done(void)
+{
+    if (g_progress) {
+        fprintf(stderr, "\r%78s\r", "");
+        fflush(stderr);
+    }
+}
+
+/* ---------------------------------------------------------------- the scene */
+typedef struct bench_scene {
+    rbft_particles parts;
+    rbf_camera camera;
+    rbft_tfns tfns;
+    rbf_tfn views[RBFT_MAX_FIELDS];
+    int num_tfns;
+    rbf_render_params params; /* base parameters (isa set per variant) */
+    double mean_radius;
+    char name[64];    /* scene kind or file name */
+    char dt_note[160]; /* where dt came from */
+    char tf_note[96];
+} bench_scene;
+
+static void peer_transfer_function(rbft_tfns *t)
+{
+    /* Over [0, 4]: black -> red -> yellow -> white, extinction A = value. */
+    static const float pts[4][5] = {
+        {0.0f, 0.0f, 0.0f, 0.0f, 0.0f},
+        {4.0f / 3.0f, 1.0f, 0.0f, 0.0f, 4.0f / 3.0f},
+        {8.0f / 3.0f, 1.0f, 1.0f, 0.0f, 8.0f / 3.0f},
+        {4.0f, 1.0f, 1.0f, 1.0f, 4.0f},
+    };
+    int i, c;
+    memset(t, 0, sizeof *t);
+    t->count = 1;
+    t->num_points[0] = 4;
+    for (i = 0; i < 4; ++i) {
+        t->points[0][i].x = pts[i][0];
+        for (c = 0; c < 4; ++c)
+            t->points[0][i].rgba[c] = pts[i][1 + c];
+    }
+}
+
+static double mean_radius(const rbft_particles *p)
+{
+    double s = 0.0;
+    size_t i;
+    if (!p->radii)
+        return p->radius;
+    for (i = 0; i < p->n; ++i)
+        s += p->radii[i];
+    return s / (double)p->n;
+}
+
+/* Builds the particles, camera, transfer functions and base parameters:
+ * preset (or the scene's own preset) first, then explicit options. */
+static int make_scene(options *o, bench_scene *s)
+{
+    rbft_error e;
+    rbft_preset pre;
+    rbft_status st;
+    memset(s, 0, sizeof *s);
+    if (o->preset == PRESET_PEER) {
+        if (!o->set_kind)
+            o->kind = RBFT_SCENE_UNIFORM;
+        if (!o->set_n)
+            o->n = 1000000;
+    } else if (o->preset == PRESET_CLUSTERED1M) {
+        if (!o->set_kind)
+            o->kind = RBFT_SCENE_CLUSTERED;
+        if (!o->set_n)
+            o->n = 1000000;
+    }
+    if (o->file) {
+        const char *slash = strrchr(o->file, '/');
+        progress("reading %s", o->file);
+        st = rbft_raw_read(o->file, &s->parts, &e);
+        if (st == RBFT_OK)
+            st = rbft_particles_preset(&s->parts, &pre, &e);
+        snprintf(s->name, sizeof s->name, "%s", slash ? slash + 1 : o->file);
+    } else {
+        progress("generating %s scene, N = %llu", rbft_scene_name(o->kind),
+                 (unsigned long long)o->n);
+        st = rbft_scene_generate(o->kind, o->n, o->seed, &s->parts, &e);
+        if (st == RBFT_OK)
+            st = rbft_scene_preset(o->kind, &s->parts, &pre, &e);
+        snprintf(s->name, sizeof s->name, "%s", rbft_scene_name(o->kind));
+    }
+    if (st != RBFT_OK) {
+        progress_done();
+        rbft_particles_free(&s->parts);
+        fprintf(stderr, "rbfbench: %s\n", e.message);
+        return EXIT_LIB;
+    }
+    s->mean_radius = mean_radius(&s->parts);
+    s->camera = pre.camera;
+    s->tfns = pre.tfns;
+    s->params = rbf_render_params_default();
+    s->params.dt = pre.dt;
+    snprintf(s->dt_note, sizeof s->dt_note, "scene preset");
+    snprintf(s->tf_note, sizeof s->tf_note, "scene preset");
+    if (o->preset == PRESET_PEER) {
+        rbf_camera c;
+        memset(&c, 0, sizeof c);
+        c.projection = RBF_PERSPECTIVE;
+        c.eye[0] = 0.5, c.eye[1] = 0.5, c.eye[2] = 2.5;
+        c.look_at[0] = c.look_at[1] = c.look_at[2] = 0.5;
+        c.up[1] = 1.0;
+        c.fovy_degrees = 45.0;
+        s->camera = c;
+        peer_transfer_function(&s->tfns);
+        snprintf(s->tf_note, sizeof s->tf_note,
+                 "peer: [0,4] black-red-yellow-white, A = value");
+        s->params.dt = (float)s->mean_radius;
+        snprintf(s->dt_note, sizeof s->dt_note, "r (peer preset)");
+        if (!o->set_sigma)
+            o->sigma = 3.0;
+        if (!o->set_alpha)
+            o->alpha_ext = 0.99;
+    } else if (o->preset == PRESET_CLUSTERED1M) {
+        s->params.dt = (float)(0.5 * s->mean_radius);
+        snprintf(s->dt_note, sizeof s->dt_note, "r/2, r = mean radius %.6g (clustered1m preset)",
+                 s->mean_radius);
+        if (!o->set_sigma)
+            o->sigma = 2.0;
+    }
+    if (o->set_dt) {
+        s->params.dt = (float)o->dt;
+        snprintf(s->dt_note, sizeof s->dt_note, "--dt");
+    }
+    s->num_tfns = rbft_tfns_view(&s->tfns, s->views);
+    s->params.width = o->width;
+    s->params.height = o->height;
+    s->params.sigma = (float)o->sigma;
+    s->params.kappa = (float)o->kappa;
+    s->params.alpha_ext = (float)o->alpha_ext;
+    s->params.buffer_len = o->buffer_len;
+    s->params.tile_size = o->tile;
+    s->params.threads = o->threads;
+    s->params.exp_mode = o->exp_mode;
+    if (!o->set_err) {
+        o->err_w = o->err_h = 128;
+    }
+    if (o->err_h == 0 || !o->set_err) {
+        /* keep the aspect of the timed image, the longer side err_w */
+        const int side = o->err_w;
+        if (o->width >= o->height) {
+            o->err_w = side;
+            o->err_h = (int)fmax(1.0, floor((double)side * o->height / o->width + 0.5));
+        } else {
+            o->err_h = side;
+            o->err_w = (int)fmax(1.0, floor((double)side * o->width / o->height + 0.5));
+        }
+    }
+    return 0;
+}
+
+static int lib_error(const char *what)
+{
+    progress_done();
+    fprintf(stderr, "rbfbench: %s: %s\n", what, rbf_last_error());
+    return EXIT_LIB;
+}
+
+static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
+                        rbf_scene **out)
+{
+    rbf_scene *sc = NULL;
+    *out = NULL;
+    if (rbf_scene_create(&sc) != RBF_OK)
+        return lib_error("rbf_scene_create");
+    if (rbft_particles_apply(&s->parts, sc) != RBF_OK) {
+        rbf_scene_release(sc);
+        return lib_error("setting particles");
+    }
+    if (rbf_scene_set_bvh_options(sc, quality, leaf) != RBF_OK) {
+        rbf_scene_release(sc);
+        return lib_error("rbf_scene_set_bvh_options");
+    }
+    if (rbf_scene_commit(sc) != RBF_OK) {
+        rbf_scene_release(sc);
+        return lib_error("rbf_scene_commit");
+    }
+    *out = sc;
+    return 0;
+}
+
+/* ---------------------------------------------------------------- variants */
+typedef struct metrics {
+    int valid;
+    double rmse, max_abs, psnr; /* psnr = INFINITY for identical images */
+} metrics;
+
+/* One thing timed: a backend, possibly with one parameter changed (sweeps). */
+typedef struct variant {
+    const rbf_scene *scene;
+    rbf_render_params params;
+    double value;            /* swept value */
+    int lanes, pw, ph;
+    double *ms;              /* frames timed */
+    double median, min, warmup_ms;
+    rbf_render_stats stats;  /* of the last timed frame */
+    double kernel_rate;      /* median bare-kernel lane-slot evaluations/s */
+    metrics err_same;        /* vs the reference at the same parameters */
+    metrics err_conv;        /* sweeps: vs the converged reference */
+    double build_ms;
+    size_t bytes;
+} variant;
+
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static double median_of(const double *v, int n)
+{
+    double *t = malloc((size_t)n * sizeof *t), m;
+    int i;
+    if (!t)
+        return v[0];
+    for (i = 0; i < n; ++i)
+        t[i] = v[i];
+    qsort(t, (size_t)n, sizeof *t, cmp_double);
+    m = n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+    free(t);
+    return m;
+}
+
+static metrics compare(const rbf_framebuffer *a, const rbf_framebuffer *b)
+{
+    metrics m;
+    int w, h;
+    size_t i, n;
+    const float *pa = rbf_framebuffer_pixels(a), *pb = rbf_framebuffer_pixels(b);
+    double se = 0.0, mx = 0.0;
+    rbf_framebuffer_size(a, &w, &h);
+    n = (size_t)w * (size_t)h * 4u;
+    for (i = 0; i < n; ++i) {
+        const double d = fabs((double)pa[i] - (double)pb[i]);
+        se += d * d;
+        if (d > mx || d != d)
+            mx = d;
+    }
+    m.valid = 1;
+    m.rmse = sqrt(se / (double)n);
+    m.max_abs = mx;
+    /* peak 1: premultiplied RGBA of an emission-absorption image lies in [0, 1] */
+    m.psnr = m.rmse > 0.0 ? -20.0 * log10(m.rmse) : INFINITY;
+    return m;
+}
+
+/* Warm-up, then `frames` rounds over all variants. fb is width x height. */
+static int time_variants(variant *v, int nv, int frames, const bench_scene *s,
+                         rbf_framebuffer *fb)
+{
+    int f, i;
+    for (i = 0; i < nv; ++i) {
+        double t0;
+        progress("warm-up %d/%d: %s", i + 1, nv, rbf_isa_name(v[i].params.isa));
+        t0 = now_ms();
+        if (rbf_render(v[i].scene, &s->camera, s->views, s->num_tfns, &v[i].params, fb,
+                       &v[i].stats) != RBF_OK)
+            return lib_error("rbf_render");
+        v[i].warmup_ms = now_ms() - t0;
+    }
+    for (f = 0; f < frames; ++f)
+        for (i = 0; i < nv; ++i) {
+            double t0;
+            progress("frame %d/%d: variant %d/%d (%s)", f + 1, frames, i + 1, nv,
+                     rbf_isa_name(v[i].params.isa));
+            t0 = now_ms();
+            if (rbf_render(v[i].scene, &s->camera, s->views, s->num_tfns, &v[i].params, fb,
+                           &v[i].stats) != RBF_OK)
+                return lib_error("rbf_render");
+            v[i].ms[f] = now_ms() - t0;
+        }
+    for (i = 0; i < nv; ++i) {
+        int k;
+        v[i].median = median_of(v[i].ms, frames);
+        v[i].min = v[i].ms[0];
+        for (k = 1; k < frames; ++k)
+            if (v[i].ms[k] < v[i].min)
+                v[i].min = v[i].ms[k];
+    }
+    return 0;
+}
+
+/* Bare kernel rate per (backend, exp mode) used by the variants, measured
+ * KERNEL_REPS times round-robin; the median is kept. */
+static int measure_kernel_rates(variant *v, int nv, double seconds)
+{
+    double rates[RBF_ISA_COUNT][2][KERNEL_REPS];
+    int need[RBF_ISA_COUNT][2], threads[RBF_ISA_COUNT][2];
+    int r, a, e, i;
+    memset(need, 0, sizeof need);
+    for (i = 0; i < nv; ++i) {
+        need[v[i].stats.isa][v[i].params.exp_mode] = 1;
+        threads[v[i].stats.isa][v[i].params.exp_mode] = v[i].stats.threads;
+    }
+    for (r = 0; r < KERNEL_REPS; ++r)
+        for (a = 0; a < RBF_ISA_COUNT; ++a)
+            for (e = 0; e < 2; ++e) {
+                if (!need[a][e])
+                    continue;
+                progress("kernel rate %d/%d: %s, %s exp", r + 1, KERNEL_REPS,
+                         rbf_isa_name((rbf_isa)a), e ? "fast" : "accurate");
+                if (rbf_measure_kernel_rate((rbf_isa)a, (rbf_exp_mode)e, threads[a][e], seconds,
+                                            &rates[a][e][r]) != RBF_OK)
+                    return lib_error("rbf_measure_kernel_rate");
+            }
+    for (i = 0; i < nv; ++i)
+        v[i].kernel_rate = median_of(rates[v[i].stats.isa][v[i].params.exp_mode], KERNEL_REPS);
+    return 0;
+}
+
+/* References at the error resolution, cached by the parameters they depend on. */
+typedef struct ref_entry {
+    float dt, sigma, kappa, alpha_ext;
+    rbf_framebuffer *fb;
+    double ms;
+} ref_entry;
+
+typedef struct ref_cache {
+    ref_entry e[2 * MAX_VALUES + 2];
+    int count;
+    double total_ms;
+} ref_cache;
+
+static int get_reference(ref_cache *c, const bench_scene *s, const rbf_scene *scene,
+                         const rbf_render_params *p, int w, int h, ref_entry **out)
+{
+    int i;
+    rbf_render_params rp = *p;
+    ref_entry *r;
+    double t0;
+    for (i = 0; i < c->count; ++i) {
+        r = &c->e[i];
+        if (r->dt == p->dt && r->sigma == p->sigma && r->kappa == p->kappa &&
+            r->alpha_ext == p->alpha_ext) {
+            *out = r;
+            return 0;
+        }
+    }
+    if (c->count == (int)(sizeof c->e / sizeof *c->e))
+        return EXIT_LIB;
+    r = &c->e[c->count];
+    memset(r, 0, sizeof *r);
+    r->dt = p->dt, r->sigma = p->sigma, r->kappa = p->kappa, r->alpha_ext = p->alpha_ext;
+    rp.width = w, rp.height = h;
+    if (rbf_framebuffer_create(w, h, &r->fb) != RBF_OK)
+        return lib_error("rbf_framebuffer_create");
+    progress("reference %dx%d (dt %g, sigma %g, alpha-ext %g) ...", w, h, p->dt, p->sigma,
+             p->alpha_ext);
+    t0 = now_ms();
+    if (rbf_render_reference(scene, &s->camera, s->views, s->num_tfns, &rp, r->fb) != RBF_OK) {
+        rbf_framebuffer_release(r->fb);
+        return lib_error("rbf_render_reference");
+    }
+    r->ms = now_ms() - t0;
+    c->total_ms += r->ms;
+    ++c->count;
+    *out = r;
+    return 0;
+}
+
+static void free_references(ref_cache *c)
+{
+    int i;
+    for (i = 0; i < c->count; ++i)
+        rbf_framebuffer_release(c->e[i].fb);
+    c->count = 0;
+}
+
+/* The setting of the swept parameter that the converged reference uses:
+ * finer dt, wider support, no early termination. */
+static rbf_render_params converged_params(const options *o, const rbf_render_params *p)
+{
+    rbf_render_params c = *p;
+    int i;
+    if (o->sweep == SWEEP_DT) {
+        float lo = p->dt;
+        for (i = 0; i < o->num_values; ++i)
+            if ((float)o->values[i] < lo)
+                lo = (float)o->values[i];
+        c.dt = 0.5f * lo;
+    } else if (o->sweep == SWEEP_SIGMA) {
+        float hi = 4.0f;
+        for (i = 0; i < o->num_values; ++i)
+            if ((float)o->values[i] > hi)
+                hi = (float)o->values[i];
+        c.sigma = hi + 1.0f;
+    } else if (o->sweep == SWEEP_ALPHA_EXT) {
+        c.alpha_ext = 1.0f;
+    }
+    return c;
+}
+
+static int measure_errors(variant *v, int nv, const options *o, const bench_scene *s,
+                          ref_cache *refs, rbf_render_params *conv_out)
+{
+    rbf_framebuffer *fb = NULL;
+    rbf_render_params conv;
+    ref_entry *rc = NULL, *rs = NULL;
+    int i, rv;
+    if (rbf_framebuffer_create(o->err_w, o->err_h, &fb) != RBF_OK)
+        return lib_error("rbf_framebuffer_create");
+    conv = converged_params(o, &v[0].params);
+    *conv_out = conv;
+    if (o->sweep == SWEEP_DT || o->sweep == SWEEP_SIGMA || o->sweep == SWEEP_ALPHA_EXT) {
+        if ((rv = get_reference(refs, s, v[0].scene, &conv, o->err_w, o->err_h, &rc)) != 0) {
+            rbf_framebuffer_release(fb);
+            return rv;
+        }
+    }
+    for (i = 0; i < nv; ++i) {
+        rbf_render_params p = v[i].params;
+        p.width = o->err_w;
+        p.height = o->err_h;
+        if ((rv = get_reference(refs, s, v[i].scene, &v[i].params, o->err_w, o->err_h, &rs)) !=
+            0) {
+            rbf_framebuffer_release(fb);
+            return rv;
+        }
+        progress("error check %d/%d: %s", i + 1, nv, rbf_isa_name(p.isa));
+        if (rbf_render(v[i].scene, &s->camera, s->views, s->num_tfns, &p, fb, NULL) != RBF_OK) {
+            rbf_framebuffer_release(fb);
+            return lib_error("rbf_render (error check)");
+        }
+        v[i].err_same = compare(fb, rs->fb);
+        v[i].err_conv = rc ? compare(fb, rc->fb) : v[i].err_same;
+    }
+    rbf_framebuffer_release(fb);
+    return 0;
+}
+
+/* ---------------------------------------------------------------- output */
+typedef struct run_info {
+    char cpu[256];
+    int cpus;
+    double load_start, load_end; /* 1-minute load average */
+    char command[2048];
+    const options *o;
+    const bench_scene *s;
+    rbf_scene_info info; /* of the base scene */
+    int threads;         /* threads that ran */
+    const char *skipped; /* backends asked for but not supported */
+    double ref_ms;
+    int ref_count;
+    rbf_render_params conv;
+    long rss_kb;
+} run_info;
+
+static double ratio_to(const variant *v, int nv, int i, rbf_isa base)
+{
+    int k;
+    for (k = 0; k < nv; ++k)
+        if (v[k].params.isa == base && v[k].value == v[i].value)
+            return v[k].median / v[i].median;
+    return NAN;
+}
+
+static double evals_per_s(const variant *v)
+{
+    return (double)v->stats.evaluations / (v->median * 1e-3);
+}
+
+static double samples_per_s(const variant *v)
+{
+    return (double)v->stats.samples / (v->median * 1e-3);
+}
+
+static void fmt_num(char *buf, size_t cap, const char *fmt, double x)
+{
+    if (isnan(x))
+        snprintf(buf, cap, "-");
+    else if (isinf(x))
+        snprintf(buf, cap, "inf");
+    else
+        snprintf(buf, cap, fmt, x);
+}
+
+static const char *value_label(const options *o, double value, char *buf, size_t cap)
+{
+    if (o->sweep == SWEEP_EXP)
+        snprintf(buf, cap, "%s", value != 0.0 ? "fast" : "accurate");
+    else if (o->sweep == SWEEP_BUFFER_LEN || o->sweep == SWEEP_LEAF_SIZE)
+        snprintf(buf, cap, "%d", (int)value);
+    else
+        snprintf(buf, cap, "%.6g", value);
+    return buf;
+}
+
+static void print_header(FILE *f, const run_info *ri)
+{
+    const options *o = ri->o;
+    const bench_scene *s = ri->s;
+    const rbf_render_params *p = &s->params;
+    const rbf_camera *c = &s->camera;
+    fprintf(f, "rbfbench  %s\n", ri->command);
+    fprintf(f, "cpu       %s, %d logical CPUs, %d threads ran; load average %.2f at start, "
+               "%.2f at end\n",
+            ri->cpu, ri->cpus, ri->threads, ri->load_start, ri->load_end);
+    if (o->preset != PRESET_NONE)
+        fprintf(f, "preset    %s\n", o->preset == PRESET_PEER ? "peer" : "clustered1m");
+    fprintf(f, "scene     %s, N = %zu, seed %llu, %u field(s), %s radius (mean %.6g, max %.6g)\n",
+            s->name, ri->info.num_particles, (unsigned long long)o->seed, ri->info.num_fields,
+            ri->info.per_particle_radius ? "per-particle" : "one", s->mean_radius,
+            ri->info.max_radius);
+    fprintf(f, "bvh       %.1f ms build, %zu nodes, %zu leaves, depth %zu, leaf <= %d; "
+               "scene+BVH %.1f MB = %.1f B/particle\n",
+            ri->info.build_ms, ri->info.bvh_nodes, ri->info.bvh_leaves, ri->info.bvh_depth,
+            o->leaf_size, ri->info.bytes / 1048576.0,
+            (double)ri->info.bytes / (double)ri->info.num_particles);
+    fprintf(f, "camera    %s eye (%g, %g, %g) look-at (%g, %g, %g) up (%g, %g, %g) fovy %g\n",
+            c->projection == RBF_PERSPECTIVE ? "perspective" : "orthographic", c->eye[0],
+            c->eye[1], c->eye[2], c->look_at[0], c->look_at[1], c->look_at[2], c->up[0], c->up[1],
+            c->up[2], c->projection == RBF_PERSPECTIVE ? c->fovy_degrees : c->height);
+    fprintf(f, "render    %dx%d, dt %.6g (%s), sigma %g, kappa %g, alpha-ext %g, buffer-len %d, "
+               "tile %d, exp %s, no lighting\n",
+            p->width, p->height, p->dt, s->dt_note, p->sigma, p->kappa, p->alpha_ext,
+            p->buffer_len, p->tile_size, p->exp_mode == RBF_EXP_FAST ? "fast" : "accurate");
+    fprintf(f, "tfn       %s\n", s->tf_note);
+    fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
+               "round-robin; kernel rate: median of %d x %.2g s\n",
+            o->frames, KERNEL_REPS, o->kernel_seconds);
+    if (ri->skipped && *ri->skipped)
+        fprintf(f, "skipped   %s (not supported by this CPU/OS)\n", ri->skipped);
+}
+
+static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
+{
+    const options *o = ri->o;
+    int i;
+    char a[32], b[32], c[32], d[32], e[32], g[32];
+    print_header(f, ri);
+    fprintf(f, "\n");
+    if (o->sweep == SWEEP_NONE) {
+        fprintf(f, "%-7s %5s %6s %10s %10s %9s %7s %11s %10s %10s %6s %8s %7s %6s\n", "backend",
+                "lanes", "packet", "median ms", "min ms", "x scalar", "x sse", "Msamples/s",
+                "Gevals/s", "kernel G/s", "eff", "BVH ms", "MB", "B/part");
+        for (i = 0; i < nv; ++i) {
+            char shape[16];
+            snprintf(shape, sizeof shape, "%dx%d", v[i].pw, v[i].ph);
+            fmt_num(a, sizeof a, "%.2f", ratio_to(v, nv, i, RBF_ISA_SCALAR));
+            fmt_num(b, sizeof b, "%.2f", ratio_to(v, nv, i, RBF_ISA_SSE));
+            fprintf(f, "%-7s %5d %6s %10.1f %10.1f %9s %7s %11.1f %10.4g %10.4g %5.1f%% %8.1f "
+                       "%7.1f %6.1f\n",
+                    rbf_isa_name(v[i].params.isa), v[i].lanes, shape, v[i].median, v[i].min, a, b,
+                    samples_per_s(&v[i]) * 1e-6, evals_per_s(&v[i]) * 1e-9,
+                    v[i].kernel_rate * 1e-9, 100.0 * evals_per_s(&v[i]) / v[i].kernel_rate,
+                    v[i].build_ms, v[i].bytes / 1048576.0,
+                    (double)v[i].bytes / (double)ri->info.num_particles);
+        }
+        fprintf(f, "\nper frame: %llu samples, %llu evaluations (%.2f per sample), %llu "
+                   "particles added, %llu nodes visited, %llu passes (%s)\n",
+                (unsigned long long)v[nv - 1].stats.samples,
+                (unsigned long long)v[nv - 1].stats.evaluations,
+                (double)v[nv - 1].stats.evaluations / (double)v[nv - 1].stats.samples,
+                (unsigned long long)v[nv - 1].stats.particles_visited,
+                (unsigned long long)v[nv - 1].stats.nodes_visited,
+                (unsigned long long)v[nv - 1].stats.passes, rbf_isa_name(v[nv - 1].params.isa));
+        for (i = 0; i + 1 < nv; ++i)
+            if (v[i].stats.evaluations != v[nv - 1].stats.evaluations ||
+                v[i].stats.samples != v[nv - 1].stats.samples)
+                fprintf(f, "           %s: %llu samples, %llu evaluations\n",
+                        rbf_isa_name(v[i].params.isa), (unsigned long long)v[i].stats.samples,
+                        (unsigned long long)v[i].stats.evaluations);
+        if (!o->no_error) {
+            fprintf(f, "\nerror vs rbf_render_reference (double, direct method) at %dx%d, same "
+                       "camera and parameters; premultiplied RGBA (reference: %.1f s):\n",
+                    o->err_w, o->err_h, ri->ref_ms * 1e-3);
+            fprintf(f, "%-7s %12s %12s %9s\n", "backend", "RMSE", "max abs", "PSNR dB");
+            for (i = 0; i < nv; ++i) {
+                fmt_num(a, sizeof a, "%.2f", v[i].err_same.psnr);
+                fprintf(f, "%-7s %12.3e %12.3e %9s\n", rbf_isa_name(v[i].params.isa),
+                        v[i].err_same.rmse, v[i].err_same.max_abs, a);
+            }
+        }
+    } else {
+        const int conv = o->sweep == SWEEP_DT || o->sweep == SWEEP_SIGMA ||
+                         o->sweep == SWEEP_ALPHA_EXT;
+        fprintf(f, "sweep     %s over %d values", sweep_names[o->sweep], o->num_values);
+        if (o->sweep == SWEEP_LEAF_SIZE)
+            fprintf(f, " (one BVH per value, built up front)");
+        fprintf(f, "\n");
+        if (!o->no_error) {
+            fprintf(f, "error     at %dx%d vs rbf_render_reference", o->err_w, o->err_h);
+            if (conv)
+                fprintf(f, " converged at %s = %g ('conv', the answer the knob trades "
+                           "against) and at the same parameters ('same', float/kernel error)",
+                        sweep_names[o->sweep],
+                        o->sweep == SWEEP_DT    ? ri->conv.dt
+                        : o->sweep == SWEEP_SIGMA ? ri->conv.sigma
+                                                  : ri->conv.alpha_ext);
+            fprintf(f, "; %d reference(s), %.1f s\n", ri->ref_count, ri->ref_ms * 1e-3);
+        }
+        fprintf(f, "\n%-10s %-7s %10s %10s %8s %11s %10s %6s", sweep_names[o->sweep], "backend",
+                "median ms", "min ms", "x first", "Msamples/s", "Gevals/s", "eff");
+        if (o->sweep == SWEEP_LEAF_SIZE)
+            fprintf(f, " %8s %7s", "BVH ms", "MB");
+        if (!o->no_error) {
+            fprintf(f, " %12s %12s %9s", conv ? "RMSE conv" : "RMSE", conv ? "maxabs conv" : "max abs",
+                    conv ? "PSNR conv" : "PSNR dB");
+            if (conv)
+                fprintf(f, " %12s", "RMSE same");
+        }
+        fprintf(f, "\n");
+        for (i = 0; i < nv; ++i) {
+            int k;
+            double first = NAN;
+            for (k = 0; k < nv; ++k)
+                if (v[k].params.isa == v[i].params.isa) {
+                    first = v[k].median / v[i].median;
+                    break;
+                }
+            fmt_num(a, sizeof a, "%.2f", first);
+            fprintf(f, "%-10s %-7s %10.1f %10.1f %8s %11.1f %10.4g %5.1f%%",
+                    value_label(o, v[i].value, g, sizeof g), rbf_isa_name(v[i].params.isa),
+                    v[i].median, v[i].min, a, samples_per_s(&v[i]) * 1e-6,
+                    evals_per_s(&v[i]) * 1e-9, 100.0 * evals_per_s(&v[i]) / v[i].kernel_rate);
+            if (o->sweep == SWEEP_LEAF_SIZE)
+                fprintf(f, " %8.1f %7.1f", v[i].build_ms, v[i].bytes / 1048576.0);
+            if (!o->no_error) {
+                fmt_num(b, sizeof b, "%.2f", v[i].err_conv.psnr);
+                fmt_num(c, sizeof c, "%.3e", v[i].err_conv.rmse);
+                fmt_num(d, sizeof d, "%.3e", v[i].err_conv.max_abs);
+                fprintf(f, " %12s %12s %9s", c, d, b);
+                if (conv) {
+                    fmt_num(e, sizeof e, "%.3e", v[i].err_same.rmse);
+                    fprintf(f, " %12s", e);
+                }
+            }
+            fprintf(f, "\n");
+        }
+    }
+    fprintf(f, "\npeak RSS %.1f MB\n", ri->rss_kb / 1024.0);
+}
+
+static void json_string(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; ++s) {
+        const unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\')
+            fprintf(f, "\\%c", ch);
+        else if (ch < 0x20)
+            fprintf(f, "\\u%04x", ch);
+        else
+            fputc(ch, f);
+    }
+    fputc('"', f);
+}
+
+static void json_num(FILE *f, double x)
+{
+    if (isfinite(x))
+        fprintf(f, "%.9g", x);
+    else
+        fprintf(f, "null");
+}
+
+static void json_metrics(FILE *f, const char *name, const metrics *m)
+{
+    fprintf(f, ", \"%s\": ", name);
+    if (!m->valid) {
+        fprintf(f, "null");
+        return;
+    }
+    fprintf(f, "{\"rmse\": ");
+    json_num(f, m->rmse);
+    fprintf(f, ", \"max_abs\": ");
+    json_num(f, m->max_abs);
+    fprintf(f, ", \"psnr_db\": ");
+    json_num(f, m->psnr);
+    fprintf(f, "}");
+}
+
+static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
+{
+    const options *o = ri->o;
+    const bench_scene *s = ri->s;
+    const rbf_render_params *p = &s->params;
+    const rbf_camera *c = &s->camera;
+    int i, k;
+    fprintf(f, "{\n  \"tool\": \"rbfbench\",\n  \"command\": ");
+    json_string(f, ri->command);
+    fprintf(f, ",\n  \"cpu\": {\"model\": ");
+    json_string(f, ri->cpu);
+    fprintf(f, ", \"logical_cpus\": %d, \"load_average_start\": ", ri->cpus);
+    json_num(f, ri->load_start);
+    fprintf(f, ", \"load_average_end\": ");
+    json_num(f, ri->load_end);
+    fprintf(f, "},\n  \"threads\": %d,\n", ri->threads);
+    fprintf(f, "  \"preset\": ");
+    if (o->preset == PRESET_NONE)
+        fprintf(f, "null");
+    else
+        json_string(f, o->preset == PRESET_PEER ? "peer" : "clustered1m");
+    fprintf(f, ",\n  \"scene\": {\"name\": ");
+    json_string(f, s->name);
+    fprintf(f, ", \"n\": %zu, \"seed\": %llu, \"num_fields\": %u, \"mean_radius\": ",
+            ri->info.num_particles, (unsigned long long)o->seed, ri->info.num_fields);
+    json_num(f, s->mean_radius);
+    fprintf(f, ", \"max_radius\": ");
+    json_num(f, ri->info.max_radius);
+    fprintf(f, ", \"bvh_build_ms\": ");
+    json_num(f, ri->info.build_ms);
+    fprintf(f, ", \"bvh_nodes\": %zu, \"bvh_leaves\": %zu, \"bvh_depth\": %zu, \"leaf_size\": %d, "
+               "\"bytes\": %zu, \"bytes_per_particle\": ",
+            ri->info.bvh_nodes, ri->info.bvh_leaves, ri->info.bvh_depth, o->leaf_size,
+            ri->info.bytes);
+    json_num(f, (double)ri->info.bytes / (double)ri->info.num_particles);
+    fprintf(f, "},\n  \"camera\": {\"projection\": \"%s\", \"eye\": [%g, %g, %g], \"look_at\": "
+               "[%g, %g, %g], \"up\": [%g, %g, %g], \"fovy_degrees\": %g},\n",
+            c->projection == RBF_PERSPECTIVE ? "perspective" : "orthographic", c->eye[0],
+            c->eye[1], c->eye[2], c->look_at[0], c->look_at[1], c->look_at[2], c->up[0], c->up[1],
+            c->up[2], c->fovy_degrees);
+    fprintf(f, "  \"params\": {\"width\": %d, \"height\": %d, \"dt\": %.9g, \"dt_source\": ",
+            p->width, p->height, p->dt);
+    json_string(f, s->dt_note);
+    fprintf(f, ", \"sigma\": %g, \"kappa\": %g, \"alpha_ext\": %g, \"buffer_len\": %d, "
+               "\"tile\": %d, \"threads_requested\": %d, \"exp\": \"%s\", \"frames\": %d, "
+               "\"kernel_seconds\": %g, \"kernel_reps\": %d},\n",
+            p->sigma, p->kappa, p->alpha_ext, p->buffer_len, p->tile_size, p->threads,
+            p->exp_mode == RBF_EXP_FAST ? "fast" : "accurate", o->frames, o->kernel_seconds,
+            KERNEL_REPS);
+    fprintf(f, "  \"sweep\": ");
+    if (o->sweep == SWEEP_NONE)
+        fprintf(f, "null");
+    else
+        json_string(f, sweep_names[o->sweep]);
+    fprintf(f, ",\n  \"error\": ");
+    if (o->no_error) {
+        fprintf(f, "null");
+    } else {
+        fprintf(f, "{\"width\": %d, \"height\": %d, \"references\": %d, \"reference_ms\": ",
+                o->err_w, o->err_h, ri->ref_count);
+        json_num(f, ri->ref_ms);
+        fprintf(f, ", \"converged\": {\"dt\": %.9g, \"sigma\": %g, \"alpha_ext\": %g}}",
+                ri->conv.dt, ri->conv.sigma, ri->conv.alpha_ext);
+    }
+    fprintf(f, ",\n  \"results\": [\n");
+    for (i = 0; i < nv; ++i) {
+        const variant *x = &v[i];
+        fprintf(f, "    {\"backend\": \"%s\", \"lanes\": %d, \"packet\": [%d, %d], ",
+                rbf_isa_name(x->params.isa), x->lanes, x->pw, x->ph);
+        if (o->sweep != SWEEP_NONE) {
+            fprintf(f, "\"value\": ");
+            if (o->sweep == SWEEP_EXP)
+                json_string(f, x->value != 0.0 ? "fast" : "accurate");
+            else
+                json_num(f, x->value);
+            fprintf(f, ", ");
+        }
+        fprintf(f, "\"median_ms\": ");
+        json_num(f, x->median);
+        fprintf(f, ", \"min_ms\": ");
+        json_num(f, x->min);
+        fprintf(f, ", \"warmup_ms\": ");
+        json_num(f, x->warmup_ms);
+        fprintf(f, ", \"frames_ms\": [");
+        for (k = 0; k < o->frames; ++k) {
+            if (k)
+                fprintf(f, ", ");
+            json_num(f, x->ms[k]);
+        }
+        fprintf(f, "], \"speedup_vs_scalar\": ");
+        json_num(f, ratio_to(v, nv, i, RBF_ISA_SCALAR));
+        fprintf(f, ", \"speedup_vs_sse\": ");
+        json_num(f, ratio_to(v, nv, i, RBF_ISA_SSE));
+        fprintf(f, ", \"samples\": %llu, \"evaluations\": %llu, \"particles_visited\": %llu, "
+                   "\"nodes_visited\": %llu, \"passes\": %llu, \"samples_per_s\": ",
+                (unsigned long long)x->stats.samples, (unsigned long long)x->stats.evaluations,
+                (unsigned long long)x->stats.particles_visited,
+                (unsigned long long)x->stats.nodes_visited, (unsigned long long)x->stats.passes);
+        json_num(f, samples_per_s(x));
+        fprintf(f, ", \"evaluations_per_s\": ");
+        json_num(f, evals_per_s(x));
+        fprintf(f, ", \"kernel_rate\": ");
+        json_num(f, x->kernel_rate);
+        fprintf(f, ", \"efficiency\": ");
+        json_num(f, evals_per_s(x) / x->kernel_rate);
+        fprintf(f, ", \"bvh_build_ms\": ");
+        json_num(f, x->build_ms);
+        fprintf(f, ", \"bytes\": %zu", x->bytes);
+        json_metrics(f, "error", &x->err_same);
+        if (o->sweep != SWEEP_NONE)
+            json_metrics(f, "error_converged", &x->err_conv);
+        fprintf(f, "}%s\n", i + 1 < nv ? "," : "");
+    }
+    fprintf(f, "  ],\n  \"peak_rss_kb\": %ld\n}\n", ri->rss_kb);
+}
+
+static void csv_num(FILE *f, double x)
+{
+    fputc(',', f);
+    if (isfinite(x))
+        fprintf(f, "%.9g", x);
+}
+
+static void write_csv(FILE *f, const run_info *ri, const variant *v, int nv)
+{
+    const options *o = ri->o;
+    int i;
+    fprintf(f, "scene,n,width,height,dt,sigma,alpha_ext,buffer_len,exp,threads,sweep,value,"
+               "backend,lanes,packet_w,packet_h,median_ms,min_ms,speedup_vs_scalar,"
+               "speedup_vs_sse,samples_per_s,evaluations_per_s,kernel_rate,efficiency,"
+               "bvh_build_ms,bytes,bytes_per_particle,rmse,max_abs,psnr_db,rmse_converged,"
+               "max_abs_converged,psnr_db_converged\n");
+    for (i = 0; i < nv; ++i) {
+        const variant *x = &v[i];
+        const rbf_render_params *p = &x->params;
+        char val[32] = "";
+        if (o->sweep != SWEEP_NONE)
+            value_label(o, x->value, val, sizeof val);
+        fprintf(f, "%s,%zu,%d,%d,%.9g,%g,%g,%d,%s,%d,%s,%s,%s,%d,%d,%d", ri->s->name,
+                ri->info.num_particles, p->width, p->height, p->dt, p->sigma, p->alpha_ext,
+                p->buffer_len, p->exp_mode == RBF_EXP_FAST ? "fast" : "accurate", ri->threads,
+                o->sweep == SWEEP_NONE ? "" : sweep_names[o->sweep], val, rbf_isa_name(p->isa),
+                x->lanes, x->pw, x->ph);
+        csv_num(f, x->median);
+        csv_num(f, x->min);
+        csv_num(f, ratio_to(v, nv, i, RBF_ISA_SCALAR));
+        csv_num(f, ratio_to(v, nv, i, RBF_ISA_SSE));
+        csv_num(f, samples_per_s(x));
+        csv_num(f, evals_per_s(x));
+        csv_num(f, x->kernel_rate);
+        csv_num(f, evals_per_s(x) / x->kernel_rate);
+        csv_num(f, x->build_ms);
+        csv_num(f, (double)x->bytes);
+        csv_num(f, (double)x->bytes / (double)ri->info.num_particles);
+        csv_num(f, x->err_same.valid ? x->err_same.rmse : NAN);
+        csv_num(f, x->err_same.valid ? x->err_same.max_abs : NAN);
+        csv_num(f, x->err_same.valid ? x->err_same.psnr : NAN);
+        csv_num(f, x->err_conv.valid ? x->err_conv.rmse : NAN);
+        csv_num(f, x->err_conv.valid ? x->err_conv.max_abs : NAN);
+        csv_num(f, x->err_conv.valid ? x->err_conv.psnr : NAN);
+        fputc('\n', f);
+    }
+}
+
+typedef void (*writer_fn)(FILE *, const run_info *, const variant *, int);
+
+static int write_to(const char *path, writer_fn fn, const run_info *ri, const variant *v, int nv)
+{
+    FILE *f;
+    int bad;
+    if (strcmp(path, "-") == 0) {
+        fn(stdout, ri, v, nv);
+        return fflush(stdout) ? EXIT_LIB : 0;
+    }
+    f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "rbfbench: cannot write %s: %s\n", path, strerror(errno));
+        return EXIT_LIB;
+    }
+    fn(f, ri, v, nv);
+    bad = ferror(f);
+    if (fclose(f) || bad) {
+        fprintf(stderr, "rbfbench: error writing %s\n", path);
+        return EXIT_LIB;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- main */
+static void default_values(options *o, const rbf_render_params *p)
+{
+    static const double dt_mul[] = {0.25, 0.5, 1.0, 2.0};
+    static const double sigma[] = {1.5, 2.0, 2.5, 3.0, 4.0};
+    static const double alpha[] = {0.9, 0.95, 0.99, 0.999, 1.0};
+    static const double expm[] = {0.0, 1.0};
+    static const double buf[] = {8, 16, 32, 64, 128, 256};
+    static const double leaf[] = {2, 4, 8, 16, 32};
+    const double *src = NULL;
+    int n = 0, i;
+    if (o->num_values)
+        return;
+    switch (o->sweep) {
+    case SWEEP_DT:
+        for (i = 0; i < 4; ++i)
+            o->values[i] = dt_mul[i] * p->dt;
+        o->num_values = 4;
+        return;
+    case SWEEP_SIGMA: src = sigma, n = 5; break;
+    case SWEEP_ALPHA_EXT: src = alpha, n = 5; break;
+    case SWEEP_EXP: src = expm, n = 2; break;
+    case SWEEP_BUFFER_LEN: src = buf, n = 6; break;
+    case SWEEP_LEAF_SIZE: src = leaf, n = 5; break;
+    default: return;
+    }
+    for (i = 0; i < n; ++i)
+        o->values[i] = src[i];
+    o->num_values = n;
+}
+
+/* Checks sweep values against the library's ranges; 0 or EXIT_USAGE. */
+static int check_values(const options *o)
+{
+    int i;
+    for (i = 0; i < o->num_values; ++i) {
+        const double x = o->values[i];
+        int ok = 1;
+        switch (o->sweep) {
+        case SWEEP_DT:
+        case SWEEP_SIGMA: ok = x > 0.0; break;
+        case SWEEP_ALPHA_EXT: ok = x > 0.0 && x <= 1.0; break;
+        case SWEEP_BUFFER_LEN: ok = x >= 1 && x <= 4096 && x == floor(x); break;
+        case SWEEP_LEAF_SIZE: ok = x >= 1 && x <= 32 && x == floor(x); break;
+        default: break;
+        }
+        if (!ok)
+            return usage_error("sweep value %g out of range for --sweep %s", x,
+                               sweep_names[o->sweep]);
+    }
+    return 0;
+}
+
+static void apply_value(sweep_id sw, double x, rbf_render_params *p)
+{
+    switch (sw) {
+    case SWEEP_DT: p->dt = (float)x; break;
+    case SWEEP_SIGMA: p->sigma = (float)x; break;
+    case SWEEP_ALPHA_EXT: p->alpha_ext = (float)x; break;
+    case SWEEP_EXP: p->exp_mode = x != 0.0 ? RBF_EXP_FAST : RBF_EXP_ACCURATE; break;
+    case SWEEP_BUFFER_LEN: p->buffer_len = (int)x; break;
+    default: break;
+    }
+}
+
+int main(int argc, char **argv)
+{
+    options o;
+    bench_scene s;
+    run_info ri;
+    rbf_scene *scenes[MAX_VALUES + 1];
+    int num_scenes = 0;
+    rbf_isa isas[RBF_ISA_COUNT];
+    int num_isas = 0, nv = 0, i, j, rc;
+    char skipped[64] = "";
+    variant *v = NULL;
+    double *frames_ms = NULL;
+    rbf_framebuffer *fb = NULL;
+    ref_cache *refs = NULL;
+    FILE *text;
+    size_t len = 0;
+
+    rc = parse_args(argc, argv, &o);
+    if (rc)
+        return rc < 0 ? 0 : rc;
+    g_progress = o.progress < 0 ? isatty(STDERR_FILENO) : o.progress;
+
+    /* Backends: the ones asked for (default all; sweeps the widest) that run here. */
+    if (!o.set_backends) {
+        if (o.sweep != SWEEP_NONE) {
+            rbf_isa best;
+            if (rbf_isa_resolve(RBF_ISA_AUTO, &best) != RBF_OK)
+                return lib_error("rbf_isa_resolve");
+            o.backends = 1u << best;
+        } else {
+            o.backends = (1u << RBF_ISA_COUNT) - 2u;
+        }
+    }
+    for (i = RBF_ISA_SCALAR; i < RBF_ISA_COUNT; ++i) {
+        if (!(o.backends & (1u << i)))
+            continue;
+        if (rbf_isa_supported((rbf_isa)i)) {
+            isas[num_isas++] = (rbf_isa)i;
+        } else if (o.set_backends) {
+            size_t l = strlen(skipped);
+            snprintf(skipped + l, sizeof skipped - l, "%s%s", l ? ", " : "",
+                     rbf_isa_name((rbf_isa)i));
+        }
+    }
+    if (num_isas == 0) {
+        fprintf(stderr, "rbfbench: none of the requested backends is supported here\n");
+        return EXIT_LIB;
+    }
+
+    if ((rc = make_scene(&o, &s)) != 0)
+        return rc;
+    default_values(&o, &s.params);
+    if ((rc = check_values(&o)) != 0) {
+        rbft_particles_free(&s.parts);
+        return rc;
+    }
+
+    memset(&ri, 0, sizeof ri);
+    ri.o = &o;
+    ri.s = &s;
+    cpu_model(ri.cpu, sizeof ri.cpu);
+    ri.cpus = online_cpus();
+    ri.load_start = load_average();
+    ri.skipped = skipped;
+    for (i = 0; i < argc; ++i) {
+        const char *a = i ? argv[i] : "rbfbench";
+        if (len + strlen(a) + 2 >= sizeof ri.command)
+            break;
+        len += (size_t)sprintf(ri.command + len, "%s%s", i ? " " : "", a);
+    }
+
+    /* Scenes: one, or one per leaf size for the leaf-size sweep. */
+    rc = 0;
+    if (o.sweep == SWEEP_LEAF_SIZE) {
+        for (i = 0; i < o.num_values && rc == 0; ++i) {
+            progress("building BVH %d/%d (leaf size %d)", i + 1, o.num_values,
+                     (int)o.values[i]);
+            rc = commit_scene(&s, o.quality, (int)o.values[i], &scenes[num_scenes]);
+            if (rc == 0)
+                ++num_scenes;
+        }
+    } else {
+        progress("building BVH (N = %zu)", s.parts.n);
+        rc = commit_scene(&s, o.quality, o.leaf_size, &scenes[0]);
+        if (rc == 0)
+            num_scenes = 1;
+    }
+    if (rc)
+        goto done;
+    /* The particle arrays are copied into the scenes; free them early. */
+    rbft_particles_free(&s.parts);
+    if (rbf_scene_get_info(scenes[0], &ri.info) != RBF_OK) {
+        rc = lib_error("rbf_scene_get_info");
+        goto done;
+    }
+
+    /* Variants: backends, or values x backends. */
+    {
+        const int nval = o.sweep == SWEEP_NONE ? 1 : o.num_values;
+        v = calloc((size_t)nval * (size_t)num_isas, sizeof *v);
+        frames_ms = calloc((size_t)nval * (size_t)num_isas * (size_t)o.frames, sizeof *frames_ms);
+        refs = calloc(1, sizeof *refs);
+        if (!v || !frames_ms || !refs) {
+            fprintf(stderr, "rbfbench: out of memory\n");
+            rc = EXIT_LIB;
+            goto done;
+        }
+        for (j = 0; j < nval; ++j)
+            for (i = 0; i < num_isas; ++i) {
+                variant *x = &v[nv];
+                rbf_scene_info inf;
+                x->scene = scenes[o.sweep == SWEEP_LEAF_SIZE ? j : 0];
+                x->params = s.params;
+                x->params.isa = isas[i];
+                x->ms = frames_ms + (size_t)nv * (size_t)o.frames;
+                if (o.sweep != SWEEP_NONE) {
+                    x->value = o.values[j];
+                    apply_value(o.sweep, x->value, &x->params);
+                }
+                rbf_isa_packet_shape(isas[i], &x->lanes, &x->pw, &x->ph);
+                if (rbf_scene_get_info(x->scene, &inf) == RBF_OK) {
+                    x->build_ms = inf.build_ms;
+                    x->bytes = inf.bytes;
+                }
+                ++nv;
+            }
+    }
+    if (o.sweep == SWEEP_LEAF_SIZE)
+        o.leaf_size = (int)o.values[0];
+
+    if (rbf_framebuffer_create(s.params.width, s.params.height, &fb) != RBF_OK) {
+        rc = lib_error("rbf_framebuffer_create");
+        goto done;
+    }
+    if ((rc = time_variants(v, nv, o.frames, &s, fb)) != 0)
+        goto done;
+    rbf_framebuffer_release(fb);
+    fb = NULL;
+    ri.threads = v[0].stats.threads;
+    if ((rc = measure_kernel_rates(v, nv, o.kernel_seconds)) != 0)
+        goto done;
+    ri.conv = converged_params(&o, &s.params);
+    if (!o.no_error && (rc = measure_errors(v, nv, &o, &s, refs, &ri.conv)) != 0)
+        goto done;
+    ri.ref_ms = refs->total_ms;
+    ri.ref_count = refs->count;
+    progress_done();
+    ri.rss_kb = peak_rss_kb();
+    ri.load_end = load_average();
+
+    text = ((o.json && strcmp(o.json, "-") == 0) || (o.csv && strcmp(o.csv, "-") == 0)) ? stderr
+                                                                                      : stdout;
+    if (!o.quiet) {
+        print_table(text, &ri, v, nv);
+        fflush(text);
+    }
+    if (o.json && (rc = write_to(o.json, write_json, &ri, v, nv)) != 0)
+        goto done;
+    if (o.csv && (rc = write_to(o.csv, write_csv, &ri, v, nv)) != 0)
+        goto done;
+    if (text == stdout && fflush(stdout)) {
+        rc = EXIT_LIB;
+        goto done;
+    }
+
+done:
+    progress_done();
+    if (refs)
+        free_references(refs);
+    free(refs);
+    rbf_framebuffer_release(fb);
+    for (i = 0; i < num_scenes; ++i)
+        rbf_scene_release(scenes[i]);
+    free(frames_ms);
+    free(v);
+    rbft_particles_free(&s.parts);
+    return rc;
+}
