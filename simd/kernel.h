@@ -21,7 +21,11 @@
 #include "kernel_api.h"
 #include "packet.h"
 
+#ifdef RBF_PROFILE /* keep the stages apart in profiles */
+#define RBF_INLINE static __attribute__((noinline))
+#else
 #define RBF_INLINE static inline __attribute__((always_inline))
+#endif
 #define RBF_LOG2E 1.4426950408889634f
 #define RBF_BIG 1.0e30f
 #define L RBF_LANES
@@ -32,12 +36,13 @@ typedef struct RBF_FN(packet) {
     float klo[L], khi[L];
     /* this pass: sample indices [plo, phi) and their t extent [tlo, thi] */
     float plo[L], phi[L], tlo[L], thi[L];
-    /* this pass: every active lane's ray over [ta, tb] lies within `spread`
-     * of the central ray co + t cd (plus rounding margin) */
-    float co[3], cd[3], ta, tb, spread;
     float out[5][L];
     rbf_ray rays[L];
     int active[L];
+    /* this pass: every active lane's ray over [ta, tb] lies within `spread`
+     * of the central ray co + t cd (plus rounding margin). Scalars last, so
+     * every array above stays vector-aligned. */
+    float co[3], cd[3], ta, tb, spread;
 } __attribute__((aligned(64))) RBF_FN(packet);
 
 /* Adds particle j to the window buffer; returns 1 if it touched a sample of
