@@ -86,7 +86,7 @@ static void usage(FILE *f)
         "  --dt DT --sigma S --kappa K --alpha-ext A\n"
         "  --buffer-len K --tile T\n"
         "  --threads N         worker threads (default 0 = one per core)\n"
-        "  --exp MODE          accurate | fast\n"
+        "  --exp MODE          accurate | fast | recurrence (if the library has it)\n"
         "\n"
         "Measurement:\n"
         "  --backends LIST     comma list of scalar,sse,avx2,avx512 or 'all'\n"
@@ -203,15 +203,32 @@ static int parse_backends(const char *s, unsigned *mask)
     return *mask != 0;
 }
 
+/* Exp modes by their value. "recurrence" (2) exists in newer libraries; where
+ * the library lacks a mode, rbf_render rejects it and rbfbench exits 1. */
+#define EXP_MODES 3
+static const char *const exp_names[EXP_MODES] = {"accurate", "fast", "recurrence"};
+
+static const char *exp_name(rbf_exp_mode m)
+{
+    return (int)m >= 0 && (int)m < EXP_MODES ? exp_names[m] : "?";
+}
+
 static int parse_exp(const char *s, rbf_exp_mode *out)
 {
-    if (strcmp(s, "accurate") == 0)
-        *out = RBF_EXP_ACCURATE;
-    else if (strcmp(s, "fast") == 0)
-        *out = RBF_EXP_FAST;
-    else
-        return 0;
-    return 1;
+    int i;
+    for (i = 0; i < EXP_MODES; ++i)
+        if (strcmp(s, exp_names[i]) == 0) {
+            *out = (rbf_exp_mode)i;
+            return 1;
+        }
+    return 0;
+}
+
+/* 1 if the library accepts the mode: a kernel-rate run of a few microseconds. */
+static int exp_supported(rbf_exp_mode m)
+{
+    double rate;
+    return rbf_measure_kernel_rate(RBF_ISA_SCALAR, m, 1, 1e-6, &rate) == RBF_OK;
 }
 
 static int parse_values(const char *s, options *o)
@@ -468,8 +485,9 @@ static int parse_args(int argc, char **argv, options *o)
         return usage_error("--values needs --sweep");
     if (o->sweep == SWEEP_EXP)
         for (i = 0; i < o->num_values; ++i)
-            if (o->values[i] != 0.0 && o->values[i] != 1.0)
-                return usage_error("--sweep exp takes the values accurate,fast");
+            if (o->values[i] != floor(o->values[i]) || o->values[i] < 0 ||
+                o->values[i] >= EXP_MODES)
+                return usage_error("--sweep exp takes the values accurate,fast,recurrence");
     return 0;
 }
 
@@ -836,8 +854,8 @@ static int time_variants(variant *v, int nv, int frames, const bench_scene *s,
  * KERNEL_REPS times round-robin; the median is kept. */
 static int measure_kernel_rates(variant *v, int nv, double seconds)
 {
-    double rates[RBF_ISA_COUNT][2][KERNEL_REPS];
-    int need[RBF_ISA_COUNT][2], threads[RBF_ISA_COUNT][2];
+    double rates[RBF_ISA_COUNT][EXP_MODES][KERNEL_REPS];
+    int need[RBF_ISA_COUNT][EXP_MODES], threads[RBF_ISA_COUNT][EXP_MODES];
     int r, a, e, i;
     memset(need, 0, sizeof need);
     for (i = 0; i < nv; ++i) {
@@ -846,11 +864,11 @@ static int measure_kernel_rates(variant *v, int nv, double seconds)
     }
     for (r = 0; r < KERNEL_REPS; ++r)
         for (a = 0; a < RBF_ISA_COUNT; ++a)
-            for (e = 0; e < 2; ++e) {
+            for (e = 0; e < EXP_MODES; ++e) {
                 if (!need[a][e])
                     continue;
                 progress("kernel rate %d/%d: %s, %s exp", r + 1, KERNEL_REPS,
-                         rbf_isa_name((rbf_isa)a), e ? "fast" : "accurate");
+                         rbf_isa_name((rbf_isa)a), exp_names[e]);
                 if (rbf_measure_kernel_rate((rbf_isa)a, (rbf_exp_mode)e, threads[a][e], seconds,
                                             &rates[a][e][r]) != RBF_OK)
                     return lib_error("rbf_measure_kernel_rate");
@@ -1029,7 +1047,7 @@ static void fmt_num(char *buf, size_t cap, const char *fmt, double x)
 static const char *value_label(const options *o, double value, char *buf, size_t cap)
 {
     if (o->sweep == SWEEP_EXP)
-        snprintf(buf, cap, "%s", value != 0.0 ? "fast" : "accurate");
+        snprintf(buf, cap, "%s", exp_name((rbf_exp_mode)(int)value));
     else if (o->sweep == SWEEP_BUFFER_LEN || o->sweep == SWEEP_LEAF_SIZE)
         snprintf(buf, cap, "%d", (int)value);
     else
@@ -1065,7 +1083,7 @@ static void print_header(FILE *f, const run_info *ri)
     fprintf(f, "render    %dx%d, dt %.6g (%s), sigma %g, kappa %g, alpha-ext %g, buffer-len %d, "
                "tile %d, exp %s, no lighting\n",
             p->width, p->height, p->dt, s->dt_note, p->sigma, p->kappa, p->alpha_ext,
-            p->buffer_len, p->tile_size, p->exp_mode == RBF_EXP_FAST ? "fast" : "accurate");
+            p->buffer_len, p->tile_size, exp_name(p->exp_mode));
     fprintf(f, "tfn       %s\n", s->tf_note);
     fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
                "round-robin; kernel rate: median of %d x %.2g s\n",
@@ -1269,7 +1287,7 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
                "\"tile\": %d, \"threads_requested\": %d, \"exp\": \"%s\", \"frames\": %d, "
                "\"kernel_seconds\": %g, \"kernel_reps\": %d},\n",
             p->sigma, p->kappa, p->alpha_ext, p->buffer_len, p->tile_size, p->threads,
-            p->exp_mode == RBF_EXP_FAST ? "fast" : "accurate", o->frames, o->kernel_seconds,
+            exp_name(p->exp_mode), o->frames, o->kernel_seconds,
             KERNEL_REPS);
     fprintf(f, "  \"sweep\": ");
     if (o->sweep == SWEEP_NONE)
@@ -1294,7 +1312,7 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         if (o->sweep != SWEEP_NONE) {
             fprintf(f, "\"value\": ");
             if (o->sweep == SWEEP_EXP)
-                json_string(f, x->value != 0.0 ? "fast" : "accurate");
+                json_string(f, exp_name((rbf_exp_mode)(int)x->value));
             else
                 json_num(f, x->value);
             fprintf(f, ", ");
@@ -1362,7 +1380,7 @@ static void write_csv(FILE *f, const run_info *ri, const variant *v, int nv)
             value_label(o, x->value, val, sizeof val);
         fprintf(f, "%s,%zu,%d,%d,%.9g,%g,%g,%d,%s,%d,%s,%s,%s,%d,%d,%d", ri->s->name,
                 ri->info.num_particles, p->width, p->height, p->dt, p->sigma, p->alpha_ext,
-                p->buffer_len, p->exp_mode == RBF_EXP_FAST ? "fast" : "accurate", ri->threads,
+                p->buffer_len, exp_name(p->exp_mode), ri->threads,
                 o->sweep == SWEEP_NONE ? "" : sweep_names[o->sweep], val, rbf_isa_name(p->isa),
                 x->lanes, x->pw, x->ph);
         csv_num(f, x->median);
@@ -1416,7 +1434,6 @@ static void default_values(options *o, const rbf_render_params *p)
     static const double dt_mul[] = {0.25, 0.5, 1.0, 2.0};
     static const double sigma[] = {1.5, 2.0, 2.5, 3.0, 4.0};
     static const double alpha[] = {0.9, 0.95, 0.99, 0.999, 1.0};
-    static const double expm[] = {0.0, 1.0};
     static const double buf[] = {8, 16, 32, 64, 128, 256};
     static const double leaf[] = {2, 4, 8, 16, 32};
     const double *src = NULL;
@@ -1431,7 +1448,11 @@ static void default_values(options *o, const rbf_render_params *p)
         return;
     case SWEEP_SIGMA: src = sigma, n = 5; break;
     case SWEEP_ALPHA_EXT: src = alpha, n = 5; break;
-    case SWEEP_EXP: src = expm, n = 2; break;
+    case SWEEP_EXP:
+        for (i = 0; i < EXP_MODES; ++i)
+            if (exp_supported((rbf_exp_mode)i))
+                o->values[o->num_values++] = i;
+        return;
     case SWEEP_BUFFER_LEN: src = buf, n = 6; break;
     case SWEEP_LEAF_SIZE: src = leaf, n = 5; break;
     default: return;
@@ -1469,7 +1490,7 @@ static void apply_value(sweep_id sw, double x, rbf_render_params *p)
     case SWEEP_DT: p->dt = (float)x; break;
     case SWEEP_SIGMA: p->sigma = (float)x; break;
     case SWEEP_ALPHA_EXT: p->alpha_ext = (float)x; break;
-    case SWEEP_EXP: p->exp_mode = x != 0.0 ? RBF_EXP_FAST : RBF_EXP_ACCURATE; break;
+    case SWEEP_EXP: p->exp_mode = (rbf_exp_mode)(int)x; break;
     case SWEEP_BUFFER_LEN: p->buffer_len = (int)x; break;
     default: break;
     }
