@@ -28,6 +28,28 @@ rbf_render_params rbf_render_params_default(void)
     return p;
 }
 
+static const char *const exp_mode_names[] = {"accurate", "fast", "recurrence"};
+
+const char *rbf_exp_mode_name(rbf_exp_mode mode)
+{
+    if ((int)mode < RBF_EXP_ACCURATE || mode > RBF_EXP_RECURRENCE)
+        return "unknown";
+    return exp_mode_names[mode];
+}
+
+rbf_status rbf_exp_mode_from_name(const char *name, rbf_exp_mode *out)
+{
+    if (!name || !out)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "%s is NULL", name ? "out" : "name");
+    for (int i = RBF_EXP_ACCURATE; i <= RBF_EXP_RECURRENCE; ++i)
+        if (strcmp(name, exp_mode_names[i]) == 0) {
+            *out = (rbf_exp_mode)i;
+            return RBF_OK;
+        }
+    return rbf_fail(RBF_ERR_BAD_PARAMETER, "unknown exp mode \"%s\": expected accurate, fast or recurrence",
+                    name);
+}
+
 static int positive_finite(float v) { return isfinite(v) && v > 0.0f; }
 
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
@@ -67,7 +89,7 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "tile_size = %d must be in [1, 4096]", p->tile_size);
     if ((int)p->isa < 0 || p->isa >= RBF_ISA_COUNT)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "isa = %d is not an rbf_isa", (int)p->isa);
-    if (p->exp_mode != RBF_EXP_ACCURATE && p->exp_mode != RBF_EXP_FAST)
+    if ((int)p->exp_mode < RBF_EXP_ACCURATE || p->exp_mode > RBF_EXP_RECURRENCE)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "exp_mode = %d is not an rbf_exp_mode", (int)p->exp_mode);
     for (int c = 0; c < 4; ++c)
         if (!isfinite(p->background[c]))
@@ -142,13 +164,15 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->sigma = p->sigma;
     f->kappa = p->kappa;
     f->alpha_ext = p->alpha_ext;
-    /* base-2 exponent of exp(-sigma^2 / 2), clamped above exp2's underflow */
-    double cut = -0.5 * (double)p->sigma * p->sigma * 1.4426950408889634;
-    f->cut_exponent = (float)(cut < -125.0 ? -125.0 : cut);
+    /* supports end at d = sigma r, or where exp2(-d^2 log2(e) / 2r^2) would
+     * fall below 2^-125 (sigma > 13.2: terms < 1e-37 are dropped) */
+    const double s2_underflow = 2.0 * 125.0 / 1.4426950408889634;
+    const double s2 = (double)p->sigma * p->sigma;
+    f->sigma2_eff = (float)(s2 < s2_underflow ? s2 : s2_underflow);
     f->K = p->buffer_len;
     f->num_fields = (int)q->num_fields;
     f->tfn = out->tables;
-    f->fast_exp = p->exp_mode == RBF_EXP_FAST;
+    f->exp_mode = (int)p->exp_mode;
     f->rgba = fb->rgba;
     return RBF_OK;
 }

@@ -11,7 +11,7 @@
 
 typedef struct rate_job {
     const rbf_backend *backend;
-    int fast;
+    int exp_mode;
     double seconds;
     uint64_t slots;
     double ms;
@@ -37,7 +37,7 @@ static void *run(void *arg)
             block[i] = 0.0f;
         const double t0 = now_ms();
         do {
-            j->slots += j->backend->kernel_block(block, ROWS, 4096, j->fast);
+            j->slots += j->backend->kernel_block(block, ROWS, 4096, j->exp_mode);
             j->ms = now_ms() - t0;
         } while (j->ms < j->seconds * 1e3);
         free(block);
@@ -51,6 +51,8 @@ rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threa
 {
     if (!rate)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "evaluations_per_second is NULL");
+    if ((int)exp_mode < RBF_EXP_ACCURATE || exp_mode > RBF_EXP_RECURRENCE)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "exp_mode = %d is not an rbf_exp_mode", (int)exp_mode);
     if (threads < 0 || threads > 1024 || !(seconds > 0.0 && seconds < 3600.0))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "threads = %d or seconds = %g out of range", threads,
                         seconds);
@@ -67,7 +69,7 @@ rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threa
     int started = 1;
     for (int i = 0; i < threads; ++i) {
         jobs[i].backend = rbf_backend_for(isa);
-        jobs[i].fast = exp_mode == RBF_EXP_FAST;
+        jobs[i].exp_mode = (int)exp_mode;
         jobs[i].seconds = seconds;
     }
     for (int i = 1; i < threads; ++i, ++started)

@@ -14,7 +14,7 @@
  *   5. next window until every lane has stopped or left the volume.
  *
  * Specialised at compile time (constant flags of always-inline functions):
- * per-particle radius or one radius; one field or many; fast or accurate exp. */
+ * per-particle radius or one radius; one field or many; how exp is computed. */
 #include <math.h>
 #include <string.h>
 
@@ -28,6 +28,8 @@
 #endif
 #define RBF_LOG2E 1.4426950408889634f
 #define RBF_BIG 1.0e30f
+/* rows between exact re-seeds of the Gaussian recurrence */
+#define RBF_RECURRENCE_ROWS 8
 #define L RBF_LANES
 
 typedef struct RBF_FN(packet) {
@@ -42,94 +44,111 @@ typedef struct RBF_FN(packet) {
     /* this pass: every active lane's ray over [ta, tb] lies within `spread`
      * of the central ray co + t cd (plus rounding margin). Scalars last, so
      * every array above stays vector-aligned. */
-    float co[3], cd[3], ta, tb, spread;
+    float co[3], cd[3], ta, tb, spread, r0, inv_cmin;
 } __attribute__((aligned(64))) RBF_FN(packet);
 
-/* Adds particle j to the window buffer; returns 1 if it touched a sample of
- * an active lane. */
-RBF_INLINE unsigned RBF_FN(add_particle)(const rbf_frame *f, const RBF_FN(packet) *pk, uint32_t j,
-                                         int kw, float *buf, const float *tk, rbf_counters *cnt,
-                                         const rbf_trace *trace, const int per_radius,
-                                         const int multi_field, const int fast)
-{
-    const rbf_particles *p = f->p;
-    const float w = f->kappa * (p->value ? p->value[j] : p->value_const);
-    if (w == 0.0f)
-        return 0; /* contributes exactly nothing */
-    const float r = per_radius ? p->radius[j] : p->radius_const;
-    const float R2 = f->sigma * f->sigma * r * r, a = -RBF_LOG2E / (2.0f * r * r);
-    const vfloat px = vf_sub(vf_set1(p->x[j]), vf_load(pk->ox));
-    const vfloat py = vf_sub(vf_set1(p->y[j]), vf_load(pk->oy));
-    const vfloat pz = vf_sub(vf_set1(p->z[j]), vf_load(pk->oz));
-    const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
-    /* t of closest approach, and squared distance of the centre to the ray
-     * by a cross product (not |p|^2 - tc^2, which cancels catastrophically
-     * when the eye is far from a small particle). */
-    const vfloat tc = vf_fma(px, dx, vf_fma(py, dy, vf_mul(pz, dz)));
-    const vfloat cx = vf_sub(vf_mul(py, dz), vf_mul(pz, dy));
-    const vfloat cy = vf_sub(vf_mul(pz, dx), vf_mul(px, dz));
-    const vfloat cz = vf_sub(vf_mul(px, dy), vf_mul(py, dx));
-    const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
-    const vfloat L2 = vf_sub(vf_set1(R2), h2);
-    const vmask hit = vf_ge(L2, vf_set1(0.0f));
-    if (!vm_any(hit))
-        return 0;
-    const vfloat half = vf_set1(0.5f), one = vf_set1(1.0f), ecut = vf_set1(f->cut_exponent);
-    const vfloat half_chord = vf_sqrt(vf_max(L2, vf_set1(0.0f)));
-    /* In a lane, sample k is inside the support iff its exponent e_k >= the
-     * cut; that test alone decides, so a lane's samples never depend on
-     * which other rays share its packet. The chord gives the range; the
-     * sqrt's rounding may miss one boundary sample on either side, so each
-     * end is extended by one when the exact test says so. (t_k is computed
-     * exactly as in the tk table: ((float)k + 0.5f) * dt.) */
-    const vfloat va = vf_set1(a), vw = vf_set1(w), dtv = vf_set1(f->dt), inv_dt = vf_set1(f->inv_dt);
-    const vfloat c = vf_select(hit, vf_mul(va, h2), vf_set1(-RBF_BIG));
-    vfloat k0 = vf_ceil(vf_sub(vf_mul(vf_sub(tc, half_chord), inv_dt), half));
-    vfloat k1 = vf_floor(vf_sub(vf_mul(vf_add(tc, half_chord), inv_dt), half));
-    const vfloat u0 = vf_sub(vf_mul(vf_add(vf_sub(k0, one), half), dtv), tc);
-    const vfloat u1 = vf_sub(vf_mul(vf_add(vf_add(k1, one), half), dtv), tc);
-    k0 = vf_select(vf_ge(vf_fma(vf_mul(va, u0), u0, c), ecut), vf_sub(k0, one), k0);
-    k1 = vf_select(vf_ge(vf_fma(vf_mul(va, u1), u1, c), ecut), vf_add(k1, one), k1);
-    k0 = vf_max(k0, vf_load(pk->plo));
-    k1 = vf_min(k1, vf_sub(vf_load(pk->phi), one));
-    const vmask valid = vm_and(hit, vf_le(k0, k1));
-    if (!vm_any(valid))
-        return 0;
-    if (trace && trace->particle)
-        trace->particle(trace->user, j);
-    ++cnt->particles;
-    const int kmin = (int)vf_hmin(vf_select(valid, k0, vf_set1(RBF_BIG)));
-    const int kmax = (int)vf_hmax(vf_select(valid, k1, vf_set1(-RBF_BIG)));
-    cnt->evaluations += (uint64_t)vf_hsum(vf_select(valid, vf_add(vf_sub(k1, k0), one), vf_set1(0.0f)));
+/* The window's sample positions, per pass: row k, lane l holds
+ * o_l + t_k d_l, or RBF_FAR for a lane whose active range misses row k (so
+ * that no particle can reach it: inactive lane-rows need no mask). */
+typedef struct RBF_FN(window) {
+    const float *x, *y, *z; /* K rows x L lanes each */
+    int kw;                 /* first sample index of the window */
+    int lo, hi;             /* rows [lo, hi] hold some active lane-sample */
+} RBF_FN(window);
 
-    /* exponent e = a (h^2 + u^2), u = t_k - tc, in base 2 with the Gaussian
-     * scale folded in; e >= a (sigma r)^2 is the support test, and the cut
-     * is clamped above exp2's underflow so masked lanes stay normal. */
-    float *b = buf + (multi_field ? p->field[j] * (size_t)f->K * L : 0) + (size_t)(kmin - kw) * L;
-    for (int k = kmin - kw; k <= kmax - kw; ++k, b += L) {
-        const vfloat u = vf_sub(vf_set1(tk[k]), tc);
-        const vfloat e = vf_fma(vf_mul(va, u), u, c);
-        const vmask m = vf_ge(e, ecut);
-        const vfloat g = fast ? vf_exp2_fast(e) : vf_exp2_accurate(e);
-        vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+#define RBF_FAR 1.0e18f
+
+/* The kernel: adds w exp2(a d^2) to the rows [k, last] of particle (px, py,
+ * pz) wherever d^2 = |x_k - p|^2 <= R2, and counts those lane-samples. The
+ * test d^2 <= R2 alone decides: a lane's samples never depend on which
+ * other rays share its packet. With the recurrence, exp2 is evaluated at
+ * every RBF_RECURRENCE_ROWS-th absolute sample index (so its values do not
+ * depend on where a packet's window starts) and g_{k+1} = g_k q_k,
+ * q_{k+1} = q_k exp2(2 a dt^2) in between. Returns the lanes touched. */
+RBF_INLINE vmask RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *pk,
+                                  const RBF_FN(window) *win, float *b, int k, int last, vfloat px,
+                                  vfloat py, vfloat pz, float a, vfloat R2, vfloat vw,
+                                  vfloat *count, const int exp_mode)
+{
+    const vfloat va = vf_set1(a), one = vf_set1(1.0f);
+    vmask touched = vf_lt(one, one);
+    b += (size_t)k * L;
+    if (exp_mode == RBF_EXP_RECURRENCE) {
+        const float dt = f->dt;
+        const vfloat step = vf_exp2_accurate(vf_set1(2.0f * a * dt * dt));
+        const vfloat two_dt = vf_set1(2.0f * dt), a_dt2 = vf_set1(a * dt * dt);
+        const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
+        const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
+        while (k <= last) {
+            /* seed at the aligned absolute sample index at or before k */
+            const int ks = ((win->kw + k) / RBF_RECURRENCE_ROWS) * RBF_RECURRENCE_ROWS;
+            const int chunk_last = ks + RBF_RECURRENCE_ROWS - 1 - win->kw;
+            const int stop = chunk_last < last ? chunk_last : last;
+            const vfloat ts = vf_set1(((float)ks + 0.5f) * dt);
+            const vfloat ex = vf_sub(vf_fma(ts, dx, ox), px), ey = vf_sub(vf_fma(ts, dy, oy), py),
+                         ez = vf_sub(vf_fma(ts, dz, oz), pz);
+            const vfloat e = vf_mul(va, vf_fma(ex, ex, vf_fma(ey, ey, vf_mul(ez, ez))));
+            const vfloat s = vf_fma(ex, dx, vf_fma(ey, dy, vf_mul(ez, dz)));
+            const vfloat eq = vf_fma(vf_mul(va, s), two_dt, a_dt2);
+            if (vm_any(vm_or(vf_lt(e, vf_set1(-120.0f)), vf_gt(eq, vf_set1(100.0f)))))
+                break; /* a seed out of range: exps from here on */
+            vfloat g = vf_exp2_accurate(e), q = vf_exp2_accurate(eq);
+            for (int r = ks - win->kw; r < k; ++r) { /* advance to row k */
+                g = vf_mul(g, q);
+                q = vf_mul(q, step);
+            }
+            for (; k <= stop; ++k, b += L) {
+                const size_t o = (size_t)k * L;
+                const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
+                             rz = vf_sub(vf_load(win->z + o), pz);
+                const vmask m = vf_le(vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz))), R2);
+                vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+                *count = vf_mask_add(m, *count, one);
+                touched = vm_or(touched, m);
+                g = vf_mul(g, q);
+                q = vf_mul(q, step);
+            }
+        }
     }
-    return 1;
+    for (; k <= last; ++k, b += L) {
+        const size_t o = (size_t)k * L;
+        const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
+                     rz = vf_sub(vf_load(win->z + o), pz);
+        const vfloat d2 = vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz)));
+        const vmask m = vf_le(d2, R2);
+        const vfloat e = vf_mul(va, d2);
+        const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
+        vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+        *count = vf_mask_add(m, *count, one);
+        touched = vm_or(touched, m);
+    }
+    return touched;
 }
 
 /* Adds the particles of one leaf to the window buffer; returns how many
- * touched at least one sample of an active lane. Particles are first
- * filtered RBF_LANES at a time (SIMD across particles) against the packet's
- * bounding cylinder; only survivors pay for the per-lane set-up. */
+ * touched at least one active lane-sample. Particles are filtered RBF_LANES
+ * at a time (SIMD across particles) against the packet's bounding cylinder
+ * (every active ray lies within `spread` of the central ray over the pass),
+ * which also bounds each survivor's rows: projecting a lane's sample x_k
+ * inside the support onto the central ray, |t_k (d_l . cd) + (o_l - co) . cd
+ * - tc| <= R, so t_k lies in [tc - R - r0, (tc + R + r0) / cmin] with tc the
+ * centre's parameter on the central ray, r0 = max |o_l - co| and
+ * cmin = min d_l . cd: within a row or so of the lanes' own ranges. */
 RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
-                                     const RBF_FN(packet) *pk, int kw, float *buf, const float *tk,
-                                     rbf_counters *cnt, const rbf_trace *trace,
-                                     const int per_radius, const int multi_field, const int fast)
+                                     const RBF_FN(packet) *pk, const RBF_FN(window) *win,
+                                     float *buf, vfloat *count, rbf_counters *cnt,
+                                     const rbf_trace *trace, const int per_radius,
+                                     const int multi_field, const int exp_mode)
 {
     const rbf_particles *p = f->p;
     const vfloat cox = vf_set1(pk->co[0]), coy = vf_set1(pk->co[1]), coz = vf_set1(pk->co[2]);
     const vfloat cdx = vf_set1(pk->cd[0]), cdy = vf_set1(pk->cd[1]), cdz = vf_set1(pk->cd[2]);
-    const vfloat ta = vf_set1(pk->ta), tb = vf_set1(pk->tb), spread = vf_set1(pk->spread);
+    const vfloat spread = vf_set1(pk->spread), inv_dt = vf_set1(f->inv_dt), half = vf_set1(0.5f);
+    const vfloat r0 = vf_set1(pk->r0), inv_cmin = vf_set1(pk->inv_cmin);
+    const vfloat row_lo = vf_set1((float)win->lo), row_hi = vf_set1((float)win->hi);
+    const vfloat kw = vf_set1((float)win->kw);
     const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(p->radius_const);
+    float first[L] __attribute__((aligned(64))), last[L] __attribute__((aligned(64)));
     unsigned added = 0;
     const uint32_t end = leaf->index + leaf->count;
     for (uint32_t base = leaf->index; base < end; base += L) {
@@ -142,22 +161,47 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         const vfloat cz = vf_sub(vf_mul(px, cdy), vf_mul(py, cdx));
         const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
         const vfloat R = vf_mul(sigma_v, per_radius ? vf_loadu(p->radius + base) : rc);
-        const vfloat rho = vf_add(R, spread);
+        const vfloat rho = vf_add(R, spread), reach = vf_add(R, r0);
+        /* rows (relative to the window) the support may reach, clipped to the pass */
+        const vfloat k0 = vf_max(vf_sub(vf_ceil(vf_sub(vf_mul(vf_sub(tc, reach), inv_dt), half)), kw), row_lo);
+        const vfloat k1 = vf_min(vf_sub(vf_floor(vf_sub(vf_mul(vf_mul(vf_add(tc, reach), inv_cmin), inv_dt), half)), kw),
+                                 row_hi);
         vmask m = vf_lt(vf_lane_index(), vf_set1((float)(end - base)));
-        m = vm_and(m, vm_and(vf_ge(tc, vf_sub(ta, rho)), vf_le(tc, vf_add(tb, rho))));
-        m = vm_and(m, vf_le(h2, vf_mul(rho, rho)));
-        for (unsigned bits = vm_bits(m); bits; bits &= bits - 1)
-            added += RBF_FN(add_particle)(f, pk, base + (uint32_t)__builtin_ctz(bits), kw, buf, tk,
-                                          cnt, trace, per_radius, multi_field, fast);
+        m = vm_and(m, vm_and(vf_le(k0, k1), vf_le(h2, vf_mul(rho, rho))));
+        unsigned bits = vm_bits(m);
+        if (!bits)
+            continue;
+        vf_store(first, k0);
+        vf_store(last, k1);
+        for (; bits; bits &= bits - 1) {
+            const unsigned l = (unsigned)__builtin_ctz(bits);
+            const uint32_t j = base + l;
+            const float w = f->kappa * (p->value ? p->value[j] : p->value_const);
+            if (w == 0.0f)
+                continue; /* contributes exactly nothing */
+            const float r = per_radius ? p->radius[j] : p->radius_const;
+            /* d^2 <= (sigma r)^2, but not beyond exp2's underflow (sigma > 13) */
+            const vfloat R2 = vf_set1(f->sigma2_eff * r * r);
+            float *b = buf + (multi_field ? p->field[j] * (size_t)f->K * L : 0);
+            const vmask touched = RBF_FN(add_rows)(
+                f, pk, win, b, (int)first[l], (int)last[l], vf_set1(p->x[j]), vf_set1(p->y[j]),
+                vf_set1(p->z[j]), -RBF_LOG2E / (2.0f * r * r), R2, vf_set1(w), count, exp_mode);
+            if (vm_any(touched)) {
+                ++added;
+                ++cnt->particles;
+                if (trace && trace->particle)
+                    trace->particle(trace->user, j);
+            }
+        }
     }
     return added;
 }
 
 /* One traversal of the BVH by the packet for the current window. */
-RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk, int kw,
-                                     float *buf, const float *tk, rbf_counters *cnt,
-                                     const rbf_trace *trace,
-                                     const int per_radius, const int multi_field, const int fast)
+RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk,
+                                     const RBF_FN(window) *win, float *buf, vfloat *count,
+                                     rbf_counters *cnt, const rbf_trace *trace,
+                                     const int per_radius, const int multi_field, const int exp_mode)
 {
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
     const vfloat ix = vf_load(pk->ix), iy = vf_load(pk->iy), iz = vf_load(pk->iz);
@@ -188,8 +232,8 @@ RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *p
         if (trace && trace->node)
             trace->node(trace->user, ni);
         if (nd->count) {
-            added += RBF_FN(add_leaf)(f, nd, pk, kw, buf, tk, cnt, trace, per_radius, multi_field,
-                                      fast);
+            added += RBF_FN(add_leaf)(f, nd, pk, win, buf, count, cnt, trace, per_radius,
+                                      multi_field, exp_mode);
         } else {
             /* Fixed order (first child first) keeps every lane's sum in the same
              * order whatever the packet, tile or thread. */
@@ -324,8 +368,17 @@ static void RBF_FN(bound_pass)(const rbf_frame *f, RBF_FN(packet) *pk, vmask in_
             r0 = so > r0 ? so : r0;
             r1 = sd > r1 ? sd : r1;
         }
+    double cmin = 1.0;
+    for (int l = 0; l < L; ++l)
+        if (bits >> l & 1u) {
+            const double c = pk->dx[l] * d[0] + pk->dy[l] * d[1] + pk->dz[l] * d[2];
+            cmin = c < cmin ? c : cmin;
+        }
     pk->ta = ta;
     pk->tb = tb;
+    pk->r0 = (float)(r0 * 1.0001 + 1e-6 * (scale + fabs(tb)));
+    /* lanes within 90 degrees of the centre (any sane packet): else no bound */
+    pk->inv_cmin = cmin > 1e-3 ? (float)(1.0 / cmin * (1.0 + 1e-6)) : RBF_BIG;
     /* margins: relative for the spread, absolute for float rounding of the
      * filter's own arithmetic at distances up to tb + |co| */
     pk->spread = (float)((r0 + r1 * tb) * 1.0001 + 1e-6 * (scale + fabs(tb)));
@@ -333,7 +386,7 @@ static void RBF_FN(bound_pass)(const rbf_frame *f, RBF_FN(packet) *pk, vmask in_
 
 RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1, int y1,
                                       float *buf, rbf_counters *cnt, const rbf_trace *trace,
-                                      const int per_radius, const int multi_field, const int fast)
+                                      const int per_radius, const int multi_field, const int exp_mode)
 {
     RBF_FN(packet) pk;
     for (int l = 0; l < L; ++l) {
@@ -354,8 +407,10 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
         const int kstart = (int)vf_hmin(vf_select(alive, klo, vf_set1(RBF_BIG)));
         const int kend = (int)vf_hmax(vf_select(alive, khi, vf_set1(-RBF_BIG)));
         const size_t buf_floats = (size_t)f->K * (size_t)f->num_fields * L;
-        float *tk = buf + buf_floats; /* t of each window row */
+        float *wx = buf + buf_floats, *wy = wx + (size_t)f->K * L, *wz = wy + (size_t)f->K * L;
         const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
+        const vfloat ox = vf_load(pk.ox), oy = vf_load(pk.oy), oz = vf_load(pk.oz);
+        const vfloat dx = vf_load(pk.dx), dy = vf_load(pk.dy), dz = vf_load(pk.dz);
         for (int kw = kstart; kw < kend; kw += f->K) {
             const vfloat plo = vf_max(klo, vf_set1((float)kw));
             const vfloat phi = vf_min(khi, vf_set1((float)(kw + f->K)));
@@ -375,10 +430,22 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
             memset(buf, 0, buf_floats * sizeof(float));
             ++cnt->passes;
             RBF_FN(bound_pass)(f, &pk, in_pass);
-            for (int row = 0; row < f->K; ++row)
-                tk[row] = ((float)(kw + row) + 0.5f) * f->dt;
-            const unsigned added = RBF_FN(traverse)(f, &pk, kw, buf, tk, cnt, trace, per_radius,
-                                                    multi_field, fast);
+            RBF_FN(window) win = {wx, wy, wz, kw,
+                                  (int)vf_hmin(vf_select(in_pass, plo, vf_set1(RBF_BIG))) - kw,
+                                  (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw};
+            for (int row = win.lo; row <= win.hi; ++row) {
+                const vfloat kf = vf_set1((float)(kw + row));
+                const vfloat t = vf_set1(((float)(kw + row) + 0.5f) * f->dt);
+                const vmask act = vm_and(in_pass, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
+                const vfloat far = vf_set1(RBF_FAR);
+                vf_store(wx + (size_t)row * L, vf_select(act, vf_fma(t, dx, ox), far));
+                vf_store(wy + (size_t)row * L, vf_select(act, vf_fma(t, dy, oy), far));
+                vf_store(wz + (size_t)row * L, vf_select(act, vf_fma(t, dz, oz), far));
+            }
+            vfloat count = vf_set1(0.0f);
+            const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, &count, cnt, trace,
+                                                    per_radius, multi_field, exp_mode);
+            cnt->evaluations += (uint64_t)vf_hsum(count);
             if (added == 0 && f->transparent_at_zero) {
                 /* empty window, transparent at 0: nothing to blend */
                 cnt->samples += (uint64_t)vf_hsum(
@@ -403,34 +470,40 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
     }
 }
 
-#define RBF_TILE_VARIANT(per_radius, multi_field, fast)                                           \
-    static void RBF_FN(tile_##per_radius##multi_field##fast)(                                     \
+#define RBF_TILE_VARIANT(per_radius, multi_field, exp_mode)                                       \
+    static void RBF_FN(tile_##per_radius##multi_field##exp_mode)(                                 \
         const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf, rbf_counters *cnt,        \
         const rbf_trace *trace)                                                                   \
     {                                                                                             \
         for (int py = y0; py < y1; py += RBF_PACKET_H)                                            \
             for (int px = x0; px < x1; px += RBF_PACKET_W)                                        \
                 RBF_FN(render_packet)(f, px, py, x1, y1, buf, cnt, trace, per_radius,             \
-                                      multi_field, fast);                                         \
+                                      multi_field, exp_mode);                                     \
     }
+/* exp_mode: 0 accurate, 1 fast, 2 recurrence (the values of rbf_exp_mode) */
 RBF_TILE_VARIANT(0, 0, 0)
 RBF_TILE_VARIANT(0, 0, 1)
+RBF_TILE_VARIANT(0, 0, 2)
 RBF_TILE_VARIANT(0, 1, 0)
 RBF_TILE_VARIANT(0, 1, 1)
+RBF_TILE_VARIANT(0, 1, 2)
 RBF_TILE_VARIANT(1, 0, 0)
 RBF_TILE_VARIANT(1, 0, 1)
+RBF_TILE_VARIANT(1, 0, 2)
 RBF_TILE_VARIANT(1, 1, 0)
 RBF_TILE_VARIANT(1, 1, 1)
+RBF_TILE_VARIANT(1, 1, 2)
 
 /* Entry point: picks the leanest variant the scene allows, then renders. */
 static void RBF_FN(render_tile)(const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf,
                                 rbf_counters *cnt, const rbf_trace *trace)
 {
-    static const rbf_tile_fn variants[8] = {
-        RBF_FN(tile_000), RBF_FN(tile_001), RBF_FN(tile_010), RBF_FN(tile_011),
-        RBF_FN(tile_100), RBF_FN(tile_101), RBF_FN(tile_110), RBF_FN(tile_111),
+    static const rbf_tile_fn variants[12] = {
+        RBF_FN(tile_000), RBF_FN(tile_001), RBF_FN(tile_002), RBF_FN(tile_010),
+        RBF_FN(tile_011), RBF_FN(tile_012), RBF_FN(tile_100), RBF_FN(tile_101),
+        RBF_FN(tile_102), RBF_FN(tile_110), RBF_FN(tile_111), RBF_FN(tile_112),
     };
-    const int idx = (f->p->radius != NULL) * 4 + (f->num_fields > 1) * 2 + (f->fast_exp != 0);
+    const int idx = (f->p->radius != NULL) * 6 + (f->num_fields > 1) * 3 + f->exp_mode;
     variants[idx](f, x0, y0, x1, y1, buf, cnt, trace);
 }
 
@@ -448,30 +521,38 @@ static void RBF_FN(exp2_array)(const float *in, float *out, size_t n, int fast)
     }
 }
 
-/* Same body as add_leaf's inner loop, on synthetic particles whose lanes pass
- * through the support at varied distances. */
-static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int fast)
+/* The renderer's inner loop (add_rows) on synthetic particles, one at a time,
+ * into an L1-resident block: lanes are parallel rays 0.05 apart along z,
+ * each particle's support covers every row of some lanes. */
+static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int exp_mode)
 {
-    float lane_h2[L] __attribute__((aligned(64)));
-    for (int l = 0; l < L; ++l)
-        lane_h2[l] = 0.1f * (float)l / L;
-    const vfloat h2 = vf_load(lane_h2), ecut = vf_set1(-0.5f * 4.0f * RBF_LOG2E);
-    const float dt = 0.5f;
-    for (int i = 0; i < particles; ++i) {
-        const float r = 0.5f * rows * dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
-        const vfloat va = vf_set1(-RBF_LOG2E / (2.0f * r * r)), vw = vf_set1(1.0f + (float)(i & 7));
-        const vfloat tc = vf_set1(0.5f * rows * dt + 0.01f * (float)(i & 31));
-        const vfloat c = vf_mul(va, h2);
-        float *b = block;
-        for (int k = 0; k < rows; ++k, b += L) {
-            const vfloat u = vf_sub(vf_set1(((float)k + 0.5f) * dt), tc);
-            const vfloat e = vf_fma(vf_mul(va, u), u, c);
-            const vmask m = vf_ge(e, ecut);
-            const vfloat g = fast ? vf_exp2_fast(e) : vf_exp2_accurate(e);
-            vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    enum { MAX_ROWS = 64 };
+    static __thread float wx[MAX_ROWS * L] __attribute__((aligned(64))),
+        wy[MAX_ROWS * L] __attribute__((aligned(64))), wz[MAX_ROWS * L] __attribute__((aligned(64)));
+    RBF_FN(packet) pk;
+    rbf_frame f;
+    memset(&pk, 0, sizeof pk);
+    memset(&f, 0, sizeof f);
+    rows = rows > MAX_ROWS ? MAX_ROWS : rows;
+    f.dt = 0.5f;
+    for (int l = 0; l < L; ++l) {
+        pk.ox[l] = 0.05f * (float)(l % 4), pk.oy[l] = 0.05f * (float)(l / 4), pk.dz[l] = 1.0f;
+        for (int k = 0; k < rows; ++k) {
+            wx[k * L + l] = pk.ox[l];
+            wy[k * L + l] = pk.oy[l];
+            wz[k * L + l] = ((float)k + 0.5f) * f.dt;
         }
     }
-    return (uint64_t)rows * (uint64_t)particles * L;
+    const RBF_FN(window) win = {wx, wy, wz, 0, 0, rows - 1};
+    vfloat count = vf_set1(0.0f);
+    for (int i = 0; i < particles; ++i) {
+        const float r = 0.5f * rows * f.dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
+        const vfloat pz = vf_set1(0.5f * rows * f.dt + 0.01f * (float)(i & 31));
+        RBF_FN(add_rows)(&f, &pk, &win, block, 0, rows - 1, vf_set1(0.1f), vf_set1(0.05f), pz,
+                         -RBF_LOG2E / (2.0f * r * r), vf_set1(4.0f * r * r),
+                         vf_set1(1.0f + (float)(i & 7)), &count, exp_mode);
+    }
+    return (uint64_t)rows * (uint64_t)particles * L + (vf_hsum(count) < 0.0f); /* keep count live */
 }
 
 const rbf_backend RBF_CAT(rbf_backend, RBF_ISA_SUFFIX) = {

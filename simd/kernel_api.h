@@ -25,12 +25,12 @@ typedef struct rbf_frame {
     rbf_view view;               /* camera, scene-relative */
     double box_lo[3], box_hi[3]; /* sigma-expanded box, scene-relative */
     float dt, inv_dt, sigma, kappa, alpha_ext;
-    float cut_exponent;          /* base-2 exponent at the truncation radius */
+    float sigma2_eff;            /* sigma^2, capped where exp2 would underflow */
     int K;                       /* samples per ray per pass */
     int num_fields;
     const rbf_tfn_table *tfn;    /* one per field */
     int transparent_at_zero;     /* every field: A(0) == 0 */
-    int fast_exp;
+    int exp_mode;                /* rbf_exp_mode */
     float *rgba;                 /* width * height * 4 */
 } rbf_frame;
 
@@ -60,13 +60,15 @@ typedef struct rbf_backend {
     void (*exp2_array)(const float *in, float *out, size_t n, int fast);
     /* The bare kernel, no traversal: adds `particles` Gaussians one at a time
      * into a block of `rows` x lanes samples (L1-resident, 64-byte aligned),
-     * with the inner loop of the renderer. Returns lane-sample slots computed. */
-    uint64_t (*kernel_block)(float *block, int rows, int particles, int fast);
+     * with the inner loop of the renderer (exp_mode: rbf_exp_mode). Returns
+     * lane-sample slots computed. */
+    uint64_t (*kernel_block)(float *block, int rows, int particles, int exp_mode);
 } rbf_backend;
 
 static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)
 {
-    return (size_t)K * (size_t)num_fields * (size_t)lanes + (size_t)K + 64; /* + t table */
+    /* sample buffer (K rows per field) + the window's x, y, z positions */
+    return (size_t)K * (size_t)num_fields * (size_t)lanes + 3 * (size_t)K * (size_t)lanes + 64;
 }
 
 /* Shared, ISA-independent ray set-up (lib/rays.c). */

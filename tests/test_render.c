@@ -190,7 +190,9 @@ static void sigma_kappa_without_rebuild(void **state)
     rbf_camera cam = camera_for(&c);
     rbf_tfn_point pts[4];
     rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 5.0f);
-    const float sigmas[3] = {2.0f, 3.5f, 1.0f}, kappas[3] = {1.0f, 0.5f, 2.5f};
+    /* (sigma 1 cuts at 61% of the peak: one legitimate float flip at a support
+     * boundary would alone break the max bound; 1.5 cuts at 32%) */
+    const float sigmas[3] = {2.0f, 3.5f, 1.5f}, kappas[3] = {1.0f, 0.5f, 2.5f};
     for (int k = 0; k < 3; ++k) {
         rbf_render_params p = rbf_render_params_default();
         p.width = p.height = 36;
@@ -253,6 +255,43 @@ static void threads_and_tiles(void **state)
     tu_cloud_free(&cloud);
 }
 
+/* Every exp mode against the reference: accurate and recurrence within the
+ * core bounds; fast (1.02e-4 relative per term) within 20x of them. */
+static void exp_modes(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud cloud = tu_cloud_random(3000, 17, 1.0, NULL, 0.03f, 0.12f, 0.5f, 1.5f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
+    rbf_camera cam = camera_for(&c);
+    rbf_tfn_point pts[4];
+    rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 5.0f);
+    const float dts[2] = {0.004f, 0.03f}; /* many rows per particle, and few */
+    for (int di = 0; di < 2; ++di) {
+        rbf_render_params p = rbf_render_params_default();
+        p.width = p.height = 40;
+        p.dt = dts[di];
+        p.alpha_ext = 1.0f;
+        p.isa = isa;
+        rbf_framebuffer *ref = tu_reference(s, &cam, &tf, 1, &p);
+        for (int m = RBF_EXP_ACCURATE; m <= RBF_EXP_RECURRENCE; ++m) {
+            p.exp_mode = (rbf_exp_mode)m;
+            rbf_framebuffer *fb = tu_render(s, &cam, &tf, 1, &p, NULL);
+            tu_diff d = tu_compare(fb, ref);
+            const double scale = m == RBF_EXP_FAST ? 20.0 : 1.0;
+            printf("  dt %.3f %-10s rmse %.2e max %.2e\n", dts[di], rbf_exp_mode_name(p.exp_mode),
+                   d.rmse, d.max_abs);
+            assert_true(d.mean_b > 0.01);
+            assert_true(d.rmse <= RMSE_BOUND * scale && d.max_abs <= MAX_BOUND * scale);
+            rbf_framebuffer_release(fb);
+        }
+        rbf_framebuffer_release(ref);
+    }
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -265,6 +304,7 @@ int main(void)
         cmocka_unit_test(offset_invariance),
         cmocka_unit_test(sigma_kappa_without_rebuild),
         cmocka_unit_test(threads_and_tiles),
+        cmocka_unit_test(exp_modes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
