@@ -13,6 +13,11 @@
 #define RBF_ISA_SUFFIX avx2
 #define RBF_ISA_ENUM RBF_ISA_AVX2
 
+/* Clamp of exp2 arguments: 2^-125 * p (p >= 0.707) is still a normal float, so
+ * clamped lanes never produce denormals (which are ~10x slower without FTZ). */
+#define RBF_EXP2_MIN_ARG (-125.0f)
+#define RBF_EXP2_MAX_ARG (127.0f)
+
 typedef __m256 vfloat;
 typedef __m256 vmask;
 
@@ -41,6 +46,12 @@ static inline vfloat vf_pow2i(vfloat n)
     __m256i e = _mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127));
     return _mm256_castsi256_ps(_mm256_slli_epi32(e, 23));
 }
+static inline vfloat vf_exp2_clamp(vfloat x)
+{
+    return _mm256_min_ps(_mm256_max_ps(x, _mm256_set1_ps(RBF_EXP2_MIN_ARG)),
+                         _mm256_set1_ps(RBF_EXP2_MAX_ARG));
+}
+static inline vfloat vf_ldexp(vfloat p, vfloat n) { return _mm256_mul_ps(p, vf_pow2i(n)); }
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
     return _mm256_i32gather_ps(t, _mm256_cvttps_epi32(i), 4);

@@ -14,6 +14,11 @@
 #define RBF_ISA_SUFFIX avx512
 #define RBF_ISA_ENUM RBF_ISA_AVX512
 
+/* Clamp of exp2 arguments: 2^-125 * p (p >= 0.707) is still a normal float, so
+ * clamped lanes never produce denormals (which are ~10x slower without FTZ). */
+#define RBF_EXP2_MIN_ARG (-125.0f)
+#define RBF_EXP2_MAX_ARG (127.0f)
+
 typedef __m512 vfloat;
 typedef __mmask16 vmask;
 
@@ -45,6 +50,10 @@ static inline vfloat vf_pow2i(vfloat n)
     __m512i e = _mm512_add_epi32(_mm512_cvtps_epi32(n), _mm512_set1_epi32(127));
     return _mm512_castsi512_ps(_mm512_slli_epi32(e, 23));
 }
+/* scalef computes p * 2^floor(n) for any n, underflowing to 0 (FTZ) and
+ * overflowing to inf correctly: no clamp needed, 3 instructions saved. */
+static inline vfloat vf_exp2_clamp(vfloat x) { return x; }
+static inline vfloat vf_ldexp(vfloat p, vfloat n) { return _mm512_scalef_ps(p, n); }
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
     return _mm512_i32gather_ps(_mm512_cvttps_epi32(i), t, 4);

@@ -13,6 +13,11 @@
 #define RBF_ISA_SUFFIX scalar
 #define RBF_ISA_ENUM RBF_ISA_SCALAR
 
+/* Clamp of exp2 arguments: 2^-125 * p (p >= 0.707) is still a normal float, so
+ * clamped lanes never produce denormals (which are ~10x slower without FTZ). */
+#define RBF_EXP2_MIN_ARG (-125.0f)
+#define RBF_EXP2_MAX_ARG (127.0f)
+
 typedef float vfloat;
 typedef int vmask;
 
@@ -40,6 +45,11 @@ static inline vfloat vf_pow2i(vfloat n)
     memcpy(&r, &bits, sizeof r);
     return r;
 }
+static inline vfloat vf_exp2_clamp(vfloat x)
+{
+    return x < RBF_EXP2_MIN_ARG ? RBF_EXP2_MIN_ARG : (x > RBF_EXP2_MAX_ARG ? RBF_EXP2_MAX_ARG : x);
+}
+static inline vfloat vf_ldexp(vfloat p, vfloat n) { return p * vf_pow2i(n); }
 static inline vfloat vf_gather(const float *t, vfloat i) { return t[(int)i]; }
 static inline vmask vf_lt(vfloat a, vfloat b) { return a < b; }
 static inline vmask vf_le(vfloat a, vfloat b) { return a <= b; }

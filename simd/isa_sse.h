@@ -14,6 +14,11 @@
 #define RBF_ISA_SUFFIX sse
 #define RBF_ISA_ENUM RBF_ISA_SSE
 
+/* Clamp of exp2 arguments: 2^-125 * p (p >= 0.707) is still a normal float, so
+ * clamped lanes never produce denormals (which are ~10x slower without FTZ). */
+#define RBF_EXP2_MIN_ARG (-125.0f)
+#define RBF_EXP2_MAX_ARG (127.0f)
+
 typedef __m128 vfloat;
 typedef __m128 vmask;
 
@@ -42,6 +47,11 @@ static inline vfloat vf_pow2i(vfloat n)
     __m128i e = _mm_add_epi32(_mm_cvtps_epi32(n), _mm_set1_epi32(127));
     return _mm_castsi128_ps(_mm_slli_epi32(e, 23));
 }
+static inline vfloat vf_exp2_clamp(vfloat x)
+{
+    return _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(RBF_EXP2_MIN_ARG)), _mm_set1_ps(RBF_EXP2_MAX_ARG));
+}
+static inline vfloat vf_ldexp(vfloat p, vfloat n) { return _mm_mul_ps(p, vf_pow2i(n)); }
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
     __m128i k = _mm_cvttps_epi32(i);

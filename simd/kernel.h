@@ -64,14 +64,15 @@ typedef struct RBF_FN(window) {
  * other rays share its packet. With the recurrence, exp2 is evaluated at
  * every RBF_RECURRENCE_ROWS-th absolute sample index (so its values do not
  * depend on where a packet's window starts) and g_{k+1} = g_k q_k,
- * q_{k+1} = q_k exp2(2 a dt^2) in between. Returns the lanes touched. */
-RBF_INLINE vmask RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                  const RBF_FN(window) *win, float *b, int k, int last, vfloat px,
-                                  vfloat py, vfloat pz, float a, vfloat R2, vfloat vw,
-                                  vfloat *count, const int exp_mode)
+ * q_{k+1} = q_k exp2(2 a dt^2) in between. Returns the lane-samples touched. */
+RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *pk,
+                                     const RBF_FN(window) *win, float *b, int k, int last,
+                                     vfloat px, vfloat py, vfloat pz, float a, vfloat R2, vfloat vw,
+                                     const int exp_mode)
 {
-    const vfloat va = vf_set1(a), one = vf_set1(1.0f);
-    vmask touched = vf_lt(one, one);
+    const vfloat va = vf_set1(a);
+    unsigned touched = 0; /* lane-samples inside the support (a scalar popcount
+                             keeps the vector ports free for the arithmetic) */
     b += (size_t)k * L;
     if (exp_mode == RBF_EXP_RECURRENCE) {
         const float dt = f->dt;
@@ -103,8 +104,7 @@ RBF_INLINE vmask RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *pk,
                              rz = vf_sub(vf_load(win->z + o), pz);
                 const vmask m = vf_le(vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz))), R2);
                 vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
-                *count = vf_mask_add(m, *count, one);
-                touched = vm_or(touched, m);
+                touched += vm_count(m);
                 g = vf_mul(g, q);
                 q = vf_mul(q, step);
             }
@@ -119,8 +119,7 @@ RBF_INLINE vmask RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *pk,
         const vfloat e = vf_mul(va, d2);
         const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
         vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
-        *count = vf_mask_add(m, *count, one);
-        touched = vm_or(touched, m);
+        touched += vm_count(m);
     }
     return touched;
 }
@@ -136,7 +135,7 @@ RBF_INLINE vmask RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *pk,
  * cmin = min d_l . cd: within a row or so of the lanes' own ranges. */
 RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
                                      const RBF_FN(packet) *pk, const RBF_FN(window) *win,
-                                     float *buf, vfloat *count, rbf_counters *cnt,
+                                     float *buf, rbf_counters *cnt,
                                      const rbf_trace *trace, const int per_radius,
                                      const int multi_field, const int exp_mode)
 {
@@ -183,10 +182,11 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
             /* d^2 <= (sigma r)^2, but not beyond exp2's underflow (sigma > 13) */
             const vfloat R2 = vf_set1(f->sigma2_eff * r * r);
             float *b = buf + (multi_field ? p->field[j] * (size_t)f->K * L : 0);
-            const vmask touched = RBF_FN(add_rows)(
+            const unsigned touched = RBF_FN(add_rows)(
                 f, pk, win, b, (int)first[l], (int)last[l], vf_set1(p->x[j]), vf_set1(p->y[j]),
-                vf_set1(p->z[j]), -RBF_LOG2E / (2.0f * r * r), R2, vf_set1(w), count, exp_mode);
-            if (vm_any(touched)) {
+                vf_set1(p->z[j]), -RBF_LOG2E / (2.0f * r * r), R2, vf_set1(w), exp_mode);
+            cnt->evaluations += touched;
+            if (touched) {
                 ++added;
                 ++cnt->particles;
                 if (trace && trace->particle)
@@ -199,8 +199,8 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
 
 /* One traversal of the BVH by the packet for the current window. */
 RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                     const RBF_FN(window) *win, float *buf, vfloat *count,
-                                     rbf_counters *cnt, const rbf_trace *trace,
+                                     const RBF_FN(window) *win, float *buf, rbf_counters *cnt,
+                                     const rbf_trace *trace,
                                      const int per_radius, const int multi_field, const int exp_mode)
 {
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
@@ -232,7 +232,7 @@ RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *p
         if (trace && trace->node)
             trace->node(trace->user, ni);
         if (nd->count) {
-            added += RBF_FN(add_leaf)(f, nd, pk, win, buf, count, cnt, trace, per_radius,
+            added += RBF_FN(add_leaf)(f, nd, pk, win, buf, cnt, trace, per_radius,
                                       multi_field, exp_mode);
         } else {
             /* Fixed order (first child first) keeps every lane's sum in the same
@@ -442,10 +442,8 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
                 vf_store(wy + (size_t)row * L, vf_select(act, vf_fma(t, dy, oy), far));
                 vf_store(wz + (size_t)row * L, vf_select(act, vf_fma(t, dz, oz), far));
             }
-            vfloat count = vf_set1(0.0f);
-            const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, &count, cnt, trace,
-                                                    per_radius, multi_field, exp_mode);
-            cnt->evaluations += (uint64_t)vf_hsum(count);
+            const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, cnt, trace, per_radius,
+                                                    multi_field, exp_mode);
             if (added == 0 && f->transparent_at_zero) {
                 /* empty window, transparent at 0: nothing to blend */
                 cnt->samples += (uint64_t)vf_hsum(
@@ -544,15 +542,15 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
         }
     }
     const RBF_FN(window) win = {wx, wy, wz, 0, 0, rows - 1};
-    vfloat count = vf_set1(0.0f);
+    unsigned touched = 0;
     for (int i = 0; i < particles; ++i) {
         const float r = 0.5f * rows * f.dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
         const vfloat pz = vf_set1(0.5f * rows * f.dt + 0.01f * (float)(i & 31));
-        RBF_FN(add_rows)(&f, &pk, &win, block, 0, rows - 1, vf_set1(0.1f), vf_set1(0.05f), pz,
-                         -RBF_LOG2E / (2.0f * r * r), vf_set1(4.0f * r * r),
-                         vf_set1(1.0f + (float)(i & 7)), &count, exp_mode);
+        touched += RBF_FN(add_rows)(&f, &pk, &win, block, 0, rows - 1, vf_set1(0.1f), vf_set1(0.05f),
+                                    pz, -RBF_LOG2E / (2.0f * r * r), vf_set1(4.0f * r * r),
+                                    vf_set1(1.0f + (float)(i & 7)), exp_mode);
     }
-    return (uint64_t)rows * (uint64_t)particles * L + (vf_hsum(count) < 0.0f); /* keep count live */
+    return (uint64_t)rows * (uint64_t)particles * L + (touched == 0); /* keep the count live */
 }
 
 const rbf_backend RBF_CAT(rbf_backend, RBF_ISA_SUFFIX) = {

@@ -15,7 +15,10 @@
  *   vf_add vf_sub vf_mul vf_div vf_min vf_max vf_sqrt
  *   vf_fma(a, b, c)      a*b + c (fused where the ISA has FMA)
  *   vf_floor vf_ceil vf_round (to nearest even)
- *   vf_pow2i(n)          2^n for integer-valued n in [-126, 127]
+ *   vf_ldexp(p, n)       p * 2^n for integer-valued n (n in [-125, 127] where
+ *                        vf_exp2_clamp is not the identity)
+ *   vf_exp2_clamp(x)     x clamped to [RBF_EXP2_MIN_ARG, RBF_EXP2_MAX_ARG], or x
+ *                        itself where vf_ldexp handles any n (AVX-512 scalef)
  *   vf_gather(t, i)      t[i] for integer-valued float indices i
  *   vf_lt vf_le vf_ge vf_gt -> vmask
  *   vm_and vm_or vm_andnot(a, b) = a & !b, vm_any, vm_count (set lanes),
@@ -39,19 +42,16 @@
 /* Name of a per-ISA function: RBF_FN(render_tile) -> render_tile_avx2. */
 #define RBF_FN(name) RBF_CAT(name, RBF_ISA_SUFFIX)
 
-/* Clamp of exp2 arguments: 2^-125 * p (p >= 0.707) is still a normal float, so
- * clamped lanes never produce denormals (which are ~10x slower without FTZ). */
-#define RBF_EXP2_MIN_ARG (-125.0f)
-#define RBF_EXP2_MAX_ARG (127.0f)
 
-/* 2^x for x in [RBF_EXP2_MIN_ARG, RBF_EXP2_MAX_ARG] (clamped outside):
+/* 2^x for x in [RBF_EXP2_MIN_ARG, RBF_EXP2_MAX_ARG] (clamped outside, or
+ * exact underflow/overflow with AVX-512's scalef):
  * x = n + f, f in [-1/2, 1/2], 2^f by a minimax polynomial (coefficients fitted
  * for minimum max relative error by linear programming, see tests/test_exp.c).
  * Accurate: degree 6, max relative error 8.6e-8 in float arithmetic (<= 2 ulp).
  * Fast: degree 3, max relative error 1.02e-4. */
 static inline vfloat vf_exp2_accurate(vfloat x)
 {
-    x = vf_min(vf_max(x, vf_set1(RBF_EXP2_MIN_ARG)), vf_set1(RBF_EXP2_MAX_ARG));
+    x = vf_exp2_clamp(x);
     vfloat n = vf_round(x);
     vfloat f = vf_sub(x, n);
     vfloat p = vf_set1(1.490251963e-04f);
@@ -61,19 +61,19 @@ static inline vfloat vf_exp2_accurate(vfloat x)
     p = vf_fma(p, f, vf_set1(2.402263686e-01f));
     p = vf_fma(p, f, vf_set1(6.931471833e-01f));
     p = vf_fma(p, f, vf_set1(1.0f));
-    return vf_mul(p, vf_pow2i(n));
+    return vf_ldexp(p, n);
 }
 
 static inline vfloat vf_exp2_fast(vfloat x)
 {
-    x = vf_min(vf_max(x, vf_set1(RBF_EXP2_MIN_ARG)), vf_set1(RBF_EXP2_MAX_ARG));
+    x = vf_exp2_clamp(x);
     vfloat n = vf_round(x);
     vfloat f = vf_sub(x, n);
     vfloat p = vf_set1(5.500905781e-02f);
     p = vf_fma(p, f, vf_set1(2.422109747e-01f));
     p = vf_fma(p, f, vf_set1(6.932828980e-01f));
     p = vf_fma(p, f, vf_set1(1.0f));
-    return vf_mul(p, vf_pow2i(n));
+    return vf_ldexp(p, n);
 }
 
 /* As above, but arguments below the clamp give exactly 0 (true underflow). */
