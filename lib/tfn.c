@@ -103,6 +103,9 @@ rbf_status rbf_tfn_table_build(const rbf_tfn *t, float opacity_scale, rbf_tfn_ta
             out->slope[c][i] = (float)(s * ((double)t->points[i + 1].rgba[c] - t->points[i].rgba[c]) / w);
         }
     }
+    for (int i = 1; i + 1 < n && n <= RBF_TFN_RAMPS_MAX; ++i)
+        for (int ch = 0; ch < 4; ++ch)
+            out->kink[ch][i] = out->slope[ch][i] - out->slope[ch][i - 1];
     /* The kernel computes its cell in float, which may put a value a hair
      * below a cell's start into it: start each cell at the segment holding a
      * point slightly (1e-5 of the range, >> float rounding) before the cell. */

@@ -6,6 +6,8 @@
 #define RBF_TFN_H
 #include "rbfvol.h"
 
+#define RBF_TFN_RAMPS_MAX 8
+
 typedef struct rbf_tfn_table {
     float x_first, x_last;   /* value range: values are clamped to it */
     float inv_cell;          /* cells per value unit */
@@ -15,6 +17,11 @@ typedef struct rbf_tfn_table {
     float *c[4];             /* RGBA at each control point; A times opacity scale */
     float *slope[4];         /* per segment (num_points - 1), then a 0 pad */
     int num_points;
+    /* Ramp form for small functions (num_points <= RBF_TFN_RAMPS_MAX): on the
+     * clamped range, f(v) = c[.][0] + slope[.][0] (v - x0)
+     *                      + sum_j kink[.][j] max(v - x_j, 0), j = 1..n-2,
+     * the same piecewise-linear function without a segment search or gathers. */
+    float kink[4][RBF_TFN_RAMPS_MAX];
     int transparent_at_zero; /* A(0) == 0: an empty window changes nothing */
     void *block;             /* the one allocation behind the arrays */
 } rbf_tfn_table;

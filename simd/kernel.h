@@ -244,11 +244,24 @@ RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *p
     return added;
 }
 
-/* Exact piecewise-linear classification of v by one table. */
+/* Exact piecewise-linear classification of v by one table: small tables
+ * (the common case) as a sum of ramps, others by a segment search and gathers. */
 RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4])
 {
-    const vfloat vc = vf_min(vf_max(v, vf_set1(t->x_first)), vf_set1(t->x_last));
-    const vfloat cell = vf_min(vf_floor(vf_mul(vf_sub(vc, vf_set1(t->x_first)), vf_set1(t->inv_cell))),
+    const vfloat x0 = vf_set1(t->x_first);
+    const vfloat vc = vf_min(vf_max(v, x0), vf_set1(t->x_last));
+    if (t->num_points <= RBF_TFN_RAMPS_MAX) {
+        const vfloat from = vf_sub(vc, x0);
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[ch] = vf_fma(from, vf_set1(t->slope[ch][0]), vf_set1(t->c[ch][0]));
+        for (int j = 1; j + 1 < t->num_points; ++j) {
+            const vfloat ramp = vf_max(vf_sub(vc, vf_set1(t->x[j])), vf_set1(0.0f));
+            for (int ch = 0; ch < 4; ++ch)
+                rgba[ch] = vf_fma(ramp, vf_set1(t->kink[ch][j]), rgba[ch]);
+        }
+        return;
+    }
+    const vfloat cell = vf_min(vf_floor(vf_mul(vf_sub(vc, x0), vf_set1(t->inv_cell))),
                                vf_set1(t->last_cell));
     vfloat seg = vf_gather(t->cell_segment, cell);
     for (;;) { /* a cell may hold several kinks: step to the segment holding vc */
