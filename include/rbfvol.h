@@ -188,6 +188,8 @@ typedef struct rbf_render_stats {
     int threads;
     uint64_t samples;              /* ray samples integrated */
     uint64_t evaluations;          /* particle-sample kernel evaluations inside a support */
+    uint64_t kernel_slots;         /* lane-sample slots the kernel computed (evaluations /
+                                      kernel_slots is the SIMD mask efficiency) */
     uint64_t particles_visited;    /* (packet, pass, particle) triples that were added */
     uint64_t nodes_visited;        /* (packet, pass, node) triples entered */
     uint64_t passes;               /* packet passes (windows) */

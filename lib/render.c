@@ -132,6 +132,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         failed |= workers[i].failed;
         total.samples += workers[i].counters.samples;
         total.evaluations += workers[i].counters.evaluations;
+        total.slots += workers[i].counters.slots;
         total.particles += workers[i].counters.particles;
         total.nodes += workers[i].counters.nodes;
         total.passes += workers[i].counters.passes;
@@ -146,6 +147,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         stats->threads = started;
         stats->samples = total.samples;
         stats->evaluations = total.evaluations;
+        stats->kernel_slots = total.slots;
         stats->particles_visited = total.particles;
         stats->nodes_visited = total.nodes;
         stats->passes = total.passes;

@@ -44,7 +44,7 @@ typedef struct RBF_FN(packet) {
     /* this pass: every active lane's ray over [ta, tb] lies within `spread`
      * of the central ray co + t cd (plus rounding margin). Scalars last, so
      * every array above stays vector-aligned. */
-    float co[3], cd[3], ta, tb, spread, r0, inv_cmin;
+    float co[3], cd[3], ta, tb, spread, r0, r1, slack;
 } __attribute__((aligned(64))) RBF_FN(packet);
 
 /* The window's sample positions, per pass: row k, lane l holds
@@ -128,11 +128,14 @@ RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *p
  * touched at least one active lane-sample. Particles are filtered RBF_LANES
  * at a time (SIMD across particles) against the packet's bounding cylinder
  * (every active ray lies within `spread` of the central ray over the pass),
- * which also bounds each survivor's rows: projecting a lane's sample x_k
- * inside the support onto the central ray, |t_k (d_l . cd) + (o_l - co) . cd
- * - tc| <= R, so t_k lies in [tc - R - r0, (tc + R + r0) / cmin] with tc the
- * centre's parameter on the central ray, r0 = max |o_l - co| and
- * cmin = min d_l . cd: within a row or so of the lanes' own ranges. */
+ * which also bounds each survivor's rows. With w = p - co, tc = w . cd and
+ * hc = |w - tc cd| for the central ray, and r0 = max |o_l - co|,
+ * r1 = max |d_l - cd|, cmin = min d_l . cd over the lanes, a lane l has
+ *   h_l >= hc - (r0 + (tb + R) r1)          (distance of p to the lane ray)
+ *   |t_l - tc| <= r0 + |tc| (1 - cmin) + hc r1 = eps  (its closest approach)
+ * so its samples inside the support lie within tc +- (eps + chord), chord =
+ * sqrt(R^2 - h_min^2): rows are per-particle exact up to the packet's spread,
+ * and a particle grazing the packet costs a row or two, not a diameter. */
 RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
                                      const RBF_FN(packet) *pk, const RBF_FN(window) *win,
                                      float *buf, rbf_counters *cnt,
@@ -143,7 +146,7 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
     const vfloat cox = vf_set1(pk->co[0]), coy = vf_set1(pk->co[1]), coz = vf_set1(pk->co[2]);
     const vfloat cdx = vf_set1(pk->cd[0]), cdy = vf_set1(pk->cd[1]), cdz = vf_set1(pk->cd[2]);
     const vfloat spread = vf_set1(pk->spread), inv_dt = vf_set1(f->inv_dt), half = vf_set1(0.5f);
-    const vfloat r0 = vf_set1(pk->r0), inv_cmin = vf_set1(pk->inv_cmin);
+    const vfloat r0 = vf_set1(pk->r0), r1 = vf_set1(pk->r1), slack = vf_set1(pk->slack);
     const vfloat row_lo = vf_set1((float)win->lo), row_hi = vf_set1((float)win->hi);
     const vfloat kw = vf_set1((float)win->kw);
     const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(p->radius_const);
@@ -160,11 +163,15 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         const vfloat cz = vf_sub(vf_mul(px, cdy), vf_mul(py, cdx));
         const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
         const vfloat R = vf_mul(sigma_v, per_radius ? vf_loadu(p->radius + base) : rc);
-        const vfloat rho = vf_add(R, spread), reach = vf_add(R, r0);
+        const vfloat rho = vf_add(R, spread);
         /* rows (relative to the window) the support may reach, clipped to the pass */
+        const vfloat hc = vf_sqrt(h2);
+        const vfloat hmin = vf_max(vf_sub(hc, vf_fma(R, r1, spread)), vf_set1(0.0f));
+        const vfloat chord = vf_sqrt(vf_max(vf_sub(vf_mul(R, R), vf_mul(hmin, hmin)), vf_set1(0.0f)));
+        const vfloat eps = vf_fma(vf_max(tc, vf_sub(vf_set1(0.0f), tc)), slack, vf_fma(hc, r1, r0));
+        const vfloat reach = vf_add(chord, eps);
         const vfloat k0 = vf_max(vf_sub(vf_ceil(vf_sub(vf_mul(vf_sub(tc, reach), inv_dt), half)), kw), row_lo);
-        const vfloat k1 = vf_min(vf_sub(vf_floor(vf_sub(vf_mul(vf_mul(vf_add(tc, reach), inv_cmin), inv_dt), half)), kw),
-                                 row_hi);
+        const vfloat k1 = vf_min(vf_sub(vf_floor(vf_sub(vf_mul(vf_add(tc, reach), inv_dt), half)), kw), row_hi);
         vmask m = vf_lt(vf_lane_index(), vf_set1((float)(end - base)));
         m = vm_and(m, vm_and(vf_le(k0, k1), vf_le(h2, vf_mul(rho, rho))));
         unsigned bits = vm_bits(m);
@@ -186,6 +193,7 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
                 f, pk, win, b, (int)first[l], (int)last[l], vf_set1(p->x[j]), vf_set1(p->y[j]),
                 vf_set1(p->z[j]), -RBF_LOG2E / (2.0f * r * r), R2, vf_set1(w), exp_mode);
             cnt->evaluations += touched;
+            cnt->slots += (uint64_t)(last[l] - first[l] + 1.0f) * L;
             if (touched) {
                 ++added;
                 ++cnt->particles;
@@ -281,16 +289,22 @@ RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4
  * Taylor series (to x^7, error < 4e-9 relative) below x = 1/4. */
 RBF_INLINE vfloat RBF_FN(opacity)(vfloat x, vfloat neg_log2e)
 {
-    vfloat p = vf_set1(1.0f / 5040.0f);
-    p = vf_fma(p, x, vf_set1(-1.0f / 720.0f));
-    p = vf_fma(p, x, vf_set1(1.0f / 120.0f));
-    p = vf_fma(p, x, vf_set1(-1.0f / 24.0f));
-    p = vf_fma(p, x, vf_set1(1.0f / 6.0f));
-    p = vf_fma(p, x, vf_set1(-0.5f));
-    p = vf_fma(p, x, vf_set1(1.0f));
-    const vfloat series = vf_mul(p, x);
+    const vmask small = vf_lt(x, vf_set1(0.25f));
+    vfloat series = vf_set1(0.0f);
+    if (vm_any(small)) { /* thin samples: the usual case at small dt */
+        vfloat p = vf_set1(1.0f / 5040.0f);
+        p = vf_fma(p, x, vf_set1(-1.0f / 720.0f));
+        p = vf_fma(p, x, vf_set1(1.0f / 120.0f));
+        p = vf_fma(p, x, vf_set1(-1.0f / 24.0f));
+        p = vf_fma(p, x, vf_set1(1.0f / 6.0f));
+        p = vf_fma(p, x, vf_set1(-0.5f));
+        p = vf_fma(p, x, vf_set1(1.0f));
+        series = vf_mul(p, x);
+        if (vm_count(small) == RBF_LANES)
+            return series;
+    }
     const vfloat direct = vf_sub(vf_set1(1.0f), vf_exp2_accurate_or_zero(vf_mul(x, neg_log2e)));
-    return vf_select(vf_lt(x, vf_set1(0.25f)), series, direct);
+    return vf_select(small, series, direct);
 }
 
 /* Integrates the window front to back; returns the lanes still alive.
@@ -298,17 +312,17 @@ RBF_INLINE vfloat RBF_FN(opacity)(vfloat x, vfloat neg_log2e)
  * sample's exp(-tau dt): the same sums as DESIGN.md's C += (1 - A) alpha c,
  * A += (1 - A) alpha, but T stays accurate relative to itself as the ray
  * turns opaque, where 1 - A would cancel. */
-RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk, int kw,
-                                   const float *buf, vmask alive, vfloat C[3], vfloat *T,
-                                   rbf_counters *cnt, const int multi_field)
+RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
+                                   const RBF_FN(window) *win, const float *buf, vmask alive,
+                                   vfloat C[3], vfloat *T, rbf_counters *cnt, const int multi_field)
 {
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi);
     const vfloat dt = vf_set1(f->dt), neg_log2e = vf_set1(-RBF_LOG2E), one = vf_set1(1.0f);
     /* A >= alpha_ext  <=>  T <= 1 - alpha_ext (alpha_ext = 1: never, T > 0) */
     const vfloat t_ext = vf_set1(1.0f - f->alpha_ext);
     const size_t field_stride = (size_t)f->K * L;
-    for (int row = 0; row < f->K; ++row) {
-        const vfloat kf = vf_set1((float)(kw + row));
+    for (int row = win->lo; row <= win->hi; ++row) {
+        const vfloat kf = vf_set1((float)(win->kw + row));
         const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
         if (!vm_any(act))
             continue;
@@ -389,9 +403,11 @@ static void RBF_FN(bound_pass)(const rbf_frame *f, RBF_FN(packet) *pk, vmask in_
         }
     pk->ta = ta;
     pk->tb = tb;
-    pk->r0 = (float)(r0 * 1.0001 + 1e-6 * (scale + fabs(tb)));
-    /* lanes within 90 degrees of the centre (any sane packet): else no bound */
-    pk->inv_cmin = cmin > 1e-3 ? (float)(1.0 / cmin * (1.0 + 1e-6)) : RBF_BIG;
+    /* margins: relative on the geometric terms, absolute for float rounding of
+     * the filter's arithmetic at distances up to |co| + tb */
+    pk->r0 = (float)(r0 * 1.0001 + 2e-6 * (scale + fabs(tb)));
+    pk->r1 = (float)(r1 * 1.0001 + 1e-7);
+    pk->slack = (float)((1.0 - cmin) * 1.0001 + 1e-6);
     /* margins: relative for the spread, absolute for float rounding of the
      * filter's own arithmetic at distances up to tb + |co| */
     pk->spread = (float)((r0 + r1 * tb) * 1.0001 + 1e-6 * (scale + fabs(tb)));
@@ -463,7 +479,7 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
                     vf_select(in_pass, vf_sub(phi, plo), vf_set1(0.0f)));
                 continue;
             }
-            alive = RBF_FN(integrate)(f, &pk, kw, buf, alive, C, &T, cnt, multi_field);
+            alive = RBF_FN(integrate)(f, &pk, &win, buf, alive, C, &T, cnt, multi_field);
             if (!vm_any(alive))
                 break;
         }
