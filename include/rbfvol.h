@@ -96,7 +96,9 @@ rbf_status rbf_scene_set_values(rbf_scene *scene, const float *values, size_t n)
 /* Field ids in [0, num_fields); NULL ids with num_fields = 1 clears them (one field). */
 rbf_status rbf_scene_set_fields(rbf_scene *scene, const uint32_t *ids, size_t n,
                                 uint32_t num_fields);
-/* BVH build options: quality and maximum particles per leaf (1..32, default 8). */
+/* BVH build options: quality and maximum particles per leaf (1..32, default 32:
+ * leaves are filtered 16 particles at a time, so big leaves are cheap and make
+ * a small tree; rbfbench --sweep leaf-size measures it). */
 rbf_status rbf_scene_set_bvh_options(rbf_scene *scene, rbf_bvh_quality quality,
                                      int max_leaf_size);
 /* Validates that all arrays agree, centres the data, builds the BVH. */
@@ -161,7 +163,7 @@ typedef struct rbf_render_params {
     float kappa;            /* global value scale (default 1) */
     float opacity_scale;    /* multiplies the transfer functions' A (default 1) */
     float alpha_ext;        /* early termination opacity in (0, 1]; 1 disables (default 0.99) */
-    int buffer_len;         /* samples per ray per pass, K (default 32, 1..4096) */
+    int buffer_len;         /* samples per ray per pass, K (default 64, 1..4096) */
     int threads;            /* worker threads; 0 = one per core */
     int tile_size;          /* tile edge in pixels (default 32) */
     float background[4];    /* premultiplied RGBA; kept for writers, not blended here */

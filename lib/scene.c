@@ -28,7 +28,7 @@ rbf_status rbf_scene_create(rbf_scene **out)
     s->value_const = 1.0f;
     s->num_fields = 1;
     s->quality = RBF_BVH_MEDIUM;
-    s->max_leaf_size = 8;
+    s->max_leaf_size = 32;
     *out = s;
     return rbf_ok();
 }

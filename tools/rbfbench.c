@@ -430,10 +430,11 @@ static int parse_args(int argc, char **argv, options *o)
     o->sigma = 2.0;
     o->kappa = 1.0;
     o->alpha_ext = 0.99;
-    o->buffer_len = 32;
-    o->tile = 32;
+    const rbf_render_params lib = rbf_render_params_default();
+    o->buffer_len = lib.buffer_len;
+    o->tile = lib.tile_size;
     o->frames = 7;
-    o->leaf_size = 8;
+    o->leaf_size = 32; /* the library's default (rbf_scene_create) */
     o->quality = RBF_BVH_MEDIUM;
     o->kernel_seconds = 0.3;
     o->progress = -1;
