@@ -21,9 +21,10 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "raw_particles.h"
+#include "particle_file.h"
 #include "rbfvol.h"
 #include "scenes.h"
+#include "tfn_colormap.h"
 
 #define EXIT_LIB 1
 #define EXIT_USAGE 2
@@ -46,7 +47,8 @@ typedef struct options {
     preset_id preset;
     rbft_scene_kind kind;
     uint64_t n, seed;
-    const char *file;
+    const char *file, *format, *colormap;
+    rbf_read_options read; /* --radius-mode etc. (particle_file.h) */
     int width, height, err_w, err_h, no_error;
     double dt, sigma, kappa, alpha_ext, kernel_seconds;
     int buffer_len, tile, threads, frames, leaf_size;
@@ -78,7 +80,9 @@ static void usage(FILE *f)
         "  --scene NAME        uniform | clustered | nanosphere\n"
         "  --n N               number of particles (suffix k or M allowed: 1M)\n"
         "  --seed S            generator seed\n"
-        "  --file PATH         raw particle file (.rbfp) instead of a built-in scene\n"
+        "  --file PATH         particle file instead of a built-in scene (any format:\n"
+        "                      raw .rbfp, XYZ, PDB, LAMMPS, HDF5, .npy)\n"
+        "%s"
         "  --bvh-quality Q     low | medium | high      --leaf-size N (1..32)\n"
         "\n"
         "Rendering (defaults: the scene's preset dt, sigma 2, kappa 1, alpha-ext 0.99):\n"
@@ -87,6 +91,9 @@ static void usage(FILE *f)
         "  --buffer-len K --tile T\n"
         "  --threads N         worker threads (default 0 = one per core)\n"
         "  --exp MODE          accurate | fast | recurrence (if the library has it)\n"
+        "  --colormap LIST     one colour map per field, comma-separated (the last\n"
+        "                      repeats): %s,\n"
+        "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
         "\n"
         "Measurement:\n"
         "  --backends LIST     comma list of scalar,sse,avx2,avx512 or 'all'\n"
@@ -106,7 +113,8 @@ static void usage(FILE *f)
         "  --quiet             no text table (with --json/--csv)\n"
         "  -h, --help          this text\n"
         "\n"
-        "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n");
+        "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n",
+        rbft_read_options_help(), rbft_tfn_ramp_names());
 }
 
 static int usage_error(const char *fmt, ...)
@@ -256,7 +264,7 @@ enum opt_id {
     O_PRESET, O_SCENE, O_N, O_SEED, O_FILE, O_BVH_QUALITY, O_LEAF_SIZE, O_WIDTH, O_HEIGHT, O_DT,
     O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
-    O_NO_PROGRESS, O_QUIET, O_HELP
+    O_NO_PROGRESS, O_QUIET, O_HELP, O_FORMAT, O_COLORMAP, O_READ
 };
 
 typedef struct opt_def {
@@ -280,6 +288,7 @@ static const opt_def opt_defs[] = {
     {"json", O_JSON, 1},           {"csv", O_CSV, 1},
     {"progress", O_PROGRESS, 0},   {"no-progress", O_NO_PROGRESS, 0},
     {"quiet", O_QUIET, 0},         {"help", O_HELP, 0},
+    {"format", O_FORMAT, 1},       {"colormap", O_COLORMAP, 1},
 };
 
 static int apply_option(options *o, const opt_def *def, const char *arg)
@@ -311,6 +320,16 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
             return BAD();
         break;
     case O_FILE: o->file = arg; break;
+    case O_FORMAT:
+        if (rbft_format_check(arg, &e) != RBFT_OK)
+            return usage_error("%s", e.message);
+        o->format = arg;
+        break;
+    case O_COLORMAP: o->colormap = arg; break;
+    case O_READ:
+        if (rbft_read_option_apply(&o->read, def->name, arg, &e) != RBFT_OK)
+            return usage_error("%s", e.message);
+        break;
     case O_BVH_QUALITY:
         if (strcmp(arg, "low") == 0)
             o->quality = RBF_BVH_LOW;
@@ -438,11 +457,14 @@ static int parse_args(int argc, char **argv, options *o)
     o->quality = RBF_BVH_MEDIUM;
     o->kernel_seconds = 0.3;
     o->progress = -1;
+    o->format = "auto";
+    o->read = rbf_read_options_default();
     for (i = 1; i < argc; ++i) {
         const char *a = argv[i], *arg = NULL, *eq;
         char name[64];
         size_t k, len;
         const opt_def *def = NULL;
+        opt_def read_def;
         if (strcmp(a, "-h") == 0)
             a = "--help";
         if (strncmp(a, "--", 2) != 0)
@@ -457,6 +479,11 @@ static int parse_args(int argc, char **argv, options *o)
         for (k = 0; k < sizeof opt_defs / sizeof *opt_defs; ++k)
             if (strcmp(opt_defs[k].name, name) == 0)
                 def = &opt_defs[k];
+        read_def.name = name;
+        read_def.id = O_READ;
+        read_def.has_arg = rbft_read_option_arity(name);
+        if (!def && read_def.has_arg >= 0)
+            def = &read_def;
         if (!def)
             return usage_error("unknown option '--%s'", name);
         if (def->id == O_HELP) {
@@ -639,7 +666,7 @@ static int make_scene(options *o, bench_scene *s)
     if (o->file) {
         const char *slash = strrchr(o->file, '/');
         progress("reading %s", o->file);
-        st = rbft_raw_read(o->file, &s->parts, &e);
+        st = rbft_load_particles(o->file, o->format, &o->read, &s->parts, &e);
         if (st == RBFT_OK)
             st = rbft_particles_preset(&s->parts, &pre, &e);
         snprintf(s->name, sizeof s->name, "%s", slash ? slash + 1 : o->file);
@@ -655,7 +682,7 @@ static int make_scene(options *o, bench_scene *s)
         progress_done();
         rbft_particles_free(&s->parts);
         fprintf(stderr, "rbfbench: %s\n", e.message);
-        return EXIT_LIB;
+        return st == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
     }
     s->mean_radius = mean_radius(&s->parts);
     s->camera = pre.camera;
@@ -692,6 +719,18 @@ static int make_scene(options *o, bench_scene *s)
     if (o->set_dt) {
         s->params.dt = (float)o->dt;
         snprintf(s->dt_note, sizeof s->dt_note, "--dt");
+    }
+    if (o->colormap) {
+        /* The peer preset's transfer function spans [0, 4] with A = value. */
+        int peer = o->preset == PRESET_PEER;
+        if (rbft_colormap_list(o->colormap, (int)s->parts.num_fields, peer ? 0.0f : pre.tf_x0,
+                               peer ? 4.0f : pre.tf_x1, peer ? 4.0f : pre.tf_amax, &s->tfns,
+                               &e) != RBFT_OK) {
+            rbft_particles_free(&s->parts);
+            fprintf(stderr, "rbfbench: %s\n", e.message);
+            return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
+        }
+        snprintf(s->tf_note, sizeof s->tf_note, "--colormap %.80s", o->colormap);
     }
     s->num_tfns = rbft_tfns_view(&s->tfns, s->views);
     s->params.width = o->width;

@@ -15,13 +15,12 @@
 #include <time.h>
 
 #include "image_io.h"
+#include "particle_file.h"
 #include "raw_particles.h"
 #include "rbfvol.h"
 #include "scene_file.h"
 #include "scenes.h"
-#ifdef RBFVOL_HAVE_IO
-#include "rbfvol_io.h"
-#endif
+#include "tfn_colormap.h"
 
 #define EXIT_LIB 1
 #define EXIT_USAGE 2
@@ -39,7 +38,8 @@ typedef struct options {
     const char *scene_file; /* --scene-file */
     const char *save_scene; /* --save-scene */
     const char *write_raw;  /* --write-raw */
-    const char *tf_name;    /* --tf */
+    const char *colormap;   /* --colormap (or its alias --tf) */
+    rbf_read_options read;  /* --radius-mode etc. (particle_file.h) */
     int frames;             /* --frames, 0 = not given */
     int demo, quiet;
 } options;
@@ -55,16 +55,7 @@ static void usage(FILE *f)
         "  --n N               number of particles (1 .. 268435456)\n"
         "  --seed S            generator seed (unsigned 64-bit)\n"
         "  --file PATH         particle file instead of a built-in scene\n"
-        "  --format F          file format: auto (default) | raw"
-#ifdef RBFVOL_HAVE_IO
-        " | xyz | pdb | lammps | hdf5 | npy"
-#endif
-        "\n"
-        "                      (auto: .rbfp is raw"
-#ifdef RBFVOL_HAVE_IO
-        ", other extensions go to rbfvol_io"
-#endif
-        ")\n"
+        "%s"
         "  --scene-file F.json render description (docs/tools.md); options override it\n"
         "  --save-scene F.json write what is rendered, to repeat the render exactly\n"
         "  --write-raw PATH    write the particles as a raw .rbfp file (then exit\n"
@@ -78,7 +69,10 @@ static void usage(FILE *f)
         "  --ortho-height H    orthographic view height (world units)\n"
         "\n"
         "Classification and rendering:\n"
-        "  --tf NAME           ramp over the preset's value range: %s\n"
+        "  --colormap LIST     one colour map per field, comma-separated (the last\n"
+        "                      repeats): %s,\n"
+        "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
+        "  --tf LIST           alias of --colormap\n"
         "  --dt DT             sample spacing (default: the scene's preset)\n"
         "  --sigma S --kappa K --opacity SCALE --alpha-ext A\n"
         "  --buffer-len K      samples per ray per pass\n"
@@ -99,7 +93,7 @@ static void usage(FILE *f)
         "  -h, --help          this text\n"
         "\n"
         "Exit status: 0 ok, 1 library or I/O error, 2 bad options or scene file.\n",
-        rbft_tfn_ramp_names());
+        rbft_read_options_help(), rbft_tfn_ramp_names());
 }
 
 static int usage_error(const char *fmt, const char *a, const char *b)
@@ -186,7 +180,7 @@ enum opt_id {
     O_BVH_QUALITY, O_LEAF_SIZE, O_PROJECTION, O_EYE, O_LOOK_AT, O_UP, O_FOVY, O_ORTHO_HEIGHT,
     O_TF, O_DT, O_SIGMA, O_KAPPA, O_OPACITY, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS,
     O_ISA, O_EXP, O_WIDTH, O_HEIGHT, O_BACKGROUND, O_FRAMES, O_REFERENCE, O_OUTPUT, O_DEMO,
-    O_QUIET, O_HELP
+    O_QUIET, O_HELP, O_READ /* a read option of particle_file.h */
 };
 
 typedef struct opt_def {
@@ -203,7 +197,8 @@ static const opt_def opt_defs[] = {
     {"projection", O_PROJECTION, 1}, {"eye", O_EYE, 1},
     {"look-at", O_LOOK_AT, 1},       {"up", O_UP, 1},
     {"fovy", O_FOVY, 1},             {"ortho-height", O_ORTHO_HEIGHT, 1},
-    {"tf", O_TF, 1},                 {"dt", O_DT, 1},
+    {"tf", O_TF, 1},                 {"colormap", O_TF, 1},
+    {"dt", O_DT, 1},
     {"sigma", O_SIGMA, 1},           {"kappa", O_KAPPA, 1},
     {"opacity", O_OPACITY, 1},       {"alpha-ext", O_ALPHA_EXT, 1},
     {"buffer-len", O_BUFFER_LEN, 1}, {"tile", O_TILE, 1},
@@ -247,6 +242,8 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         d->set |= RBFT_SET_SOURCE;
         break;
     case O_FORMAT:
+        if (rbft_format_check(arg, &e) != RBFT_OK)
+            return usage_error("%s%s", e.message, "");
         if (!copy_path(d->format, sizeof d->format, arg))
             return BAD();
         d->set |= RBFT_SET_FORMAT;
@@ -292,7 +289,11 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
             return BAD();
         d->set |= RBFT_SET_ORTHO_HEIGHT;
         break;
-    case O_TF: o->tf_name = arg; break;
+    case O_TF: o->colormap = arg; break;
+    case O_READ:
+        if (rbft_read_option_apply(&o->read, def->name, arg, &e) != RBFT_OK)
+            return usage_error("%s%s", e.message, "");
+        break;
 #define FLOAT_OPT(ID, FIELD, BIT)                 \
     case ID:                                      \
         if (!parse_float(arg, &d->params.FIELD))  \
@@ -363,6 +364,8 @@ static int parse_args(int argc, char **argv, options *o)
         const char *arg = argv[i], *name, *val = NULL;
         size_t len, k;
         const opt_def *def = NULL;
+        opt_def read_def;
+        char read_name[64];
         int rc;
         if (strcmp(arg, "-o") == 0) {
             name = "output";
@@ -382,6 +385,15 @@ static int parse_args(int argc, char **argv, options *o)
         for (k = 0; k < sizeof opt_defs / sizeof opt_defs[0]; ++k)
             if (strlen(opt_defs[k].name) == len && strncmp(opt_defs[k].name, name, len) == 0)
                 def = &opt_defs[k];
+        if (!def && len < sizeof read_name) {
+            memcpy(read_name, name, len);
+            read_name[len] = '\0';
+            read_def.name = read_name;
+            read_def.id = O_READ;
+            read_def.has_arg = rbft_read_option_arity(read_name);
+            if (read_def.has_arg >= 0)
+                def = &read_def;
+        }
         if (!def)
             return usage_error("unknown option '%s'%s", arg, "");
         if (def->has_arg && !val) {
@@ -419,99 +431,18 @@ static int lib_error(const char *what, rbf_status st)
     return EXIT_LIB;
 }
 
-static int ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), m = strlen(suffix);
-    return n >= m && strcmp(s + n - m, suffix) == 0;
-}
-
-/* Loaded particles: owned arrays (generated / raw) or a view of io data. */
-typedef struct loaded {
-    rbft_particles p;
-    int is_view;
-#ifdef RBFVOL_HAVE_IO
-    rbf_particle_data io;
-#endif
-} loaded;
-
-static void loaded_free(loaded *l)
-{
-#ifdef RBFVOL_HAVE_IO
-    if (l->is_view) {
-        rbf_particle_data_free(&l->io);
-        memset(&l->p, 0, sizeof l->p);
-        return;
-    }
-#endif
-    rbft_particles_free(&l->p);
-}
-
-/* Returns 0, EXIT_USAGE or EXIT_LIB. */
-static int load_particles(const rbft_desc *d, loaded *l)
+/* Generates or reads the particles. Returns 0, EXIT_USAGE or EXIT_LIB. */
+static int load_particles(const options *o, const rbft_desc *d, rbft_particles *p)
 {
     rbft_error e;
-    rbft_status st;
-    memset(l, 0, sizeof *l);
-    if (d->source == RBFT_SOURCE_GENERATOR) {
-        st = rbft_scene_generate(d->generator, d->n, d->seed, &l->p, &e);
-        if (st != RBFT_OK) {
-            fprintf(stderr, "rbfrender: %s\n", e.message);
-            return st == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
-        }
-        return 0;
+    rbft_status st = d->source == RBFT_SOURCE_GENERATOR
+                         ? rbft_scene_generate(d->generator, d->n, d->seed, p, &e)
+                         : rbft_load_particles(d->file, d->format, &o->read, p, &e);
+    if (st != RBFT_OK) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        return st == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
     }
-    if (strcmp(d->format, "raw") == 0 ||
-        (strcmp(d->format, "auto") == 0 && ends_with(d->file, ".rbfp"))) {
-        st = rbft_raw_read(d->file, &l->p, &e);
-        if (st != RBFT_OK) {
-            fprintf(stderr, "rbfrender: %s\n", e.message);
-            return EXIT_LIB;
-        }
-        return 0;
-    }
-#ifdef RBFVOL_HAVE_IO
-    {
-        rbf_read_options opt = rbf_read_options_default();
-        rbf_io_error ioe;
-        rbf_status rs;
-        static const struct { const char *name; rbf_format f; } fmts[] = {
-            {"auto", RBF_FORMAT_AUTO}, {"xyz", RBF_FORMAT_XYZ},   {"pdb", RBF_FORMAT_PDB},
-            {"lammps", RBF_FORMAT_LAMMPS}, {"hdf5", RBF_FORMAT_HDF5}, {"npy", RBF_FORMAT_NPY}};
-        size_t k;
-        int found = 0;
-        for (k = 0; k < sizeof fmts / sizeof fmts[0]; ++k)
-            if (strcmp(d->format, fmts[k].name) == 0) {
-                opt.format = fmts[k].f;
-                found = 1;
-            }
-        if (!found) {
-            fprintf(stderr, "rbfrender: unknown --format '%s'\n", d->format);
-            return EXIT_USAGE;
-        }
-        memset(&ioe, 0, sizeof ioe);
-        rs = rbf_read_particles(d->file, &opt, &l->io, &ioe);
-        if (rs != RBF_OK) {
-            char buf[600];
-            fprintf(stderr, "rbfrender: %s\n", rbf_io_error_format(&ioe, buf, sizeof buf));
-            return EXIT_LIB;
-        }
-        l->is_view = 1;
-        l->p.n = l->io.n;
-        l->p.xyz = l->io.xyz;
-        l->p.radii = l->io.radius;
-        l->p.radius = l->io.const_radius;
-        l->p.values = l->io.value;
-        l->p.value = l->io.const_value;
-        l->p.fields = l->io.field;
-        l->p.num_fields = l->io.num_fields;
-        return 0;
-    }
-#else
-    fprintf(stderr,
-            "rbfrender: format '%s' of '%s' needs rbfvol_io (not built); use a raw .rbfp file\n",
-            d->format, d->file);
-    return EXIT_USAGE;
-#endif
+    return 0;
 }
 
 static void print_scene(const rbft_desc *d, const rbft_particles *p, const rbf_scene_info *info)
@@ -545,7 +476,7 @@ int main(int argc, char **argv)
 {
     options o;
     rbft_desc file_d, d;
-    loaded l;
+    rbft_particles l;
     rbft_preset preset;
     rbft_error e;
     rbf_scene *scene = NULL;
@@ -559,6 +490,7 @@ int main(int argc, char **argv)
 
     memset(&o, 0, sizeof o);
     rbft_desc_init(&o.d);
+    o.read = rbf_read_options_default();
     rc = parse_args(argc, argv, &o);
     if (rc)
         return rc;
@@ -589,18 +521,18 @@ int main(int argc, char **argv)
     rbft_desc_merge(&d, &file_d);
     rbft_desc_merge(&d, &o.d);
 
-    rc = load_particles(&d, &l);
+    rc = load_particles(&o, &d, &l);
     if (rc)
         return rc;
 
     /* Preset < scene file < command line. */
     if (d.source == RBFT_SOURCE_GENERATOR)
-        rc = rbft_scene_preset(d.generator, &l.p, &preset, &e) != RBFT_OK;
+        rc = rbft_scene_preset(d.generator, &l, &preset, &e) != RBFT_OK;
     else
-        rc = rbft_particles_preset(&l.p, &preset, &e) != RBFT_OK;
+        rc = rbft_particles_preset(&l, &preset, &e) != RBFT_OK;
     if (rc) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
-        loaded_free(&l);
+        rbft_particles_free(&l);
         return EXIT_LIB;
     }
     {
@@ -615,46 +547,43 @@ int main(int argc, char **argv)
         rbft_desc_merge(&base, &o.d);
         d = base;
     }
-    if (o.tf_name) {
-        int f;
-        d.tfns.count = (int)(l.p.num_fields < RBFT_MAX_FIELDS ? l.p.num_fields : RBFT_MAX_FIELDS);
-        for (f = 0; f < d.tfns.count; ++f) {
-            if (rbft_tfn_ramp(o.tf_name, preset.tf_x0, preset.tf_x1, preset.tf_amax,
-                              d.tfns.points[f], &d.tfns.num_points[f], &e) != RBFT_OK) {
-                loaded_free(&l);
-                return usage_error("%s%s", e.message, "");
-            }
+    if (o.colormap) {
+        if (rbft_colormap_list(o.colormap, (int)l.num_fields, preset.tf_x0, preset.tf_x1,
+                               preset.tf_amax, &d.tfns, &e) != RBFT_OK) {
+            rbft_particles_free(&l);
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
         }
         d.set |= RBFT_SET_TFNS;
     }
-    if ((uint32_t)d.tfns.count != l.p.num_fields) {
+    if ((uint32_t)d.tfns.count != l.num_fields) {
         fprintf(stderr, "rbfrender: %d transfer function(s) for a scene with %u field(s)\n",
-                d.tfns.count, l.p.num_fields);
-        loaded_free(&l);
+                d.tfns.count, l.num_fields);
+        rbft_particles_free(&l);
         return EXIT_USAGE;
     }
 
     if (o.write_raw) {
-        if (rbft_raw_write(o.write_raw, &l.p, &e) != RBFT_OK) {
+        if (rbft_raw_write(o.write_raw, &l, &e) != RBFT_OK) {
             fprintf(stderr, "rbfrender: %s\n", e.message);
-            loaded_free(&l);
+            rbft_particles_free(&l);
             return EXIT_LIB;
         }
-        printf("wrote       %s (%zu particles, raw)\n", o.write_raw, l.p.n);
+        printf("wrote       %s (%zu particles, raw)\n", o.write_raw, l.n);
     }
     want_render = !o.write_raw || d.output[0] || o.demo;
     if (!want_render) {
-        loaded_free(&l);
+        rbft_particles_free(&l);
         return 0;
     }
 
     /* Build the scene. */
     st = rbf_scene_create(&scene);
     if (st != RBF_OK) {
-        loaded_free(&l);
+        rbft_particles_free(&l);
         return lib_error("rbf_scene_create", st);
     }
-    st = rbft_particles_apply(&l.p, scene);
+    st = rbft_particles_apply(&l, scene);
     if (st == RBF_OK && (d.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
         st = rbf_scene_set_bvh_options(scene, d.bvh_quality, d.leaf_size);
     if (st == RBF_OK)
@@ -665,7 +594,8 @@ int main(int argc, char **argv)
         rc = lib_error("scene set-up", st);
         goto out;
     }
-    print_scene(&d, &l.p, &info);
+    print_scene(&d, &l, &info);
+    printf("tfns        %d (%s)\n", d.tfns.count, o.colormap ? o.colormap : "preset or scene file");
 
     /* Record exactly what will be rendered, with the backend resolved. */
     if (o.save_scene) {
@@ -755,6 +685,6 @@ out:
     free(frame_ms);
     rbf_framebuffer_release(fb);
     rbf_scene_release(scene);
-    loaded_free(&l);
+    rbft_particles_free(&l);
     return rc;
 }

@@ -1,4 +1,4 @@
-/* Built-in scene generators, transfer-function ramps and demo presets. */
+/* Built-in scene generators and demo presets (colour maps: tfn_colormap.c). */
 #include "scenes.h"
 
 #include <math.h>
@@ -365,59 +365,6 @@ int rbft_tfns_view(const rbft_tfns *set, rbf_tfn views[RBFT_MAX_FIELDS])
         views[f].num_points = set->num_points[f];
     }
     return count;
-}
-
-typedef struct ramp {
-    const char *name;
-    int n;
-    float rgb[6][3];
-} ramp;
-
-static const ramp ramps[] = {
-    {"gray", 2, {{0.0f, 0.0f, 0.0f}, {1.0f, 1.0f, 1.0f}}},
-    {"hot", 4, {{0.0f, 0.0f, 0.0f}, {0.9f, 0.1f, 0.0f}, {1.0f, 0.85f, 0.1f}, {1.0f, 1.0f, 1.0f}}},
-    {"cool", 2, {{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 1.0f}}},
-    {"viridis", 5,
-     {{0.267f, 0.005f, 0.329f}, {0.229f, 0.322f, 0.546f}, {0.128f, 0.567f, 0.551f},
-      {0.369f, 0.789f, 0.383f}, {0.993f, 0.906f, 0.144f}}},
-    {"rainbow", 5,
-     {{0.1f, 0.2f, 1.0f}, {0.0f, 0.9f, 1.0f}, {0.2f, 1.0f, 0.2f}, {1.0f, 0.9f, 0.0f},
-      {1.0f, 0.15f, 0.05f}}},
-};
-
-const char *rbft_tfn_ramp_names(void) { return "gray hot cool viridis rainbow"; }
-
-rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
-                          rbf_tfn_point points[RBFT_MAX_TFN_POINTS], int *num_points,
-                          rbft_error *err)
-{
-    size_t r;
-    if (!name || !points || !num_points)
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "tf ramp: NULL argument");
-    if (!(x1 > x0) || !(a_max >= 0.0f))
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "tf ramp '%s': need x0 < x1 and a_max >= 0",
-                         name);
-    for (r = 0; r < sizeof ramps / sizeof ramps[0]; ++r) {
-        const ramp *rp = &ramps[r];
-        int i, c;
-        if (strcmp(rp->name, name) != 0)
-            continue;
-        /* Point 0 is transparent black; points 1..n carry the colours. */
-        points[0].x = x0;
-        for (c = 0; c < 4; ++c)
-            points[0].rgba[c] = 0.0f;
-        for (i = 0; i < rp->n; ++i) {
-            float t = (float)(i + 1) / (float)rp->n;
-            points[i + 1].x = x0 + (x1 - x0) * t;
-            for (c = 0; c < 3; ++c)
-                points[i + 1].rgba[c] = rp->rgb[i][c];
-            points[i + 1].rgba[3] = a_max * t;
-        }
-        *num_points = rp->n + 1;
-        return RBFT_OK;
-    }
-    return rbft_fail(err, RBFT_ERR_ARGUMENT, "unknown transfer function '%s' (expected %s)",
-                     name, rbft_tfn_ramp_names());
 }
 
 /* ----------------------------------------------------------------- presets */

@@ -87,12 +87,14 @@ typedef struct rbft_tfns {
 /* Fills views[0..count) with borrowed rbf_tfn views of set; returns count. */
 int rbft_tfns_view(const rbft_tfns *set, rbf_tfn views[RBFT_MAX_FIELDS]);
 
-/* Simple ramps: "gray", "hot", "cool", "viridis", "rainbow". A ramp runs over
- * [x0, x1]: transparent black at x0, opacity rising linearly to a_max at x1. */
+/* A colour map by name over [x0, x1], opacity rising linearly from 0 at x0 to
+ * a_max at x1: rbfvol_io's built-ins "viridis", "inferno", "heat" (alias "hot"),
+ * "grey" (alias "gray"), and the tools' "cool" and "rainbow" (transparent black
+ * at x0). Implemented in tfn_colormap.c, which also reads ParaView JSON maps. */
 rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
                           rbf_tfn_point points[RBFT_MAX_TFN_POINTS], int *num_points,
                           rbft_error *err);
-/* Space-separated list of ramp names, for --help. */
+/* Space-separated list of the names, for --help. */
 const char *rbft_tfn_ramp_names(void);
 
 /* What the demo should look like for a scene: camera, one transfer function

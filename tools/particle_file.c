@@ -1,0 +1,210 @@
+/* Loading particle files: raw .rbfp here, everything else through rbfvol_io. */
+#include "particle_file.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "raw_particles.h"
+
+static int ends_with(const char *s, const char *suffix)
+{
+    size_t n = strlen(s), m = strlen(suffix);
+    return n >= m && strcmp(s + n - m, suffix) == 0;
+}
+
+/* Index of s in names[0..count), or -1. */
+static int pick(const char *s, const char *const *names, int count)
+{
+    int i;
+    for (i = 0; i < count; ++i)
+        if (strcmp(s, names[i]) == 0)
+            return i;
+    return -1;
+}
+
+/* "auto", "raw", then rbfvol_io's formats in rbf_format order (auto = 0). */
+static const char *const format_names[] = {"auto", "xyz", "pdb", "lammps", "hdf5", "npy", "raw"};
+#define FORMAT_RAW 6
+
+rbft_status rbft_format_check(const char *format, rbft_error *err)
+{
+    if (!format || pick(format, format_names, 7) < 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "unknown format '%s' (expected auto, raw, xyz, pdb, lammps, hdf5 or npy)",
+                         format ? format : "");
+    return RBFT_OK;
+}
+
+static rbft_status status_from_io(rbf_status st)
+{
+    switch ((int)st) {
+    case RBF_ERR_NULL_ARGUMENT:
+    case RBF_ERR_BAD_PARAMETER:
+    case RBF_IO_ERR_MISSING: return RBFT_ERR_ARGUMENT;
+    case RBF_ERR_OUT_OF_MEMORY: return RBFT_ERR_MEMORY;
+    case RBF_IO_ERR_OPEN: return RBFT_ERR_IO;
+    default: return RBFT_ERR_FORMAT;
+    }
+}
+
+static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
+                           rbft_particles *out, rbft_error *err)
+{
+    rbf_read_options o = opt ? *opt : rbf_read_options_default();
+    rbf_particle_data d;
+    rbf_io_error ioe;
+    char buf[600];
+    uint32_t f;
+    o.format = format;
+    if (o.max_particles > RBFT_MAX_PARTICLES)
+        o.max_particles = (size_t)RBFT_MAX_PARTICLES;
+    memset(&ioe, 0, sizeof ioe);
+    if (rbf_read_particles(path, &o, &d, &ioe) != RBF_OK)
+        return rbft_fail(err, status_from_io(ioe.status), "%s",
+                         rbf_io_error_format(&ioe, buf, sizeof buf));
+    if (d.num_fields > RBFT_MAX_FIELDS) {
+        rbft_status st = rbft_fail(err, RBFT_ERR_ARGUMENT,
+                                   "%s: %u fields (the tools handle at most %d; try "
+                                   "--field-mode one)", path, d.num_fields, RBFT_MAX_FIELDS);
+        rbf_particle_data_free(&d);
+        return st;
+    }
+    /* Hand the arrays over: rbft_particles_free releases them with free(). */
+    out->n = d.n;
+    out->xyz = d.xyz;
+    out->radii = d.radius;
+    out->radius = d.const_radius;
+    out->values = d.value;
+    out->value = d.const_value;
+    out->fields = d.field;
+    out->num_fields = d.num_fields;
+    for (f = 0; f < d.num_fields; ++f)
+        free(d.field_names[f]);
+    free(d.field_names);
+    return RBFT_OK;
+}
+
+rbft_status rbft_load_particles(const char *path, const char *format,
+                                const rbf_read_options *opt, rbft_particles *out,
+                                rbft_error *err)
+{
+    int k;
+    rbft_status st;
+    if (!path || !out)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "load particles: NULL argument");
+    memset(out, 0, sizeof *out);
+    if ((st = rbft_format_check(format ? format : "auto", err)) != RBFT_OK)
+        return st;
+    k = pick(format ? format : "auto", format_names, 7);
+    if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp")))
+        return rbft_raw_read(path, out, err);
+    return load_io(path, (rbf_format)k, opt, out, err);
+}
+
+/* ------------------------------------------------------------ command line */
+typedef enum read_opt {
+    R_RADIUS_MODE, R_RADIUS, R_RADIUS_SCALE, R_RADIUS_COLUMN, R_VALUE_MODE, R_VALUE_COLUMN,
+    R_FIELD_MODE, R_FRAME, R_PART_TYPE, R_UNKNOWN_ELEMENT_OK, R_COUNT
+} read_opt;
+
+static const char *const read_opt_names[R_COUNT] = {
+    "radius-mode", "radius", "radius-scale", "radius-column", "value-mode", "value-column",
+    "field-mode", "frame", "part-type", "unknown-element-ok"};
+
+int rbft_read_option_arity(const char *name)
+{
+    int k = name ? pick(name, read_opt_names, R_COUNT) : -1;
+    return k < 0 ? -1 : k != R_UNKNOWN_ELEMENT_OK;
+}
+
+static int parse_positive(const char *s, float *out)
+{
+    char *end;
+    double v;
+    errno = 0;
+    v = strtod(s, &end);
+    if (errno || end == s || *end || !(v > 0.0) || !isfinite((float)v))
+        return 0;
+    *out = (float)v;
+    return 1;
+}
+
+static int parse_uint(const char *s, unsigned long hi, unsigned long *out)
+{
+    char *end;
+    if (!*s || strspn(s, "0123456789") != strlen(s))
+        return 0;
+    errno = 0;
+    *out = strtoul(s, &end, 10);
+    return errno == 0 && *out <= hi;
+}
+
+rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, const char *arg,
+                                   rbft_error *err)
+{
+    static const char *const radius_modes[] = {"auto", "covalent", "vdw", "constant", "column",
+                                               "smoothing"};
+    static const char *const value_modes[] = {"constant", "column", "mass", "density"};
+    static const char *const field_modes[] = {"one", "element", "type"};
+    int k = name ? pick(name, read_opt_names, R_COUNT) : -1, m = 0;
+    unsigned long u = 0;
+    if (!opt || k < 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "unknown read option '--%s'", name ? name : "");
+    if (k != R_UNKNOWN_ELEMENT_OK && !arg)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s needs a value", name);
+    switch ((read_opt)k) {
+    case R_RADIUS_MODE:
+        if ((m = pick(arg, radius_modes, 6)) >= 0)
+            opt->radius_mode = (rbf_radius_mode)m;
+        break;
+    case R_RADIUS: m = parse_positive(arg, &opt->radius) - 1; break;
+    case R_RADIUS_SCALE: m = parse_positive(arg, &opt->radius_scale) - 1; break;
+    case R_RADIUS_COLUMN: /* implies --radius-mode column */
+        opt->radius_column = arg;
+        opt->radius_mode = RBF_RADIUS_COLUMN;
+        break;
+    case R_VALUE_MODE:
+        if ((m = pick(arg, value_modes, 4)) >= 0)
+            opt->value_mode = (rbf_value_mode)m;
+        break;
+    case R_VALUE_COLUMN: /* implies --value-mode column */
+        opt->value_column = arg;
+        opt->value_mode = RBF_VALUE_COLUMN;
+        break;
+    case R_FIELD_MODE:
+        if ((m = pick(arg, field_modes, 3)) >= 0)
+            opt->field_mode = (rbf_field_mode)m;
+        break;
+    case R_FRAME:
+        m = parse_uint(arg, 0xFFFFFFFFul, &u) - 1;
+        opt->frame = (unsigned)u;
+        break;
+    case R_PART_TYPE:
+        m = parse_uint(arg, 99, &u) - 1;
+        opt->hdf5_part_type = (int)u;
+        break;
+    case R_UNKNOWN_ELEMENT_OK: opt->unknown_element_ok = 1; break;
+    default: break;
+    }
+    if (m < 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "bad value '%s' for --%s", arg, name);
+    return RBFT_OK;
+}
+
+const char *rbft_read_options_help(void)
+{
+    return "  --format F          auto (default: .rbfp is raw, else by extension) | raw |\n"
+           "                      xyz | pdb | lammps | hdf5 | npy (docs/formats.md)\n"
+           "  --radius-mode M     auto | covalent | vdw | constant | column | smoothing\n"
+           "  --radius R          constant radius, and that of unknown elements (1)\n"
+           "  --radius-scale S    multiplies every radius (1)\n"
+           "  --radius-column C   column or dataset of radii (implies --radius-mode column)\n"
+           "  --value-mode M      constant | column | mass | density\n"
+           "  --value-column C    column or dataset of values (implies --value-mode column)\n"
+           "  --field-mode M      one | element | type (one field per element or type)\n"
+           "  --frame N           0-based PDB model, LAMMPS timestep or XYZ frame\n"
+           "  --part-type N       HDF5 PartTypeN (0 = gas)\n"
+           "  --unknown-element-ok  unknown elements become X with --radius\n";
+}

@@ -1,0 +1,46 @@
+/* rbftools: loading a particle file of any supported format into rbft_particles.
+ *
+ * Raw ".rbfp" files (raw_particles.h) are read here; every other format (XYZ,
+ * PDB, LAMMPS dump, HDF5, NumPy .npy) through rbfvol_io's rbf_read_particles,
+ * whose arrays are handed over to rbft_particles without a copy. The read
+ * options are rbfvol_io's (rbf_read_options); raw files ignore them.
+ * The command-line spelling of the options is shared by rbfrender and rbfbench. */
+#ifndef RBFT_PARTICLE_FILE_H
+#define RBFT_PARTICLE_FILE_H
+
+#include "rbfvol_io.h"
+#include "rbft_error.h"
+#include "scenes.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Checks a format name: "auto" (.rbfp is raw, other extensions go to rbfvol_io),
+ * "raw", "xyz", "pdb", "lammps", "hdf5" or "npy". RBFT_ERR_ARGUMENT if unknown. */
+rbft_status rbft_format_check(const char *format, rbft_error *err);
+
+/* Reads path into *out (zeroed first, and again on error with everything freed).
+ * opt may be NULL (rbfvol_io defaults); opt->format is ignored (format decides).
+ * Errors: RBFT_ERR_ARGUMENT (bad format or option, a missing requested column),
+ * RBFT_ERR_IO (cannot open), RBFT_ERR_FORMAT (bad contents), RBFT_ERR_MEMORY.
+ * The message names the file and, for text formats, the line. More than
+ * RBFT_MAX_FIELDS fields or RBFT_MAX_PARTICLES particles is RBFT_ERR_ARGUMENT. */
+rbft_status rbft_load_particles(const char *path, const char *format,
+                                const rbf_read_options *opt, rbft_particles *out,
+                                rbft_error *err);
+
+/* Command-line read options, "--radius-mode" etc. given without the dashes:
+ * returns 1 if name takes a value, 0 if it takes none, -1 if it is not one. */
+int rbft_read_option_arity(const char *name);
+/* Applies one read option to *opt (arg NULL for a flag). RBFT_ERR_ARGUMENT with a
+ * message naming the option for a bad value. arg must outlive opt (names are kept). */
+rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, const char *arg,
+                                   rbft_error *err);
+/* The lines of --help that describe the read options (and --format). */
+const char *rbft_read_options_help(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
