@@ -163,7 +163,7 @@ typedef struct rbf_render_params {
     float kappa;            /* global value scale (default 1) */
     float opacity_scale;    /* multiplies the transfer functions' A (default 1) */
     float alpha_ext;        /* early termination opacity in (0, 1]; 1 disables (default 0.99) */
-    int buffer_len;         /* samples per ray per pass, K (default 64, 1..4096) */
+    int buffer_len;         /* samples per ray per pass, K (default 128, 1..4096) */
     int threads;            /* worker threads; 0 = one per core */
     int tile_size;          /* tile edge in pixels (default 32) */
     float background[4];    /* premultiplied RGBA; kept for writers, not blended here */

@@ -20,7 +20,7 @@ rbf_render_params rbf_render_params_default(void)
     p.kappa = 1.0f;
     p.opacity_scale = 1.0f;
     p.alpha_ext = 0.99f;
-    p.buffer_len = 64;
+    p.buffer_len = 128;
     p.threads = 0;
     p.tile_size = 32;
     p.isa = RBF_ISA_AUTO;

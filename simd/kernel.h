@@ -54,9 +54,20 @@ typedef struct RBF_FN(window) {
     const float *x, *y, *z; /* K rows x L lanes each */
     int kw;                 /* first sample index of the window */
     int lo, hi;             /* rows [lo, hi] hold some active lane-sample */
+    int filled_lo, filled_hi; /* rows some particle added to (filled_lo > filled_hi: none) */
 } RBF_FN(window);
 
 #define RBF_FAR 1.0e18f
+
+/* |x_k - p|^2 for every lane of window row k. */
+RBF_INLINE vfloat RBF_FN(distance2)(const RBF_FN(window) *win, int k, vfloat px, vfloat py,
+                                    vfloat pz)
+{
+    const size_t o = (size_t)k * L;
+    const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
+                 rz = vf_sub(vf_load(win->z + o), pz);
+    return vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz)));
+}
 
 /* The kernel: adds w exp2(a d^2) to the rows [k, last] of particle (px, py,
  * pz) wherever d^2 = |x_k - p|^2 <= R2, and counts those lane-samples. The
@@ -99,10 +110,7 @@ RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *p
                 q = vf_mul(q, step);
             }
             for (; k <= stop; ++k, b += L) {
-                const size_t o = (size_t)k * L;
-                const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
-                             rz = vf_sub(vf_load(win->z + o), pz);
-                const vmask m = vf_le(vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz))), R2);
+                const vmask m = vf_le(RBF_FN(distance2)(win, k, px, py, pz), R2);
                 vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
                 touched += vm_count(m);
                 g = vf_mul(g, q);
@@ -111,10 +119,7 @@ RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *p
         }
     }
     for (; k <= last; ++k, b += L) {
-        const size_t o = (size_t)k * L;
-        const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
-                     rz = vf_sub(vf_load(win->z + o), pz);
-        const vfloat d2 = vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz)));
+        const vfloat d2 = RBF_FN(distance2)(win, k, px, py, pz);
         const vmask m = vf_le(d2, R2);
         const vfloat e = vf_mul(va, d2);
         const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
@@ -137,7 +142,7 @@ RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *p
  * sqrt(R^2 - h_min^2): rows are per-particle exact up to the packet's spread,
  * and a particle grazing the packet costs a row or two, not a diameter. */
 RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
-                                     const RBF_FN(packet) *pk, const RBF_FN(window) *win,
+                                     const RBF_FN(packet) *pk, RBF_FN(window) *win,
                                      float *buf, rbf_counters *cnt,
                                      const rbf_trace *trace, const int per_radius,
                                      const int multi_field, const int exp_mode)
@@ -197,6 +202,8 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
             if (touched) {
                 ++added;
                 ++cnt->particles;
+                win->filled_lo = (int)first[l] < win->filled_lo ? (int)first[l] : win->filled_lo;
+                win->filled_hi = (int)last[l] > win->filled_hi ? (int)last[l] : win->filled_hi;
                 if (trace && trace->particle)
                     trace->particle(trace->user, j);
             }
@@ -207,7 +214,7 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
 
 /* One traversal of the BVH by the packet for the current window. */
 RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                     const RBF_FN(window) *win, float *buf, rbf_counters *cnt,
+                                     RBF_FN(window) *win, float *buf, rbf_counters *cnt,
                                      const rbf_trace *trace,
                                      const int per_radius, const int multi_field, const int exp_mode)
 {
@@ -313,15 +320,16 @@ RBF_INLINE vfloat RBF_FN(opacity)(vfloat x, vfloat neg_log2e)
  * A += (1 - A) alpha, but T stays accurate relative to itself as the ray
  * turns opaque, where 1 - A would cancel. */
 RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                   const RBF_FN(window) *win, const float *buf, vmask alive,
-                                   vfloat C[3], vfloat *T, rbf_counters *cnt, const int multi_field)
+                                   const RBF_FN(window) *win, int row_lo, int row_hi,
+                                   const float *buf, vmask alive, vfloat C[3], vfloat *T,
+                                   rbf_counters *cnt, const int multi_field)
 {
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi);
     const vfloat dt = vf_set1(f->dt), neg_log2e = vf_set1(-RBF_LOG2E), one = vf_set1(1.0f);
     /* A >= alpha_ext  <=>  T <= 1 - alpha_ext (alpha_ext = 1: never, T > 0) */
     const vfloat t_ext = vf_set1(1.0f - f->alpha_ext);
     const size_t field_stride = (size_t)f->K * L;
-    for (int row = win->lo; row <= win->hi; ++row) {
+    for (int row = row_lo; row <= row_hi; ++row) {
         const vfloat kf = vf_set1((float)(win->kw + row));
         const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
         if (!vm_any(act))
@@ -357,6 +365,14 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
             break;
     }
     return alive;
+}
+
+/* Lane-samples of the lanes in `lanes` with indices in [a, b) within their
+ * pass ranges [plo, phi). */
+RBF_INLINE uint64_t RBF_FN(lane_rows)(vmask lanes, vfloat plo, vfloat phi, int a, int b)
+{
+    const vfloat n = vf_sub(vf_min(phi, vf_set1((float)b)), vf_max(plo, vf_set1((float)a)));
+    return (uint64_t)vf_hsum(vf_select(lanes, vf_max(n, vf_set1(0.0f)), vf_set1(0.0f)));
 }
 
 /* The packet's bounding cylinder for this pass (scalar: once per pass):
@@ -461,7 +477,8 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
             RBF_FN(bound_pass)(f, &pk, in_pass);
             RBF_FN(window) win = {wx, wy, wz, kw,
                                   (int)vf_hmin(vf_select(in_pass, plo, vf_set1(RBF_BIG))) - kw,
-                                  (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw};
+                                  (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw,
+                                  f->K, -1};
             for (int row = win.lo; row <= win.hi; ++row) {
                 const vfloat kf = vf_set1((float)(kw + row));
                 const vfloat t = vf_set1(((float)(kw + row) + 0.5f) * f->dt);
@@ -473,13 +490,20 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
             }
             const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, cnt, trace, per_radius,
                                                     multi_field, exp_mode);
-            if (added == 0 && f->transparent_at_zero) {
-                /* empty window, transparent at 0: nothing to blend */
-                cnt->samples += (uint64_t)vf_hsum(
-                    vf_select(in_pass, vf_sub(phi, plo), vf_set1(0.0f)));
-                continue;
+            if (f->transparent_at_zero) {
+                /* rows no particle reached hold 0, which changes nothing: blend
+                 * only the filled rows, count the others as taken */
+                if (added == 0)
+                    win.filled_lo = win.hi + 1, win.filled_hi = win.hi;
+                cnt->samples += RBF_FN(lane_rows)(alive, plo, phi, kw + win.lo, kw + win.filled_lo);
+                alive = RBF_FN(integrate)(f, &pk, &win, win.filled_lo, win.filled_hi, buf, alive, C,
+                                          &T, cnt, multi_field);
+                cnt->samples += RBF_FN(lane_rows)(alive, plo, phi, kw + win.filled_hi + 1,
+                                                  kw + win.hi + 1);
+            } else {
+                alive = RBF_FN(integrate)(f, &pk, &win, win.lo, win.hi, buf, alive, C, &T, cnt,
+                                          multi_field);
             }
-            alive = RBF_FN(integrate)(f, &pk, &win, buf, alive, C, &T, cnt, multi_field);
             if (!vm_any(alive))
                 break;
         }
@@ -570,7 +594,7 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
             wz[k * L + l] = ((float)k + 0.5f) * f.dt;
         }
     }
-    const RBF_FN(window) win = {wx, wy, wz, 0, 0, rows - 1};
+    const RBF_FN(window) win = {wx, wy, wz, 0, 0, rows - 1, 0, rows - 1};
     unsigned touched = 0;
     for (int i = 0; i < particles; ++i) {
         const float r = 0.5f * rows * f.dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));

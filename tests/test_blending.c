@@ -14,11 +14,7 @@ static void slab_converges_to_beer_lambert(void **state)
 {
     (void)state;
     const rbf_isa isa = tu_backend_or_skip();
-    const float xyz[3] = {0, 0, 0};
-    rbf_scene *s = NULL;
-    TU_EXPECT(rbf_scene_create(&s), RBF_OK);
-    TU_EXPECT(rbf_scene_set_positions(s, xyz, 1), RBF_OK);
-    TU_EXPECT(rbf_scene_commit(s), RBF_OK);
+    rbf_scene *s = tu_one_particle();
     const float tau = 0.35f, colour[3] = {0.2f, 0.5f, 0.9f};
     rbf_tfn_point pts[2] = {{0.0f, {colour[0], colour[1], colour[2], tau}},
                             {1.0f, {colour[0], colour[1], colour[2], tau}}};

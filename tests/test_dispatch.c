@@ -10,11 +10,7 @@
 static void force_each_backend(void **state)
 {
     (void)state;
-    const float xyz[3] = {0, 0, 0};
-    rbf_scene *s = NULL;
-    TU_EXPECT(rbf_scene_create(&s), RBF_OK);
-    TU_EXPECT(rbf_scene_set_positions(s, xyz, 1), RBF_OK);
-    TU_EXPECT(rbf_scene_commit(s), RBF_OK);
+    rbf_scene *s = tu_one_particle();
     rbf_tfn_point pts[4];
     rbf_tfn tf = tu_tfn_ramp(pts, 1.0f, 2.0f);
     rbf_camera cam = rbf_camera_default();

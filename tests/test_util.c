@@ -65,6 +65,16 @@ rbf_scene *tu_scene(const tu_cloud *c)
     return s;
 }
 
+rbf_scene *tu_one_particle(void)
+{
+    const float xyz[3] = {0, 0, 0};
+    rbf_scene *s = NULL;
+    TU_EXPECT(rbf_scene_create(&s), RBF_OK);
+    TU_EXPECT(rbf_scene_set_positions(s, xyz, 1), RBF_OK);
+    TU_EXPECT(rbf_scene_commit(s), RBF_OK);
+    return s;
+}
+
 rbf_tfn tu_tfn_ramp(rbf_tfn_point pts[4], float vmax, float amax)
 {
     const rbf_tfn_point p[4] = {

@@ -28,6 +28,8 @@ tu_cloud tu_cloud_random(size_t n, uint64_t seed, double extent, const double of
 void tu_cloud_free(tu_cloud *c);
 /* Creates and commits a scene from a cloud (asserts success). */
 rbf_scene *tu_scene(const tu_cloud *c);
+/* One particle at the origin, radius 1, value 1, committed. */
+rbf_scene *tu_one_particle(void);
 
 /* A ramp over [0, vmax]: colour black -> orange -> white, A from 0 to amax. */
 rbf_tfn tu_tfn_ramp(rbf_tfn_point pts[4], float vmax, float amax);
