@@ -9,7 +9,7 @@ endif()
 # Debian's cmocka config sets CMOCKA_INCLUDE_DIR and CMOCKA_LIBRARIES only.
 find_package(cmocka REQUIRED)
 
-foreach(name scenes raw_particles scene_file image_io)
+foreach(name scenes raw_particles particle_file scene_file image_io)
   add_executable(test_tools_${name} test_${name}.c)
   target_include_directories(test_tools_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(test_tools_${name} PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
@@ -26,4 +26,12 @@ endif()
 if(TARGET rbfbench AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfbench_cli.sh)
   add_test(NAME tools_rbfbench_cli
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfbench_cli.sh $<TARGET_FILE:rbfbench>)
+endif()
+
+# Particle files of every format and colour maps, through rbfrender and rbfbench.
+if(TARGET rbfrender AND TARGET rbfbench)
+  add_test(NAME tools_file_formats_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_file_formats_cli.sh $<TARGET_FILE:rbfrender>
+            $<TARGET_FILE:rbfbench> ${PROJECT_SOURCE_DIR}/tests/io/data
+            ${CMAKE_CURRENT_BINARY_DIR}/file_formats_cli)
 endif()
