@@ -6,17 +6,7 @@
 # usage: test_file_formats_cli.sh RBFRENDER RBFBENCH DATADIR WORKDIR
 set -u
 R="$1"; B="$2"; DATA="$3"; D="$4"
-rm -rf "$D" && mkdir -p "$D" || exit 1
-fails=0
-pass() { echo "ok   $1"; }
-fail() { echo "FAIL $1"; fails=$((fails + 1)); }
-expect_rc() { # expected-code name command...
-  want="$1"; name="$2"; shift 2
-  "$@" >"$D/out.txt" 2>&1
-  got=$?
-  if [ "$got" -eq "$want" ]; then pass "$name"; else fail "$name (exit $got, want $want)"; cat "$D/out.txt"; fi
-}
-has() { grep -q -- "$1" "$D/out.txt" || { fail "$2"; cat "$D/out.txt"; }; }
+. "$(dirname "$0")/cli_lib.sh"
 TINY="--width 32 --height 32 --threads 2"
 
 printf '4\nsilica\nSi 0 0 0\nO 1.6 0 0\nO 0 1.6 0\nSi 1.6 1.6 0\n' >"$D/a.xyz"

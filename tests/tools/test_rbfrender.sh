@@ -6,16 +6,7 @@
 set -u
 R="$1"
 D="$2"
-rm -rf "$D" && mkdir -p "$D" || exit 1
-fails=0
-pass() { echo "ok   $1"; }
-fail() { echo "FAIL $1"; fails=$((fails + 1)); }
-expect_rc() { # expected-code name command...
-  want="$1"; name="$2"; shift 2
-  "$@" >"$D/out.txt" 2>&1
-  got=$?
-  if [ "$got" -eq "$want" ]; then pass "$name"; else fail "$name (exit $got, want $want)"; cat "$D/out.txt"; fi
-}
+. "$(dirname "$0")/cli_lib.sh"
 SMALL="--scene uniform --n 2000 --width 48 --height 32 --threads 2"
 
 expect_rc 0 "help" "$R" --help
