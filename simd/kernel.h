@@ -51,7 +51,8 @@ typedef struct RBF_FN(packet) {
  * o_l + t_k d_l, or RBF_FAR for a lane whose active range misses row k (so
  * that no particle can reach it: inactive lane-rows need no mask). */
 typedef struct RBF_FN(window) {
-    const float *x, *y, *z; /* K rows x L lanes each */
+    float *x, *y, *z;       /* K rows x L lanes each, filled by the first particle */
+    int tables_ready;
     int kw;                 /* first sample index of the window */
     int lo, hi;             /* rows [lo, hi] hold some active lane-sample */
     int filled_lo, filled_hi; /* rows some particle added to (filled_lo > filled_hi: none) */
@@ -129,6 +130,24 @@ RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *p
     return touched;
 }
 
+/* Fills the window's sample-position tables (on the first particle that
+ * needs them: empty windows never pay for it). */
+static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, float dt)
+{
+    const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
+    const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
+    const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
+    for (int row = win->lo; row <= win->hi; ++row) {
+        const int k = win->kw + row;
+        const vfloat kf = vf_set1((float)k), t = vf_set1(((float)k + 0.5f) * dt);
+        const vmask act = vm_and(vf_ge(kf, plo), vf_lt(kf, phi)); /* plo = BIG off-pass */
+        vf_store(win->x + (size_t)row * L, vf_select(act, vf_fma(t, dx, ox), far));
+        vf_store(win->y + (size_t)row * L, vf_select(act, vf_fma(t, dy, oy), far));
+        vf_store(win->z + (size_t)row * L, vf_select(act, vf_fma(t, dz, oz), far));
+    }
+    win->tables_ready = 1;
+}
+
 /* Adds the particles of one leaf to the window buffer; returns how many
  * touched at least one active lane-sample. Particles are filtered RBF_LANES
  * at a time (SIMD across particles) against the packet's bounding cylinder
@@ -151,6 +170,7 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
     const vfloat cox = vf_set1(pk->co[0]), coy = vf_set1(pk->co[1]), coz = vf_set1(pk->co[2]);
     const vfloat cdx = vf_set1(pk->cd[0]), cdy = vf_set1(pk->cd[1]), cdz = vf_set1(pk->cd[2]);
     const vfloat spread = vf_set1(pk->spread), inv_dt = vf_set1(f->inv_dt), half = vf_set1(0.5f);
+    const vfloat ta = vf_set1(pk->ta), tb = vf_set1(pk->tb);
     const vfloat r0 = vf_set1(pk->r0), r1 = vf_set1(pk->r1), slack = vf_set1(pk->slack);
     const vfloat row_lo = vf_set1((float)win->lo), row_hi = vf_set1((float)win->hi);
     const vfloat kw = vf_set1((float)win->kw);
@@ -169,6 +189,12 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
         const vfloat R = vf_mul(sigma_v, per_radius ? vf_loadu(p->radius + base) : rc);
         const vfloat rho = vf_add(R, spread);
+        /* cheap rejection first: most particles of a leaf miss the cylinder */
+        vmask m = vf_lt(vf_lane_index(), vf_set1((float)(end - base)));
+        m = vm_and(m, vm_and(vf_le(h2, vf_mul(rho, rho)),
+                             vm_and(vf_ge(tc, vf_sub(ta, rho)), vf_le(tc, vf_add(tb, rho)))));
+        if (!vm_any(m))
+            continue;
         /* rows (relative to the window) the support may reach, clipped to the pass */
         const vfloat hc = vf_sqrt(h2);
         const vfloat hmin = vf_max(vf_sub(hc, vf_fma(R, r1, spread)), vf_set1(0.0f));
@@ -177,11 +203,11 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         const vfloat reach = vf_add(chord, eps);
         const vfloat k0 = vf_max(vf_sub(vf_ceil(vf_sub(vf_mul(vf_sub(tc, reach), inv_dt), half)), kw), row_lo);
         const vfloat k1 = vf_min(vf_sub(vf_floor(vf_sub(vf_mul(vf_add(tc, reach), inv_dt), half)), kw), row_hi);
-        vmask m = vf_lt(vf_lane_index(), vf_set1((float)(end - base)));
-        m = vm_and(m, vm_and(vf_le(k0, k1), vf_le(h2, vf_mul(rho, rho))));
-        unsigned bits = vm_bits(m);
+        unsigned bits = vm_bits(vm_and(m, vf_le(k0, k1)));
         if (!bits)
             continue;
+        if (!win->tables_ready)
+            RBF_FN(fill_window)(pk, win, f->dt);
         vf_store(first, k0);
         vf_store(last, k1);
         for (; bits; bits &= bits - 1) {
@@ -454,8 +480,6 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
         const size_t buf_floats = (size_t)f->K * (size_t)f->num_fields * L;
         float *wx = buf + buf_floats, *wy = wx + (size_t)f->K * L, *wz = wy + (size_t)f->K * L;
         const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
-        const vfloat ox = vf_load(pk.ox), oy = vf_load(pk.oy), oz = vf_load(pk.oz);
-        const vfloat dx = vf_load(pk.dx), dy = vf_load(pk.dy), dz = vf_load(pk.dz);
         for (int kw = kstart; kw < kend; kw += f->K) {
             const vfloat plo = vf_max(klo, vf_set1((float)kw));
             const vfloat phi = vf_min(khi, vf_set1((float)(kw + f->K)));
@@ -475,19 +499,10 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
             memset(buf, 0, buf_floats * sizeof(float));
             ++cnt->passes;
             RBF_FN(bound_pass)(f, &pk, in_pass);
-            RBF_FN(window) win = {wx, wy, wz, kw,
+            RBF_FN(window) win = {wx, wy, wz, 0, kw,
                                   (int)vf_hmin(vf_select(in_pass, plo, vf_set1(RBF_BIG))) - kw,
                                   (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw,
                                   f->K, -1};
-            for (int row = win.lo; row <= win.hi; ++row) {
-                const vfloat kf = vf_set1((float)(kw + row));
-                const vfloat t = vf_set1(((float)(kw + row) + 0.5f) * f->dt);
-                const vmask act = vm_and(in_pass, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
-                const vfloat far = vf_set1(RBF_FAR);
-                vf_store(wx + (size_t)row * L, vf_select(act, vf_fma(t, dx, ox), far));
-                vf_store(wy + (size_t)row * L, vf_select(act, vf_fma(t, dy, oy), far));
-                vf_store(wz + (size_t)row * L, vf_select(act, vf_fma(t, dz, oz), far));
-            }
             const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, cnt, trace, per_radius,
                                                     multi_field, exp_mode);
             if (f->transparent_at_zero) {
@@ -594,7 +609,7 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
             wz[k * L + l] = ((float)k + 0.5f) * f.dt;
         }
     }
-    const RBF_FN(window) win = {wx, wy, wz, 0, 0, rows - 1, 0, rows - 1};
+    const RBF_FN(window) win = {wx, wy, wz, 1, 0, 0, rows - 1, 0, rows - 1};
     unsigned touched = 0;
     for (int i = 0; i < particles; ++i) {
         const float r = 0.5f * rows * f.dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
