@@ -4,14 +4,18 @@
  * Per packet of rays (DESIGN.md section 2):
  *   1. rays are set up (shared scalar code, so every backend samples the same
  *      points) with their sample index range [klo, khi);
- *   2. window: the next K sample indices of the packet;
- *   3. the BVH is traversed once by the whole packet; a node is entered when its
- *      centre box grown by sigma * max radius overlaps some active lane's part
- *      of the window; each leaf particle finds the lanes and sample rows its
- *      support covers and adds its kernel to those buffer rows;
- *   4. the buffer is classified and integrated front to back; lanes that reach
- *      alpha_ext stop;
- *   5. next window until every lane has stopped or left the volume.
+ *   2. window: the next K sample indices of the packet, and the packet's
+ *      bounding cylinder over them;
+ *   3. the BVH is traversed once by the whole packet: a node is entered when
+ *      its centre box grown by sigma * max radius meets some active lane's
+ *      part of the window (slab test per lane);
+ *   4. in a leaf, particles are filtered RBF_LANES at a time against the
+ *      cylinder, which also bounds each survivor's rows; the kernel then adds
+ *      w exp2(a |x_k - p|^2) to the rows where |x_k - p| <= sigma r, x_k the
+ *      lanes' tabulated sample positions;
+ *   5. the rows some particle reached are classified and composited front to
+ *      back; lanes that reach alpha_ext stop;
+ *   6. next window until every lane has stopped or left the volume.
  *
  * Specialised at compile time (constant flags of always-inline functions):
  * per-particle radius or one radius; one field or many; how exp is computed. */
