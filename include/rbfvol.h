@@ -150,10 +150,7 @@ typedef struct rbf_tfn {
  * rbfbench --sweep exp measures it). */
 typedef enum rbf_exp_mode {
     RBF_EXP_ACCURATE = 0, /* exp2 per sample, degree-6 polynomial: <= 2 ulp */
-    RBF_EXP_FAST,         /* exp2 per sample, degree-3 polynomial: 1.02e-4 relative */
-    RBF_EXP_RECURRENCE    /* exact exp2 every 8th sample, in between the product
-                             recurrence g_{k+1} = g_k q_k, q_{k+1} = q_k exp(-dt^2/r^2):
-                             2 multiplies per sample, ~1e-6 relative */
+    RBF_EXP_FAST          /* exp2 per sample, degree-3 polynomial: 1.02e-4 relative */
 } rbf_exp_mode;
 
 typedef struct rbf_render_params {
@@ -173,7 +170,7 @@ typedef struct rbf_render_params {
 
 rbf_render_params rbf_render_params_default(void);
 
-/* "accurate", "fast", "recurrence"; parsing an unknown name is RBF_ERR_BAD_PARAMETER. */
+/* "accurate", "fast"; parsing an unknown name is RBF_ERR_BAD_PARAMETER. */
 const char *rbf_exp_mode_name(rbf_exp_mode mode);
 rbf_status rbf_exp_mode_from_name(const char *name, rbf_exp_mode *out);
 

@@ -28,11 +28,11 @@ rbf_render_params rbf_render_params_default(void)
     return p;
 }
 
-static const char *const exp_mode_names[] = {"accurate", "fast", "recurrence"};
+static const char *const exp_mode_names[] = {"accurate", "fast"};
 
 const char *rbf_exp_mode_name(rbf_exp_mode mode)
 {
-    if ((int)mode < RBF_EXP_ACCURATE || mode > RBF_EXP_RECURRENCE)
+    if ((int)mode < RBF_EXP_ACCURATE || mode > RBF_EXP_FAST)
         return "unknown";
     return exp_mode_names[mode];
 }
@@ -41,12 +41,12 @@ rbf_status rbf_exp_mode_from_name(const char *name, rbf_exp_mode *out)
 {
     if (!name || !out)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "%s is NULL", name ? "out" : "name");
-    for (int i = RBF_EXP_ACCURATE; i <= RBF_EXP_RECURRENCE; ++i)
+    for (int i = RBF_EXP_ACCURATE; i <= RBF_EXP_FAST; ++i)
         if (strcmp(name, exp_mode_names[i]) == 0) {
             *out = (rbf_exp_mode)i;
             return RBF_OK;
         }
-    return rbf_fail(RBF_ERR_BAD_PARAMETER, "unknown exp mode \"%s\": expected accurate, fast or recurrence",
+    return rbf_fail(RBF_ERR_BAD_PARAMETER, "unknown exp mode \"%s\": expected accurate or fast",
                     name);
 }
 
@@ -89,7 +89,7 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "tile_size = %d must be in [1, 4096]", p->tile_size);
     if ((int)p->isa < 0 || p->isa >= RBF_ISA_COUNT)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "isa = %d is not an rbf_isa", (int)p->isa);
-    if ((int)p->exp_mode < RBF_EXP_ACCURATE || p->exp_mode > RBF_EXP_RECURRENCE)
+    if ((int)p->exp_mode < RBF_EXP_ACCURATE || p->exp_mode > RBF_EXP_FAST)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "exp_mode = %d is not an rbf_exp_mode", (int)p->exp_mode);
     for (int c = 0; c < 4; ++c)
         if (!isfinite(p->background[c]))

@@ -51,7 +51,7 @@ rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threa
 {
     if (!rate)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "evaluations_per_second is NULL");
-    if ((int)exp_mode < RBF_EXP_ACCURATE || exp_mode > RBF_EXP_RECURRENCE)
+    if ((int)exp_mode < RBF_EXP_ACCURATE || exp_mode > RBF_EXP_FAST)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "exp_mode = %d is not an rbf_exp_mode", (int)exp_mode);
     if (threads < 0 || threads > 1024 || !(seconds > 0.0 && seconds < 3600.0))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "threads = %d or seconds = %g out of range", threads,

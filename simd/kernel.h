@@ -32,8 +32,6 @@
 #endif
 #define RBF_LOG2E 1.4426950408889634f
 #define RBF_BIG 1.0e30f
-/* rows between exact re-seeds of the Gaussian recurrence */
-#define RBF_RECURRENCE_ROWS 8
 #define L RBF_LANES
 
 typedef struct RBF_FN(packet) {
@@ -77,12 +75,10 @@ RBF_INLINE vfloat RBF_FN(distance2)(const RBF_FN(window) *win, int k, vfloat px,
 /* The kernel: adds w exp2(a d^2) to the rows [k, last] of particle (px, py,
  * pz) wherever d^2 = |x_k - p|^2 <= R2, and counts those lane-samples. The
  * test d^2 <= R2 alone decides: a lane's samples never depend on which
- * other rays share its packet. With the recurrence, exp2 is evaluated at
- * every RBF_RECURRENCE_ROWS-th absolute sample index (so its values do not
- * depend on where a packet's window starts) and g_{k+1} = g_k q_k,
- * q_{k+1} = q_k exp2(2 a dt^2) in between. Returns the lane-samples touched. */
-RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                     const RBF_FN(window) *win, float *b, int k, int last,
+ * other rays share its packet. Returns the lane-samples touched. (A Gaussian
+ * recurrence g_{k+1} = g_k q_k, re-seeded by exact exps, was measured slower
+ * than exp2 per row on every backend here: README.md.) */
+RBF_INLINE unsigned RBF_FN(add_rows)(const RBF_FN(window) *win, float *b, int k, int last,
                                      vfloat px, vfloat py, vfloat pz, float a, vfloat R2, vfloat vw,
                                      const int exp_mode)
 {
@@ -90,39 +86,6 @@ RBF_INLINE unsigned RBF_FN(add_rows)(const rbf_frame *f, const RBF_FN(packet) *p
     unsigned touched = 0; /* lane-samples inside the support (a scalar popcount
                              keeps the vector ports free for the arithmetic) */
     b += (size_t)k * L;
-    if (exp_mode == RBF_EXP_RECURRENCE) {
-        const float dt = f->dt;
-        const vfloat step = vf_exp2_accurate(vf_set1(2.0f * a * dt * dt));
-        const vfloat two_dt = vf_set1(2.0f * dt), a_dt2 = vf_set1(a * dt * dt);
-        const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
-        const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
-        while (k <= last) {
-            /* seed at the aligned absolute sample index at or before k */
-            const int ks = ((win->kw + k) / RBF_RECURRENCE_ROWS) * RBF_RECURRENCE_ROWS;
-            const int chunk_last = ks + RBF_RECURRENCE_ROWS - 1 - win->kw;
-            const int stop = chunk_last < last ? chunk_last : last;
-            const vfloat ts = vf_set1(((float)ks + 0.5f) * dt);
-            const vfloat ex = vf_sub(vf_fma(ts, dx, ox), px), ey = vf_sub(vf_fma(ts, dy, oy), py),
-                         ez = vf_sub(vf_fma(ts, dz, oz), pz);
-            const vfloat e = vf_mul(va, vf_fma(ex, ex, vf_fma(ey, ey, vf_mul(ez, ez))));
-            const vfloat s = vf_fma(ex, dx, vf_fma(ey, dy, vf_mul(ez, dz)));
-            const vfloat eq = vf_fma(vf_mul(va, s), two_dt, a_dt2);
-            if (vm_any(vm_or(vf_lt(e, vf_set1(-120.0f)), vf_gt(eq, vf_set1(100.0f)))))
-                break; /* a seed out of range: exps from here on */
-            vfloat g = vf_exp2_accurate(e), q = vf_exp2_accurate(eq);
-            for (int r = ks - win->kw; r < k; ++r) { /* advance to row k */
-                g = vf_mul(g, q);
-                q = vf_mul(q, step);
-            }
-            for (; k <= stop; ++k, b += L) {
-                const vmask m = vf_le(RBF_FN(distance2)(win, k, px, py, pz), R2);
-                vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
-                touched += vm_count(m);
-                g = vf_mul(g, q);
-                q = vf_mul(q, step);
-            }
-        }
-    }
     for (; k <= last; ++k, b += L) {
         const vfloat d2 = RBF_FN(distance2)(win, k, px, py, pz);
         const vmask m = vf_le(d2, R2);
@@ -225,7 +188,7 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
             const vfloat R2 = vf_set1(f->sigma2_eff * r * r);
             float *b = buf + (multi_field ? p->field[j] * (size_t)f->K * L : 0);
             const unsigned touched = RBF_FN(add_rows)(
-                f, pk, win, b, (int)first[l], (int)last[l], vf_set1(p->x[j]), vf_set1(p->y[j]),
+                win, b, (int)first[l], (int)last[l], vf_set1(p->x[j]), vf_set1(p->y[j]),
                 vf_set1(p->z[j]), -RBF_LOG2E / (2.0f * r * r), R2, vf_set1(w), exp_mode);
             cnt->evaluations += touched;
             cnt->slots += (uint64_t)(last[l] - first[l] + 1.0f) * L;
@@ -550,30 +513,25 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
                 RBF_FN(render_packet)(f, px, py, x1, y1, buf, cnt, trace, per_radius,             \
                                       multi_field, exp_mode);                                     \
     }
-/* exp_mode: 0 accurate, 1 fast, 2 recurrence (the values of rbf_exp_mode) */
+/* exp_mode: 0 accurate, 1 fast (the values of rbf_exp_mode) */
 RBF_TILE_VARIANT(0, 0, 0)
 RBF_TILE_VARIANT(0, 0, 1)
-RBF_TILE_VARIANT(0, 0, 2)
 RBF_TILE_VARIANT(0, 1, 0)
 RBF_TILE_VARIANT(0, 1, 1)
-RBF_TILE_VARIANT(0, 1, 2)
 RBF_TILE_VARIANT(1, 0, 0)
 RBF_TILE_VARIANT(1, 0, 1)
-RBF_TILE_VARIANT(1, 0, 2)
 RBF_TILE_VARIANT(1, 1, 0)
 RBF_TILE_VARIANT(1, 1, 1)
-RBF_TILE_VARIANT(1, 1, 2)
 
 /* Entry point: picks the leanest variant the scene allows, then renders. */
 static void RBF_FN(render_tile)(const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf,
                                 rbf_counters *cnt, const rbf_trace *trace)
 {
-    static const rbf_tile_fn variants[12] = {
-        RBF_FN(tile_000), RBF_FN(tile_001), RBF_FN(tile_002), RBF_FN(tile_010),
-        RBF_FN(tile_011), RBF_FN(tile_012), RBF_FN(tile_100), RBF_FN(tile_101),
-        RBF_FN(tile_102), RBF_FN(tile_110), RBF_FN(tile_111), RBF_FN(tile_112),
+    static const rbf_tile_fn variants[8] = {
+        RBF_FN(tile_000), RBF_FN(tile_001), RBF_FN(tile_010), RBF_FN(tile_011),
+        RBF_FN(tile_100), RBF_FN(tile_101), RBF_FN(tile_110), RBF_FN(tile_111),
     };
-    const int idx = (f->p->radius != NULL) * 6 + (f->num_fields > 1) * 3 + f->exp_mode;
+    const int idx = (f->p->radius != NULL) * 4 + (f->num_fields > 1) * 2 + f->exp_mode;
     variants[idx](f, x0, y0, x1, y1, buf, cnt, trace);
 }
 
@@ -599,27 +557,21 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
     enum { MAX_ROWS = 64 };
     static __thread float wx[MAX_ROWS * L] __attribute__((aligned(64))),
         wy[MAX_ROWS * L] __attribute__((aligned(64))), wz[MAX_ROWS * L] __attribute__((aligned(64)));
-    RBF_FN(packet) pk;
-    rbf_frame f;
-    memset(&pk, 0, sizeof pk);
-    memset(&f, 0, sizeof f);
+    const float dt = 0.5f;
     rows = rows > MAX_ROWS ? MAX_ROWS : rows;
-    f.dt = 0.5f;
-    for (int l = 0; l < L; ++l) {
-        pk.ox[l] = 0.05f * (float)(l % 4), pk.oy[l] = 0.05f * (float)(l / 4), pk.dz[l] = 1.0f;
+    for (int l = 0; l < L; ++l)
         for (int k = 0; k < rows; ++k) {
-            wx[k * L + l] = pk.ox[l];
-            wy[k * L + l] = pk.oy[l];
-            wz[k * L + l] = ((float)k + 0.5f) * f.dt;
+            wx[k * L + l] = 0.05f * (float)(l % 4);
+            wy[k * L + l] = 0.05f * (float)(l / 4);
+            wz[k * L + l] = ((float)k + 0.5f) * dt;
         }
-    }
     const RBF_FN(window) win = {wx, wy, wz, 1, 0, 0, rows - 1, 0, rows - 1};
     unsigned touched = 0;
     for (int i = 0; i < particles; ++i) {
-        const float r = 0.5f * rows * f.dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
-        const vfloat pz = vf_set1(0.5f * rows * f.dt + 0.01f * (float)(i & 31));
-        touched += RBF_FN(add_rows)(&f, &pk, &win, block, 0, rows - 1, vf_set1(0.1f), vf_set1(0.05f),
-                                    pz, -RBF_LOG2E / (2.0f * r * r), vf_set1(4.0f * r * r),
+        const float r = 0.5f * rows * dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
+        const vfloat pz = vf_set1(0.5f * rows * dt + 0.01f * (float)(i & 31));
+        touched += RBF_FN(add_rows)(&win, block, 0, rows - 1, vf_set1(0.1f), vf_set1(0.05f), pz,
+                                    -RBF_LOG2E / (2.0f * r * r), vf_set1(4.0f * r * r),
                                     vf_set1(1.0f + (float)(i & 7)), exp_mode);
     }
     return (uint64_t)rows * (uint64_t)particles * L + (touched == 0); /* keep the count live */

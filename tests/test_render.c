@@ -255,8 +255,8 @@ static void threads_and_tiles(void **state)
     tu_cloud_free(&cloud);
 }
 
-/* Every exp mode against the reference: accurate and recurrence within the
- * core bounds; fast (1.02e-4 relative per term) within 20x of them. */
+/* Every exp mode against the reference: accurate within the core bounds;
+ * fast (1.02e-4 relative per term) within 20x of them. */
 static void exp_modes(void **state)
 {
     (void)state;
@@ -275,7 +275,7 @@ static void exp_modes(void **state)
         p.alpha_ext = 1.0f;
         p.isa = isa;
         rbf_framebuffer *ref = tu_reference(s, &cam, &tf, 1, &p);
-        for (int m = RBF_EXP_ACCURATE; m <= RBF_EXP_RECURRENCE; ++m) {
+        for (int m = RBF_EXP_ACCURATE; m <= RBF_EXP_FAST; ++m) {
             p.exp_mode = (rbf_exp_mode)m;
             rbf_framebuffer *fb = tu_render(s, &cam, &tf, 1, &p, NULL);
             tu_diff d = tu_compare(fb, ref);

@@ -90,7 +90,7 @@ static void usage(FILE *f)
         "  --dt DT --sigma S --kappa K --alpha-ext A\n"
         "  --buffer-len K --tile T\n"
         "  --threads N         worker threads (default 0 = one per core)\n"
-        "  --exp MODE          accurate | fast | recurrence (if the library has it)\n"
+        "  --exp MODE          accurate | fast\n"
         "  --colormap LIST     one colour map per field, comma-separated (the last\n"
         "                      repeats): %s,\n"
         "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
@@ -211,25 +211,14 @@ static int parse_backends(const char *s, unsigned *mask)
     return *mask != 0;
 }
 
-/* Exp modes by their value. "recurrence" (2) exists in newer libraries; where
- * the library lacks a mode, rbf_render rejects it and rbfbench exits 1. */
-#define EXP_MODES 3
-static const char *const exp_names[EXP_MODES] = {"accurate", "fast", "recurrence"};
+/* Exp modes by their value (rbf_exp_mode: accurate, fast). */
+#define EXP_MODES 2
 
-static const char *exp_name(rbf_exp_mode m)
-{
-    return (int)m >= 0 && (int)m < EXP_MODES ? exp_names[m] : "?";
-}
+static const char *exp_name(rbf_exp_mode m) { return rbf_exp_mode_name(m); }
 
 static int parse_exp(const char *s, rbf_exp_mode *out)
 {
-    int i;
-    for (i = 0; i < EXP_MODES; ++i)
-        if (strcmp(s, exp_names[i]) == 0) {
-            *out = (rbf_exp_mode)i;
-            return 1;
-        }
-    return 0;
+    return rbf_exp_mode_from_name(s, out) == RBF_OK;
 }
 
 /* 1 if the library accepts the mode: a kernel-rate run of a few microseconds. */
@@ -515,7 +504,7 @@ static int parse_args(int argc, char **argv, options *o)
         for (i = 0; i < o->num_values; ++i)
             if (o->values[i] != floor(o->values[i]) || o->values[i] < 0 ||
                 o->values[i] >= EXP_MODES)
-                return usage_error("--sweep exp takes the values accurate,fast,recurrence");
+                return usage_error("--sweep exp takes the values accurate,fast");
     return 0;
 }
 
@@ -908,7 +897,7 @@ static int measure_kernel_rates(variant *v, int nv, double seconds)
                 if (!need[a][e])
                     continue;
                 progress("kernel rate %d/%d: %s, %s exp", r + 1, KERNEL_REPS,
-                         rbf_isa_name((rbf_isa)a), exp_names[e]);
+                         rbf_isa_name((rbf_isa)a), exp_name((rbf_exp_mode)e));
                 if (rbf_measure_kernel_rate((rbf_isa)a, (rbf_exp_mode)e, threads[a][e], seconds,
                                             &rates[a][e][r]) != RBF_OK)
                     return lib_error("rbf_measure_kernel_rate");
