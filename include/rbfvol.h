@@ -112,7 +112,9 @@ typedef struct rbf_scene_info {
     float bounds_lo[3], bounds_hi[3]; /* box of the particle centres (world) */
     float max_radius;
     size_t bvh_nodes, bvh_leaves, bvh_depth;
-    size_t bytes;               /* memory of particles + BVH held by the scene */
+    size_t bytes;               /* memory the renderer reads: committed particles + BVH */
+    size_t staged_bytes;        /* the setters' copies in the caller's order, kept so
+                                   any one attribute can be replaced and re-committed */
     double build_ms;            /* last BVH build wall time */
     unsigned builds;            /* number of BVH builds so far */
 } rbf_scene_info;

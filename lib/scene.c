@@ -351,6 +351,8 @@ rbf_status rbf_scene_get_info(const rbf_scene *s, rbf_scene_info *info)
     info->per_particle_radius = s->radii != NULL;
     info->per_particle_value = s->values != NULL;
     info->builds = s->builds;
+    info->staged_bytes = (s->xyz ? 3 * s->n * sizeof(float) : 0) + s->radii_n * sizeof(float) +
+                         s->values_n * sizeof(float) + s->fields_n * sizeof(uint32_t);
     info->build_ms = s->build_ms;
     if (!s->committed)
         return rbf_ok();

@@ -1101,10 +1101,11 @@ static void print_header(FILE *f, const run_info *ri)
             ri->info.per_particle_radius ? "per-particle" : "one", s->mean_radius,
             ri->info.max_radius);
     fprintf(f, "bvh       %.1f ms build, %zu nodes, %zu leaves, depth %zu, leaf <= %d; "
-               "scene+BVH %.1f MB = %.1f B/particle\n",
+               "scene+BVH %.1f MB = %.1f B/particle (+ %.1f MB of the setters' copies)\n",
             ri->info.build_ms, ri->info.bvh_nodes, ri->info.bvh_leaves, ri->info.bvh_depth,
             o->leaf_size, ri->info.bytes / 1048576.0,
-            (double)ri->info.bytes / (double)ri->info.num_particles);
+            (double)ri->info.bytes / (double)ri->info.num_particles,
+            ri->info.staged_bytes / 1048576.0);
     fprintf(f, "camera    %s eye (%g, %g, %g) look-at (%g, %g, %g) up (%g, %g, %g) fovy %g\n",
             c->projection == RBF_PERSPECTIVE ? "perspective" : "orthographic", c->eye[0],
             c->eye[1], c->eye[2], c->look_at[0], c->look_at[1], c->look_at[2], c->up[0], c->up[1],
