@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cli_parse.h"
 #include "raw_particles.h"
 
 static int ends_with(const char *s, const char *suffix)
@@ -121,14 +122,7 @@ int rbft_read_option_arity(const char *name)
 
 static int parse_positive(const char *s, float *out)
 {
-    char *end;
-    double v;
-    errno = 0;
-    v = strtod(s, &end);
-    if (errno || end == s || *end || !(v > 0.0) || !isfinite((float)v))
-        return 0;
-    *out = (float)v;
-    return 1;
+    return rbft_parse_float(s, out) && *out > 0.0f;
 }
 
 static int parse_uint(const char *s, unsigned long hi, unsigned long *out)

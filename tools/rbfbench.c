@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli_parse.h"
 #include "particle_file.h"
 #include "rbfvol.h"
 #include "scenes.h"
@@ -129,51 +130,6 @@ static int usage_error(const char *fmt, ...)
     return EXIT_USAGE;
 }
 
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    if (!s || !*s)
-        return 0;
-    errno = 0;
-    *out = strtod(s, &end);
-    return errno == 0 && *end == '\0' && isfinite(*out);
-}
-
-static int parse_int(const char *s, long lo, long hi, int *out)
-{
-    char *end;
-    long v;
-    if (!s || !*s)
-        return 0;
-    errno = 0;
-    v = strtol(s, &end, 10);
-    if (errno || *end || v < lo || v > hi)
-        return 0;
-    *out = (int)v;
-    return 1;
-}
-
-/* Unsigned decimal with an optional k (1e3) or M (1e6) suffix. */
-static int parse_count(const char *s, uint64_t *out)
-{
-    char *end;
-    unsigned long long v, mul = 1;
-    size_t len;
-    if (!s || !*s || *s < '0' || *s > '9')
-        return 0;
-    len = strlen(s);
-    if (s[len - 1] == 'k' || s[len - 1] == 'K')
-        mul = 1000;
-    else if (s[len - 1] == 'm' || s[len - 1] == 'M')
-        mul = 1000000;
-    errno = 0;
-    v = strtoull(s, &end, 10);
-    if (errno || end != s + len - (mul > 1) || v > UINT64_MAX / mul)
-        return 0;
-    *out = (uint64_t)(v * mul);
-    return 1;
-}
-
 static int parse_size(const char *s, int *w, int *h)
 {
     char buf[64], *x;
@@ -185,10 +141,10 @@ static int parse_size(const char *s, int *w, int *h)
         x = strchr(buf, 'X');
     if (!x) {
         *h = 0; /* follow the image's aspect */
-        return parse_int(buf, 1, 65536, w);
+        return rbft_parse_int(buf, 1, 65536, w);
     }
     *x = '\0';
-    return parse_int(buf, 1, 65536, w) && parse_int(x + 1, 1, 65536, h);
+    return rbft_parse_int(buf, 1, 65536, w) && rbft_parse_int(x + 1, 1, 65536, h);
 }
 
 static int parse_backends(const char *s, unsigned *mask)
@@ -242,7 +198,7 @@ static int parse_values(const char *s, options *o)
             return 0;
         if (parse_exp(tok, &m))
             v = (double)m;
-        else if (!parse_double(tok, &v))
+        else if (!rbft_parse_double(tok, &v))
             return 0;
         o->values[o->num_values++] = v;
     }
@@ -300,12 +256,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         o->set_kind = 1;
         break;
     case O_N:
-        if (!parse_count(arg, &o->n) || o->n < 1 || o->n > RBFT_MAX_PARTICLES)
+        if (!rbft_parse_count(arg, &o->n) || o->n < 1 || o->n > RBFT_MAX_PARTICLES)
             return BAD();
         o->set_n = 1;
         break;
     case O_SEED:
-        if (!parse_count(arg, &o->seed))
+        if (!rbft_parse_count(arg, &o->seed))
             return BAD();
         break;
     case O_FILE: o->file = arg; break;
@@ -331,52 +287,52 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         o->set_quality = 1;
         break;
     case O_LEAF_SIZE:
-        if (!parse_int(arg, 1, 32, &o->leaf_size))
+        if (!rbft_parse_int(arg, 1, 32, &o->leaf_size))
             return BAD();
         o->set_leaf = 1;
         break;
     case O_WIDTH:
-        if (!parse_int(arg, 1, 65536, &o->width))
+        if (!rbft_parse_int(arg, 1, 65536, &o->width))
             return BAD();
         o->set_width = 1;
         break;
     case O_HEIGHT:
-        if (!parse_int(arg, 1, 65536, &o->height))
+        if (!rbft_parse_int(arg, 1, 65536, &o->height))
             return BAD();
         o->set_height = 1;
         break;
     case O_DT:
-        if (!parse_double(arg, &o->dt) || !(o->dt > 0.0))
+        if (!rbft_parse_double(arg, &o->dt) || !(o->dt > 0.0))
             return BAD();
         o->set_dt = 1;
         break;
     case O_SIGMA:
-        if (!parse_double(arg, &o->sigma) || !(o->sigma > 0.0))
+        if (!rbft_parse_double(arg, &o->sigma) || !(o->sigma > 0.0))
             return BAD();
         o->set_sigma = 1;
         break;
     case O_KAPPA:
-        if (!parse_double(arg, &o->kappa) || !(o->kappa > 0.0))
+        if (!rbft_parse_double(arg, &o->kappa) || !(o->kappa > 0.0))
             return BAD();
         o->set_kappa = 1;
         break;
     case O_ALPHA_EXT:
-        if (!parse_double(arg, &o->alpha_ext) || !(o->alpha_ext > 0.0 && o->alpha_ext <= 1.0))
+        if (!rbft_parse_double(arg, &o->alpha_ext) || !(o->alpha_ext > 0.0 && o->alpha_ext <= 1.0))
             return BAD();
         o->set_alpha = 1;
         break;
     case O_BUFFER_LEN:
-        if (!parse_int(arg, 1, 4096, &o->buffer_len))
+        if (!rbft_parse_int(arg, 1, 4096, &o->buffer_len))
             return BAD();
         o->set_buffer = 1;
         break;
     case O_TILE:
-        if (!parse_int(arg, 1, 4096, &o->tile))
+        if (!rbft_parse_int(arg, 1, 4096, &o->tile))
             return BAD();
         o->set_tile = 1;
         break;
     case O_THREADS:
-        if (!parse_int(arg, 0, 1024, &o->threads))
+        if (!rbft_parse_int(arg, 0, 1024, &o->threads))
             return BAD();
         break;
     case O_EXP:
@@ -389,11 +345,11 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         o->set_backends = 1;
         break;
     case O_FRAMES:
-        if (!parse_int(arg, 1, MAX_FRAMES, &o->frames))
+        if (!rbft_parse_int(arg, 1, MAX_FRAMES, &o->frames))
             return BAD();
         break;
     case O_KERNEL_SECONDS:
-        if (!parse_double(arg, &o->kernel_seconds) ||
+        if (!rbft_parse_double(arg, &o->kernel_seconds) ||
             !(o->kernel_seconds > 0.0 && o->kernel_seconds <= 60.0))
             return BAD();
         break;

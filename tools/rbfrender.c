@@ -14,6 +14,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "cli_parse.h"
 #include "image_io.h"
 #include "particle_file.h"
 #include "raw_particles.h"
@@ -104,69 +105,6 @@ static int usage_error(const char *fmt, const char *a, const char *b)
     return EXIT_USAGE;
 }
 
-/* ------------------------------------------------------------ arg parsing */
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    if (!s || !*s)
-        return 0;
-    errno = 0;
-    *out = strtod(s, &end);
-    return errno == 0 && *end == '\0';
-}
-
-static int parse_float(const char *s, float *out)
-{
-    double d;
-    if (!parse_double(s, &d))
-        return 0;
-    *out = (float)d;
-    return 1;
-}
-
-static int parse_int(const char *s, long lo, long hi, int *out)
-{
-    char *end;
-    long v;
-    if (!s || !*s)
-        return 0;
-    errno = 0;
-    v = strtol(s, &end, 10);
-    if (errno || *end || v < lo || v > hi)
-        return 0;
-    *out = (int)v;
-    return 1;
-}
-
-static int parse_u64(const char *s, uint64_t *out)
-{
-    char *end;
-    unsigned long long v;
-    if (!s || !*s || strspn(s, "0123456789") != strlen(s))
-        return 0;
-    errno = 0;
-    v = strtoull(s, &end, 10);
-    if (errno || *end)
-        return 0;
-    *out = (uint64_t)v;
-    return 1;
-}
-
-static int parse_vec(const char *s, int n, double *out)
-{
-    char buf[256], *tok, *save = NULL;
-    int i = 0;
-    if (!s || strlen(s) >= sizeof buf)
-        return 0;
-    strcpy(buf, s);
-    for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
-        if (i >= n || !parse_double(tok, &out[i]))
-            return 0;
-        ++i;
-    }
-    return i == n;
-}
-
 static int copy_path(char *dst, size_t cap, const char *src)
 {
     if (strlen(src) >= cap)
@@ -226,12 +164,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         d->set |= RBFT_SET_SOURCE;
         break;
     case O_N:
-        if (!parse_u64(arg, &d->n))
+        if (!rbft_parse_count(arg, &d->n))
             return BAD();
         d->set |= RBFT_SET_N;
         break;
     case O_SEED:
-        if (!parse_u64(arg, &d->seed))
+        if (!rbft_parse_count(arg, &d->seed))
             return BAD();
         d->set |= RBFT_SET_SEED;
         break;
@@ -257,7 +195,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         d->set |= RBFT_SET_BVH_QUALITY;
         break;
     case O_LEAF_SIZE:
-        if (!parse_int(arg, 1, 1024, &d->leaf_size))
+        if (!rbft_parse_int(arg, 1, 1024, &d->leaf_size))
             return BAD();
         d->set |= RBFT_SET_LEAF_SIZE;
         break;
@@ -271,7 +209,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_UP: {
         double *dst = def->id == O_EYE ? d->camera.eye
                       : def->id == O_LOOK_AT ? d->camera.look_at : d->camera.up;
-        if (!parse_vec(arg, 3, v))
+        if (!rbft_parse_vec(arg, 3, v))
             return usage_error("--%s needs X,Y,Z, got '%s'", def->name, arg);
         for (a = 0; a < 3; ++a)
             dst[a] = v[a];
@@ -280,12 +218,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         break;
     }
     case O_FOVY:
-        if (!parse_double(arg, &d->camera.fovy_degrees))
+        if (!rbft_parse_double(arg, &d->camera.fovy_degrees))
             return BAD();
         d->set |= RBFT_SET_FOVY;
         break;
     case O_ORTHO_HEIGHT:
-        if (!parse_double(arg, &d->camera.height))
+        if (!rbft_parse_double(arg, &d->camera.height))
             return BAD();
         d->set |= RBFT_SET_ORTHO_HEIGHT;
         break;
@@ -296,7 +234,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         break;
 #define FLOAT_OPT(ID, FIELD, BIT)                 \
     case ID:                                      \
-        if (!parse_float(arg, &d->params.FIELD))  \
+        if (!rbft_parse_float(arg, &d->params.FIELD))  \
             return BAD();                         \
         d->set |= BIT;                            \
         break;
@@ -308,7 +246,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
 #undef FLOAT_OPT
 #define INT_OPT(ID, FIELD, LO, HI, BIT)                   \
     case ID:                                              \
-        if (!parse_int(arg, LO, HI, &d->params.FIELD))    \
+        if (!rbft_parse_int(arg, LO, HI, &d->params.FIELD))    \
             return BAD();                                 \
         d->set |= BIT;                                    \
         break;
@@ -330,14 +268,14 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         d->set |= RBFT_SET_EXP;
         break;
     case O_BACKGROUND:
-        if (!parse_vec(arg, 4, v))
+        if (!rbft_parse_vec(arg, 4, v))
             return usage_error("--%s needs R,G,B,A, got '%s'", def->name, arg);
         for (a = 0; a < 4; ++a)
             d->params.background[a] = (float)v[a];
         d->set |= RBFT_SET_BACKGROUND;
         break;
     case O_FRAMES:
-        if (!parse_int(arg, 1, MAX_FRAMES, &o->frames))
+        if (!rbft_parse_int(arg, 1, MAX_FRAMES, &o->frames))
             return BAD();
         break;
     case O_REFERENCE:
