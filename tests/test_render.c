@@ -292,6 +292,49 @@ static void exp_modes(void **state)
     tu_cloud_free(&cloud);
 }
 
+/* Numerical stability at the extremes, each against the reference: a huge
+ * truncation (sigma 20: terms below 2^-125 are dropped, the reference keeps
+ * them), radii spanning four orders of magnitude, values of 1e-20 (transfer
+ * function scaled alike), and the camera inside the cloud. */
+static void extremes(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    for (int c = 0; c < 4; ++c) {
+        const float rmin = c == 1 ? 1e-4f : 0.04f, rmax = c == 1 ? 0.5f : 0.1f;
+        const float vscale = c == 2 ? 1e-20f : 1.0f;
+        tu_cloud cloud = tu_cloud_random(c == 0 ? 200 : 1500, 31 + c, 1.0, NULL, rmin, rmax,
+                                         0.5f * vscale, 1.5f * vscale, 1);
+        rbf_scene *s = tu_scene(&cloud);
+        rbf_camera cam = rbf_camera_default();
+        cam.eye[0] = 0.3, cam.eye[1] = 0.2, cam.eye[2] = c == 3 ? 0.1 : 3.5;
+        if (c == 3)
+            cam.look_at[2] = -1.0, cam.fovy_degrees = 90.0;
+        rbf_tfn_point pts[4];
+        rbf_tfn tf = tu_tfn_ramp(pts, (c == 0 ? 12.0f : 3.0f) * vscale, 5.0f);
+        rbf_render_params p = rbf_render_params_default();
+        p.width = p.height = 32;
+        p.dt = c == 1 ? 0.004f : 0.01f;
+        p.sigma = c == 0 ? 20.0f : 2.5f;
+        p.alpha_ext = 1.0f;
+        p.isa = isa;
+        rbf_framebuffer *ref = tu_reference(s, &cam, &tf, 1, &p), *fb = tu_render(s, &cam, &tf, 1, &p, NULL);
+        tu_diff d = tu_compare(fb, ref);
+        const float *px = rbf_framebuffer_pixels(fb);
+        for (int i = 0; i < 32 * 32 * 4; ++i)
+            assert_true(isfinite(px[i]) && px[i] >= 0.0f && px[i] <= 1.0f + 1e-6f);
+        static const char *const names[4] = {"sigma 20", "radii 1e-4..0.5", "values 1e-20",
+                                             "camera inside"};
+        printf("  %-16s rmse %.2e max %.2e mean %.4f\n", names[c], d.rmse, d.max_abs, d.mean_b);
+        assert_true(d.mean_b > 0.005);
+        assert_true(d.rmse <= RMSE_BOUND && d.max_abs <= MAX_BOUND);
+        rbf_framebuffer_release(ref);
+        rbf_framebuffer_release(fb);
+        rbf_scene_release(s);
+        tu_cloud_free(&cloud);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -305,6 +348,7 @@ int main(void)
         cmocka_unit_test(sigma_kappa_without_rebuild),
         cmocka_unit_test(threads_and_tiles),
         cmocka_unit_test(exp_modes),
+        cmocka_unit_test(extremes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
