@@ -97,10 +97,20 @@ RBF_INLINE unsigned RBF_FN(add_rows)(const RBF_FN(window) *win, float *b, int k,
     return touched;
 }
 
-/* Fills the window's sample-position tables (on the first particle that
- * needs them: empty windows never pay for it). */
-static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, float dt)
+/* Zeroes the window's rows [lo, hi] of the sample buffer, every field. */
+static void RBF_FN(clear_rows)(const RBF_FN(window) *win, float *buf, int K, int num_fields)
 {
+    for (int m = 0; m < num_fields; ++m)
+        memset(buf + ((size_t)m * K + (size_t)win->lo) * L, 0,
+               (size_t)(win->hi - win->lo + 1) * L * sizeof(float));
+}
+
+/* Prepares the window for its first particle (empty windows never pay for
+ * it): the sample-position tables, and a cleared sample buffer. */
+static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, float *buf,
+                                float dt, int K, int num_fields)
+{
+    RBF_FN(clear_rows)(win, buf, K, num_fields);
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
     const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
@@ -174,7 +184,7 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         if (!bits)
             continue;
         if (!win->tables_ready)
-            RBF_FN(fill_window)(pk, win, f->dt);
+            RBF_FN(fill_window)(pk, win, buf, f->dt, f->K, f->num_fields);
         vf_store(first, k0);
         vf_store(last, k1);
         for (; bits; bits &= bits - 1) {
@@ -463,7 +473,6 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
                     pk.active[l] = pk.out[4][l] != 0.0f;
                 trace->pass(trace->user, kw, f->K, L, pk.rays, pk.active);
             }
-            memset(buf, 0, buf_floats * sizeof(float));
             ++cnt->passes;
             RBF_FN(bound_pass)(f, &pk, in_pass);
             RBF_FN(window) win = {wx, wy, wz, 0, kw,
@@ -483,6 +492,8 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
                 cnt->samples += RBF_FN(lane_rows)(alive, plo, phi, kw + win.filled_hi + 1,
                                                   kw + win.hi + 1);
             } else {
+                if (!win.tables_ready) /* no particle came: the buffer holds zeros */
+                    RBF_FN(clear_rows)(&win, buf, f->K, f->num_fields);
                 alive = RBF_FN(integrate)(f, &pk, &win, win.lo, win.hi, buf, alive, C, &T, cnt,
                                           multi_field);
             }
