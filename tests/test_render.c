@@ -4,6 +4,7 @@
  * core issue at alpha_ext = 1: RMSE <= 1e-5, per-pixel max abs <= 2e-3 (a
  * sample within float rounding of a support boundary may flip). */
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -335,6 +336,59 @@ static void extremes(void **state)
     }
 }
 
+/* Two threads rendering one committed scene at once get the image a single
+ * render gets: rbf_render keeps its state per call. */
+typedef struct concurrent_job {
+    const rbf_scene *scene;
+    const rbf_camera *cam;
+    const rbf_tfn *tf;
+    rbf_render_params p;
+    rbf_framebuffer *fb;
+    rbf_status st;
+} concurrent_job;
+
+static void *concurrent_render(void *arg)
+{
+    concurrent_job *j = arg;
+    j->st = rbf_render(j->scene, j->cam, j->tf, 1, &j->p, j->fb, NULL);
+    return NULL;
+}
+
+static void concurrent_renders(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud cloud = tu_cloud_random(4000, 41, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.0f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
+    rbf_camera cam = camera_for(&c);
+    rbf_tfn_point pts[4];
+    rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 4.0f);
+    rbf_render_params p = rbf_render_params_default();
+    p.width = p.height = 48;
+    p.dt = 0.01f;
+    p.isa = isa;
+    p.threads = 2;
+    rbf_framebuffer *single = tu_render(s, &cam, &tf, 1, &p, NULL);
+    concurrent_job jobs[2];
+    pthread_t threads[2];
+    for (int i = 0; i < 2; ++i) {
+        jobs[i] = (concurrent_job){s, &cam, &tf, p, NULL, RBF_ERR_THREAD};
+        TU_EXPECT(rbf_framebuffer_create(p.width, p.height, &jobs[i].fb), RBF_OK);
+        assert_int_equal(pthread_create(&threads[i], NULL, concurrent_render, &jobs[i]), 0);
+    }
+    const size_t bytes = (size_t)p.width * p.height * 4 * sizeof(float);
+    for (int i = 0; i < 2; ++i) {
+        pthread_join(threads[i], NULL);
+        assert_int_equal(jobs[i].st, RBF_OK);
+        assert_memory_equal(rbf_framebuffer_pixels(single), rbf_framebuffer_pixels(jobs[i].fb), bytes);
+        rbf_framebuffer_release(jobs[i].fb);
+    }
+    rbf_framebuffer_release(single);
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -349,6 +403,7 @@ int main(void)
         cmocka_unit_test(threads_and_tiles),
         cmocka_unit_test(exp_modes),
         cmocka_unit_test(extremes),
+        cmocka_unit_test(concurrent_renders),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
