@@ -156,8 +156,9 @@ typedef enum rbf_exp_mode {
 } rbf_exp_mode;
 
 typedef struct rbf_render_params {
-    int width, height;      /* image size in pixels */
-    float dt;               /* sample spacing along rays (world units), > 0 */
+    int width, height;      /* image size in pixels (default 512 x 512) */
+    float dt;               /* sample spacing along rays (world units), > 0 (default 0.5:
+                               choose it from the radii, e.g. r/2) */
     float sigma;            /* kernel truncation in radii (default 2) */
     float kappa;            /* global value scale (default 1) */
     float opacity_scale;    /* multiplies the transfer functions' A (default 1) */
@@ -187,7 +188,7 @@ typedef struct rbf_render_stats {
     double ms;                     /* wall time of the frame */
     rbf_isa isa;                   /* backend that ran */
     int threads;
-    uint64_t samples;              /* ray samples integrated */
+    uint64_t samples;              /* ray samples taken (blended, or skipped as empty) */
     uint64_t evaluations;          /* particle-sample kernel evaluations inside a support */
     uint64_t kernel_slots;         /* lane-sample slots the kernel computed (evaluations /
                                       kernel_slots is the SIMD mask efficiency) */
