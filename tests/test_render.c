@@ -85,56 +85,36 @@ static void check_case(const scene_case *c)
     tu_cloud_free(&cloud);
 }
 
-static void small_varied_perspective(void **state)
-{
-    (void)state;
-    scene_case c = {"300 varied radii, persp", 300, 1.0, {0, 0, 0}, 0.05f, 0.2f, 0.3f, 1.5f, 1,
-                    RBF_PERSPECTIVE, 48, 0.01f, 2.0f, 3.0f, 6.0f};
-    check_case(&c);
-}
-
-static void medium_orthographic(void **state)
-{
-    (void)state;
+/* The reference cases: each runs as its own CMocka test (state = the case). */
+static const scene_case reference_cases[] = {
+    {"300 varied radii, persp", 300, 1.0, {0, 0, 0}, 0.05f, 0.2f, 0.3f, 1.5f, 1,
+     RBF_PERSPECTIVE, 48, 0.01f, 2.0f, 3.0f, 6.0f},
     /* sigma 3: with 10^4 small particles (r ~ 0.04) seen from 3.5 units away, sigma 2's
      * 13.5% jump at the cut makes the few float-rounding flips at support
      * boundaries (legitimate, see the file comment) alone exceed RMSE 1e-5. */
-    scene_case c = {"10^4 varied radii, ortho", 10000, 1.0, {0, 0, 0}, 0.02f, 0.06f, 0.5f, 1.0f, 1,
-                    RBF_ORTHOGRAPHIC, 40, 0.01f, 3.0f, 3.0f, 4.0f};
-    check_case(&c);
-}
-
-static void large_constant_radius(void **state)
-{
-    (void)state;
-    scene_case c = {"10^5 constant radius, persp", 100000, 1.0, {0, 0, 0}, 0.012f, 0.012f, 1.0f,
-                    1.0f, 1, RBF_PERSPECTIVE, 40, 0.006f, 2.5f, 4.0f, 3.0f};
-    check_case(&c);
-}
-
-static void negative_values_sigma3(void **state)
-{
-    (void)state;
-    scene_case c = {"2000 signed values, sigma 3", 2000, 1.0, {0, 0, 0}, 0.04f, 0.1f, -1.0f, 2.0f,
-                    1, RBF_PERSPECTIVE, 40, 0.01f, 3.0f, 3.0f, 5.0f};
-    check_case(&c);
-}
-
-static void three_fields(void **state)
-{
-    (void)state;
-    scene_case c = {"3000 in 3 fields", 3000, 1.0, {0, 0, 0}, 0.04f, 0.1f, 0.5f, 1.5f, 3,
-                    RBF_PERSPECTIVE, 40, 0.01f, 2.0f, 2.0f, 5.0f};
-    check_case(&c);
-}
-
-static void far_from_origin(void **state)
-{
-    (void)state;
+    {"10^4 varied radii, ortho", 10000, 1.0, {0, 0, 0}, 0.02f, 0.06f, 0.5f, 1.0f, 1,
+     RBF_ORTHOGRAPHIC, 40, 0.01f, 3.0f, 3.0f, 4.0f},
+    {"10^5 constant radius, persp", 100000, 1.0, {0, 0, 0}, 0.012f, 0.012f, 1.0f, 1.0f, 1,
+     RBF_PERSPECTIVE, 40, 0.006f, 2.5f, 4.0f, 3.0f},
+    {"2000 signed values, sigma 3", 2000, 1.0, {0, 0, 0}, 0.04f, 0.1f, -1.0f, 2.0f, 1,
+     RBF_PERSPECTIVE, 40, 0.01f, 3.0f, 3.0f, 5.0f},
+    {"3000 in 3 fields", 3000, 1.0, {0, 0, 0}, 0.04f, 0.1f, 0.5f, 1.5f, 3, RBF_PERSPECTIVE, 40,
+     0.01f, 2.0f, 2.0f, 5.0f},
     /* unit radii at offsets of 1e6: positions are held relative to the centre */
-    scene_case c = {"500 unit radii at 1e6", 500, 10.0, {1e6, -1e6, 1e6}, 1.0f, 1.0f, 0.5f, 1.0f,
-                    1, RBF_PERSPECTIVE, 40, 0.1f, 2.0f, 2.0f, 0.6f};
-    check_case(&c);
+    {"500 unit radii at 1e6", 500, 10.0, {1e6, -1e6, 1e6}, 1.0f, 1.0f, 0.5f, 1.0f, 1,
+     RBF_PERSPECTIVE, 40, 0.1f, 2.0f, 2.0f, 0.6f},
+};
+
+static void against_reference(void **state)
+{
+    check_case(*state);
+}
+
+/* The camera of a unit-extent case at the origin. */
+static rbf_camera unit_camera(void)
+{
+    const scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
+    return camera_for(&c);
 }
 
 /* The same cloud at the origin and at 2^20 renders the same image (floats
@@ -187,8 +167,7 @@ static void sigma_kappa_without_rebuild(void **state)
     rbf_scene_info info;
     TU_EXPECT(rbf_scene_get_info(s, &info), RBF_OK);
     assert_int_equal(info.builds, 1);
-    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
-    rbf_camera cam = camera_for(&c);
+    rbf_camera cam = unit_camera();
     rbf_tfn_point pts[4];
     rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 5.0f);
     /* (sigma 1 cuts at 61% of the peak: one legitimate float flip at a support
@@ -222,8 +201,7 @@ static void threads_and_tiles(void **state)
     const rbf_isa isa = tu_backend_or_skip();
     tu_cloud cloud = tu_cloud_random(5000, 5, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.0f, 1);
     rbf_scene *s = tu_scene(&cloud);
-    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
-    rbf_camera cam = camera_for(&c);
+    rbf_camera cam = unit_camera();
     rbf_tfn_point pts[4];
     rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 4.0f);
     rbf_render_params p = rbf_render_params_default();
@@ -264,8 +242,7 @@ static void exp_modes(void **state)
     const rbf_isa isa = tu_backend_or_skip();
     tu_cloud cloud = tu_cloud_random(3000, 17, 1.0, NULL, 0.03f, 0.12f, 0.5f, 1.5f, 1);
     rbf_scene *s = tu_scene(&cloud);
-    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
-    rbf_camera cam = camera_for(&c);
+    rbf_camera cam = unit_camera();
     rbf_tfn_point pts[4];
     rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 5.0f);
     const float dts[2] = {0.004f, 0.03f}; /* many rows per particle, and few */
@@ -360,8 +337,7 @@ static void concurrent_renders(void **state)
     const rbf_isa isa = tu_backend_or_skip();
     tu_cloud cloud = tu_cloud_random(4000, 41, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.0f, 1);
     rbf_scene *s = tu_scene(&cloud);
-    scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
-    rbf_camera cam = camera_for(&c);
+    rbf_camera cam = unit_camera();
     rbf_tfn_point pts[4];
     rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 4.0f);
     rbf_render_params p = rbf_render_params_default();
@@ -392,12 +368,12 @@ static void concurrent_renders(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(small_varied_perspective),
-        cmocka_unit_test(medium_orthographic),
-        cmocka_unit_test(large_constant_radius),
-        cmocka_unit_test(negative_values_sigma3),
-        cmocka_unit_test(three_fields),
-        cmocka_unit_test(far_from_origin),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[0]),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[1]),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[2]),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[3]),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[4]),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[5]),
         cmocka_unit_test(offset_invariance),
         cmocka_unit_test(sigma_kappa_without_rebuild),
         cmocka_unit_test(threads_and_tiles),
