@@ -26,6 +26,7 @@ static inline vfloat vf_set1(float s) { return _mm512_set1_ps(s); }
 static inline vfloat vf_load(const float *p) { return _mm512_load_ps(p); }
 static inline void vf_store(float *p, vfloat a) { _mm512_store_ps(p, a); }
 static inline vfloat vf_loadu(const float *p) { return _mm512_loadu_ps(p); }
+static inline void vf_storeu(float *p, vfloat a) { _mm512_storeu_ps(p, a); }
 static inline vfloat vf_lane_index(void)
 {
     return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
@@ -68,6 +69,7 @@ static inline vmask vm_andnot(vmask a, vmask b) { return (vmask)(a & ~b); }
 static inline int vm_any(vmask m) { return m != 0; }
 static inline int vm_count(vmask m) { return __builtin_popcount((unsigned)m); }
 static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return _mm512_mask_blend_ps(m, b, a); }
+static inline vfloat vf_compress(vmask m, vfloat a) { return _mm512_maskz_compress_ps(m, a); }
 static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x) { return _mm512_mask_add_ps(acc, m, acc, x); }
 static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
 {

@@ -25,6 +25,7 @@ static inline vfloat vf_set1(float s) { return s; }
 static inline vfloat vf_load(const float *p) { return *p; }
 static inline void vf_store(float *p, vfloat a) { *p = a; }
 static inline vfloat vf_loadu(const float *p) { return *p; }
+static inline void vf_storeu(float *p, vfloat a) { *p = a; }
 static inline vfloat vf_lane_index(void) { return 0.0f; }
 static inline unsigned vm_bits(vmask m) { return m ? 1u : 0u; }
 static inline vfloat vf_add(vfloat a, vfloat b) { return a + b; }
@@ -61,6 +62,7 @@ static inline vmask vm_andnot(vmask a, vmask b) { return a && !b; }
 static inline int vm_any(vmask m) { return m; }
 static inline int vm_count(vmask m) { return m ? 1 : 0; }
 static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return m ? a : b; }
+static inline vfloat vf_compress(vmask m, vfloat a) { (void)m; return a; }
 static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x) { return m ? acc + x : acc; }
 static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
 {

@@ -26,6 +26,7 @@ static inline vfloat vf_set1(float s) { return _mm_set1_ps(s); }
 static inline vfloat vf_load(const float *p) { return _mm_load_ps(p); }
 static inline void vf_store(float *p, vfloat a) { _mm_store_ps(p, a); }
 static inline vfloat vf_loadu(const float *p) { return _mm_loadu_ps(p); }
+static inline void vf_storeu(float *p, vfloat a) { _mm_storeu_ps(p, a); }
 static inline vfloat vf_lane_index(void) { return _mm_setr_ps(0, 1, 2, 3); }
 static inline unsigned vm_bits(vmask m) { return (unsigned)_mm_movemask_ps(m); }
 static inline vfloat vf_add(vfloat a, vfloat b) { return _mm_add_ps(a, b); }
@@ -68,6 +69,32 @@ static inline vmask vm_andnot(vmask a, vmask b) { return _mm_andnot_ps(b, a); }
 static inline int vm_any(vmask m) { return _mm_movemask_ps(m) != 0; }
 static inline int vm_count(vmask m) { return __builtin_popcount((unsigned)_mm_movemask_ps(m)); }
 static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return _mm_blendv_ps(b, a, m); }
+/* The selected lanes moved to the front (a byte shuffle per mask value). */
+static inline vfloat vf_compress(vmask m, vfloat a)
+{
+#define L4(i) 4 * (i), 4 * (i) + 1, 4 * (i) + 2, 4 * (i) + 3
+    static const unsigned char lanes[16][16] __attribute__((aligned(16))) = {
+    {L4(0), L4(0), L4(0), L4(0)},
+    {L4(0), L4(0), L4(0), L4(0)},
+    {L4(1), L4(0), L4(0), L4(0)},
+    {L4(0), L4(1), L4(0), L4(0)},
+    {L4(2), L4(0), L4(0), L4(0)},
+    {L4(0), L4(2), L4(0), L4(0)},
+    {L4(1), L4(2), L4(0), L4(0)},
+    {L4(0), L4(1), L4(2), L4(0)},
+    {L4(3), L4(0), L4(0), L4(0)},
+    {L4(0), L4(3), L4(0), L4(0)},
+    {L4(1), L4(3), L4(0), L4(0)},
+    {L4(0), L4(1), L4(3), L4(0)},
+    {L4(2), L4(3), L4(0), L4(0)},
+    {L4(0), L4(2), L4(3), L4(0)},
+    {L4(1), L4(2), L4(3), L4(0)},
+    {L4(0), L4(1), L4(2), L4(3)},
+    };
+#undef L4
+    const __m128i ctl = _mm_load_si128((const __m128i *)lanes[_mm_movemask_ps(m)]);
+    return _mm_castsi128_ps(_mm_shuffle_epi8(_mm_castps_si128(a), ctl));
+}
 static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x)
 {
     return _mm_add_ps(acc, _mm_and_ps(m, x));

@@ -72,29 +72,22 @@ RBF_INLINE vfloat RBF_FN(distance2)(const RBF_FN(window) *win, int k, vfloat px,
     return vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz)));
 }
 
-/* The kernel: adds w exp2(a d^2) to the rows [k, last] of particle (px, py,
- * pz) wherever d^2 = |x_k - p|^2 <= R2, and counts those lane-samples. The
- * test d^2 <= R2 alone decides: a lane's samples never depend on which
- * other rays share its packet. Returns the lane-samples touched. (A Gaussian
- * recurrence g_{k+1} = g_k q_k, re-seeded by exact exps, was measured slower
- * than exp2 per row on every backend here: README.md.) */
-RBF_INLINE unsigned RBF_FN(add_rows)(const RBF_FN(window) *win, float *b, int k, int last,
-                                     vfloat px, vfloat py, vfloat pz, float a, vfloat R2, vfloat vw,
-                                     const int exp_mode)
+/* The kernel, one row: adds w exp2(a d^2) to row k of the buffer b (which
+ * points at that row) for particle (px, py, pz) wherever d^2 = |x_k - p|^2 <=
+ * R2, and returns how many lanes that was. The test d^2 <= R2 alone decides:
+ * a lane's samples never depend on which other rays share its packet. (A
+ * Gaussian recurrence g_{k+1} = g_k q_k, re-seeded by exact exps, was
+ * measured slower than exp2 per row on every backend here: README.md.) */
+RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
+                                    vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
+                                    const int exp_mode)
 {
-    const vfloat va = vf_set1(a);
-    unsigned touched = 0; /* lane-samples inside the support (a scalar popcount
-                             keeps the vector ports free for the arithmetic) */
-    b += (size_t)k * L;
-    for (; k <= last; ++k, b += L) {
-        const vfloat d2 = RBF_FN(distance2)(win, k, px, py, pz);
-        const vmask m = vf_le(d2, R2);
-        const vfloat e = vf_mul(va, d2);
-        const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
-        vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
-        touched += vm_count(m);
-    }
-    return touched;
+    const vfloat d2 = RBF_FN(distance2)(win, k, px, py, pz);
+    const vmask m = vf_le(d2, R2);
+    const vfloat e = vf_mul(va, d2);
+    const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
+    vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
 }
 
 /* Zeroes the window's rows [lo, hi] of the sample buffer, every field. */
@@ -125,23 +118,134 @@ static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, f
     win->tables_ready = 1;
 }
 
-/* Adds the particles of one leaf to the window buffer; returns how many
- * touched at least one active lane-sample. Particles are filtered RBF_LANES
- * at a time (SIMD across particles) against the packet's bounding cylinder
- * (every active ray lies within `spread` of the central ray over the pass),
- * which also bounds each survivor's rows. With w = p - co, tc = w . cd and
- * hc = |w - tc cd| for the central ray, and r0 = max |o_l - co|,
- * r1 = max |d_l - cd|, cmin = min d_l . cd over the lanes, a lane l has
+/* The particles that passed the leaf filter in this pass, in traversal
+ * order, waiting for the kernel (structure of arrays, RBF_SURVIVORS_MAX + L
+ * entries each: a compressed vector store may write L past the end). The
+ * kernel then runs one flat loop over (row, survivor) jobs, so a particle's
+ * row count is never a branch of its own: a packet adds ~400 particles of
+ * 1-8 rows per pass, and a loop per particle mispredicted at each one's end. */
+typedef struct RBF_FN(survivors) {
+    float *x, *y, *z, *w;     /* position, kappa * value */
+    float *a, *r2;            /* -log2(e) / 2r^2 and the support (per-particle radii only) */
+    float *first, *last;      /* window rows the support may reach */
+    uint32_t *field, *index;  /* multi-field scenes; traced runs only */
+    uint32_t *touched;        /* lane-samples the particle reached */
+    int *job_row, *job_of;    /* RBF_JOBS_MAX + RBF_JOB_CHUNK entries each */
+    int n;
+} RBF_FN(survivors);
+
+/* RBF_JOB_CHUNK job entries, stored as one (unaligned) vector. */
+typedef int rbf_job_chunk __attribute__((vector_size(RBF_JOB_CHUNK * sizeof(int)), aligned(4)));
+
+/* Lays out the survivor and job lists in the scratch memory after `at`. */
+static void RBF_FN(survivors_init)(RBF_FN(survivors) *sv, float *at)
+{
+    const size_t n = RBF_SURVIVORS_MAX + 64, nj = RBF_JOBS_MAX + RBF_JOB_CHUNK + 64;
+    float **fl[8] = {&sv->x, &sv->y, &sv->z, &sv->w, &sv->a, &sv->r2, &sv->first, &sv->last};
+    for (int i = 0; i < 8; ++i, at += n)
+        *fl[i] = at;
+    uint32_t **u[3] = {&sv->field, &sv->index, &sv->touched};
+    for (int i = 0; i < 3; ++i, at += n)
+        *u[i] = (uint32_t *)(void *)at;
+    sv->job_row = (int *)(void *)at;
+    sv->job_of = (int *)(void *)(at + nj);
+    sv->n = 0;
+}
+
+/* Runs the kernel over jobs [0, nj): job j adds survivor job_of[j] to window
+ * row job_row[j]. Within a lane-sample the particles still add in traversal
+ * order, so images do not depend on how the work was batched. */
+RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win, float *buf,
+                                 RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
+                                 const int per_radius, const int multi_field, const int exp_mode)
+{
+    const float rc = f->p->radius_const;
+    const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
+    const vfloat r2_const = vf_set1(f->sigma2_eff * rc * rc);
+    const size_t field_stride = (size_t)f->K * L;
+    uint64_t evaluations = 0;
+    for (int j = 0; j < nj; ++j) {
+        const int k = sv->job_row[j], s = sv->job_of[j];
+        float *b = buf + (multi_field ? sv->field[s] * field_stride : 0) + (size_t)k * L;
+        const unsigned t = RBF_FN(add_row)(
+            win, b, k, vf_set1(sv->x[s]), vf_set1(sv->y[s]), vf_set1(sv->z[s]),
+            per_radius ? vf_set1(sv->a[s]) : a_const, per_radius ? vf_set1(sv->r2[s]) : r2_const,
+            vf_set1(sv->w[s]), exp_mode);
+        sv->touched[s] += t;
+        evaluations += t;
+    }
+    cnt->evaluations += evaluations;
+}
+
+/* Adds every survivor to the window buffer and empties the list; returns how
+ * many there were. Once per pass, so never inlined: inside the traversal
+ * loop it would share (and spill) that loop's registers. */
+RBF_INLINE unsigned RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk,
+                                  RBF_FN(window) *win, float *buf, RBF_FN(survivors) *sv,
+                                  rbf_counters *cnt, const rbf_trace *trace, const int per_radius,
+                                  const int multi_field, const int exp_mode)
+{
+    const int n = sv->n;
+    if (n == 0)
+        return 0;
+    if (!win->tables_ready)
+        RBF_FN(fill_window)(pk, win, buf, f->dt, f->K, f->num_fields);
+    rbf_job_chunk ramp;
+    for (int i = 0; i < RBF_JOB_CHUNK; ++i)
+        ramp[i] = i;
+    int nj = 0, lo = win->filled_lo, hi = win->filled_hi;
+    uint64_t slots = 0;
+    for (int s = 0; s < n; ++s) {
+        const int k0 = (int)sv->first[s], k1 = (int)sv->last[s], c = k1 - k0 + 1;
+        if (nj + c > RBF_JOBS_MAX) { /* rare: c <= K <= RBF_JOBS_MAX */
+            RBF_FN(run_jobs)(f, win, buf, sv, nj, cnt, per_radius, multi_field, exp_mode);
+            nj = 0;
+        }
+        /* whole chunks (one vector store each) instead of exactly c entries */
+        for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
+            *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
+            *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
+        }
+        nj += c;
+        sv->touched[s] = 0;
+        slots += (uint64_t)c * L;
+        lo = k0 < lo ? k0 : lo;
+        hi = k1 > hi ? k1 : hi;
+    }
+    RBF_FN(run_jobs)(f, win, buf, sv, nj, cnt, per_radius, multi_field, exp_mode);
+    win->filled_lo = lo;
+    win->filled_hi = hi;
+    cnt->slots += slots;
+    uint64_t reached = 0;
+    for (int s = 0; s < n; ++s)
+        reached += sv->touched[s] != 0;
+    cnt->particles += reached;
+    if (trace && trace->particle)
+        for (int s = 0; s < n; ++s)
+            if (sv->touched[s])
+                trace->particle(trace->user, sv->index[s]);
+    sv->n = 0;
+    return (unsigned)n;
+}
+
+/* Filters the particles of one leaf, RBF_LANES at a time (SIMD across
+ * particles), against the packet's bounding cylinder (every active ray lies
+ * within `spread` of the central ray over the pass), which also bounds each
+ * survivor's rows; survivors join the list (flushed when full). With
+ * w = p - co, tc = w . cd and hc = |w - tc cd| for the central ray, and
+ * r0 = max |o_l - co|, r1 = max |d_l - cd|, cmin = min d_l . cd over the
+ * lanes, a lane l has
  *   h_l >= hc - (r0 + (tb + R) r1)          (distance of p to the lane ray)
  *   |t_l - tc| <= r0 + |tc| (1 - cmin) + hc r1 = eps  (its closest approach)
  * so its samples inside the support lie within tc +- (eps + chord), chord =
  * sqrt(R^2 - h_min^2): rows are per-particle exact up to the packet's spread,
- * and a particle grazing the packet costs a row or two, not a diameter. */
-RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
-                                     const RBF_FN(packet) *pk, RBF_FN(window) *win,
-                                     float *buf, rbf_counters *cnt,
-                                     const rbf_trace *trace, const int per_radius,
-                                     const int multi_field, const int exp_mode)
+ * and a particle grazing the packet costs a row or two, not a diameter.
+ * Returns the survivors flushed meanwhile. */
+RBF_INLINE unsigned RBF_FN(collect_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
+                                         const RBF_FN(packet) *pk, RBF_FN(window) *win,
+                                         float *buf, RBF_FN(survivors) *sv, rbf_counters *cnt,
+                                         const rbf_trace *trace, const int per_radius,
+                                         const int multi_field, const int exp_mode)
 {
     const rbf_particles *p = f->p;
     const vfloat cox = vf_set1(pk->co[0]), coy = vf_set1(pk->co[1]), coz = vf_set1(pk->co[2]);
@@ -150,21 +254,21 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
     const vfloat ta = vf_set1(pk->ta), tb = vf_set1(pk->tb);
     const vfloat r0 = vf_set1(pk->r0), r1 = vf_set1(pk->r1), slack = vf_set1(pk->slack);
     const vfloat row_lo = vf_set1((float)win->lo), row_hi = vf_set1((float)win->hi);
-    const vfloat kw = vf_set1((float)win->kw);
+    const vfloat kw = vf_set1((float)win->kw), zero = vf_set1(0.0f);
     const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(p->radius_const);
-    float first[L] __attribute__((aligned(64))), last[L] __attribute__((aligned(64)));
-    unsigned added = 0;
+    const vfloat kappa = vf_set1(f->kappa), value_c = vf_set1(p->value_const);
+    unsigned flushed = 0;
     const uint32_t end = leaf->index + leaf->count;
     for (uint32_t base = leaf->index; base < end; base += L) {
-        const vfloat px = vf_sub(vf_loadu(p->x + base), cox);
-        const vfloat py = vf_sub(vf_loadu(p->y + base), coy);
-        const vfloat pz = vf_sub(vf_loadu(p->z + base), coz);
+        const vfloat x = vf_loadu(p->x + base), y = vf_loadu(p->y + base), z = vf_loadu(p->z + base);
+        const vfloat px = vf_sub(x, cox), py = vf_sub(y, coy), pz = vf_sub(z, coz);
         const vfloat tc = vf_fma(px, cdx, vf_fma(py, cdy, vf_mul(pz, cdz)));
         const vfloat cx = vf_sub(vf_mul(py, cdz), vf_mul(pz, cdy));
         const vfloat cy = vf_sub(vf_mul(pz, cdx), vf_mul(px, cdz));
         const vfloat cz = vf_sub(vf_mul(px, cdy), vf_mul(py, cdx));
         const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
-        const vfloat R = vf_mul(sigma_v, per_radius ? vf_loadu(p->radius + base) : rc);
+        const vfloat r = per_radius ? vf_loadu(p->radius + base) : rc;
+        const vfloat R = vf_mul(sigma_v, r);
         const vfloat rho = vf_add(R, spread);
         /* cheap rejection first: most particles of a leaf miss the cylinder */
         vmask m = vf_lt(vf_lane_index(), vf_set1((float)(end - base)));
@@ -174,51 +278,50 @@ RBF_INLINE unsigned RBF_FN(add_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
             continue;
         /* rows (relative to the window) the support may reach, clipped to the pass */
         const vfloat hc = vf_sqrt(h2);
-        const vfloat hmin = vf_max(vf_sub(hc, vf_fma(R, r1, spread)), vf_set1(0.0f));
-        const vfloat chord = vf_sqrt(vf_max(vf_sub(vf_mul(R, R), vf_mul(hmin, hmin)), vf_set1(0.0f)));
-        const vfloat eps = vf_fma(vf_max(tc, vf_sub(vf_set1(0.0f), tc)), slack, vf_fma(hc, r1, r0));
+        const vfloat hmin = vf_max(vf_sub(hc, vf_fma(R, r1, spread)), zero);
+        const vfloat chord = vf_sqrt(vf_max(vf_sub(vf_mul(R, R), vf_mul(hmin, hmin)), zero));
+        const vfloat eps = vf_fma(vf_max(tc, vf_sub(zero, tc)), slack, vf_fma(hc, r1, r0));
         const vfloat reach = vf_add(chord, eps);
         const vfloat k0 = vf_max(vf_sub(vf_ceil(vf_sub(vf_mul(vf_sub(tc, reach), inv_dt), half)), kw), row_lo);
         const vfloat k1 = vf_min(vf_sub(vf_floor(vf_sub(vf_mul(vf_add(tc, reach), inv_dt), half)), kw), row_hi);
-        unsigned bits = vm_bits(vm_and(m, vf_le(k0, k1)));
-        if (!bits)
+        const vfloat w = vf_mul(kappa, p->value ? vf_loadu(p->value + base) : value_c);
+        /* w = 0 contributes exactly nothing */
+        const vmask keep = vm_and(vm_and(m, vf_le(k0, k1)), vm_or(vf_lt(w, zero), vf_gt(w, zero)));
+        if (!vm_any(keep))
             continue;
-        if (!win->tables_ready)
-            RBF_FN(fill_window)(pk, win, buf, f->dt, f->K, f->num_fields);
-        vf_store(first, k0);
-        vf_store(last, k1);
-        for (; bits; bits &= bits - 1) {
-            const unsigned l = (unsigned)__builtin_ctz(bits);
-            const uint32_t j = base + l;
-            const float w = f->kappa * (p->value ? p->value[j] : p->value_const);
-            if (w == 0.0f)
-                continue; /* contributes exactly nothing */
-            const float r = per_radius ? p->radius[j] : p->radius_const;
-            /* d^2 <= (sigma r)^2, but not beyond exp2's underflow (sigma > 13) */
-            const vfloat R2 = vf_set1(f->sigma2_eff * r * r);
-            float *b = buf + (multi_field ? p->field[j] * (size_t)f->K * L : 0);
-            const unsigned touched = RBF_FN(add_rows)(
-                win, b, (int)first[l], (int)last[l], vf_set1(p->x[j]), vf_set1(p->y[j]),
-                vf_set1(p->z[j]), -RBF_LOG2E / (2.0f * r * r), R2, vf_set1(w), exp_mode);
-            cnt->evaluations += touched;
-            cnt->slots += (uint64_t)(last[l] - first[l] + 1.0f) * L;
-            if (touched) {
-                ++added;
-                ++cnt->particles;
-                win->filled_lo = (int)first[l] < win->filled_lo ? (int)first[l] : win->filled_lo;
-                win->filled_hi = (int)last[l] > win->filled_hi ? (int)last[l] : win->filled_hi;
-                if (trace && trace->particle)
-                    trace->particle(trace->user, j);
+        if (sv->n + L > RBF_SURVIVORS_MAX)
+            flushed += RBF_FN(flush)(f, pk, win, buf, sv, cnt, trace, per_radius, multi_field,
+                                     exp_mode);
+        const int n = sv->n;
+        vf_storeu(sv->x + n, vf_compress(keep, x));
+        vf_storeu(sv->y + n, vf_compress(keep, y));
+        vf_storeu(sv->z + n, vf_compress(keep, z));
+        vf_storeu(sv->w + n, vf_compress(keep, w));
+        vf_storeu(sv->first + n, vf_compress(keep, k0));
+        vf_storeu(sv->last + n, vf_compress(keep, k1));
+        if (per_radius) {
+            /* the same expressions as run_jobs' constants for one radius */
+            const vfloat a = vf_div(vf_set1(-RBF_LOG2E), vf_mul(vf_mul(vf_set1(2.0f), r), r));
+            vf_storeu(sv->a + n, vf_compress(keep, a));
+            vf_storeu(sv->r2 + n, vf_compress(keep, vf_mul(vf_mul(vf_set1(f->sigma2_eff), r), r)));
+        }
+        if (multi_field || trace) {
+            int i = n;
+            for (unsigned bits = vm_bits(keep); bits; bits &= bits - 1, ++i) {
+                const uint32_t j = base + (uint32_t)__builtin_ctz(bits);
+                sv->field[i] = multi_field && p->field ? p->field[j] : 0;
+                sv->index[i] = j;
             }
         }
+        sv->n = n + vm_count(keep);
     }
-    return added;
+    return flushed;
 }
 
 /* One traversal of the BVH by the packet for the current window. */
 RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                     RBF_FN(window) *win, float *buf, rbf_counters *cnt,
-                                     const rbf_trace *trace,
+                                     RBF_FN(window) *win, float *buf, RBF_FN(survivors) *sv,
+                                     rbf_counters *cnt, const rbf_trace *trace,
                                      const int per_radius, const int multi_field, const int exp_mode)
 {
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
@@ -250,8 +353,8 @@ RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *p
         if (trace && trace->node)
             trace->node(trace->user, ni);
         if (nd->count) {
-            added += RBF_FN(add_leaf)(f, nd, pk, win, buf, cnt, trace, per_radius,
-                                      multi_field, exp_mode);
+            added += RBF_FN(collect_leaf)(f, nd, pk, win, buf, sv, cnt, trace, per_radius,
+                                          multi_field, exp_mode);
         } else {
             /* Fixed order (first child first) keeps every lane's sum in the same
              * order whatever the packet, tile or thread. */
@@ -259,7 +362,8 @@ RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *p
             stack[top++] = ni + 1;
         }
     }
-    return added;
+    return added + RBF_FN(flush)(f, pk, win, buf, sv, cnt, trace, per_radius, multi_field,
+                                 exp_mode);
 }
 
 /* Exact piecewise-linear classification of v by one table: small tables
@@ -456,6 +560,8 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
         const int kend = (int)vf_hmax(vf_select(alive, khi, vf_set1(-RBF_BIG)));
         const size_t buf_floats = (size_t)f->K * (size_t)f->num_fields * L;
         float *wx = buf + buf_floats, *wy = wx + (size_t)f->K * L, *wz = wy + (size_t)f->K * L;
+        RBF_FN(survivors) sv;
+        RBF_FN(survivors_init)(&sv, wz + (size_t)f->K * L);
         const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
         for (int kw = kstart; kw < kend; kw += f->K) {
             const vfloat plo = vf_max(klo, vf_set1((float)kw));
@@ -479,8 +585,8 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
                                   (int)vf_hmin(vf_select(in_pass, plo, vf_set1(RBF_BIG))) - kw,
                                   (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw,
                                   f->K, -1};
-            const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, cnt, trace, per_radius,
-                                                    multi_field, exp_mode);
+            const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, &sv, cnt, trace,
+                                                    per_radius, multi_field, exp_mode);
             if (f->transparent_at_zero) {
                 /* rows no particle reached hold 0, which changes nothing: blend
                  * only the filled rows, count the others as taken */
@@ -560,7 +666,7 @@ static void RBF_FN(exp2_array)(const float *in, float *out, size_t n, int fast)
     }
 }
 
-/* The renderer's inner loop (add_rows) on synthetic particles, one at a time,
+/* The renderer's inner loop (add_row) on synthetic particles, one at a time,
  * into an L1-resident block: lanes are parallel rays 0.05 apart along z,
  * each particle's support covers every row of some lanes. */
 static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int exp_mode)
@@ -580,10 +686,13 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
     unsigned touched = 0;
     for (int i = 0; i < particles; ++i) {
         const float r = 0.5f * rows * dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));
+        const vfloat px = vf_set1(0.1f), py = vf_set1(0.05f);
         const vfloat pz = vf_set1(0.5f * rows * dt + 0.01f * (float)(i & 31));
-        touched += RBF_FN(add_rows)(&win, block, 0, rows - 1, vf_set1(0.1f), vf_set1(0.05f), pz,
-                                    -RBF_LOG2E / (2.0f * r * r), vf_set1(4.0f * r * r),
-                                    vf_set1(1.0f + (float)(i & 7)), exp_mode);
+        const vfloat va = vf_set1(-RBF_LOG2E / (2.0f * r * r)), R2 = vf_set1(4.0f * r * r);
+        const vfloat vw = vf_set1(1.0f + (float)(i & 7));
+        for (int k = 0; k < rows; ++k)
+            touched += RBF_FN(add_row)(&win, block + (size_t)k * L, k, px, py, pz, va, R2, vw,
+                                       exp_mode);
     }
     return (uint64_t)rows * (uint64_t)particles * L + (touched == 0); /* keep the count live */
 }

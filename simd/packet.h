@@ -11,6 +11,7 @@
  * and these static inline operations (lane-wise unless said otherwise):
  *   vf_set1(s) vf_load(p) vf_store(p, a)   p aligned to RBF_LANES*4 bytes
  *   vf_loadu(p)          unaligned load
+ *   vf_storeu(p, a)      unaligned store
  *   vf_lane_index()      0, 1, ..., RBF_LANES - 1
  *   vf_add vf_sub vf_mul vf_div vf_min vf_max vf_sqrt
  *   vf_fma(a, b, c)      a*b + c (fused where the ISA has FMA)
@@ -24,6 +25,8 @@
  *   vm_and vm_or vm_andnot(a, b) = a & !b, vm_any, vm_count (set lanes),
  *   vm_bits (lane l -> bit l)
  *   vf_select(m, a, b)   m ? a : b
+ *   vf_compress(m, a)    the lanes of a selected by m, in order, moved to the
+ *                        first vm_count(m) lanes (the others: anything)
  *   vf_mask_add(m, acc, x)      m ? acc + x : acc
  *   vf_mask_fma(m, a, b, acc)   m ? a*b + acc : acc
  *   vf_hmin vf_hmax vf_hsum     horizontal reductions to a float
