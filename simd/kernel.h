@@ -34,6 +34,13 @@
 #define RBF_BIG 1.0e30f
 #define L RBF_LANES
 
+/* A bound of a set of rays over one pass: every active ray over [ta, tb]
+ * lies within `spread` of the central ray co + t cd (plus rounding margin);
+ * r0, r1, slack as in cylinder_rows. */
+typedef struct rbf_cylinder {
+    float co[3], cd[3], ta, tb, spread, r0, r1, slack;
+} rbf_cylinder;
+
 typedef struct RBF_FN(packet) {
     /* lane rays */
     float ox[L], oy[L], oz[L], dx[L], dy[L], dz[L], ix[L], iy[L], iz[L];
@@ -43,10 +50,7 @@ typedef struct RBF_FN(packet) {
     float out[5][L];
     rbf_ray rays[L];
     int active[L];
-    /* this pass: every active lane's ray over [ta, tb] lies within `spread`
-     * of the central ray co + t cd (plus rounding margin). Scalars last, so
-     * every array above stays vector-aligned. */
-    float co[3], cd[3], ta, tb, spread, r0, r1, slack;
+    rbf_cylinder cyl; /* last, so every array above stays vector-aligned */
 } __attribute__((aligned(64))) RBF_FN(packet);
 
 /* The window's sample positions, per pass: row k, lane l holds
@@ -54,6 +58,7 @@ typedef struct RBF_FN(packet) {
  * that no particle can reach it: inactive lane-rows need no mask). */
 typedef struct RBF_FN(window) {
     float *x, *y, *z;       /* K rows x L lanes each, filled by the first particle */
+    float *buf;             /* the sample buffer: K rows x L lanes per field */
     int tables_ready;
     int kw;                 /* first sample index of the window */
     int lo, hi;             /* rows [lo, hi] hold some active lane-sample */
@@ -91,19 +96,19 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
 }
 
 /* Zeroes the window's rows [lo, hi] of the sample buffer, every field. */
-static void RBF_FN(clear_rows)(const RBF_FN(window) *win, float *buf, int K, int num_fields)
+static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields)
 {
     for (int m = 0; m < num_fields; ++m)
-        memset(buf + ((size_t)m * K + (size_t)win->lo) * L, 0,
+        memset(win->buf + ((size_t)m * K + (size_t)win->lo) * L, 0,
                (size_t)(win->hi - win->lo + 1) * L * sizeof(float));
 }
 
 /* Prepares the window for its first particle (empty windows never pay for
  * it): the sample-position tables, and a cleared sample buffer. */
-static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, float *buf,
-                                float dt, int K, int num_fields)
+static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, float dt, int K,
+                                int num_fields)
 {
-    RBF_FN(clear_rows)(win, buf, K, num_fields);
+    RBF_FN(clear_rows)(win, K, num_fields);
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
     const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
@@ -118,7 +123,7 @@ static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, f
     win->tables_ready = 1;
 }
 
-/* The particles that passed the leaf filter in this pass, in traversal
+/* The particles that passed one packet's filter in this pass, in traversal
  * order, waiting for the kernel (structure of arrays, RBF_SURVIVORS_MAX + L
  * entries each: a compressed vector store may write L past the end). The
  * kernel then runs one flat loop over (row, survivor) jobs, so a particle's
@@ -128,34 +133,56 @@ typedef struct RBF_FN(survivors) {
     float *x, *y, *z, *w;     /* position, kappa * value */
     float *a, *r2;            /* -log2(e) / 2r^2 and the support (per-particle radii only) */
     float *first, *last;      /* window rows the support may reach */
-    uint32_t *field, *index;  /* multi-field scenes; traced runs only */
+    float *cand;              /* candidate number (exact: < 2^24) */
+    uint32_t *field;          /* multi-field scenes only */
     uint32_t *touched;        /* lane-samples the particle reached */
     int *job_row, *job_of;    /* RBF_JOBS_MAX + RBF_JOB_CHUNK entries each */
     int n;
 } RBF_FN(survivors);
 
+/* The leaf particles that passed the group's cylinder (all its packets), in
+ * traversal order: each packet filters these instead of the leaves. */
+typedef struct RBF_FN(candidates) {
+    float *x, *y, *z, *w, *r;           /* r: per-particle radii only */
+    uint32_t *field, *index;  /* multi-field or traced runs only */
+    uint32_t *reached;        /* some packet's sample got the particle */
+    int n;
+} RBF_FN(candidates);
+
 /* RBF_JOB_CHUNK job entries, stored as one (unaligned) vector. */
 typedef int rbf_job_chunk __attribute__((vector_size(RBF_JOB_CHUNK * sizeof(int)), aligned(4)));
 
-/* Lays out the survivor and job lists in the scratch memory after `at`. */
-static void RBF_FN(survivors_init)(RBF_FN(survivors) *sv, float *at)
+/* Lays out the survivor, job and candidate lists in scratch memory from `at`
+ * (rbf_kernel_scratch_floats counts them). */
+static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, float *at)
 {
     const size_t n = RBF_SURVIVORS_MAX + 64, nj = RBF_JOBS_MAX + RBF_JOB_CHUNK + 64;
-    float **fl[8] = {&sv->x, &sv->y, &sv->z, &sv->w, &sv->a, &sv->r2, &sv->first, &sv->last};
-    for (int i = 0; i < 8; ++i, at += n)
+    const size_t nc = RBF_CANDIDATES_MAX + 64;
+    float **fl[9] = {&sv->x,  &sv->y,     &sv->z,    &sv->w,   &sv->a,
+                     &sv->r2, &sv->first, &sv->last, &sv->cand};
+    for (int i = 0; i < 9; ++i, at += n)
         *fl[i] = at;
-    uint32_t **u[3] = {&sv->field, &sv->index, &sv->touched};
-    for (int i = 0; i < 3; ++i, at += n)
+    uint32_t **u[2] = {&sv->field, &sv->touched};
+    for (int i = 0; i < 2; ++i, at += n)
         *u[i] = (uint32_t *)(void *)at;
     sv->job_row = (int *)(void *)at;
     sv->job_of = (int *)(void *)(at + nj);
+    at += 2 * nj;
     sv->n = 0;
+    float **fc[5] = {&cd->x, &cd->y, &cd->z, &cd->w, &cd->r};
+    for (int i = 0; i < 5; ++i, at += nc)
+        *fc[i] = at;
+    uint32_t **uc[3] = {&cd->field, &cd->index, &cd->reached};
+    for (int i = 0; i < 3; ++i, at += nc)
+        *uc[i] = (uint32_t *)(void *)at;
+    memset(cd->reached, 0, RBF_CANDIDATES_MAX * sizeof *cd->reached);
+    cd->n = 0;
 }
 
 /* Runs the kernel over jobs [0, nj): job j adds survivor job_of[j] to window
  * row job_row[j]. Within a lane-sample the particles still add in traversal
  * order, so images do not depend on how the work was batched. */
-RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win, float *buf,
+RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
                                  RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
                                  const int per_radius, const int multi_field, const int exp_mode)
 {
@@ -163,6 +190,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win, 
     const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
     const vfloat r2_const = vf_set1(f->sigma2_eff * rc * rc);
     const size_t field_stride = (size_t)f->K * L;
+    float *buf = win->buf;
     uint64_t evaluations = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = sv->job_row[j], s = sv->job_of[j];
@@ -177,19 +205,16 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win, 
     cnt->evaluations += evaluations;
 }
 
-/* Adds every survivor to the window buffer and empties the list; returns how
- * many there were. Once per pass, so never inlined: inside the traversal
- * loop it would share (and spill) that loop's registers. */
-RBF_INLINE unsigned RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                  RBF_FN(window) *win, float *buf, RBF_FN(survivors) *sv,
-                                  rbf_counters *cnt, const rbf_trace *trace, const int per_radius,
-                                  const int multi_field, const int exp_mode)
+/* Adds every survivor to the packet's window buffer and empties the list. */
+RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win,
+                              RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, rbf_counters *cnt,
+                              const int per_radius, const int multi_field, const int exp_mode)
 {
     const int n = sv->n;
     if (n == 0)
-        return 0;
+        return;
     if (!win->tables_ready)
-        RBF_FN(fill_window)(pk, win, buf, f->dt, f->K, f->num_fields);
+        RBF_FN(fill_window)(pk, win, f->dt, f->K, f->num_fields);
     rbf_job_chunk ramp;
     for (int i = 0; i < RBF_JOB_CHUNK; ++i)
         ramp[i] = i;
@@ -198,7 +223,7 @@ RBF_INLINE unsigned RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk,
     for (int s = 0; s < n; ++s) {
         const int k0 = (int)sv->first[s], k1 = (int)sv->last[s], c = k1 - k0 + 1;
         if (nj + c > RBF_JOBS_MAX) { /* rare: c <= K <= RBF_JOBS_MAX */
-            RBF_FN(run_jobs)(f, win, buf, sv, nj, cnt, per_radius, multi_field, exp_mode);
+            RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode);
             nj = 0;
         }
         /* whole chunks (one vector store each) instead of exactly c entries */
@@ -212,149 +237,271 @@ RBF_INLINE unsigned RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk,
         lo = k0 < lo ? k0 : lo;
         hi = k1 > hi ? k1 : hi;
     }
-    RBF_FN(run_jobs)(f, win, buf, sv, nj, cnt, per_radius, multi_field, exp_mode);
+    RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode);
     win->filled_lo = lo;
     win->filled_hi = hi;
     cnt->slots += slots;
-    uint64_t reached = 0;
     for (int s = 0; s < n; ++s)
-        reached += sv->touched[s] != 0;
-    cnt->particles += reached;
-    if (trace && trace->particle)
-        for (int s = 0; s < n; ++s)
-            if (sv->touched[s])
-                trace->particle(trace->user, sv->index[s]);
+        cd->reached[(int)sv->cand[s]] |= sv->touched[s] != 0;
     sv->n = 0;
-    return (unsigned)n;
 }
 
-/* Filters the particles of one leaf, RBF_LANES at a time (SIMD across
- * particles), against the packet's bounding cylinder (every active ray lies
- * within `spread` of the central ray over the pass), which also bounds each
- * survivor's rows; survivors join the list (flushed when full). With
- * w = p - co, tc = w . cd and hc = |w - tc cd| for the central ray, and
- * r0 = max |o_l - co|, r1 = max |d_l - cd|, cmin = min d_l . cd over the
- * lanes, a lane l has
+/* Which particles (x, y, z; support radius R) may reach a ray of the
+ * cylinder: within R + spread of the central ray, inside the pass's t range.
+ * Also returns, relative to the central ray, tc = w . cd and h2 = |w x cd|^2
+ * (w = p - co). */
+RBF_INLINE vmask RBF_FN(cylinder_test)(const rbf_cylinder *c, vfloat x, vfloat y, vfloat z,
+                                       vfloat R, vfloat *tc_out, vfloat *h2_out)
+{
+    const vfloat cdx = vf_set1(c->cd[0]), cdy = vf_set1(c->cd[1]), cdz = vf_set1(c->cd[2]);
+    const vfloat px = vf_sub(x, vf_set1(c->co[0])), py = vf_sub(y, vf_set1(c->co[1]));
+    const vfloat pz = vf_sub(z, vf_set1(c->co[2]));
+    const vfloat tc = vf_fma(px, cdx, vf_fma(py, cdy, vf_mul(pz, cdz)));
+    const vfloat cx = vf_sub(vf_mul(py, cdz), vf_mul(pz, cdy));
+    const vfloat cy = vf_sub(vf_mul(pz, cdx), vf_mul(px, cdz));
+    const vfloat cz = vf_sub(vf_mul(px, cdy), vf_mul(py, cdx));
+    const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
+    const vfloat rho = vf_add(R, vf_set1(c->spread));
+    *tc_out = tc;
+    *h2_out = h2;
+    return vm_and(vf_le(h2, vf_mul(rho, rho)), vm_and(vf_ge(tc, vf_sub(vf_set1(c->ta), rho)),
+                                                      vf_le(tc, vf_add(vf_set1(c->tb), rho))));
+}
+
+/* The window rows [k0, k1] a particle's support may reach on the rays of the
+ * cylinder (none: k0 > k1). With r0 = max |o_l - co|, r1 = max |d_l - cd|,
+ * cmin = min d_l . cd over the lanes, a lane l has
  *   h_l >= hc - (r0 + (tb + R) r1)          (distance of p to the lane ray)
  *   |t_l - tc| <= r0 + |tc| (1 - cmin) + hc r1 = eps  (its closest approach)
  * so its samples inside the support lie within tc +- (eps + chord), chord =
  * sqrt(R^2 - h_min^2): rows are per-particle exact up to the packet's spread,
- * and a particle grazing the packet costs a row or two, not a diameter.
- * Returns the survivors flushed meanwhile. */
-RBF_INLINE unsigned RBF_FN(collect_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
-                                         const RBF_FN(packet) *pk, RBF_FN(window) *win,
-                                         float *buf, RBF_FN(survivors) *sv, rbf_counters *cnt,
-                                         const rbf_trace *trace, const int per_radius,
-                                         const int multi_field, const int exp_mode)
+ * and a particle grazing the packet costs a row or two, not a diameter. */
+RBF_INLINE vmask RBF_FN(cylinder_rows)(const rbf_frame *f, const rbf_cylinder *c,
+                                       const RBF_FN(window) *win, vfloat tc, vfloat h2, vfloat R,
+                                       vfloat *k0_out, vfloat *k1_out)
+{
+    const vfloat zero = vf_set1(0.0f), half = vf_set1(0.5f), inv_dt = vf_set1(f->inv_dt);
+    const vfloat r1 = vf_set1(c->r1), kw = vf_set1((float)win->kw);
+    const vfloat hc = vf_sqrt(h2);
+    const vfloat hmin = vf_max(vf_sub(hc, vf_fma(R, r1, vf_set1(c->spread))), zero);
+    const vfloat chord = vf_sqrt(vf_max(vf_sub(vf_mul(R, R), vf_mul(hmin, hmin)), zero));
+    const vfloat eps = vf_fma(vf_max(tc, vf_sub(zero, tc)), vf_set1(c->slack),
+                              vf_fma(hc, r1, vf_set1(c->r0)));
+    const vfloat reach = vf_add(chord, eps);
+    const vfloat k0 = vf_max(vf_sub(vf_ceil(vf_sub(vf_mul(vf_sub(tc, reach), inv_dt), half)), kw),
+                             vf_set1((float)win->lo));
+    const vfloat k1 = vf_min(vf_sub(vf_floor(vf_sub(vf_mul(vf_add(tc, reach), inv_dt), half)), kw),
+                             vf_set1((float)win->hi));
+    *k0_out = k0;
+    *k1_out = k1;
+    return vf_le(k0, k1);
+}
+
+/* A group of RBF_GROUP packets (2 x 2) that traverse the BVH and filter the
+ * leaves together: a particle's support is some 15 pixels wide, so one 4x4
+ * packet's traversal and leaf filter found nearly the same particles as its
+ * neighbours'. Each packet then filters only the group's candidates. */
+typedef struct RBF_FN(group) {
+    RBF_FN(packet) pk[RBF_GROUP];
+    RBF_FN(window) win[RBF_GROUP];
+    vmask in_pass[RBF_GROUP];
+    int any[RBF_GROUP];   /* the packet has lanes in this pass */
+    rbf_cylinder cyl;     /* bounds every packet's active lanes */
+    RBF_FN(survivors) sv;
+    RBF_FN(candidates) cd;
+} RBF_FN(group);
+
+/* Each packet of the group filters the candidates against its own cylinder
+ * (which also bounds each survivor's rows) and adds its survivors; then the
+ * list is emptied (traced runs report the particles some packet reached). */
+RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *grp,
+                                           rbf_counters *cnt, const rbf_trace *trace,
+                                           const int per_radius, const int multi_field,
+                                           const int exp_mode)
+{
+    RBF_FN(candidates) *cd = &grp->cd;
+    RBF_FN(survivors) *sv = &grp->sv;
+    const int n = cd->n;
+    const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(f->p->radius_const);
+    for (int q = 0; q < RBF_GROUP; ++q) {
+        if (!grp->any[q])
+            continue;
+        const rbf_cylinder cyl = grp->pk[q].cyl;
+        RBF_FN(window) *win = &grp->win[q];
+        for (int base = 0; base < n; base += L) {
+            const vfloat x = vf_loadu(cd->x + base), y = vf_loadu(cd->y + base);
+            const vfloat z = vf_loadu(cd->z + base);
+            const vfloat r = per_radius ? vf_loadu(cd->r + base) : rc;
+            const vfloat R = vf_mul(sigma_v, r);
+            vfloat tc, h2, k0, k1;
+            vmask keep = vm_and(vf_lt(vf_lane_index(), vf_set1((float)(n - base))),
+                                RBF_FN(cylinder_test)(&cyl, x, y, z, R, &tc, &h2));
+            if (!vm_any(keep))
+                continue;
+            keep = vm_and(keep, RBF_FN(cylinder_rows)(f, &cyl, win, tc, h2, R, &k0, &k1));
+            if (!vm_any(keep))
+                continue;
+            if (sv->n + L > RBF_SURVIVORS_MAX)
+                RBF_FN(flush)(f, &grp->pk[q], win, sv, cd, cnt, per_radius, multi_field, exp_mode);
+            const int i = sv->n;
+            vf_storeu(sv->x + i, vf_compress(keep, x));
+            vf_storeu(sv->y + i, vf_compress(keep, y));
+            vf_storeu(sv->z + i, vf_compress(keep, z));
+            vf_storeu(sv->w + i, vf_compress(keep, vf_loadu(cd->w + base)));
+            vf_storeu(sv->first + i, vf_compress(keep, k0));
+            vf_storeu(sv->last + i, vf_compress(keep, k1));
+            vf_storeu(sv->cand + i,
+                      vf_compress(keep, vf_add(vf_set1((float)base), vf_lane_index())));
+            if (per_radius) {
+                /* the same expressions as run_jobs' constants for one radius */
+                const vfloat a = vf_div(vf_set1(-RBF_LOG2E), vf_mul(vf_mul(vf_set1(2.0f), r), r));
+                vf_storeu(sv->a + i, vf_compress(keep, a));
+                vf_storeu(sv->r2 + i,
+                          vf_compress(keep, vf_mul(vf_mul(vf_set1(f->sigma2_eff), r), r)));
+            }
+            if (multi_field) {
+                int t = i;
+                for (unsigned bits = vm_bits(keep); bits; bits &= bits - 1, ++t)
+                    sv->field[t] = cd->field[base + __builtin_ctz(bits)];
+            }
+            sv->n = i + vm_count(keep);
+        }
+        RBF_FN(flush)(f, &grp->pk[q], win, sv, cd, cnt, per_radius, multi_field, exp_mode);
+    }
+    /* counted once per group and pass, as the traced runs report them */
+    uint64_t reached = 0;
+    for (int c = 0; c < n; ++c) {
+        reached += cd->reached[c];
+        if (trace && trace->particle && cd->reached[c])
+            trace->particle(trace->user, cd->index[c]);
+        cd->reached[c] = 0;
+    }
+    cnt->particles += reached;
+    cd->n = 0;
+}
+
+/* Once or a few times per pass, so not inlined into the traversal loop
+ * (whose registers it would share and spill): one function per variant. */
+#define RBF_PROCESS_VARIANT(pr, mf, em)                                                            \
+    static __attribute__((noinline)) void RBF_FN(process_##pr##mf##em)(                           \
+        const rbf_frame *f, RBF_FN(group) *grp, rbf_counters *cnt, const rbf_trace *trace)        \
+    {                                                                                              \
+        RBF_FN(process_candidates)(f, grp, cnt, trace, pr, mf, em);                                \
+    }
+RBF_PROCESS_VARIANT(0, 0, 0)
+RBF_PROCESS_VARIANT(0, 0, 1)
+RBF_PROCESS_VARIANT(0, 1, 0)
+RBF_PROCESS_VARIANT(0, 1, 1)
+RBF_PROCESS_VARIANT(1, 0, 0)
+RBF_PROCESS_VARIANT(1, 0, 1)
+RBF_PROCESS_VARIANT(1, 1, 0)
+RBF_PROCESS_VARIANT(1, 1, 1)
+
+RBF_INLINE void RBF_FN(process)(const rbf_frame *f, RBF_FN(group) *grp, rbf_counters *cnt,
+                                const rbf_trace *trace, const int per_radius,
+                                const int multi_field, const int exp_mode)
+{
+    switch (per_radius * 4 + multi_field * 2 + exp_mode) { /* constant: folds to one call */
+    case 0: RBF_FN(process_000)(f, grp, cnt, trace); break;
+    case 1: RBF_FN(process_001)(f, grp, cnt, trace); break;
+    case 2: RBF_FN(process_010)(f, grp, cnt, trace); break;
+    case 3: RBF_FN(process_011)(f, grp, cnt, trace); break;
+    case 4: RBF_FN(process_100)(f, grp, cnt, trace); break;
+    case 5: RBF_FN(process_101)(f, grp, cnt, trace); break;
+    case 6: RBF_FN(process_110)(f, grp, cnt, trace); break;
+    default: RBF_FN(process_111)(f, grp, cnt, trace); break;
+    }
+}
+
+/* Filters the particles of one leaf, RBF_LANES at a time (SIMD across
+ * particles), against the group's cylinder; those that may reach some ray
+ * of the group join the candidates (processed when the list is full). */
+RBF_INLINE void RBF_FN(collect_leaf)(const rbf_frame *f, const rbf_bvh_node *leaf,
+                                     RBF_FN(group) *grp, rbf_counters *cnt,
+                                     const rbf_trace *trace, const int per_radius,
+                                     const int multi_field, const int exp_mode)
 {
     const rbf_particles *p = f->p;
-    const vfloat cox = vf_set1(pk->co[0]), coy = vf_set1(pk->co[1]), coz = vf_set1(pk->co[2]);
-    const vfloat cdx = vf_set1(pk->cd[0]), cdy = vf_set1(pk->cd[1]), cdz = vf_set1(pk->cd[2]);
-    const vfloat spread = vf_set1(pk->spread), inv_dt = vf_set1(f->inv_dt), half = vf_set1(0.5f);
-    const vfloat ta = vf_set1(pk->ta), tb = vf_set1(pk->tb);
-    const vfloat r0 = vf_set1(pk->r0), r1 = vf_set1(pk->r1), slack = vf_set1(pk->slack);
-    const vfloat row_lo = vf_set1((float)win->lo), row_hi = vf_set1((float)win->hi);
-    const vfloat kw = vf_set1((float)win->kw), zero = vf_set1(0.0f);
+    RBF_FN(candidates) *cd = &grp->cd;
+    const rbf_cylinder cyl = grp->cyl;
     const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(p->radius_const);
-    const vfloat kappa = vf_set1(f->kappa), value_c = vf_set1(p->value_const);
-    unsigned flushed = 0;
+    const vfloat kappa = vf_set1(f->kappa), value_c = vf_set1(p->value_const), zero = vf_set1(0.0f);
     const uint32_t end = leaf->index + leaf->count;
     for (uint32_t base = leaf->index; base < end; base += L) {
         const vfloat x = vf_loadu(p->x + base), y = vf_loadu(p->y + base), z = vf_loadu(p->z + base);
-        const vfloat px = vf_sub(x, cox), py = vf_sub(y, coy), pz = vf_sub(z, coz);
-        const vfloat tc = vf_fma(px, cdx, vf_fma(py, cdy, vf_mul(pz, cdz)));
-        const vfloat cx = vf_sub(vf_mul(py, cdz), vf_mul(pz, cdy));
-        const vfloat cy = vf_sub(vf_mul(pz, cdx), vf_mul(px, cdz));
-        const vfloat cz = vf_sub(vf_mul(px, cdy), vf_mul(py, cdx));
-        const vfloat h2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
         const vfloat r = per_radius ? vf_loadu(p->radius + base) : rc;
-        const vfloat R = vf_mul(sigma_v, r);
-        const vfloat rho = vf_add(R, spread);
-        /* cheap rejection first: most particles of a leaf miss the cylinder */
-        vmask m = vf_lt(vf_lane_index(), vf_set1((float)(end - base)));
-        m = vm_and(m, vm_and(vf_le(h2, vf_mul(rho, rho)),
-                             vm_and(vf_ge(tc, vf_sub(ta, rho)), vf_le(tc, vf_add(tb, rho)))));
+        vfloat tc, h2;
+        /* most particles of a leaf miss the cylinder */
+        vmask m = vm_and(vf_lt(vf_lane_index(), vf_set1((float)(end - base))),
+                         RBF_FN(cylinder_test)(&cyl, x, y, z, vf_mul(sigma_v, r), &tc, &h2));
         if (!vm_any(m))
             continue;
-        /* rows (relative to the window) the support may reach, clipped to the pass */
-        const vfloat hc = vf_sqrt(h2);
-        const vfloat hmin = vf_max(vf_sub(hc, vf_fma(R, r1, spread)), zero);
-        const vfloat chord = vf_sqrt(vf_max(vf_sub(vf_mul(R, R), vf_mul(hmin, hmin)), zero));
-        const vfloat eps = vf_fma(vf_max(tc, vf_sub(zero, tc)), slack, vf_fma(hc, r1, r0));
-        const vfloat reach = vf_add(chord, eps);
-        const vfloat k0 = vf_max(vf_sub(vf_ceil(vf_sub(vf_mul(vf_sub(tc, reach), inv_dt), half)), kw), row_lo);
-        const vfloat k1 = vf_min(vf_sub(vf_floor(vf_sub(vf_mul(vf_add(tc, reach), inv_dt), half)), kw), row_hi);
         const vfloat w = vf_mul(kappa, p->value ? vf_loadu(p->value + base) : value_c);
-        /* w = 0 contributes exactly nothing */
-        const vmask keep = vm_and(vm_and(m, vf_le(k0, k1)), vm_or(vf_lt(w, zero), vf_gt(w, zero)));
-        if (!vm_any(keep))
+        m = vm_and(m, vm_or(vf_lt(w, zero), vf_gt(w, zero))); /* w = 0 adds exactly nothing */
+        if (!vm_any(m))
             continue;
-        if (sv->n + L > RBF_SURVIVORS_MAX)
-            flushed += RBF_FN(flush)(f, pk, win, buf, sv, cnt, trace, per_radius, multi_field,
-                                     exp_mode);
-        const int n = sv->n;
-        vf_storeu(sv->x + n, vf_compress(keep, x));
-        vf_storeu(sv->y + n, vf_compress(keep, y));
-        vf_storeu(sv->z + n, vf_compress(keep, z));
-        vf_storeu(sv->w + n, vf_compress(keep, w));
-        vf_storeu(sv->first + n, vf_compress(keep, k0));
-        vf_storeu(sv->last + n, vf_compress(keep, k1));
-        if (per_radius) {
-            /* the same expressions as run_jobs' constants for one radius */
-            const vfloat a = vf_div(vf_set1(-RBF_LOG2E), vf_mul(vf_mul(vf_set1(2.0f), r), r));
-            vf_storeu(sv->a + n, vf_compress(keep, a));
-            vf_storeu(sv->r2 + n, vf_compress(keep, vf_mul(vf_mul(vf_set1(f->sigma2_eff), r), r)));
-        }
+        if (cd->n + L > RBF_CANDIDATES_MAX)
+            RBF_FN(process)(f, grp, cnt, trace, per_radius, multi_field, exp_mode);
+        const int i = cd->n;
+        vf_storeu(cd->x + i, vf_compress(m, x));
+        vf_storeu(cd->y + i, vf_compress(m, y));
+        vf_storeu(cd->z + i, vf_compress(m, z));
+        vf_storeu(cd->w + i, vf_compress(m, w));
+        if (per_radius)
+            vf_storeu(cd->r + i, vf_compress(m, r));
         if (multi_field || trace) {
-            int i = n;
-            for (unsigned bits = vm_bits(keep); bits; bits &= bits - 1, ++i) {
+            int t = i;
+            for (unsigned bits = vm_bits(m); bits; bits &= bits - 1, ++t) {
                 const uint32_t j = base + (uint32_t)__builtin_ctz(bits);
-                sv->field[i] = multi_field && p->field ? p->field[j] : 0;
-                sv->index[i] = j;
+                cd->field[t] = multi_field && p->field ? p->field[j] : 0;
+                cd->index[t] = j;
             }
         }
-        sv->n = n + vm_count(keep);
+        cd->n = i + vm_count(m);
     }
-    return flushed;
 }
 
-/* One traversal of the BVH by the packet for the current window. */
-RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *pk,
-                                     RBF_FN(window) *win, float *buf, RBF_FN(survivors) *sv,
-                                     rbf_counters *cnt, const rbf_trace *trace,
-                                     const int per_radius, const int multi_field, const int exp_mode)
+/* One traversal of the BVH by the group for the current window: a node is
+ * entered when its grown box meets some active lane of some packet. */
+RBF_INLINE void RBF_FN(traverse)(const rbf_frame *f, RBF_FN(group) *grp, rbf_counters *cnt,
+                                 const rbf_trace *trace, const int per_radius,
+                                 const int multi_field, const int exp_mode)
 {
-    const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
-    const vfloat ix = vf_load(pk->ix), iy = vf_load(pk->iy), iz = vf_load(pk->iz);
-    const vfloat tlo = vf_load(pk->tlo), thi = vf_load(pk->thi);
     const float sigma = f->sigma;
     const rbf_bvh_node *nodes = f->nodes;
     uint32_t stack[128];
     int top = 0;
-    unsigned added = 0;
     stack[top++] = 0;
     while (top > 0) {
         const uint32_t ni = stack[--top];
         const rbf_bvh_node *nd = &nodes[ni];
         const float g = sigma * nd->max_radius;
-        const vfloat t0x = vf_mul(vf_sub(vf_set1(nd->lo[0] - g), ox), ix);
-        const vfloat t1x = vf_mul(vf_sub(vf_set1(nd->hi[0] + g), ox), ix);
-        const vfloat t0y = vf_mul(vf_sub(vf_set1(nd->lo[1] - g), oy), iy);
-        const vfloat t1y = vf_mul(vf_sub(vf_set1(nd->hi[1] + g), oy), iy);
-        const vfloat t0z = vf_mul(vf_sub(vf_set1(nd->lo[2] - g), oz), iz);
-        const vfloat t1z = vf_mul(vf_sub(vf_set1(nd->hi[2] + g), oz), iz);
-        const vfloat tn = vf_max(vf_max(vf_min(t0x, t1x), vf_min(t0y, t1y)),
-                                 vf_max(vf_min(t0z, t1z), tlo));
-        const vfloat tf = vf_min(vf_min(vf_max(t0x, t1x), vf_max(t0y, t1y)),
-                                 vf_min(vf_max(t0z, t1z), thi));
-        if (!vm_any(vf_le(tn, tf)))
+        const vfloat lx = vf_set1(nd->lo[0] - g), hx = vf_set1(nd->hi[0] + g);
+        const vfloat ly = vf_set1(nd->lo[1] - g), hy = vf_set1(nd->hi[1] + g);
+        const vfloat lz = vf_set1(nd->lo[2] - g), hz = vf_set1(nd->hi[2] + g);
+        int hit = 0;
+        for (int q = 0; q < RBF_GROUP && !hit; ++q) {
+            if (!grp->any[q])
+                continue;
+            const RBF_FN(packet) *pk = &grp->pk[q];
+            const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
+            const vfloat ix = vf_load(pk->ix), iy = vf_load(pk->iy), iz = vf_load(pk->iz);
+            const vfloat t0x = vf_mul(vf_sub(lx, ox), ix), t1x = vf_mul(vf_sub(hx, ox), ix);
+            const vfloat t0y = vf_mul(vf_sub(ly, oy), iy), t1y = vf_mul(vf_sub(hy, oy), iy);
+            const vfloat t0z = vf_mul(vf_sub(lz, oz), iz), t1z = vf_mul(vf_sub(hz, oz), iz);
+            const vfloat tn = vf_max(vf_max(vf_min(t0x, t1x), vf_min(t0y, t1y)),
+                                     vf_max(vf_min(t0z, t1z), vf_load(pk->tlo)));
+            const vfloat tf = vf_min(vf_min(vf_max(t0x, t1x), vf_max(t0y, t1y)),
+                                     vf_min(vf_max(t0z, t1z), vf_load(pk->thi)));
+            hit = vm_any(vf_le(tn, tf));
+        }
+        if (!hit)
             continue;
         ++cnt->nodes;
         if (trace && trace->node)
             trace->node(trace->user, ni);
         if (nd->count) {
-            added += RBF_FN(collect_leaf)(f, nd, pk, win, buf, sv, cnt, trace, per_radius,
-                                          multi_field, exp_mode);
+            RBF_FN(collect_leaf)(f, nd, grp, cnt, trace, per_radius, multi_field, exp_mode);
         } else {
             /* Fixed order (first child first) keeps every lane's sum in the same
              * order whatever the packet, tile or thread. */
@@ -362,8 +509,7 @@ RBF_INLINE unsigned RBF_FN(traverse)(const rbf_frame *f, const RBF_FN(packet) *p
             stack[top++] = ni + 1;
         }
     }
-    return added + RBF_FN(flush)(f, pk, win, buf, sv, cnt, trace, per_radius, multi_field,
-                                 exp_mode);
+    RBF_FN(process)(f, grp, cnt, trace, per_radius, multi_field, exp_mode);
 }
 
 /* Exact piecewise-linear classification of v by one table: small tables
@@ -482,141 +628,205 @@ RBF_INLINE uint64_t RBF_FN(lane_rows)(vmask lanes, vfloat plo, vfloat phi, int a
     return (uint64_t)vf_hsum(vf_select(lanes, vf_max(n, vf_set1(0.0f)), vf_set1(0.0f)));
 }
 
-/* The packet's bounding cylinder for this pass (scalar: once per pass):
- * central ray = mean of the active lanes' rays; every active ray stays within
- * R0 + t R1 of it, R0 = max |o_l - co|, R1 = max |d_l - cd|, for t <= tb. */
-static void RBF_FN(bound_pass)(const rbf_frame *f, RBF_FN(packet) *pk, vmask in_pass)
+/* The bounding cylinder of the active lanes (in_pass[q]) of packets
+ * pk[0..n) for this pass (scalar: once per pass): central ray = mean of the
+ * lanes' rays; every one stays within R0 + t R1 of it, R0 = max |o_l - co|,
+ * R1 = max |d_l - cd|, for t <= tb. */
+static void RBF_FN(bound_pass)(const RBF_FN(packet) *pk, const vmask *in_pass, int n,
+                               rbf_cylinder *cyl)
 {
-    (void)f;
-    const unsigned bits = vm_bits(in_pass);
     double o[3] = {0, 0, 0}, d[3] = {0, 0, 0};
-    int n = 0;
+    int count = 0;
     float ta = RBF_BIG, tb = -RBF_BIG;
-    for (int l = 0; l < L; ++l)
-        if (bits >> l & 1u) {
-            o[0] += pk->ox[l], o[1] += pk->oy[l], o[2] += pk->oz[l];
-            d[0] += pk->dx[l], d[1] += pk->dy[l], d[2] += pk->dz[l];
-            ta = pk->tlo[l] < ta ? pk->tlo[l] : ta;
-            tb = pk->thi[l] > tb ? pk->thi[l] : tb;
-            ++n;
-        }
+    for (int q = 0; q < n; ++q) {
+        const unsigned bits = vm_bits(in_pass[q]);
+        for (int l = 0; l < L; ++l)
+            if (bits >> l & 1u) {
+                o[0] += pk[q].ox[l], o[1] += pk[q].oy[l], o[2] += pk[q].oz[l];
+                d[0] += pk[q].dx[l], d[1] += pk[q].dy[l], d[2] += pk[q].dz[l];
+                ta = pk[q].tlo[l] < ta ? pk[q].tlo[l] : ta;
+                tb = pk[q].thi[l] > tb ? pk[q].thi[l] : tb;
+                ++count;
+            }
+    }
     const double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    double r0 = 0.0, r1 = 0.0, scale = 1.0;
+    double r0 = 0.0, r1 = 0.0, scale = 1.0, cmin = 1.0;
     for (int a = 0; a < 3; ++a) {
-        o[a] /= n;
+        o[a] /= count;
         d[a] /= dl;
-        pk->co[a] = (float)o[a];
-        pk->cd[a] = (float)d[a];
+        cyl->co[a] = (float)o[a];
+        cyl->cd[a] = (float)d[a];
         scale += fabs(o[a]);
     }
-    for (int l = 0; l < L; ++l)
-        if (bits >> l & 1u) {
-            const double eo[3] = {pk->ox[l] - o[0], pk->oy[l] - o[1], pk->oz[l] - o[2]};
-            const double ed[3] = {pk->dx[l] - d[0], pk->dy[l] - d[1], pk->dz[l] - d[2]};
-            const double so = sqrt(eo[0] * eo[0] + eo[1] * eo[1] + eo[2] * eo[2]);
-            const double sd = sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]);
-            r0 = so > r0 ? so : r0;
-            r1 = sd > r1 ? sd : r1;
-        }
-    double cmin = 1.0;
-    for (int l = 0; l < L; ++l)
-        if (bits >> l & 1u) {
-            const double c = pk->dx[l] * d[0] + pk->dy[l] * d[1] + pk->dz[l] * d[2];
-            cmin = c < cmin ? c : cmin;
-        }
-    pk->ta = ta;
-    pk->tb = tb;
+    for (int q = 0; q < n; ++q) {
+        const unsigned bits = vm_bits(in_pass[q]);
+        for (int l = 0; l < L; ++l)
+            if (bits >> l & 1u) {
+                const RBF_FN(packet) *p = &pk[q];
+                const double eo[3] = {p->ox[l] - o[0], p->oy[l] - o[1], p->oz[l] - o[2]};
+                const double ed[3] = {p->dx[l] - d[0], p->dy[l] - d[1], p->dz[l] - d[2]};
+                const double so = sqrt(eo[0] * eo[0] + eo[1] * eo[1] + eo[2] * eo[2]);
+                const double sd = sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]);
+                const double c = p->dx[l] * d[0] + p->dy[l] * d[1] + p->dz[l] * d[2];
+                r0 = so > r0 ? so : r0;
+                r1 = sd > r1 ? sd : r1;
+                cmin = c < cmin ? c : cmin;
+            }
+    }
+    cyl->ta = ta;
+    cyl->tb = tb;
     /* margins: relative on the geometric terms, absolute for float rounding of
      * the filter's arithmetic at distances up to |co| + tb */
-    pk->r0 = (float)(r0 * 1.0001 + 2e-6 * (scale + fabs(tb)));
-    pk->r1 = (float)(r1 * 1.0001 + 1e-7);
-    pk->slack = (float)((1.0 - cmin) * 1.0001 + 1e-6);
-    /* margins: relative for the spread, absolute for float rounding of the
-     * filter's own arithmetic at distances up to tb + |co| */
-    pk->spread = (float)((r0 + r1 * tb) * 1.0001 + 1e-6 * (scale + fabs(tb)));
+    cyl->r0 = (float)(r0 * 1.0001 + 2e-6 * (scale + fabs(tb)));
+    cyl->r1 = (float)(r1 * 1.0001 + 1e-7);
+    cyl->slack = (float)((1.0 - cmin) * 1.0001 + 1e-6);
+    cyl->spread = (float)((r0 + r1 * tb) * 1.0001 + 1e-6 * (scale + fabs(tb)));
 }
 
-RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1, int y1,
-                                      float *buf, rbf_counters *cnt, const rbf_trace *trace,
-                                      const int per_radius, const int multi_field, const int exp_mode)
+/* Pixel (i, j) of lane l of packet q of the group at (gx, gy). */
+#define RBF_GROUP_PX(gx, q, l) ((gx) + ((q) & 1) * RBF_PACKET_W + (l) % RBF_PACKET_W)
+#define RBF_GROUP_PY(gy, q, l) ((gy) + ((q) >> 1) * RBF_PACKET_H + (l) / RBF_PACKET_W)
+
+/* Sets up packet q's rays; returns its live lanes. */
+static vmask RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
+                                  int x1, int y1)
 {
-    RBF_FN(packet) pk;
     for (int l = 0; l < L; ++l) {
-        const int i = px + l % RBF_PACKET_W, j = py + l / RBF_PACKET_W;
-        rbf_ray *r = &pk.rays[l];
+        const int i = RBF_GROUP_PX(gx, q, l), j = RBF_GROUP_PY(gy, q, l);
+        rbf_ray *r = &pk->rays[l];
         rbf_ray_setup(f, i, j, r);
         if (i >= x1 || j >= y1)
-            r->klo = r->khi = 0.0f; /* outside the tile: another packet owns it */
-        pk.ox[l] = r->o[0], pk.oy[l] = r->o[1], pk.oz[l] = r->o[2];
-        pk.dx[l] = r->d[0], pk.dy[l] = r->d[1], pk.dz[l] = r->d[2];
-        pk.ix[l] = r->inv_d[0], pk.iy[l] = r->inv_d[1], pk.iz[l] = r->inv_d[2];
-        pk.klo[l] = r->klo, pk.khi[l] = r->khi;
+            r->klo = r->khi = 0.0f; /* outside the tile: another group owns it */
+        pk->ox[l] = r->o[0], pk->oy[l] = r->o[1], pk->oz[l] = r->o[2];
+        pk->dx[l] = r->d[0], pk->dy[l] = r->d[1], pk->dz[l] = r->d[2];
+        pk->ix[l] = r->inv_d[0], pk->iy[l] = r->inv_d[1], pk->iz[l] = r->inv_d[2];
+        pk->klo[l] = r->klo, pk->khi[l] = r->khi;
     }
-    const vfloat klo = vf_load(pk.klo), khi = vf_load(pk.khi);
-    vmask alive = vf_lt(klo, khi);
-    vfloat C[3] = {vf_set1(0.0f), vf_set1(0.0f), vf_set1(0.0f)}, T = vf_set1(1.0f);
-    if (vm_any(alive)) {
-        const int kstart = (int)vf_hmin(vf_select(alive, klo, vf_set1(RBF_BIG)));
-        const int kend = (int)vf_hmax(vf_select(alive, khi, vf_set1(-RBF_BIG)));
-        const size_t buf_floats = (size_t)f->K * (size_t)f->num_fields * L;
-        float *wx = buf + buf_floats, *wy = wx + (size_t)f->K * L, *wz = wy + (size_t)f->K * L;
-        RBF_FN(survivors) sv;
-        RBF_FN(survivors_init)(&sv, wz + (size_t)f->K * L);
-        const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
-        for (int kw = kstart; kw < kend; kw += f->K) {
-            const vfloat plo = vf_max(klo, vf_set1((float)kw));
-            const vfloat phi = vf_min(khi, vf_set1((float)(kw + f->K)));
-            const vmask in_pass = vm_and(alive, vf_lt(plo, phi));
-            if (!vm_any(in_pass))
+    return vf_lt(vf_load(pk->klo), vf_load(pk->khi));
+}
+
+/* Renders the group of 2 x 2 packets at pixel (gx, gy), pixels beyond
+ * (x1, y1) excluded; scratch as rbf_kernel_scratch_floats counts it. */
+RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1, int y1,
+                                     float *scratch, rbf_counters *cnt, const rbf_trace *trace,
+                                     const int per_radius, const int multi_field,
+                                     const int exp_mode)
+{
+    RBF_FN(group) grp;
+    vmask alive[RBF_GROUP];
+    vfloat C[RBF_GROUP][3], T[RBF_GROUP];
+    const size_t KL = (size_t)f->K * L;
+    float *at = scratch;
+    int kstart = INT32_MAX, kend = INT32_MIN;
+    for (int q = 0; q < RBF_GROUP; ++q) {
+        RBF_FN(packet) *pk = &grp.pk[q];
+        alive[q] = RBF_FN(setup_packet)(f, pk, gx, gy, q, x1, y1);
+        C[q][0] = C[q][1] = C[q][2] = vf_set1(0.0f);
+        T[q] = vf_set1(1.0f);
+        grp.win[q].buf = at;
+        grp.win[q].x = at + KL * (size_t)f->num_fields;
+        grp.win[q].y = grp.win[q].x + KL;
+        grp.win[q].z = grp.win[q].y + KL;
+        at = grp.win[q].z + KL;
+        if (vm_any(alive[q])) {
+            const int k0 = (int)vf_hmin(vf_select(alive[q], vf_load(pk->klo), vf_set1(RBF_BIG)));
+            const int k1 = (int)vf_hmax(vf_select(alive[q], vf_load(pk->khi), vf_set1(-RBF_BIG)));
+            kstart = k0 < kstart ? k0 : kstart;
+            kend = k1 > kend ? k1 : kend;
+        }
+    }
+    RBF_FN(lists_init)(&grp.sv, &grp.cd, at);
+    const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
+    for (int kw = kstart; kw < kend; kw += f->K) {
+        int any = 0;
+        for (int q = 0; q < RBF_GROUP; ++q) {
+            RBF_FN(packet) *pk = &grp.pk[q];
+            const vfloat plo = vf_max(vf_load(pk->klo), vf_set1((float)kw));
+            const vfloat phi = vf_min(vf_load(pk->khi), vf_set1((float)(kw + f->K)));
+            const vmask in_pass = vm_and(alive[q], vf_lt(plo, phi));
+            grp.in_pass[q] = in_pass;
+            grp.any[q] = vm_any(in_pass);
+            vf_store(pk->plo, vf_select(in_pass, plo, vf_set1(RBF_BIG)));
+            vf_store(pk->phi, vf_select(in_pass, phi, vf_set1(-RBF_BIG)));
+            vf_store(pk->tlo, vf_select(in_pass, vf_mul(vf_add(plo, half), dt), vf_set1(RBF_BIG)));
+            vf_store(pk->thi, vf_select(in_pass, vf_mul(vf_sub(phi, half), dt), vf_set1(-RBF_BIG)));
+            if (!grp.any[q])
                 continue;
-            vf_store(pk.plo, vf_select(in_pass, plo, vf_set1(RBF_BIG)));
-            vf_store(pk.phi, vf_select(in_pass, phi, vf_set1(-RBF_BIG)));
-            vf_store(pk.tlo, vf_select(in_pass, vf_mul(vf_add(plo, half), dt), vf_set1(RBF_BIG)));
-            vf_store(pk.thi, vf_select(in_pass, vf_mul(vf_sub(phi, half), dt), vf_set1(-RBF_BIG)));
-            if (trace && trace->pass) {
-                vf_store(pk.out[4], vf_select(in_pass, vf_set1(1.0f), vf_set1(0.0f)));
-                for (int l = 0; l < L; ++l)
-                    pk.active[l] = pk.out[4][l] != 0.0f;
-                trace->pass(trace->user, kw, f->K, L, pk.rays, pk.active);
-            }
+            any = 1;
             ++cnt->passes;
-            RBF_FN(bound_pass)(f, &pk, in_pass);
-            RBF_FN(window) win = {wx, wy, wz, 0, kw,
-                                  (int)vf_hmin(vf_select(in_pass, plo, vf_set1(RBF_BIG))) - kw,
-                                  (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw,
-                                  f->K, -1};
-            const unsigned added = RBF_FN(traverse)(f, &pk, &win, buf, &sv, cnt, trace,
-                                                    per_radius, multi_field, exp_mode);
+            RBF_FN(bound_pass)(pk, &in_pass, 1, &pk->cyl);
+            RBF_FN(window) *win = &grp.win[q];
+            win->tables_ready = 0;
+            win->kw = kw;
+            win->lo = (int)vf_hmin(vf_select(in_pass, plo, vf_set1(RBF_BIG))) - kw;
+            win->hi = (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw;
+            win->filled_lo = f->K;
+            win->filled_hi = -1;
+        }
+        if (!any)
+            continue;
+        if (trace && trace->pass) {
+            rbf_ray rays[RBF_GROUP * L];
+            int active[RBF_GROUP * L];
+            for (int q = 0; q < RBF_GROUP; ++q) {
+                const unsigned bits = vm_bits(grp.in_pass[q]);
+                for (int l = 0; l < L; ++l) {
+                    rays[q * L + l] = grp.pk[q].rays[l];
+                    active[q * L + l] = (int)(bits >> l & 1u);
+                }
+            }
+            trace->pass(trace->user, kw, f->K, RBF_GROUP * L, rays, active);
+        }
+        RBF_FN(bound_pass)(grp.pk, grp.in_pass, RBF_GROUP, &grp.cyl);
+        RBF_FN(traverse)(f, &grp, cnt, trace, per_radius, multi_field, exp_mode);
+        any = 0;
+        for (int q = 0; q < RBF_GROUP; ++q) {
+            if (!grp.any[q])
+                continue;
+            RBF_FN(packet) *pk = &grp.pk[q];
+            RBF_FN(window) *win = &grp.win[q];
+            const vfloat plo = vf_max(vf_load(pk->klo), vf_set1((float)kw));
+            const vfloat phi = vf_min(vf_load(pk->khi), vf_set1((float)(kw + f->K)));
             if (f->transparent_at_zero) {
                 /* rows no particle reached hold 0, which changes nothing: blend
                  * only the filled rows, count the others as taken */
-                if (added == 0)
-                    win.filled_lo = win.hi + 1, win.filled_hi = win.hi;
-                cnt->samples += RBF_FN(lane_rows)(alive, plo, phi, kw + win.lo, kw + win.filled_lo);
-                alive = RBF_FN(integrate)(f, &pk, &win, win.filled_lo, win.filled_hi, buf, alive, C,
-                                          &T, cnt, multi_field);
-                cnt->samples += RBF_FN(lane_rows)(alive, plo, phi, kw + win.filled_hi + 1,
-                                                  kw + win.hi + 1);
+                if (win->filled_lo > win->filled_hi)
+                    win->filled_lo = win->hi + 1, win->filled_hi = win->hi;
+                cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->lo,
+                                                  kw + win->filled_lo);
+                alive[q] = RBF_FN(integrate)(f, pk, win, win->filled_lo, win->filled_hi, win->buf,
+                                             alive[q], C[q], &T[q], cnt, multi_field);
+                cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->filled_hi + 1,
+                                                  kw + win->hi + 1);
             } else {
-                if (!win.tables_ready) /* no particle came: the buffer holds zeros */
-                    RBF_FN(clear_rows)(&win, buf, f->K, f->num_fields);
-                alive = RBF_FN(integrate)(f, &pk, &win, win.lo, win.hi, buf, alive, C, &T, cnt,
-                                          multi_field);
+                if (!win->tables_ready) /* no particle came: the buffer holds zeros */
+                    RBF_FN(clear_rows)(win, f->K, f->num_fields);
+                alive[q] = RBF_FN(integrate)(f, pk, win, win->lo, win->hi, win->buf, alive[q],
+                                             C[q], &T[q], cnt, multi_field);
             }
-            if (!vm_any(alive))
+            any |= vm_any(alive[q]);
+        }
+        if (!any) {
+            int left = 0; /* packets without lanes in this pass may still live */
+            for (int q = 0; q < RBF_GROUP; ++q)
+                left |= vm_any(alive[q]);
+            if (!left)
                 break;
         }
     }
-    for (int ch = 0; ch < 3; ++ch)
-        vf_store(pk.out[ch], C[ch]);
-    vf_store(pk.out[3], vf_sub(vf_set1(1.0f), T));
-    for (int l = 0; l < L; ++l) {
-        const int i = px + l % RBF_PACKET_W, j = py + l / RBF_PACKET_W;
-        if (i >= x1 || j >= y1)
-            continue;
-        float *dst = f->rgba + ((size_t)j * (size_t)f->width + (size_t)i) * 4;
-        for (int ch = 0; ch < 4; ++ch)
-            dst[ch] = pk.out[ch][l];
+    for (int q = 0; q < RBF_GROUP; ++q) {
+        RBF_FN(packet) *pk = &grp.pk[q];
+        for (int ch = 0; ch < 3; ++ch)
+            vf_store(pk->out[ch], C[q][ch]);
+        vf_store(pk->out[3], vf_sub(vf_set1(1.0f), T[q]));
+        for (int l = 0; l < L; ++l) {
+            const int i = RBF_GROUP_PX(gx, q, l), j = RBF_GROUP_PY(gy, q, l);
+            if (i >= x1 || j >= y1)
+                continue;
+            float *dst = f->rgba + ((size_t)j * (size_t)f->width + (size_t)i) * 4;
+            for (int ch = 0; ch < 4; ++ch)
+                dst[ch] = pk->out[ch][l];
+        }
     }
 }
 
@@ -625,10 +835,10 @@ RBF_INLINE void RBF_FN(render_packet)(const rbf_frame *f, int px, int py, int x1
         const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf, rbf_counters *cnt,        \
         const rbf_trace *trace)                                                                   \
     {                                                                                             \
-        for (int py = y0; py < y1; py += RBF_PACKET_H)                                            \
-            for (int px = x0; px < x1; px += RBF_PACKET_W)                                        \
-                RBF_FN(render_packet)(f, px, py, x1, y1, buf, cnt, trace, per_radius,             \
-                                      multi_field, exp_mode);                                     \
+        for (int py = y0; py < y1; py += 2 * RBF_PACKET_H)                                        \
+            for (int px = x0; px < x1; px += 2 * RBF_PACKET_W)                                    \
+                RBF_FN(render_group)(f, px, py, x1, y1, buf, cnt, trace, per_radius,              \
+                                     multi_field, exp_mode);                                      \
     }
 /* exp_mode: 0 accurate, 1 fast (the values of rbf_exp_mode) */
 RBF_TILE_VARIANT(0, 0, 0)
@@ -682,7 +892,7 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
             wy[k * L + l] = 0.05f * (float)(l / 4);
             wz[k * L + l] = ((float)k + 0.5f) * dt;
         }
-    const RBF_FN(window) win = {wx, wy, wz, 1, 0, 0, rows - 1, 0, rows - 1};
+    const RBF_FN(window) win = {wx, wy, wz, block, 1, 0, 0, rows - 1, 0, rows - 1};
     unsigned touched = 0;
     for (int i = 0; i < particles; ++i) {
         const float r = 0.5f * rows * dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));

@@ -65,18 +65,24 @@ typedef struct rbf_backend {
     uint64_t (*kernel_block)(float *block, int rows, int particles, int exp_mode);
 } rbf_backend;
 
-/* Survivors of the leaf filter held per flush, and (row, particle) jobs per
- * kernel run (>= the largest K), written in chunks of RBF_JOB_CHUNK. */
+/* Packets per group (2 x 2) that share one traversal and leaf filter;
+ * candidates of the group's filter and survivors of a packet's filter held
+ * per flush; (row, particle) jobs per kernel run (>= the largest K), written
+ * in chunks of RBF_JOB_CHUNK. */
+#define RBF_GROUP 4
+#define RBF_CANDIDATES_MAX 2048
 #define RBF_SURVIVORS_MAX 512
 #define RBF_JOBS_MAX 4096
 #define RBF_JOB_CHUNK 16
 
 static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)
 {
-    /* sample buffer (K rows per field) + the window's x, y, z positions +
-     * 11 survivor arrays + 2 job arrays (simd/kernel.h, survivors_init) */
-    return (size_t)K * (size_t)num_fields * (size_t)lanes + 3 * (size_t)K * (size_t)lanes +
-           11 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) + 64;
+    /* per packet of the group: the sample buffer (K rows per field) and the
+     * window's x, y, z positions; then 11 survivor arrays, 2 job arrays and 8
+     * candidate arrays (simd/kernel.h, lists_init) */
+    return RBF_GROUP * ((size_t)K * (size_t)num_fields * (size_t)lanes + 3 * (size_t)K * (size_t)lanes) +
+           11 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
+           8 * (RBF_CANDIDATES_MAX + 64) + 64;
 }
 
 /* Shared, ISA-independent ray set-up (lib/rays.c). */

@@ -19,8 +19,8 @@ typedef struct observer {
     float sigma, dt;
     /* current pass */
     int in_pass, kw, K, lanes;
-    rbf_ray rays[16];
-    int active[16];
+    rbf_ray rays[64];
+    int active[64];
     unsigned char *added;   /* per particle, times added this pass */
     unsigned char *entered; /* per node, times entered this pass */
     /* totals */
