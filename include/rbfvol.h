@@ -56,7 +56,7 @@ typedef enum rbf_isa {
     RBF_ISA_SCALAR,   /* 1 lane, the reference for the SIMD backends */
     RBF_ISA_SSE,      /* 4 lanes, SSE4.1 */
     RBF_ISA_AVX2,     /* 8 lanes, AVX2 + FMA */
-    RBF_ISA_AVX512,   /* 16 lanes, AVX-512F */
+    RBF_ISA_AVX512,   /* 16 lanes, AVX-512F + DQ */
     RBF_ISA_COUNT
 } rbf_isa;
 

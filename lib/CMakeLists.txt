@@ -11,7 +11,7 @@ add_library(rbfvol STATIC
   ${RBFVOL_SIMD_DIR}/kernel_avx512.c)
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_sse.c PROPERTIES COMPILE_OPTIONS "-msse4.1")
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
-set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f")
+set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq")
 target_include_directories(rbfvol PUBLIC ${PROJECT_SOURCE_DIR}/include
                                   PRIVATE ${PROJECT_SOURCE_DIR}/lib ${RBFVOL_SIMD_DIR})
 target_compile_definitions(rbfvol PRIVATE _POSIX_C_SOURCE=200809L)

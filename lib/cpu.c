@@ -52,11 +52,11 @@ static int detect(rbf_isa isa)
     const unsigned long long xcr0 = xgetbv0();
     if (!__get_cpuid_count(7, 0, &a, &b, &c, &d))
         return 0;
-    const int avx2 = (b >> 5) & 1, avx512f = (b >> 16) & 1;
+    const int avx2 = (b >> 5) & 1, avx512f = (b >> 16) & 1, avx512dq = (b >> 17) & 1;
     if (isa == RBF_ISA_AVX2)
         return avx2 && fma && (xcr0 & 0x6) == 0x6;          /* XMM + YMM state */
     if (isa == RBF_ISA_AVX512)
-        return avx512f && (xcr0 & 0xE6) == 0xE6;            /* + opmask, ZMM */
+        return avx512f && avx512dq && (xcr0 & 0xE6) == 0xE6; /* + opmask, ZMM */
     return 0;
 }
 

@@ -38,10 +38,7 @@ static inline vfloat vf_sqrt(vfloat a) { return _mm256_sqrt_ps(a); }
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm256_fmadd_ps(a, b, c); }
 static inline vfloat vf_floor(vfloat a) { return _mm256_floor_ps(a); }
 static inline vfloat vf_ceil(vfloat a) { return _mm256_ceil_ps(a); }
-static inline vfloat vf_round(vfloat a)
-{
-    return _mm256_round_ps(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-}
+static inline vfloat vf_frac(vfloat a) { return _mm256_sub_ps(a, _mm256_floor_ps(a)); }
 static inline vfloat vf_pow2i(vfloat n)
 {
     __m256i e = _mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127));
@@ -52,7 +49,10 @@ static inline vfloat vf_exp2_clamp(vfloat x)
     return _mm256_min_ps(_mm256_max_ps(x, _mm256_set1_ps(RBF_EXP2_MIN_ARG)),
                          _mm256_set1_ps(RBF_EXP2_MAX_ARG));
 }
-static inline vfloat vf_ldexp(vfloat p, vfloat n) { return _mm256_mul_ps(p, vf_pow2i(n)); }
+static inline vfloat vf_ldexp_floor(vfloat p, vfloat x)
+{
+    return _mm256_mul_ps(p, vf_pow2i(_mm256_floor_ps(x))); /* the floor is shared with vf_frac */
+}
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
     return _mm256_i32gather_ps(t, _mm256_cvttps_epi32(i), 4);

@@ -1,10 +1,10 @@
-/* AVX-512F backend: 16 lanes (standing in for the paper's 16-wide Xeon Phi),
+/* AVX-512 (F + DQ) backend: 16 lanes (standing in for the paper's 16-wide Xeon Phi),
  * packets of 4x4 rays. Masks are k-registers, so masked adds are one
  * instruction and need no blend. */
 #ifndef RBF_ISA_AVX512_H
 #define RBF_ISA_AVX512_H
-#if !defined(__AVX512F__)
-#error "isa_avx512.h needs -mavx512f"
+#if !defined(__AVX512F__) || !defined(__AVX512DQ__)
+#error "isa_avx512.h needs -mavx512f -mavx512dq"
 #endif
 #include <immintrin.h>
 
@@ -42,19 +42,20 @@ static inline vfloat vf_sqrt(vfloat a) { return _mm512_sqrt_ps(a); }
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm512_fmadd_ps(a, b, c); }
 static inline vfloat vf_floor(vfloat a) { return _mm512_floor_ps(a); }
 static inline vfloat vf_ceil(vfloat a) { return _mm512_ceil_ps(a); }
-static inline vfloat vf_round(vfloat a)
+/* vreduceps (AVX-512DQ): x - floor(x) in one instruction, exactly */
+static inline vfloat vf_frac(vfloat a)
 {
-    return _mm512_roundscale_ps(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    return _mm512_reduce_ps(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
 }
 static inline vfloat vf_pow2i(vfloat n)
 {
     __m512i e = _mm512_add_epi32(_mm512_cvtps_epi32(n), _mm512_set1_epi32(127));
     return _mm512_castsi512_ps(_mm512_slli_epi32(e, 23));
 }
-/* scalef computes p * 2^floor(n) for any n, underflowing to 0 (FTZ) and
- * overflowing to inf correctly: no clamp needed, 3 instructions saved. */
+/* scalef computes p * 2^floor(x) for any x, underflowing to 0 (FTZ) and
+ * overflowing to inf correctly: no clamp and no separate floor needed. */
 static inline vfloat vf_exp2_clamp(vfloat x) { return x; }
-static inline vfloat vf_ldexp(vfloat p, vfloat n) { return _mm512_scalef_ps(p, n); }
+static inline vfloat vf_ldexp_floor(vfloat p, vfloat x) { return _mm512_scalef_ps(p, x); }
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
     return _mm512_i32gather_ps(_mm512_cvttps_epi32(i), t, 4);
@@ -71,9 +72,12 @@ static inline int vm_count(vmask m) { return __builtin_popcount((unsigned)m); }
 static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return _mm512_mask_blend_ps(m, b, a); }
 static inline vfloat vf_compress(vmask m, vfloat a) { return _mm512_maskz_compress_ps(m, a); }
 static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x) { return _mm512_mask_add_ps(acc, m, acc, x); }
+/* acc + a * (m ? b : 0), a finite: the same value as a merge-masked fma, but
+ * the compiler cannot turn load-fma-store into a masked store, which the
+ * next particle's load of the same row could not forward from. */
 static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
 {
-    return _mm512_mask3_fmadd_ps(a, b, acc, m);
+    return _mm512_fmadd_ps(a, _mm512_maskz_mov_ps(m, b), acc);
 }
 static inline float vf_hmin(vfloat a) { return _mm512_reduce_min_ps(a); }
 static inline float vf_hmax(vfloat a) { return _mm512_reduce_max_ps(a); }

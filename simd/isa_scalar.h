@@ -38,7 +38,7 @@ static inline vfloat vf_sqrt(vfloat a) { return sqrtf(a); }
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return a * b + c; }
 static inline vfloat vf_floor(vfloat a) { return floorf(a); }
 static inline vfloat vf_ceil(vfloat a) { return ceilf(a); }
-static inline vfloat vf_round(vfloat a) { return rintf(a); }
+static inline vfloat vf_frac(vfloat a) { return a - floorf(a); }
 static inline vfloat vf_pow2i(vfloat n)
 {
     uint32_t bits = (uint32_t)((int32_t)n + 127) << 23;
@@ -50,7 +50,7 @@ static inline vfloat vf_exp2_clamp(vfloat x)
 {
     return x < RBF_EXP2_MIN_ARG ? RBF_EXP2_MIN_ARG : (x > RBF_EXP2_MAX_ARG ? RBF_EXP2_MAX_ARG : x);
 }
-static inline vfloat vf_ldexp(vfloat p, vfloat n) { return p * vf_pow2i(n); }
+static inline vfloat vf_ldexp_floor(vfloat p, vfloat x) { return p * vf_pow2i(floorf(x)); }
 static inline vfloat vf_gather(const float *t, vfloat i) { return t[(int)i]; }
 static inline vmask vf_lt(vfloat a, vfloat b) { return a < b; }
 static inline vmask vf_le(vfloat a, vfloat b) { return a <= b; }

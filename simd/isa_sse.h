@@ -39,10 +39,7 @@ static inline vfloat vf_sqrt(vfloat a) { return _mm_sqrt_ps(a); }
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
 static inline vfloat vf_floor(vfloat a) { return _mm_floor_ps(a); }
 static inline vfloat vf_ceil(vfloat a) { return _mm_ceil_ps(a); }
-static inline vfloat vf_round(vfloat a)
-{
-    return _mm_round_ps(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-}
+static inline vfloat vf_frac(vfloat a) { return _mm_sub_ps(a, _mm_floor_ps(a)); }
 static inline vfloat vf_pow2i(vfloat n)
 {
     __m128i e = _mm_add_epi32(_mm_cvtps_epi32(n), _mm_set1_epi32(127));
@@ -52,7 +49,7 @@ static inline vfloat vf_exp2_clamp(vfloat x)
 {
     return _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(RBF_EXP2_MIN_ARG)), _mm_set1_ps(RBF_EXP2_MAX_ARG));
 }
-static inline vfloat vf_ldexp(vfloat p, vfloat n) { return _mm_mul_ps(p, vf_pow2i(n)); }
+static inline vfloat vf_ldexp_floor(vfloat p, vfloat x) { return _mm_mul_ps(p, vf_pow2i(_mm_floor_ps(x))); }
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
     __m128i k = _mm_cvttps_epi32(i);

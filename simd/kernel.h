@@ -190,16 +190,24 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
     const vfloat r2_const = vf_set1(f->sigma2_eff * rc * rc);
     const size_t field_stride = (size_t)f->K * L;
-    float *buf = win->buf;
+    /* local copies: the stores below could alias the structs' fields as far
+     * as the compiler knows, which reloaded every pointer on every job */
+    const RBF_FN(window) w = *win;
+    float *const buf = win->buf;
+    const int *const job_row = sv->job_row, *const job_of = sv->job_of;
+    const float *const x = sv->x, *const y = sv->y, *const z = sv->z, *const wt = sv->w;
+    const float *const a = sv->a, *const r2 = sv->r2;
+    const uint32_t *const field = sv->field;
+    uint32_t *const touched = sv->touched;
     uint64_t evaluations = 0;
     for (int j = 0; j < nj; ++j) {
-        const int k = sv->job_row[j], s = sv->job_of[j];
-        float *b = buf + (multi_field ? sv->field[s] * field_stride : 0) + (size_t)k * L;
+        const int k = job_row[j], s = job_of[j];
+        float *b = buf + (multi_field ? field[s] * field_stride : 0) + (size_t)k * L;
         const unsigned t = RBF_FN(add_row)(
-            win, b, k, vf_set1(sv->x[s]), vf_set1(sv->y[s]), vf_set1(sv->z[s]),
-            per_radius ? vf_set1(sv->a[s]) : a_const, per_radius ? vf_set1(sv->r2[s]) : r2_const,
-            vf_set1(sv->w[s]), exp_mode);
-        sv->touched[s] += t;
+            &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
+            per_radius ? vf_set1(a[s]) : a_const, per_radius ? vf_set1(r2[s]) : r2_const,
+            vf_set1(wt[s]), exp_mode);
+        touched[s] += t;
         evaluations += t;
     }
     cnt->evaluations += evaluations;

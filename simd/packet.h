@@ -15,11 +15,12 @@
  *   vf_lane_index()      0, 1, ..., RBF_LANES - 1
  *   vf_add vf_sub vf_mul vf_div vf_min vf_max vf_sqrt
  *   vf_fma(a, b, c)      a*b + c (fused where the ISA has FMA)
- *   vf_floor vf_ceil vf_round (to nearest even)
- *   vf_ldexp(p, n)       p * 2^n for integer-valued n (n in [-125, 127] where
- *                        vf_exp2_clamp is not the identity)
+ *   vf_floor vf_ceil
+ *   vf_frac(x)           x - floor(x), in [0, 1)
+ *   vf_ldexp_floor(p, x) p * 2^floor(x) (x in [-125, 127] where vf_exp2_clamp
+ *                        is not the identity)
  *   vf_exp2_clamp(x)     x clamped to [RBF_EXP2_MIN_ARG, RBF_EXP2_MAX_ARG], or x
- *                        itself where vf_ldexp handles any n (AVX-512 scalef)
+ *                        itself where vf_ldexp_floor handles any x (AVX-512 scalef)
  *   vf_gather(t, i)      t[i] for integer-valued float indices i
  *   vf_lt vf_le vf_ge vf_gt -> vmask
  *   vm_and vm_or vm_andnot(a, b) = a & !b, vm_any, vm_count (set lanes),
@@ -47,36 +48,37 @@
 
 
 /* 2^x for x in [RBF_EXP2_MIN_ARG, RBF_EXP2_MAX_ARG] (clamped outside, or
- * exact underflow/overflow with AVX-512's scalef):
- * x = n + f, f in [-1/2, 1/2], 2^f by a minimax polynomial (coefficients fitted
- * for minimum max relative error by linear programming, see tests/test_exp.c).
- * Accurate: degree 6, max relative error 8.6e-8 in float arithmetic (<= 2 ulp).
+ * exact underflow/overflow with AVX-512's scalef): x = n + f, n = floor(x),
+ * f in [0, 1), 2^f by a polynomial: sqrt(2) q(f - 1/2), q the minimax
+ * polynomial of 2^g on [-1/2, 1/2] (coefficients fitted for minimum max
+ * relative error by linear programming, see tests/test_exp.c), expanded in
+ * double and rounded. The floor split is one instruction with AVX-512DQ
+ * (vreduceps) and lets scalef take x itself.
+ * Accurate: degree 6, max relative error 6.3e-8 in float arithmetic (<= 2 ulp).
  * Fast: degree 3, max relative error 1.02e-4. */
 static inline vfloat vf_exp2_accurate(vfloat x)
 {
     x = vf_exp2_clamp(x);
-    vfloat n = vf_round(x);
-    vfloat f = vf_sub(x, n);
-    vfloat p = vf_set1(1.490251963e-04f);
-    p = vf_fma(p, f, vf_set1(1.338958209e-03f));
-    p = vf_fma(p, f, vf_set1(9.620017952e-03f));
-    p = vf_fma(p, f, vf_set1(5.550365183e-02f));
-    p = vf_fma(p, f, vf_set1(2.402263686e-01f));
-    p = vf_fma(p, f, vf_set1(6.931471833e-01f));
+    const vfloat f = vf_frac(x);
+    vfloat p = vf_set1(2.107534528e-04f);
+    p = vf_fma(p, f, vf_set1(1.261312515e-03f));
+    p = vf_fma(p, f, vf_set1(9.661152959e-03f));
+    p = vf_fma(p, f, vf_set1(5.549154431e-02f));
+    p = vf_fma(p, f, vf_set1(2.402281165e-01f));
+    p = vf_fma(p, f, vf_set1(6.931471229e-01f));
     p = vf_fma(p, f, vf_set1(1.0f));
-    return vf_ldexp(p, n);
+    return vf_ldexp_floor(p, x);
 }
 
 static inline vfloat vf_exp2_fast(vfloat x)
 {
     x = vf_exp2_clamp(x);
-    vfloat n = vf_round(x);
-    vfloat f = vf_sub(x, n);
-    vfloat p = vf_set1(5.500905781e-02f);
-    p = vf_fma(p, f, vf_set1(2.422109747e-01f));
-    p = vf_fma(p, f, vf_set1(6.932828980e-01f));
-    p = vf_fma(p, f, vf_set1(1.0f));
-    return vf_ldexp(p, n);
+    const vfloat f = vf_frac(x);
+    vfloat p = vf_set1(7.779455930e-02f);
+    p = vf_fma(p, f, vf_set1(2.258462161e-01f));
+    p = vf_fma(p, f, vf_set1(6.962579489e-01f));
+    p = vf_fma(p, f, vf_set1(9.998987317e-01f));
+    return vf_ldexp_floor(p, x);
 }
 
 /* As above, but arguments below the clamp give exactly 0 (true underflow). */
