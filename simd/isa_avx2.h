@@ -36,6 +36,7 @@ static inline vfloat vf_min(vfloat a, vfloat b) { return _mm256_min_ps(a, b); }
 static inline vfloat vf_max(vfloat a, vfloat b) { return _mm256_max_ps(a, b); }
 static inline vfloat vf_sqrt(vfloat a) { return _mm256_sqrt_ps(a); }
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm256_fmadd_ps(a, b, c); }
+static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return _mm256_fnmadd_ps(a, b, c); }
 static inline vfloat vf_floor(vfloat a) { return _mm256_floor_ps(a); }
 static inline vfloat vf_ceil(vfloat a) { return _mm256_ceil_ps(a); }
 static inline vfloat vf_frac(vfloat a) { return _mm256_sub_ps(a, _mm256_floor_ps(a)); }

@@ -40,6 +40,7 @@ static inline vfloat vf_min(vfloat a, vfloat b) { return _mm512_min_ps(a, b); }
 static inline vfloat vf_max(vfloat a, vfloat b) { return _mm512_max_ps(a, b); }
 static inline vfloat vf_sqrt(vfloat a) { return _mm512_sqrt_ps(a); }
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm512_fmadd_ps(a, b, c); }
+static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return _mm512_fnmadd_ps(a, b, c); }
 static inline vfloat vf_floor(vfloat a) { return _mm512_floor_ps(a); }
 static inline vfloat vf_ceil(vfloat a) { return _mm512_ceil_ps(a); }
 /* vreduceps (AVX-512DQ): x - floor(x) in one instruction, exactly */

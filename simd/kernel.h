@@ -67,32 +67,43 @@ typedef struct RBF_FN(window) {
 
 #define RBF_FAR 1.0e18f
 
-/* |x_k - p|^2 for every lane of window row k. */
-RBF_INLINE vfloat RBF_FN(distance2)(const RBF_FN(window) *win, int k, vfloat px, vfloat py,
-                                    vfloat pz)
+/* The kernel, one row: adds w exp2(a d^2) to row k of the buffer b (which
+ * points at that row) for particle (px, py, pz) wherever d^2 = |x_k - p|^2 <=
+ * R2, and returns how many lanes that was. The test d^2 <= R2 alone decides:
+ * a lane's samples never depend on which other rays share its packet.
+ * `scaled` (one radius for all): the tables and p are pre-multiplied by
+ * sqrt(-a), so the exponent is -|x_k - p|^2 itself (one multiply less per
+ * row) and the test is e >= R2, R2 passed as -(-a sigma^2 r^2).
+ * (A Gaussian recurrence g_{k+1} = g_k q_k, re-seeded by exact exps, was
+ * measured slower than exp2 per row on every backend here: README.md.) */
+RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
+                                    vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
+                                    const int exp_mode, const int scaled)
 {
     const size_t o = (size_t)k * L;
     const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
                  rz = vf_sub(vf_load(win->z + o), pz);
-    return vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz)));
-}
-
-/* The kernel, one row: adds w exp2(a d^2) to row k of the buffer b (which
- * points at that row) for particle (px, py, pz) wherever d^2 = |x_k - p|^2 <=
- * R2, and returns how many lanes that was. The test d^2 <= R2 alone decides:
- * a lane's samples never depend on which other rays share its packet. (A
- * Gaussian recurrence g_{k+1} = g_k q_k, re-seeded by exact exps, was
- * measured slower than exp2 per row on every backend here: README.md.) */
-RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
-                                    vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
-                                    const int exp_mode)
-{
-    const vfloat d2 = RBF_FN(distance2)(win, k, px, py, pz);
-    const vmask m = vf_le(d2, R2);
-    const vfloat e = vf_mul(va, d2);
+    vmask m;
+    vfloat e;
+    if (scaled) {
+        e = vf_fnma(rx, rx, vf_fnma(ry, ry, vf_fnma(rz, rz, vf_set1(0.0f))));
+        m = vf_ge(e, R2);
+    } else {
+        const vfloat d2 = vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz)));
+        m = vf_le(d2, R2);
+        e = vf_mul(va, d2);
+    }
     const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
     vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
     return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
+}
+
+/* sqrt(-a) = sqrt(log2(e) / 2 r^2) for one radius, by which the window
+ * tables and the survivors' positions are scaled (add_row); 1 otherwise. */
+static inline float RBF_FN(table_scale)(const rbf_frame *f)
+{
+    const float rc = f->p->radius_const;
+    return f->p->radius ? 1.0f : sqrtf(RBF_LOG2E / (2.0f * rc * rc));
 }
 
 /* Zeroes the window's rows [lo, hi] of the sample buffer, every field. */
@@ -105,10 +116,11 @@ static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields)
 
 /* Prepares the window for its first particle (empty windows never pay for
  * it): the sample-position tables, and a cleared sample buffer. */
-static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, float dt, int K,
-                                int num_fields)
+static void RBF_FN(fill_window)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win)
 {
-    RBF_FN(clear_rows)(win, K, num_fields);
+    const float dt = f->dt;
+    const vfloat s = vf_set1(RBF_FN(table_scale)(f));
+    RBF_FN(clear_rows)(win, f->K, f->num_fields);
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
     const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
@@ -116,9 +128,9 @@ static void RBF_FN(fill_window)(const RBF_FN(packet) *pk, RBF_FN(window) *win, f
         const int k = win->kw + row;
         const vfloat kf = vf_set1((float)k), t = vf_set1(((float)k + 0.5f) * dt);
         const vmask act = vm_and(vf_ge(kf, plo), vf_lt(kf, phi)); /* plo = BIG off-pass */
-        vf_store(win->x + (size_t)row * L, vf_select(act, vf_fma(t, dx, ox), far));
-        vf_store(win->y + (size_t)row * L, vf_select(act, vf_fma(t, dy, oy), far));
-        vf_store(win->z + (size_t)row * L, vf_select(act, vf_fma(t, dz, oz), far));
+        vf_store(win->x + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dx, ox), s), far));
+        vf_store(win->y + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dy, oy), s), far));
+        vf_store(win->z + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dz, oz), s), far));
     }
     win->tables_ready = 1;
 }
@@ -187,8 +199,10 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
                                  const int per_radius, const int multi_field, const int exp_mode)
 {
     const float rc = f->p->radius_const;
+    const float scale = RBF_FN(table_scale)(f);
     const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
-    const vfloat r2_const = vf_set1(f->sigma2_eff * rc * rc);
+    /* one radius: the bound of the scaled exponent (add_row) */
+    const vfloat r2_const = vf_set1(-(scale * scale) * (f->sigma2_eff * rc * rc));
     const size_t field_stride = (size_t)f->K * L;
     /* local copies: the stores below could alias the structs' fields as far
      * as the compiler knows, which reloaded every pointer on every job */
@@ -206,7 +220,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
         const unsigned t = RBF_FN(add_row)(
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
             per_radius ? vf_set1(a[s]) : a_const, per_radius ? vf_set1(r2[s]) : r2_const,
-            vf_set1(wt[s]), exp_mode);
+            vf_set1(wt[s]), exp_mode, !per_radius);
         touched[s] += t;
         evaluations += t;
     }
@@ -222,7 +236,7 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
     if (n == 0)
         return;
     if (!win->tables_ready)
-        RBF_FN(fill_window)(pk, win, f->dt, f->K, f->num_fields);
+        RBF_FN(fill_window)(f, pk, win);
     rbf_job_chunk ramp;
     for (int i = 0; i < RBF_JOB_CHUNK; ++i)
         ramp[i] = i;
@@ -331,6 +345,7 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
     RBF_FN(survivors) *sv = &grp->sv;
     const int n = cd->n;
     const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(f->p->radius_const);
+    const vfloat scale = vf_set1(RBF_FN(table_scale)(f)); /* add_row's positions */
     for (int q = 0; q < RBF_GROUP; ++q) {
         if (!grp->any[q])
             continue;
@@ -352,9 +367,9 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
             if (sv->n + L > RBF_SURVIVORS_MAX)
                 RBF_FN(flush)(f, &grp->pk[q], win, sv, cd, cnt, per_radius, multi_field, exp_mode);
             const int i = sv->n;
-            vf_storeu(sv->x + i, vf_compress(keep, x));
-            vf_storeu(sv->y + i, vf_compress(keep, y));
-            vf_storeu(sv->z + i, vf_compress(keep, z));
+            vf_storeu(sv->x + i, vf_compress(keep, vf_mul(x, scale)));
+            vf_storeu(sv->y + i, vf_compress(keep, vf_mul(y, scale)));
+            vf_storeu(sv->z + i, vf_compress(keep, vf_mul(z, scale)));
             vf_storeu(sv->w + i, vf_compress(keep, vf_loadu(cd->w + base)));
             vf_storeu(sv->first + i, vf_compress(keep, k0));
             vf_storeu(sv->last + i, vf_compress(keep, k1));
@@ -910,7 +925,7 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
         const vfloat vw = vf_set1(1.0f + (float)(i & 7));
         for (int k = 0; k < rows; ++k)
             touched += RBF_FN(add_row)(&win, block + (size_t)k * L, k, px, py, pz, va, R2, vw,
-                                       exp_mode);
+                                       exp_mode, 0);
     }
     return (uint64_t)rows * (uint64_t)particles * L + (touched == 0); /* keep the count live */
 }

@@ -15,6 +15,7 @@
  *   vf_lane_index()      0, 1, ..., RBF_LANES - 1
  *   vf_add vf_sub vf_mul vf_div vf_min vf_max vf_sqrt
  *   vf_fma(a, b, c)      a*b + c (fused where the ISA has FMA)
+ *   vf_fnma(a, b, c)     c - a*b (likewise)
  *   vf_floor vf_ceil
  *   vf_frac(x)           x - floor(x), in [0, 1)
  *   vf_ldexp_floor(p, x) p * 2^floor(x) (x in [-125, 127] where vf_exp2_clamp
