@@ -169,6 +169,9 @@ typedef struct rbf_render_params {
     float background[4];    /* premultiplied RGBA; kept for writers, not blended here */
     rbf_isa isa;            /* backend; RBF_ISA_AUTO picks the widest supported */
     rbf_exp_mode exp_mode;
+    int count_work;         /* 1: count evaluations, kernel slots and particles into the
+                               stats (default 0: the counting costs 5-10% of a frame;
+                               samples, nodes and passes are always counted) */
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);
@@ -189,11 +192,14 @@ typedef struct rbf_render_stats {
     rbf_isa isa;                   /* backend that ran */
     int threads;
     uint64_t samples;              /* ray samples taken (blended, or skipped as empty) */
+    /* the next three only with params.count_work (else 0) */
     uint64_t evaluations;          /* particle-sample kernel evaluations inside a support */
     uint64_t kernel_slots;         /* lane-sample slots the kernel computed (evaluations /
                                       kernel_slots is the SIMD mask efficiency) */
-    uint64_t particles_visited;    /* (packet, pass, particle) triples that were added */
-    uint64_t nodes_visited;        /* (packet, pass, node) triples entered */
+    uint64_t particles_visited;    /* (group, pass, particle) triples: particles that
+                                      reached a sample of some packet of a group of 2 x 2
+                                      packets in a pass */
+    uint64_t nodes_visited;        /* (group, pass, node) triples entered */
     uint64_t passes;               /* packet passes (windows) */
 } rbf_render_stats;
 

@@ -25,6 +25,7 @@ rbf_render_params rbf_render_params_default(void)
     p.tile_size = 32;
     p.isa = RBF_ISA_AUTO;
     p.exp_mode = RBF_EXP_ACCURATE;
+    p.count_work = 0;
     return p;
 }
 
@@ -91,6 +92,8 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "isa = %d is not an rbf_isa", (int)p->isa);
     if ((int)p->exp_mode < RBF_EXP_ACCURATE || p->exp_mode > RBF_EXP_FAST)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "exp_mode = %d is not an rbf_exp_mode", (int)p->exp_mode);
+    if (p->count_work != 0 && p->count_work != 1)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "count_work = %d must be 0 or 1", p->count_work);
     for (int c = 0; c < 4; ++c)
         if (!isfinite(p->background[c]))
             return rbf_fail(RBF_ERR_BAD_PARAMETER, "background[%d] is not finite", c);
@@ -173,6 +176,7 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->num_fields = (int)q->num_fields;
     f->tfn = out->tables;
     f->exp_mode = (int)p->exp_mode;
+    f->count_work = p->count_work;
     f->rgba = fb->rgba;
     return RBF_OK;
 }

@@ -107,8 +107,10 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
     jb.scratch_floats = rbf_kernel_scratch_floats(params->buffer_len, fs.frame.num_fields,
                                                   jb.backend->lanes);
     int nthreads = params->threads ? params->threads : default_threads();
-    if (trace)
-        nthreads = 1; /* observers are not thread-safe */
+    if (trace) {
+        nthreads = 1;             /* observers are not thread-safe */
+        fs.frame.count_work = 1;  /* traced particles are the counted ones */
+    }
     if (nthreads > jb.tiles_total)
         nthreads = jb.tiles_total;
     worker *workers = calloc((size_t)nthreads, sizeof *workers);

@@ -213,6 +213,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const float *const a = sv->a, *const r2 = sv->r2;
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
+    const int count = f->count_work; /* the loop is unswitched on it */
     uint64_t evaluations = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
@@ -221,8 +222,10 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
             per_radius ? vf_set1(a[s]) : a_const, per_radius ? vf_set1(r2[s]) : r2_const,
             vf_set1(wt[s]), exp_mode, !per_radius);
-        touched[s] += t;
-        evaluations += t;
+        if (count) {
+            touched[s] += t;
+            evaluations += t;
+        }
     }
     cnt->evaluations += evaluations;
 }
@@ -260,11 +263,14 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
         hi = k1 > hi ? k1 : hi;
     }
     RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode);
+    if (!f->count_work)
+        slots = 0;
     win->filled_lo = lo;
     win->filled_hi = hi;
     cnt->slots += slots;
-    for (int s = 0; s < n; ++s)
-        cd->reached[(int)sv->cand[s]] |= sv->touched[s] != 0;
+    if (f->count_work)
+        for (int s = 0; s < n; ++s)
+            cd->reached[(int)sv->cand[s]] |= sv->touched[s] != 0;
     sv->n = 0;
 }
 

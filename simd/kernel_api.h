@@ -31,6 +31,7 @@ typedef struct rbf_frame {
     const rbf_tfn_table *tfn;    /* one per field */
     int transparent_at_zero;     /* every field: A(0) == 0 */
     int exp_mode;                /* rbf_exp_mode */
+    int count_work;              /* count evaluations, slots, particles (traced runs: always) */
     float *rgba;                 /* width * height * 4 */
 } rbf_frame;
 

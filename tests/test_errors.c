@@ -125,6 +125,7 @@ static void render_parameters(void **state)
     BAD(buffer_len, 0, RBF_ERR_BAD_PARAMETER, "buffer_len");
     BAD(threads, -1, RBF_ERR_BAD_PARAMETER, "threads");
     BAD(tile_size, 0, RBF_ERR_BAD_PARAMETER, "tile_size");
+    BAD(count_work, 2, RBF_ERR_BAD_PARAMETER, "count_work");
     BAD(isa, (rbf_isa)42, RBF_ERR_BAD_PARAMETER, "isa");
     BAD(exp_mode, (rbf_exp_mode)3, RBF_ERR_BAD_PARAMETER, "exp_mode");
     BAD(background[2], NAN, RBF_ERR_BAD_PARAMETER, "background[2]");

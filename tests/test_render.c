@@ -63,8 +63,18 @@ static void check_case(const scene_case *c)
     p.alpha_ext = 1.0f;
     p.isa = isa;
     rbf_framebuffer *ref = tu_reference(s, &cam, tf, (int)c->fields, &p);
-    rbf_render_stats stats;
+    rbf_render_stats stats, uncounted;
+    p.count_work = 1;
     rbf_framebuffer *fast = tu_render(s, &cam, tf, (int)c->fields, &p, &stats);
+    /* counting is instrumentation only: the same image, the counts left 0 */
+    p.count_work = 0;
+    rbf_framebuffer *plain = tu_render(s, &cam, tf, (int)c->fields, &p, &uncounted);
+    assert_memory_equal(rbf_framebuffer_pixels(fast), rbf_framebuffer_pixels(plain),
+                        (size_t)p.width * (size_t)p.height * 4 * sizeof(float));
+    assert_true(uncounted.evaluations == 0 && uncounted.kernel_slots == 0 &&
+                uncounted.particles_visited == 0);
+    assert_true(uncounted.samples == stats.samples && uncounted.nodes_visited == stats.nodes_visited);
+    rbf_framebuffer_release(plain);
     p.isa = RBF_ISA_SCALAR;
     rbf_framebuffer *scalar = tu_render(s, &cam, tf, (int)c->fields, &p, NULL);
     tu_diff dr = tu_compare(fast, ref), ds = tu_compare(fast, scalar);

@@ -799,16 +799,21 @@ static metrics compare(const rbf_framebuffer *a, const rbf_framebuffer *b)
     return m;
 }
 
-/* Warm-up, then `frames` rounds over all variants. fb is width x height. */
+/* Warm-up, then `frames` rounds over all variants. fb is width x height.
+ * The warm-up frame counts the work (params.count_work: evaluations, slots,
+ * particles; the counts of a frame do not depend on timing); the timed
+ * frames do not, since counting costs 5-10% of a frame. */
 static int time_variants(variant *v, int nv, int frames, const bench_scene *s,
                          rbf_framebuffer *fb)
 {
     int f, i;
     for (i = 0; i < nv; ++i) {
         double t0;
+        rbf_render_params counted = v[i].params;
+        counted.count_work = 1;
         progress("warm-up %d/%d: %s", i + 1, nv, rbf_isa_name(v[i].params.isa));
         t0 = now_ms();
-        if (rbf_render(v[i].scene, &s->camera, s->views, s->num_tfns, &v[i].params, fb,
+        if (rbf_render(v[i].scene, &s->camera, s->views, s->num_tfns, &counted, fb,
                        &v[i].stats) != RBF_OK)
             return lib_error("rbf_render");
         v[i].warmup_ms = now_ms() - t0;
@@ -816,11 +821,14 @@ static int time_variants(variant *v, int nv, int frames, const bench_scene *s,
     for (f = 0; f < frames; ++f)
         for (i = 0; i < nv; ++i) {
             double t0;
+            rbf_render_stats timed;
+            rbf_render_params plain = v[i].params;
+            plain.count_work = 0;
             progress("frame %d/%d: variant %d/%d (%s)", f + 1, frames, i + 1, nv,
                      rbf_isa_name(v[i].params.isa));
             t0 = now_ms();
-            if (rbf_render(v[i].scene, &s->camera, s->views, s->num_tfns, &v[i].params, fb,
-                           &v[i].stats) != RBF_OK)
+            if (rbf_render(v[i].scene, &s->camera, s->views, s->num_tfns, &plain, fb,
+                           &timed) != RBF_OK)
                 return lib_error("rbf_render");
             v[i].ms[f] = now_ms() - t0;
         }

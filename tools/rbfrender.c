@@ -570,8 +570,15 @@ int main(int argc, char **argv)
             st = rbf_render_reference(scene, &d.camera, views, num_tfns, &d.params, fb);
             frame_ms[i] = now_ms() - t0;
         } else {
-            st = rbf_render(scene, &d.camera, views, num_tfns, &d.params, fb, &stats);
-            frame_ms[i] = stats.ms;
+            /* frame 1 counts the work for the summary (5-10% slower), the
+             * others do not (the counts are the same for every frame) */
+            rbf_render_params p = d.params;
+            rbf_render_stats frame_stats;
+            p.count_work = i == 0;
+            st = rbf_render(scene, &d.camera, views, num_tfns, &p, fb, &frame_stats);
+            frame_ms[i] = frame_stats.ms;
+            if (i == 0)
+                stats = frame_stats;
         }
         if (st != RBF_OK) {
             rc = lib_error(d.reference ? "rbf_render_reference" : "rbf_render", st);
@@ -601,7 +608,7 @@ int main(int argc, char **argv)
             double sec = med * 1e-3;
             printf("samples     %llu (%.3g /s)\n", (unsigned long long)stats.samples,
                    sec > 0 ? (double)stats.samples / sec : 0.0);
-            printf("evaluations %llu (%.3g /s = %.3f G/s)\n",
+            printf("evaluations %llu, counted in frame 1 (%.3g /s = %.3f G/s)\n",
                    (unsigned long long)stats.evaluations,
                    sec > 0 ? (double)stats.evaluations / sec : 0.0,
                    sec > 0 ? (double)stats.evaluations / sec * 1e-9 : 0.0);
