@@ -1124,6 +1124,13 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
                 fprintf(f, "           %s: %llu samples, %llu evaluations\n",
                         rbf_isa_name(v[i].params.isa), (unsigned long long)v[i].stats.samples,
                         (unsigned long long)v[i].stats.evaluations);
+        fprintf(f, "SIMD mask efficiency (evaluations / lane-sample slots the kernel computed):");
+        for (i = 0; i < nv; ++i)
+            fprintf(f, " %s %.3f", rbf_isa_name(v[i].params.isa),
+                    v[i].stats.kernel_slots
+                        ? (double)v[i].stats.evaluations / (double)v[i].stats.kernel_slots
+                        : 0.0);
+        fprintf(f, "\n");
         if (!o->no_error) {
             fprintf(f, "\nerror vs rbf_render_reference (double, direct method) at %dx%d, same "
                        "camera and parameters; premultiplied RGBA (reference: %.1f s):\n",
@@ -1327,9 +1334,11 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         json_num(f, ratio_to(v, nv, i, RBF_ISA_SCALAR));
         fprintf(f, ", \"speedup_vs_sse\": ");
         json_num(f, ratio_to(v, nv, i, RBF_ISA_SSE));
-        fprintf(f, ", \"samples\": %llu, \"evaluations\": %llu, \"particles_visited\": %llu, "
+        fprintf(f, ", \"samples\": %llu, \"evaluations\": %llu, \"kernel_slots\": %llu, "
+                   "\"particles_visited\": %llu, "
                    "\"nodes_visited\": %llu, \"passes\": %llu, \"samples_per_s\": ",
                 (unsigned long long)x->stats.samples, (unsigned long long)x->stats.evaluations,
+                (unsigned long long)x->stats.kernel_slots,
                 (unsigned long long)x->stats.particles_visited,
                 (unsigned long long)x->stats.nodes_visited, (unsigned long long)x->stats.passes);
         json_num(f, samples_per_s(x));
