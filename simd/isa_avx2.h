@@ -40,19 +40,17 @@ static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return _mm256_fnmad
 static inline vfloat vf_floor(vfloat a) { return _mm256_floor_ps(a); }
 static inline vfloat vf_ceil(vfloat a) { return _mm256_ceil_ps(a); }
 static inline vfloat vf_frac(vfloat a) { return _mm256_sub_ps(a, _mm256_floor_ps(a)); }
-static inline vfloat vf_pow2i(vfloat n)
-{
-    __m256i e = _mm256_add_epi32(_mm256_cvtps_epi32(n), _mm256_set1_epi32(127));
-    return _mm256_castsi256_ps(_mm256_slli_epi32(e, 23));
-}
 static inline vfloat vf_exp2_clamp(vfloat x)
 {
     return _mm256_min_ps(_mm256_max_ps(x, _mm256_set1_ps(RBF_EXP2_MIN_ARG)),
                          _mm256_set1_ps(RBF_EXP2_MAX_ARG));
 }
+/* floor(x) added to p's exponent field (p in [1, 2), floor(x) >= -125: the
+ * result stays normal); the floor is shared with vf_frac */
 static inline vfloat vf_ldexp_floor(vfloat p, vfloat x)
 {
-    return _mm256_mul_ps(p, vf_pow2i(_mm256_floor_ps(x))); /* the floor is shared with vf_frac */
+    const __m256i n = _mm256_slli_epi32(_mm256_cvtps_epi32(_mm256_floor_ps(x)), 23);
+    return _mm256_castsi256_ps(_mm256_add_epi32(_mm256_castps_si256(p), n));
 }
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
@@ -116,9 +114,10 @@ static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x)
 {
     return _mm256_add_ps(acc, _mm256_and_ps(m, x));
 }
+/* acc + a * (m ? b : 0), a finite: an and instead of a 2-uop blend */
 static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
 {
-    return _mm256_blendv_ps(acc, _mm256_fmadd_ps(a, b, acc), m);
+    return _mm256_fmadd_ps(a, _mm256_and_ps(m, b), acc);
 }
 static inline __m128 rbf_avx2_fold(vfloat a, __m128 (*op)(__m128, __m128))
 {

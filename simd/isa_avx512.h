@@ -48,11 +48,6 @@ static inline vfloat vf_frac(vfloat a)
 {
     return _mm512_reduce_ps(a, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC);
 }
-static inline vfloat vf_pow2i(vfloat n)
-{
-    __m512i e = _mm512_add_epi32(_mm512_cvtps_epi32(n), _mm512_set1_epi32(127));
-    return _mm512_castsi512_ps(_mm512_slli_epi32(e, 23));
-}
 /* scalef computes p * 2^floor(x) for any x, underflowing to 0 (FTZ) and
  * overflowing to inf correctly: no clamp and no separate floor needed. */
 static inline vfloat vf_exp2_clamp(vfloat x) { return x; }

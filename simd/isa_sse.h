@@ -41,16 +41,17 @@ static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return _mm_sub_ps(c
 static inline vfloat vf_floor(vfloat a) { return _mm_floor_ps(a); }
 static inline vfloat vf_ceil(vfloat a) { return _mm_ceil_ps(a); }
 static inline vfloat vf_frac(vfloat a) { return _mm_sub_ps(a, _mm_floor_ps(a)); }
-static inline vfloat vf_pow2i(vfloat n)
-{
-    __m128i e = _mm_add_epi32(_mm_cvtps_epi32(n), _mm_set1_epi32(127));
-    return _mm_castsi128_ps(_mm_slli_epi32(e, 23));
-}
 static inline vfloat vf_exp2_clamp(vfloat x)
 {
     return _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(RBF_EXP2_MIN_ARG)), _mm_set1_ps(RBF_EXP2_MAX_ARG));
 }
-static inline vfloat vf_ldexp_floor(vfloat p, vfloat x) { return _mm_mul_ps(p, vf_pow2i(_mm_floor_ps(x))); }
+/* floor(x) added to p's exponent field (p in [1, 2), floor(x) >= -125: the
+ * result stays normal) */
+static inline vfloat vf_ldexp_floor(vfloat p, vfloat x)
+{
+    const __m128i n = _mm_slli_epi32(_mm_cvtps_epi32(_mm_floor_ps(x)), 23);
+    return _mm_castsi128_ps(_mm_add_epi32(_mm_castps_si128(p), n));
+}
 static inline vfloat vf_gather(const float *t, vfloat i)
 {
     __m128i k = _mm_cvttps_epi32(i);

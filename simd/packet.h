@@ -30,7 +30,7 @@
  *   vf_compress(m, a)    the lanes of a selected by m, in order, moved to the
  *                        first vm_count(m) lanes (the others: anything)
  *   vf_mask_add(m, acc, x)      m ? acc + x : acc
- *   vf_mask_fma(m, a, b, acc)   m ? a*b + acc : acc
+ *   vf_mask_fma(m, a, b, acc)   m ? a*b + acc : acc (a finite)
  *   vf_hmin vf_hmax vf_hsum     horizontal reductions to a float
  *
  * Every header starts with #error when compiled without its ISA flags, so a
