@@ -66,7 +66,13 @@ static inline vmask vm_and(vmask a, vmask b) { return _mm_and_ps(a, b); }
 static inline vmask vm_or(vmask a, vmask b) { return _mm_or_ps(a, b); }
 static inline vmask vm_andnot(vmask a, vmask b) { return _mm_andnot_ps(b, a); }
 static inline int vm_any(vmask m) { return _mm_movemask_ps(m) != 0; }
-static inline int vm_count(vmask m) { return __builtin_popcount((unsigned)_mm_movemask_ps(m)); }
+/* a table, not __builtin_popcount: SSE4.1 does not imply POPCNT, and the
+ * libgcc call it became took 5% of a frame */
+static inline int vm_count(vmask m)
+{
+    static const unsigned char bits[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
+    return bits[_mm_movemask_ps(m)];
+}
 static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return _mm_blendv_ps(b, a, m); }
 /* The selected lanes moved to the front (a byte shuffle per mask value). */
 static inline vfloat vf_compress(vmask m, vfloat a)
