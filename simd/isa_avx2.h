@@ -26,15 +26,6 @@ static inline vfloat vf_load(const float *p) { return _mm256_load_ps(p); }
 static inline void vf_store(float *p, vfloat a) { _mm256_store_ps(p, a); }
 static inline vfloat vf_loadu(const float *p) { return _mm256_loadu_ps(p); }
 static inline void vf_storeu(float *p, vfloat a) { _mm256_storeu_ps(p, a); }
-static inline vfloat vf_load_halves(const float *lo, const float *hi)
-{
-    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_load_ps(lo)), _mm_load_ps(hi), 1);
-}
-static inline void vf_store_halves(float *lo, float *hi, vfloat a)
-{
-    _mm_store_ps(lo, _mm256_castps256_ps128(a));
-    _mm_store_ps(hi, _mm256_extractf128_ps(a, 1));
-}
 static inline vfloat vf_lane_index(void) { return _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7); }
 static inline unsigned vm_bits(vmask m) { return (unsigned)_mm256_movemask_ps(m); }
 static inline vfloat vf_add(vfloat a, vfloat b) { return _mm256_add_ps(a, b); }

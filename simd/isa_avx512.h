@@ -27,15 +27,6 @@ static inline vfloat vf_load(const float *p) { return _mm512_load_ps(p); }
 static inline void vf_store(float *p, vfloat a) { _mm512_store_ps(p, a); }
 static inline vfloat vf_loadu(const float *p) { return _mm512_loadu_ps(p); }
 static inline void vf_storeu(float *p, vfloat a) { _mm512_storeu_ps(p, a); }
-static inline vfloat vf_load_halves(const float *lo, const float *hi)
-{
-    return _mm512_insertf32x8(_mm512_castps256_ps512(_mm256_load_ps(lo)), _mm256_load_ps(hi), 1);
-}
-static inline void vf_store_halves(float *lo, float *hi, vfloat a)
-{
-    _mm256_store_ps(lo, _mm512_castps512_ps256(a));
-    _mm256_store_ps(hi, _mm512_extractf32x8_ps(a, 1));
-}
 static inline vfloat vf_lane_index(void)
 {
     return _mm512_setr_ps(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);

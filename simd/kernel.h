@@ -50,10 +50,7 @@ typedef struct RBF_FN(packet) {
     float out[5][L];
     rbf_ray rays[L];
     int active[L];
-    /* last, so every array above stays vector-aligned: */
-    rbf_cylinder cyl;         /* this pass's active lanes */
-    rbf_cylinder half_cyl[2]; /* ... of lanes [0, L/2) and [L/2, L) (half jobs) */
-    int half_any[2];          /* the half has active lanes */
+    rbf_cylinder cyl; /* last, so every array above stays vector-aligned */
 } __attribute__((aligned(64))) RBF_FN(packet);
 
 /* The window's sample positions, per pass: row k, lane l holds
@@ -69,26 +66,23 @@ typedef struct RBF_FN(window) {
 } RBF_FN(window);
 
 #define RBF_FAR 1.0e18f
-/* Rows of the window tables and buffers: K and a guard row (half jobs). */
-#define RBF_ROWS(f) ((size_t)(f)->K + 1)
-/* Half jobs: with 8 or more lanes, a particle that may reach only one half of
- * a packet's lanes is computed two rows at a time on that half. */
-#define RBF_HALF_JOBS (RBF_LANES >= 8)
 
-/* The kernel on one vector of lane-samples (tables tx, ty, tz; buffer
- * values acc): returns acc + w exp2(a d^2) for particle (px, py, pz) wherever
- * d^2 = |x - p|^2 <= R2, and counts those lanes. The test d^2 <= R2 alone decides:
+/* The kernel, one row: adds w exp2(a d^2) to row k of the buffer b (which
+ * points at that row) for particle (px, py, pz) wherever d^2 = |x_k - p|^2 <=
+ * R2, and returns how many lanes that was. The test d^2 <= R2 alone decides:
  * a lane's samples never depend on which other rays share its packet.
  * `scaled` (one radius for all): the tables and p are pre-multiplied by
  * sqrt(-a), so the exponent is -|x_k - p|^2 itself (one multiply less per
  * row) and the test is e >= R2, R2 passed as -(-a sigma^2 r^2).
  * (A Gaussian recurrence g_{k+1} = g_k q_k, re-seeded by exact exps, was
  * measured slower than exp2 per row on every backend here: README.md.) */
-RBF_INLINE vfloat RBF_FN(add_kernel)(vfloat tx, vfloat ty, vfloat tz, vfloat acc, vfloat px,
-                                     vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
-                                     const int exp_mode, const int scaled, unsigned *count)
+RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
+                                    vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
+                                    const int exp_mode, const int scaled)
 {
-    const vfloat rx = vf_sub(tx, px), ry = vf_sub(ty, py), rz = vf_sub(tz, pz);
+    const size_t o = (size_t)k * L;
+    const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
+                 rz = vf_sub(vf_load(win->z + o), pz);
     vmask m;
     vfloat e;
     if (scaled) {
@@ -100,20 +94,8 @@ RBF_INLINE vfloat RBF_FN(add_kernel)(vfloat tx, vfloat ty, vfloat tz, vfloat acc
         e = vf_mul(va, d2);
     }
     const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
-    *count = (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
-    return vf_mask_fma(m, vw, g, acc);
-}
-
-/* The kernel on row k (b points at it); returns the lanes inside the support. */
-RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
-                                    vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
-                                    const int exp_mode, const int scaled)
-{
-    const size_t o = (size_t)k * L;
-    unsigned count;
-    vf_store(b, RBF_FN(add_kernel)(vf_load(win->x + o), vf_load(win->y + o), vf_load(win->z + o),
-                                   vf_load(b), px, py, pz, va, R2, vw, exp_mode, scaled, &count));
-    return count;
+    vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
 }
 
 /* sqrt(-a) = sqrt(log2(e) / 2 r^2) for one radius, by which the window
@@ -128,7 +110,7 @@ static inline float RBF_FN(table_scale)(const rbf_frame *f)
 static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields)
 {
     for (int m = 0; m < num_fields; ++m)
-        memset(win->buf + ((size_t)m * (K + 1) + (size_t)win->lo) * L, 0,
+        memset(win->buf + ((size_t)m * K + (size_t)win->lo) * L, 0,
                (size_t)(win->hi - win->lo + 1) * L * sizeof(float));
 }
 
@@ -150,9 +132,6 @@ static void RBF_FN(fill_window)(const rbf_frame *f, const RBF_FN(packet) *pk, RB
         vf_store(win->y + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dy, oy), s), far));
         vf_store(win->z + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dz, oz), s), far));
     }
-    /* the guard row after the window: a half job's second row may be it */
-    const size_t g = (size_t)(win->hi + 1) * L;
-    vf_store(win->x + g, far), vf_store(win->y + g, far), vf_store(win->z + g, far);
     win->tables_ready = 1;
 }
 
@@ -167,12 +146,9 @@ typedef struct RBF_FN(survivors) {
     float *a, *r2;            /* -log2(e) / 2r^2 and the support (per-particle radii only) */
     float *first, *last;      /* window rows the support may reach */
     float *cand;              /* candidate number (exact: < 2^24) */
-    float *half;              /* 0: both halves of the packet; 1, 2: lower, upper only */
     uint32_t *field;          /* multi-field scenes only */
     uint32_t *touched;        /* lane-samples the particle reached */
     int *job_row, *job_of;    /* RBF_JOBS_MAX + RBF_JOB_CHUNK entries each */
-    int *pair_row, *pair_of;  /* half jobs: rows (k, k + 1) of survivor pair_of >> 1,
-                                 half pair_of & 1 */
     int n;
 } RBF_FN(survivors);
 
@@ -185,16 +161,8 @@ typedef struct RBF_FN(candidates) {
     int n;
 } RBF_FN(candidates);
 
-/* Job entries are written RBF_JOB_CHUNK at a time, as vectors of the native
- * width (a wider generic vector is built lane by lane through the stack). */
-typedef int RBF_FN(ivec) __attribute__((vector_size(RBF_LANES * sizeof(int)), aligned(4)));
-
-/* dst[i] = base + step * i for i < RBF_JOB_CHUNK (ramp = 0, 1, ..., L - 1). */
-RBF_INLINE void RBF_FN(store_chunk)(int *dst, RBF_FN(ivec) ramp, int base, int step)
-{
-    for (int i = 0; i < RBF_JOB_CHUNK; i += L)
-        *(RBF_FN(ivec) *)(void *)(dst + i) = ramp * step + (base + step * i);
-}
+/* RBF_JOB_CHUNK job entries, stored as one (unaligned) vector. */
+typedef int rbf_job_chunk __attribute__((vector_size(RBF_JOB_CHUNK * sizeof(int)), aligned(4)));
 
 /* Lays out the survivor, job and candidate lists in scratch memory from `at`
  * (rbf_kernel_scratch_floats counts them). */
@@ -202,16 +170,16 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
 {
     const size_t n = RBF_SURVIVORS_MAX + 64, nj = RBF_JOBS_MAX + RBF_JOB_CHUNK + 64;
     const size_t nc = RBF_CANDIDATES_MAX + 64;
-    float **fl[10] = {&sv->x,  &sv->y,     &sv->z,    &sv->w,    &sv->a,
-                      &sv->r2, &sv->first, &sv->last, &sv->cand, &sv->half};
-    for (int i = 0; i < 10; ++i, at += n)
+    float **fl[9] = {&sv->x,  &sv->y,     &sv->z,    &sv->w,   &sv->a,
+                     &sv->r2, &sv->first, &sv->last, &sv->cand};
+    for (int i = 0; i < 9; ++i, at += n)
         *fl[i] = at;
     uint32_t **u[2] = {&sv->field, &sv->touched};
     for (int i = 0; i < 2; ++i, at += n)
         *u[i] = (uint32_t *)(void *)at;
-    int **jl[4] = {&sv->job_row, &sv->job_of, &sv->pair_row, &sv->pair_of};
-    for (int i = 0; i < 4; ++i, at += nj)
-        *jl[i] = (int *)(void *)at;
+    sv->job_row = (int *)(void *)at;
+    sv->job_of = (int *)(void *)(at + nj);
+    at += 2 * nj;
     sv->n = 0;
     float **fc[5] = {&cd->x, &cd->y, &cd->z, &cd->w, &cd->r};
     for (int i = 0; i < 5; ++i, at += nc)
@@ -228,21 +196,19 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
  * order, so images do not depend on how the work was batched. */
 RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
                                  RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
-                                 const int per_radius, const int multi_field, const int exp_mode,
-                                 const int halves)
+                                 const int per_radius, const int multi_field, const int exp_mode)
 {
     const float rc = f->p->radius_const;
     const float scale = RBF_FN(table_scale)(f);
     const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
     /* one radius: the bound of the scaled exponent (add_row) */
     const vfloat r2_const = vf_set1(-(scale * scale) * (f->sigma2_eff * rc * rc));
-    const size_t field_stride = RBF_ROWS(f) * L;
+    const size_t field_stride = (size_t)f->K * L;
     /* local copies: the stores below could alias the structs' fields as far
      * as the compiler knows, which reloaded every pointer on every job */
     const RBF_FN(window) w = *win;
     float *const buf = win->buf;
-    const int *const job_row = halves ? sv->pair_row : sv->job_row;
-    const int *const job_of = halves ? sv->pair_of : sv->job_of;
+    const int *const job_row = sv->job_row, *const job_of = sv->job_of;
     const float *const x = sv->x, *const y = sv->y, *const z = sv->z, *const wt = sv->w;
     const float *const a = sv->a, *const r2 = sv->r2;
     const uint32_t *const field = sv->field;
@@ -250,30 +216,12 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const int count = f->count_work; /* the loop is unswitched on it */
     uint64_t evaluations = 0;
     for (int j = 0; j < nj; ++j) {
-        const int k = job_row[j], s = halves ? job_of[j] >> 1 : job_of[j];
-        const size_t o = (size_t)k * L + (halves ? (size_t)(job_of[j] & 1) * (L / 2) : 0);
-        float *b = buf + (multi_field ? field[s] * field_stride : 0) + o;
-        const vfloat px = vf_set1(x[s]), py = vf_set1(y[s]), pz = vf_set1(z[s]);
-        const vfloat va = per_radius ? vf_set1(a[s]) : a_const;
-        const vfloat R2 = per_radius ? vf_set1(r2[s]) : r2_const;
-        unsigned t;
-#if RBF_HALF_JOBS
-        if (halves) {
-            /* rows k and k + 1 of one half of the lanes in one vector */
-            const vfloat acc = RBF_FN(add_kernel)(
-                vf_load_halves(w.x + o, w.x + o + L), vf_load_halves(w.y + o, w.y + o + L),
-                vf_load_halves(w.z + o, w.z + o + L), vf_load_halves(b, b + L), px, py, pz, va,
-                R2, vf_set1(wt[s]), exp_mode, !per_radius, &t);
-            vf_store_halves(b, b + L, acc);
-        } else
-#endif
-        {
-            unsigned c;
-            vf_store(b, RBF_FN(add_kernel)(vf_load(w.x + o), vf_load(w.y + o), vf_load(w.z + o),
-                                           vf_load(b), px, py, pz, va, R2, vf_set1(wt[s]),
-                                           exp_mode, !per_radius, &c));
-            t = c;
-        }
+        const int k = job_row[j], s = job_of[j];
+        float *b = buf + (multi_field ? field[s] * field_stride : 0) + (size_t)k * L;
+        const unsigned t = RBF_FN(add_row)(
+            &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
+            per_radius ? vf_set1(a[s]) : a_const, per_radius ? vf_set1(r2[s]) : r2_const,
+            vf_set1(wt[s]), exp_mode, !per_radius);
         if (count) {
             touched[s] += t;
             evaluations += t;
@@ -292,48 +240,29 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
         return;
     if (!win->tables_ready)
         RBF_FN(fill_window)(f, pk, win);
-    RBF_FN(ivec) ramp;
-    for (int i = 0; i < L; ++i)
+    rbf_job_chunk ramp;
+    for (int i = 0; i < RBF_JOB_CHUNK; ++i)
         ramp[i] = i;
-    int nj = 0, np = 0, lo = win->filled_lo, hi = win->filled_hi;
+    int nj = 0, lo = win->filled_lo, hi = win->filled_hi;
     uint64_t slots = 0;
     for (int s = 0; s < n; ++s) {
         const int k0 = (int)sv->first[s], k1 = (int)sv->last[s], c = k1 - k0 + 1;
-        const int h = RBF_HALF_JOBS ? (int)sv->half[s] : 0;
-        const int cf = h ? 0 : c, cp = h ? (c + 1) >> 1 : 0; /* full jobs, pair jobs */
-        if (nj + cf > RBF_JOBS_MAX || np + cp > RBF_JOBS_MAX) { /* rare: c <= K <= JOBS_MAX */
-            RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode, 0);
-            RBF_FN(run_jobs)(f, win, sv, np, cnt, per_radius, multi_field, exp_mode, 1);
-            nj = np = 0;
+        if (nj + c > RBF_JOBS_MAX) { /* rare: c <= K <= RBF_JOBS_MAX */
+            RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode);
+            nj = 0;
         }
-        /* whole chunks (one vector store each) instead of exactly c entries;
-         * the first of each list unconditionally, so no branch depends on h */
-        RBF_FN(store_chunk)(sv->job_row + nj, ramp, k0, 1);
-        RBF_FN(store_chunk)(sv->job_of + nj, ramp, s, 0);
-        for (int q = RBF_JOB_CHUNK; q < cf; q += RBF_JOB_CHUNK) {
-            RBF_FN(store_chunk)(sv->job_row + nj + q, ramp, k0 + q, 1);
-            RBF_FN(store_chunk)(sv->job_of + nj + q, ramp, s, 0);
+        /* whole chunks (one vector store each) instead of exactly c entries */
+        for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
+            *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
+            *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
         }
-#if RBF_HALF_JOBS
-        RBF_FN(store_chunk)(sv->pair_row + np, ramp, k0, 2);
-        RBF_FN(store_chunk)(sv->pair_of + np, ramp, 2 * s + h - 1, 0);
-        for (int q = RBF_JOB_CHUNK; q < cp; q += RBF_JOB_CHUNK) {
-            RBF_FN(store_chunk)(sv->pair_row + np + q, ramp, k0 + 2 * q, 2);
-            RBF_FN(store_chunk)(sv->pair_of + np + q, ramp, 2 * s + h - 1, 0);
-        }
-#endif
-        nj += cf;
-        np += cp;
+        nj += c;
         sv->touched[s] = 0;
-        slots += (uint64_t)(cf + cp) * L; /* a pair job: 2 rows x L/2 lanes */
+        slots += (uint64_t)c * L;
         lo = k0 < lo ? k0 : lo;
         hi = k1 > hi ? k1 : hi;
     }
-    /* lane-samples sum their particles full jobs first, then pair jobs, each
-     * in traversal order: the same order whatever the tile or thread */
-    RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode, 0);
-    if (RBF_HALF_JOBS)
-        RBF_FN(run_jobs)(f, win, sv, np, cnt, per_radius, multi_field, exp_mode, 1);
+    RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode);
     if (!f->count_work)
         slots = 0;
     win->filled_lo = lo;
@@ -427,10 +356,6 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
         if (!grp->any[q])
             continue;
         const rbf_cylinder cyl = grp->pk[q].cyl;
-#if RBF_HALF_JOBS
-        const rbf_cylinder half0 = grp->pk[q].half_cyl[0], half1 = grp->pk[q].half_cyl[1];
-        const int any0 = grp->pk[q].half_any[0], any1 = grp->pk[q].half_any[1];
-#endif
         RBF_FN(window) *win = &grp->win[q];
         for (int base = 0; base < n; base += L) {
             const vfloat x = vf_loadu(cd->x + base), y = vf_loadu(cd->y + base);
@@ -445,20 +370,6 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
             keep = vm_and(keep, RBF_FN(cylinder_rows)(f, &cyl, win, tc, h2, R, &k0, &k1));
             if (!vm_any(keep))
                 continue;
-#if RBF_HALF_JOBS
-            /* which halves of the lanes the particle may reach (their own,
-             * narrower cylinders): one only makes it a half job */
-            vfloat t_, h_;
-            const vmask none = vf_lt(vf_set1(0.0f), vf_set1(0.0f));
-            const vmask in0 = any0 ? RBF_FN(cylinder_test)(&half0, x, y, z, R, &t_, &h_) : none;
-            const vmask in1 = any1 ? RBF_FN(cylinder_test)(&half1, x, y, z, R, &t_, &h_) : none;
-            keep = vm_and(keep, vm_or(in0, in1));
-            if (!vm_any(keep))
-                continue;
-            const vfloat half = vf_select(vm_andnot(in0, in1), vf_set1(1.0f),
-                                          vf_select(vm_andnot(in1, in0), vf_set1(2.0f),
-                                                    vf_set1(0.0f)));
-#endif
             if (sv->n + L > RBF_SURVIVORS_MAX)
                 RBF_FN(flush)(f, &grp->pk[q], win, sv, cd, cnt, per_radius, multi_field, exp_mode);
             const int i = sv->n;
@@ -470,9 +381,6 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
             vf_storeu(sv->last + i, vf_compress(keep, k1));
             vf_storeu(sv->cand + i,
                       vf_compress(keep, vf_add(vf_set1((float)base), vf_lane_index())));
-#if RBF_HALF_JOBS
-            vf_storeu(sv->half + i, vf_compress(keep, half));
-#endif
             if (per_radius) {
                 /* the same expressions as run_jobs' constants for one radius */
                 const vfloat a = vf_div(vf_set1(-RBF_LOG2E), vf_mul(vf_mul(vf_set1(2.0f), r), r));
@@ -702,7 +610,7 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
     const vfloat dt = vf_set1(f->dt), neg_log2e = vf_set1(-RBF_LOG2E), one = vf_set1(1.0f);
     /* A >= alpha_ext  <=>  T <= 1 - alpha_ext (alpha_ext = 1: never, T > 0) */
     const vfloat t_ext = vf_set1(1.0f - f->alpha_ext);
-    const size_t field_stride = RBF_ROWS(f) * L;
+    const size_t field_stride = (size_t)f->K * L;
     for (int row = row_lo; row <= row_hi; ++row) {
         const vfloat kf = vf_set1((float)(win->kw + row));
         const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
@@ -805,13 +713,8 @@ static void RBF_FN(bound_pass)(const RBF_FN(packet) *pk, const vmask *in_pass, i
 }
 
 /* Pixel (i, j) of lane l of packet q of the group at (gx, gy). */
-/* Lanes in Morton order (x from bits 0 and 2, y from bits 1 and 3), so that
- * each half of a packet's lanes is a compact block of pixels (2 x 2 for
- * AVX2's 4 x 2 packets, 4 x 2 for AVX-512's 4 x 4): see half jobs. */
-#define RBF_LANE_X(l) (((l) & 1) | ((l) >> 1 & 2))
-#define RBF_LANE_Y(l) (((l) >> 1 & 1) | ((l) >> 2 & 2))
-#define RBF_GROUP_PX(gx, q, l) ((gx) + ((q) & 1) * RBF_PACKET_W + RBF_LANE_X(l))
-#define RBF_GROUP_PY(gy, q, l) ((gy) + ((q) >> 1) * RBF_PACKET_H + RBF_LANE_Y(l))
+#define RBF_GROUP_PX(gx, q, l) ((gx) + ((q) & 1) * RBF_PACKET_W + (l) % RBF_PACKET_W)
+#define RBF_GROUP_PY(gy, q, l) ((gy) + ((q) >> 1) * RBF_PACKET_H + (l) / RBF_PACKET_W)
 
 /* Sets up packet q's rays; returns its live lanes. */
 static vmask RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
@@ -841,7 +744,7 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
     RBF_FN(group) grp;
     vmask alive[RBF_GROUP];
     vfloat C[RBF_GROUP][3], T[RBF_GROUP];
-    const size_t KL = RBF_ROWS(f) * L;
+    const size_t KL = (size_t)f->K * L;
     float *at = scratch;
     int kstart = INT32_MAX, kend = INT32_MIN;
     for (int q = 0; q < RBF_GROUP; ++q) {
@@ -881,13 +784,6 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
             any = 1;
             ++cnt->passes;
             RBF_FN(bound_pass)(pk, &in_pass, 1, &pk->cyl);
-#if RBF_HALF_JOBS
-            const vmask lower = vf_lt(vf_lane_index(), vf_set1(0.5f * (float)L));
-            const vmask halves[2] = {vm_and(in_pass, lower), vm_andnot(in_pass, lower)};
-            for (int h = 0; h < 2; ++h)
-                if ((pk->half_any[h] = vm_any(halves[h])))
-                    RBF_FN(bound_pass)(pk, &halves[h], 1, &pk->half_cyl[h]);
-#endif
             RBF_FN(window) *win = &grp.win[q];
             win->tables_ready = 0;
             win->kw = kw;

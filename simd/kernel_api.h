@@ -78,13 +78,11 @@ typedef struct rbf_backend {
 
 static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)
 {
-    /* per packet of the group: the sample buffer (K rows and a guard row per
-     * field) and the window's x, y, z positions (as many rows); then 12
-     * survivor arrays, 4 job arrays and 8 candidate arrays (simd/kernel.h,
-     * lists_init) */
-    const size_t rows = (size_t)K + 1;
-    return RBF_GROUP * rows * ((size_t)num_fields + 3) * (size_t)lanes +
-           12 * (RBF_SURVIVORS_MAX + 64) + 4 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
+    /* per packet of the group: the sample buffer (K rows per field) and the
+     * window's x, y, z positions; then 11 survivor arrays, 2 job arrays and 8
+     * candidate arrays (simd/kernel.h, lists_init) */
+    return RBF_GROUP * ((size_t)K * (size_t)num_fields * (size_t)lanes + 3 * (size_t)K * (size_t)lanes) +
+           11 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
            8 * (RBF_CANDIDATES_MAX + 64) + 64;
 }
 

@@ -27,9 +27,6 @@
  *   vm_and vm_or vm_andnot(a, b) = a & !b, vm_any, vm_count (set lanes),
  *   vm_bits (lane l -> bit l)
  *   vf_select(m, a, b)   m ? a : b
- *   vf_load_halves(lo, hi), vf_store_halves(lo, hi, a)   (RBF_LANES >= 8 only)
- *                        lanes [0, L/2) from/to lo[0, L/2), lanes [L/2, L)
- *                        from/to hi[0, L/2); lo, hi aligned to L*2 bytes
  *   vf_compress(m, a)    the lanes of a selected by m, in order, moved to the
  *                        first vm_count(m) lanes (the others: anything)
  *   vf_mask_add(m, acc, x)      m ? acc + x : acc
