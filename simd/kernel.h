@@ -1,21 +1,24 @@
 /* The packet kernel, written once against packet.h and compiled once per ISA
  * by kernel_<isa>.c (which includes its isa_<name>.h first).
  *
- * Per packet of rays (DESIGN.md section 2):
+ * Per group of 2 x 2 packets of rays (DESIGN.md section 2; the group shares
+ * what neighbouring packets would each have done alike):
  *   1. rays are set up (shared scalar code, so every backend samples the same
  *      points) with their sample index range [klo, khi);
- *   2. window: the next K sample indices of the packet, and the packet's
- *      bounding cylinder over them;
- *   3. the BVH is traversed once by the whole packet: a node is entered when
- *      its centre box grown by sigma * max radius meets some active lane's
- *      part of the window (slab test per lane);
+ *   2. window: the next K sample indices, each packet's bounding cylinder over
+ *      them, and the group's;
+ *   3. the BVH is traversed once by the group: a node is entered when its
+ *      centre box grown by sigma * max radius meets some active lane's part
+ *      of the window (slab test per lane, packet by packet);
  *   4. in a leaf, particles are filtered RBF_LANES at a time against the
- *      cylinder, which also bounds each survivor's rows; the kernel then adds
- *      w exp2(a |x_k - p|^2) to the rows where |x_k - p| <= sigma r, x_k the
- *      lanes' tabulated sample positions;
- *   5. the rows some particle reached are classified and composited front to
- *      back; lanes that reach alpha_ext stop;
- *   6. next window until every lane has stopped or left the volume.
+ *      group's cylinder into candidates; each packet filters the candidates
+ *      against its own cylinder, which also bounds each survivor's rows;
+ *   5. the kernel runs over (row, survivor) jobs and adds w exp2(a |x_k - p|^2)
+ *      to the rows where |x_k - p| <= sigma r, x_k the lanes' tabulated
+ *      sample positions;
+ *   6. per packet, the rows some particle reached are classified and
+ *      composited front to back; lanes that reach alpha_ext stop;
+ *   7. next window until every lane has stopped or left the volume.
  *
  * Specialised at compile time (constant flags of always-inline functions):
  * per-particle radius or one radius; one field or many; how exp is computed. */
