@@ -667,52 +667,64 @@ RBF_INLINE uint64_t RBF_FN(lane_rows)(vmask lanes, vfloat plo, vfloat phi, int a
 static void RBF_FN(bound_pass)(const RBF_FN(packet) *pk, const vmask *in_pass, int n,
                                rbf_cylinder *cyl)
 {
-    double o[3] = {0, 0, 0}, d[3] = {0, 0, 0};
-    int count = 0;
+    /* in float SIMD (it runs once per packet and pass: in scalar double it
+     * took 5% of a frame); the rounding is inside the margins below */
+    const vfloat zero = vf_set1(0.0f), big = vf_set1(RBF_BIG);
+    vfloat so[3] = {zero, zero, zero}, sd[3] = {zero, zero, zero};
     float ta = RBF_BIG, tb = -RBF_BIG;
+    int count = 0;
     for (int q = 0; q < n; ++q) {
-        const unsigned bits = vm_bits(in_pass[q]);
-        for (int l = 0; l < L; ++l)
-            if (bits >> l & 1u) {
-                o[0] += pk[q].ox[l], o[1] += pk[q].oy[l], o[2] += pk[q].oz[l];
-                d[0] += pk[q].dx[l], d[1] += pk[q].dy[l], d[2] += pk[q].dz[l];
-                ta = pk[q].tlo[l] < ta ? pk[q].tlo[l] : ta;
-                tb = pk[q].thi[l] > tb ? pk[q].thi[l] : tb;
-                ++count;
-            }
+        const vmask m = in_pass[q];
+        const RBF_FN(packet) *p = &pk[q];
+        so[0] = vf_add(so[0], vf_select(m, vf_load(p->ox), zero));
+        so[1] = vf_add(so[1], vf_select(m, vf_load(p->oy), zero));
+        so[2] = vf_add(so[2], vf_select(m, vf_load(p->oz), zero));
+        sd[0] = vf_add(sd[0], vf_select(m, vf_load(p->dx), zero));
+        sd[1] = vf_add(sd[1], vf_select(m, vf_load(p->dy), zero));
+        sd[2] = vf_add(sd[2], vf_select(m, vf_load(p->dz), zero));
+        const float lo = vf_hmin(vf_select(m, vf_load(p->tlo), big));
+        const float hi = vf_hmax(vf_select(m, vf_load(p->thi), vf_sub(zero, big)));
+        ta = lo < ta ? lo : ta;
+        tb = hi > tb ? hi : tb;
+        count += vm_count(m);
     }
-    const double dl = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    double r0 = 0.0, r1 = 0.0, scale = 1.0, cmin = 1.0;
+    float d[3];
+    double scale = 1.0;
     for (int a = 0; a < 3; ++a) {
-        o[a] /= count;
-        d[a] /= dl;
-        cyl->co[a] = (float)o[a];
-        cyl->cd[a] = (float)d[a];
-        scale += fabs(o[a]);
+        cyl->co[a] = vf_hsum(so[a]) / (float)count;
+        d[a] = vf_hsum(sd[a]);
+        scale += fabs(cyl->co[a]);
     }
+    const float dl = sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    for (int a = 0; a < 3; ++a)
+        cyl->cd[a] = d[a] / dl;
+    const vfloat cox = vf_set1(cyl->co[0]), coy = vf_set1(cyl->co[1]), coz = vf_set1(cyl->co[2]);
+    const vfloat cdx = vf_set1(cyl->cd[0]), cdy = vf_set1(cyl->cd[1]), cdz = vf_set1(cyl->cd[2]);
+    vfloat r0v = zero, r1v = zero, cminv = vf_set1(1.0f);
     for (int q = 0; q < n; ++q) {
-        const unsigned bits = vm_bits(in_pass[q]);
-        for (int l = 0; l < L; ++l)
-            if (bits >> l & 1u) {
-                const RBF_FN(packet) *p = &pk[q];
-                const double eo[3] = {p->ox[l] - o[0], p->oy[l] - o[1], p->oz[l] - o[2]};
-                const double ed[3] = {p->dx[l] - d[0], p->dy[l] - d[1], p->dz[l] - d[2]};
-                const double so = sqrt(eo[0] * eo[0] + eo[1] * eo[1] + eo[2] * eo[2]);
-                const double sd = sqrt(ed[0] * ed[0] + ed[1] * ed[1] + ed[2] * ed[2]);
-                const double c = p->dx[l] * d[0] + p->dy[l] * d[1] + p->dz[l] * d[2];
-                r0 = so > r0 ? so : r0;
-                r1 = sd > r1 ? sd : r1;
-                cmin = c < cmin ? c : cmin;
-            }
+        const vmask m = in_pass[q];
+        const RBF_FN(packet) *p = &pk[q];
+        const vfloat dx = vf_load(p->dx), dy = vf_load(p->dy), dz = vf_load(p->dz);
+        const vfloat ex = vf_sub(vf_load(p->ox), cox), ey = vf_sub(vf_load(p->oy), coy);
+        const vfloat ez = vf_sub(vf_load(p->oz), coz);
+        const vfloat fx = vf_sub(dx, cdx), fy = vf_sub(dy, cdy), fz = vf_sub(dz, cdz);
+        const vfloat o2 = vf_fma(ex, ex, vf_fma(ey, ey, vf_mul(ez, ez)));
+        const vfloat d2 = vf_fma(fx, fx, vf_fma(fy, fy, vf_mul(fz, fz)));
+        const vfloat c = vf_fma(dx, cdx, vf_fma(dy, cdy, vf_mul(dz, cdz)));
+        r0v = vf_max(r0v, vf_select(m, o2, zero));
+        r1v = vf_max(r1v, vf_select(m, d2, zero));
+        cminv = vf_min(cminv, vf_select(m, c, vf_set1(1.0f)));
     }
+    const double r0 = sqrt((double)vf_hmax(r0v)), r1 = sqrt((double)vf_hmax(r1v));
+    const double cmin = vf_hmin(cminv);
     cyl->ta = ta;
     cyl->tb = tb;
     /* margins: relative on the geometric terms, absolute for float rounding of
-     * the filter's arithmetic at distances up to |co| + tb */
+     * this bound's and the filter's arithmetic at distances up to |co| + tb */
     cyl->r0 = (float)(r0 * 1.0001 + 2e-6 * (scale + fabs(tb)));
-    cyl->r1 = (float)(r1 * 1.0001 + 1e-7);
+    cyl->r1 = (float)(r1 * 1.0001 + 1e-6);
     cyl->slack = (float)((1.0 - cmin) * 1.0001 + 1e-6);
-    cyl->spread = (float)((r0 + r1 * tb) * 1.0001 + 1e-6 * (scale + fabs(tb)));
+    cyl->spread = (float)((r0 + r1 * tb) * 1.0001 + 2e-6 * (scale + fabs(tb)));
 }
 
 /* Pixel (i, j) of lane l of packet q of the group at (gx, gy). */
