@@ -168,7 +168,8 @@ typedef struct RBF_FN(candidates) {
 typedef int rbf_job_chunk __attribute__((vector_size(RBF_JOB_CHUNK * sizeof(int)), aligned(4)));
 
 /* Lays out the survivor, job and candidate lists in scratch memory from `at`
- * (rbf_kernel_scratch_floats counts them). */
+ * (rbf_kernel_scratch_floats counts them), once per tile: the candidates'
+ * `reached` flags start at 0 and every processing leaves them so. */
 static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, float *at)
 {
     const size_t n = RBF_SURVIVORS_MAX + 64, nj = RBF_JOBS_MAX + RBF_JOB_CHUNK + 64;
@@ -192,6 +193,12 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
         *uc[i] = (uint32_t *)(void *)at;
     memset(cd->reached, 0, RBF_CANDIDATES_MAX * sizeof *cd->reached);
     cd->n = 0;
+}
+
+/* Floats of scratch the group's windows take before the lists. */
+static inline size_t RBF_FN(windows_floats)(const rbf_frame *f)
+{
+    return RBF_GROUP * (size_t)f->K * L * ((size_t)f->num_fields + 3);
 }
 
 /* Runs the kernel over jobs [0, nj): job j adds survivor job_of[j] to window
@@ -750,13 +757,17 @@ static vmask RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx
 }
 
 /* Renders the group of 2 x 2 packets at pixel (gx, gy), pixels beyond
- * (x1, y1) excluded; scratch as rbf_kernel_scratch_floats counts it. */
+ * (x1, y1) excluded; its windows in scratch (windows_floats), the lists as
+ * lists_init laid them out after them. */
 RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1, int y1,
-                                     float *scratch, rbf_counters *cnt, const rbf_trace *trace,
-                                     const int per_radius, const int multi_field,
-                                     const int exp_mode)
+                                     float *scratch, const RBF_FN(survivors) *sv,
+                                     const RBF_FN(candidates) *cd, rbf_counters *cnt,
+                                     const rbf_trace *trace, const int per_radius,
+                                     const int multi_field, const int exp_mode)
 {
     RBF_FN(group) grp;
+    grp.sv = *sv;
+    grp.cd = *cd;
     vmask alive[RBF_GROUP];
     vfloat C[RBF_GROUP][3], T[RBF_GROUP];
     const size_t KL = (size_t)f->K * L;
@@ -779,7 +790,6 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
             kend = k1 > kend ? k1 : kend;
         }
     }
-    RBF_FN(lists_init)(&grp.sv, &grp.cd, at);
     const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
     for (int kw = kstart; kw < kend; kw += f->K) {
         int any = 0;
@@ -823,14 +833,12 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
         }
         RBF_FN(bound_pass)(grp.pk, grp.in_pass, RBF_GROUP, &grp.cyl);
         RBF_FN(traverse)(f, &grp, cnt, trace, per_radius, multi_field, exp_mode);
-        any = 0;
         for (int q = 0; q < RBF_GROUP; ++q) {
             if (!grp.any[q])
                 continue;
             RBF_FN(packet) *pk = &grp.pk[q];
             RBF_FN(window) *win = &grp.win[q];
-            const vfloat plo = vf_max(vf_load(pk->klo), vf_set1((float)kw));
-            const vfloat phi = vf_min(vf_load(pk->khi), vf_set1((float)(kw + f->K)));
+            const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi); /* empty off-pass */
             if (f->transparent_at_zero) {
                 /* rows no particle reached hold 0, which changes nothing: blend
                  * only the filled rows, count the others as taken */
@@ -848,15 +856,12 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                 alive[q] = RBF_FN(integrate)(f, pk, win, win->lo, win->hi, win->buf, alive[q],
                                              C[q], &T[q], cnt, multi_field);
             }
-            any |= vm_any(alive[q]);
         }
-        if (!any) {
-            int left = 0; /* packets without lanes in this pass may still live */
-            for (int q = 0; q < RBF_GROUP; ++q)
-                left |= vm_any(alive[q]);
-            if (!left)
-                break;
-        }
+        int left = 0; /* packets without lanes in this pass may still live */
+        for (int q = 0; q < RBF_GROUP; ++q)
+            left |= vm_any(alive[q]);
+        if (!left)
+            break;
     }
     for (int q = 0; q < RBF_GROUP; ++q) {
         RBF_FN(packet) *pk = &grp.pk[q];
@@ -879,9 +884,12 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
         const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf, rbf_counters *cnt,        \
         const rbf_trace *trace)                                                                   \
     {                                                                                             \
+        RBF_FN(survivors) sv;                                                                     \
+        RBF_FN(candidates) cd;                                                                    \
+        RBF_FN(lists_init)(&sv, &cd, buf + RBF_FN(windows_floats)(f));                            \
         for (int py = y0; py < y1; py += 2 * RBF_PACKET_H)                                        \
             for (int px = x0; px < x1; px += 2 * RBF_PACKET_W)                                    \
-                RBF_FN(render_group)(f, px, py, x1, y1, buf, cnt, trace, per_radius,              \
+                RBF_FN(render_group)(f, px, py, x1, y1, buf, &sv, &cd, cnt, trace, per_radius,    \
                                      multi_field, exp_mode);                                      \
     }
 /* exp_mode: 0 accurate, 1 fast (the values of rbf_exp_mode) */
