@@ -101,14 +101,6 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
     return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
 }
 
-/* sqrt(-a) = sqrt(log2(e) / 2 r^2) for one radius, by which the window
- * tables and the survivors' positions are scaled (add_row); 1 otherwise. */
-static inline float RBF_FN(table_scale)(const rbf_frame *f)
-{
-    const float rc = f->p->radius_const;
-    return f->p->radius ? 1.0f : sqrtf(RBF_LOG2E / (2.0f * rc * rc));
-}
-
 /* Zeroes the window's rows [lo, hi] of the sample buffer, every field. */
 static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields)
 {
@@ -122,7 +114,7 @@ static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields)
 static void RBF_FN(fill_window)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win)
 {
     const float dt = f->dt;
-    const vfloat s = vf_set1(RBF_FN(table_scale)(f));
+    const vfloat s = vf_set1(f->table_scale);
     RBF_FN(clear_rows)(win, f->K, f->num_fields);
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
@@ -209,7 +201,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
                                  const int per_radius, const int multi_field, const int exp_mode)
 {
     const float rc = f->p->radius_const;
-    const float scale = RBF_FN(table_scale)(f);
+    const float scale = f->table_scale;
     const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
     /* one radius: the bound of the scaled exponent (add_row) */
     const vfloat r2_const = vf_set1(-(scale * scale) * (f->sigma2_eff * rc * rc));
@@ -361,7 +353,7 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
     RBF_FN(survivors) *sv = &grp->sv;
     const int n = cd->n;
     const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(f->p->radius_const);
-    const vfloat scale = vf_set1(RBF_FN(table_scale)(f)); /* add_row's positions */
+    const vfloat scale = vf_set1(f->table_scale); /* add_row's positions */
     for (int q = 0; q < RBF_GROUP; ++q) {
         if (!grp->any[q])
             continue;

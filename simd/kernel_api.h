@@ -26,6 +26,7 @@ typedef struct rbf_frame {
     double box_lo[3], box_hi[3]; /* sigma-expanded box, scene-relative */
     float dt, inv_dt, sigma, kappa, alpha_ext;
     float sigma2_eff;            /* sigma^2, capped where exp2 would underflow */
+    float table_scale;           /* one radius: sqrt(log2(e) / 2 r^2), else 1 */
     int K;                       /* samples per ray per pass */
     int num_fields;
     const rbf_tfn_table *tfn;    /* one per field */
