@@ -265,14 +265,13 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
         hi = k1 > hi ? k1 : hi;
     }
     RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode);
-    if (!f->count_work)
-        slots = 0;
     win->filled_lo = lo;
     win->filled_hi = hi;
-    cnt->slots += slots;
-    if (f->count_work)
+    if (f->count_work) {
+        cnt->slots += slots;
         for (int s = 0; s < n; ++s)
             cd->reached[(int)sv->cand[s]] |= sv->touched[s] != 0;
+    }
     sv->n = 0;
 }
 
@@ -411,37 +410,31 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
     cd->n = 0;
 }
 
+/* The compile-time variants (per-particle radius, several fields, exp mode),
+ * in the order of their index per_radius * 4 + multi_field * 2 + exp_mode. */
+#define RBF_VARIANTS(X) X(0, 0, 0) X(0, 0, 1) X(0, 1, 0) X(0, 1, 1) \
+                        X(1, 0, 0) X(1, 0, 1) X(1, 1, 0) X(1, 1, 1)
+
 /* Once or a few times per pass, so not inlined into the traversal loop
  * (whose registers it would share and spill): one function per variant. */
-#define RBF_PROCESS_VARIANT(pr, mf, em)                                                            \
-    static __attribute__((noinline)) void RBF_FN(process_##pr##mf##em)(                           \
-        const rbf_frame *f, RBF_FN(group) *grp, rbf_counters *cnt, const rbf_trace *trace)        \
-    {                                                                                              \
-        RBF_FN(process_candidates)(f, grp, cnt, trace, pr, mf, em);                                \
+typedef void (*RBF_FN(process_fn))(const rbf_frame *, RBF_FN(group) *, rbf_counters *,
+                                   const rbf_trace *);
+#define RBF_PROCESS_VARIANT(pr, mf, em)                                                           \
+    static __attribute__((noinline)) void RBF_FN(process_##pr##mf##em)(                          \
+        const rbf_frame *f, RBF_FN(group) *grp, rbf_counters *cnt, const rbf_trace *trace)       \
+    {                                                                                             \
+        RBF_FN(process_candidates)(f, grp, cnt, trace, pr, mf, em);                               \
     }
-RBF_PROCESS_VARIANT(0, 0, 0)
-RBF_PROCESS_VARIANT(0, 0, 1)
-RBF_PROCESS_VARIANT(0, 1, 0)
-RBF_PROCESS_VARIANT(0, 1, 1)
-RBF_PROCESS_VARIANT(1, 0, 0)
-RBF_PROCESS_VARIANT(1, 0, 1)
-RBF_PROCESS_VARIANT(1, 1, 0)
-RBF_PROCESS_VARIANT(1, 1, 1)
+RBF_VARIANTS(RBF_PROCESS_VARIANT)
+#define RBF_PROCESS_NAME(pr, mf, em) RBF_FN(process_##pr##mf##em),
+static const RBF_FN(process_fn) RBF_FN(process_variants)[8] = {RBF_VARIANTS(RBF_PROCESS_NAME)};
 
 RBF_INLINE void RBF_FN(process)(const rbf_frame *f, RBF_FN(group) *grp, rbf_counters *cnt,
                                 const rbf_trace *trace, const int per_radius,
                                 const int multi_field, const int exp_mode)
 {
-    switch (per_radius * 4 + multi_field * 2 + exp_mode) { /* constant: folds to one call */
-    case 0: RBF_FN(process_000)(f, grp, cnt, trace); break;
-    case 1: RBF_FN(process_001)(f, grp, cnt, trace); break;
-    case 2: RBF_FN(process_010)(f, grp, cnt, trace); break;
-    case 3: RBF_FN(process_011)(f, grp, cnt, trace); break;
-    case 4: RBF_FN(process_100)(f, grp, cnt, trace); break;
-    case 5: RBF_FN(process_101)(f, grp, cnt, trace); break;
-    case 6: RBF_FN(process_110)(f, grp, cnt, trace); break;
-    default: RBF_FN(process_111)(f, grp, cnt, trace); break;
-    }
+    /* a constant index into a constant table: folds to a direct call */
+    RBF_FN(process_variants)[per_radius * 4 + multi_field * 2 + exp_mode](f, grp, cnt, trace);
 }
 
 /* Filters the particles of one leaf, RBF_LANES at a time (SIMD across
@@ -885,23 +878,14 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                                      multi_field, exp_mode);                                      \
     }
 /* exp_mode: 0 accurate, 1 fast (the values of rbf_exp_mode) */
-RBF_TILE_VARIANT(0, 0, 0)
-RBF_TILE_VARIANT(0, 0, 1)
-RBF_TILE_VARIANT(0, 1, 0)
-RBF_TILE_VARIANT(0, 1, 1)
-RBF_TILE_VARIANT(1, 0, 0)
-RBF_TILE_VARIANT(1, 0, 1)
-RBF_TILE_VARIANT(1, 1, 0)
-RBF_TILE_VARIANT(1, 1, 1)
+RBF_VARIANTS(RBF_TILE_VARIANT)
+#define RBF_TILE_NAME(pr, mf, em) RBF_FN(tile_##pr##mf##em),
 
 /* Entry point: picks the leanest variant the scene allows, then renders. */
 static void RBF_FN(render_tile)(const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf,
                                 rbf_counters *cnt, const rbf_trace *trace)
 {
-    static const rbf_tile_fn variants[8] = {
-        RBF_FN(tile_000), RBF_FN(tile_001), RBF_FN(tile_010), RBF_FN(tile_011),
-        RBF_FN(tile_100), RBF_FN(tile_101), RBF_FN(tile_110), RBF_FN(tile_111),
-    };
+    static const rbf_tile_fn variants[8] = {RBF_VARIANTS(RBF_TILE_NAME)};
     const int idx = (f->p->radius != NULL) * 4 + (f->num_fields > 1) * 2 + f->exp_mode;
     variants[idx](f, x0, y0, x1, y1, buf, cnt, trace);
 }
