@@ -723,8 +723,12 @@ static void RBF_FN(bound_pass)(const RBF_FN(packet) *pk, const vmask *in_pass, i
 #define RBF_GROUP_PX(gx, q, l) ((gx) + ((q) & 1) * RBF_PACKET_W + (l) % RBF_PACKET_W)
 #define RBF_GROUP_PY(gy, q, l) ((gy) + ((q) >> 1) * RBF_PACKET_H + (l) / RBF_PACKET_W)
 
-/* Sets up packet q's rays; returns its live lanes. */
-static vmask RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
+/* Sets up packet q's rays (live lanes: klo < khi). It returns nothing and
+ * takes no vector: the compiler then clears the upper vector state before
+ * calling it, and the shared scalar (SSE-encoded) ray set-up it calls does not
+ * run with dirty upper registers, which cost AVX2 4% of a frame in
+ * transition stalls when this returned a vmask. */
+static void RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
                                   int x1, int y1)
 {
     for (int l = 0; l < L; ++l) {
@@ -738,7 +742,6 @@ static vmask RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx
         pk->ix[l] = r->inv_d[0], pk->iy[l] = r->inv_d[1], pk->iz[l] = r->inv_d[2];
         pk->klo[l] = r->klo, pk->khi[l] = r->khi;
     }
-    return vf_lt(vf_load(pk->klo), vf_load(pk->khi));
 }
 
 /* Renders the group of 2 x 2 packets at pixel (gx, gy), pixels beyond
@@ -760,7 +763,8 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
     int kstart = INT32_MAX, kend = INT32_MIN;
     for (int q = 0; q < RBF_GROUP; ++q) {
         RBF_FN(packet) *pk = &grp.pk[q];
-        alive[q] = RBF_FN(setup_packet)(f, pk, gx, gy, q, x1, y1);
+        RBF_FN(setup_packet)(f, pk, gx, gy, q, x1, y1);
+        alive[q] = vf_lt(vf_load(pk->klo), vf_load(pk->khi));
         C[q][0] = C[q][1] = C[q][2] = vf_set1(0.0f);
         T[q] = vf_set1(1.0f);
         grp.win[q].buf = at;
