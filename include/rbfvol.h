@@ -192,10 +192,15 @@ typedef struct rbf_render_stats {
     rbf_isa isa;                   /* backend that ran */
     int threads;
     uint64_t samples;              /* ray samples taken (blended, or skipped as empty) */
-    /* the next three only with params.count_work (else 0) */
+    /* the next four only with params.count_work (else 0) */
     uint64_t evaluations;          /* particle-sample kernel evaluations inside a support */
     uint64_t kernel_slots;         /* lane-sample slots the kernel computed (evaluations /
                                       kernel_slots is the SIMD mask efficiency) */
+    uint64_t kernel_rows_reached;  /* (particle, packet, sample row) triples where the
+                                      particle reached some lane: evaluations /
+                                      (kernel_rows_reached x lanes) is the best mask
+                                      efficiency this packet shape allows (a kernel
+                                      computing no row that no lane needs) */
     uint64_t particles_visited;    /* (group, pass, particle) triples: particles that
                                       reached a sample of some packet of a group of 2 x 2
                                       packets in a pass */

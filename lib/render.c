@@ -135,6 +135,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         total.samples += workers[i].counters.samples;
         total.evaluations += workers[i].counters.evaluations;
         total.slots += workers[i].counters.slots;
+        total.rows_reached += workers[i].counters.rows_reached;
         total.particles += workers[i].counters.particles;
         total.nodes += workers[i].counters.nodes;
         total.passes += workers[i].counters.passes;
@@ -150,6 +151,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         stats->samples = total.samples;
         stats->evaluations = total.evaluations;
         stats->kernel_slots = total.slots;
+        stats->kernel_rows_reached = total.rows_reached;
         stats->particles_visited = total.particles;
         stats->nodes_visited = total.nodes;
         stats->passes = total.passes;

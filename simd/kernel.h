@@ -216,7 +216,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
     const int count = f->count_work; /* the loop is unswitched on it */
-    uint64_t evaluations = 0;
+    uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
         float *b = buf + (multi_field ? field[s] * field_stride : 0) + (size_t)k * L;
@@ -227,9 +227,11 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
         if (count) {
             touched[s] += t;
             evaluations += t;
+            rows_reached += t != 0;
         }
     }
     cnt->evaluations += evaluations;
+    cnt->rows_reached += rows_reached;
 }
 
 /* Adds every survivor to the packet's window buffer and empties the list. */

@@ -37,7 +37,7 @@ typedef struct rbf_frame {
 } rbf_frame;
 
 typedef struct rbf_counters {
-    uint64_t samples, evaluations, slots, particles, nodes, passes;
+    uint64_t samples, evaluations, slots, rows_reached, particles, nodes, passes;
 } rbf_counters;
 
 /* Optional observer of one packet's traversal, for the tests. */

@@ -72,7 +72,13 @@ static void check_case(const scene_case *c)
     assert_memory_equal(rbf_framebuffer_pixels(fast), rbf_framebuffer_pixels(plain),
                         (size_t)p.width * (size_t)p.height * 4 * sizeof(float));
     assert_true(uncounted.evaluations == 0 && uncounted.kernel_slots == 0 &&
-                uncounted.particles_visited == 0);
+                uncounted.kernel_rows_reached == 0 && uncounted.particles_visited == 0);
+    /* each reached row holds 1..lanes evaluations and is among the computed slots */
+    int lanes, pw, ph;
+    rbf_isa_packet_shape(isa, &lanes, &pw, &ph);
+    assert_true(stats.kernel_rows_reached <= stats.evaluations);
+    assert_true(stats.evaluations <= stats.kernel_rows_reached * (uint64_t)lanes);
+    assert_true(stats.kernel_rows_reached * (uint64_t)lanes <= stats.kernel_slots);
     assert_true(uncounted.samples == stats.samples && uncounted.nodes_visited == stats.nodes_visited);
     rbf_framebuffer_release(plain);
     p.isa = RBF_ISA_SCALAR;

@@ -25,6 +25,9 @@ typedef struct observer {
     unsigned char *entered; /* per node, times entered this pass */
     /* totals */
     long passes, checked_in, checked_out, particles, nodes;
+    /* brute-force kernel counts of the added particles, with the support
+     * shrunk (lo) and grown (hi) by the rounding band */
+    long evals_lo, evals_hi, rows_lo, rows_hi;
 } observer;
 
 /* Lane l's sample range in this pass; 0 if the lane is not active. */
@@ -35,6 +38,55 @@ static int lane_range(const observer *o, int l, double *lo, double *hi)
     *lo = fmax(o->kw, o->rays[l].klo);
     *hi = fmin(o->kw + o->K, o->rays[l].khi);
     return *lo < *hi;
+}
+
+/* The samples [k0, k1] of lane l inside particle i's support scaled by
+ * (1 + slack) in this pass (none: k0 > k1). */
+static void lane_samples(const observer *o, int l, size_t i, double slack, double *k0, double *k1)
+{
+    const rbf_particles *p = &o->scene->p;
+    const double r = p->radius ? p->radius[i] : p->radius_const;
+    const double R2 = (double)o->sigma * o->sigma * r * r * (1.0 + slack);
+    double lo, hi;
+    *k0 = 1, *k1 = 0;
+    if (!lane_range(o, l, &lo, &hi))
+        return;
+    const rbf_ray *ray = &o->rays[l];
+    const double v[3] = {p->x[i] - (double)ray->o[0], p->y[i] - (double)ray->o[1],
+                         p->z[i] - (double)ray->o[2]};
+    const double d[3] = {ray->d[0], ray->d[1], ray->d[2]};
+    const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    const double tc = (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / dd;
+    const double h2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - tc * tc * dd;
+    if (h2 > R2)
+        return;
+    const double half = sqrt((R2 - h2) / dd);
+    *k0 = fmax(ceil((tc - half) / o->dt - 0.5), lo);
+    *k1 = fmin(floor((tc + half) / o->dt - 0.5), hi - 1);
+}
+
+/* Adds particle i's lane-samples inside its support scaled by (1 + slack) to
+ * *evals, and the (packet, sample row) pairs where some lane of the packet
+ * has one to *rows: what the kernel's evaluation and reached-row counters
+ * must find. The trace's lanes are the group's packets one after another. */
+static void count_inside(const observer *o, size_t i, double slack, long *evals, long *rows)
+{
+    enum { PACKETS = 4 };
+    const int L = o->lanes / PACKETS;
+    assert_true(o->K <= 1024);
+    for (int q = 0; q < PACKETS; ++q) {
+        unsigned char hit[1024] = {0};
+        for (int l = q * L; l < (q + 1) * L; ++l) {
+            double k0, k1;
+            lane_samples(o, l, i, slack, &k0, &k1);
+            for (double k = k0; k <= k1; ++k) {
+                ++*evals;
+                hit[(int)k - o->kw] = 1;
+            }
+        }
+        for (int k = 0; k < o->K; ++k)
+            *rows += hit[k];
+    }
 }
 
 /* Does particle i's support, scaled by (1 + slack), hold a sample of some lane? */
@@ -109,6 +161,8 @@ static void finish_pass(observer *o)
             if (!overlaps(o, i, BAND))
                 fail_msg("particle %zu was added but its support misses every lane's window", i);
             o->checked_out++;
+            count_inside(o, i, -BAND, &o->evals_lo, &o->rows_lo);
+            count_inside(o, i, BAND, &o->evals_hi, &o->rows_hi);
         } else if (overlaps(o, i, -BAND)) {
             fail_msg("particle %zu overlaps a lane's window (kw %d) but was not added", i, o->kw);
         } else {
@@ -198,6 +252,14 @@ static void run(size_t n, float rmin, float rmax, float sigma, int K, rbf_projec
     assert_true(o.passes > 0 && o.particles > 0);
     assert_int_equal((long)st.particles_visited, o.particles);
     assert_int_equal((long)st.nodes_visited, o.nodes);
+    /* the kernel's counters against the brute-force counts (traced runs count) */
+    printf("    evaluations %llu in [%ld, %ld]; reached rows %llu in [%ld, %ld]\n",
+           (unsigned long long)st.evaluations, o.evals_lo, o.evals_hi,
+           (unsigned long long)st.kernel_rows_reached, o.rows_lo, o.rows_hi);
+    assert_true(o.evals_lo > 0);
+    assert_true((long)st.evaluations >= o.evals_lo && (long)st.evaluations <= o.evals_hi);
+    assert_true((long)st.kernel_rows_reached >= o.rows_lo &&
+                (long)st.kernel_rows_reached <= o.rows_hi);
     free(o.added);
     free(o.entered);
     rbf_framebuffer_release(fb);

@@ -1022,6 +1022,18 @@ static double evals_per_s(const variant *v)
     return (double)v->stats.evaluations / (v->median * 1e-3);
 }
 
+/* The best SIMD mask efficiency the backend's packet shape allows: a kernel
+ * that computed only the rows some lane needs. The efficiency figure cannot
+ * exceed it while the kernel runs no faster than the bare kernel rate. */
+static double mask_bound(const variant *v)
+{
+    int lanes, w, h;
+    rbf_isa_packet_shape(v->params.isa, &lanes, &w, &h);
+    return v->stats.kernel_rows_reached
+               ? (double)v->stats.evaluations / ((double)v->stats.kernel_rows_reached * lanes)
+               : NAN;
+}
+
 static double samples_per_s(const variant *v)
 {
     return (double)v->stats.samples / (v->median * 1e-3);
@@ -1130,6 +1142,9 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
                     v[i].stats.kernel_slots
                         ? (double)v[i].stats.evaluations / (double)v[i].stats.kernel_slots
                         : 0.0);
+        fprintf(f, "\n  best the packet shape allows (evaluations / (reached rows x lanes)):");
+        for (i = 0; i < nv; ++i)
+            fprintf(f, " %s %.3f", rbf_isa_name(v[i].params.isa), mask_bound(&v[i]));
         fprintf(f, "\n");
         if (!o->no_error) {
             fprintf(f, "\nerror vs rbf_render_reference (double, direct method) at %dx%d, same "
@@ -1335,10 +1350,11 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         fprintf(f, ", \"speedup_vs_sse\": ");
         json_num(f, ratio_to(v, nv, i, RBF_ISA_SSE));
         fprintf(f, ", \"samples\": %llu, \"evaluations\": %llu, \"kernel_slots\": %llu, "
-                   "\"particles_visited\": %llu, "
+                   "\"kernel_rows_reached\": %llu, \"particles_visited\": %llu, "
                    "\"nodes_visited\": %llu, \"passes\": %llu, \"samples_per_s\": ",
                 (unsigned long long)x->stats.samples, (unsigned long long)x->stats.evaluations,
                 (unsigned long long)x->stats.kernel_slots,
+                (unsigned long long)x->stats.kernel_rows_reached,
                 (unsigned long long)x->stats.particles_visited,
                 (unsigned long long)x->stats.nodes_visited, (unsigned long long)x->stats.passes);
         json_num(f, samples_per_s(x));
@@ -1348,6 +1364,8 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         json_num(f, x->kernel_rate);
         fprintf(f, ", \"efficiency\": ");
         json_num(f, evals_per_s(x) / x->kernel_rate);
+        fprintf(f, ", \"mask_efficiency_bound\": ");
+        json_num(f, mask_bound(x));
         fprintf(f, ", \"bvh_build_ms\": ");
         json_num(f, x->build_ms);
         fprintf(f, ", \"bytes\": %zu", x->bytes);
