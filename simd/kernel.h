@@ -613,6 +613,22 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
         const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
         if (!vm_any(act))
             continue;
+        if (f->transparent_at_zero) {
+            /* a row where every field holds 0 on every active lane changes
+             * nothing (A(0) = 0: weight 0, C and T kept bit for bit); such rows
+             * lie between the ones particles filled (a fifth of the blended
+             * rows on clustered1m) */
+            const vfloat zero = vf_set1(0.0f);
+            vmask nonzero = vf_lt(zero, zero);
+            for (int m = 0; m < (multi_field ? f->num_fields : 1); ++m) {
+                const vfloat v = vf_load(buf + m * field_stride + (size_t)row * L);
+                nonzero = vm_or(nonzero, vm_andnot(act, vm_and(vf_le(v, zero), vf_ge(v, zero))));
+            }
+            if (!vm_any(nonzero)) {
+                cnt->samples += (uint64_t)vm_count(act);
+                continue;
+            }
+        }
         vfloat c[3], tau;
         if (!multi_field) {
             vfloat q[4];
