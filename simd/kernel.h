@@ -62,7 +62,7 @@ typedef struct RBF_FN(packet) {
 typedef struct RBF_FN(window) {
     float *x, *y, *z;       /* K rows x L lanes each, filled by the first particle */
     float *buf;             /* the sample buffer: K rows x L lanes per field */
-    int tables_ready;
+    int table_lo, table_hi; /* rows tabulated and cleared (table_lo > table_hi: none) */
     int kw;                 /* first sample index of the window */
     int lo, hi;             /* rows [lo, hi] hold some active lane-sample */
     int filled_lo, filled_hi; /* rows some particle added to (filled_lo > filled_hi: none) */
@@ -101,25 +101,27 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
     return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
 }
 
-/* Zeroes the window's rows [lo, hi] of the sample buffer, every field. */
-static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields)
+/* Zeroes rows [a, b] of the window's sample buffer, every field. */
+static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields, int a, int b)
 {
+    if (a > b)
+        return;
     for (int m = 0; m < num_fields; ++m)
-        memset(win->buf + ((size_t)m * K + (size_t)win->lo) * L, 0,
-               (size_t)(win->hi - win->lo + 1) * L * sizeof(float));
+        memset(win->buf + ((size_t)m * K + (size_t)a) * L, 0, (size_t)(b - a + 1) * L * sizeof(float));
 }
 
-/* Prepares the window for its first particle (empty windows never pay for
- * it): the sample-position tables, and a cleared sample buffer. */
-static void RBF_FN(fill_window)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win)
+/* Tabulates the sample positions of rows [a, b] and clears them in the
+ * sample buffer. */
+static void RBF_FN(fill_rows)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win,
+                              int a, int b)
 {
     const float dt = f->dt;
     const vfloat s = vf_set1(f->table_scale);
-    RBF_FN(clear_rows)(win, f->K, f->num_fields);
+    RBF_FN(clear_rows)(win, f->K, f->num_fields, a, b);
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
     const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
     const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
-    for (int row = win->lo; row <= win->hi; ++row) {
+    for (int row = a; row <= b; ++row) {
         const int k = win->kw + row;
         const vfloat kf = vf_set1((float)k), t = vf_set1(((float)k + 0.5f) * dt);
         const vmask act = vm_and(vf_ge(kf, plo), vf_lt(kf, phi)); /* plo = BIG off-pass */
@@ -127,7 +129,28 @@ static void RBF_FN(fill_window)(const rbf_frame *f, const RBF_FN(packet) *pk, RB
         vf_store(win->y + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dy, oy), s), far));
         vf_store(win->z + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dz, oz), s), far));
     }
-    win->tables_ready = 1;
+}
+
+/* Makes rows [a, b] ready for particles, tabulating only what the window
+ * lacks: the rows particles reach, not the whole window (a third fewer on
+ * clustered1m, whose particles fill part of a window), and nothing for a
+ * window no particle reaches. The ready rows stay one interval. */
+static void RBF_FN(ready_rows)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win,
+                               int a, int b)
+{
+    if (win->table_lo > win->table_hi) {
+        RBF_FN(fill_rows)(f, pk, win, a, b);
+        win->table_lo = a, win->table_hi = b;
+        return;
+    }
+    if (a < win->table_lo) {
+        RBF_FN(fill_rows)(f, pk, win, a, win->table_lo - 1);
+        win->table_lo = a;
+    }
+    if (b > win->table_hi) {
+        RBF_FN(fill_rows)(f, pk, win, win->table_hi + 1, b);
+        win->table_hi = b;
+    }
 }
 
 /* The particles that passed one packet's filter in this pass, in traversal
@@ -242,12 +265,17 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
     const int n = sv->n;
     if (n == 0)
         return;
-    if (!win->tables_ready)
-        RBF_FN(fill_window)(f, pk, win);
+    int lo = win->filled_lo, hi = win->filled_hi;
+    for (int s = 0; s < n; ++s) { /* the rows the jobs will touch */
+        const int k0 = (int)sv->first[s], k1 = (int)sv->last[s];
+        lo = k0 < lo ? k0 : lo;
+        hi = k1 > hi ? k1 : hi;
+    }
+    RBF_FN(ready_rows)(f, pk, win, lo, hi);
     rbf_job_chunk ramp;
     for (int i = 0; i < RBF_JOB_CHUNK; ++i)
         ramp[i] = i;
-    int nj = 0, lo = win->filled_lo, hi = win->filled_hi;
+    int nj = 0;
     uint64_t slots = 0;
     for (int s = 0; s < n; ++s) {
         const int k0 = (int)sv->first[s], k1 = (int)sv->last[s], c = k1 - k0 + 1;
@@ -263,8 +291,6 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
         nj += c;
         sv->touched[s] = 0;
         slots += (uint64_t)c * L;
-        lo = k0 < lo ? k0 : lo;
-        hi = k1 > hi ? k1 : hi;
     }
     RBF_FN(run_jobs)(f, win, sv, nj, cnt, per_radius, multi_field, exp_mode);
     win->filled_lo = lo;
@@ -817,7 +843,8 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
             ++cnt->passes;
             RBF_FN(bound_pass)(pk, &in_pass, 1, &pk->cyl);
             RBF_FN(window) *win = &grp.win[q];
-            win->tables_ready = 0;
+            win->table_lo = f->K;
+            win->table_hi = -1;
             win->kw = kw;
             win->lo = (int)vf_hmin(vf_select(in_pass, plo, vf_set1(RBF_BIG))) - kw;
             win->hi = (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw;
@@ -858,8 +885,13 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                 cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->filled_hi + 1,
                                                   kw + win->hi + 1);
             } else {
-                if (!win->tables_ready) /* no particle came: the buffer holds zeros */
-                    RBF_FN(clear_rows)(win, f->K, f->num_fields);
+                /* rows no particle came to hold zeros */
+                if (win->table_lo > win->table_hi) {
+                    RBF_FN(clear_rows)(win, f->K, f->num_fields, win->lo, win->hi);
+                } else {
+                    RBF_FN(clear_rows)(win, f->K, f->num_fields, win->lo, win->table_lo - 1);
+                    RBF_FN(clear_rows)(win, f->K, f->num_fields, win->table_hi + 1, win->hi);
+                }
                 alive[q] = RBF_FN(integrate)(f, pk, win, win->lo, win->hi, win->buf, alive[q],
                                              C[q], &T[q], cnt, multi_field);
             }
@@ -942,7 +974,9 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
             wy[k * L + l] = 0.05f * (float)(l / 4);
             wz[k * L + l] = ((float)k + 0.5f) * dt;
         }
-    const RBF_FN(window) win = {wx, wy, wz, block, 1, 0, 0, rows - 1, 0, rows - 1};
+    const RBF_FN(window) win = {.x = wx, .y = wy, .z = wz, .buf = block, .table_lo = 0,
+                                .table_hi = rows - 1, .kw = 0, .lo = 0, .hi = rows - 1,
+                                .filled_lo = 0, .filled_hi = rows - 1};
     unsigned touched = 0;
     for (int i = 0; i < particles; ++i) {
         const float r = 0.5f * rows * dt / 4.0f * (1.0f + 0.001f * (float)(i & 15));

@@ -25,6 +25,7 @@ typedef struct scene_case {
     int size;
     float dt, sigma;
     float vmax_tf, amax_tf;
+    float a0_tf; /* extinction at value 0: > 0 blends every sample, reached or not */
 } scene_case;
 
 static rbf_camera camera_for(const scene_case *c)
@@ -55,6 +56,7 @@ static void check_case(const scene_case *c)
     for (uint32_t m = 0; m < c->fields; ++m) {
         tf[m] = tu_tfn_ramp(pts[m], c->vmax_tf, c->amax_tf);
         pts[m][1].rgba[m % 3] = 0.2f; /* fields differ in colour */
+        pts[m][0].rgba[3] = c->a0_tf;
     }
     rbf_render_params p = rbf_render_params_default();
     p.width = p.height = c->size;
@@ -104,21 +106,26 @@ static void check_case(const scene_case *c)
 /* The reference cases: each runs as its own CMocka test (state = the case). */
 static const scene_case reference_cases[] = {
     {"300 varied radii, persp", 300, 1.0, {0, 0, 0}, 0.05f, 0.2f, 0.3f, 1.5f, 1,
-     RBF_PERSPECTIVE, 48, 0.01f, 2.0f, 3.0f, 6.0f},
+     RBF_PERSPECTIVE, 48, 0.01f, 2.0f, 3.0f, 6.0f, 0.0f},
     /* sigma 3: with 10^4 small particles (r ~ 0.04) seen from 3.5 units away, sigma 2's
      * 13.5% jump at the cut makes the few float-rounding flips at support
      * boundaries (legitimate, see the file comment) alone exceed RMSE 1e-5. */
     {"10^4 varied radii, ortho", 10000, 1.0, {0, 0, 0}, 0.02f, 0.06f, 0.5f, 1.0f, 1,
-     RBF_ORTHOGRAPHIC, 40, 0.01f, 3.0f, 3.0f, 4.0f},
+     RBF_ORTHOGRAPHIC, 40, 0.01f, 3.0f, 3.0f, 4.0f, 0.0f},
     {"10^5 constant radius, persp", 100000, 1.0, {0, 0, 0}, 0.012f, 0.012f, 1.0f, 1.0f, 1,
-     RBF_PERSPECTIVE, 40, 0.006f, 2.5f, 4.0f, 3.0f},
+     RBF_PERSPECTIVE, 40, 0.006f, 2.5f, 4.0f, 3.0f, 0.0f},
     {"2000 signed values, sigma 3", 2000, 1.0, {0, 0, 0}, 0.04f, 0.1f, -1.0f, 2.0f, 1,
-     RBF_PERSPECTIVE, 40, 0.01f, 3.0f, 3.0f, 5.0f},
+     RBF_PERSPECTIVE, 40, 0.01f, 3.0f, 3.0f, 5.0f, 0.0f},
     {"3000 in 3 fields", 3000, 1.0, {0, 0, 0}, 0.04f, 0.1f, 0.5f, 1.5f, 3, RBF_PERSPECTIVE, 40,
-     0.01f, 2.0f, 2.0f, 5.0f},
+     0.01f, 2.0f, 2.0f, 5.0f, 0.0f},
     /* unit radii at offsets of 1e6: positions are held relative to the centre */
     {"500 unit radii at 1e6", 500, 10.0, {1e6, -1e6, 1e6}, 1.0f, 1.0f, 0.5f, 1.0f, 1,
-     RBF_PERSPECTIVE, 40, 0.1f, 2.0f, 2.0f, 0.6f},
+     RBF_PERSPECTIVE, 40, 0.1f, 2.0f, 2.0f, 0.6f, 0.0f},
+    /* fog: A(0) > 0, so the samples no particle reached are blended too */
+    {"300 in fog, A(0) > 0", 300, 1.0, {0, 0, 0}, 0.02f, 0.1f, 0.3f, 1.5f, 1, RBF_PERSPECTIVE,
+     48, 0.01f, 2.0f, 3.0f, 6.0f, 0.4f},
+    {"3000 in 3 fields, fog", 3000, 1.0, {0, 0, 0}, 0.02f, 0.06f, 0.5f, 1.5f, 3, RBF_PERSPECTIVE,
+     40, 0.01f, 2.0f, 2.0f, 5.0f, 0.2f},
 };
 
 static void against_reference(void **state)
@@ -129,7 +136,7 @@ static void against_reference(void **state)
 /* The camera of a unit-extent case at the origin. */
 static rbf_camera unit_camera(void)
 {
-    const scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0};
+    const scene_case c = {"", 0, 1.0, {0, 0, 0}, 0, 0, 0, 0, 1, RBF_PERSPECTIVE, 0, 0, 0, 0, 0, 0};
     return camera_for(&c);
 }
 
@@ -390,6 +397,8 @@ int main(void)
         cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[3]),
         cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[4]),
         cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[5]),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[6]),
+        cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[7]),
         cmocka_unit_test(offset_invariance),
         cmocka_unit_test(sigma_kappa_without_rebuild),
         cmocka_unit_test(threads_and_tiles),
