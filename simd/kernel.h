@@ -60,7 +60,7 @@ typedef struct RBF_FN(packet) {
  * o_l + t_k d_l, or RBF_FAR for a lane whose active range misses row k (so
  * that no particle can reach it: inactive lane-rows need no mask). */
 typedef struct RBF_FN(window) {
-    float *x, *y, *z;       /* K rows x L lanes each, filled by the first particle */
+    float *x, *y, *z;       /* K rows x L lanes each, rows filled as particles need them */
     float *buf;             /* the sample buffer: K rows x L lanes per field */
     int table_lo, table_hi; /* rows tabulated and cleared (table_lo > table_hi: none) */
     int kw;                 /* first sample index of the window */
@@ -770,8 +770,8 @@ static void RBF_FN(bound_pass)(const RBF_FN(packet) *pk, const vmask *in_pass, i
 /* Sets up packet q's rays (live lanes: klo < khi). It returns nothing and
  * takes no vector: the compiler then clears the upper vector state before
  * calling it, and the shared scalar (SSE-encoded) ray set-up it calls does not
- * run with dirty upper registers, which cost AVX2 4% of a frame in
- * transition stalls when this returned a vmask. */
+ * run with dirty upper registers: transition stalls there cost AVX2 a seventh
+ * of a clustered1m frame when this returned a vmask. */
 static void RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
                                   int x1, int y1)
 {
