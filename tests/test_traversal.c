@@ -92,25 +92,9 @@ static void count_inside(const observer *o, size_t i, double slack, long *evals,
 /* Does particle i's support, scaled by (1 + slack), hold a sample of some lane? */
 static int overlaps(const observer *o, size_t i, double slack)
 {
-    const rbf_particles *p = &o->scene->p;
-    const double r = p->radius ? p->radius[i] : p->radius_const;
-    const double R2 = (double)o->sigma * o->sigma * r * r * (1.0 + slack);
     for (int l = 0; l < o->lanes; ++l) {
-        double lo, hi;
-        if (!lane_range(o, l, &lo, &hi))
-            continue;
-        const rbf_ray *ray = &o->rays[l];
-        const double v[3] = {p->x[i] - (double)ray->o[0], p->y[i] - (double)ray->o[1],
-                             p->z[i] - (double)ray->o[2]};
-        const double d[3] = {ray->d[0], ray->d[1], ray->d[2]};
-        const double dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        const double tc = (v[0] * d[0] + v[1] * d[1] + v[2] * d[2]) / dd;
-        const double h2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2] - tc * tc * dd;
-        if (h2 > R2)
-            continue;
-        const double half = sqrt((R2 - h2) / dd);
-        const double k0 = fmax(ceil((tc - half) / o->dt - 0.5), lo);
-        const double k1 = fmin(floor((tc + half) / o->dt - 0.5), hi - 1);
+        double k0, k1;
+        lane_samples(o, l, i, slack, &k0, &k1);
         if (k0 <= k1)
             return 1;
     }
