@@ -218,43 +218,66 @@ static void sigma_kappa_without_rebuild(void **state)
     tu_cloud_free(&cloud);
 }
 
+/* A random unit-extent cloud of n particles seen by unit_camera, with a
+ * ramp transfer function and the backend under test: the set-up of the tests
+ * that compare renders of one scene with each other. Not to be copied (tf
+ * points into pts). */
+typedef struct unit_fixture {
+    tu_cloud cloud;
+    rbf_scene *s;
+    rbf_camera cam;
+    rbf_tfn_point pts[4];
+    rbf_tfn tf;
+    rbf_render_params p;
+} unit_fixture;
+
+static void unit_fixture_init(unit_fixture *u, size_t n, uint64_t seed, int width, int height)
+{
+    const rbf_isa isa = tu_backend_or_skip();
+    u->cloud = tu_cloud_random(n, seed, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.0f, 1);
+    u->s = tu_scene(&u->cloud);
+    u->cam = unit_camera();
+    u->tf = tu_tfn_ramp(u->pts, 3.0f, 4.0f);
+    u->p = rbf_render_params_default();
+    u->p.width = width;
+    u->p.height = height;
+    u->p.dt = 0.01f;
+    u->p.isa = isa;
+}
+
+static void unit_fixture_free(unit_fixture *u)
+{
+    rbf_scene_release(u->s);
+    tu_cloud_free(&u->cloud);
+}
+
 static void threads_and_tiles(void **state)
 {
     (void)state;
-    const rbf_isa isa = tu_backend_or_skip();
-    tu_cloud cloud = tu_cloud_random(5000, 5, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.0f, 1);
-    rbf_scene *s = tu_scene(&cloud);
-    rbf_camera cam = unit_camera();
-    rbf_tfn_point pts[4];
-    rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 4.0f);
-    rbf_render_params p = rbf_render_params_default();
-    p.width = 70;
-    p.height = 50;
-    p.dt = 0.01f;
-    p.isa = isa;
-    p.threads = 1;
-    p.tile_size = 16;
-    rbf_framebuffer *one = tu_render(s, &cam, &tf, 1, &p, NULL);
-    const size_t bytes = (size_t)p.width * p.height * 4 * sizeof(float);
+    unit_fixture u;
+    unit_fixture_init(&u, 5000, 5, 70, 50);
+    u.p.threads = 1;
+    u.p.tile_size = 16;
+    rbf_framebuffer *one = tu_render(u.s, &u.cam, &u.tf, 1, &u.p, NULL);
+    const size_t bytes = (size_t)u.p.width * u.p.height * 4 * sizeof(float);
     for (int t = 2; t <= 5; t += 3) {
-        p.threads = t;
-        rbf_framebuffer *many = tu_render(s, &cam, &tf, 1, &p, NULL);
+        u.p.threads = t;
+        rbf_framebuffer *many = tu_render(u.s, &u.cam, &u.tf, 1, &u.p, NULL);
         assert_memory_equal(rbf_framebuffer_pixels(one), rbf_framebuffer_pixels(many), bytes);
         rbf_framebuffer_release(many);
     }
     const int tiles[3] = {1, 13, 64};
     for (int k = 0; k < 3; ++k) {
-        p.threads = 2;
-        p.tile_size = tiles[k];
-        rbf_framebuffer *other = tu_render(s, &cam, &tf, 1, &p, NULL);
+        u.p.threads = 2;
+        u.p.tile_size = tiles[k];
+        rbf_framebuffer *other = tu_render(u.s, &u.cam, &u.tf, 1, &u.p, NULL);
         tu_diff d = tu_compare(one, other);
         printf("  tile %d vs 16: max %.2e\n", tiles[k], d.max_abs);
         assert_true(d.max_abs <= 1e-6);
         rbf_framebuffer_release(other);
     }
     rbf_framebuffer_release(one);
-    rbf_scene_release(s);
-    tu_cloud_free(&cloud);
+    unit_fixture_free(&u);
 }
 
 /* Every exp mode against the reference: accurate within the core bounds;
@@ -357,26 +380,18 @@ static void *concurrent_render(void *arg)
 static void concurrent_renders(void **state)
 {
     (void)state;
-    const rbf_isa isa = tu_backend_or_skip();
-    tu_cloud cloud = tu_cloud_random(4000, 41, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.0f, 1);
-    rbf_scene *s = tu_scene(&cloud);
-    rbf_camera cam = unit_camera();
-    rbf_tfn_point pts[4];
-    rbf_tfn tf = tu_tfn_ramp(pts, 3.0f, 4.0f);
-    rbf_render_params p = rbf_render_params_default();
-    p.width = p.height = 48;
-    p.dt = 0.01f;
-    p.isa = isa;
-    p.threads = 2;
-    rbf_framebuffer *single = tu_render(s, &cam, &tf, 1, &p, NULL);
+    unit_fixture u;
+    unit_fixture_init(&u, 4000, 41, 48, 48);
+    u.p.threads = 2;
+    rbf_framebuffer *single = tu_render(u.s, &u.cam, &u.tf, 1, &u.p, NULL);
     concurrent_job jobs[2];
     pthread_t threads[2];
     for (int i = 0; i < 2; ++i) {
-        jobs[i] = (concurrent_job){s, &cam, &tf, p, NULL, RBF_ERR_THREAD};
-        TU_EXPECT(rbf_framebuffer_create(p.width, p.height, &jobs[i].fb), RBF_OK);
+        jobs[i] = (concurrent_job){u.s, &u.cam, &u.tf, u.p, NULL, RBF_ERR_THREAD};
+        TU_EXPECT(rbf_framebuffer_create(u.p.width, u.p.height, &jobs[i].fb), RBF_OK);
         assert_int_equal(pthread_create(&threads[i], NULL, concurrent_render, &jobs[i]), 0);
     }
-    const size_t bytes = (size_t)p.width * p.height * 4 * sizeof(float);
+    const size_t bytes = (size_t)u.p.width * u.p.height * 4 * sizeof(float);
     for (int i = 0; i < 2; ++i) {
         pthread_join(threads[i], NULL);
         assert_int_equal(jobs[i].st, RBF_OK);
@@ -384,8 +399,7 @@ static void concurrent_renders(void **state)
         rbf_framebuffer_release(jobs[i].fb);
     }
     rbf_framebuffer_release(single);
-    rbf_scene_release(s);
-    tu_cloud_free(&cloud);
+    unit_fixture_free(&u);
 }
 
 int main(void)
