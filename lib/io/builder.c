@@ -75,10 +75,10 @@ rbf_status io_element_radius(io_builder *b, int z, const char *symbol, unsigned 
         if (!b->opt->unknown_element_ok) {
             if (z == 0)
                 return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, line,
-                               "unknown element '%s' (set unknown_element_ok to give it the "
-                               "default radius)", symbol ? symbol : "?");
+                               "unknown element '%s'" IO_UNKNOWN_HINT, symbol ? symbol : "?");
             return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, line,
-                           "element %s has no %s radius in the tables", rbf_element_symbol(z),
+                           "element %s has no %s radius in the tables" IO_UNKNOWN_HINT,
+                           rbf_element_symbol(z),
                            vdw ? "van der Waals" : "covalent");
         }
         t = b->opt->radius;

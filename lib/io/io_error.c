@@ -28,6 +28,17 @@ rbf_status io_fail(rbf_io_error *err, rbf_status st, unsigned long long line,
     return st;
 }
 
+rbf_status io_fail_frame(rbf_io_error *err, unsigned requested, unsigned have,
+                         const char *what)
+{
+    if (have == 0)
+        return io_fail(err, RBF_IO_ERR_MISSING, 0, "frame %u requested, the file has no %ss",
+                       requested, what);
+    return io_fail(err, RBF_IO_ERR_MISSING, 0,
+                   "frame %u requested, the file has %u %s%s (frames count from 0: 0 to %u)",
+                   requested, have, what, have == 1 ? "" : "s", have - 1);
+}
+
 const char *rbf_io_error_format(const rbf_io_error *err, char *buf, size_t size)
 {
     if (!buf || size == 0)

@@ -111,6 +111,15 @@ rbf_status io_check_particle(io_builder *b, size_t i, unsigned long long record)
 rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data *out);
 void io_builder_free(io_builder *b);
 
+/* Element of an atom named name4 (4 name columns, as in PDB 13-16) in residue
+ * `residue`, for files without element columns; sym gets the symbol tried. */
+int io_element_from_name(const char *name4, const char *residue, char sym[3]);
+/* Appended to unknown-element messages: the option that accepts such atoms. */
+#define IO_UNKNOWN_HINT " (unknown_element_ok, --unknown-element-ok in the tools, " \
+                        "gives unknown elements the constant radius)"
+/* A frame past the end: says frames count from 0 and which is the last. */
+rbf_status io_fail_frame(rbf_io_error *err, unsigned requested, unsigned have,
+                         const char *what);
 /* Radius for element z under the builder's mode (handles unknown_element_ok). */
 rbf_status io_element_radius(io_builder *b, int z, const char *symbol, unsigned long long line,
                              float *r);

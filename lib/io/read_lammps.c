@@ -144,7 +144,7 @@ static rbf_status parse_atom(io_builder *b, io_lines *lr, const lmp_cols *c,
             (b->radius_mode == RBF_RADIUS_COVALENT || b->radius_mode == RBF_RADIUS_VDW ||
              b->key_kind == IO_KEY_ELEMENT))
             return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
-                           "unknown element '%.16s'", e);
+                           "unknown element '%.16s'" IO_UNKNOWN_HINT, e);
     }
     if (c->radius >= 0 && b->radius_mode == RBF_RADIUS_COLUMN &&
         io_parse_double(t.tok[c->radius], &a.radius))
@@ -274,8 +274,7 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
     }
     if (st == RBF_OK && !done)
         st = frame == 0 ? io_fail(err, RBF_IO_ERR_FORMAT, 0, "no ITEM: ATOMS section")
-                        : io_fail(err, RBF_IO_ERR_MISSING, 0,
-                                  "timestep %u requested, the file has %u", opt->frame, frame);
+                        : io_fail_frame(err, opt->frame, frame, "timestep");
     if (st == RBF_OK)
         st = io_builder_finish(&b, RBF_FORMAT_LAMMPS, out);
     io_builder_free(&b);

@@ -7,13 +7,11 @@
 #include <ctype.h>
 #include <string.h>
 
-/* Element from columns 77-78, else from the atom name (13-16): names are written
- * with the element right-justified in 13-14, so " CA " is carbon and "CA  "
- * calcium; 4-character hydrogen names ("HG21", "1HB2") start in column 13. */
+/* Element from columns 77-78, else from the atom name (13-16) and residue name
+ * (18-21, four columns as CHARMM writes them): io_element_from_name. */
 static int pdb_element(const char *line, size_t len, char sym[3])
 {
-    char name[5], el[3];
-    int z;
+    char name[5], res[5], el[3];
     io_fixed_field(line, len, 77, 78, el, sizeof el);
     if (el[0] && !isdigit((unsigned char)el[0])) {
         strcpy(sym, el);
@@ -23,22 +21,8 @@ static int pdb_element(const char *line, size_t len, char sym[3])
     name[4] = '\0';
     if (len > 12)
         memcpy(name, line + 12, len >= 16 ? 4 : len - 12);
-    sym[2] = '\0';
-    if (name[0] == ' ' || isdigit((unsigned char)name[0])) {
-        sym[0] = name[1];
-        sym[1] = '\0';
-        return rbf_element_from_symbol(sym, 1);
-    }
-    if (name[0] == 'H' && name[3] != ' ') {
-        strcpy(sym, "H");
-        return 1;
-    }
-    sym[0] = name[0];
-    sym[1] = name[1];
-    if (isalpha((unsigned char)name[1]) && (z = rbf_element_from_symbol(sym, 2)) != 0)
-        return z;
-    sym[1] = '\0';
-    return rbf_element_from_symbol(sym, 1);
+    io_fixed_field(line, len, 18, 21, res, sizeof res);
+    return io_element_from_name(name, res, sym);
 }
 
 static int column_of(const char *name)
@@ -90,7 +74,8 @@ static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int v
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
          b->radius_mode == RBF_RADIUS_VDW))
         return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
-                       "unknown element '%s' (columns 77-78, or atom name 13-16)", sym);
+                       "unknown element '%s' (from columns 77-78, or the atom name "
+                       "13-16 and residue 18-21)" IO_UNKNOWN_HINT, sym);
     a.type = (uint32_t)a.z;
     return io_builder_add(b, &a, lr->lineno);
 }
@@ -144,8 +129,7 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     }
     if (r >= 0 && st == RBF_OK) {
         if (b.n == 0 && opt->frame > 0 && opt->frame >= (models ? models : 1))
-            st = io_fail(err, RBF_IO_ERR_MISSING, 0, "model %u requested, the file has %u",
-                         opt->frame, models ? models : 1);
+            st = io_fail_frame(err, opt->frame, models ? models : 1, "model");
         else if (b.n == 0)
             st = io_fail(err, RBF_ERR_NO_PARTICLES, 0, "no ATOM or HETATM records%s",
                          models ? " in the requested model" : "");

@@ -160,7 +160,7 @@ static rbf_status parse_atom(io_builder *b, io_lines *lr, xyz_layout *lay, io_at
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
          b->radius_mode == RBF_RADIUS_VDW))
         return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
-                       "unknown element '%.16s'", sym);
+                       "unknown element '%.16s'" IO_UNKNOWN_HINT, sym);
     if (lay->radius >= 0 && io_parse_double(t.tok[lay->radius], &a->radius))
         return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "radius '%s' is not a number",
                        t.tok[lay->radius]);
@@ -207,9 +207,7 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
         int r = read_count(&lr, opt, &count, err, &st);
         if (r == 1) {
             st = f == 0 ? io_fail(err, RBF_IO_ERR_TRUNCATED, 0, "file is empty")
-                        : io_fail(err, RBF_IO_ERR_MISSING, 0,
-                                  "frame %u requested but the file has %u frame%s",
-                                  opt->frame, f, f == 1 ? "" : "s");
+                        : io_fail_frame(err, opt->frame, f, "frame");
             break;
         }
         if (r < 0)

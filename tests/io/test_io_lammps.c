@@ -59,7 +59,8 @@ static void scaled_second_timestep(void **state)
     assert_string_equal(d.field_names[0], "type 7");
     rbf_particle_data_free(&d);
     o.frame = 2;
-    expect_fail(ortho, RBF_FORMAT_LAMMPS, &o, RBF_IO_ERR_MISSING, 0, "the file has 2");
+    expect_fail(ortho, RBF_FORMAT_LAMMPS, &o, RBF_IO_ERR_MISSING, 0,
+                "frame 2 requested, the file has 2 timesteps (frames count from 0: 0 to 1)");
 }
 
 static void triclinic(void **state)

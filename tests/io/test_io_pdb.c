@@ -1,6 +1,8 @@
 /* PDB: fixed columns, element columns and the atom-name fallback, models, altlocs. */
 #include "io_test.h"
 
+int io_element_from_name(const char *name4, const char *residue, char sym[3]);
+
 /* Columns:          1         2         3         4         5         6         7         8
  *          12345678901234567890123456789012345678901234567890123456789012345678901234567890 */
 static const char *pdb =
@@ -87,7 +89,7 @@ static void multi_model(void **state)
     assert_float_equal(d.xyz[3], 1.5f, 0);
     rbf_particle_data_free(&d);
     o.frame = 2;
-    expect_fail(models, RBF_FORMAT_PDB, &o, RBF_IO_ERR_MISSING, 0, "model 2 requested, the file has 2");
+    expect_fail(models, RBF_FORMAT_PDB, &o, RBF_IO_ERR_MISSING, 0, "frame 2 requested, the file has 2 models (frames count from 0: 0 to 1)");
     o.frame = 1;
     expect_fail(pdb, RBF_FORMAT_PDB, &o, RBF_IO_ERR_MISSING, 0, "the file has 1");
 }
@@ -109,11 +111,70 @@ static void bad_records(void **state)
     expect_fail("", RBF_FORMAT_PDB, NULL, RBF_ERR_NO_PARTICLES, 0, "no ATOM");
 }
 
+/* A CHARMM-style protein PDB (left-justified names, no element columns; written by
+ * make_charmm_pdb.py from MDAnalysisTests' adenylate kinase) against the elements
+ * of the PSF masses: "CA" carbon, "NE"/"NZ" nitrogen, "HG1" hydrogen, "SG"/"SD"
+ * sulfur, "OG" oxygen, ions SOD/CLA and a calcium HETATM. */
+static void charmm_names_give_psf_elements(void **state)
+{
+    rbf_read_options o = rbf_read_options_default();
+    rbf_particle_data d;
+    rbf_io_error e;
+    char line[16];
+    FILE *truth = fopen(IO_TEST_DATA "/charmm_adk.elements", "r");
+    size_t i = 0, wrong = 0;
+    (void)state;
+    assert_non_null(truth);
+    o.field_mode = RBF_FIELD_ELEMENT;
+    assert_int_equal(rbf_read_particles(IO_TEST_DATA "/charmm_adk.pdb", &o, &d, &e), RBF_OK);
+    assert_int_equal(d.n, 308);
+    assert_non_null(d.field);
+    while (fgets(line, sizeof line, truth)) {
+        line[strcspn(line, "\n")] = '\0';
+        assert_true(i < d.n);
+        if (strcmp(d.field_names[d.field[i]], line) != 0) {
+            print_message("atom %zu: read %s, PSF mass says %s\n", i + 1,
+                          d.field_names[d.field[i]], line);
+            wrong++;
+        }
+        i++;
+    }
+    fclose(truth);
+    assert_int_equal(i, d.n);
+    assert_int_equal(wrong, 0);
+    rbf_particle_data_free(&d);
+}
+
+/* Name rules one by one: the residue decides the ambiguous names. */
+static void names_by_residue(void **state)
+{
+    static const struct { const char *name, *res, *el; } cases[] = {
+        {"CA  ", "ALA", "C"}, {" CA ", "ALA", "C"}, {"NE  ", "ARG", "N"}, {"HG  ", "SER", "H"},
+        {"SG  ", "CYS", "S"}, {"OG  ", "SER", "O"}, {"CD1 ", "LEU", "C"}, {"HE2 ", "HSE", "H"},
+        {"OH2 ", "TIP3", "O"}, {"1HB2", "ALA", "H"}, {"P   ", "DA", "P"},
+        {"CA  ", "CA", "Ca"}, {"ZN  ", "ZN", "Zn"}, {"MG  ", "MG", "Mg"}, {"SOD ", "SOD", "Na"},
+        {"POT ", "POT", "K"}, {"CLA ", "CLA", "Cl"}, {"NA  ", "NA", "Na"},
+        {"FE  ", "HEM", "Fe"}, {"NA  ", "HEM", "N"}, {"CL1 ", "LIG", "Cl"},
+        {"HG1 ", "LIG", "H"}, {"HG21", "LIG", "H"}, {"CD  ", "LIG", "C"}, {" CA ", "LIG", "C"},
+        {"C21 ", "POPC", "C"}, {"O11 ", "POPC", "O"}};
+    size_t i;
+    char sym[3];
+    (void)state;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+        int z = io_element_from_name(cases[i].name, cases[i].res, sym);
+        if (strcmp(rbf_element_symbol(z), cases[i].el) != 0)
+            print_error("'%s' in %s: got %s, expected %s\n", cases[i].name, cases[i].res,
+                        rbf_element_symbol(z), cases[i].el);
+        assert_string_equal(rbf_element_symbol(z), cases[i].el);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(records_and_fallbacks), cmocka_unit_test(columns_as_values),
         cmocka_unit_test(multi_model), cmocka_unit_test(bad_records),
+        cmocka_unit_test(charmm_names_give_psf_elements), cmocka_unit_test(names_by_residue),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -110,7 +110,8 @@ static void frames(void **state)
     assert_float_equal(d.radius[1], 0.28f, 0);
     rbf_particle_data_free(&d);
     o.frame = 2;
-    expect_fail(two, RBF_FORMAT_XYZ, &o, RBF_IO_ERR_MISSING, 0, "has 2 frames");
+    expect_fail(two, RBF_FORMAT_XYZ, &o, RBF_IO_ERR_MISSING, 0,
+                "has 2 frames (frames count from 0: 0 to 1)");
 }
 
 static void from_file(void **state)
@@ -191,6 +192,8 @@ static void unknown_element_default(void **state)
     rbf_particle_data d;
     rbf_io_error e;
     (void)state;
+    expect_fail("2\nc\nDummy 0 0 0\nC 1 0 0\n", RBF_FORMAT_XYZ, &o, RBF_IO_ERR_UNKNOWN_ELEMENT, 3,
+                "unknown element 'Dummy' (unknown_element_ok, --unknown-element-ok");
     o.unknown_element_ok = 1;
     o.radius = 0.3f;
     o.field_mode = RBF_FIELD_ELEMENT;
