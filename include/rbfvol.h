@@ -155,6 +155,16 @@ typedef enum rbf_exp_mode {
     RBF_EXP_FAST          /* exp2 per sample, degree-3 polynomial: 1.02e-4 relative */
 } rbf_exp_mode;
 
+/* The kernel g(d) each particle adds, k_i g(d) for d = |x - x_i| <= sigma r_i
+ * (docs/accuracy.md): the truncated Gaussian exp(-d^2/2r^2) (it jumps to 0 at
+ * sigma r, by e^(-sigma^2/2): 13.5% of the peak at sigma = 2), or the smooth one,
+ * the Gaussian minus its value at the edge rescaled to keep the peak,
+ * (exp(-d^2/2r^2) - e^(-sigma^2/2)) / (1 - e^(-sigma^2/2)), continuous at sigma r. */
+typedef enum rbf_kernel {
+    RBF_KERNEL_GAUSSIAN = 0, /* truncated Gaussian (default) */
+    RBF_KERNEL_SMOOTH
+} rbf_kernel;
+
 typedef struct rbf_render_params {
     int width, height;      /* image size in pixels (default 512 x 512) */
     float dt;               /* sample spacing along rays (world units), > 0 (default 0.5:
@@ -172,6 +182,7 @@ typedef struct rbf_render_params {
     int count_work;         /* 1: count evaluations, kernel slots and particles into the
                                stats (default 0: the counting costs 5-10% of a frame;
                                samples, nodes and passes are always counted) */
+    rbf_kernel kernel;      /* kernel shape (default RBF_KERNEL_GAUSSIAN) */
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);
@@ -179,6 +190,9 @@ rbf_render_params rbf_render_params_default(void);
 /* "accurate", "fast"; parsing an unknown name is RBF_ERR_BAD_PARAMETER. */
 const char *rbf_exp_mode_name(rbf_exp_mode mode);
 rbf_status rbf_exp_mode_from_name(const char *name, rbf_exp_mode *out);
+/* "gaussian", "smooth"; parsing an unknown name is RBF_ERR_BAD_PARAMETER. */
+const char *rbf_kernel_name(rbf_kernel kernel);
+rbf_status rbf_kernel_from_name(const char *name, rbf_kernel *out);
 
 typedef struct rbf_framebuffer rbf_framebuffer;
 /* Float RGBA, linear, premultiplied, row 0 at the top. */
@@ -206,6 +220,9 @@ typedef struct rbf_render_stats {
                                       packets in a pass */
     uint64_t nodes_visited;        /* (group, pass, node) triples entered */
     uint64_t passes;               /* packet passes (windows) */
+    /* how the frame was made, so that a saved image can be reproduced */
+    rbf_kernel kernel;
+    float sigma, dt;
 } rbf_render_stats;
 
 /* Renders one frame. tfns has one transfer function per field (num_tfns must
@@ -223,6 +240,28 @@ rbf_status rbf_render(const rbf_scene *scene, const rbf_camera *camera,
 rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera,
                                 const rbf_tfn *tfns, int num_tfns,
                                 const rbf_render_params *params, rbf_framebuffer *fb);
+
+/* ------------------------------------------------------------- projection */
+/* Projection mode (docs/accuracy.md): per pixel and field, the line integral
+ * P_m = integral over t >= 0 of Phi_m(o + t d) (column density), exact per
+ * particle in closed form with erf (a support holding the ray's start is
+ * integrated from t = 0), no dt. Reads params' width, height, sigma, kappa,
+ * kernel and threads. out: width * height * num_fields floats, pixel-major
+ * (out[(j * width + i) * num_fields + m]). The stats report the evaluations
+ * (particle-ray terms) and dt = 0. */
+rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camera,
+                                 const rbf_render_params *params, float *out,
+                                 rbf_render_stats *stats);
+/* The same by summing every particle for every pixel in double, without the
+ * BVH: the reference of the projection mode. Slow. */
+rbf_status rbf_render_projection_reference(const rbf_scene *scene, const rbf_camera *camera,
+                                           const rbf_render_params *params, double *out);
+/* Maps field `field` of projection values (num_fields per pixel, fb's size)
+ * through a colour map: the transfer function evaluated at the value, or at
+ * log10 of it with log_scale = 1 (values <= 0 take the map's low end); A is
+ * clamped to [0, 1] and the colour premultiplied by it. */
+rbf_status rbf_projection_colorize(const float *values, int num_fields, int field,
+                                   const rbf_tfn *colormap, int log_scale, rbf_framebuffer *fb);
 
 /* ------------------------------------------------------------- diagnostics */
 /* The bare kernel rate of a backend: Gaussians added one at a time into an

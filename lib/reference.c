@@ -10,6 +10,7 @@
 #include "error.h"
 #include "frame.h"
 #include "framebuffer.h"
+#include "kernel_shape.h"
 #include "rays.h"
 #include "scene.h"
 
@@ -79,8 +80,8 @@ static rbf_status grid_build(const rbf_particles *p, double support, grid *g)
 }
 
 /* Phi_m at x, every field, in double. */
-static void evaluate(const rbf_particles *p, const grid *g, double sigma, double kappa,
-                     const double x[3], double *phi)
+static void evaluate(const rbf_particles *p, const grid *g, const rbf_kernel_shape *shape,
+                     double sigma, double kappa, const double x[3], double *phi)
 {
     memset(phi, 0, p->num_fields * sizeof *phi);
     int c[3];
@@ -103,7 +104,8 @@ static void evaluate(const rbf_particles *p, const grid *g, double sigma, double
                     if (d2 > sigma * sigma * r * r)
                         continue;
                     double k_i = p->value ? p->value[i] : p->value_const;
-                    phi[p->field ? p->field[i] : 0] += kappa * k_i * exp(-d2 / (2.0 * r * r));
+                    phi[p->field ? p->field[i] : 0] +=
+                        kappa * k_i * rbf_kernel_eval(shape, d2, r, sigma);
                 }
             }
 }
@@ -120,6 +122,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
     if ((st = rbf_view_setup(camera, params->width, params->height, &view)))
         return st;
     const double sigma = params->sigma, dt = params->dt, grow = sigma * p->max_radius;
+    const rbf_kernel_shape shape = rbf_kernel_shape_of(params->kernel, sigma);
     grid g;
     if ((st = grid_build(p, grow, &g)))
         return st;
@@ -144,7 +147,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                 for (double k = k0; k < k1; k += 1.0) {
                     const double t = (k + 0.5) * dt;
                     const double x[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-                    evaluate(p, &g, sigma, params->kappa, x, phi);
+                    evaluate(p, &g, &shape, sigma, params->kappa, x, phi);
                     double tau = 0.0, c[3] = {0, 0, 0};
                     for (int m = 0; m < num_tfns; ++m) {
                         double q[4];

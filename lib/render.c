@@ -89,6 +89,9 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
     rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb);
     if (st)
         return st;
+    if (params->kernel != RBF_KERNEL_GAUSSIAN) /* until the packet kernels have it */
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "kernel %s: only rbf_render_reference and "
+                        "rbf_render_projection implement it so far", rbf_kernel_name(params->kernel));
     rbf_isa isa;
     if ((st = rbf_isa_resolve(params->isa, &isa)))
         return st;
@@ -155,6 +158,9 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         stats->particles_visited = total.particles;
         stats->nodes_visited = total.nodes;
         stats->passes = total.passes;
+        stats->kernel = params->kernel;
+        stats->sigma = params->sigma;
+        stats->dt = params->dt;
     }
     return rbf_ok();
 }

@@ -34,6 +34,8 @@ rbf_add_test(kernel PER_BACKEND)
 rbf_add_test(exp PER_BACKEND)
 rbf_add_test(errors ONCE)
 rbf_add_test(dispatch ONCE)
+rbf_add_test(projection ONCE)
+rbf_add_test(kernel_shape ONCE)
 
 foreach(sub io tools)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
