@@ -31,3 +31,6 @@ if(RBFVOL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Install rules, CMake package, pkg-config, shared libraries, version header.
+include(cmake/rbfvol_package.cmake)

@@ -17,9 +17,19 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Everything declared in the public headers is exported from the shared
+ * library; everything else is built hidden (-fvisibility=hidden). */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default)
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
+
+/* The library's version, "major.minor.patch". The headers' version is in
+ * <rbfvol_version.h> (RBFVOL_VERSION_MAJOR/MINOR/PATCH/STRING, RBFVOL_VERSION). */
+const char *rbf_version(void);
 
 typedef enum rbf_status {
     RBF_OK = 0,
@@ -274,5 +284,9 @@ rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threa
 
 #ifdef __cplusplus
 }
+#endif
+
+#if defined(__GNUC__)
+#pragma GCC visibility pop
 #endif
 #endif

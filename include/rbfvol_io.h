@@ -11,6 +11,10 @@
 
 #include "rbfvol.h"
 
+#if defined(__GNUC__) /* exported from the shared library, as in rbfvol.h */
+#pragma GCC visibility push(default)
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -162,5 +166,8 @@ rbf_tfn rbf_colormap_tfn(const rbf_colormap *map); /* borrows map->points */
 
 #ifdef __cplusplus
 }
+#endif
+#if defined(__GNUC__)
+#pragma GCC visibility pop
 #endif
 #endif

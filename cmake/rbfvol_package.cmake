@@ -1,0 +1,94 @@
+# rbfvol as a library others build against: the generated version header, the
+# shared libraries (built from the static libraries' objects, with every symbol
+# not declared in the public headers hidden), and what `cmake --install`
+# installs: headers, static and shared libraries, the CMake package
+# (find_package(rbfvol) -> rbfvol::rbfvol, rbfvol::io) and pkg-config files.
+# Included from the top CMakeLists.txt after the library targets exist.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# ---- version --------------------------------------------------------------
+configure_file(${PROJECT_SOURCE_DIR}/cmake/rbfvol_version.h.in
+               ${PROJECT_BINARY_DIR}/include/rbfvol_version.h @ONLY)
+target_sources(rbfvol PRIVATE ${PROJECT_SOURCE_DIR}/lib/version.c)
+target_include_directories(rbfvol PUBLIC ${PROJECT_BINARY_DIR}/include)
+
+# ---- shared libraries -----------------------------------------------------
+# The public headers wrap their declarations in visibility(default); all else
+# is compiled hidden, so the shared libraries export exactly the public API
+# (tests/package/check_exports.sh checks it).
+set(RBFVOL_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+set(RBFVOL_LIBRARIES rbfvol)   # static targets that get a shared twin
+if(TARGET rbfvol_io)
+  list(APPEND RBFVOL_LIBRARIES rbfvol_io)
+endif()
+foreach(lib ${RBFVOL_LIBRARIES})
+  set_target_properties(${lib} PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
+                        VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
+  add_library(${lib}_shared SHARED $<TARGET_OBJECTS:${lib}>)
+  set_target_properties(${lib}_shared PROPERTIES OUTPUT_NAME ${lib}
+                        VERSION ${PROJECT_VERSION} SOVERSION ${RBFVOL_SOVERSION})
+endforeach()
+# The dependencies are those of the static targets (lib/CMakeLists.txt,
+# lib/io/CMakeLists.txt, found again here as imported targets are local to the
+# directory that finds them). --no-undefined: a dependency missing here fails
+# the link now, not an embedder's link later.
+target_link_libraries(rbfvol_shared PRIVATE embree Threads::Threads m)
+if(TARGET rbfvol_io)
+  find_package(HDF5 REQUIRED COMPONENTS C)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(RBFVOL_PKG_CJSON REQUIRED IMPORTED_TARGET libcjson)
+  target_link_libraries(rbfvol_io_shared PRIVATE rbfvol_shared ${HDF5_C_LIBRARIES}
+                        PkgConfig::RBFVOL_PKG_CJSON m)
+endif()
+if(NOT RBFVOL_SANITIZE) # the sanitizer runtimes resolve at load time
+  foreach(lib ${RBFVOL_LIBRARIES})
+    target_link_options(${lib}_shared PRIVATE -Wl,--no-undefined)
+  endforeach()
+endif()
+
+# ---- install --------------------------------------------------------------
+set(RBFVOL_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/rbfvol)
+set(RBFVOL_PKGCONFIG_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+set(RBFVOL_INSTALLED_TARGETS)
+foreach(lib ${RBFVOL_LIBRARIES})
+  list(APPEND RBFVOL_INSTALLED_TARGETS ${lib} ${lib}_shared)
+endforeach()
+install(TARGETS ${RBFVOL_INSTALLED_TARGETS}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/include/rbfvol.h
+              ${PROJECT_BINARY_DIR}/include/rbfvol_version.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(TARGET rbfvol_io)
+  install(FILES ${PROJECT_SOURCE_DIR}/include/rbfvol_io.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endif()
+foreach(tool rbfrender rbfbench rbfload)
+  if(TARGET ${tool})
+    install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endforeach()
+
+# CMake package: imported targets written by hand (cmake/rbfvolConfig.cmake.in)
+# with paths relative to the installed file, so the prefix can move.
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/rbfvolConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/cmake/rbfvolConfig.cmake
+  INSTALL_DESTINATION ${RBFVOL_CMAKE_DIR}
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_LIBDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/rbfvolConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/cmake/rbfvolConfig.cmake
+              ${PROJECT_BINARY_DIR}/cmake/rbfvolConfigVersion.cmake
+        DESTINATION ${RBFVOL_CMAKE_DIR})
+
+# pkg-config: prefix found from the .pc file's own place (relocatable).
+file(RELATIVE_PATH RBFVOL_PC_TO_PREFIX /prefix/${RBFVOL_PKGCONFIG_DIR} /prefix)
+foreach(pc rbfvol rbfvol-io)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/${pc}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/${pc}.pc DESTINATION ${RBFVOL_PKGCONFIG_DIR})
+endforeach()
+
+# ---- tests of the package -------------------------------------------------
+if(RBFVOL_BUILD_TESTS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/package ${PROJECT_BINARY_DIR}/tests/package)
+endif()

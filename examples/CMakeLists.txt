@@ -1,0 +1,14 @@
+# rbfvol's examples, built against an installed rbfvol:
+#   cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH=/your/prefix
+#   cmake --build build-examples && build-examples/render_cloud
+# -Drbfvol_USE_STATIC_LIBS=ON links the static libraries instead of the shared ones.
+cmake_minimum_required(VERSION 3.18)
+project(rbfvol_examples LANGUAGES C)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+find_package(rbfvol 0.1 REQUIRED)
+
+add_executable(render_cloud render_cloud.c)
+target_compile_options(render_cloud PRIVATE -Wall -Wextra -Werror)
+target_link_libraries(render_cloud PRIVATE rbfvol::rbfvol)

@@ -1,0 +1,31 @@
+# Tests of rbfvol as an installed library: the version, the shared libraries'
+# exported symbols against the public headers, and the examples built against
+# an installed copy. Added from cmake/rbfvol_package.cmake.
+find_package(cmocka REQUIRED)
+
+add_executable(test_package_version test_version.c)
+target_include_directories(test_package_version PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_compile_definitions(test_package_version PRIVATE
+  RBFVOL_PROJECT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(test_package_version PRIVATE rbfvol ${CMOCKA_LIBRARIES})
+add_test(NAME package.version COMMAND test_package_version)
+
+# Each shared library exports exactly the functions its public header declares.
+add_test(NAME package.exports.rbfvol
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${CMAKE_C_COMPILER} ${CMAKE_NM}
+          $<TARGET_FILE:rbfvol_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol.h)
+if(TARGET rbfvol_io_shared)
+  add_test(NAME package.exports.io
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${CMAKE_C_COMPILER} ${CMAKE_NM}
+            $<TARGET_FILE:rbfvol_io_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol_io.h)
+endif()
+
+# Install into a temporary prefix, build examples/ with find_package (shared
+# and static) and with pkg-config, run them. Not under the sanitizers: the
+# examples are plain builds and cannot link instrumented static libraries.
+if(NOT RBFVOL_SANITIZE AND TARGET rbfvol_io_shared)
+  add_test(NAME package.installed_examples
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_installed_examples.sh ${PROJECT_BINARY_DIR}
+            ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/installed)
+  set_tests_properties(package.installed_examples PROPERTIES TIMEOUT 600)
+endif()
