@@ -11,6 +11,7 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 add_library(rbftools STATIC
   rbft_error.c
   cli_parse.c
+  paths.c
   scenes.c
   raw_particles.c
   particle_file.c

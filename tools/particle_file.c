@@ -3,6 +3,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -102,6 +103,56 @@ rbft_status rbft_load_particles(const char *path, const char *format,
     if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp")))
         return rbft_raw_read(path, out, err);
     return load_io(path, (rbf_format)k, opt, out, err);
+}
+
+static rbft_status bad_radius(float r, size_t i, int per_particle, const char *source,
+                              rbft_error *err)
+{
+    char which[48];
+    if (per_particle)
+        snprintf(which, sizeof which, "particle %zu has radius", i);
+    else
+        snprintf(which, sizeof which, "the radius is");
+    if (!(r > 0.0f) || r != r)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s: %s %g: radii must be > 0", source, which,
+                         (double)r);
+    if (r < RBFT_MIN_RADIUS)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "%s: %s %g, too small: radii must be at least %g (a normal float; "
+                         "rescale the coordinates, or use --radius-scale)",
+                         source, which, (double)r, (double)RBFT_MIN_RADIUS);
+    return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                     "%s: %s %g, too large: radii must be at most %g (r squared must fit a "
+                     "float; use --radius-scale)",
+                     source, which, (double)r, (double)RBFT_MAX_RADIUS);
+}
+
+static int radius_ok(float r) { return r >= RBFT_MIN_RADIUS && r <= RBFT_MAX_RADIUS; }
+
+rbft_status rbft_particles_check(const rbft_particles *p, const char *source, rbft_error *err)
+{
+    size_t i;
+    if (!p || !source)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "particle check: NULL argument");
+    if (p->radii) {
+        for (i = 0; i < p->n; ++i)
+            if (!radius_ok(p->radii[i]))
+                return bad_radius(p->radii[i], i, 1, source, err);
+    } else if (!radius_ok(p->radius)) {
+        return bad_radius(p->radius, 0, 0, source, err);
+    }
+    if (p->values) {
+        for (i = 0; i < p->n; ++i)
+            if (!isfinite(p->values[i]))
+                return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                                 "%s: particle %zu has value %g: values must be finite", source,
+                                 i, (double)p->values[i]);
+    } else if (!isfinite(p->value)) {
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "%s: the constant value is %g: values must be finite", source,
+                         (double)p->value);
+    }
+    return RBFT_OK;
 }
 
 /* ------------------------------------------------------------ command line */

@@ -30,6 +30,17 @@ rbft_status rbft_load_particles(const char *path, const char *format,
                                 const rbf_read_options *opt, rbft_particles *out,
                                 rbft_error *err);
 
+/* Radii the renderer can use: normal floats (not denormal) whose square is a
+ * finite float. */
+#define RBFT_MIN_RADIUS 1.17549435e-38f /* FLT_MIN */
+#define RBFT_MAX_RADIUS 1.8446743e19f   /* sqrt(FLT_MAX), rounded down */
+
+/* Checks what the renderer and the transfer functions need from particles,
+ * with a message that says what is wrong and which option helps: every radius
+ * in [RBFT_MIN_RADIUS, RBFT_MAX_RADIUS], every value finite. `source` names
+ * the file or scene in the message. RBFT_ERR_ARGUMENT on a bad particle. */
+rbft_status rbft_particles_check(const rbft_particles *p, const char *source, rbft_error *err);
+
 /* Command-line read options, "--radius-mode" etc. given without the dashes:
  * returns 1 if name takes a value, 0 if it takes none, -1 if it is not one. */
 int rbft_read_option_arity(const char *name);

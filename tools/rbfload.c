@@ -10,6 +10,20 @@
 #include <string.h>
 #include <time.h>
 
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: rbfload FILE [-f FORMAT] [-r RADIUS] [-F FIELDS] [-n FRAME] [-t PARTTYPE]\n"
+        "Loads a particle file with rbfvol_io and prints what it read and how long it took.\n"
+        "  -f FORMAT    auto | xyz | pdb | lammps | hdf5 | npy (default auto: by extension)\n"
+        "  -r RADIUS    auto | covalent | vdw | constant | column | smoothing\n"
+        "  -F FIELDS    one | element | type\n"
+        "  -n FRAME     0-based PDB model, LAMMPS timestep or XYZ frame\n"
+        "  -t PARTTYPE  HDF5 PartTypeN (0 = gas)\n"
+        "  -h, --help   this text\n"
+        "Exit status: 0 ok, 1 the file could not be read, 2 bad options.\n");
+}
+
 static int pick(const char *arg, const char *const *names, int count)
 {
     int i;
@@ -36,6 +50,10 @@ int main(int argc, char **argv)
     uint32_t f;
     int i;
     for (i = 1; i < argc; i++) {
+        if (strcmp(argv[i], "-h") == 0 || strcmp(argv[i], "--help") == 0) {
+            usage(stdout);
+            return 0;
+        }
         if (i + 1 < argc && strcmp(argv[i], "-f") == 0)
             o.format = (rbf_format)pick(argv[++i], formats, 6);
         else if (i + 1 < argc && strcmp(argv[i], "-r") == 0)
@@ -49,13 +67,13 @@ int main(int argc, char **argv)
         else if (argv[i][0] != '-' && !path)
             path = argv[i];
         else {
-            fprintf(stderr, "usage: rbfload FILE [-f FORMAT] [-r RADIUS] [-F FIELDS] [-n FRAME] "
-                            "[-t PARTTYPE]\n");
+            fprintf(stderr, "rbfload: unexpected argument '%s'\n", argv[i]);
+            usage(stderr);
             return 2;
         }
     }
     if (!path) {
-        fprintf(stderr, "usage: rbfload FILE [options]\n");
+        usage(stderr);
         return 2;
     }
     clock_gettime(CLOCK_MONOTONIC, &t0);

@@ -8,6 +8,7 @@
 #define _POSIX_C_SOURCE 200809L
 
 #include <errno.h>
+#include <stdarg.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -17,6 +18,7 @@
 #include "cli_parse.h"
 #include "image_io.h"
 #include "particle_file.h"
+#include "paths.h"
 #include "raw_particles.h"
 #include "rbfvol.h"
 #include "scene_file.h"
@@ -90,7 +92,7 @@ static void usage(FILE *f)
         "Other:\n"
         "  --demo              render the built-in demo (clustered, 200k particles,\n"
         "                      1024 x 1024, 3 frames) to demo.png unless -o is given\n"
-        "  --quiet             print only the summary lines\n"
+        "  --quiet             print nothing but errors\n"
         "  -h, --help          this text\n"
         "\n"
         "Exit status: 0 ok, 1 library or I/O error, 2 bad options or scene file.\n",
@@ -349,6 +351,23 @@ static int parse_args(int argc, char **argv, options *o)
 }
 
 /* ---------------------------------------------------------------- helpers */
+static int quiet; /* --quiet: nothing on stdout; errors still go to stderr */
+
+static void say(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+static void say(const char *fmt, ...)
+{
+    va_list ap;
+    if (quiet)
+        return;
+    va_start(ap, fmt);
+    vprintf(fmt, ap);
+    va_end(ap);
+}
+
 static double now_ms(void)
 {
     struct timespec ts;
@@ -383,17 +402,53 @@ static int load_particles(const options *o, const rbft_desc *d, rbft_particles *
     return 0;
 }
 
+/* Every file we will write, checked before the work: name, extension, directory. */
+static int check_outputs(const options *o, const rbft_desc *d)
+{
+    rbft_error e;
+    if ((d->output[0] && rbft_check_image_output(d->output, "-o", &e) != RBFT_OK) ||
+        (o->save_scene && rbft_check_writable(o->save_scene, "--save-scene", &e) != RBFT_OK) ||
+        (o->write_raw && rbft_check_writable(o->write_raw, "--write-raw", &e) != RBFT_OK)) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        return e.status == RBFT_ERR_IO ? EXIT_LIB : EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* Camera coordinates beyond RBFT_MAX_COORD make eye - look_at overflow (the
+ * library would then say "eye equals look_at"): say what is wrong instead. */
+#define RBFT_MAX_COORD 1e30
+static int check_camera(const rbf_camera *c)
+{
+    static const char *const names[3] = {"eye", "look_at", "up"};
+    const double *v[3];
+    int k, a;
+    v[0] = c->eye;
+    v[1] = c->look_at;
+    v[2] = c->up;
+    for (k = 0; k < 3; ++k)
+        for (a = 0; a < 3; ++a)
+            if (!(fabs(v[k][a]) <= RBFT_MAX_COORD)) {
+                fprintf(stderr,
+                        "rbfrender: camera %s (%g, %g, %g) is out of range: coordinates must "
+                        "lie within +-%g\n",
+                        names[k], v[k][0], v[k][1], v[k][2], RBFT_MAX_COORD);
+                return EXIT_USAGE;
+            }
+    return 0;
+}
+
 static void print_scene(const rbft_desc *d, const rbft_particles *p, const rbf_scene_info *info)
 {
     if (d->source == RBFT_SOURCE_GENERATOR)
-        printf("scene       %s, n %llu, seed %llu\n", rbft_scene_name(d->generator),
+        say("scene       %s, n %llu, seed %llu\n", rbft_scene_name(d->generator),
                (unsigned long long)d->n, (unsigned long long)d->seed);
     else
-        printf("scene       file %s (%s)\n", d->file, d->format);
-    printf("particles   %zu, fields %u, radius %s, value %s\n", info->num_particles,
+        say("scene       file %s (%s)\n", d->file, d->format);
+    say("particles   %zu, fields %u, radius %s, value %s\n", info->num_particles,
            info->num_fields, p->radii ? "per particle" : "constant",
            p->values ? "per particle" : "constant");
-    printf("bvh         %.2f ms build, %zu nodes, %zu leaves, depth %zu, %.1f MB (%.1f B/particle)\n",
+    say("bvh         %.2f ms build, %zu nodes, %zu leaves, depth %zu, %.1f MB (%.1f B/particle)\n",
            info->build_ms, info->bvh_nodes, info->bvh_leaves, info->bvh_depth,
            (double)info->bytes / 1e6,
            info->num_particles ? (double)info->bytes / (double)info->num_particles : 0.0);
@@ -402,7 +457,7 @@ static void print_scene(const rbft_desc *d, const rbft_particles *p, const rbf_s
 static void print_params(const rbft_desc *d)
 {
     const rbf_render_params *p = &d->params;
-    printf("render      %dx%d, dt %g, sigma %g, kappa %g, opacity %g, alpha_ext %g, "
+    say("render      %dx%d, dt %g, sigma %g, kappa %g, opacity %g, alpha_ext %g, "
            "K %d, tile %d, exp %s%s\n",
            p->width, p->height, (double)p->dt, (double)p->sigma, (double)p->kappa,
            (double)p->opacity_scale, (double)p->alpha_ext, p->buffer_len, p->tile_size,
@@ -432,6 +487,7 @@ int main(int argc, char **argv)
     rc = parse_args(argc, argv, &o);
     if (rc)
         return rc;
+    quiet = o.quiet;
 
     /* Scene file, then the command line on top (source items only, for now). */
     rbft_desc_init(&file_d);
@@ -459,9 +515,18 @@ int main(int argc, char **argv)
     rbft_desc_merge(&d, &file_d);
     rbft_desc_merge(&d, &o.d);
 
+    rc = check_outputs(&o, &d);
+    if (rc)
+        return rc;
     rc = load_particles(&o, &d, &l);
     if (rc)
         return rc;
+    if (rbft_particles_check(&l, d.source == RBFT_SOURCE_FILE ? d.file : "scene", &e) !=
+        RBFT_OK) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        rbft_particles_free(&l);
+        return EXIT_LIB;
+    }
 
     /* Preset < scene file < command line. */
     if (d.source == RBFT_SOURCE_GENERATOR)
@@ -507,12 +572,18 @@ int main(int argc, char **argv)
             rbft_particles_free(&l);
             return EXIT_LIB;
         }
-        printf("wrote       %s (%zu particles, raw)\n", o.write_raw, l.n);
+        say("wrote       %s (%zu particles, raw)\n", o.write_raw, l.n);
     }
     want_render = !o.write_raw || d.output[0] || o.demo;
     if (!want_render) {
         rbft_particles_free(&l);
         return 0;
+    }
+
+    rc = check_camera(&d.camera);
+    if (rc) {
+        rbft_particles_free(&l);
+        return rc;
     }
 
     /* Build the scene. */
@@ -533,7 +604,7 @@ int main(int argc, char **argv)
         goto out;
     }
     print_scene(&d, &l, &info);
-    printf("tfns        %d (%s)\n", d.tfns.count, o.colormap ? o.colormap : "preset or scene file");
+    say("tfns        %d (%s)\n", d.tfns.count, o.colormap ? o.colormap : "preset or scene file");
 
     /* Record exactly what will be rendered, with the backend resolved. */
     if (o.save_scene) {
@@ -546,7 +617,7 @@ int main(int argc, char **argv)
             rc = EXIT_LIB;
             goto out;
         }
-        printf("saved       %s\n", o.save_scene);
+        say("saved       %s\n", o.save_scene);
     }
 
     st = rbf_framebuffer_create(d.params.width, d.params.height, &fb);
@@ -584,8 +655,7 @@ int main(int argc, char **argv)
             rc = lib_error(d.reference ? "rbf_render_reference" : "rbf_render", st);
             goto out;
         }
-        if (!o.quiet)
-            printf("frame %-5d %.2f ms\n", i + 1, frame_ms[i]);
+        say("frame %-5d %.2f ms\n", i + 1, frame_ms[i]);
     }
     {
         double med, mn, *sorted = (double *)malloc((size_t)frames * sizeof *sorted);
@@ -600,19 +670,19 @@ int main(int argc, char **argv)
         med = frames % 2 ? sorted[frames / 2]
                          : 0.5 * (sorted[frames / 2 - 1] + sorted[frames / 2]);
         free(sorted);
-        if (frames > 1 || o.quiet)
-            printf("frames      %d: median %.2f ms, min %.2f ms\n", frames, med, mn);
+        if (frames > 1)
+            say("frames      %d: median %.2f ms, min %.2f ms\n", frames, med, mn);
         if (d.reference) {
-            printf("reference   %.2f ms/frame (no sample counts)\n", med);
+            say("reference   %.2f ms/frame (no sample counts)\n", med);
         } else {
             double sec = med * 1e-3;
-            printf("samples     %llu (%.3g /s)\n", (unsigned long long)stats.samples,
+            say("samples     %llu (%.3g /s)\n", (unsigned long long)stats.samples,
                    sec > 0 ? (double)stats.samples / sec : 0.0);
-            printf("evaluations %llu, counted in frame 1 (%.3g /s = %.3f G/s)\n",
+            say("evaluations %llu, counted in frame 1 (%.3g /s = %.3f G/s)\n",
                    (unsigned long long)stats.evaluations,
                    sec > 0 ? (double)stats.evaluations / sec : 0.0,
                    sec > 0 ? (double)stats.evaluations / sec * 1e-9 : 0.0);
-            printf("backend     %s, threads %d\n", rbf_isa_name(stats.isa), stats.threads);
+            say("backend     %s, threads %d\n", rbf_isa_name(stats.isa), stats.threads);
         }
     }
     if (d.output[0]) {
@@ -623,7 +693,7 @@ int main(int argc, char **argv)
             rc = EXIT_LIB;
             goto out;
         }
-        printf("wrote       %s\n", d.output);
+        say("wrote       %s\n", d.output);
     }
     rc = 0;
 out:

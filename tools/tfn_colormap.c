@@ -2,6 +2,7 @@
  * plus the two ramps rbfvol_io lacks ("cool", "rainbow"). */
 #include "tfn_colormap.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -92,9 +93,14 @@ rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
     size_t r;
     if (!name || !points || !num_points)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "tf ramp: NULL argument");
-    if (!(x1 > x0) || !(a_max >= 0.0f))
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "tf ramp '%s': need x0 < x1 and a_max >= 0",
-                         name);
+    if (!(x1 > x0) || !isfinite(x0) || !isfinite(x1) || !isfinite(x1 - x0))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "colour map '%s': the value range [%g, %g] must be finite with lo < hi",
+                         name, (double)x0, (double)x1);
+    if (!(a_max >= 0.0f) || !isfinite(a_max))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "colour map '%s': the peak opacity %g must be finite and >= 0", name,
+                         (double)a_max);
     for (r = 0; r < sizeof tool_ramps / sizeof tool_ramps[0]; ++r)
         if (strcmp(tool_ramps[r].name, name) == 0) {
             tool_ramp(&tool_ramps[r], x0, x1, a_max, points, num_points);
@@ -143,9 +149,14 @@ rbft_status rbft_colormap_entry(const char *spec, float x0, float x1, float a_ma
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "colour map: NULL argument");
     if (!split_json(spec, path, sizeof path, &map_name))
         return rbft_tfn_ramp(spec, x0, x1, a_max, pts, num_points, err);
-    if (!(x1 > x0) || !(a_max >= 0.0f))
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "colour map '%s': need x0 < x1, a_max >= 0",
-                         spec);
+    if (!(x1 > x0) || !isfinite(x0) || !isfinite(x1) || !isfinite(x1 - x0))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "colour map '%s': the value range [%g, %g] must be finite with lo < hi",
+                         spec, (double)x0, (double)x1);
+    if (!(a_max >= 0.0f) || !isfinite(a_max))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "colour map '%s': the peak opacity %g must be finite and >= 0", spec,
+                         (double)a_max);
     memset(&ioe, 0, sizeof ioe);
     st = rbf_colormap_read_paraview(path, map_name, x0, x1, 0.0f, 1.0f, &map, &ioe);
     if (st != RBF_OK)

@@ -105,16 +105,23 @@ static rbf_status number_array(const cJSON *arr, int stride, const char *what, f
         }
         (*vals)[i++] = (float)it->valuedouble;
     }
-    /* x must not decrease; equal x (a step) is nudged so x strictly increases. */
-    for (i = stride; i < n; i += stride) {
-        if ((*vals)[i] < (*vals)[i - stride]) {
-            free(*vals);
-            *vals = NULL;
-            return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
-                           "%s x values decrease at entry %d", what, i);
+    /* x must not decrease (checked on the values as written); equal x (a step,
+     * or several points at one x) are nudged up one ulp each so x strictly increases. */
+    {
+        float prev_written = (*vals)[0];
+        for (i = stride; i < n; i += stride) {
+            float written = (*vals)[i];
+            if (written < prev_written) {
+                free(*vals);
+                *vals = NULL;
+                return io_fail(err, RBF_ERR_BAD_TRANSFER_FUNCTION, 0,
+                               "%s x values decrease at entry %d (%g after %g)", what, i,
+                               (double)written, (double)prev_written);
+            }
+            prev_written = written;
+            if (!((*vals)[i] > (*vals)[i - stride]))
+                (*vals)[i] = nextafterf((*vals)[i - stride], INFINITY);
         }
-        if ((*vals)[i] == (*vals)[i - stride])
-            (*vals)[i] = nextafterf((*vals)[i - stride], INFINITY);
     }
     if (!isfinite((*vals)[n - stride] - (*vals)[0])) {
         free(*vals);
@@ -125,18 +132,23 @@ static rbf_status number_array(const cJSON *arr, int stride, const char *what, f
     return RBF_OK;
 }
 
-/* Linear interpolation of channel c (offset in a group of `stride`) at x. */
-static float interp(const float *v, int count, int stride, int c, float x)
+/* Linear interpolation of channel c (offset in a group of `stride`) at x. The
+ * caller asks for increasing x, so *cursor (the last segment used) only moves
+ * forward: a whole map costs O(points), not O(points^2). */
+static float interp(const float *v, int count, int stride, int c, float x, int *cursor)
 {
-    int i;
+    int i = *cursor < 1 ? 1 : *cursor;
     if (x <= v[0])
         return v[c];
-    for (i = 1; i < count; i++) {
+    while (i < count && x > v[i * stride])
+        i++;
+    *cursor = i;
+    if (i >= count)
+        return v[(count - 1) * stride + c];
+    {
         const float *a = v + (i - 1) * stride, *b = v + i * stride;
-        if (x <= b[0])
-            return a[c] + (b[c] - a[c]) * (x - a[0]) / (b[0] - a[0]);
+        return a[c] + (b[c] - a[c]) * (x - a[0]) / (b[0] - a[0]);
     }
-    return v[(count - 1) * stride + c];
 }
 
 static int cmp_float(const void *a, const void *b)
@@ -150,7 +162,7 @@ static rbf_status build(const float *rgb, int nrgb, const float *op, int nop, fl
 {
     float *xs = (float *)malloc((size_t)(nrgb + nop) * sizeof(float));
     float lo = rgb[0], hi = rgb[(nrgb - 1) * 4];
-    int n = 0, i;
+    int n = 0, i, rgb_cursor = 1, op_cursor = 1;
     rbf_status st;
     if (!xs)
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
@@ -159,13 +171,12 @@ static rbf_status build(const float *rgb, int nrgb, const float *op, int nop, fl
     for (i = 0; i < nop; i++)
         xs[n++] = op[4 * i];
     qsort(xs, (size_t)n, sizeof(float), cmp_float);
-    for (i = 1; i < n;) { /* unique */
-        if (xs[i] == xs[i - 1]) {
-            memmove(xs + i, xs + i + 1, (size_t)(n - i - 1) * sizeof(float));
-            n--;
-        } else {
-            i++;
-        }
+    if (n > 0) { /* unique, in one pass */
+        int w = 1;
+        for (i = 1; i < n; i++)
+            if (xs[i] != xs[w - 1])
+                xs[w++] = xs[i];
+        n = w;
     }
     if (op) {
         lo = lo < op[0] ? lo : op[0];
@@ -180,8 +191,8 @@ static rbf_status build(const float *rgb, int nrgb, const float *op, int nop, fl
         float t = hi > lo ? (xs[i] - lo) / (hi - lo) : 0.0f;
         int c;
         for (c = 0; c < 3; c++)
-            p->rgba[c] = interp(rgb, nrgb, 4, c + 1, xs[i]);
-        p->rgba[3] = op ? interp(op, nop, 4, 1, xs[i]) : a0 + t * (a1 - a0);
+            p->rgba[c] = interp(rgb, nrgb, 4, c + 1, xs[i], &rgb_cursor);
+        p->rgba[3] = op ? interp(op, nop, 4, 1, xs[i], &op_cursor) : a0 + t * (a1 - a0);
         p->x = v0 < v1 ? v0 + t * (v1 - v0) : xs[i];
         if (p->rgba[3] < 0)
             p->rgba[3] = 0;

@@ -9,7 +9,7 @@ endif()
 # Debian's cmocka config sets CMOCKA_INCLUDE_DIR and CMOCKA_LIBRARIES only.
 find_package(cmocka REQUIRED)
 
-foreach(name scenes raw_particles particle_file scene_file image_io)
+foreach(name scenes raw_particles particle_file scene_file image_io colormaps_paths)
   add_executable(test_tools_${name} test_${name}.c)
   target_include_directories(test_tools_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(test_tools_${name} PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
@@ -34,4 +34,11 @@ if(TARGET rbfrender AND TARGET rbfbench)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_file_formats_cli.sh $<TARGET_FILE:rbfrender>
             $<TARGET_FILE:rbfbench> ${PROJECT_SOURCE_DIR}/tests/io/data
             ${CMAKE_CURRENT_BINARY_DIR}/file_formats_cli)
+endif()
+
+# Output checks, --quiet, --help and message wording of rbfrender and rbfload.
+if(TARGET rbfrender AND TARGET rbfload)
+  add_test(NAME tools_cli_checks
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_checks.sh $<TARGET_FILE:rbfrender>
+            $<TARGET_FILE:rbfload> ${CMAKE_CURRENT_BINARY_DIR}/cli_checks)
 endif()
