@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # Fresh machine to test results: installs what is missing (setup.sh), builds
 # rbfvol with its tests (Release, CMake + Ninja, into build/) and runs every
-# test through CTest. Extra arguments go to ctest (e.g. -R tools_).
+# test through CTest, then installs the Python package and runs its pytest
+# suite. Extra arguments go to ctest (e.g. -R tools_).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRBFVOL_BUILD_TOOLS=ON -DRBFVOL_BUILD_TESTS=ON
 cmake --build build
 ctest --test-dir build --output-on-failure "$@"
+bash python/run_tests.sh  # pip install ./python, then its pytest suite (docs/python.md)

@@ -7,6 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libembree-dev libopenimageio-dev libcmocka-dev libcjson-dev libhdf5-dev
   valgrind clang-14 libclang-rt-14-dev
+  python3 python3-dev python3-venv python3-pip
 )
 
 missing=()
@@ -19,6 +20,7 @@ done
 
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "setup.sh: all ${#PACKAGES[@]} packages present"
+  bash "$(dirname "$0")/../python/setup_python.sh"  # pip packages of python/ (idempotent)
   exit 0
 fi
 
@@ -36,3 +38,4 @@ export DEBIAN_FRONTEND=noninteractive
 "${SUDO[@]}" apt-get update
 "${SUDO[@]}" apt-get install -y "${missing[@]}"
 echo "setup.sh: done"
+bash "$(dirname "$0")/../python/setup_python.sh"  # pip packages of python/ (idempotent)

@@ -1,0 +1,18 @@
+# The rbfvol Python extension. The C library is built from the repository this
+# folder sits in (static, position-independent) and linked into the module, so
+# the wheel carries it inside; only Embree, HDF5 and cJSON stay shared system
+# libraries (tools/setup.sh installs them).
+cmake_minimum_required(VERSION 3.18)
+project(rbfvol_python LANGUAGES C CXX)
+
+find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(nanobind CONFIG REQUIRED)
+
+set(RBFVOL_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+set(RBFVOL_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
+add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. rbfvol EXCLUDE_FROM_ALL)
+
+nanobind_add_module(_core NB_STATIC src/core.cpp)
+target_compile_features(_core PRIVATE cxx_std_17)
+target_link_libraries(_core PRIVATE rbfvol_io rbfvol)
+install(TARGETS _core LIBRARY DESTINATION rbfvol COMPONENT python)

@@ -1,0 +1,154 @@
+"""Scene: particles from numpy arrays, rendered to an (H, W, 4) float32 image.
+
+Copies (docs/python.md, "Copies"): the C setters copy every array into the scene,
+so rbfvol never keeps a reference to yours. Before that copy the binding converts
+only when it must: a float32, C-contiguous (N, 3) positions array (and float32
+C-contiguous (N,) radii/values, uint32 C-contiguous fields) is handed to the C
+setter as it is; any other dtype or layout (float64, Fortran order, a strided
+view) is first converted into one temporary float32 C-contiguous array, freed on
+return. The rendered image is the C framebuffer itself, wrapped without a copy."""
+import numpy as np
+
+from . import _core
+from .camera import Camera
+from . import transfer
+
+_QUALITY = {"low": 0, "medium": 1, "high": 2}
+
+
+def _float_array(a, what, shape_ok, shape_text):
+    arr = np.asarray(a)
+    if arr.dtype.kind not in "fiu":
+        raise TypeError(f"{what} must be a real numeric array (float32 or float64), got dtype {arr.dtype}")
+    if not shape_ok(arr.shape):
+        raise ValueError(f"{what} must have shape {shape_text}, got {arr.shape}")
+    # No copy when it is already float32 and C-contiguous (np.ascontiguousarray
+    # returns the same buffer then); otherwise exactly one conversion.
+    return np.ascontiguousarray(arr, dtype=np.float32)
+
+
+def _per_particle(a, n, what):
+    """A scalar -> float; an (n,) array -> float32 C-contiguous."""
+    if np.ndim(a) == 0:
+        return float(a)
+    return _float_array(a, what, lambda s: len(s) == 1, f"({n},) or a scalar")
+
+
+class Scene:
+    """Particles with Gaussian kernels, committed (BVH built) on construction.
+
+    positions: (N, 3) array; radii, values: a scalar or (N,) arrays (default 1:
+    the library's defaults); fields: (N,) integer field ids in [0, num_fields)
+    (default one field; num_fields defaults to max id + 1); field_names: labels
+    for the fields (the helpers fill them with element symbols); attribute:
+    per-particle attribute for attribute colouring (needs a library with it).
+    Arrays may be float32 or float64, C-contiguous or not (see the module doc for
+    when a conversion copy is made). Bad arrays raise ValueError/TypeError (shape,
+    dtype) or RbfError (the library's check: NaN/Inf, radius <= 0, lengths)."""
+
+    def __init__(self, positions, radii=None, values=None, fields=None, attribute=None, *,
+                 num_fields=None, field_names=None, bvh_quality="medium", leaf_size=32):
+        self._core = _core.Scene()
+        self.field_names = None
+        self._median_radius = 1.0
+        self._max_abs_value = 1.0
+        if bvh_quality not in _QUALITY:
+            raise ValueError(f"bvh_quality must be one of {list(_QUALITY)}, got {bvh_quality!r}")
+        self._core.set_bvh_options(_QUALITY[bvh_quality], int(leaf_size))
+        self.update(positions, radii, values, fields, attribute, num_fields=num_fields,
+                    field_names=field_names)
+
+    def update(self, positions=None, radii=None, values=None, fields=None, attribute=None, *,
+               num_fields=None, field_names=None):
+        """Replaces the given arrays (the others stay) and commits again."""
+        if positions is not None:
+            pos = _float_array(positions, "positions",
+                               lambda s: len(s) == 2 and s[1] == 3 and s[0] > 0, "(N, 3) with N > 0")
+            self._core.set_positions(pos)
+            self.num_particles = pos.shape[0]
+        n = self.num_particles
+        if radii is not None:
+            r = _per_particle(radii, n, "radii")
+            if isinstance(r, float):
+                self._core.set_radius(r)
+                self._median_radius = r
+            else:
+                self._core.set_radii(r)
+                self._median_radius = float(np.median(r)) if len(r) else 1.0
+        if values is not None:
+            v = _per_particle(values, n, "values")
+            if isinstance(v, float):
+                self._core.set_value(v)
+                self._max_abs_value = abs(v)
+            else:
+                self._core.set_values(v)
+                self._max_abs_value = float(np.max(np.abs(v))) if len(v) else 1.0
+        if fields is not None:
+            ids = np.asarray(fields)
+            if ids.dtype.kind not in "iu" or ids.ndim != 1:
+                raise TypeError(f"fields must be a 1-D integer array of field ids, got dtype {ids.dtype}, shape {ids.shape}")
+            if ids.size and ids.min() < 0:
+                raise ValueError(f"fields must be >= 0, got {ids.min()}")
+            m = int(num_fields) if num_fields is not None else (int(ids.max()) + 1 if ids.size else 1)
+            self._core.set_fields(np.ascontiguousarray(ids, dtype=np.uint32), m)
+        elif num_fields is not None and int(num_fields) != 1:
+            raise ValueError("num_fields > 1 needs fields (the field id of every particle)")
+        if attribute is not None:
+            raise NotImplementedError("attribute colouring is not in this build of the rbfvol library")
+        self._core.commit()
+        self._info = self._core.info()
+        self.num_fields = self._info["num_fields"]
+        if field_names is not None:
+            if len(field_names) != self.num_fields:
+                raise ValueError(f"{len(field_names)} field names for {self.num_fields} fields")
+            self.field_names = list(field_names)
+        return self
+
+    def info(self):
+        """rbf_scene_info as a dict (bounds, max_radius, BVH size, bytes, build_ms)."""
+        return dict(self._info)
+
+    def camera(self, azimuth=0.0, elevation=0.0, **kw):
+        """A camera that frames the scene (Camera.fit)."""
+        return Camera.fit(self, azimuth, elevation, **kw)
+
+    def default_range(self):
+        """(v0, v1, a0, a1) used for transfer functions given by name: values from
+        0 to the largest |value| (a lone particle's peak field), extinction from 0
+        to 1 / median radius. A starting point; pass a TransferFunction to choose."""
+        return (0.0, self._max_abs_value, 0.0, 1.0 / self._median_radius)
+
+    def render(self, camera=None, transfer_functions=None, width=512, height=512, *, dt=None,
+               return_stats=False, **params):
+        """Renders one frame with rbf_render; returns an (height, width, 4) float32
+        array (linear, premultiplied RGBA, row 0 at the top), or (image, stats)
+        with return_stats=True. The GIL is released while the frame renders, so
+        other Python threads (and other renders) run meanwhile.
+
+        camera: a Camera (default: Camera.fit of the scene for this aspect).
+        transfer_functions: one per field, or one for all (TransferFunction, a
+        colour-map name, a matplotlib Colormap, an (M, 5) array); default viridis.
+        dt: sample spacing (default half the median radius). Other keywords are
+        rbf_render_params fields: sigma, kappa, opacity_scale, alpha_ext,
+        buffer_len, threads, tile_size, isa ("auto", "scalar", "sse", "avx2",
+        "avx512"), exp_mode ("accurate", "fast"), count_work, background;
+        an unknown keyword is a TypeError. Library errors raise RbfError."""
+        return self._render(camera, transfer_functions, width, height, dt, return_stats,
+                            params, reference=False)
+
+    def render_reference(self, camera=None, transfer_functions=None, width=512, height=512, *,
+                         dt=None, return_stats=False, **params):
+        """The same frame by rbf_render_reference: the direct method in double
+        precision (no BVH, no packets; slow). Same arguments as render()."""
+        return self._render(camera, transfer_functions, width, height, dt, return_stats,
+                            params, reference=True)
+
+    def _render(self, camera, tfs, width, height, dt, return_stats, params, reference):
+        if camera is None:
+            aspect = width / height if width > 0 and height > 0 else 1.0  # else the library says why
+            camera = Camera.fit(self, aspect=aspect, sigma=params.get("sigma", 2.0))
+        params = dict(params, width=int(width), height=int(height),
+                      dt=float(dt) if dt is not None else 0.5 * self._median_radius)
+        tfns = transfer.resolve(tfs, self.num_fields, self.default_range())
+        image, stats = self._core.render(camera._as_tuple(), tfns, params, reference)
+        return (image, stats) if return_stats else image

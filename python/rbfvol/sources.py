@@ -1,0 +1,115 @@
+"""Scenes from the common sources: MDAnalysis, ASE, GADGET/SWIFT HDF5 (h5py),
+and any file rbfvol_io reads. Atom radii come from the library's element tables
+(element_radius); one field per element, ordered by atomic number (as
+rbfvol_io's RBF_FIELD_ELEMENT), with field_names holding the symbols."""
+import numpy as np
+
+from . import _core
+from .elements import atomic_number, element_radius, element_symbol
+from .scene import Scene
+
+_RADIUS_MODES = {"auto": 0, "covalent": 1, "vdw": 2, "constant": 3, "column": 4, "smoothing": 5}
+_VALUE_MODES = {"constant": 0, "column": 1, "mass": 2, "density": 3}
+_FIELD_MODES = {"one": 0, "element": 1, "type": 2}
+_FORMATS = {"auto": 0, "xyz": 1, "pdb": 2, "lammps": 3, "hdf5": 4, "npy": 5}
+
+
+def _atoms_scene(positions, numbers, radius, radius_scale, by_element, value, **scene_kw):
+    numbers = np.asarray(numbers, dtype=np.int64)
+    present = np.unique(numbers)
+    if isinstance(radius, str):
+        table = np.array([element_radius(int(z), radius) for z in present])
+        radii = table[np.searchsorted(present, numbers)] * radius_scale
+    else:
+        radii = float(radius) * radius_scale
+    if by_element:
+        fields = np.searchsorted(present, numbers)
+        names = [element_symbol(int(z)) for z in present]
+        return Scene(positions, radii=radii, values=value, fields=fields,
+                     num_fields=len(present), field_names=names, **scene_kw)
+    return Scene(positions, radii=radii, values=value, field_names=["all"], **scene_kw)
+
+
+def _mda_numbers(atoms):
+    """Atomic numbers of an AtomGroup: its elements if the topology has them,
+    else the atom names' leading letters (two, then one, as PDB writers put them)."""
+    symbols = None
+    try:
+        symbols = atoms.elements
+    except (AttributeError, Exception):  # NoDataError when the topology has no elements
+        symbols = None
+    if symbols is not None and all(str(s).strip() for s in symbols):
+        z = np.array([atomic_number(s) for s in symbols])
+        if np.all(z > 0):
+            return z
+    out = []
+    for name in atoms.names:
+        letters = "".join(c for c in str(name) if c.isalpha())
+        z = atomic_number(letters[:1]) if letters else 0
+        if not z and len(letters) >= 2:
+            z = atomic_number(letters[:2])
+        if not z:
+            raise ValueError(f"cannot tell the element of atom name {name!r}; give the topology elements")
+        out.append(z)
+    return np.array(out)
+
+
+def from_mdanalysis(obj, radius="covalent", radius_scale=1.0, by_element=True, value=1.0, **scene_kw):
+    """A Scene from an MDAnalysis Universe or AtomGroup at its current frame.
+    radius: "covalent", "vdw" (the library's tables, angstrom) or a number."""
+    atoms = obj.atoms
+    return _atoms_scene(atoms.positions, _mda_numbers(atoms), radius, radius_scale, by_element,
+                        value, **scene_kw)
+
+
+def from_ase(atoms, radius="covalent", radius_scale=1.0, by_element=True, value=1.0, **scene_kw):
+    """A Scene from an ase.Atoms (positions in angstrom, atomic numbers)."""
+    return _atoms_scene(atoms.get_positions(), atoms.get_atomic_numbers(), radius, radius_scale,
+                        by_element, value, **scene_kw)
+
+
+def from_hdf5(snapshot, part_type=0, value="mass", smoothing_factor=None, **scene_kw):
+    """A Scene from a GADGET/AREPO/SWIFT HDF5 snapshot (a path or an open h5py.File):
+    PartType<part_type>/Coordinates; radius = SmoothingLength times the kernel
+    factor (SWIFT files, which have /HydroScheme: RBF_SMOOTHING_FACTOR_SWIFT = 0.5;
+    others RBF_SMOOTHING_FACTOR_GADGET = 0.27386, the library's constants);
+    value "mass" (Masses, or Header/MassTable), "density" (Density) or a number."""
+    import h5py
+    f = h5py.File(snapshot, "r") if not isinstance(snapshot, h5py.File) else snapshot
+    try:
+        group = f[f"PartType{int(part_type)}"]
+        positions = group["Coordinates"][...]
+        if smoothing_factor is None:
+            smoothing_factor = (_core.SMOOTHING_FACTOR_SWIFT if "HydroScheme" in f
+                                else _core.SMOOTHING_FACTOR_GADGET)
+        radii = group["SmoothingLength"][...] * smoothing_factor if "SmoothingLength" in group else None
+        if value == "mass":
+            if "Masses" in group:
+                values = group["Masses"][...]
+            else:
+                values = float(f["Header"].attrs["MassTable"][int(part_type)])
+        elif value == "density":
+            values = group["Density"][...]
+        else:
+            values = float(value)
+    finally:
+        if f is not snapshot:
+            f.close()
+    return Scene(positions, radii=radii, values=values, field_names=[f"PartType{part_type}"], **scene_kw)
+
+
+def read_file(path, format="auto", radius_mode="auto", value_mode="constant", field_mode="one",
+              **options):
+    """A Scene from any file the C readers take (XYZ, PDB, LAMMPS, HDF5, .npy;
+    docs/formats.md), read by rbfvol_io itself. Options as rbf_read_options:
+    radius, radius_scale, radius_column, smoothing_factor, value, value_column,
+    unknown_element_ok, frame, hdf5_part_type, hdf5_coordinates, npy_values,
+    npy_radii, max_particles. Reader errors raise RbfError with file and line."""
+    opts = dict(options)
+    opts["format"] = _FORMATS[format]
+    opts["radius_mode"] = _RADIUS_MODES[radius_mode]
+    opts["value_mode"] = _VALUE_MODES[value_mode]
+    opts["field_mode"] = _FIELD_MODES[field_mode]
+    d = _core.read_particles(str(path), opts)
+    return Scene(d["positions"], radii=d["radii"], values=d["values"], fields=d["fields"],
+                 num_fields=d["num_fields"], field_names=d["field_names"])

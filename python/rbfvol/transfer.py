@@ -1,0 +1,84 @@
+"""Transfer functions: piecewise-linear RGBA over field values, one per field.
+
+A is the extinction per unit length (times the render's opacity_scale), as in
+rbf_tfn. Rows are (x, r, g, b, a) with x strictly increasing; the library
+checks them when rendering (RbfError RBF_ERR_BAD_TRANSFER_FUNCTION)."""
+import numpy as np
+
+from . import _core
+
+BUILTIN = ("viridis", "inferno", "heat", "grey")
+
+
+class TransferFunction:
+    """Control points as an (M, 5) float32 array of rows x, r, g, b, a."""
+
+    def __init__(self, points):
+        p = np.ascontiguousarray(points, dtype=np.float32)
+        if p.ndim != 2 or p.shape[1] != 5 or p.shape[0] < 2:
+            raise ValueError(f"transfer function points must have shape (M >= 2, 5), got {p.shape}")
+        self.points = p
+
+    def __repr__(self):
+        return f"TransferFunction({self.points.shape[0]} points, x in [{self.points[0, 0]:g}, {self.points[-1, 0]:g}])"
+
+
+def colormap(name, v0=0.0, v1=1.0, a0=0.0, a1=1.0):
+    """A named colour map over [v0, v1], opacity (extinction) rising linearly from
+    a0 at v0 to a1 at v1. The library's own maps (viridis, inferno, heat, grey)
+    come from rbfvol_io; a ParaView JSON file is "path.json" or "path.json:MAP";
+    any other name is looked up in matplotlib."""
+    if name in BUILTIN:
+        return TransferFunction(_core.colormap_builtin(name, v0, v1, a0, a1))
+    path, _, map_name = str(name).partition(".json")
+    if _:
+        return TransferFunction(_core.colormap_paraview(path + ".json", map_name.lstrip(":"),
+                                                        v0, v1, a0, a1))
+    return from_matplotlib(name, v0, v1, a0, a1)
+
+
+def from_matplotlib(cmap, v0=0.0, v1=1.0, a0=0.0, a1=1.0, samples=33):
+    """A matplotlib colormap (object or registered name) sampled at `samples`
+    evenly spaced values over [v0, v1]; its RGB are used as given (as the
+    library's viridis/inferno tables are), its own alpha is ignored and the
+    opacity rises linearly from a0 to a1."""
+    if isinstance(cmap, str):
+        import matplotlib
+        cmap = matplotlib.colormaps[cmap]
+    s = np.linspace(0.0, 1.0, int(samples))
+    rgb = np.asarray(cmap(s), dtype=np.float64)[:, :3]
+    pts = np.empty((len(s), 5), dtype=np.float32)
+    pts[:, 0] = v0 + s * (v1 - v0)
+    pts[:, 1:4] = rgb
+    pts[:, 4] = a0 + s * (a1 - a0)
+    return TransferFunction(pts)
+
+
+def constant_color(rgb, v0=0.0, v1=1.0, a0=0.0, a1=1.0):
+    """One colour, opacity rising linearly from a0 at v0 to a1 at v1 (per-element
+    colouring: one of these per field)."""
+    r, g, b = (float(c) for c in rgb)
+    return TransferFunction([[v0, r, g, b, a0], [v1, r, g, b, a1]])
+
+
+def resolve(tfs, num_fields, default_range):
+    """The list of (M, 5) float32 arrays the core takes, one per field. tfs is a
+    TransferFunction, a colour-map name, a matplotlib Colormap, an (M, 5) array,
+    or a list of those (one per field; a single one is used for every field).
+    Names and colormaps use default_range = (v0, v1, a0, a1)."""
+    if tfs is None:
+        tfs = "viridis"
+    if not isinstance(tfs, (list, tuple)):
+        tfs = [tfs] * num_fields
+    if len(tfs) != num_fields:
+        raise ValueError(f"{len(tfs)} transfer functions for a scene with {num_fields} fields")
+    out = []
+    for t in tfs:
+        if isinstance(t, str):
+            t = colormap(t, *default_range)
+        elif hasattr(t, "N") and callable(t):  # a matplotlib Colormap
+            t = from_matplotlib(t, *default_range)
+        elif not isinstance(t, TransferFunction):
+            t = TransferFunction(t)
+        out.append(t.points)
+    return out

@@ -1,0 +1,435 @@
+// rbfvol._core: the thin nanobind layer over the C API (include/rbfvol.h,
+// include/rbfvol_io.h). It only accepts arrays already in the layout the C
+// functions take (float32 / uint32, C-contiguous): the Python layer
+// (rbfvol/scene.py) converts, so "no copy" is decided in one visible place.
+// Every C status other than RBF_OK becomes rbfvol.RbfError carrying
+// rbf_last_error() (read on the same thread, right after the failing call).
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <cstring>
+#include <ctime>
+#include <mutex>
+#include <shared_mutex>
+#include <string>
+#include <vector>
+
+#include "rbfvol.h"
+#include "rbfvol_io.h"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+PyObject *g_error_type = nullptr; // rbfvol._core.RbfError
+
+// A C status turned into a C++ exception; the translator below raises RbfError.
+struct rbf_exception {
+    int status;
+    std::string message;
+};
+
+void check(rbf_status st)
+{
+    if (st != RBF_OK)
+        throw rbf_exception{(int)st, rbf_last_error()};
+}
+
+void check_io(rbf_status st, const rbf_io_error &err)
+{
+    if (st != RBF_OK) {
+        char buf[600];
+        throw rbf_exception{(int)st, rbf_io_error_format(&err, buf, sizeof buf)};
+    }
+}
+
+// CLOCK_MONOTONIC, the clock of Python's time.monotonic() on Linux.
+double monotonic_seconds()
+{
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+using positions_in = nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
+using floats_in = nb::ndarray<const float, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using ids_in = nb::ndarray<const uint32_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using tfn_in = nb::ndarray<const float, nb::shape<-1, 5>, nb::c_contig, nb::device::cpu>;
+using image_out = nb::ndarray<nb::numpy, float, nb::ndim<3>>;
+
+// One rbf_scene. Renders take the lock shared (the C library allows concurrent
+// renders of one committed scene), changes take it exclusive (it forbids
+// changing a scene while it renders). Both wait with the GIL released.
+class scene {
+public:
+    scene() { check(rbf_scene_create(&s_)); }
+    ~scene() { rbf_scene_release(s_); }
+    scene(const scene &) = delete;
+    scene &operator=(const scene &) = delete;
+
+    template <typename F> void change(F &&f)
+    {
+        nb::gil_scoped_release nogil;
+        std::unique_lock<std::shared_mutex> lock(mutex_);
+        f();
+    }
+
+    void set_positions(positions_in xyz)
+    {
+        change([&] { check(rbf_scene_set_positions(s_, xyz.data(), xyz.shape(0))); });
+    }
+    void set_radius(float r)
+    {
+        change([&] { check(rbf_scene_set_radius(s_, r)); });
+    }
+    void set_radii(floats_in r)
+    {
+        change([&] { check(rbf_scene_set_radii(s_, r.data(), r.shape(0))); });
+    }
+    void set_value(float v)
+    {
+        change([&] { check(rbf_scene_set_value(s_, v)); });
+    }
+    void set_values(floats_in v)
+    {
+        change([&] { check(rbf_scene_set_values(s_, v.data(), v.shape(0))); });
+    }
+    void set_fields(nb::object ids, uint32_t num_fields)
+    {
+        if (ids.is_none()) {
+            change([&] { check(rbf_scene_set_fields(s_, nullptr, 0, num_fields)); });
+            return;
+        }
+        ids_in a = nb::cast<ids_in>(ids, false);
+        change([&] { check(rbf_scene_set_fields(s_, a.data(), a.shape(0), num_fields)); });
+    }
+    void set_bvh_options(int quality, int max_leaf_size)
+    {
+        change([&] {
+            check(rbf_scene_set_bvh_options(s_, (rbf_bvh_quality)quality, max_leaf_size));
+        });
+    }
+    void commit()
+    {
+        change([&] { check(rbf_scene_commit(s_)); });
+    }
+
+    nb::dict info() const
+    {
+        rbf_scene_info i;
+        check(rbf_scene_get_info(s_, &i));
+        nb::dict d;
+        d["num_particles"] = i.num_particles;
+        d["num_fields"] = i.num_fields;
+        d["per_particle_radius"] = (bool)i.per_particle_radius;
+        d["per_particle_value"] = (bool)i.per_particle_value;
+        d["center"] = nb::make_tuple(i.center[0], i.center[1], i.center[2]);
+        d["bounds_lo"] = nb::make_tuple(i.bounds_lo[0], i.bounds_lo[1], i.bounds_lo[2]);
+        d["bounds_hi"] = nb::make_tuple(i.bounds_hi[0], i.bounds_hi[1], i.bounds_hi[2]);
+        d["max_radius"] = i.max_radius;
+        d["bvh_nodes"] = i.bvh_nodes;
+        d["bvh_leaves"] = i.bvh_leaves;
+        d["bvh_depth"] = i.bvh_depth;
+        d["bytes"] = i.bytes;
+        d["staged_bytes"] = i.staged_bytes;
+        d["build_ms"] = i.build_ms;
+        d["builds"] = i.builds;
+        return d;
+    }
+
+    nb::tuple render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict params,
+                     bool reference);
+
+private:
+    rbf_scene *s_ = nullptr;
+    mutable std::shared_mutex mutex_;
+};
+
+std::vector<double> vec3(nb::handle h, const char *what)
+{
+    std::vector<double> v = nb::cast<std::vector<double>>(h);
+    if (v.size() != 3)
+        throw nb::value_error((std::string("camera ") + what + " needs 3 numbers").c_str());
+    return v;
+}
+
+// (projection, eye, look_at, up, fovy_degrees, height), as rbfvol.Camera packs it.
+rbf_camera camera_from_tuple(nb::tuple t)
+{
+    if (t.size() != 6)
+        throw nb::value_error("camera tuple needs 6 items");
+    rbf_camera c = rbf_camera_default();
+    c.projection = (rbf_projection)nb::cast<int>(t[0]);
+    const char *names[3] = {"eye", "look_at", "up"};
+    double *dst[3] = {c.eye, c.look_at, c.up};
+    for (int k = 0; k < 3; ++k) {
+        std::vector<double> v = vec3(t[k + 1], names[k]);
+        std::memcpy(dst[k], v.data(), 3 * sizeof(double));
+    }
+    c.fovy_degrees = nb::cast<double>(t[4]);
+    c.height = nb::cast<double>(t[5]);
+    return c;
+}
+
+// Applies the keyword parameters onto rbf_render_params; an unknown key is a
+// TypeError naming it, so a typo never renders silently with a default.
+void apply_params(rbf_render_params &p, nb::dict d)
+{
+    for (auto [k, v] : d) {
+        std::string key = nb::cast<std::string>(k);
+        if (key == "width") p.width = nb::cast<int>(v);
+        else if (key == "height") p.height = nb::cast<int>(v);
+        else if (key == "dt") p.dt = nb::cast<float>(v);
+        else if (key == "sigma") p.sigma = nb::cast<float>(v);
+        else if (key == "kappa") p.kappa = nb::cast<float>(v);
+        else if (key == "opacity_scale") p.opacity_scale = nb::cast<float>(v);
+        else if (key == "alpha_ext") p.alpha_ext = nb::cast<float>(v);
+        else if (key == "buffer_len") p.buffer_len = nb::cast<int>(v);
+        else if (key == "threads") p.threads = nb::cast<int>(v);
+        else if (key == "tile_size") p.tile_size = nb::cast<int>(v);
+        else if (key == "count_work") p.count_work = nb::cast<bool>(v) ? 1 : 0;
+        else if (key == "isa") {
+            std::string s = nb::cast<std::string>(v);
+            check(rbf_isa_from_name(s.c_str(), &p.isa));
+        } else if (key == "exp_mode") {
+            std::string s = nb::cast<std::string>(v);
+            check(rbf_exp_mode_from_name(s.c_str(), &p.exp_mode));
+        } else if (key == "background") {
+            std::vector<float> b = nb::cast<std::vector<float>>(v);
+            if (b.size() != 4)
+                throw nb::value_error("background needs 4 numbers (premultiplied RGBA)");
+            std::memcpy(p.background, b.data(), sizeof p.background);
+        } else {
+            throw nb::type_error(("render() got an unexpected keyword argument '" + key + "'").c_str());
+        }
+    }
+}
+
+nb::tuple scene::render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict params,
+                        bool reference)
+{
+    rbf_camera cam = camera_from_tuple(camera);
+    rbf_render_params p = rbf_render_params_default();
+    apply_params(p, params);
+
+    // The C API takes rbf_tfn_point structs; the (M, 5) rows are x, r, g, b, a.
+    std::vector<std::vector<rbf_tfn_point>> points(tfns.size());
+    std::vector<rbf_tfn> tf(tfns.size());
+    for (size_t m = 0; m < tfns.size(); ++m) {
+        const float *row = tfns[m].data();
+        points[m].resize(tfns[m].shape(0));
+        for (size_t j = 0; j < points[m].size(); ++j, row += 5) {
+            points[m][j].x = row[0];
+            std::memcpy(points[m][j].rgba, row + 1, 4 * sizeof(float));
+        }
+        tf[m].points = points[m].data();
+        tf[m].num_points = (int)points[m].size();
+    }
+
+    rbf_framebuffer *fb = nullptr;
+    rbf_render_stats st;
+    std::memset(&st, 0, sizeof st);
+    double t0, t1;
+    rbf_status status;
+    std::string message;
+    {
+        nb::gil_scoped_release nogil;
+        std::shared_lock<std::shared_mutex> lock(mutex_);
+        t0 = monotonic_seconds();
+        status = rbf_framebuffer_create(p.width, p.height, &fb);
+        if (status == RBF_OK) {
+            status = reference
+                         ? rbf_render_reference(s_, &cam, tf.data(), (int)tf.size(), &p, fb)
+                         : rbf_render(s_, &cam, tf.data(), (int)tf.size(), &p, fb, &st);
+        }
+        t1 = monotonic_seconds();
+        if (status != RBF_OK)
+            message = rbf_last_error();
+    }
+    if (status != RBF_OK) {
+        rbf_framebuffer_release(fb);
+        throw rbf_exception{(int)status, message};
+    }
+
+    // The image is the framebuffer itself: no copy; freed with the last view.
+    nb::capsule owner(fb, [](void *f) noexcept { rbf_framebuffer_release((rbf_framebuffer *)f); });
+    float *pixels = const_cast<float *>(rbf_framebuffer_pixels(fb));
+    image_out image(pixels, {(size_t)p.height, (size_t)p.width, 4}, owner);
+
+    nb::dict s;
+    s["ms"] = reference ? 1e3 * (t1 - t0) : st.ms;
+    s["isa"] = reference ? std::string("reference") : std::string(rbf_isa_name(st.isa));
+    s["threads"] = st.threads;
+    s["samples"] = st.samples;
+    s["evaluations"] = st.evaluations;
+    s["kernel_slots"] = st.kernel_slots;
+    s["kernel_rows_reached"] = st.kernel_rows_reached;
+    s["particles_visited"] = st.particles_visited;
+    s["nodes_visited"] = st.nodes_visited;
+    s["passes"] = st.passes;
+    s["nogil_start"] = t0; // the GIL was released from here ...
+    s["nogil_end"] = t1;   // ... to here (time.monotonic() clock)
+    return nb::make_tuple(image, s);
+}
+
+// ------------------------------------------------------------------ rbfvol_io
+
+// A C-owned array handed to numpy without a copy; `owner` frees it.
+template <typename T>
+nb::object view(T *data, size_t n, size_t cols, nb::handle owner)
+{
+    if (!data)
+        return nb::none();
+    if (cols == 1)
+        return nb::cast(nb::ndarray<nb::numpy, T, nb::ndim<1>>(data, {n}, owner));
+    return nb::cast(nb::ndarray<nb::numpy, T, nb::ndim<2>>(data, {n, cols}, owner));
+}
+
+nb::dict read_particles(const std::string &path, nb::dict opts)
+{
+    rbf_read_options o = rbf_read_options_default();
+    std::string radius_column, value_column, coords, npy_values, npy_radii;
+    for (auto [k, v] : opts) {
+        std::string key = nb::cast<std::string>(k);
+        if (key == "format") o.format = (rbf_format)nb::cast<int>(v);
+        else if (key == "radius_mode") o.radius_mode = (rbf_radius_mode)nb::cast<int>(v);
+        else if (key == "radius") o.radius = nb::cast<float>(v);
+        else if (key == "radius_scale") o.radius_scale = nb::cast<float>(v);
+        else if (key == "radius_column") { radius_column = nb::cast<std::string>(v); o.radius_column = radius_column.c_str(); }
+        else if (key == "smoothing_factor") o.smoothing_factor = nb::cast<float>(v);
+        else if (key == "value_mode") o.value_mode = (rbf_value_mode)nb::cast<int>(v);
+        else if (key == "value") o.value = nb::cast<float>(v);
+        else if (key == "value_column") { value_column = nb::cast<std::string>(v); o.value_column = value_column.c_str(); }
+        else if (key == "field_mode") o.field_mode = (rbf_field_mode)nb::cast<int>(v);
+        else if (key == "unknown_element_ok") o.unknown_element_ok = nb::cast<bool>(v) ? 1 : 0;
+        else if (key == "frame") o.frame = nb::cast<unsigned>(v);
+        else if (key == "hdf5_part_type") o.hdf5_part_type = nb::cast<int>(v);
+        else if (key == "hdf5_coordinates") { coords = nb::cast<std::string>(v); o.hdf5_coordinates = coords.c_str(); }
+        else if (key == "npy_values") { npy_values = nb::cast<std::string>(v); o.npy_values = npy_values.c_str(); }
+        else if (key == "npy_radii") { npy_radii = nb::cast<std::string>(v); o.npy_radii = npy_radii.c_str(); }
+        else if (key == "max_particles") o.max_particles = nb::cast<size_t>(v);
+        else throw nb::type_error(("read_particles() got an unexpected keyword argument '" + key + "'").c_str());
+    }
+    auto *data = new rbf_particle_data();
+    rbf_io_error err;
+    rbf_status st;
+    {
+        nb::gil_scoped_release nogil;
+        st = rbf_read_particles(path.c_str(), &o, data, &err);
+    }
+    if (st != RBF_OK) {
+        delete data;
+        check_io(st, err);
+    }
+    nb::capsule owner(data, [](void *p) noexcept {
+        rbf_particle_data_free((rbf_particle_data *)p);
+        delete (rbf_particle_data *)p;
+    });
+    nb::dict d;
+    d["positions"] = view(data->xyz, data->n, 3, owner);
+    d["radii"] = data->radius ? view(data->radius, data->n, 1, owner) : nb::cast(data->const_radius);
+    d["values"] = data->value ? view(data->value, data->n, 1, owner) : nb::cast(data->const_value);
+    d["fields"] = view(data->field, data->n, 1, owner);
+    d["num_fields"] = data->num_fields;
+    nb::list names;
+    for (uint32_t m = 0; m < data->num_fields; ++m)
+        names.append(data->field_names ? nb::str(data->field_names[m]) : nb::str("all"));
+    d["field_names"] = names;
+    d["format"] = rbf_format_name(data->format);
+    return d;
+}
+
+nb::ndarray<nb::numpy, float, nb::shape<-1, 5>> colormap_array(rbf_colormap &map)
+{
+    size_t n = (size_t)map.num_points;
+    float *rows = new float[5 * n];
+    for (size_t j = 0; j < n; ++j) {
+        rows[5 * j] = map.points[j].x;
+        std::memcpy(rows + 5 * j + 1, map.points[j].rgba, 4 * sizeof(float));
+    }
+    rbf_colormap_free(&map);
+    nb::capsule owner(rows, [](void *p) noexcept { delete[] (float *)p; });
+    return nb::ndarray<nb::numpy, float, nb::shape<-1, 5>>(rows, {n, 5}, owner);
+}
+
+} // namespace
+
+NB_MODULE(_core, m)
+{
+    m.doc() = "Low-level binding of the rbfvol C library (use the rbfvol package).";
+
+    g_error_type = PyErr_NewExceptionWithDoc(
+        "rbfvol.RbfError",
+        "An error reported by the rbfvol C library: str() is its message, "
+        ".status its symbolic name (e.g. 'RBF_ERR_BAD_DT'), .code the number.",
+        PyExc_ValueError, nullptr);
+    m.attr("RbfError") = nb::handle(g_error_type);
+    nb::register_exception_translator([](const std::exception_ptr &p, void *) {
+        try {
+            std::rethrow_exception(p);
+        } catch (const rbf_exception &e) {
+            nb::object exc = nb::handle(g_error_type)(nb::str(e.message.c_str()));
+            exc.attr("status") = nb::str(rbf_io_status_name(e.status));
+            exc.attr("code") = e.status;
+            PyErr_SetObject(g_error_type, exc.ptr());
+        }
+    });
+
+    nb::class_<scene>(m, "Scene")
+        .def(nb::init<>())
+        .def("set_positions", &scene::set_positions, "xyz"_a.noconvert())
+        .def("set_radius", &scene::set_radius)
+        .def("set_radii", &scene::set_radii, "radii"_a.noconvert())
+        .def("set_value", &scene::set_value)
+        .def("set_values", &scene::set_values, "values"_a.noconvert())
+        .def("set_fields", &scene::set_fields, "ids"_a.none(), "num_fields"_a)
+        .def("set_bvh_options", &scene::set_bvh_options)
+        .def("commit", &scene::commit)
+        .def("info", &scene::info)
+        .def("render", &scene::render, "camera"_a, "tfns"_a.noconvert(), "params"_a,
+             "reference"_a);
+
+    m.def("read_particles", &read_particles, "path"_a, "options"_a);
+    m.def("colormap_builtin", [](const std::string &name, float v0, float v1, float a0, float a1) {
+        rbf_colormap map;
+        rbf_io_error err;
+        check_io(rbf_colormap_builtin(name.c_str(), v0, v1, a0, a1, &map, &err), err);
+        return colormap_array(map);
+    });
+    // name "" takes the file's first map
+    m.def("colormap_paraview", [](const std::string &path, const std::string &name, float v0,
+                                  float v1, float a0, float a1) {
+        rbf_colormap map;
+        rbf_io_error err;
+        check_io(rbf_colormap_read_paraview(path.c_str(), name.empty() ? nullptr : name.c_str(),
+                                            v0, v1, a0, a1, &map, &err), err);
+        return colormap_array(map);
+    });
+
+    m.def("element_from_symbol", [](const std::string &s) {
+        return rbf_element_from_symbol(s.c_str(), s.size());
+    });
+    m.def("element_symbol", [](int z) { return std::string(rbf_element_symbol(z)); });
+    m.def("element_covalent_radius", &rbf_element_covalent_radius);
+    m.def("element_vdw_radius", &rbf_element_vdw_radius);
+
+    m.def("isa_supported", [](const std::string &name) {
+        rbf_isa isa;
+        check(rbf_isa_from_name(name.c_str(), &isa));
+        return rbf_isa_supported(isa) != 0;
+    });
+    m.def("isa_resolve", [](const std::string &name) {
+        rbf_isa isa, out;
+        check(rbf_isa_from_name(name.c_str(), &isa));
+        check(rbf_isa_resolve(isa, &out));
+        return std::string(rbf_isa_name(out));
+    });
+
+    m.attr("SMOOTHING_FACTOR_GADGET") = RBF_SMOOTHING_FACTOR_GADGET;
+    m.attr("SMOOTHING_FACTOR_SWIFT") = RBF_SMOOTHING_FACTOR_SWIFT;
+    m.attr("PERSPECTIVE") = (int)RBF_PERSPECTIVE;
+    m.attr("ORTHOGRAPHIC") = (int)RBF_ORTHOGRAPHIC;
+}

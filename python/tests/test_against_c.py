@@ -1,0 +1,84 @@
+"""The image from Python equals the C library's, bit for bit: the same particles
+written to a raw .rbfp file and the same camera, transfer functions and
+parameters written to a JSON scene file are rendered by the C tool rbfrender
+(its own file reader, scene-file parser and image writer), whose float PFM
+output (RGB, over a transparent background, so the values are the framebuffer's)
+is compared with the Python render."""
+import json
+import os
+import pathlib
+import struct
+import subprocess
+
+import numpy as np
+import pytest
+
+import rbfvol
+from conftest import REPO, need
+
+
+def rbfrender_path():
+    p = os.environ.get("RBFRENDER", str(REPO / "build" / "tools" / "rbfrender"))
+    need(os.access(p, os.X_OK), f"rbfrender not built at {p} (build the C tools, or set RBFRENDER)")
+    return p
+
+
+def write_rbfp(path, xyz, radii, values, fields, num_fields):
+    """The raw layout of docs/tools.md: header, xyz, radii, values, field ids."""
+    n = len(xyz)
+    with open(path, "wb") as f:
+        f.write(struct.pack("<4sIQIIff", b"RBFP", 1, n, 7, num_fields, 1.0, 1.0))
+        f.write(np.ascontiguousarray(xyz, "<f4").tobytes())
+        f.write(np.ascontiguousarray(radii, "<f4").tobytes())
+        f.write(np.ascontiguousarray(values, "<f4").tobytes())
+        f.write(np.ascontiguousarray(fields, "<u4").tobytes())
+
+
+def read_pfm(path):
+    data = pathlib.Path(path).read_bytes()
+    parts = data.split(b"\n", 3)
+    assert parts[0] == b"PF"
+    w, h = (int(x) for x in parts[1].split())
+    assert float(parts[2]) < 0  # little-endian
+    rgb = np.frombuffer(parts[3], dtype="<f4").reshape(h, w, 3)
+    return rgb[::-1]  # PFM rows run bottom to top
+
+
+@pytest.mark.parametrize("projection", ["perspective", "orthographic"])
+def test_python_render_equals_rbfrender(tmp_path, projection):
+    exe = rbfrender_path()
+    rng = np.random.default_rng(3)
+    n = 2000
+    xyz = (rng.random((n, 3)) * [2.0, 1.0, 1.0] + [10.0, -3.0, 0.5]).astype(np.float32)
+    radii = (0.02 + 0.04 * rng.random(n)).astype(np.float32)
+    values = (0.3 + rng.random(n)).astype(np.float32)
+    fields = (rng.random(n) < 0.4).astype(np.uint32)
+    cam = rbfvol.Camera.look_at((12.5, -1.5, 3.5), (11.0, -2.5, 1.0), up=(0, 1, 0), fovy=38,
+                                projection=projection, height=1.7)
+    tfs = [rbfvol.colormap("inferno", 0.05, 1.5, 0.0, 12.0),
+           rbfvol.constant_color((0.2, 0.5, 1.0), 0.0, 2.0, 0.0, 6.0)]
+    params = dict(dt=0.013, sigma=2.5, kappa=1.1, opacity_scale=0.9, alpha_ext=0.995, threads=2)
+    w, h = 96, 72
+
+    scene = rbfvol.Scene(xyz.astype(np.float64), radii, values, fields=fields)
+    img = scene.render(cam, tfs, w, h, **params)
+
+    write_rbfp(tmp_path / "p.rbfp", xyz, radii, values, fields, 2)
+    desc = {
+        "version": 1,
+        "scene": {"file": str(tmp_path / "p.rbfp"), "format": "raw"},
+        "camera": {"projection": projection, "eye": list(cam.eye), "look_at": list(cam.target),
+                   "up": list(cam.up), "fovy": cam.fovy, "height": cam.height},
+        "transfer_functions": [
+            {"points": [{"x": float(p[0]), "rgba": [float(c) for c in p[1:]]} for p in tf.points]}
+            for tf in tfs],
+        "render": dict(width=w, height=h, background=[0, 0, 0, 0], **params),
+        "output": str(tmp_path / "c.pfm"),
+    }
+    (tmp_path / "s.json").write_text(json.dumps(desc))
+    run = subprocess.run([exe, "--scene-file", str(tmp_path / "s.json"), "--quiet"],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    c_rgb = read_pfm(tmp_path / "c.pfm")
+    assert img[..., 3].max() > 0.5 and c_rgb.max() > 0.1  # something is in view
+    assert np.array_equal(img[..., :3], c_rgb)

@@ -1,0 +1,113 @@
+"""Scenes from MDAnalysis, ASE and HDF5 snapshots, checked against the C
+library's own readers of the same files (rbfvol_io) and its element tables."""
+import numpy as np
+import pytest
+
+import rbfvol
+from rbfvol import _core
+
+
+def test_element_tables():
+    assert rbfvol.atomic_number("C") == 6 and rbfvol.atomic_number("si") == 14
+    assert rbfvol.element_symbol(8) == "O"
+    assert rbfvol.element_radius("C") == pytest.approx(0.76, abs=1e-6)  # Cordero 2008
+    assert rbfvol.element_radius("C", "vdw") == pytest.approx(1.70, abs=1e-6)  # Bondi 1964
+    with pytest.raises(ValueError):
+        rbfvol.element_radius("Xx")
+
+
+def test_mdanalysis_universe_matches_the_library_pdb_reader(tmp_path):
+    """MDAnalysis guesses the elements (its own guesser) and writes a PDB with an
+    element column; rbfvol_io's PDB reader of that file gives the same scene."""
+    MDAnalysis = pytest.importorskip("MDAnalysis")
+    from MDAnalysisTests.datafiles import PDB_small
+    u = MDAnalysis.Universe(PDB_small)
+    u.guess_TopologyAttrs(to_guess=["elements"])
+    path = str(tmp_path / "adk.pdb")
+    u.atoms.write(path)
+    scene = rbfvol.from_mdanalysis(u)
+    c = _core.read_particles(path, {"radius_mode": 1, "field_mode": 1})
+    assert scene.num_particles == len(c["positions"]) == u.atoms.n_atoms == 3341
+    assert scene.field_names == c["field_names"] == ["H", "C", "N", "O", "S"]
+    assert np.allclose(u.atoms.positions, c["positions"], atol=1e-3)
+    c_scene = rbfvol.Scene(c["positions"], c["radii"], c["values"], c["fields"],
+                           num_fields=c["num_fields"])
+    a = scene.render(width=32, height=32, threads=1)
+    assert a[..., 3].max() > 0.1
+    assert np.abs(a - c_scene.render(width=32, height=32, threads=1)).max() < 1e-3
+
+
+def test_mdanalysis_without_elements_guesses_them_from_names():
+    """adk_open.pdb has no element column: the helper's name-based guess (first
+    letter, then two) agrees with MDAnalysis' own element guesser."""
+    MDAnalysis = pytest.importorskip("MDAnalysis")
+    from MDAnalysisTests.datafiles import PDB_small
+    u = MDAnalysis.Universe(PDB_small)
+    ours = rbfvol.from_mdanalysis(u)
+    u.guess_TopologyAttrs(to_guess=["elements"])
+    theirs = rbfvol.from_mdanalysis(u)
+    assert ours.field_names == theirs.field_names
+    assert np.array_equal(ours.render(width=24, height=24, threads=1),
+                          theirs.render(width=24, height=24, threads=1))
+
+
+def test_mdanalysis_atomgroup_and_vdw_radii():
+    MDAnalysis = pytest.importorskip("MDAnalysis")
+    from MDAnalysisTests.datafiles import PDB_small
+    ca = MDAnalysis.Universe(PDB_small).select_atoms("name CA")
+    s = rbfvol.from_mdanalysis(ca, radius="vdw")
+    assert s.num_particles == ca.n_atoms and s.field_names == ["C"]
+    assert s.info()["max_radius"] == pytest.approx(1.70)
+
+
+def test_ase_atoms():
+    ase = pytest.importorskip("ase")
+    from ase.build import molecule
+    water = molecule("H2O")
+    s = rbfvol.from_ase(water)
+    assert s.field_names == ["H", "O"] and s.num_particles == 3
+    assert s.info()["max_radius"] == pytest.approx(rbfvol.element_radius("O"))
+    s1 = rbfvol.from_ase(water, radius=0.5, by_element=False)
+    assert s1.num_fields == 1 and s1.info()["max_radius"] == pytest.approx(0.5)
+
+
+@pytest.mark.parametrize("code", ["gadget", "swift"])
+def test_hdf5_snapshot_matches_the_library_hdf5_reader(tmp_path, code):
+    h5py = pytest.importorskip("h5py")
+    rng = np.random.default_rng(11)
+    n = 500
+    path = tmp_path / f"{code}.hdf5"
+    with h5py.File(path, "w") as f:
+        hdr = f.create_group("Header")
+        hdr.attrs["NumPart_ThisFile"] = np.array([n, 0, 0, 0, 0, 0], dtype=np.uint32)
+        hdr.attrs["NumPart_Total"] = np.array([n, 0, 0, 0, 0, 0], dtype=np.uint32)
+        hdr.attrs["MassTable"] = np.zeros(6)
+        if code == "swift":
+            f.create_group("HydroScheme")
+        g = f.create_group("PartType0")
+        g["Coordinates"] = rng.random((n, 3)) * 10.0
+        g["SmoothingLength"] = 0.3 + 0.2 * rng.random(n)
+        g["Masses"] = 1.0 + rng.random(n)
+    s = rbfvol.from_hdf5(str(path))
+    c = _core.read_particles(str(path), {"radius_mode": 5, "value_mode": 2})
+    factor = _core.SMOOTHING_FACTOR_SWIFT if code == "swift" else _core.SMOOTHING_FACTOR_GADGET
+    with h5py.File(path) as f:
+        h = f["PartType0/SmoothingLength"][...]
+    assert np.allclose(c["radii"], h * factor, rtol=1e-6)
+    cs = rbfvol.Scene(c["positions"], c["radii"], c["values"])
+    a = s.render(width=24, height=24, threads=1)
+    b = cs.render(width=24, height=24, threads=1)
+    assert a[..., 3].max() > 0.05
+    assert np.abs(a - b).max() < 1e-4
+
+
+def test_read_file_and_reader_errors(tmp_path):
+    p = tmp_path / "two.xyz"
+    p.write_text("2\ncomment\nC 0 0 0\nO 1.2 0 0\n")
+    s = rbfvol.read_file(p, field_mode="element")
+    assert s.num_particles == 2 and s.field_names == ["C", "O"]
+    bad = tmp_path / "bad.xyz"
+    bad.write_text("2\ncomment\nC 0 0 0\nO 1.2 zz 0\n")
+    with pytest.raises(rbfvol.RbfError) as e:
+        rbfvol.read_file(bad)
+    assert "bad.xyz:4" in str(e.value)  # the reader's file:line message
