@@ -186,13 +186,48 @@ static int parse_uint(const char *s, unsigned long hi, unsigned long *out)
     return errno == 0 && *out <= hi;
 }
 
+static const char *const radius_modes[] = {"auto",   "covalent", "vdw",
+                                           "constant", "column", "smoothing"};
+static const char *const value_modes[] = {"constant", "column", "mass", "density"};
+static const char *const field_modes[] = {"one", "element", "type"};
+
+const char *rbft_radius_mode_name(rbf_radius_mode m)
+{
+    return (unsigned)m < 6 ? radius_modes[m] : "unknown";
+}
+const char *rbft_value_mode_name(rbf_value_mode m)
+{
+    return (unsigned)m < 4 ? value_modes[m] : "unknown";
+}
+const char *rbft_field_mode_name(rbf_field_mode m)
+{
+    return (unsigned)m < 3 ? field_modes[m] : "unknown";
+}
+int rbft_radius_mode_from_name(const char *s, rbf_radius_mode *out)
+{
+    int k = s ? pick(s, radius_modes, 6) : -1;
+    if (k >= 0)
+        *out = (rbf_radius_mode)k;
+    return k >= 0;
+}
+int rbft_value_mode_from_name(const char *s, rbf_value_mode *out)
+{
+    int k = s ? pick(s, value_modes, 4) : -1;
+    if (k >= 0)
+        *out = (rbf_value_mode)k;
+    return k >= 0;
+}
+int rbft_field_mode_from_name(const char *s, rbf_field_mode *out)
+{
+    int k = s ? pick(s, field_modes, 3) : -1;
+    if (k >= 0)
+        *out = (rbf_field_mode)k;
+    return k >= 0;
+}
+
 rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, const char *arg,
                                    rbft_error *err)
 {
-    static const char *const radius_modes[] = {"auto", "covalent", "vdw", "constant", "column",
-                                               "smoothing"};
-    static const char *const value_modes[] = {"constant", "column", "mass", "density"};
-    static const char *const field_modes[] = {"one", "element", "type"};
     int k = name ? pick(name, read_opt_names, R_COUNT) : -1, m = 0;
     unsigned long u = 0;
     if (!opt || k < 0)

@@ -48,6 +48,15 @@ int rbft_read_option_arity(const char *name);
  * message naming the option for a bad value. arg must outlive opt (names are kept). */
 rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, const char *arg,
                                    rbft_error *err);
+/* Names of the read modes, as on the command line and in scene files
+ * ("covalent", "column", "element", ...); *_from_name returns 0 if unknown. */
+const char *rbft_radius_mode_name(rbf_radius_mode m);
+const char *rbft_value_mode_name(rbf_value_mode m);
+const char *rbft_field_mode_name(rbf_field_mode m);
+int rbft_radius_mode_from_name(const char *s, rbf_radius_mode *out);
+int rbft_value_mode_from_name(const char *s, rbf_value_mode *out);
+int rbft_field_mode_from_name(const char *s, rbf_field_mode *out);
+
 /* The lines of --help that describe the read options (and --format). */
 const char *rbft_read_options_help(void);
 

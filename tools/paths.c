@@ -109,8 +109,16 @@ int rbft_path_relative(const char *target, const char *base_dir, char *out, size
 {
     char t[PATH_MAX], b[PATH_MAX];
     size_t common = 0, i, len = 0;
-    if (!absolute(target, t) || !realpath(base_dir, b))
+    if (!absolute(target, t) || !realpath(base_dir, b)) {
+        /* not resolvable (its directory is missing): keep it valid from anywhere */
+        if (target[0] != '/' && getcwd(t, sizeof t) && strlen(t) + 1 + strlen(target) < cap) {
+            strcpy(out, t);
+            strcat(out, "/");
+            strcat(out, target);
+            return 1;
+        }
         return copy_out(target, out, cap);
+    }
     if (strcmp(b, "/") == 0)
         b[0] = '\0'; /* so that "/" + component works like any directory */
     /* the longest common prefix of whole components: b's end or a '/' in both */

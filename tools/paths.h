@@ -27,8 +27,9 @@ rbft_status rbft_check_writable(const char *path, const char *what, rbft_error *
 rbft_status rbft_check_image_output(const char *path, const char *what, rbft_error *err);
 
 /* Writes into out the path of `target` relative to directory `base_dir` (both
- * made absolute first; target need not exist yet, its directory must). Falls
- * back to target as given when that is impossible. Returns 0 if out is too small. */
+ * made absolute first; target need not exist yet, its directory must). When
+ * that is impossible, a relative target is made absolute (from the working
+ * directory) so it still names the same file. Returns 0 if out is too small. */
 int rbft_path_relative(const char *target, const char *base_dir, char *out, size_t cap);
 /* The directory part of path ("." if none) into out. Returns 0 if too small. */
 int rbft_path_dirname(const char *path, char *out, size_t cap);

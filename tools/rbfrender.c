@@ -41,8 +41,6 @@ typedef struct options {
     const char *scene_file; /* --scene-file */
     const char *save_scene; /* --save-scene */
     const char *write_raw;  /* --write-raw */
-    const char *colormap;   /* --colormap (or its alias --tf) */
-    rbf_read_options read;  /* --radius-mode etc. (particle_file.h) */
     int frames;             /* --frames, 0 = not given */
     int demo, quiet;
 } options;
@@ -150,6 +148,42 @@ static const opt_def opt_defs[] = {
     {"quiet", O_QUIET, 0},           {"help", O_HELP, 0},
 };
 
+/* Marks a read option (particle_file.h) as given, and keeps its column name
+ * in d (rbft_read_option_apply points at argv). Returns 0 or EXIT_USAGE. */
+static int record_read_option(rbft_desc *d, const char *name)
+{
+    static const struct {
+        const char *name;
+        uint64_t bits;
+    } bits[] = {
+        {"radius-mode", RBFT_SET_RADIUS_MODE},
+        {"radius", RBFT_SET_RADIUS},
+        {"radius-scale", RBFT_SET_RADIUS_SCALE},
+        {"radius-column", RBFT_SET_RADIUS_COLUMN | RBFT_SET_RADIUS_MODE},
+        {"value-mode", RBFT_SET_VALUE_MODE},
+        {"value-column", RBFT_SET_VALUE_COLUMN | RBFT_SET_VALUE_MODE},
+        {"field-mode", RBFT_SET_FIELD_MODE},
+        {"frame", RBFT_SET_FRAME},
+        {"part-type", RBFT_SET_PART_TYPE},
+        {"unknown-element-ok", RBFT_SET_UNKNOWN_OK},
+    };
+    size_t k;
+    for (k = 0; k < sizeof bits / sizeof bits[0]; ++k)
+        if (strcmp(bits[k].name, name) == 0)
+            d->set |= bits[k].bits;
+    if (d->read.radius_column) {
+        if (!copy_path(d->radius_column, sizeof d->radius_column, d->read.radius_column))
+            return usage_error("--radius-column '%s' is too long%s", d->read.radius_column, "");
+        d->read.radius_column = NULL;
+    }
+    if (d->read.value_column) {
+        if (!copy_path(d->value_column, sizeof d->value_column, d->read.value_column))
+            return usage_error("--value-column '%s' is too long%s", d->read.value_column, "");
+        d->read.value_column = NULL;
+    }
+    return 0;
+}
+
 /* Applies one option; returns 0 or EXIT_USAGE. */
 static int apply_option(options *o, const opt_def *def, const char *arg)
 {
@@ -229,11 +263,15 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
             return BAD();
         d->set |= RBFT_SET_ORTHO_HEIGHT;
         break;
-    case O_TF: o->colormap = arg; break;
-    case O_READ:
-        if (rbft_read_option_apply(&o->read, def->name, arg, &e) != RBFT_OK)
-            return usage_error("%s%s", e.message, "");
+    case O_TF:
+        if (!copy_path(d->colormap, sizeof d->colormap, arg))
+            return BAD();
+        d->set |= RBFT_SET_COLORMAP;
         break;
+    case O_READ:
+        if (rbft_read_option_apply(&d->read, def->name, arg, &e) != RBFT_OK)
+            return usage_error("%s%s", e.message, "");
+        return record_read_option(d, def->name);
 #define FLOAT_OPT(ID, FIELD, BIT)                 \
     case ID:                                      \
         if (!rbft_parse_float(arg, &d->params.FIELD))  \
@@ -389,12 +427,13 @@ static int lib_error(const char *what, rbf_status st)
 }
 
 /* Generates or reads the particles. Returns 0, EXIT_USAGE or EXIT_LIB. */
-static int load_particles(const options *o, const rbft_desc *d, rbft_particles *p)
+static int load_particles(const rbft_desc *d, rbft_particles *p)
 {
     rbft_error e;
+    rbf_read_options ro = rbft_desc_read_options(d);
     rbft_status st = d->source == RBFT_SOURCE_GENERATOR
                          ? rbft_scene_generate(d->generator, d->n, d->seed, p, &e)
-                         : rbft_load_particles(d->file, d->format, &o->read, p, &e);
+                         : rbft_load_particles(d->file, d->format, &ro, p, &e);
     if (st != RBFT_OK) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
         return st == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
@@ -483,7 +522,6 @@ int main(int argc, char **argv)
 
     memset(&o, 0, sizeof o);
     rbft_desc_init(&o.d);
-    o.read = rbf_read_options_default();
     rc = parse_args(argc, argv, &o);
     if (rc)
         return rc;
@@ -518,7 +556,7 @@ int main(int argc, char **argv)
     rc = check_outputs(&o, &d);
     if (rc)
         return rc;
-    rc = load_particles(&o, &d, &l);
+    rc = load_particles(&d, &l);
     if (rc)
         return rc;
     if (rbft_particles_check(&l, d.source == RBFT_SOURCE_FILE ? d.file : "scene", &e) !=
@@ -545,19 +583,24 @@ int main(int argc, char **argv)
         base.params.dt = preset.dt;
         memcpy(base.params.background, preset.background, sizeof preset.background);
         base.params.width = base.params.height = DEMO_SIZE;
-        base.set = d.set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT);
+        base.set = d.set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT |
+                            RBFT_SET_READ_ALL);
         rbft_desc_merge(&base, &file_d);
         rbft_desc_merge(&base, &o.d);
         d = base;
     }
-    if (o.colormap) {
-        if (rbft_colormap_list(o.colormap, (int)l.num_fields, preset.tf_x0, preset.tf_x1,
+    if (o.d.set & RBFT_SET_COLORMAP) {
+        if (rbft_colormap_list(d.colormap, (int)l.num_fields, preset.tf_x0, preset.tf_x1,
                                preset.tf_amax, &d.tfns, &e) != RBFT_OK) {
             rbft_particles_free(&l);
             fprintf(stderr, "rbfrender: %s\n", e.message);
             return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
         }
         d.set |= RBFT_SET_TFNS;
+    }
+    if (!(d.set & RBFT_SET_RANGE)) { /* record the range the colour maps span */
+        d.range[0] = preset.tf_x0;
+        d.range[1] = preset.tf_x1;
     }
     if ((uint32_t)d.tfns.count != l.num_fields) {
         fprintf(stderr, "rbfrender: %d transfer function(s) for a scene with %u field(s)\n",
@@ -604,7 +647,8 @@ int main(int argc, char **argv)
         goto out;
     }
     print_scene(&d, &l, &info);
-    say("tfns        %d (%s)\n", d.tfns.count, o.colormap ? o.colormap : "preset or scene file");
+    say("tfns        %d (%s)\n", d.tfns.count,
+        (o.d.set & RBFT_SET_COLORMAP) ? d.colormap : "preset or scene file");
 
     /* Record exactly what will be rendered, with the backend resolved. */
     if (o.save_scene) {

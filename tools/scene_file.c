@@ -1,6 +1,9 @@
 /* JSON scene files (cJSON). Schema in docs/tools.md. */
 #include "scene_file.h"
 
+#include "particle_file.h"
+#include "paths.h"
+
 #include <cJSON.h>
 
 #include <errno.h>
@@ -78,11 +81,22 @@ void rbft_desc_init(rbft_desc *d)
     d->leaf_size = 8;
     d->camera = rbf_camera_default();
     d->params = rbf_render_params_default();
+    d->read = rbf_read_options_default();
+    d->range[0] = 0.0f;
+    d->range[1] = 1.0f;
+}
+
+rbf_read_options rbft_desc_read_options(const rbft_desc *d)
+{
+    rbf_read_options o = d->read;
+    o.radius_column = d->radius_column[0] ? d->radius_column : NULL;
+    o.value_column = d->value_column[0] ? d->value_column : NULL;
+    return o;
 }
 
 void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
 {
-    uint32_t s = src->set;
+    uint64_t s = src->set;
     int a;
     if (s & RBFT_SET_SOURCE) {
         dst->source = src->source;
@@ -119,13 +133,82 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
         memcpy(dst->params.background, src->params.background, sizeof dst->params.background);
     if (s & RBFT_SET_REFERENCE) dst->reference = src->reference;
     if (s & RBFT_SET_OUTPUT) memcpy(dst->output, src->output, sizeof dst->output);
+    if (s & RBFT_SET_RADIUS_MODE) dst->read.radius_mode = src->read.radius_mode;
+    if (s & RBFT_SET_RADIUS) dst->read.radius = src->read.radius;
+    if (s & RBFT_SET_RADIUS_SCALE) dst->read.radius_scale = src->read.radius_scale;
+    if (s & RBFT_SET_RADIUS_COLUMN)
+        memcpy(dst->radius_column, src->radius_column, sizeof dst->radius_column);
+    if (s & RBFT_SET_VALUE_MODE) dst->read.value_mode = src->read.value_mode;
+    if (s & RBFT_SET_VALUE_COLUMN)
+        memcpy(dst->value_column, src->value_column, sizeof dst->value_column);
+    if (s & RBFT_SET_FIELD_MODE) dst->read.field_mode = src->read.field_mode;
+    if (s & RBFT_SET_FRAME) dst->read.frame = src->read.frame;
+    if (s & RBFT_SET_PART_TYPE) dst->read.hdf5_part_type = src->read.hdf5_part_type;
+    if (s & RBFT_SET_UNKNOWN_OK) dst->read.unknown_element_ok = src->read.unknown_element_ok;
+    if (s & RBFT_SET_COLORMAP) memcpy(dst->colormap, src->colormap, sizeof dst->colormap);
+    if (s & RBFT_SET_RANGE) memcpy(dst->range, src->range, sizeof dst->range);
+    if (s & RBFT_SET_LOG) dst->log_scale = src->log_scale;
+    if (s & RBFT_SET_LEGEND) dst->legend = src->legend;
     dst->set |= s;
 }
 
 /* ---------------------------------------------------------------- reading */
 typedef struct reader {
     rbft_error *err;
+    const char *base_dir; /* relative paths in the file are relative to it (NULL: as is) */
 } reader;
+
+/* Applies fn(entry path) to each PATH.json entry of a comma-separated colour-map
+ * list: paths made relative to (to_relative) or resolved against base_dir. */
+static int map_colormap_paths(const char *list, const char *base_dir, int to_relative,
+                              char *out, size_t cap)
+{
+    const char *p = list;
+    size_t len = 0;
+    out[0] = '\0';
+    while (p) {
+        const char *comma = strchr(p, ','), *json;
+        size_t n = comma ? (size_t)(comma - p) : strlen(p), k;
+        char entry[RBFT_PATH_LEN], path[RBFT_PATH_LEN], mapped[RBFT_PATH_LEN];
+        if (n >= sizeof entry)
+            return 0;
+        memcpy(entry, p, n);
+        entry[n] = '\0';
+        json = strstr(entry, ".json");
+        if (json && (json[5] == '\0' || json[5] == ':')) {
+            k = (size_t)(json + 5 - entry);
+            memcpy(path, entry, k);
+            path[k] = '\0';
+            if (!(to_relative ? rbft_path_relative(path, base_dir, mapped, sizeof mapped)
+                              : rbft_path_resolve(path, base_dir, mapped, sizeof mapped)))
+                return 0;
+            if (strlen(mapped) + strlen(entry + k) >= sizeof path)
+                return 0;
+            strcpy(path, mapped);
+            strcat(path, entry + k);
+        } else {
+            strcpy(path, entry);
+        }
+        if (len + strlen(path) + 2 > cap)
+            return 0;
+        if (len)
+            out[len++] = ',';
+        strcpy(out + len, path);
+        len += strlen(path);
+        p = comma ? comma + 1 : NULL;
+    }
+    return 1;
+}
+
+/* A path read from the file, resolved against r->base_dir into dst. */
+static rbft_status take_path(reader *r, const char *key, const char *s, char *dst, size_t cap)
+{
+    if (!(r->base_dir ? rbft_path_resolve(s, r->base_dir, dst, cap) : strlen(s) < cap))
+        return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s' is too long", key);
+    if (!r->base_dir)
+        strcpy(dst, s);
+    return RBFT_OK;
+}
 
 static rbft_status bad_type(reader *r, const char *sec, const char *key, const char *what)
 {
@@ -170,7 +253,7 @@ static rbft_status get_num(reader *r, const cJSON *obj, const char *sec, const c
 }
 
 static rbft_status get_float(reader *r, const cJSON *obj, const char *sec, const char *key,
-                             float *out, uint32_t bit, uint32_t *set)
+                             float *out, uint64_t bit, uint64_t *set)
 {
     double v = 0.0;
     int present;
@@ -183,7 +266,7 @@ static rbft_status get_float(reader *r, const cJSON *obj, const char *sec, const
 }
 
 static rbft_status get_int(reader *r, const cJSON *obj, const char *sec, const char *key,
-                           double lo, double hi, int *out, uint32_t bit, uint32_t *set)
+                           double lo, double hi, int *out, uint64_t bit, uint64_t *set)
 {
     double v = 0.0;
     int present;
@@ -246,8 +329,8 @@ static rbft_status get_vec(reader *r, const cJSON *obj, const char *sec, const c
 
 /* An integer >= 0 up to 2^53 as a number, or any uint64 as a decimal string. */
 static rbft_status get_u64(reader *r, const cJSON *obj, const char *sec, const char *key,
-                           uint64_t lo, uint64_t hi, uint64_t *out, uint32_t bit,
-                           uint32_t *set)
+                           uint64_t lo, uint64_t hi, uint64_t *out, uint64_t bit,
+                           uint64_t *set)
 {
     const cJSON *it = member(obj, key);
     char what[128];
@@ -282,10 +365,139 @@ static rbft_status get_u64(reader *r, const cJSON *obj, const char *sec, const c
     return RBFT_OK;
 }
 
+/* A mode name through from_name (one of the rbft_*_mode_from_name). */
+#define GET_MODE(KEY, FROM_NAME, FIELD, BIT, EXPECTED)                                       \
+    do {                                                                                     \
+        const char *v_;                                                                      \
+        if ((st = get_str(r, o, "scene.read", KEY, &v_)) != RBFT_OK)                         \
+            return st;                                                                       \
+        if (v_) {                                                                            \
+            if (!FROM_NAME(v_, &d->read.FIELD))                                              \
+                return bad_type(r, "scene.read", KEY, EXPECTED);                             \
+            d->set |= BIT;                                                                   \
+        }                                                                                    \
+    } while (0)
+
+/* scene.read: how the file is read (rbfvol_io options). */
+static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
+{
+    static const char *const keys[] = {"radius_mode", "radius",     "radius_scale",
+                                       "radius_column", "value_mode", "value_column",
+                                       "field_mode",  "frame",      "part_type",
+                                       "unknown_element_ok", NULL};
+    const char *col;
+    const cJSON *flag;
+    uint64_t frame = 0;
+    uint64_t set = 0;
+    rbft_status st;
+    if (!cJSON_IsObject(o))
+        return bad_type(r, "scene", "read", "an object");
+    if ((st = check_keys(r, o, "scene.read", keys)) != RBFT_OK)
+        return st;
+    GET_MODE("radius_mode", rbft_radius_mode_from_name, radius_mode, RBFT_SET_RADIUS_MODE,
+             "one of auto, covalent, vdw, constant, column, smoothing");
+    GET_MODE("value_mode", rbft_value_mode_from_name, value_mode, RBFT_SET_VALUE_MODE,
+             "one of constant, column, mass, density");
+    GET_MODE("field_mode", rbft_field_mode_from_name, field_mode, RBFT_SET_FIELD_MODE,
+             "one of one, element, type");
+    {
+        uint64_t s32 = 0;
+        if ((st = get_float(r, o, "scene.read", "radius", &d->read.radius, 1u, &s32)) ||
+            (st = get_float(r, o, "scene.read", "radius_scale", &d->read.radius_scale, 2u,
+                            &s32)) ||
+            (st = get_u64(r, o, "scene.read", "frame", 0, 4294967295u, &frame, 4u, &s32)) ||
+            (st = get_int(r, o, "scene.read", "part_type", 0, 99, &d->read.hdf5_part_type, 8u,
+                          &s32)))
+            return st;
+        if (s32 & 1u) set |= RBFT_SET_RADIUS;
+        if (s32 & 2u) set |= RBFT_SET_RADIUS_SCALE;
+        if (s32 & 4u) {
+            set |= RBFT_SET_FRAME;
+            d->read.frame = (unsigned)frame;
+        }
+        if (s32 & 8u) set |= RBFT_SET_PART_TYPE;
+    }
+    if ((st = get_str(r, o, "scene.read", "radius_column", &col)) != RBFT_OK)
+        return st;
+    if (col) {
+        if ((st = copy_str(r, "scene.read", "radius_column", col, d->radius_column,
+                           sizeof d->radius_column)) != RBFT_OK)
+            return st;
+        set |= RBFT_SET_RADIUS_COLUMN;
+    }
+    if ((st = get_str(r, o, "scene.read", "value_column", &col)) != RBFT_OK)
+        return st;
+    if (col) {
+        if ((st = copy_str(r, "scene.read", "value_column", col, d->value_column,
+                           sizeof d->value_column)) != RBFT_OK)
+            return st;
+        set |= RBFT_SET_VALUE_COLUMN;
+    }
+    flag = member(o, "unknown_element_ok");
+    if (flag) {
+        if (!cJSON_IsBool(flag))
+            return bad_type(r, "scene.read", "unknown_element_ok", "true or false");
+        d->read.unknown_element_ok = cJSON_IsTrue(flag) ? 1 : 0;
+        set |= RBFT_SET_UNKNOWN_OK;
+    }
+    d->set |= set;
+    return RBFT_OK;
+}
+#undef GET_MODE
+
+/* classification: how the transfer functions were made (colour maps by name). */
+static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
+{
+    static const char *const keys[] = {"colormap", "range", "log", "legend", NULL};
+    const char *cm;
+    const cJSON *flag;
+    double v[2];
+    int present, k;
+    rbft_status st;
+    if (!cJSON_IsObject(o))
+        return bad_type(r, "", "classification", "an object");
+    if ((st = check_keys(r, o, "classification", keys)) != RBFT_OK ||
+        (st = get_str(r, o, "classification", "colormap", &cm)) != RBFT_OK)
+        return st;
+    if (cm) {
+        if (!(r->base_dir ? map_colormap_paths(cm, r->base_dir, 0, d->colormap,
+                                               sizeof d->colormap)
+                          : strlen(cm) < sizeof d->colormap))
+            return rbft_fail(r->err, RBFT_ERR_FORMAT,
+                             "scene file: 'classification.colormap' is too long");
+        if (!r->base_dir)
+            strcpy(d->colormap, cm);
+        d->set |= RBFT_SET_COLORMAP;
+    }
+    if ((st = get_vec(r, o, "classification", "range", 2, v, &present)) != RBFT_OK)
+        return st;
+    if (present) {
+        d->range[0] = (float)v[0];
+        d->range[1] = (float)v[1];
+        d->set |= RBFT_SET_RANGE;
+    }
+    for (k = 0; k < 2; ++k) {
+        const char *key = k ? "legend" : "log";
+        flag = member(o, key);
+        if (!flag)
+            continue;
+        if (!cJSON_IsBool(flag))
+            return bad_type(r, "classification", key, "true or false");
+        if (k) {
+            d->legend = cJSON_IsTrue(flag) ? 1 : 0;
+            d->set |= RBFT_SET_LEGEND;
+        } else {
+            d->log_scale = cJSON_IsTrue(flag) ? 1 : 0;
+            d->set |= RBFT_SET_LOG;
+        }
+    }
+    return RBFT_OK;
+}
+
 static rbft_status read_scene(reader *r, const cJSON *o, rbft_desc *d)
 {
-    static const char *const keys[] = {"generator", "n",         "seed", "file",
-                                       "format",    "bvh_quality", "leaf_size", NULL};
+    static const char *const keys[] = {"generator",   "n",         "seed", "file", "format",
+                                       "bvh_quality", "leaf_size", "read", NULL};
     const char *gen, *file, *fmt, *q;
     rbft_status st;
     if (!cJSON_IsObject(o))
@@ -308,7 +520,7 @@ static rbft_status read_scene(reader *r, const cJSON *o, rbft_desc *d)
         d->set |= RBFT_SET_SOURCE;
     }
     if (file) {
-        if ((st = copy_str(r, "scene", "file", file, d->file, sizeof d->file)) != RBFT_OK)
+        if ((st = take_path(r, "scene.file", file, d->file, sizeof d->file)) != RBFT_OK)
             return st;
         d->source = RBFT_SOURCE_FILE;
         d->set |= RBFT_SET_SOURCE;
@@ -332,6 +544,8 @@ static rbft_status read_scene(reader *r, const cJSON *o, rbft_desc *d)
         (st = get_int(r, o, "scene", "leaf_size", 1, 1024, &d->leaf_size, RBFT_SET_LEAF_SIZE,
                       &d->set)) != RBFT_OK)
         return st;
+    if (member(o, "read"))
+        return read_read(r, member(o, "read"), d);
     return RBFT_OK;
 }
 
@@ -515,10 +729,19 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
     return RBFT_OK;
 }
 
+static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d,
+                            rbft_error *err);
+
 rbft_status rbft_desc_parse(const char *json, rbft_desc *d, rbft_error *err)
 {
-    static const char *const keys[] = {"version", "scene",  "camera", "transfer_functions",
-                                       "render",  "output", NULL};
+    return parse_in(json, NULL, d, err);
+}
+
+static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d,
+                            rbft_error *err)
+{
+    static const char *const keys[] = {"version", "scene",  "camera", "classification",
+                                       "transfer_functions", "render",  "output", NULL};
     reader r;
     cJSON *root;
     const cJSON *it;
@@ -526,6 +749,7 @@ rbft_status rbft_desc_parse(const char *json, rbft_desc *d, rbft_error *err)
     if (!json || !d)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: NULL argument");
     r.err = err;
+    r.base_dir = base_dir;
     root = cJSON_Parse(json);
     if (!root) {
         const char *where = cJSON_GetErrorPtr();
@@ -552,6 +776,9 @@ rbft_status rbft_desc_parse(const char *json, rbft_desc *d, rbft_error *err)
         goto done;
     if ((it = member(root, "camera")) && (st = read_camera(&r, it, d)) != RBFT_OK)
         goto done;
+    if ((it = member(root, "classification")) &&
+        (st = read_classification(&r, it, d)) != RBFT_OK)
+        goto done;
     if ((it = member(root, "transfer_functions")) && (st = read_tfns(&r, it, d)) != RBFT_OK)
         goto done;
     if ((it = member(root, "render")) && (st = read_render(&r, it, d)) != RBFT_OK)
@@ -561,11 +788,9 @@ rbft_status rbft_desc_parse(const char *json, rbft_desc *d, rbft_error *err)
             st = bad_type(&r, "", "output", "a string");
             goto done;
         }
-        if (strlen(it->valuestring) >= sizeof d->output) {
-            st = rbft_fail(err, RBFT_ERR_FORMAT, "scene file: 'output' is too long");
+        if ((st = take_path(&r, "output", it->valuestring, d->output, sizeof d->output)) !=
+            RBFT_OK)
             goto done;
-        }
-        strcpy(d->output, it->valuestring);
         d->set |= RBFT_SET_OUTPUT;
     }
 done:
@@ -604,7 +829,11 @@ rbft_status rbft_desc_read(const char *path, rbft_desc *d, rbft_error *err)
         return rbft_fail(err, RBFT_ERR_IO, "scene file '%s': read error", path);
     }
     text[len] = '\0';
-    st = rbft_desc_parse(text, d, err);
+    {
+        char dir[RBFT_PATH_LEN];
+        st = rbft_path_dirname(path, dir, sizeof dir) ? parse_in(text, dir, d, err)
+                                                       : rbft_desc_parse(text, d, err);
+    }
     free(text);
     if (st != RBFT_OK && err) {
         /* Prefix the path: "scene file 'x.json': unknown key ..." */
@@ -655,7 +884,46 @@ static int add_u64(cJSON *obj, const char *key, uint64_t v)
     }
 }
 
-static cJSON *build_json(const rbft_desc *d)
+/* path as written into a scene file in base_dir (relative), or as is. */
+static int add_path(cJSON *obj, const char *key, const char *path, const char *base_dir)
+{
+    char rel[RBFT_PATH_LEN];
+    if (base_dir && path[0] && rbft_path_relative(path, base_dir, rel, sizeof rel))
+        return cJSON_AddStringToObject(obj, key, rel) != NULL;
+    return cJSON_AddStringToObject(obj, key, path) != NULL;
+}
+
+static int add_read(cJSON *scene, const rbft_desc *d)
+{
+    const rbf_read_options *r = &d->read;
+    cJSON *o = cJSON_AddObjectToObject(scene, "read");
+    return o && cJSON_AddStringToObject(o, "radius_mode", rbft_radius_mode_name(r->radius_mode)) &&
+           cJSON_AddNumberToObject(o, "radius", r->radius) &&
+           cJSON_AddNumberToObject(o, "radius_scale", r->radius_scale) &&
+           cJSON_AddStringToObject(o, "radius_column", d->radius_column) &&
+           cJSON_AddStringToObject(o, "value_mode", rbft_value_mode_name(r->value_mode)) &&
+           cJSON_AddStringToObject(o, "value_column", d->value_column) &&
+           cJSON_AddStringToObject(o, "field_mode", rbft_field_mode_name(r->field_mode)) &&
+           cJSON_AddNumberToObject(o, "frame", r->frame) &&
+           cJSON_AddNumberToObject(o, "part_type", r->hdf5_part_type) &&
+           cJSON_AddBoolToObject(o, "unknown_element_ok", r->unknown_element_ok != 0);
+}
+
+static int add_classification(cJSON *root, const rbft_desc *d, const char *base_dir)
+{
+    cJSON *o = cJSON_AddObjectToObject(root, "classification");
+    char cm[RBFT_PATH_LEN];
+    double range[2];
+    range[0] = d->range[0];
+    range[1] = d->range[1];
+    if (!base_dir || !map_colormap_paths(d->colormap, base_dir, 1, cm, sizeof cm))
+        strcpy(cm, d->colormap);
+    return o && cJSON_AddStringToObject(o, "colormap", cm) && add_vec(o, "range", range, 2) &&
+           cJSON_AddBoolToObject(o, "log", d->log_scale != 0) &&
+           cJSON_AddBoolToObject(o, "legend", d->legend != 0);
+}
+
+static cJSON *build_json(const rbft_desc *d, const char *base_dir)
 {
     cJSON *root = cJSON_CreateObject(), *o, *tfs;
     const rbf_render_params *p = &d->params;
@@ -669,8 +937,9 @@ static cJSON *build_json(const rbft_desc *d)
         ok = ok && cJSON_AddStringToObject(o, "generator", rbft_scene_name(d->generator));
         ok = ok && add_u64(o, "n", d->n) && add_u64(o, "seed", d->seed);
     } else if (ok) {
-        ok = ok && cJSON_AddStringToObject(o, "file", d->file);
+        ok = ok && add_path(o, "file", d->file, base_dir);
         ok = ok && cJSON_AddStringToObject(o, "format", d->format);
+        ok = ok && add_read(o, d);
     }
     if (ok && (d->set & RBFT_SET_BVH_QUALITY))
         ok = cJSON_AddStringToObject(o, "bvh_quality", rbft_bvh_quality_name(d->bvh_quality)) !=
@@ -685,6 +954,7 @@ static cJSON *build_json(const rbft_desc *d)
     ok = ok && cJSON_AddNumberToObject(o, "fovy", d->camera.fovy_degrees);
     ok = ok && cJSON_AddNumberToObject(o, "height", d->camera.height);
 
+    ok = ok && add_classification(root, d, base_dir);
     ok = ok && (tfs = cJSON_AddArrayToObject(root, "transfer_functions")) != NULL;
     for (f = 0; ok && f < d->tfns.count; ++f) {
         cJSON *tf = cJSON_CreateObject(), *pts;
@@ -720,7 +990,7 @@ static cJSON *build_json(const rbft_desc *d)
          cJSON_AddStringToObject(o, "exp", rbft_exp_mode_name(p->exp_mode)) &&
          add_fvec(o, "background", p->background, 4) &&
          cJSON_AddBoolToObject(o, "reference", d->reference != 0);
-    ok = ok && cJSON_AddStringToObject(root, "output", d->output);
+    ok = ok && add_path(root, "output", d->output, base_dir);
     if (!ok) {
         cJSON_Delete(root);
         return NULL;
@@ -728,13 +998,21 @@ static cJSON *build_json(const rbft_desc *d)
     return root;
 }
 
+static rbft_status to_json_in(const rbft_desc *d, const char *base_dir, char **json,
+                             rbft_error *err);
 rbft_status rbft_desc_to_json(const rbft_desc *d, char **json, rbft_error *err)
+{
+    return to_json_in(d, NULL, json, err);
+}
+
+static rbft_status to_json_in(const rbft_desc *d, const char *base_dir, char **json,
+                             rbft_error *err)
 {
     cJSON *root;
     if (!d || !json)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: NULL argument");
     *json = NULL;
-    root = build_json(d);
+    root = build_json(d, base_dir);
     if (root) {
         *json = cJSON_Print(root);
         cJSON_Delete(root);
@@ -752,7 +1030,11 @@ rbft_status rbft_desc_write(const char *path, const rbft_desc *d, rbft_error *er
     rbft_status st;
     if (!path)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: NULL path");
-    st = rbft_desc_to_json(d, &json, err);
+    {
+        char dir[RBFT_PATH_LEN];
+        st = rbft_path_dirname(path, dir, sizeof dir) ? to_json_in(d, dir, &json, err)
+                                                       : rbft_desc_to_json(d, &json, err);
+    }
     if (st != RBFT_OK)
         return st;
     f = fopen(path, "wb");

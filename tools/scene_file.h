@@ -12,6 +12,7 @@
 #include <stdint.h>
 
 #include "rbfvol.h"
+#include "rbfvol_io.h"
 #include "rbft_error.h"
 #include "scenes.h"
 
@@ -53,11 +54,31 @@ enum {
     RBFT_SET_REFERENCE = 1u << 26,
     RBFT_SET_OUTPUT = 1u << 27
 };
+/* Read options (scene.read) and classification inputs, beyond 32 bits. */
+#define RBFT_SET_BIT(k) ((uint64_t)1 << (k))
+#define RBFT_SET_RADIUS_MODE RBFT_SET_BIT(28)
+#define RBFT_SET_RADIUS RBFT_SET_BIT(29)
+#define RBFT_SET_RADIUS_SCALE RBFT_SET_BIT(30)
+#define RBFT_SET_RADIUS_COLUMN RBFT_SET_BIT(31)
+#define RBFT_SET_VALUE_MODE RBFT_SET_BIT(32)
+#define RBFT_SET_VALUE_COLUMN RBFT_SET_BIT(33)
+#define RBFT_SET_FIELD_MODE RBFT_SET_BIT(34)
+#define RBFT_SET_FRAME RBFT_SET_BIT(35)
+#define RBFT_SET_PART_TYPE RBFT_SET_BIT(36)
+#define RBFT_SET_UNKNOWN_OK RBFT_SET_BIT(37)
+#define RBFT_SET_COLORMAP RBFT_SET_BIT(38)
+#define RBFT_SET_RANGE RBFT_SET_BIT(39)
+#define RBFT_SET_LOG RBFT_SET_BIT(40)
+#define RBFT_SET_LEGEND RBFT_SET_BIT(41)
+#define RBFT_SET_READ_ALL                                                                   \
+    (RBFT_SET_RADIUS_MODE | RBFT_SET_RADIUS | RBFT_SET_RADIUS_SCALE | RBFT_SET_RADIUS_COLUMN | \
+     RBFT_SET_VALUE_MODE | RBFT_SET_VALUE_COLUMN | RBFT_SET_FIELD_MODE | RBFT_SET_FRAME |     \
+     RBFT_SET_PART_TYPE | RBFT_SET_UNKNOWN_OK)
 
 typedef enum rbft_source { RBFT_SOURCE_GENERATOR = 0, RBFT_SOURCE_FILE } rbft_source;
 
 typedef struct rbft_desc {
-    uint32_t set;                 /* RBFT_SET_* bits of the items given */
+    uint64_t set;                 /* RBFT_SET_* bits of the items given */
     /* scene source */
     rbft_source source;
     rbft_scene_kind generator;    /* source = generator */
@@ -66,14 +87,25 @@ typedef struct rbft_desc {
     char format[32];              /* "auto" (.rbfp = raw, else rbfvol_io), "raw", ... */
     rbf_bvh_quality bvh_quality;  /* applied only if its set bit is on */
     int leaf_size;                /* applied only if its set bit is on */
+    /* how a file is read: rbfvol_io options; the column pointers are not used
+     * (rbft_desc_read_options points them at the buffers below) */
+    rbf_read_options read;
+    char radius_column[256], value_column[256];
     /* view and classification */
     rbf_camera camera;
     rbft_tfns tfns;
+    char colormap[RBFT_PATH_LEN]; /* --colormap list the tfns were made from ("" = preset) */
+    float range[2];               /* value range of the colour maps */
+    int log_scale;                /* 1: colour maps spaced logarithmically over range */
+    int legend;                   /* 1: a colour bar with the range in the image */
     /* rendering */
     rbf_render_params params;     /* width, height, dt, ..., background, isa, exp_mode */
     int reference;                /* 1: rbf_render_reference */
     char output[RBFT_PATH_LEN];   /* "" = no image */
 } rbft_desc;
+
+/* rbfvol_io options for reading d's file (pointers into d: valid while d is). */
+rbf_read_options rbft_desc_read_options(const rbft_desc *d);
 
 /* Defaults: clustered, n 200000, seed 1, format "auto", rbf_camera_default(),
  * rbf_render_params_default(), no transfer functions, set = 0. */
@@ -82,12 +114,16 @@ void rbft_desc_init(rbft_desc *d);
 void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src);
 
 /* Parses JSON text / a file into d: only the keys present change (and get
- * their set bit). d must be initialised. On error d may be partly updated. */
+ * their set bit). d must be initialised. On error d may be partly updated.
+ * rbft_desc_read resolves the relative paths of the file (scene.file, output,
+ * colour-map files) against the scene file's directory. */
 rbft_status rbft_desc_parse(const char *json, rbft_desc *d, rbft_error *err);
 rbft_status rbft_desc_read(const char *path, rbft_desc *d, rbft_error *err);
 
 /* Writes every item of d as JSON (malloc'ed text; free with free()), or to a
- * file. bvh_quality / leaf_size are written only when set. */
+ * file. bvh_quality / leaf_size are written only when set; the read options
+ * only for a file source. rbft_desc_write stores paths relative to the
+ * directory of the scene file, so moving both keeps them valid. */
 rbft_status rbft_desc_to_json(const rbft_desc *d, char **json, rbft_error *err);
 rbft_status rbft_desc_write(const char *path, const rbft_desc *d, rbft_error *err);
 

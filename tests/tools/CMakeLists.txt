@@ -42,3 +42,10 @@ if(TARGET rbfrender AND TARGET rbfload)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_cli_checks.sh $<TARGET_FILE:rbfrender>
             $<TARGET_FILE:rbfload> ${CMAKE_CURRENT_BINARY_DIR}/cli_checks)
 endif()
+
+# --save-scene records every read option; replays after moving are bit-identical.
+if(TARGET rbfrender)
+  add_test(NAME tools_save_scene
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_save_scene.sh $<TARGET_FILE:rbfrender>
+            ${PROJECT_SOURCE_DIR}/tests/io/data ${CMAKE_CURRENT_BINARY_DIR}/save_scene)
+endif()

@@ -67,7 +67,39 @@ static void make_full(rbft_desc *d)
     d->params.background[3] = 1.0f;
     d->reference = 1;
     strcpy(d->output, "out dir/ü.exr");
+    /* read options (written for a file source) and the classification */
+    d->read.radius_mode = RBF_RADIUS_COLUMN;
+    d->read.radius = 0.3f + 1e-7f;
+    d->read.radius_scale = 1.0f / 3.0f;
+    strcpy(d->radius_column, "r \"col\"");
+    d->read.value_mode = RBF_VALUE_DENSITY;
+    strcpy(d->value_column, "charge");
+    d->read.field_mode = RBF_FIELD_TYPE;
+    d->read.frame = 4000000000u;
+    d->read.hdf5_part_type = 5;
+    d->read.unknown_element_ok = 1;
+    strcpy(d->colormap, "heat,inferno");
+    d->range[0] = -1.0f / 3.0f;
+    d->range[1] = 7.25f;
+    d->log_scale = 1;
+    d->legend = 1;
     d->set = RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE;
+}
+
+/* The read options and classification of two descriptions agree. */
+static void check_same_read(const rbft_desc *a, const rbft_desc *b)
+{
+    assert_int_equal(a->read.radius_mode, b->read.radius_mode);
+    assert_true(a->read.radius == b->read.radius);
+    assert_true(a->read.radius_scale == b->read.radius_scale);
+    assert_string_equal(a->radius_column, b->radius_column);
+    assert_int_equal(a->read.value_mode, b->read.value_mode);
+    assert_string_equal(a->value_column, b->value_column);
+    assert_int_equal(a->read.field_mode, b->read.field_mode);
+    assert_int_equal(a->read.frame, b->read.frame);
+    assert_int_equal(a->read.hdf5_part_type, b->read.hdf5_part_type);
+    assert_int_equal(a->read.unknown_element_ok, b->read.unknown_element_ok);
+    assert_true((b->set & RBFT_SET_READ_ALL) == RBFT_SET_READ_ALL);
 }
 
 /* Field by field: rbf_camera has padding after `projection`. */
@@ -128,7 +160,8 @@ static void test_round_trip_text(void **state)
     check_same(&a, &b);
     /* Every item was written, so every set bit is on after reading (a
      * generator source has no file format). */
-    assert_true(b.set == (((RBFT_SET_OUTPUT << 1) - 1u) & ~(uint32_t)RBFT_SET_FORMAT));
+    assert_true(b.set == (((((uint64_t)RBFT_SET_OUTPUT << 1) - 1u) & ~(uint64_t)RBFT_SET_FORMAT) |
+                          RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_LOG | RBFT_SET_LEGEND));
 }
 
 static void test_round_trip_file_source(void **state)
@@ -151,7 +184,23 @@ static void test_round_trip_file_source(void **state)
     assert_false(b.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE));
     b.bvh_quality = a.bvh_quality;
     b.leaf_size = a.leaf_size;
+    /* an output in a directory that does not exist (yet) is stored absolute,
+     * so that it names the same file from the scene file's directory */
+    {
+        char cwd[2048], want[8192];
+        assert_non_null(getcwd(cwd, sizeof cwd));
+        strcpy(want, cwd);
+        strcat(want, "/");
+        strcat(want, a.output);
+        assert_string_equal(b.output, want);
+        strcpy(b.output, a.output);
+    }
     check_same(&a, &b);
+    check_same_read(&a, &b);
+    assert_string_equal(a.colormap, b.colormap);
+    assert_true(a.range[0] == b.range[0] && a.range[1] == b.range[1]);
+    assert_int_equal(a.log_scale, b.log_scale);
+    assert_int_equal(a.legend, b.legend);
     remove(path);
     rmdir(dir);
 }
