@@ -94,9 +94,27 @@ typedef enum rbf_bvh_quality {
 rbf_status rbf_scene_create(rbf_scene **out);
 void rbf_scene_release(rbf_scene *scene); /* NULL is a no-op */
 
+/* The representable range (checked by the setters, commit and render, each
+ * refusal naming the particle or argument): rendering runs in float relative to
+ * the scene centre (computed in double), so what matters is the scene's own
+ * extent, not its distance from the origin.
+ *   |coordinate| <= RBF_COORD_MAX     positions, camera eye and look_at
+ *   extent <= RBF_EXTENT_MAX          hi - lo of the particle centres, per axis
+ *   RBF_RADIUS_MIN <= r <= RBF_RADIUS_MAX
+ *   kappa * sum_i |k_i| <= RBF_FIELD_MAX   no partial sum of the field overflows */
+#define RBF_COORD_MAX 1e30
+#define RBF_EXTENT_MAX 1e18
+#define RBF_RADIUS_MIN 1e-18
+#define RBF_RADIUS_MAX 1e18
+#define RBF_FIELD_MAX 1e38
+
 /* n particle centres, xyz interleaved (3n floats). Replaces any earlier positions;
  * per-particle radii/values/fields of a different length must be set again. */
 rbf_status rbf_scene_set_positions(rbf_scene *scene, const float *xyz, size_t n);
+/* The same from doubles: data far from the origin (galaxy coordinates, large MD
+ * boxes, a cloud 1e9 from the origin) keeps its float precision relative to the
+ * scene centre, so it renders like the same cloud at the origin. */
+rbf_status rbf_scene_set_positions_d(rbf_scene *scene, const double *xyz, size_t n);
 /* One radius for all particles (default 1), or one per particle. */
 rbf_status rbf_scene_set_radius(rbf_scene *scene, float radius);
 rbf_status rbf_scene_set_radii(rbf_scene *scene, const float *radii, size_t n);

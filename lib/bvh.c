@@ -122,7 +122,10 @@ rbf_status rbf_bvh_build(const float *x, const float *y, const float *z, const f
 {
     memset(out, 0, sizeof *out);
     *order_out = NULL;
-    struct RTCBuildPrimitive *prims = malloc(n * sizeof *prims);
+    /* RTCBuildPrimitive is declared 32-byte aligned: malloc gives 16 */
+    void *mem = NULL;
+    struct RTCBuildPrimitive *prims =
+        posix_memalign(&mem, 32, n * sizeof *prims) == 0 ? mem : NULL;
     uint32_t *order = malloc(n * sizeof *order);
     /* A binary tree with leaves of >= 1 particle has at most 2n - 1 nodes. */
     rbf_bvh_node *nodes = malloc((2 * n) * sizeof *nodes);

@@ -30,17 +30,38 @@ rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "camera is NULL");
     if (!finite3(cam->eye) || !finite3(cam->look_at) || !finite3(cam->up))
         return rbf_fail(RBF_ERR_BAD_CAMERA, "camera eye, look_at and up must be finite");
+    for (int a = 0; a < 6; ++a) {
+        const double v = a < 3 ? cam->eye[a] : cam->look_at[a - 3];
+        if (fabs(v) > RBF_COORD_MAX)
+            return rbf_fail(RBF_ERR_BAD_CAMERA,
+                            "camera %s[%d] = %g is outside the representable range "
+                            "|coordinate| <= %g",
+                            a < 3 ? "eye" : "look_at", a % 3, v, RBF_COORD_MAX);
+    }
     double f[3] = {cam->look_at[0] - cam->eye[0], cam->look_at[1] - cam->eye[1],
                    cam->look_at[2] - cam->eye[2]};
     double flen = sqrt(dot3(f, f));
+    /* relative to the coordinates' size only: a scene (and camera) of size
+     * 1e-13 is as valid as one of size 1 */
     double scale = sqrt(dot3(cam->eye, cam->eye)) + sqrt(dot3(cam->look_at, cam->look_at));
-    if (!(flen > 1e-12 * (scale > 1.0 ? scale : 1.0)))
+    if (flen == 0.0)
         return rbf_fail(RBF_ERR_BAD_CAMERA, "camera eye equals look_at: no view direction");
+    if (!(flen > 1e-12 * scale))
+        return rbf_fail(RBF_ERR_BAD_CAMERA,
+                        "camera eye and look_at are %g apart at coordinates of size %g: too "
+                        "close for a view direction in double precision",
+                        flen, scale);
     for (int a = 0; a < 3; ++a)
         f[a] /= flen;
-    double ulen = sqrt(dot3(cam->up, cam->up));
+    /* up is a direction: scaled to its largest component first, so any finite
+     * length works */
+    double umax = fmax(fabs(cam->up[0]), fmax(fabs(cam->up[1]), fabs(cam->up[2])));
+    double up[3] = {0, 0, 0};
+    for (int a = 0; a < 3 && umax > 0.0; ++a)
+        up[a] = cam->up[a] / umax;
+    double ulen = sqrt(dot3(up, up));
     double r[3];
-    cross3(f, cam->up, r);
+    cross3(f, up, r);
     double rlen = sqrt(dot3(r, r));
     if (!(ulen > 0.0) || !(rlen > 1e-9 * ulen))
         return rbf_fail(RBF_ERR_BAD_CAMERA, "camera up is zero or parallel to the view direction");
@@ -95,4 +116,29 @@ void rbf_view_ray(const rbf_view *v, int i, int j, double o[3], double d[3])
     double len = sqrt(dot3(d, d));
     for (int a = 0; a < 3; ++a)
         d[a] /= len;
+}
+
+double rbf_view_near(const rbf_view *v, const double lo[3], const double hi[3])
+{
+    const int ortho = v->du[0] == 0.0 && v->du[1] == 0.0 && v->du[2] == 0.0 &&
+                      v->dv[0] == 0.0 && v->dv[1] == 0.0 && v->dv[2] == 0.0;
+    if (!ortho) { /* rays leave the eye with unit directions: its distance to the box */
+        double d2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double e = v->o00[a];
+            const double gap = e < lo[a] ? lo[a] - e : (e > hi[a] ? e - hi[a] : 0.0);
+            d2 += gap * gap;
+        }
+        return sqrt(d2);
+    }
+    /* rays start on the plane through o00 normal to the (unit) direction d00:
+     * the box's nearest corner along d00 */
+    double near = INFINITY;
+    for (int c = 0; c < 8; ++c) {
+        double t = 0.0;
+        for (int a = 0; a < 3; ++a)
+            t += (((c >> a) & 1 ? hi[a] : lo[a]) - v->o00[a]) * v->d00[a];
+        near = t < near ? t : near;
+    }
+    return near > 0.0 ? near : 0.0;
 }

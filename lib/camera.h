@@ -13,5 +13,8 @@ typedef struct rbf_view {
 
 rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view *view);
 void rbf_view_ray(const rbf_view *view, int i, int j, double o[3], double d[3]);
+/* A lower bound of t at which any ray of the view meets the box [lo, hi]
+ * (0 when the eye, or an orthographic ray's start, may be inside it). */
+double rbf_view_near(const rbf_view *view, const double lo[3], const double hi[3]);
 
 #endif

@@ -77,6 +77,8 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
         return rbf_fail(RBF_ERR_BAD_SIGMA, "sigma = %g must be finite, > 0 and <= 1000", (double)p->sigma);
     if (!positive_finite(p->kappa))
         return rbf_fail(RBF_ERR_BAD_KAPPA, "kappa = %g must be finite and > 0", (double)p->kappa);
+    if ((st = rbf_scene_check_kappa(scene, p->kappa)))
+        return st;
     if (!(isfinite(p->opacity_scale) && p->opacity_scale >= 0.0f))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "opacity_scale = %g must be finite and >= 0",
                         (double)p->opacity_scale);
@@ -109,20 +111,33 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     rbf_view view;
     if ((st = rbf_view_setup(camera, p->width, p->height, &view)))
         return st;
-    /* Sample indices are carried in float lanes: exact below 2^24. */
+    /* Sample indices are carried in float lanes, counted from the frame's
+     * first sample (lib/rays.c): exact below 2^24; and that first index must
+     * itself be exact in double. */
     const rbf_particles *q = &scene->p;
-    double grow = (double)p->sigma * q->max_radius, far = 0.0;
+    double grow = (double)p->sigma * q->max_radius, far = 0.0, lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = q->center[a] + (q->lo[a] - grow);
+        hi[a] = q->center[a] + (q->hi[a] + grow);
+    }
     for (int corner = 0; corner < 8; ++corner) {
         double d2 = 0.0;
         for (int a = 0; a < 3; ++a) {
-            double c = q->center[a] + ((corner >> a) & 1 ? q->hi[a] + grow : q->lo[a] - grow);
-            double e = c - camera->eye[a];
+            double e = ((corner >> a) & 1 ? hi[a] : lo[a]) - camera->eye[a];
             d2 += e * e;
         }
         far = d2 > far ? d2 : far;
     }
-    if (sqrt(far) / p->dt > 16000000.0)
-        return rbf_fail(RBF_ERR_BAD_DT, "dt = %g is too small: rays would take more than 1.6e7 samples",
+    const double near = rbf_view_near(&view, lo, hi);
+    if (near / p->dt > 1e15)
+        return rbf_fail(RBF_ERR_BAD_DT,
+                        "the camera is %g sample spacings (dt = %g) from the data: more than the "
+                        "1e15 whose positions double precision resolves",
+                        near / p->dt, (double)p->dt);
+    if ((sqrt(far) - near) / p->dt > 16000000.0)
+        return rbf_fail(RBF_ERR_BAD_DT,
+                        "dt = %g is too small: rays would take more than 1.6e7 samples through "
+                        "the volume (the range of the sample counters)",
                         (double)p->dt);
     return RBF_OK;
 }

@@ -51,12 +51,26 @@ static float safe_inverse(float d)
     return 1.0f / d;
 }
 
+/* The first sample index of the frame no ray can take before: the rays'
+ * origins are moved to it (in double, then rounded once), so that a camera
+ * far from the data (1e6 radii) keeps the float sample positions o + t d
+ * small, instead of cancelling two large floats at every sample. The same
+ * for every ray of the frame, so sample positions stay independent of the
+ * packet, tile and thread. */
+double rbf_frame_sample_base(const rbf_frame *f)
+{
+    const double near = rbf_view_near(&f->view, f->box_lo, f->box_hi);
+    const double k = floor(near / f->dt - 1.0);
+    return k > 0.0 ? k : 0.0;
+}
+
 void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
 {
     double o[3], d[3];
     rbf_view_ray(&f->view, i, j, o, d);
+    const double kbase = rbf_frame_sample_base(f), shift = kbase * f->dt;
     for (int a = 0; a < 3; ++a) {
-        ray->o[a] = (float)o[a];
+        ray->o[a] = (float)(o[a] + shift * d[a]);
         ray->d[a] = (float)d[a];
         ray->inv_d[a] = safe_inverse(ray->d[a]);
     }
@@ -68,6 +82,6 @@ void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
         return;
     double klo = rbf_first_sample_at_or_after(te, f->dt);
     double khi = rbf_first_sample_at_or_after(tx, f->dt);
-    ray->klo = (float)klo;
-    ray->khi = (float)khi;
+    ray->klo = (float)(klo - kbase);
+    ray->khi = (float)(khi - kbase);
 }

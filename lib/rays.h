@@ -11,4 +11,9 @@ int rbf_ray_box(const double o[3], const double d[3], const double lo[3], const 
 /* First sample index >= t (k with (k + 0.5) dt >= t), t >= 0. */
 double rbf_first_sample_at_or_after(double t, double dt);
 
+struct rbf_frame;
+/* Sample index the rays' float origins are moved to (rays.c): sample k' of a
+ * kernel ray is sample kbase + k' of the camera ray. */
+double rbf_frame_sample_base(const struct rbf_frame *f);
+
 #endif

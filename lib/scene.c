@@ -3,6 +3,7 @@
 #include "scene.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -52,6 +53,7 @@ void rbf_scene_release(rbf_scene *s)
         return;
     free_committed(s);
     free(s->xyz);
+    free(s->xyz_d);
     free(s->radii);
     free(s->values);
     free(s->fields);
@@ -69,39 +71,77 @@ static rbf_status copy_array(const void *src, size_t n, size_t elem, void **dst,
     return RBF_OK;
 }
 
-rbf_status rbf_scene_set_positions(rbf_scene *s, const float *xyz, size_t n)
+/* Checks and copies positions given as floats (xf) or doubles (xd). */
+static rbf_status stage_positions(rbf_scene *s, const float *xf, const double *xd, size_t n)
 {
     if (!s)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
-    if (!xyz)
+    if (!xf && !xd)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "xyz is NULL");
     if (n == 0)
         return rbf_fail(RBF_ERR_NO_PARTICLES, "n = 0: a scene needs at least one particle");
-    if (n > UINT32_MAX / 2 || n > SIZE_MAX / (3 * sizeof(float)))
+    if (n > UINT32_MAX / 2 || n > SIZE_MAX / (3 * sizeof(double)))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "n = %zu particles exceeds the limit of %u", n,
                         (unsigned)(UINT32_MAX / 2));
-    for (size_t i = 0; i < 3 * n; ++i)
-        if (!isfinite(xyz[i]))
+    for (size_t i = 0; i < 3 * n; ++i) {
+        const double v = xf ? (double)xf[i] : xd[i];
+        if (!isfinite(v))
             return rbf_fail(RBF_ERR_NONFINITE_POSITION, "xyz[%zu] (particle %zu, %c) is %g",
-                            i, i / 3, "xyz"[i % 3], (double)xyz[i]);
+                            i, i / 3, "xyz"[i % 3], v);
+        if (fabs(v) > RBF_COORD_MAX)
+            return rbf_fail(RBF_ERR_BAD_PARAMETER,
+                            "xyz[%zu] (particle %zu, %c) = %g is outside the representable "
+                            "range |coordinate| <= %g",
+                            i, i / 3, "xyz"[i % 3], v, RBF_COORD_MAX);
+    }
     void *copy = NULL;
-    rbf_status st = copy_array(xyz, 3 * n, sizeof(float), &copy, "position floats");
+    const void *src = xf ? (const void *)xf : (const void *)xd;
+    rbf_status st = copy_array(src, 3 * n, xf ? sizeof(float) : sizeof(double), &copy,
+                               "position coordinates");
     if (st)
         return st;
     free(s->xyz);
-    s->xyz = copy;
+    free(s->xyz_d);
+    s->xyz = xf ? copy : NULL;
+    s->xyz_d = xf ? NULL : copy;
     s->n = n;
     s->committed = 0;
     return rbf_ok();
 }
 
+rbf_status rbf_scene_set_positions(rbf_scene *s, const float *xyz, size_t n)
+{
+    return stage_positions(s, xyz, NULL, n);
+}
+
+rbf_status rbf_scene_set_positions_d(rbf_scene *s, const double *xyz, size_t n)
+{
+    return stage_positions(s, NULL, xyz, n);
+}
+
+/* Coordinate j (0 .. 3n) of the staged positions. */
+static double staged(const rbf_scene *s, size_t j)
+{
+    return s->xyz ? (double)s->xyz[j] : s->xyz_d[j];
+}
+
 static rbf_status check_radius(float r, size_t i, int per_particle)
 {
-    if (isfinite(r) && r > 0.0f && isfinite(r * r))
-        return RBF_OK;
+    char name[48];
     if (per_particle)
-        return rbf_fail(RBF_ERR_BAD_RADIUS, "radii[%zu] = %g must be finite and > 0", i, (double)r);
-    return rbf_fail(RBF_ERR_BAD_RADIUS, "radius = %g must be finite and > 0", (double)r);
+        snprintf(name, sizeof name, "radii[%zu]", i);
+    else
+        snprintf(name, sizeof name, "radius");
+    if (!(isfinite(r) && r > 0.0f))
+        return rbf_fail(RBF_ERR_BAD_RADIUS, "%s = %g must be finite and > 0", name, (double)r);
+    /* below: 1/r^2 overflows float (denormal radii would be silently wrong);
+     * above: (sigma r)^2 does */
+    if (r < RBF_RADIUS_MIN || r > RBF_RADIUS_MAX)
+        return rbf_fail(RBF_ERR_BAD_RADIUS,
+                        "%s = %g is %s the representable range [%g, %g] of radii", name,
+                        (double)r, r < RBF_RADIUS_MIN ? "below" : "above", RBF_RADIUS_MIN,
+                        RBF_RADIUS_MAX);
+    return RBF_OK;
 }
 
 rbf_status rbf_scene_set_radius(rbf_scene *s, float radius)
@@ -252,7 +292,7 @@ rbf_status rbf_scene_commit(rbf_scene *s)
 {
     if (!s)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
-    if (!s->xyz || s->n == 0)
+    if ((!s->xyz && !s->xyz_d) || s->n == 0)
         return rbf_fail(RBF_ERR_NO_PARTICLES, "commit without positions: call rbf_scene_set_positions");
     const size_t n = s->n;
     if (s->radii && s->radii_n != n)
@@ -265,12 +305,24 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     /* Centre = middle of the box of centres, in double; relative positions are
      * then exact to float rounding of small numbers. */
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    size_t ilo[3] = {0, 0, 0}, ihi[3] = {0, 0, 0};
     for (size_t i = 0; i < n; ++i)
         for (int a = 0; a < 3; ++a) {
-            double v = s->xyz[3 * i + a];
-            lo[a] = v < lo[a] ? v : lo[a];
-            hi[a] = v > hi[a] ? v : hi[a];
+            double v = staged(s, 3 * i + a);
+            if (v < lo[a])
+                lo[a] = v, ilo[a] = i;
+            if (v > hi[a])
+                hi[a] = v, ihi[a] = i;
         }
+    /* Relative positions are floats and get squared: a larger extent would
+     * overflow the kernels' arithmetic (and Embree's binning, beyond 1.7e38). */
+    for (int a = 0; a < 3; ++a)
+        if (hi[a] - lo[a] > RBF_EXTENT_MAX)
+            return rbf_fail(RBF_ERR_BAD_PARAMETER,
+                            "particles %zu (%c = %g) and %zu (%c = %g) are %g apart: the scene's "
+                            "extent must stay within the representable range <= %g",
+                            ilo[a], "xyz"[a], lo[a], ihi[a], "xyz"[a], hi[a], hi[a] - lo[a],
+                            RBF_EXTENT_MAX);
     rbf_particles p;
     memset(&p, 0, sizeof p);
     for (int a = 0; a < 3; ++a)
@@ -285,7 +337,7 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     }
     for (size_t i = 0; i < n; ++i)
         for (int a = 0; a < 3; ++a)
-            rel[a][i] = (float)(s->xyz[3 * i + a] - p.center[a]);
+            rel[a][i] = (float)(staged(s, 3 * i + a) - p.center[a]);
 
     rbf_bvh bvh;
     uint32_t *order = NULL;
@@ -327,10 +379,14 @@ rbf_status rbf_scene_commit(rbf_scene *s)
         p.lo[a] = bvh.nodes[0].lo[a];
         p.hi[a] = bvh.nodes[0].hi[a];
     }
+    double abs_sum = 0.0;
+    for (size_t i = 0; i < n; ++i)
+        abs_sum += fabs(p.value ? p.value[i] : p.value_const);
 
     free_committed(s);
     s->p = p;
     s->bvh = bvh;
+    s->abs_value_sum = abs_sum;
     s->build_ms = t1 - t0;
     s->builds++;
     s->committed = 1;
@@ -351,7 +407,8 @@ rbf_status rbf_scene_get_info(const rbf_scene *s, rbf_scene_info *info)
     info->per_particle_radius = s->radii != NULL;
     info->per_particle_value = s->values != NULL;
     info->builds = s->builds;
-    info->staged_bytes = (s->xyz ? 3 * s->n * sizeof(float) : 0) + s->radii_n * sizeof(float) +
+    info->staged_bytes = (s->xyz ? 3 * s->n * sizeof(float) : 0) +
+                         (s->xyz_d ? 3 * s->n * sizeof(double) : 0) + s->radii_n * sizeof(float) +
                          s->values_n * sizeof(float) + s->fields_n * sizeof(uint32_t);
     info->build_ms = s->build_ms;
     if (!s->committed)
@@ -370,4 +427,16 @@ rbf_status rbf_scene_get_info(const rbf_scene *s, rbf_scene_info *info)
                  (p->value ? sizeof(float) : 0) + (p->field ? sizeof(uint32_t) : 0);
     info->bytes = p->n * per + s->bvh.num_nodes * sizeof(rbf_bvh_node);
     return rbf_ok();
+}
+
+rbf_status rbf_scene_check_kappa(const rbf_scene *s, float kappa)
+{
+    const double bound = (double)kappa * s->abs_value_sum;
+    if (bound > RBF_FIELD_MAX)
+        return rbf_fail(RBF_ERR_BAD_KAPPA,
+                        "kappa = %g times the sum of |values| (%g) is %g: field sums could overflow "
+                        "float (representable range: kappa * sum |k_i| <= %g); scale kappa or the "
+                        "values down",
+                        (double)kappa, s->abs_value_sum, bound, RBF_FIELD_MAX);
+    return RBF_OK;
 }

@@ -9,7 +9,8 @@
 struct rbf_scene {
     /* staged by the setters, in the caller's order (copies) */
     size_t n;
-    float *xyz;
+    float *xyz;              /* positions as floats, or */
+    double *xyz_d;           /* as doubles (exactly one of the two is set) */
     float *radii;            /* NULL: radius_const */
     float *values;           /* NULL: value_const */
     uint32_t *fields;        /* NULL: one field */
@@ -22,8 +23,12 @@ struct rbf_scene {
     int committed;           /* 1 while nothing changed since the last commit */
     rbf_particles p;
     rbf_bvh bvh;
+    double abs_value_sum;    /* sum_i |k_i| of the committed particles */
     double build_ms;
     unsigned builds;
 };
+
+/* kappa * sum |k_i| <= RBF_FIELD_MAX (after commit), or why not. */
+rbf_status rbf_scene_check_kappa(const rbf_scene *scene, float kappa);
 
 #endif
