@@ -375,9 +375,10 @@ static void degenerate_clouds(void **state)
     for (size_t i = 0; i < 3 * n; ++i)
         xyz[i] = 0.25;
     rbf_scene *s = scene_d(xyz, n, 0.5f, 1e-5f);
+    rbf_render_params small = params_for(isa, 12, 0.05f); /* the reference sums 1e5 per sample */
     /* a float sum of 1e5 equal terms is off by up to 1e5 half-ulps of the sum
      * (the rounding repeats alike): 1e-4 is that floor, not the renderer's */
-    against_reference("1e5 particles at one point", s, &cam, &tf, 1, &p, 1e-4, MAX_BOUND);
+    against_reference("1e5 particles at one point", s, &cam, &tf, 1, &small, 1e-4, MAX_BOUND);
     rbf_scene_release(s);
     free(xyz);
 
