@@ -57,11 +57,17 @@ static float safe_inverse(float d)
  * small, instead of cancelling two large floats at every sample. The same
  * for every ray of the frame, so sample positions stay independent of the
  * packet, tile and thread. */
+/* Moved origins spread along the rays, which widens the packets' bounding
+ * cylinders (their row bounds cost 8-12% of a frame with the camera near the
+ * data): so rays start at the eye unless it is this many samples away, where
+ * float t from the eye still resolves a sample to 1/32768 of dt. */
+#define RBF_SHIFT_MIN 512.0
+
 double rbf_frame_sample_base(const rbf_frame *f)
 {
     const double near = rbf_view_near(&f->view, f->box_lo, f->box_hi);
     const double k = floor(near / f->dt - 1.0);
-    return k > 0.0 ? k : 0.0;
+    return k > RBF_SHIFT_MIN ? k : 0.0;
 }
 
 void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
