@@ -38,7 +38,7 @@ rbf_add_test(dispatch ONCE)
 rbf_add_test(projection ONCE)
 rbf_add_test(kernel_shape ONCE)
 
-foreach(sub io tools)
+foreach(sub io tools viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -27,6 +27,8 @@ add_executable(rbfrender rbfrender.c)
 target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 # rbfload (owned by the io engineer).
 include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-io.cmake)
+# rbfview (owned by the viewer engineer).
+include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-viewer.cmake)
 
 # ---- rbfbench (owned by another engineer: edit this block freely) ----------
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rbfbench.c)

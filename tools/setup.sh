@@ -8,6 +8,7 @@ PACKAGES=(
   libembree-dev libopenimageio-dev libcmocka-dev libcjson-dev libhdf5-dev
   valgrind clang-14 libclang-rt-14-dev
   python3 python3-dev python3-venv python3-pip
+  libsdl2-dev xvfb xauth
 )
 
 missing=()

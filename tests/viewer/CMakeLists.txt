@@ -1,0 +1,10 @@
+# rbfview under Xvfb (xvfb-run, installed by tools/setup.sh): scripted sessions
+# whose screenshot must equal rbfrender's offline render of the saved scene,
+# and a session that resizes, switches files and quits mid-render.
+if(NOT TARGET rbfview OR NOT TARGET rbfrender)
+  return()
+endif()
+add_test(NAME viewer_script
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfview.sh $<TARGET_FILE:rbfview>
+          $<TARGET_FILE:rbfrender> ${PROJECT_SOURCE_DIR}/tests/io/data
+          ${CMAKE_CURRENT_BINARY_DIR}/viewer_script)

@@ -1,0 +1,99 @@
+#!/bin/sh
+# rbfview in a virtual X server (xvfb-run). A script orbits, changes sigma and
+# the colour map, takes a screenshot and saves the scene; rbfrender renders the
+# saved scene offline and its PNG must be the same file, byte for byte (and
+# differ from the unchanged preset view, so the script really moved things).
+# A second session exercises every key, resizing, a trajectory, switching
+# files and scenes, and quitting while a frame renders; a bad script is exit 2.
+# usage: test_rbfview.sh RBFVIEW RBFRENDER DATADIR WORKDIR
+set -u
+V="$1"; R="$2"; DATA="$3"; D="$4"
+. "$(dirname "$0")/../tools/cli_lib.sh"
+command -v xvfb-run >/dev/null 2>&1 || { echo "xvfb-run missing: run tools/setup.sh"; exit 1; }
+# -a: a free display number (tests may run in parallel)
+run_view() { xvfb-run -a -s "-screen 0 800x600x24" "$V" "$@"; }
+SMALL="--scene clustered --n 20000 --width 160 --height 120 --threads 2"
+
+expect_rc 0 "help" "$V" --help
+has "--script" "help lists --script"
+expect_rc 2 "unknown option" "$V" --bogus 1
+expect_rc 2 "bad sigma" "$V" --sigma x
+
+cat >"$D/orbit.txt" <<'S'
+# orbit, change sigma and the colour map, then record
+wait
+drag 40 15
+wheel 1
+set sigma 2.5
+key c
+wait
+screenshot DIR/shot.png
+save-scene DIR/scene.json
+quit
+S
+sed -i "s|DIR|$D|g" "$D/orbit.txt"
+expect_rc 0 "scripted session" run_view $SMALL --script "$D/orbit.txt"
+has "wrote" "screenshot written"
+grep -q '"sigma":[[:space:]]*2.5' "$D/scene.json" && pass "saved sigma 2.5" || fail "saved sigma 2.5"
+expect_rc 0 "offline render of the saved scene" "$R" --scene-file "$D/scene.json" -o "$D/ref.png"
+if cmp -s "$D/shot.png" "$D/ref.png"; then pass "screenshot = rbfrender of the saved scene"
+else fail "screenshot = rbfrender of the saved scene"; fi
+expect_rc 0 "preset render" "$R" $SMALL -o "$D/preset.png"
+if cmp -s "$D/shot.png" "$D/preset.png"; then fail "the script changed the view"
+else pass "the script changed the view"; fi
+
+cat >"$D/stress.txt" <<S
+key s
+key S
+key k
+key K
+key d
+key D
+key a
+key A
+key o
+key O
+key 1
+key 2
+key 3
+key 4
+key c
+key F1
+key F1
+key b
+key r
+key h
+key h
+pan 10 -5
+wheel -2
+resize 200 150
+wait
+screenshot $D/resized.pfm
+resize 120 90
+open $DATA/si8.lammpstrj
+wait
+frame 1
+wait
+prev
+scene nanosphere 3000
+set isa scalar
+wait
+resize 640 480
+drag 30 0
+sleep 30
+quit
+S
+expect_rc 0 "every key, resize, trajectory, switch files, quit mid-render" run_view \
+  $SMALL --script "$D/stress.txt"
+[ -s "$D/resized.pfm" ] && pass "screenshot after resize" || fail "screenshot after resize"
+
+printf 'open %s/si8.lammpstrj\nframe 5\nquit\n' "$DATA" >"$D/badframe.txt"
+expect_rc 2 "no such frame" run_view $SMALL --script "$D/badframe.txt"
+has "no such frame" "message names the problem"
+printf 'wiggle 3\n' >"$D/bad.txt"
+expect_rc 2 "unknown action" run_view $SMALL --script "$D/bad.txt"
+has "bad.txt:1" "message names the line"
+
+if [ "$fails" -eq 0 ]; then echo "rbfview: all passed"; exit 0; fi
+echo "rbfview: $fails failed"
+exit 1

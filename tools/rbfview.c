@@ -1,0 +1,551 @@
+/* rbfview: an interactive SDL2 window over rbfvol (issue 13). Loads what
+ * rbfrender loads; the mouse orbits / pans / zooms, keys change the render
+ * settings; rendering runs on its own thread, at reduced resolution and
+ * coarser dt while the view changes, then refines to full quality. The
+ * screenshot is the full-quality frame written by rbfrender's image writer,
+ * and "save scene" writes a scene file rbfrender replays to the same image.
+ * Layout of the files: rbfview.h. */
+#define _POSIX_C_SOURCE 200809L
+#include "rbfview.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cli_parse.h"
+#include "rbfview_font.h"
+#include "rbfview_orbit.h"
+
+#define SETTLE_MS 150.0      /* no change for this long: refine to full quality */
+#define TARGET_MOVING_MS 70.0 /* frame time aimed at while moving (> 10 fps) */
+#define MAX_SCALE 16
+#define MOVING_DT_FACTOR 2.0f
+#define ORBIT_DEG_PER_PIXEL 0.4
+#define ZOOM_PER_STEP 0.9
+#define PLAY_FRAME_MS 200.0
+
+static Uint32 frame_event = (Uint32)-1;
+
+double rbfv_now_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+/* Called by the render thread: wake the event loop. */
+static void notify_frame(void *user)
+{
+    SDL_Event ev;
+    (void)user;
+    memset(&ev, 0, sizeof ev);
+    ev.type = frame_event;
+    SDL_PushEvent(&ev);
+}
+
+void rbfv_changed(rbfv_viewer *v)
+{
+    ++v->generation;
+    v->changed_ms = rbfv_now_ms();
+}
+
+int rbfv_is_refined(const rbfv_viewer *v)
+{
+    return v->have_shown && v->shown.generation == v->generation && v->shown.scale == 1 &&
+           v->shown.dt_factor == 1.0f && v->shown.status == RBF_OK;
+}
+
+void rbfv_resize(rbfv_viewer *v, int w, int h)
+{
+    SDL_SetWindowSize(v->window, w, h);
+    if (v->desc.params.width != w || v->desc.params.height != h) {
+        v->desc.params.width = w;
+        v->desc.params.height = h;
+        rbfv_changed(v);
+    }
+}
+
+int rbfv_step_frame(rbfv_viewer *v, int delta)
+{
+    unsigned old = v->frame;
+    if (v->desc.source != RBFT_SOURCE_FILE || (delta < 0 && (unsigned)-delta > old))
+        return 1;
+    if (delta == 0)
+        return 0;
+    v->frame = old + (unsigned)delta;
+    if (rbfv_load(v, v->has_source ? &v->source : NULL, 1) != 0) {
+        v->frame = old;
+        return 1;
+    }
+    snprintf(v->status, sizeof v->status, "frame %u", v->frame);
+    return 0;
+}
+
+/* ---------------------------------------------------------------- settings */
+static int next_backend(rbf_isa cur, int step)
+{
+    int k, i = (int)cur;
+    if (cur == RBF_ISA_AUTO && rbf_isa_resolve(cur, &cur) == RBF_OK)
+        i = (int)cur;
+    for (k = 0; k < RBF_ISA_COUNT; ++k) {
+        i += step;
+        if (i < RBF_ISA_SCALAR)
+            i = RBF_ISA_COUNT - 1;
+        if (i >= RBF_ISA_COUNT)
+            i = RBF_ISA_SCALAR;
+        if (rbf_isa_supported((rbf_isa)i))
+            return i;
+    }
+    return (int)cur;
+}
+
+int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value)
+{
+    rbf_render_params *p = &v->desc.params;
+    float f = 0.0f;
+    int num = rbft_parse_float(value, &f);
+    if (strcmp(name, "colormap") == 0) {
+        int k;
+        for (k = 0; rbfv_colormap_name(k); ++k)
+            if (strcmp(rbfv_colormap_name(k), value) == 0)
+                break;
+        if (!rbfv_colormap_name(k))
+            return 1;
+        v->colormap = k;
+        if (rbfv_update_tfns(v))
+            return 1;
+    } else if (strcmp(name, "isa") == 0) {
+        rbf_isa isa;
+        if (rbf_isa_from_name(value, &isa) != RBF_OK || !rbf_isa_supported(isa))
+            return 1;
+        p->isa = isa;
+    } else if (!num) {
+        return 1;
+    } else if (strcmp(name, "sigma") == 0) {
+        p->sigma = f;
+    } else if (strcmp(name, "kappa") == 0) {
+        p->kappa = f;
+    } else if (strcmp(name, "dt") == 0) {
+        p->dt = f;
+    } else if (strcmp(name, "opacity") == 0) {
+        p->opacity_scale = f;
+    } else if (strcmp(name, "alpha_ext") == 0) {
+        p->alpha_ext = f;
+    } else if (strcmp(name, "threads") == 0) {
+        p->threads = (int)f;
+    } else if (strcmp(name, "tf_min") == 0 || strcmp(name, "tf_max") == 0) {
+        float lo = name[3] == 'i' ? f : v->range_x0, hi = name[3] == 'i' ? v->range_x1 : f;
+        if (!(hi > lo))
+            return 1;
+        v->range_x0 = lo;
+        v->range_x1 = hi;
+        rbfv_update_tfns(v);
+    } else {
+        return 1;
+    }
+    rbfv_changed(v);
+    return 0;
+}
+
+static float stepped(float x, int up, float factor)
+{
+    return up ? x * factor : x / factor;
+}
+
+static void on_key(rbfv_viewer *v, const SDL_KeyboardEvent *k)
+{
+    rbf_render_params *p = &v->desc.params;
+    int up = (k->keysym.mod & KMOD_SHIFT) != 0, changed = 1;
+    float span = v->range_x1 - v->range_x0;
+    SDL_Keycode key = k->keysym.sym;
+    if (key >= SDLK_F1 && key <= SDLK_F8) {
+        int f = (int)(key - SDLK_F1);
+        if ((uint32_t)f < v->num_fields) {
+            v->hidden ^= 1u << f;
+            rbfv_update_tfns(v);
+        }
+    } else {
+        switch (key) {
+        case SDLK_s: p->sigma = fmaxf(0.25f, p->sigma + (up ? 0.25f : -0.25f)); break;
+        case SDLK_k: p->kappa = stepped(p->kappa, up, 1.25f); break;
+        case SDLK_d: p->dt = stepped(p->dt, up, 1.25f); break;
+        case SDLK_o: p->opacity_scale = stepped(p->opacity_scale, up, 1.25f); break;
+        case SDLK_a: {
+            static const float levels[] = {0.5f, 0.9f, 0.95f, 0.99f, 0.999f, 1.0f};
+            int i = 0;
+            while (i < 5 && levels[i] < p->alpha_ext)
+                ++i;
+            i = up ? (i < 5 ? i + 1 : 5) : (i > 0 ? i - 1 : 0);
+            p->alpha_ext = levels[i];
+            break;
+        }
+        case SDLK_1: v->range_x0 -= 0.05f * span; break;
+        case SDLK_2:
+            if (v->range_x0 + 0.05f * span < v->range_x1)
+                v->range_x0 += 0.05f * span;
+            break;
+        case SDLK_3:
+            if (v->range_x1 - 0.05f * span > v->range_x0)
+                v->range_x1 -= 0.05f * span;
+            break;
+        case SDLK_4: v->range_x1 += 0.05f * span; break;
+        case SDLK_c:
+            v->colormap = rbfv_colormap_name(v->colormap + 1) ? v->colormap + 1 : 0;
+            break;
+        case SDLK_b: p->isa = (rbf_isa)next_backend(p->isa, up ? -1 : 1); break;
+        case SDLK_r: v->desc.camera = v->home; break;
+        case SDLK_p: {
+            static int shots;
+            snprintf(v->pending_shot, sizeof v->pending_shot, "rbfview-%03d.png", ++shots);
+            changed = 0;
+            break;
+        }
+        case SDLK_w: {
+            static int saves;
+            char path[64];
+            snprintf(path, sizeof path, "rbfview-%03d.json", ++saves);
+            rbfv_save_scene(v, path);
+            changed = 0;
+            break;
+        }
+        case SDLK_SPACE:
+            v->playing = !v->playing;
+            v->play_next_ms = 0.0;
+            changed = 0;
+            break;
+        case SDLK_RIGHT:
+        case SDLK_LEFT:
+            if (rbfv_step_frame(v, key == SDLK_RIGHT ? 1 : -1))
+                snprintf(v->status, sizeof v->status, "no frame %s", key == SDLK_RIGHT ? "after" : "before");
+            changed = 0;
+            break;
+        case SDLK_h: v->show_overlay = !v->show_overlay; changed = 0; break;
+        case SDLK_q:
+        case SDLK_ESCAPE: v->quit = 1; changed = 0; break;
+        default: changed = 0;
+        }
+        if (key == SDLK_1 || key == SDLK_2 || key == SDLK_3 || key == SDLK_4 || key == SDLK_c)
+            rbfv_update_tfns(v);
+    }
+    if (changed)
+        rbfv_changed(v);
+}
+
+static void on_event(rbfv_viewer *v, const SDL_Event *ev)
+{
+    switch (ev->type) {
+    case SDL_QUIT: v->quit = 1; break;
+    case SDL_KEYDOWN: on_key(v, &ev->key); break;
+    case SDL_MOUSEBUTTONDOWN:
+        v->dragging = ev->button.button == SDL_BUTTON_LEFT &&
+                              !(SDL_GetModState() & KMOD_SHIFT)
+                          ? 1
+                          : 2;
+        break;
+    case SDL_MOUSEBUTTONUP: v->dragging = 0; rbfv_changed(v); break;
+    case SDL_MOUSEMOTION:
+        if (!v->dragging || (!ev->motion.xrel && !ev->motion.yrel))
+            break;
+        if (v->dragging == 1)
+            rbfv_orbit(&v->desc.camera, ev->motion.xrel * ORBIT_DEG_PER_PIXEL,
+                       ev->motion.yrel * ORBIT_DEG_PER_PIXEL);
+        else
+            rbfv_pan(&v->desc.camera, (double)ev->motion.xrel / v->desc.params.height,
+                     -(double)ev->motion.yrel / v->desc.params.height);
+        rbfv_changed(v);
+        break;
+    case SDL_MOUSEWHEEL:
+        if (ev->wheel.y) {
+            rbfv_zoom(&v->desc.camera, pow(ZOOM_PER_STEP, ev->wheel.y));
+            rbfv_changed(v);
+        }
+        break;
+    case SDL_DROPFILE: {
+        rbft_desc src;
+        rbft_desc_init(&src);
+        if (ev->drop.file && strlen(ev->drop.file) < sizeof src.file) {
+            strcpy(src.file, ev->drop.file);
+            src.source = RBFT_SOURCE_FILE;
+            src.set = RBFT_SET_SOURCE;
+            v->frame = 0;
+            if (rbfv_load(v, &src, 0) != 0)
+                snprintf(v->status, sizeof v->status, "cannot load the dropped file");
+        }
+        SDL_free(ev->drop.file);
+        break;
+    }
+    case SDL_WINDOWEVENT:
+        if (ev->window.event == SDL_WINDOWEVENT_SIZE_CHANGED) {
+            int w = 0, h = 0;
+            SDL_GetRendererOutputSize(v->ren, &w, &h);
+            if (w >= 1 && h >= 1 && (w != v->desc.params.width || h != v->desc.params.height)) {
+                v->desc.params.width = w;
+                v->desc.params.height = h;
+                rbfv_changed(v);
+            }
+        }
+        break;
+    default: break;
+    }
+}
+
+/* ------------------------------------------------------------ rendering */
+static int moving(const rbfv_viewer *v)
+{
+    return v->dragging || rbfv_now_ms() - v->changed_ms < SETTLE_MS;
+}
+
+static void schedule(rbfv_viewer *v)
+{
+    rbfv_job job;
+    int mov = moving(v);
+    if (!v->scene)
+        return;
+    if (v->submitted_gen == v->generation && (mov || v->submitted_full))
+        return;
+    job.camera = v->desc.camera;
+    job.tfns = v->desc.tfns;
+    job.params = v->desc.params;
+    job.scale = mov ? v->coarse_scale : 1;
+    job.dt_factor = mov ? MOVING_DT_FACTOR : 1.0f;
+    job.generation = v->generation;
+    rbfv_renderer_submit(v->rt, &job);
+    v->submitted_gen = v->generation;
+    v->submitted_full = !mov;
+}
+
+/* The resolution divisor for the next moving frames, from the last frame. */
+static void adapt_scale(rbfv_viewer *v, const rbfv_frame *f)
+{
+    double full_ms = f->stats.ms * f->scale * f->scale * (f->dt_factor == 1.0f ? 0.5 : 1.0);
+    int s = (int)ceil(sqrt(full_ms / TARGET_MOVING_MS));
+    v->coarse_scale = s < 1 ? 1 : s > MAX_SCALE ? MAX_SCALE : s;
+}
+
+static int take_frame(rbfv_viewer *v)
+{
+    int rc = rbfv_renderer_take(v->rt, &v->shown);
+    if (rc <= 0)
+        return rc;
+    if (v->shown.status != RBF_OK) {
+        snprintf(v->status, sizeof v->status, "render failed: %.120s", v->shown.message);
+        fprintf(stderr, "rbfview: render failed: %s\n", v->shown.message);
+        v->have_shown = 0;
+        return 1;
+    }
+    if (v->num_frame_times == 32) {
+        memmove(v->frame_times, v->frame_times + 1, 31 * sizeof v->frame_times[0]);
+        --v->num_frame_times;
+    }
+    v->frame_times[v->num_frame_times++] = rbfv_now_ms();
+    adapt_scale(v, &v->shown);
+    if (!v->tex || v->tex_w != v->shown.width || v->tex_h != v->shown.height) {
+        if (v->tex)
+            SDL_DestroyTexture(v->tex);
+        v->tex = SDL_CreateTexture(v->ren, SDL_PIXELFORMAT_ARGB8888, SDL_TEXTUREACCESS_STREAMING,
+                                   v->shown.width, v->shown.height);
+        v->tex_w = v->shown.width;
+        v->tex_h = v->shown.height;
+    }
+    if (v->tex)
+        SDL_UpdateTexture(v->tex, NULL, v->shown.argb, v->shown.width * 4);
+    v->have_shown = 1;
+    return 1;
+}
+
+static double fps(const rbfv_viewer *v)
+{
+    double now = rbfv_now_ms();
+    int i, first = -1;
+    for (i = 0; i < v->num_frame_times; ++i)
+        if (now - v->frame_times[i] < 2000.0) {
+            first = i;
+            break;
+        }
+    if (first < 0 || v->num_frame_times - first < 2)
+        return 0.0;
+    return (v->num_frame_times - 1 - first) * 1e3 /
+           (v->frame_times[v->num_frame_times - 1] - v->frame_times[first]);
+}
+
+static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
+{
+    const rbf_render_params *p = &v->desc.params;
+    const rbfv_frame *f = &v->shown;
+    double sec = f->stats.ms * 1e-3, rate = fps(v);
+    char fields[64] = "";
+    uint32_t k;
+    size_t len = 0;
+    for (k = 0; k < v->num_fields && k < 8 && len + 4 < sizeof fields; ++k)
+        len += (size_t)snprintf(fields + len, sizeof fields - len, "%s%u%s", k ? " " : "",
+                                k + 1, v->hidden >> k & 1 ? "-" : "+");
+    snprintf(out, cap,
+             "%.1f FPS  %.1f MS/FRAME  %.3f G EVAL/S  %dx%d %s\n"
+             "SIGMA %g  KAPPA %g  DT %.4g  ALPHA_EXT %g  OPACITY %g\n"
+             "TF %s [%.3g, %.3g]  FIELDS %s  %s  THREADS %d\n"
+             "%zu PARTICLES  FRAME %u%s\n%s",
+             rate, f->stats.ms, sec > 0 ? (double)f->stats.evaluations / sec * 1e-9 : 0.0,
+             f->width, f->height,
+             rbfv_is_refined(v) ? "FULL" : f->scale > 1 ? "(MOVING: 1/N RES, 2 DT)" : "(MOVING)",
+             (double)p->sigma, (double)p->kappa, (double)p->dt, (double)p->alpha_ext,
+             (double)p->opacity_scale, rbfv_colormap_name(v->colormap), (double)v->range_x0,
+             (double)v->range_x1, fields, rbf_isa_name(f->stats.isa), f->stats.threads,
+             v->num_particles, v->frame, v->playing ? " PLAYING" : "", v->status);
+}
+
+static void draw(rbfv_viewer *v)
+{
+    SDL_SetRenderDrawColor(v->ren, 0, 0, 0, 255);
+    SDL_RenderClear(v->ren);
+    if (v->tex && v->have_shown)
+        SDL_RenderCopy(v->ren, v->tex, NULL, NULL);
+    if (v->show_overlay && v->have_shown) {
+        char text[1024];
+        int scale = v->desc.params.width >= 700 ? 2 : 1, w, h, i;
+        overlay_text(v, text, sizeof text);
+        rbfv_text_size(text, scale, &w, &h);
+        w += 8;
+        h += 6;
+        if (w > v->overlay_w || h > v->overlay_h || !v->overlay) {
+            uint32_t *px = (uint32_t *)realloc(v->overlay_px, (size_t)w * (size_t)h * 4);
+            if (v->overlay)
+                SDL_DestroyTexture(v->overlay);
+            v->overlay = NULL;
+            if (px) {
+                v->overlay_px = px;
+                v->overlay = SDL_CreateTexture(v->ren, SDL_PIXELFORMAT_ARGB8888,
+                                               SDL_TEXTUREACCESS_STREAMING, w, h);
+                v->overlay_w = w;
+                v->overlay_h = h;
+            }
+            if (v->overlay)
+                SDL_SetTextureBlendMode(v->overlay, SDL_BLENDMODE_BLEND);
+        }
+        if (v->overlay) {
+            SDL_Rect dst = {4, 4, v->overlay_w, v->overlay_h};
+            for (i = 0; i < v->overlay_w * v->overlay_h; ++i)
+                v->overlay_px[i] = 0x90000000u;
+            rbfv_draw_text(v->overlay_px, v->overlay_w, v->overlay_h, 4, 4, scale, text,
+                           0xFFF0F0F0u);
+            SDL_UpdateTexture(v->overlay, NULL, v->overlay_px, v->overlay_w * 4);
+            SDL_RenderCopy(v->ren, v->overlay, NULL, &dst);
+        }
+    }
+    SDL_RenderPresent(v->ren);
+}
+
+/* Trajectory playback: the next frame once this one is shown in full. */
+static void play(rbfv_viewer *v)
+{
+    double now = rbfv_now_ms();
+    if (!v->playing || !rbfv_is_refined(v) || now < v->play_next_ms)
+        return;
+    if (rbfv_step_frame(v, 1) != 0) {
+        v->playing = 0;
+        snprintf(v->status, sizeof v->status, "last frame: %u", v->frame);
+        return;
+    }
+    v->play_next_ms = now + PLAY_FRAME_MS;
+}
+
+/* ------------------------------------------------------------------ main */
+static int run(rbfv_viewer *v)
+{
+    int rc = 0;
+    while (!v->quit) {
+        SDL_Event ev;
+        int redraw = 0;
+        if (SDL_WaitEventTimeout(&ev, 10)) {
+            do {
+                if (ev.type == frame_event)
+                    redraw = 1;
+                else {
+                    on_event(v, &ev);
+                    redraw = 1;
+                }
+            } while (!v->quit && SDL_PollEvent(&ev));
+        }
+        if (v->quit)
+            break;
+        if (take_frame(v) != 0)
+            redraw = 1;
+        if (v->pending_shot[0] && rbfv_is_refined(v)) {
+            rbfv_write_screenshot(v, v->pending_shot);
+            v->pending_shot[0] = '\0';
+            redraw = 1;
+        }
+        play(v);
+        if (v->script) {
+            rc = rbfv_script_step(v->script, v);
+            if (rc)
+                break;
+        }
+        schedule(v);
+        if (redraw)
+            draw(v);
+    }
+    return rc;
+}
+
+int main(int argc, char **argv)
+{
+    static rbfv_viewer viewer; /* large (scene descriptions): not on the stack */
+    rbfv_viewer *v = &viewer;
+    int rc;
+    rc = rbfv_parse_args(argc, argv, &v->opt);
+    if (rc)
+        return rc;
+    if (v->opt.script && !(v->script = rbfv_script_load(v->opt.script)))
+        return RBFV_EXIT_USAGE;
+    v->show_overlay = 1;
+    v->coarse_scale = 4;
+    v->frame = v->opt.read.frame;
+    if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_EVENTS) != 0) {
+        fprintf(stderr, "rbfview: SDL_Init failed: %s\n", SDL_GetError());
+        rbfv_script_free(v->script);
+        return RBFV_EXIT_LIB;
+    }
+    frame_event = SDL_RegisterEvents(1);
+    v->rt = rbfv_renderer_create(notify_frame, v);
+    rc = v->rt ? rbfv_load(v, NULL, 0) : RBFV_EXIT_LIB;
+    if (!rc) {
+        v->window = SDL_CreateWindow("rbfview", SDL_WINDOWPOS_UNDEFINED, SDL_WINDOWPOS_UNDEFINED,
+                                     v->desc.params.width, v->desc.params.height,
+                                     SDL_WINDOW_RESIZABLE);
+        v->ren = v->window ? SDL_CreateRenderer(v->window, -1, 0) : NULL;
+        if (!v->ren) {
+            fprintf(stderr, "rbfview: cannot open a window: %s\n", SDL_GetError());
+            rc = RBFV_EXIT_LIB;
+        }
+    }
+    if (!rc) {
+        int w = 0, h = 0;
+        SDL_SetHint(SDL_HINT_RENDER_SCALE_QUALITY, "1");
+        SDL_GetRendererOutputSize(v->ren, &w, &h);
+        if (w > 0 && h > 0 && (w != v->desc.params.width || h != v->desc.params.height)) {
+            v->desc.params.width = w;
+            v->desc.params.height = h;
+        }
+        rbfv_changed(v);
+        rc = run(v);
+        if (!rc)
+            rc = v->exit_code;
+    }
+    rbfv_unload(v); /* waits for a frame in progress */
+    rbfv_renderer_destroy(v->rt);
+    free(v->shown.argb);
+    free(v->overlay_px);
+    if (v->overlay)
+        SDL_DestroyTexture(v->overlay);
+    if (v->tex)
+        SDL_DestroyTexture(v->tex);
+    if (v->ren)
+        SDL_DestroyRenderer(v->ren);
+    if (v->window)
+        SDL_DestroyWindow(v->window);
+    rbfv_script_free(v->script);
+    SDL_Quit();
+    return rc;
+}

@@ -1,0 +1,103 @@
+/* rbfview internals shared by its files: the viewer state.
+ *   rbfview.c         options, window, event loop, keys and mouse, overlay
+ *   rbfview_load.c    loading a scene the way rbfrender does (preset < scene file
+ *                     < options), transfer-function edits, saving the scene
+ *   rbfview_script.c  --script FILE: actions played through the same handlers
+ *   rbfview_render.c  the render thread
+ *   rbfview_orbit.c   camera orbit / pan / zoom
+ *   rbfview_font.c    the overlay's bitmap font */
+#ifndef RBFVIEW_H
+#define RBFVIEW_H
+
+#include <SDL.h>
+
+#include "rbfview_render.h"
+#include "rbfvol_io.h"
+#include "scene_file.h"
+
+#define RBFV_EXIT_LIB 1
+#define RBFV_EXIT_USAGE 2
+
+/* What the command line asked for (each layer keeps its set bits). */
+typedef struct rbfv_options {
+    rbft_desc cli;          /* items given as options */
+    rbft_desc file;         /* --scene-file, if any */
+    const char *colormap;   /* --colormap */
+    const char *script;     /* --script */
+    rbf_read_options read;  /* --radius-mode etc., --frame */
+} rbfv_options;
+
+typedef struct rbfv_script rbfv_script;
+
+typedef struct rbfv_viewer {
+    rbfv_options opt;
+    /* the loaded scene */
+    rbf_scene *scene;
+    size_t num_particles;
+    uint32_t num_fields;
+    rbft_desc desc;        /* what a full-quality frame renders (desc.tfns: see tf_*) */
+    rbft_desc source;      /* the source switched to (open, scene, a dropped file) */
+    int has_source;
+    rbf_camera home;       /* the loaded view, for "reset view" */
+    rbft_tfns base_tfns;   /* transfer functions before range, colour map, field edits */
+    float tf_x0, tf_x1;    /* base_tfns' value range (the preset's) */
+    float range_x0, range_x1; /* the range they are stretched to */
+    float tf_amax;
+    int colormap;          /* index into rbfv_colormaps(); 0 = the loaded ones */
+    uint32_t hidden;       /* bit f: field f is not drawn */
+    unsigned frame;        /* trajectory frame (read option) */
+    int playing, last_frame_reached;
+    /* UI */
+    SDL_Window *window;
+    SDL_Renderer *ren;
+    SDL_Texture *tex, *overlay;
+    int tex_w, tex_h, overlay_w, overlay_h;
+    uint32_t *overlay_px;
+    int show_overlay;
+    rbfv_renderer *rt;
+    rbfv_frame shown;      /* the frame on screen */
+    int have_shown;
+    uint64_t generation, submitted_gen;
+    int submitted_full;
+    double changed_ms;     /* last change of the view or settings */
+    int dragging;          /* mouse button held: 1 orbit, 2 pan */
+    int coarse_scale;      /* resolution divisor while moving */
+    double frame_times[32];
+    int num_frame_times;
+    double play_next_ms;
+    char status[600];      /* last message for the overlay */
+    char pending_shot[RBFT_PATH_LEN]; /* screenshot to take at the next full frame */
+    int quit, exit_code;
+    rbfv_script *script;
+} rbfv_viewer;
+
+double rbfv_now_ms(void);
+
+/* rbfview_load.c */
+int rbfv_parse_args(int argc, char **argv, rbfv_options *o); /* 0 or an exit code */
+/* Loads the source described by the options (with src's source items on top
+ * when src is not NULL) into v; keep_view keeps camera and settings (a
+ * trajectory frame). Returns 0, or an exit code with the message printed and
+ * v unchanged. */
+int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view);
+void rbfv_unload(rbfv_viewer *v);
+/* Recomputes desc.tfns from base_tfns, range, colour map and hidden fields. */
+int rbfv_update_tfns(rbfv_viewer *v);
+const char *rbfv_colormap_name(int index); /* NULL past the end */
+int rbfv_save_scene(rbfv_viewer *v, const char *path); /* 0 or RBFV_EXIT_LIB */
+int rbfv_write_screenshot(rbfv_viewer *v, const char *path); /* needs a full frame */
+
+/* rbfview.c: the handlers the script drives too */
+void rbfv_changed(rbfv_viewer *v);
+int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value); /* 0 ok */
+int rbfv_is_refined(const rbfv_viewer *v); /* the full frame of the current state is shown */
+void rbfv_resize(rbfv_viewer *v, int w, int h);
+int rbfv_step_frame(rbfv_viewer *v, int delta); /* 0 ok, 1 no such frame */
+
+/* rbfview_script.c */
+rbfv_script *rbfv_script_load(const char *path); /* NULL: message printed */
+void rbfv_script_free(rbfv_script *s);
+/* Runs actions until one must wait; returns 0, or an exit code on error. */
+int rbfv_script_step(rbfv_script *s, rbfv_viewer *v);
+
+#endif

@@ -1,0 +1,371 @@
+/* rbfview: options, loading a scene (the layering of rbfrender: the scene's
+ * preset < --scene-file < options), transfer-function edits, saving. */
+#define _POSIX_C_SOURCE 200809L
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_parse.h"
+#include "image_io.h"
+#include "particle_file.h"
+#include "rbfview.h"
+#include "tfn_colormap.h"
+
+#define DEFAULT_SIZE 800
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+        "usage: rbfview [options]\n"
+        "An interactive window over rbfvol. Loads what rbfrender loads.\n"
+        "\n"
+        "  --scene NAME --n N --seed S   built-in scene (default clustered, 200000, 1)\n"
+        "  --file PATH                   particle file (any format rbfrender reads)\n"
+        "%s"
+        "  --scene-file F.json           a render description (rbfrender's schema)\n"
+        "  --colormap LIST (--tf)        colour maps per field: %s\n"
+        "  --dt --sigma --kappa --opacity --alpha-ext   render parameters\n"
+        "  --isa I --threads N           backend, worker threads (0 = one per core)\n"
+        "  --width W --height H          window size (default %d x %d)\n"
+        "  --script FILE                 play actions from FILE (docs/viewer.md)\n"
+        "  -h, --help                    this text\n"
+        "\n"
+        "Mouse: left drag orbits, right drag (or shift + left) pans, wheel zooms.\n"
+        "Keys (shift = up): s sigma, k kappa, d dt, a alpha_ext, o opacity,\n"
+        "  1/2 lower/raise the low end of the colour range, 3/4 the high end,\n"
+        "  c colour map, F1..F8 toggle fields, b backend, r reset view,\n"
+        "  p screenshot, w save scene, space play/pause frames, left/right step,\n"
+        "  h overlay, q or Esc quit.\n",
+        rbft_read_options_help(), rbft_tfn_ramp_names(), DEFAULT_SIZE, DEFAULT_SIZE);
+}
+
+static int usage_error(const char *what, const char *arg)
+{
+    fprintf(stderr, "rbfview: %s '%s'\nTry 'rbfview --help'.\n", what, arg);
+    return RBFV_EXIT_USAGE;
+}
+
+static int copy_path(char *dst, size_t cap, const char *src)
+{
+    if (strlen(src) >= cap)
+        return 0;
+    strcpy(dst, src);
+    return 1;
+}
+
+/* One option; returns 0 or an exit code. */
+static int apply_option(rbfv_options *o, const char *name, const char *arg)
+{
+    rbft_desc *d = &o->cli;
+    rbft_error e;
+    static const struct {
+        const char *name;
+        size_t offset;
+        uint32_t bit;
+    } floats[] = {
+        {"dt", offsetof(rbf_render_params, dt), RBFT_SET_DT},
+        {"sigma", offsetof(rbf_render_params, sigma), RBFT_SET_SIGMA},
+        {"kappa", offsetof(rbf_render_params, kappa), RBFT_SET_KAPPA},
+        {"opacity", offsetof(rbf_render_params, opacity_scale), RBFT_SET_OPACITY},
+        {"alpha-ext", offsetof(rbf_render_params, alpha_ext), RBFT_SET_ALPHA_EXT},
+    };
+    size_t k;
+    for (k = 0; k < sizeof floats / sizeof floats[0]; ++k)
+        if (strcmp(name, floats[k].name) == 0) {
+            if (!rbft_parse_float(arg, (float *)((char *)&d->params + floats[k].offset)))
+                return usage_error("bad number", arg);
+            d->set |= floats[k].bit;
+            return 0;
+        }
+    if (strcmp(name, "scene") == 0) {
+        if (rbft_scene_from_name(arg, &d->generator, &e) != RBFT_OK)
+            return usage_error(e.message, arg);
+        d->source = RBFT_SOURCE_GENERATOR;
+        d->set |= RBFT_SET_SOURCE;
+    } else if (strcmp(name, "n") == 0 || strcmp(name, "seed") == 0) {
+        int is_n = name[0] == 'n';
+        if (!rbft_parse_count(arg, is_n ? &d->n : &d->seed))
+            return usage_error("bad count", arg);
+        d->set |= is_n ? RBFT_SET_N : RBFT_SET_SEED;
+    } else if (strcmp(name, "file") == 0) {
+        if (!copy_path(d->file, sizeof d->file, arg))
+            return usage_error("path too long", arg);
+        d->source = RBFT_SOURCE_FILE;
+        d->set |= RBFT_SET_SOURCE;
+    } else if (strcmp(name, "format") == 0) {
+        if (rbft_format_check(arg, &e) != RBFT_OK || !copy_path(d->format, sizeof d->format, arg))
+            return usage_error("bad format", arg);
+        d->set |= RBFT_SET_FORMAT;
+    } else if (strcmp(name, "scene-file") == 0) {
+        if (rbft_desc_read(arg, &o->file, &e) != RBFT_OK) {
+            fprintf(stderr, "rbfview: %s\n", e.message);
+            return e.status == RBFT_ERR_IO ? RBFV_EXIT_LIB : RBFV_EXIT_USAGE;
+        }
+    } else if (strcmp(name, "colormap") == 0 || strcmp(name, "tf") == 0) {
+        o->colormap = arg;
+    } else if (strcmp(name, "script") == 0) {
+        o->script = arg;
+    } else if (strcmp(name, "isa") == 0) {
+        if (rbf_isa_from_name(arg, &d->params.isa) != RBF_OK)
+            return usage_error("unknown --isa", arg);
+        d->set |= RBFT_SET_ISA;
+    } else if (strcmp(name, "threads") == 0) {
+        if (!rbft_parse_int(arg, 0, 4096, &d->params.threads))
+            return usage_error("bad --threads", arg);
+        d->set |= RBFT_SET_THREADS;
+    } else if (strcmp(name, "width") == 0 || strcmp(name, "height") == 0) {
+        int is_w = name[0] == 'w';
+        if (!rbft_parse_int(arg, 16, 16384, is_w ? &d->params.width : &d->params.height))
+            return usage_error("bad window size", arg);
+        d->set |= is_w ? RBFT_SET_WIDTH : RBFT_SET_HEIGHT;
+    } else if (rbft_read_option_apply(&o->read, name, arg, &e) != RBFT_OK) {
+        return usage_error(e.message, arg ? arg : "");
+    }
+    return 0;
+}
+
+int rbfv_parse_args(int argc, char **argv, rbfv_options *o)
+{
+    int i;
+    memset(o, 0, sizeof *o);
+    rbft_desc_init(&o->cli);
+    rbft_desc_init(&o->file);
+    o->read = rbf_read_options_default();
+    for (i = 1; i < argc; ++i) {
+        const char *name = argv[i], *arg = NULL, *eq;
+        char buf[64];
+        int takes_arg, rc;
+        if (strcmp(name, "-h") == 0 || strcmp(name, "--help") == 0) {
+            usage(stdout);
+            exit(0);
+        }
+        if (strncmp(name, "--", 2) != 0 || !name[2])
+            return usage_error("unexpected argument", name);
+        name += 2;
+        eq = strchr(name, '=');
+        if (eq) {
+            if ((size_t)(eq - name) >= sizeof buf)
+                return usage_error("unknown option", argv[i]);
+            memcpy(buf, name, (size_t)(eq - name));
+            buf[eq - name] = '\0';
+            name = buf;
+            arg = eq + 1;
+        }
+        takes_arg = rbft_read_option_arity(name);
+        if (takes_arg < 0)
+            takes_arg = 1; /* every rbfview option takes a value */
+        if (takes_arg && !arg) {
+            if (i + 1 >= argc)
+                return usage_error("option needs a value:", argv[i]);
+            arg = argv[++i];
+        }
+        rc = apply_option(o, name, arg);
+        if (rc)
+            return rc;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------ loading */
+static const char *const colormaps[] = {"loaded", "viridis", "inferno", "heat", "grey",
+                                        "cool", "rainbow", NULL};
+
+const char *rbfv_colormap_name(int index)
+{
+    return index >= 0 && index < (int)(sizeof colormaps / sizeof colormaps[0]) ? colormaps[index]
+                                                                              : NULL;
+}
+
+static void print_error(const rbft_error *e)
+{
+    fprintf(stderr, "rbfview: %s\n", e->message);
+}
+
+static int lib_error(const char *what)
+{
+    fprintf(stderr, "rbfview: %s failed: %s\n", what, rbf_last_error());
+    return RBFV_EXIT_LIB;
+}
+
+int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
+{
+    const rbfv_options *o = &v->opt;
+    rbft_desc d, base;
+    rbft_particles p;
+    rbft_preset preset;
+    rbft_error e;
+    rbf_scene *scene = NULL;
+    rbf_read_options read = o->read;
+    rbf_status st;
+    rbft_status ts;
+
+    rbft_desc_init(&d);
+    rbft_desc_merge(&d, &o->file);
+    rbft_desc_merge(&d, &o->cli);
+    if (src)
+        rbft_desc_merge(&d, src);
+    read.frame = v->frame;
+    ts = d.source == RBFT_SOURCE_GENERATOR
+             ? rbft_scene_generate(d.generator, d.n, d.seed, &p, &e)
+             : rbft_load_particles(d.file, d.format, &read, &p, &e);
+    if (ts != RBFT_OK) {
+        print_error(&e);
+        return ts == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
+    }
+    ts = d.source == RBFT_SOURCE_GENERATOR ? rbft_scene_preset(d.generator, &p, &preset, &e)
+                                           : rbft_particles_preset(&p, &preset, &e);
+    if (ts != RBFT_OK) {
+        print_error(&e);
+        rbft_particles_free(&p);
+        return RBFV_EXIT_LIB;
+    }
+    /* preset < scene file < options, as in rbfrender */
+    base = d;
+    base.camera = preset.camera;
+    base.tfns = preset.tfns;
+    base.params.dt = preset.dt;
+    memcpy(base.params.background, preset.background, sizeof preset.background);
+    base.params.width = base.params.height = DEFAULT_SIZE;
+    base.set = d.set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT);
+    rbft_desc_merge(&base, &o->file);
+    rbft_desc_merge(&base, &o->cli);
+    if (src)
+        rbft_desc_merge(&base, src);
+    if (o->colormap &&
+        rbft_colormap_list(o->colormap, (int)p.num_fields, preset.tf_x0, preset.tf_x1,
+                           preset.tf_amax, &base.tfns, &e) != RBFT_OK) {
+        print_error(&e);
+        rbft_particles_free(&p);
+        return e.status == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
+    }
+    if ((uint32_t)base.tfns.count != p.num_fields) {
+        fprintf(stderr, "rbfview: %d transfer function(s) for a scene with %u field(s)\n",
+                base.tfns.count, p.num_fields);
+        rbft_particles_free(&p);
+        return RBFV_EXIT_USAGE;
+    }
+
+    st = rbf_scene_create(&scene);
+    if (st == RBF_OK)
+        st = rbft_particles_apply(&p, scene);
+    if (st == RBF_OK && (base.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
+        st = rbf_scene_set_bvh_options(scene, base.bvh_quality, base.leaf_size);
+    if (st == RBF_OK)
+        st = rbf_scene_commit(scene);
+    if (st != RBF_OK) {
+        int rc = lib_error("scene set-up");
+        rbf_scene_release(scene);
+        rbft_particles_free(&p);
+        return rc;
+    }
+
+    /* install: the render thread lets go of the old scene first */
+    rbfv_renderer_set_scene(v->rt, NULL);
+    rbf_scene_release(v->scene);
+    v->scene = scene;
+    v->num_particles = p.n;
+    v->num_fields = p.num_fields;
+    rbft_particles_free(&p); /* the scene holds its own copy */
+    if (src && src != &v->source) {
+        v->source = *src;
+        v->has_source = 1;
+    }
+    if (keep_view && v->num_fields == (uint32_t)v->base_tfns.count) {
+        rbft_desc keep = v->desc;
+        v->desc = base;
+        v->desc.camera = keep.camera;
+        v->desc.params = keep.params;
+    } else {
+        if (v->desc.params.width > 0 && v->window) /* keep the window's size */
+            base.params.width = v->desc.params.width, base.params.height = v->desc.params.height;
+        v->desc = base;
+        v->home = base.camera;
+        v->base_tfns = base.tfns;
+        v->tf_x0 = v->range_x0 = preset.tf_x0;
+        v->tf_x1 = v->range_x1 = preset.tf_x1;
+        v->tf_amax = preset.tf_amax;
+        v->colormap = 0;
+        v->hidden = 0;
+    }
+    rbfv_update_tfns(v);
+    rbfv_renderer_set_scene(v->rt, v->scene);
+    rbfv_changed(v);
+    return 0;
+}
+
+void rbfv_unload(rbfv_viewer *v)
+{
+    if (v->rt)
+        rbfv_renderer_set_scene(v->rt, NULL);
+    rbf_scene_release(v->scene);
+    v->scene = NULL;
+}
+
+int rbfv_update_tfns(rbfv_viewer *v)
+{
+    rbft_tfns t = v->base_tfns;
+    const char *name = rbfv_colormap_name(v->colormap);
+    float scale;
+    int f, k;
+    if (v->colormap > 0 && name) {
+        rbft_error e;
+        if (rbft_colormap_list(name, (int)v->num_fields, v->tf_x0, v->tf_x1, v->tf_amax, &t,
+                               &e) != RBFT_OK) {
+            snprintf(v->status, sizeof v->status, "%s", e.message);
+            return 1;
+        }
+    }
+    /* stretch [tf_x0, tf_x1] onto [range_x0, range_x1] (x stays increasing) */
+    scale = v->tf_x1 > v->tf_x0 ? (v->range_x1 - v->range_x0) / (v->tf_x1 - v->tf_x0) : 1.0f;
+    for (f = 0; f < t.count; ++f)
+        for (k = 0; k < t.num_points[f]; ++k) {
+            rbf_tfn_point *pt = &t.points[f][k];
+            if (v->range_x0 != v->tf_x0 || v->range_x1 != v->tf_x1)
+                pt->x = v->range_x0 + (pt->x - v->tf_x0) * scale;
+            if (v->hidden >> f & 1)
+                memset(pt->rgba, 0, sizeof pt->rgba);
+        }
+    v->desc.tfns = t;
+    return 0;
+}
+
+int rbfv_save_scene(rbfv_viewer *v, const char *path)
+{
+    rbft_desc rec = v->desc;
+    rbft_error e;
+    rbf_isa isa;
+    if (rbf_isa_resolve(rec.params.isa, &isa) == RBF_OK)
+        rec.params.isa = isa; /* the backend that runs, as rbfrender records it */
+    rec.reference = 0;
+    rec.output[0] = '\0';
+    if (rbft_desc_write(path, &rec, &e) != RBFT_OK) {
+        snprintf(v->status, sizeof v->status, "%s", e.message);
+        fprintf(stderr, "rbfview: %s\n", e.message);
+        return RBFV_EXIT_LIB;
+    }
+    snprintf(v->status, sizeof v->status, "saved %s", path);
+    printf("saved       %s\n", path);
+    return 0;
+}
+
+int rbfv_write_screenshot(rbfv_viewer *v, const char *path)
+{
+    int w = 0, h = 0;
+    const float *px;
+    rbft_error e;
+    rbfv_renderer_wait_idle(v->rt);
+    px = rbfv_renderer_full_pixels(v->rt, v->generation, &w, &h);
+    if (!px) {
+        fprintf(stderr, "rbfview: no full-quality frame of the current view to save\n");
+        return RBFV_EXIT_LIB;
+    }
+    if (rbft_image_write(path, w, h, px, v->desc.params.background, 0, &e) != RBFT_OK) {
+        snprintf(v->status, sizeof v->status, "%s", e.message);
+        fprintf(stderr, "rbfview: %s\n", e.message);
+        return RBFV_EXIT_LIB;
+    }
+    snprintf(v->status, sizeof v->status, "wrote %s", path);
+    printf("wrote       %s\n", path);
+    return 0;
+}

@@ -1,0 +1,246 @@
+/* rbfview --script FILE: one action per line, played through the handlers the
+ * window uses (mouse and key actions are injected as SDL events), so a script
+ * tests the interactive paths. Actions (docs/viewer.md):
+ *   drag DX DY | pan DX DY      left / right mouse drag by DX, DY pixels
+ *   wheel N                     N wheel steps (+ zooms in)
+ *   key NAME                    an SDL key name; one upper-case letter = shift+key
+ *   set NAME VALUE              sigma kappa dt opacity alpha_ext tf_min tf_max
+ *                               colormap isa threads
+ *   wait                        until the full-quality frame of the view is shown
+ *   screenshot PATH             wait, then write that frame (PNG/EXR/PFM)
+ *   save-scene PATH             the JSON scene file of the view
+ *   resize W H | sleep MS | frame N | next | prev
+ *   open PATH | scene NAME N    switch to a particle file / a built-in scene
+ *   quit
+ * Blank lines and lines starting with '#' are skipped. */
+#define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli_parse.h"
+#include "rbfview.h"
+
+#define MAX_LINE 4200
+
+struct rbfv_script {
+    char **lines;
+    int *line_no;
+    int count, pos;
+    double sleep_until;
+    const char *path;
+};
+
+rbfv_script *rbfv_script_load(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    rbfv_script *s;
+    char buf[MAX_LINE];
+    int no = 0, cap = 0;
+    if (!f) {
+        fprintf(stderr, "rbfview: cannot open script '%s'\n", path);
+        return NULL;
+    }
+    s = (rbfv_script *)calloc(1, sizeof *s);
+    if (!s)
+        goto oom;
+    s->path = path;
+    while (fgets(buf, sizeof buf, f)) {
+        char *t = buf, *end;
+        ++no;
+        while (isspace((unsigned char)*t))
+            ++t;
+        end = t + strlen(t);
+        while (end > t && isspace((unsigned char)end[-1]))
+            *--end = '\0';
+        if (!*t || *t == '#')
+            continue;
+        if (s->count == cap) {
+            int nc = cap ? 2 * cap : 16;
+            char **nl = (char **)realloc(s->lines, (size_t)nc * sizeof *nl);
+            int *nn;
+            if (!nl)
+                goto oom;
+            s->lines = nl;
+            nn = (int *)realloc(s->line_no, (size_t)nc * sizeof *nn);
+            if (!nn)
+                goto oom;
+            s->line_no = nn;
+            cap = nc;
+        }
+        s->lines[s->count] = (char *)malloc(strlen(t) + 1);
+        if (!s->lines[s->count])
+            goto oom;
+        strcpy(s->lines[s->count], t);
+        s->line_no[s->count++] = no;
+    }
+    fclose(f);
+    return s;
+oom:
+    fclose(f);
+    rbfv_script_free(s);
+    fprintf(stderr, "rbfview: out of memory reading '%s'\n", path);
+    return NULL;
+}
+
+void rbfv_script_free(rbfv_script *s)
+{
+    int i;
+    if (!s)
+        return;
+    for (i = 0; i < s->count; ++i)
+        free(s->lines[i]);
+    free(s->lines);
+    free(s->line_no);
+    free(s);
+}
+
+static void push_drag(int button, int dx, int dy)
+{
+    SDL_Event ev;
+    memset(&ev, 0, sizeof ev);
+    ev.type = SDL_MOUSEBUTTONDOWN;
+    ev.button.button = (Uint8)button;
+    ev.button.state = SDL_PRESSED;
+    SDL_PushEvent(&ev);
+    memset(&ev, 0, sizeof ev);
+    ev.type = SDL_MOUSEMOTION;
+    ev.motion.state = SDL_BUTTON(button);
+    ev.motion.xrel = dx;
+    ev.motion.yrel = dy;
+    SDL_PushEvent(&ev);
+    memset(&ev, 0, sizeof ev);
+    ev.type = SDL_MOUSEBUTTONUP;
+    ev.button.button = (Uint8)button;
+    ev.button.state = SDL_RELEASED;
+    SDL_PushEvent(&ev);
+}
+
+static int push_key(const char *name)
+{
+    SDL_Event ev;
+    SDL_Keycode key;
+    int shift = 0;
+    if (name[0] && !name[1] && isupper((unsigned char)name[0])) {
+        char lower[2] = {(char)tolower((unsigned char)name[0]), '\0'};
+        key = SDL_GetKeyFromName(lower);
+        shift = 1;
+    } else {
+        key = SDL_GetKeyFromName(name);
+    }
+    if (key == SDLK_UNKNOWN)
+        return 0;
+    memset(&ev, 0, sizeof ev);
+    ev.type = SDL_KEYDOWN;
+    ev.key.state = SDL_PRESSED;
+    ev.key.keysym.sym = key;
+    ev.key.keysym.mod = shift ? KMOD_LSHIFT : KMOD_NONE;
+    SDL_PushEvent(&ev);
+    return 1;
+}
+
+static int fail(const rbfv_script *s, const char *what)
+{
+    fprintf(stderr, "rbfview: %s:%d: %s: '%s'\n", s->path, s->line_no[s->pos], what,
+            s->lines[s->pos]);
+    return RBFV_EXIT_USAGE;
+}
+
+int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
+{
+    while (s->pos < s->count) {
+        char cmd[32], a[MAX_LINE], b[64];
+        int n = sscanf(s->lines[s->pos], "%31s %4199s %63s", cmd, a, b), ia = 0, ib = 0;
+        double now = rbfv_now_ms();
+        if (s->sleep_until > 0.0) {
+            if (now < s->sleep_until)
+                return 0;
+            s->sleep_until = 0.0;
+            ++s->pos;
+            continue;
+        }
+        if (n >= 2 && !rbft_parse_int(a, -100000, 100000, &ia))
+            ia = 0;
+        if (n >= 3 && !rbft_parse_int(b, -100000, 100000, &ib))
+            ib = 0;
+        if ((strcmp(cmd, "wait") == 0 || strcmp(cmd, "screenshot") == 0) &&
+            !rbfv_is_refined(v))
+            return 0; /* until the full frame of this view is on screen */
+        if (strcmp(cmd, "drag") == 0 && n == 3) {
+            push_drag(SDL_BUTTON_LEFT, ia, ib);
+        } else if (strcmp(cmd, "pan") == 0 && n == 3) {
+            push_drag(SDL_BUTTON_RIGHT, ia, ib);
+        } else if (strcmp(cmd, "wheel") == 0 && n == 2) {
+            SDL_Event ev;
+            memset(&ev, 0, sizeof ev);
+            ev.type = SDL_MOUSEWHEEL;
+            ev.wheel.y = ia;
+            SDL_PushEvent(&ev);
+        } else if (strcmp(cmd, "key") == 0 && n == 2) {
+            if (!push_key(a))
+                return fail(s, "unknown key");
+        } else if (strcmp(cmd, "set") == 0 && n == 3) {
+            if (rbfv_set_value(v, a, b) != 0)
+                return fail(s, "bad setting");
+        } else if (strcmp(cmd, "wait") == 0 && n == 1) {
+        } else if (strcmp(cmd, "screenshot") == 0 && n == 2) {
+            int rc = rbfv_write_screenshot(v, a);
+            if (rc)
+                return rc;
+        } else if (strcmp(cmd, "save-scene") == 0 && n == 2) {
+            int rc = rbfv_save_scene(v, a);
+            if (rc)
+                return rc;
+        } else if (strcmp(cmd, "resize") == 0 && n == 3 && ia >= 16 && ib >= 16) {
+            rbfv_resize(v, ia, ib);
+        } else if (strcmp(cmd, "sleep") == 0 && n == 2 && ia >= 0) {
+            s->sleep_until = now + ia;
+            return 0;
+        } else if (strcmp(cmd, "frame") == 0 && n == 2 && ia >= 0) {
+            if (rbfv_step_frame(v, ia - (int)v->frame) != 0)
+                return fail(s, "no such frame");
+        } else if ((strcmp(cmd, "next") == 0 || strcmp(cmd, "prev") == 0) && n == 1) {
+            if (rbfv_step_frame(v, cmd[0] == 'n' ? 1 : -1) != 0)
+                return fail(s, "no such frame");
+        } else if (strcmp(cmd, "open") == 0 && n == 2) {
+            rbft_desc src;
+            int rc;
+            rbft_desc_init(&src);
+            if (strlen(a) >= sizeof src.file)
+                return fail(s, "path too long");
+            strcpy(src.file, a);
+            src.source = RBFT_SOURCE_FILE;
+            src.set = RBFT_SET_SOURCE;
+            v->frame = 0;
+            rc = rbfv_load(v, &src, 0);
+            if (rc)
+                return rc;
+        } else if (strcmp(cmd, "scene") == 0 && n == 3) {
+            rbft_desc src;
+            rbft_error e;
+            int rc;
+            rbft_desc_init(&src);
+            if (rbft_scene_from_name(a, &src.generator, &e) != RBFT_OK ||
+                !rbft_parse_count(b, &src.n))
+                return fail(s, "bad scene");
+            src.source = RBFT_SOURCE_GENERATOR;
+            src.set = RBFT_SET_SOURCE | RBFT_SET_N;
+            v->frame = 0;
+            rc = rbfv_load(v, &src, 0);
+            if (rc)
+                return rc;
+        } else if (strcmp(cmd, "quit") == 0 && n == 1) {
+            v->quit = 1;
+            ++s->pos;
+            return 0;
+        } else {
+            return fail(s, "unknown action or wrong arguments");
+        }
+        ++s->pos;
+        if (strcmp(cmd, "drag") == 0 || strcmp(cmd, "pan") == 0 || strcmp(cmd, "wheel") == 0 ||
+            strcmp(cmd, "key") == 0)
+            return 0; /* let the event loop handle the injected events first */
+    }
+    return 0;
+}
