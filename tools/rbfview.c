@@ -15,6 +15,7 @@
 #include <time.h>
 
 #include "cli_parse.h"
+#include "image_io.h"
 #include "rbfview_font.h"
 #include "rbfview_orbit.h"
 
@@ -340,6 +341,11 @@ static int take_frame(rbfv_viewer *v)
         --v->num_frame_times;
     }
     v->frame_times[v->num_frame_times++] = rbfv_now_ms();
+    if (v->shown.scale > 1 || v->shown.dt_factor != 1.0f) {
+        if (v->num_moving < (int)(sizeof v->moving_ms / sizeof v->moving_ms[0]))
+            v->moving_ms[v->num_moving++] = v->shown.stats.ms;
+        v->moving_scale = v->shown.scale;
+    }
     adapt_scale(v, &v->shown);
     if (!v->tex || v->tex_w != v->shown.width || v->tex_h != v->shown.height) {
         if (v->tex)
@@ -395,6 +401,38 @@ static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
              v->num_particles, v->frame, v->playing ? " PLAYING" : "", v->status);
 }
 
+/* Writes what the window shows (overlay included) as PNG through the image
+ * writer: the 8-bit display values pass through unchanged (linear flag). */
+static void capture_window(rbfv_viewer *v, const char *path)
+{
+    int w = 0, h = 0;
+    size_t i, n;
+    uint32_t *px;
+    float *rgba;
+    rbft_error e;
+    SDL_GetRendererOutputSize(v->ren, &w, &h);
+    n = (size_t)w * (size_t)h;
+    px = (uint32_t *)malloc(n * sizeof *px);
+    rgba = (float *)malloc(4 * n * sizeof *rgba);
+    if (px && rgba &&
+        SDL_RenderReadPixels(v->ren, NULL, SDL_PIXELFORMAT_ARGB8888, px, w * 4) == 0) {
+        for (i = 0; i < n; ++i) {
+            rgba[4 * i + 0] = (float)(px[i] >> 16 & 0xFF) / 255.0f;
+            rgba[4 * i + 1] = (float)(px[i] >> 8 & 0xFF) / 255.0f;
+            rgba[4 * i + 2] = (float)(px[i] & 0xFF) / 255.0f;
+            rgba[4 * i + 3] = 1.0f;
+        }
+        if (rbft_image_write(path, w, h, rgba, NULL, RBFT_IMAGE_PNG_LINEAR, &e) == RBFT_OK)
+            printf("wrote       %s (window)\n", path);
+        else
+            fprintf(stderr, "rbfview: %s\n", e.message);
+    } else {
+        fprintf(stderr, "rbfview: cannot read the window's pixels: %s\n", SDL_GetError());
+    }
+    free(px);
+    free(rgba);
+}
+
 static void draw(rbfv_viewer *v)
 {
     SDL_SetRenderDrawColor(v->ren, 0, 0, 0, 255);
@@ -432,6 +470,10 @@ static void draw(rbfv_viewer *v)
             SDL_UpdateTexture(v->overlay, NULL, v->overlay_px, v->overlay_w * 4);
             SDL_RenderCopy(v->ren, v->overlay, NULL, &dst);
         }
+    }
+    if (v->window_shot[0]) {
+        capture_window(v, v->window_shot);
+        v->window_shot[0] = '\0';
     }
     SDL_RenderPresent(v->ren);
 }
@@ -483,8 +525,9 @@ static int run(rbfv_viewer *v)
                 break;
         }
         schedule(v);
-        if (redraw)
+        if (redraw || v->redraw)
             draw(v);
+        v->redraw = 0;
     }
     return rc;
 }

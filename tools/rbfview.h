@@ -67,6 +67,12 @@ typedef struct rbfv_viewer {
     double play_next_ms;
     char status[600];      /* last message for the overlay */
     char pending_shot[RBFT_PATH_LEN]; /* screenshot to take at the next full frame */
+    char window_shot[RBFT_PATH_LEN];  /* window capture (with the overlay) at the next draw */
+    int redraw;
+    /* frames taken while moving, for `spin` (script) */
+    int num_moving;
+    double moving_ms[1024];
+    int moving_scale;
     int quit, exit_code;
     rbfv_script *script;
 } rbfv_viewer;

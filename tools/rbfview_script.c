@@ -9,6 +9,9 @@
  *   wait                        until the full-quality frame of the view is shown
  *   screenshot PATH             wait, then write that frame (PNG/EXR/PFM)
  *   save-scene PATH             the JSON scene file of the view
+ *   window-shot PATH            wait, then write the window as shown (overlay too)
+ *   spin MS                     orbit continuously for MS ms, then print the frame
+ *                               rate and frame times while moving
  *   resize W H | sleep MS | frame N | next | prev
  *   open PATH | scene NAME N    switch to a particle file / a built-in scene
  *   quit
@@ -29,6 +32,7 @@ struct rbfv_script {
     int *line_no;
     int count, pos;
     double sleep_until;
+    double spin_start, spin_until; /* `spin` in progress when spin_until > 0 */
     const char *path;
 };
 
@@ -140,6 +144,44 @@ static int push_key(const char *name)
     return 1;
 }
 
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+/* One step of `spin`: a motion event per loop turn while it lasts, then the
+ * report. Returns 1 while spinning. */
+static int spin_step(rbfv_script *s, rbfv_viewer *v, double now)
+{
+    SDL_Event ev;
+    memset(&ev, 0, sizeof ev);
+    if (now < s->spin_until) {
+        ev.type = SDL_MOUSEMOTION;
+        ev.motion.state = SDL_BUTTON(SDL_BUTTON_LEFT);
+        ev.motion.xrel = 3;
+        SDL_PushEvent(&ev);
+        return 1;
+    }
+    ev.type = SDL_MOUSEBUTTONUP;
+    ev.button.button = SDL_BUTTON_LEFT;
+    SDL_PushEvent(&ev);
+    {
+        int n = v->num_moving;
+        double med = 0.0, dur = now - s->spin_start;
+        qsort(v->moving_ms, (size_t)n, sizeof v->moving_ms[0], cmp_double);
+        if (n)
+            med = n % 2 ? v->moving_ms[n / 2] : 0.5 * (v->moving_ms[n / 2 - 1] + v->moving_ms[n / 2]);
+        printf("spin        %d frames while moving in %.0f ms: %.1f fps, median %.1f ms/frame, "
+               "1/%d resolution (%dx%d), dt x2\n",
+               n, dur, dur > 0 ? n * 1e3 / dur : 0.0, med, v->moving_scale,
+               (v->desc.params.width + v->moving_scale - 1) / (v->moving_scale ? v->moving_scale : 1),
+               (v->desc.params.height + v->moving_scale - 1) / (v->moving_scale ? v->moving_scale : 1));
+    }
+    s->spin_until = 0.0;
+    return 0;
+}
+
 static int fail(const rbfv_script *s, const char *what)
 {
     fprintf(stderr, "rbfview: %s:%d: %s: '%s'\n", s->path, s->line_no[s->pos], what,
@@ -153,6 +195,12 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
         char cmd[32], a[MAX_LINE], b[64];
         int n = sscanf(s->lines[s->pos], "%31s %4199s %63s", cmd, a, b), ia = 0, ib = 0;
         double now = rbfv_now_ms();
+        if (s->spin_until > 0.0) {
+            if (spin_step(s, v, now))
+                return 0;
+            ++s->pos;
+            return 0;
+        }
         if (s->sleep_until > 0.0) {
             if (now < s->sleep_until)
                 return 0;
@@ -164,7 +212,8 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
             ia = 0;
         if (n >= 3 && !rbft_parse_int(b, -100000, 100000, &ib))
             ib = 0;
-        if ((strcmp(cmd, "wait") == 0 || strcmp(cmd, "screenshot") == 0) &&
+        if ((strcmp(cmd, "wait") == 0 || strcmp(cmd, "screenshot") == 0 ||
+             strcmp(cmd, "window-shot") == 0) &&
             !rbfv_is_refined(v))
             return 0; /* until the full frame of this view is on screen */
         if (strcmp(cmd, "drag") == 0 && n == 3) {
@@ -188,6 +237,21 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
             int rc = rbfv_write_screenshot(v, a);
             if (rc)
                 return rc;
+        } else if (strcmp(cmd, "window-shot") == 0 && n == 2) {
+            if (strlen(a) >= sizeof v->window_shot)
+                return fail(s, "path too long");
+            strcpy(v->window_shot, a);
+            v->redraw = 1;
+        } else if (strcmp(cmd, "spin") == 0 && n == 2 && ia > 0) {
+            SDL_Event ev;
+            memset(&ev, 0, sizeof ev);
+            ev.type = SDL_MOUSEBUTTONDOWN;
+            ev.button.button = SDL_BUTTON_LEFT;
+            SDL_PushEvent(&ev);
+            v->num_moving = 0;
+            s->spin_start = now;
+            s->spin_until = now + ia;
+            return 0;
         } else if (strcmp(cmd, "save-scene") == 0 && n == 2) {
             int rc = rbfv_save_scene(v, a);
             if (rc)

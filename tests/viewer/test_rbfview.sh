@@ -1,5 +1,5 @@
 #!/bin/sh
-# rbfview in a virtual X server (xvfb-run). A script orbits, changes sigma and
+# rbfview in a virtual X server (Xvfb). A script orbits, changes sigma and
 # the colour map, takes a screenshot and saves the scene; rbfrender renders the
 # saved scene offline and its PNG must be the same file, byte for byte (and
 # differ from the unchanged preset view, so the script really moved things).
@@ -9,9 +9,18 @@
 set -u
 V="$1"; R="$2"; DATA="$3"; D="$4"
 . "$(dirname "$0")/../tools/cli_lib.sh"
-command -v xvfb-run >/dev/null 2>&1 || { echo "xvfb-run missing: run tools/setup.sh"; exit 1; }
-# -a: a free display number (tests may run in parallel)
-run_view() { xvfb-run -a -s "-screen 0 800x600x24" "$V" "$@"; }
+command -v Xvfb >/dev/null 2>&1 || { echo "Xvfb missing: run tools/setup.sh"; exit 1; }
+# One virtual X server for the whole test, on a free display (-displayfd), so
+# that parallel tests do not collide (xvfb-run's clean-up also failed now and
+# then when a session exited at once).
+Xvfb -displayfd 3 -screen 0 800x600x24 -nolisten tcp 3>"$D/display" 2>"$D/xvfb.log" &
+XPID=$!
+trap 'kill $XPID 2>/dev/null' EXIT
+i=0
+while [ ! -s "$D/display" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+[ -s "$D/display" ] || { echo "Xvfb did not start"; cat "$D/xvfb.log"; exit 1; }
+DISPLAY=":$(cat "$D/display")"; export DISPLAY
+run_view() { "$V" "$@"; }
 SMALL="--scene clustered --n 20000 --width 160 --height 120 --threads 2"
 
 expect_rc 0 "help" "$V" --help
@@ -29,11 +38,15 @@ key c
 wait
 screenshot DIR/shot.png
 save-scene DIR/scene.json
+window-shot DIR/window.png
+spin 300
 quit
 S
 sed -i "s|DIR|$D|g" "$D/orbit.txt"
 expect_rc 0 "scripted session" run_view $SMALL --script "$D/orbit.txt"
 has "wrote" "screenshot written"
+has "window.png (window)" "window capture written"
+has "frames while moving" "spin reports the frames while moving"
 grep -q '"sigma":[[:space:]]*2.5' "$D/scene.json" && pass "saved sigma 2.5" || fail "saved sigma 2.5"
 expect_rc 0 "offline render of the saved scene" "$R" --scene-file "$D/scene.json" -o "$D/ref.png"
 if cmp -s "$D/shot.png" "$D/ref.png"; then pass "screenshot = rbfrender of the saved scene"
