@@ -130,6 +130,43 @@ void rbf_particle_data_free(rbf_particle_data *data); /* NULL ok; leaves it empt
 /* Sets positions, radii, values and fields on the scene (not committed). */
 rbf_status rbf_particle_data_apply(const rbf_particle_data *data, rbf_scene *scene);
 
+/* ----------------------------------------------------------- trajectories
+ * Multi-frame files, for rendering every frame. Open once, then read any frame:
+ *
+ *     rbf_trajectory *t;
+ *     if (rbf_trajectory_open("run.lammpstrj", &opt, &t, &err) == RBF_OK) {
+ *         for (size_t i = 0; i < rbf_trajectory_frames(t); i++)
+ *             if (rbf_trajectory_read(t, i, &data, &err) == RBF_OK) { ...; rbf_particle_data_free(&data); }
+ *         rbf_trajectory_close(t);
+ *     }
+ *
+ * Frames count from 0. A frame is: a PDB MODEL (a file without MODEL records is
+ * one frame), a LAMMPS dump timestep, an XYZ / extended XYZ frame, a GROMACS .gro
+ * frame; gzip/bzip2-compressed files alike. HDF5: a numbered series of snapshots,
+ * the path naming the first (snap_007.hdf5 -> snap_007, snap_008, ... while the
+ * files exist; the last run of digits before the extension counts, zero-padded to its
+ * width); a name without digits is one frame. .npy: one frame.
+ * Cost: open reads the file once, without parsing atoms, and keeps one offset per
+ * frame (16 bytes); rbf_trajectory_read(i) seeks to frame i and parses only that
+ * frame (compressed files: decompresses up to it, parses one frame). Each read
+ * returns a complete container or an error naming the file and line, as
+ * rbf_read_particles does; opt->frame is ignored, the other options apply to
+ * every frame. The strings in opt (column names, npy paths) must stay valid
+ * until rbf_trajectory_close. */
+typedef struct rbf_trajectory rbf_trajectory;
+
+rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
+                               rbf_trajectory **out, rbf_io_error *err);
+size_t rbf_trajectory_frames(const rbf_trajectory *t); /* >= 1 once open; 0 for NULL */
+rbf_status rbf_trajectory_read(rbf_trajectory *t, size_t frame, rbf_particle_data *out,
+                               rbf_io_error *err);
+/* The file frame i comes from (the series member, else the path); NULL if out of range. */
+const char *rbf_trajectory_frame_path(const rbf_trajectory *t, size_t frame);
+void rbf_trajectory_close(rbf_trajectory *t); /* NULL ok */
+/* Opens, counts and closes: the number of frames of path. */
+rbf_status rbf_count_frames(const char *path, const rbf_read_options *opt, size_t *count,
+                            rbf_io_error *err);
+
 rbf_format rbf_format_from_path(const char *path); /* RBF_FORMAT_AUTO if unknown */
 const char *rbf_format_name(rbf_format format);     /* "xyz", "pdb", ... */
 

@@ -1,12 +1,14 @@
 # rbfvol_io: particle file readers and colour maps (static, C99). Included from
 # lib/CMakeLists.txt with add_subdirectory(io); needs the core target rbfvol.
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)  # gzip-compressed inputs
+find_package(BZip2 REQUIRED) # bzip2-compressed inputs
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 add_library(rbfvol_io STATIC
   io_error.c source.c lines.c tokens.c builder.c fields.c elements.c
-  atom_names.c particle_data.c read_particles.c apply.c status_name.c
+  atom_names.c particle_data.c read_particles.c trajectory.c apply.c status_name.c
   read_xyz.c read_pdb.c read_lammps.c read_hdf5.c read_npy.c
   colormaps.c)
 set_target_properties(rbfvol_io PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
@@ -14,4 +16,5 @@ set_target_properties(rbfvol_io PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
 target_compile_definitions(rbfvol_io PRIVATE ${HDF5_C_DEFINITIONS})
 target_include_directories(rbfvol_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
-target_link_libraries(rbfvol_io PUBLIC rbfvol PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::CJSON m)
+target_link_libraries(rbfvol_io PUBLIC rbfvol PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::CJSON
+  ZLIB::ZLIB BZip2::BZip2 m)

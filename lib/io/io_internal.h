@@ -21,21 +21,51 @@ rbf_status io_fail(rbf_io_error *err, rbf_status st, unsigned long long line,
                    const char *fmt, ...) IO_PRINTF(4, 5);
 
 /* ------------------------------------------------------------------ source */
+#define IO_CODEC_GZIP 1
+#define IO_CODEC_BZIP2 2
+
+/* Where a frame starts: byte offset (in the decompressed stream) and line. */
+typedef struct io_frame_pos {
+    unsigned long long offset, line;
+} io_frame_pos;
+
+/* Frame starts recorded by a reader that skips every frame (trajectory index). */
+typedef struct io_frame_list {
+    io_frame_pos *pos;
+    size_t count, cap;
+    int failed;                  /* out of memory while recording */
+} io_frame_list;
+
+struct io_codec;
+
 typedef struct io_source {
     FILE *fp;                    /* owned when not NULL */
     const unsigned char *mem;    /* or a borrowed buffer */
     size_t mem_size, mem_pos;
-    unsigned long long size;     /* total bytes, when size_known */
+    unsigned char peek[3];       /* first bytes, looked at for a compression magic */
+    size_t peek_len, peek_pos;
+    struct io_codec *codec;      /* gzip/bzip2 decoder, or NULL */
+    int compression;             /* 0, IO_CODEC_GZIP or IO_CODEC_BZIP2 */
+    unsigned long long size;     /* total bytes, when size_known (never for compressed) */
     int size_known;
-    unsigned long long consumed; /* bytes handed out so far */
+    unsigned long long consumed; /* (decompressed) bytes handed out so far */
+    unsigned long long line_base; /* lines before the first one read (frame seeks) */
+    io_frame_list *frames;       /* when set, readers record frame starts here */
+    char fail[96];               /* why a read failed (errno text, corrupt data) */
 } io_source;
 
+/* Fails with RBF_IO_ERR_OPEN for a missing path or a directory. */
+rbf_status io_check_regular(const char *path, rbf_io_error *err);
 rbf_status io_source_open(io_source *src, const char *path, rbf_io_error *err);
 void io_source_mem(io_source *src, const void *data, size_t size);
 /* Reads up to len bytes; returns the count (< len only at end of file or error). */
 size_t io_source_read(io_source *src, void *dst, size_t len);
-int io_source_failed(const io_source *src); /* a read error, not end of file */
+int io_source_failed(const io_source *src); /* a read error (src->fail), not end of file */
+/* Positions the source at a byte offset of the (decompressed) stream. */
+rbf_status io_source_seek(io_source *src, unsigned long long offset, rbf_io_error *err);
 void io_source_close(io_source *src);
+/* Records a frame start when src->frames is set (no-op otherwise). */
+void io_frame_mark(io_source *src, unsigned long long offset, unsigned long long line);
 
 /* ------------------------------------------------------------------- lines */
 #define IO_MAX_LINE (1u << 20)  /* longer lines are rejected: no text format needs them */
@@ -45,6 +75,7 @@ typedef struct io_lines {
     char *line;                  /* current line, NUL-terminated, without "\r\n" */
     size_t len, cap;
     unsigned long long lineno;   /* 1-based number of the current line */
+    unsigned long long line_offset; /* byte offset of the current line's start */
     unsigned char chunk[1 << 16];
     size_t chunk_len, chunk_pos;
     int pushed_back, at_eof;
@@ -128,6 +159,15 @@ const char *io_radius_column(const rbf_read_options *opt);
 rbf_status io_check_options(const rbf_read_options *opt, rbf_io_error *err);
 
 /* ----------------------------------------------------------------- readers */
+/* Shared by rbf_read_particles and the trajectory: resets err and out, applies
+ * defaults (opt may point to NULL; *opt is then set to defaults), checks options. */
+rbf_status io_start(const char *name, const rbf_read_options **opt, rbf_read_options *defaults,
+                    rbf_particle_data *out, rbf_io_error *err);
+rbf_status io_pick_format(const char *name, const rbf_read_options *opt, rbf_format *f,
+                          rbf_io_error *err);
+/* Runs the reader of a streamed format (not HDF5) on an open source. */
+rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
+                         const rbf_read_options *opt, rbf_particle_data *out, rbf_io_error *err);
 rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
 rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,

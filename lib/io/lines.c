@@ -11,6 +11,7 @@ void io_lines_init(io_lines *lr, io_source *src)
 {
     memset(lr, 0, sizeof *lr);
     lr->src = src;
+    lr->lineno = src->line_base;
 }
 
 void io_lines_free(io_lines *lr)
@@ -104,6 +105,7 @@ int io_lines_next(io_lines *lr, rbf_io_error *err, rbf_status *st)
         return 0;
     lr->len = 0;
     lr->lineno++;
+    lr->line_offset = lr->src->consumed - (lr->chunk_len - lr->chunk_pos);
     if (append(lr, (const unsigned char *)"", 0, err, st) < 0)
         return -1;
     for (;;) {
@@ -114,7 +116,8 @@ int io_lines_next(io_lines *lr, rbf_io_error *err, rbf_status *st)
             lr->chunk_pos = 0;
             if (lr->chunk_len == 0) {
                 if (io_source_failed(lr->src)) {
-                    *st = io_fail(err, RBF_IO_ERR_OPEN, lr->lineno, "read error");
+                    *st = io_fail(err, lr->src->compression ? RBF_IO_ERR_FORMAT : RBF_IO_ERR_OPEN,
+                                  lr->lineno, "%s", lr->src->fail);
                     return -1;
                 }
                 lr->at_eof = 1;

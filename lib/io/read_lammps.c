@@ -216,7 +216,7 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
     rbf_status st = RBF_OK;
     unsigned long long natoms = 0, i;
     unsigned frame = 0;
-    int have_n = 0, r = 0, done = 0;
+    int have_n = 0, r = 0, done = 0, frame_starts = 1;
     memset(&box, 0, sizeof box);
     io_lines_init(&lr, src);
     io_builder_init(&b, opt, err, RBF_RADIUS_CONSTANT, 0, IO_KEY_NONE);
@@ -225,6 +225,10 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
             if (lr.lineno == 1)
                 st = io_fail(err, RBF_IO_ERR_FORMAT, 1, "not a LAMMPS dump: no 'ITEM:' line");
             continue; /* values of items we do not use (TIMESTEP, UNITS, TIME) */
+        }
+        if (frame_starts) { /* the first item of a timestep */
+            io_frame_mark(src, lr.line_offset, lr.lineno);
+            frame_starts = 0;
         }
         if (strstr(lr.line, "NUMBER OF ATOMS")) {
             st = read_natoms(&lr, opt, &natoms, err);
@@ -248,6 +252,7 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
                     st = io_fail(err, RBF_IO_ERR_TRUNCATED, lr.lineno,
                                  "file ends after %llu of %llu atoms", i, natoms);
                 have_n = 0;
+                frame_starts = 1;
                 continue;
             }
             if ((st = parse_columns(lr.line, opt, &c, err, head)) != RBF_OK)

@@ -200,6 +200,9 @@ rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options 
         return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy input has no elements or types");
     if (!path && (opt->npy_radii || opt->npy_values))
         return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy_radii/npy_values need files");
+    if (src->compression)
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "compressed .npy is not read: decompress "
+                       "it (or save with np.save, uncompressed)");
     if ((st = read_header(src, opt, &a, err)) != RBF_OK)
         return st;
     if (a.shape[1] != 3)

@@ -19,21 +19,38 @@ rbf_format rbf_format_from_path(const char *path)
         {"dump", RBF_FORMAT_LAMMPS},   {"lammps", RBF_FORMAT_LAMMPS},
         {"h5", RBF_FORMAT_HDF5},       {"hdf5", RBF_FORMAT_HDF5},  {"hdf", RBF_FORMAT_HDF5},
         {"npy", RBF_FORMAT_NPY}};
-    const char *dot, *slash;
-    size_t i;
+    const char *slash, *end;
+    char ext[16];
+    size_t i, len;
     if (!path)
         return RBF_FORMAT_AUTO;
-    dot = strrchr(path, '.');
     slash = strrchr(path, '/');
-    if (!dot || (slash && slash > dot))
+    if (slash)
+        path = slash + 1;
+    end = path + strlen(path);
+    /* "water.pdb.gz": the format is that of the name without the compression suffix. */
+    for (i = 0; i < 3; i++) {
+        static const char *const zext[3] = {".gz", ".bz2", ".bz"};
+        len = strlen(zext[i]);
+        if ((size_t)(end - path) > len && io_streq_nocase(end - len, zext[i])) {
+            end -= len;
+            break;
+        }
+    }
+    for (i = (size_t)(end - path); i > 0 && path[i - 1] != '.'; i--)
+        ;
+    if (i == 0 || (size_t)(end - path) - i >= sizeof ext)
         return RBF_FORMAT_AUTO;
+    len = (size_t)(end - path) - i;
+    memcpy(ext, path + i, len);
+    ext[len] = '\0';
     for (i = 0; i < sizeof map / sizeof map[0]; i++)
-        if (io_streq_nocase(dot + 1, map[i].ext))
+        if (io_streq_nocase(ext, map[i].ext))
             return map[i].f;
     return RBF_FORMAT_AUTO;
 }
 
-static rbf_status pick_format(const char *name, const rbf_read_options *opt,
+rbf_status io_pick_format(const char *name, const rbf_read_options *opt,
                               rbf_format *f, rbf_io_error *err)
 {
     *f = opt->format != RBF_FORMAT_AUTO ? opt->format : rbf_format_from_path(name);
@@ -44,8 +61,8 @@ static rbf_status pick_format(const char *name, const rbf_read_options *opt,
     return RBF_OK;
 }
 
-static rbf_status run(io_source *src, const char *path, rbf_format f,
-                      const rbf_read_options *opt, rbf_particle_data *out, rbf_io_error *err)
+rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
+                         const rbf_read_options *opt, rbf_particle_data *out, rbf_io_error *err)
 {
     switch (f) {
     case RBF_FORMAT_XYZ: return io_read_xyz(src, opt, out, err);
@@ -56,7 +73,7 @@ static rbf_status run(io_source *src, const char *path, rbf_format f,
     }
 }
 
-static rbf_status start(const char *name, const rbf_read_options **opt,
+rbf_status io_start(const char *name, const rbf_read_options **opt,
                         rbf_read_options *defaults, rbf_particle_data *out, rbf_io_error *err)
 {
     io_error_reset(err, name);
@@ -82,13 +99,13 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
         io_error_reset(err, path);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
-    if ((st = start(path, &opt, &defaults, out, err)) != RBF_OK ||
-        (st = pick_format(path, opt, &f, err)) != RBF_OK)
+    if ((st = io_start(path, &opt, &defaults, out, err)) != RBF_OK ||
+        (st = io_pick_format(path, opt, &f, err)) != RBF_OK)
         return st;
     if (f == RBF_FORMAT_HDF5)
         st = io_read_hdf5(path, opt, out, err);
     else if ((st = io_source_open(&src, path, err)) == RBF_OK) {
-        st = run(&src, path, f, opt, out, err);
+        st = io_run_reader(&src, path, f, opt, out, err);
         io_source_close(&src);
     }
     if (st != RBF_OK)
@@ -111,13 +128,13 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
         io_error_reset(err, name);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", out ? "data" : "out");
     }
-    if ((st = start(name, &opt, &defaults, out, err)) != RBF_OK ||
-        (st = pick_format(name, opt, &f, err)) != RBF_OK)
+    if ((st = io_start(name, &opt, &defaults, out, err)) != RBF_OK ||
+        (st = io_pick_format(name, opt, &f, err)) != RBF_OK)
         return st;
     if (f == RBF_FORMAT_HDF5)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "HDF5 is read from files only");
     io_source_mem(&src, data, size);
-    st = run(&src, NULL, f, opt, out, err);
+    st = io_run_reader(&src, NULL, f, opt, out, err);
     if (st != RBF_OK)
         rbf_particle_data_free(out);
     return st;

@@ -113,6 +113,7 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     while ((r = io_lines_next(&lr, err, &st)) > 0) {
         const char *l = lr.line;
         if (strncmp(l, "MODEL ", 6) == 0 || strcmp(l, "MODEL") == 0) {
+            io_frame_mark(src, lr.line_offset, lr.lineno);
             in_target = models == opt->frame;
             models++;
         } else if (strncmp(l, "ENDMDL", 6) == 0) {

@@ -212,6 +212,7 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
         }
         if (r < 0)
             break;
+        io_frame_mark(src, lr.line_offset, lr.lineno);
         if ((r = io_lines_next(&lr, err, &st)) <= 0) {
             if (r == 0)
                 st = io_fail(err, RBF_IO_ERR_TRUNCATED, lr.lineno, "file ends before the "

@@ -2,7 +2,7 @@
 # Builds the rbfvol_io fuzz targets with clang-14 (libFuzzer + ASan + UBSan),
 # straight from the sources (not through CMake), and runs each for SECONDS
 # (default 20) on a copy of its seed corpus. Exits non-zero if any target crashes.
-# Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev.
+# Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev, libbz2-dev.
 set -eu
 SECONDS_PER_TARGET=${1:-20}
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -25,7 +25,7 @@ status=0
 for t in xyz pdb lammps npy paraview; do
   echo "== fuzz_$t: build"
   # shellcheck disable=SC2086
-  $CC $FLAGS -o "$OUT/fuzz_$t" "$HERE/fuzz_$t.c" $SRCS $HDF5_LIBS $(pkg-config --libs libcjson) -lm
+  $CC $FLAGS -o "$OUT/fuzz_$t" "$HERE/fuzz_$t.c" $SRCS $HDF5_LIBS $(pkg-config --libs libcjson) -lz -lbz2 -lm
   rm -rf "$OUT/corpus_$t" "$OUT/artifacts_$t"
   mkdir -p "$OUT/corpus_$t" "$OUT/artifacts_$t"
   cp "$HERE/corpus/$t"/* "$OUT/corpus_$t/" 2>/dev/null || true
