@@ -38,8 +38,10 @@ if(TARGET rbfvol_io)
   find_package(HDF5 REQUIRED COMPONENTS C)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(RBFVOL_PKG_CJSON REQUIRED IMPORTED_TARGET libcjson)
+  find_package(ZLIB REQUIRED)
+  find_package(BZip2 REQUIRED)
   target_link_libraries(rbfvol_io_shared PRIVATE rbfvol_shared ${HDF5_C_LIBRARIES}
-                        PkgConfig::RBFVOL_PKG_CJSON m)
+                        PkgConfig::RBFVOL_PKG_CJSON ZLIB::ZLIB BZip2::BZip2 m)
 endif()
 if(NOT RBFVOL_SANITIZE) # the sanitizer runtimes resolve at load time
   foreach(lib ${RBFVOL_LIBRARIES})
