@@ -189,7 +189,7 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     const double s2_underflow = 2.0 * 125.0 / 1.4426950408889634;
     const double s2 = (double)p->sigma * p->sigma;
     f->sigma2_eff = (float)(s2 < s2_underflow ? s2 : s2_underflow);
-    /* one radius: the kernel scales positions by sqrt(-a) (simd/kernel.h, add_row) */
+    /* one radius: the kernel scales positions by sqrt(-a) (simd/kernel/eval_tpl.h, add_row) */
     const float rc = q->radius_const;
     f->table_scale = q->radius ? 1.0f : sqrtf(1.4426950408889634f / (2.0f * rc * rc));
     f->K = p->buffer_len;

@@ -2,7 +2,7 @@
  * rbf_frame (scene-relative camera, sigma-expanded box, classification tables). */
 #ifndef RBF_FRAME_H
 #define RBF_FRAME_H
-#include "../simd/kernel_api.h"
+#include "kernel_api.h"
 #include "rbfvol.h"
 
 typedef struct rbf_frame_storage {

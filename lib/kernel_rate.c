@@ -1,21 +1,23 @@
 /* rbf_measure_kernel_rate: the bare-kernel ceiling for rbfbench's efficiency
- * figure, run on the same worker set-up as rendering (FTZ/DAZ threads). */
-#include <pthread.h>
+ * figure, run on the same workers as rendering (lib/workers.c: FTZ/DAZ). */
 #include <stdlib.h>
 #include <time.h>
-#include <unistd.h>
-#include <xmmintrin.h>
 
+#include "dispatch.h"
 #include "error.h"
-#include "render_internal.h"
+#include "workers.h"
+
+/* One worker's measurement, a cache line of its own. */
+typedef struct rate_slot {
+    uint64_t slots;
+    double ms;
+} __attribute__((aligned(64))) rate_slot;
 
 typedef struct rate_job {
     const rbf_backend *backend;
     int exp_mode;
     double seconds;
-    uint64_t slots;
-    double ms;
-    pthread_t thread;
+    rate_slot *per_worker;
 } rate_job;
 
 static double now_ms(void)
@@ -25,25 +27,22 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-static void *run(void *arg)
+static void run(void *arg, int w)
 {
-    rate_job *j = arg;
-    const unsigned saved = _mm_getcsr();
-    _mm_setcsr(RBF_WORKER_MXCSR);
+    const rate_job *j = arg;
+    rate_slot *out = &j->per_worker[w];
     enum { ROWS = 32 };
     float *block = NULL;
-    if (posix_memalign((void **)&block, 64, (size_t)ROWS * j->backend->lanes * sizeof(float)) == 0) {
-        for (int i = 0; i < ROWS * j->backend->lanes; ++i)
-            block[i] = 0.0f;
-        const double t0 = now_ms();
-        do {
-            j->slots += j->backend->kernel_block(block, ROWS, 4096, j->exp_mode);
-            j->ms = now_ms() - t0;
-        } while (j->ms < j->seconds * 1e3);
-        free(block);
-    }
-    _mm_setcsr(saved);
-    return NULL;
+    if (posix_memalign((void **)&block, 64, (size_t)ROWS * j->backend->lanes * sizeof(float)))
+        return;
+    for (int i = 0; i < ROWS * j->backend->lanes; ++i)
+        block[i] = 0.0f;
+    const double t0 = now_ms();
+    do {
+        out->slots += j->backend->kernel_block(block, ROWS, 4096, j->exp_mode);
+        out->ms = now_ms() - t0;
+    } while (out->ms < j->seconds * 1e3);
+    free(block);
 }
 
 rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threads,
@@ -59,31 +58,19 @@ rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threa
     rbf_status st = rbf_isa_resolve(isa, &isa);
     if (st)
         return st;
-    if (threads == 0) {
-        long n = sysconf(_SC_NPROCESSORS_ONLN);
-        threads = n < 1 ? 1 : (n > 256 ? 256 : (int)n);
-    }
-    rate_job *jobs = calloc((size_t)threads, sizeof *jobs);
-    if (!jobs)
+    if (threads == 0)
+        threads = rbf_workers_default();
+    rate_job job = {rbf_backend_for(isa), (int)exp_mode, seconds, NULL};
+    if (posix_memalign((void **)&job.per_worker, 64, (size_t)threads * sizeof *job.per_worker))
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %d benchmark threads", threads);
-    int started = 1;
-    for (int i = 0; i < threads; ++i) {
-        jobs[i].backend = rbf_backend_for(isa);
-        jobs[i].exp_mode = (int)exp_mode;
-        jobs[i].seconds = seconds;
-    }
-    for (int i = 1; i < threads; ++i, ++started)
-        if (pthread_create(&jobs[i].thread, NULL, run, &jobs[i]))
-            break;
-    run(&jobs[0]);
+    for (int i = 0; i < threads; ++i)
+        job.per_worker[i] = (rate_slot){0, 0.0};
+    const int started = rbf_workers_run(threads, run, &job);
     double total = 0.0;
-    for (int i = 0; i < started; ++i) {
-        if (i > 0)
-            pthread_join(jobs[i].thread, NULL);
-        if (jobs[i].ms > 0.0)
-            total += jobs[i].slots / (jobs[i].ms * 1e-3);
-    }
-    free(jobs);
+    for (int i = 0; i < started; ++i)
+        if (job.per_worker[i].ms > 0.0)
+            total += job.per_worker[i].slots / (job.per_worker[i].ms * 1e-3);
+    free(job.per_worker);
     *rate = total;
     return rbf_ok();
 }

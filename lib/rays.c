@@ -2,7 +2,7 @@
 
 #include <math.h>
 
-#include "../simd/kernel_api.h"
+#include "kernel_api.h"
 #include "camera.h"
 
 int rbf_ray_box(const double o[3], const double d[3], const double lo[3], const double hi[3],

@@ -1,56 +1,43 @@
-/* Frame driver: picks the backend, spreads tiles over worker threads through
- * an atomic counter (dynamic balance; every tile is rendered by exactly the
- * same code whatever thread takes it, so images are bit-identical for any
- * thread count), runs workers with FTZ/DAZ and restores the caller's MXCSR. */
-#include <pthread.h>
+/* Frame driver: takes the entry point lib/dispatch.c picks for the frame and
+ * spreads tiles over the workers (lib/workers.c: FTZ/DAZ, the caller's MXCSR
+ * restored) through an atomic counter (dynamic balance; every tile is
+ * rendered by exactly the same code whatever thread takes it, so images are
+ * bit-identical for any thread count). */
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-#include <unistd.h>
-#include <xmmintrin.h>
 
+#include "dispatch.h"
 #include "error.h"
 #include "frame.h"
 #include "render_internal.h"
 #include "scene.h"
+#include "workers.h"
 
-const rbf_backend *rbf_backend_for(rbf_isa isa)
-{
-    switch (isa) {
-    case RBF_ISA_SSE: return &rbf_backend_sse;
-    case RBF_ISA_AVX2: return &rbf_backend_avx2;
-    case RBF_ISA_AVX512: return &rbf_backend_avx512;
-    default: return &rbf_backend_scalar;
-    }
-}
+/* What one worker reports, a cache line of its own (the kernel bumps the
+ * counters often). */
+typedef struct slot {
+    rbf_counters counters;
+    int failed;
+} __attribute__((aligned(64))) slot;
 
 typedef struct job {
     const rbf_frame *frame;
-    const rbf_backend *backend;
+    rbf_tile_fn tile_fn;
     const rbf_trace *trace;
     int tile, tiles_x, tiles_total;
     int next_tile;            /* atomic */
     size_t scratch_floats;
+    struct slot *slots;       /* one per worker */
 } job;
 
-typedef struct worker {
-    job *job;
-    rbf_counters counters;
-    int failed;
-    pthread_t thread;
-} worker;
-
-static void *work(void *arg)
+static void work(void *arg, int w)
 {
-    worker *w = arg;
-    job *jb = w->job;
-    const unsigned saved = _mm_getcsr();
-    _mm_setcsr(RBF_WORKER_MXCSR);
+    job *jb = arg;
     float *scratch = NULL;
     if (posix_memalign((void **)&scratch, 64, jb->scratch_floats * sizeof(float))) {
-        w->failed = 1;
-        _mm_setcsr(saved);
-        return NULL;
+        jb->slots[w].failed = 1;
+        return;
     }
     for (;;) {
         const int t = __atomic_fetch_add(&jb->next_tile, 1, __ATOMIC_RELAXED);
@@ -61,11 +48,9 @@ static void *work(void *arg)
         int x1 = x0 + jb->tile, y1 = y0 + jb->tile;
         x1 = x1 < jb->frame->width ? x1 : jb->frame->width;
         y1 = y1 < jb->frame->height ? y1 : jb->frame->height;
-        jb->backend->render_tile(jb->frame, x0, y0, x1, y1, scratch, &w->counters, jb->trace);
+        jb->tile_fn(jb->frame, x0, y0, x1, y1, scratch, &jb->slots[w].counters, jb->trace);
     }
     free(scratch);
-    _mm_setcsr(saved);
-    return NULL;
 }
 
 static double now_ms(void)
@@ -73,12 +58,6 @@ static double now_ms(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
-static int default_threads(void)
-{
-    long n = sysconf(_SC_NPROCESSORS_ONLN);
-    return n < 1 ? 1 : (n > 256 ? 256 : (int)n);
 }
 
 rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
@@ -101,49 +80,43 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
 
     job jb;
     memset(&jb, 0, sizeof jb);
+    const rbf_backend *backend = rbf_backend_for(isa);
     jb.frame = &fs.frame;
-    jb.backend = rbf_backend_for(isa);
     jb.trace = trace;
     jb.tile = params->tile_size;
     jb.tiles_x = (params->width + jb.tile - 1) / jb.tile;
     jb.tiles_total = jb.tiles_x * ((params->height + jb.tile - 1) / jb.tile);
     jb.scratch_floats = rbf_kernel_scratch_floats(params->buffer_len, fs.frame.num_fields,
-                                                  jb.backend->lanes);
-    int nthreads = params->threads ? params->threads : default_threads();
+                                                  backend->lanes);
+    int nthreads = params->threads ? params->threads : rbf_workers_default();
     if (trace) {
         nthreads = 1;             /* observers are not thread-safe */
         fs.frame.count_work = 1;  /* traced particles are the counted ones */
     }
+    jb.tile_fn = rbf_tile_for(backend, &fs.frame);
     if (nthreads > jb.tiles_total)
         nthreads = jb.tiles_total;
-    worker *workers = calloc((size_t)nthreads, sizeof *workers);
-    if (!workers) {
+    if (posix_memalign((void **)&jb.slots, 64, (size_t)nthreads * sizeof *jb.slots)) {
         rbf_frame_release(&fs);
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %d workers", nthreads);
     }
-    int started = 1;
-    for (int i = 0; i < nthreads; ++i)
-        workers[i].job = &jb;
-    for (int i = 1; i < nthreads; ++i, ++started)
-        if (pthread_create(&workers[i].thread, NULL, work, &workers[i]))
-            break;
-    work(&workers[0]); /* the caller works too */
+    memset(jb.slots, 0, (size_t)nthreads * sizeof *jb.slots);
+    const int started = rbf_workers_run(nthreads, work, &jb);
     rbf_counters total;
     memset(&total, 0, sizeof total);
     int failed = 0;
     for (int i = 0; i < started; ++i) {
-        if (i > 0)
-            pthread_join(workers[i].thread, NULL);
-        failed |= workers[i].failed;
-        total.samples += workers[i].counters.samples;
-        total.evaluations += workers[i].counters.evaluations;
-        total.slots += workers[i].counters.slots;
-        total.rows_reached += workers[i].counters.rows_reached;
-        total.particles += workers[i].counters.particles;
-        total.nodes += workers[i].counters.nodes;
-        total.passes += workers[i].counters.passes;
+        const rbf_counters *c = &jb.slots[i].counters;
+        failed |= jb.slots[i].failed;
+        total.samples += c->samples;
+        total.evaluations += c->evaluations;
+        total.slots += c->slots;
+        total.rows_reached += c->rows_reached;
+        total.particles += c->particles;
+        total.nodes += c->nodes;
+        total.passes += c->passes;
     }
-    free(workers);
+    free(jb.slots);
     rbf_frame_release(&fs);
     if (failed || jb.next_tile < jb.tiles_total)
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "a worker could not allocate its sample buffer");

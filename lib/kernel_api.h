@@ -1,14 +1,16 @@
-/* What the ISA-independent renderer hands a kernel, and what a backend
- * exports. Nothing here depends on the ISA. */
+/* The kernel<->core contract: what the ISA-independent renderer hands a
+ * kernel, and what a backend (simd/kernel_<isa>.c) exports. Nothing here
+ * depends on the ISA. It belongs to the core: simd/ finds it through the
+ * include path and includes nothing else of lib/ directly. */
 #ifndef RBF_KERNEL_API_H
 #define RBF_KERNEL_API_H
 #include <stddef.h>
 #include <stdint.h>
 
-#include "../lib/bvh.h"
-#include "../lib/camera.h"
-#include "../lib/particles.h"
-#include "../lib/tfn.h"
+#include "bvh.h"
+#include "camera.h"
+#include "particles.h"
+#include "tfn.h"
 
 /* One ray, set up in double and rounded, identical for every backend. klo and
  * khi bound its sample indices: sample k (t = (k + 0.5) dt) is taken iff
@@ -17,6 +19,19 @@ typedef struct rbf_ray {
     float o[3], d[3], inv_d[3];
     float klo, khi;
 } rbf_ray;
+
+/* The variant descriptor: which compile-time specialisation of the kernel a
+ * frame runs, one bit per feature it may need; its value indexes
+ * rbf_backend.tiles. The core picks it per frame (lib/dispatch.c,
+ * rbf_frame_variant); every backend compiles each entry of RBF_VARIANTS. A
+ * new feature takes the next bit: here, in rbf_frame_variant and
+ * rbf_variant_name, and where simd/kernel/ tests it. */
+typedef unsigned rbf_variant;
+#define RBF_VARIANT_EXP_FAST 1u    /* exp2 by the degree-3 polynomial */
+#define RBF_VARIANT_MULTI_FIELD 2u /* more than one field */
+#define RBF_VARIANT_PER_RADIUS 4u  /* one radius per particle (else one for all) */
+#define RBF_VARIANT_COUNT 8
+#define RBF_VARIANTS(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7)
 
 typedef struct rbf_frame {
     const rbf_particles *p;
@@ -57,7 +72,7 @@ typedef void (*rbf_tile_fn)(const rbf_frame *f, int x0, int y0, int x1, int y1, 
 typedef struct rbf_backend {
     int isa;                 /* rbf_isa */
     int lanes, packet_w, packet_h;
-    rbf_tile_fn render_tile;
+    rbf_tile_fn tiles[RBF_VARIANT_COUNT]; /* indexed by rbf_variant */
     /* out[i] = 2^in[i] with this backend's exp2 (underflow -> 0); for tests */
     void (*exp2_array)(const float *in, float *out, size_t n, int fast);
     /* The bare kernel, no traversal: adds `particles` Gaussians one at a time
@@ -81,7 +96,7 @@ static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)
 {
     /* per packet of the group: the sample buffer (K rows per field) and the
      * window's x, y, z positions; then 11 survivor arrays, 2 job arrays and 8
-     * candidate arrays (simd/kernel.h, lists_init) */
+     * candidate arrays (simd/kernel/lists_tpl.h, lists_init) */
     return RBF_GROUP * ((size_t)K * (size_t)num_fields * (size_t)lanes + 3 * (size_t)K * (size_t)lanes) +
            11 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
            8 * (RBF_CANDIDATES_MAX + 64) + 64;

@@ -1,0 +1,18 @@
+/* Backend and variant choice (lib/dispatch.c); the public rbf_isa_* calls
+ * are declared in rbfvol.h. */
+#ifndef RBF_DISPATCH_H
+#define RBF_DISPATCH_H
+#include "kernel_api.h"
+#include "rbfvol.h"
+
+/* The backend table entry of an ISA (any ISA, supported here or not;
+ * RBF_ISA_AUTO and out-of-range values give scalar). */
+const rbf_backend *rbf_backend_for(rbf_isa isa);
+
+/* The variant a prepared frame needs: the leanest the scene and parameters allow. */
+rbf_variant rbf_frame_variant(const rbf_frame *f);
+
+/* The entry point of backend b for frame f. */
+rbf_tile_fn rbf_tile_for(const rbf_backend *b, const rbf_frame *f);
+
+#endif

@@ -1,0 +1,138 @@
+/* Classification by the transfer functions, sample opacity and front-to-back
+ * compositing of a window, with early ray termination. */
+#ifndef RBF_KERNEL_BLEND_TPL_H
+#define RBF_KERNEL_BLEND_TPL_H
+
+/* Exact piecewise-linear classification of v by one table: small tables
+ * (the common case) as a sum of ramps, others by a segment search and gathers. */
+RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4])
+{
+    const vfloat x0 = vf_set1(t->x_first);
+    const vfloat vc = vf_min(vf_max(v, x0), vf_set1(t->x_last));
+    if (t->num_points <= RBF_TFN_RAMPS_MAX) {
+        const vfloat from = vf_sub(vc, x0);
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[ch] = vf_fma(from, vf_set1(t->slope[ch][0]), vf_set1(t->c[ch][0]));
+        for (int j = 1; j + 1 < t->num_points; ++j) {
+            const vfloat ramp = vf_max(vf_sub(vc, vf_set1(t->x[j])), vf_set1(0.0f));
+            for (int ch = 0; ch < 4; ++ch)
+                rgba[ch] = vf_fma(ramp, vf_set1(t->kink[ch][j]), rgba[ch]);
+        }
+        return;
+    }
+    const vfloat cell = vf_min(vf_floor(vf_mul(vf_sub(vc, x0), vf_set1(t->inv_cell))),
+                               vf_set1(t->last_cell));
+    vfloat seg = vf_gather(t->cell_segment, cell);
+    for (;;) { /* a cell may hold several kinks: step to the segment holding vc */
+        const vmask advance = vf_gt(vc, vf_gather(t->x, vf_add(seg, vf_set1(1.0f))));
+        if (!vm_any(advance))
+            break;
+        seg = vf_mask_add(advance, seg, vf_set1(1.0f));
+    }
+    const vfloat from = vf_sub(vc, vf_gather(t->x, seg));
+    for (int ch = 0; ch < 4; ++ch)
+        rgba[ch] = vf_fma(from, vf_gather(t->slope[ch], seg), vf_gather(t->c[ch], seg));
+}
+
+/* alpha = 1 - exp(-x), x = tau dt >= 0, accurate relative to alpha also for
+ * small x (thin media over many samples), where 1 - exp(-x) would cancel and
+ * exp's rounding near 1 would bias the product of thousands of factors:
+ * Taylor series (to x^7, error < 4e-9 relative) below x = 1/4. */
+RBF_INLINE vfloat RBF_FN(opacity)(vfloat x, vfloat neg_log2e)
+{
+    const vmask small = vf_lt(x, vf_set1(0.25f));
+    vfloat series = vf_set1(0.0f);
+    if (vm_any(small)) { /* thin samples: the usual case at small dt */
+        vfloat p = vf_set1(1.0f / 5040.0f);
+        p = vf_fma(p, x, vf_set1(-1.0f / 720.0f));
+        p = vf_fma(p, x, vf_set1(1.0f / 120.0f));
+        p = vf_fma(p, x, vf_set1(-1.0f / 24.0f));
+        p = vf_fma(p, x, vf_set1(1.0f / 6.0f));
+        p = vf_fma(p, x, vf_set1(-0.5f));
+        p = vf_fma(p, x, vf_set1(1.0f));
+        series = vf_mul(p, x);
+        if (vm_count(small) == RBF_LANES)
+            return series;
+    }
+    const vfloat direct = vf_sub(vf_set1(1.0f), vf_exp2_accurate_or_zero(vf_mul(x, neg_log2e)));
+    return vf_select(small, series, direct);
+}
+
+/* Integrates the window front to back; returns the lanes still alive.
+ * Blending keeps the transmittance T = 1 - A and multiplies it by each
+ * sample's exp(-tau dt): the same sums as DESIGN.md's C += (1 - A) alpha c,
+ * A += (1 - A) alpha, but T stays accurate relative to itself as the ray
+ * turns opaque, where 1 - A would cancel. */
+RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
+                                   const RBF_FN(window) *win, int row_lo, int row_hi,
+                                   const float *buf, vmask alive, vfloat C[3], vfloat *T,
+                                   rbf_counters *cnt, const int multi_field)
+{
+    const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi);
+    const vfloat dt = vf_set1(f->dt), neg_log2e = vf_set1(-RBF_LOG2E), one = vf_set1(1.0f);
+    /* A >= alpha_ext  <=>  T <= 1 - alpha_ext (alpha_ext = 1: never, T > 0) */
+    const vfloat t_ext = vf_set1(1.0f - f->alpha_ext);
+    const size_t field_stride = (size_t)f->K * L;
+    for (int row = row_lo; row <= row_hi; ++row) {
+        const vfloat kf = vf_set1((float)(win->kw + row));
+        const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
+        if (!vm_any(act))
+            continue;
+        if (f->transparent_at_zero) {
+            /* a row where every field holds 0 on every active lane changes
+             * nothing (A(0) = 0: weight 0, C and T kept bit for bit); such rows
+             * lie between the ones particles filled (a fifth of the blended
+             * rows on clustered1m) */
+            const vfloat zero = vf_set1(0.0f);
+            vmask nonzero = vf_lt(zero, zero);
+            for (int m = 0; m < (multi_field ? f->num_fields : 1); ++m) {
+                const vfloat v = vf_load(buf + m * field_stride + (size_t)row * L);
+                nonzero = vm_or(nonzero, vm_andnot(act, vm_and(vf_le(v, zero), vf_ge(v, zero))));
+            }
+            if (!vm_any(nonzero)) {
+                cnt->samples += (uint64_t)vm_count(act);
+                continue;
+            }
+        }
+        vfloat c[3], tau;
+        if (!multi_field) {
+            vfloat q[4];
+            RBF_FN(classify)(&f->tfn[0], vf_load(buf + (size_t)row * L), q);
+            c[0] = q[0], c[1] = q[1], c[2] = q[2], tau = q[3];
+        } else {
+            /* tau = sum tau_m, c = sum tau_m c_m / tau: independent of field order */
+            tau = c[0] = c[1] = c[2] = vf_set1(0.0f);
+            for (int m = 0; m < f->num_fields; ++m) {
+                vfloat q[4];
+                RBF_FN(classify)(&f->tfn[m], vf_load(buf + m * field_stride + (size_t)row * L), q);
+                tau = vf_add(tau, q[3]);
+                for (int ch = 0; ch < 3; ++ch)
+                    c[ch] = vf_fma(q[3], q[ch], c[ch]);
+            }
+            const vmask some = vf_gt(tau, vf_set1(0.0f));
+            const vfloat inv = vf_select(some, vf_div(one, tau), vf_set1(0.0f));
+            for (int ch = 0; ch < 3; ++ch)
+                c[ch] = vf_mul(c[ch], inv);
+        }
+        const vfloat weight = vf_mul(*T, RBF_FN(opacity)(vf_mul(tau, dt), neg_log2e)); /* (1 - A) alpha */
+        const vfloat T_next = vf_sub(*T, weight);
+        for (int ch = 0; ch < 3; ++ch)
+            C[ch] = vf_mask_fma(act, weight, c[ch], C[ch]);
+        *T = vf_select(act, T_next, *T);
+        cnt->samples += (uint64_t)vm_count(act);
+        alive = vm_andnot(alive, vm_and(act, vf_le(*T, t_ext)));
+        if (!vm_any(alive))
+            break;
+    }
+    return alive;
+}
+
+/* Lane-samples of the lanes in `lanes` with indices in [a, b) within their
+ * pass ranges [plo, phi). */
+RBF_INLINE uint64_t RBF_FN(lane_rows)(vmask lanes, vfloat plo, vfloat phi, int a, int b)
+{
+    const vfloat n = vf_sub(vf_min(phi, vf_set1((float)b)), vf_max(plo, vf_set1((float)a)));
+    return (uint64_t)vf_hsum(vf_select(lanes, vf_max(n, vf_set1(0.0f)), vf_set1(0.0f)));
+}
+
+#endif

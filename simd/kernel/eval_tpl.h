@@ -1,0 +1,124 @@
+/* The kernel proper: w exp2(a |x_k - p|^2) added to the sample buffer,
+ * one flat loop over (row, survivor) jobs per flush. */
+#ifndef RBF_KERNEL_EVAL_TPL_H
+#define RBF_KERNEL_EVAL_TPL_H
+
+/* The kernel, one row: adds w exp2(a d^2) to row k of the buffer b (which
+ * points at that row) for particle (px, py, pz) wherever d^2 = |x_k - p|^2 <=
+ * R2, and returns how many lanes that was. The test d^2 <= R2 alone decides:
+ * a lane's samples never depend on which other rays share its packet.
+ * `scaled` (one radius for all): the tables and p are pre-multiplied by
+ * sqrt(-a), so the exponent is -|x_k - p|^2 itself (one multiply less per
+ * row) and the test is e >= R2, R2 passed as -(-a sigma^2 r^2).
+ * (A Gaussian recurrence g_{k+1} = g_k q_k, re-seeded by exact exps, was
+ * measured slower than exp2 per row on every backend here: README.md.) */
+RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
+                                    vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
+                                    const int exp_mode, const int scaled)
+{
+    const size_t o = (size_t)k * L;
+    const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
+                 rz = vf_sub(vf_load(win->z + o), pz);
+    vmask m;
+    vfloat e;
+    if (scaled) {
+        e = vf_fnma(rx, rx, vf_fnma(ry, ry, vf_fnma(rz, rz, vf_set1(0.0f))));
+        m = vf_ge(e, R2);
+    } else {
+        const vfloat d2 = vf_fma(rx, rx, vf_fma(ry, ry, vf_mul(rz, rz)));
+        m = vf_le(d2, R2);
+        e = vf_mul(va, d2);
+    }
+    const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
+    vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
+}
+
+/* Runs the kernel over jobs [0, nj): job j adds survivor job_of[j] to window
+ * row job_row[j]. Within a lane-sample the particles still add in traversal
+ * order, so images do not depend on how the work was batched. */
+RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
+                                 RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
+                                 const rbf_variant v)
+{
+    const float rc = f->p->radius_const;
+    const float scale = f->table_scale;
+    const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
+    /* one radius: the bound of the scaled exponent (add_row) */
+    const vfloat r2_const = vf_set1(-(scale * scale) * (f->sigma2_eff * rc * rc));
+    const size_t field_stride = (size_t)f->K * L;
+    /* local copies: the stores below could alias the structs' fields as far
+     * as the compiler knows, which reloaded every pointer on every job */
+    const RBF_FN(window) w = *win;
+    float *const buf = win->buf;
+    const int *const job_row = sv->job_row, *const job_of = sv->job_of;
+    const float *const x = sv->x, *const y = sv->y, *const z = sv->z, *const wt = sv->w;
+    const float *const a = sv->a, *const r2 = sv->r2;
+    const uint32_t *const field = sv->field;
+    uint32_t *const touched = sv->touched;
+    const int count = f->count_work; /* the loop is unswitched on it */
+    uint64_t evaluations = 0, rows_reached = 0;
+    for (int j = 0; j < nj; ++j) {
+        const int k = job_row[j], s = job_of[j];
+        float *b = buf + (RBF_MULTI_FIELD(v) ? field[s] * field_stride : 0) + (size_t)k * L;
+        const unsigned t = RBF_FN(add_row)(
+            &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
+            RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const, RBF_PER_RADIUS(v) ? vf_set1(r2[s]) : r2_const,
+            vf_set1(wt[s]), RBF_EXP_MODE(v), !RBF_PER_RADIUS(v));
+        if (count) {
+            touched[s] += t;
+            evaluations += t;
+            rows_reached += t != 0;
+        }
+    }
+    cnt->evaluations += evaluations;
+    cnt->rows_reached += rows_reached;
+}
+
+/* Adds every survivor to the packet's window buffer and empties the list. */
+RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win,
+                              RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, rbf_counters *cnt,
+                              const rbf_variant v)
+{
+    const int n = sv->n;
+    if (n == 0)
+        return;
+    int lo = win->filled_lo, hi = win->filled_hi;
+    for (int s = 0; s < n; ++s) { /* the rows the jobs will touch */
+        const int k0 = (int)sv->first[s], k1 = (int)sv->last[s];
+        lo = k0 < lo ? k0 : lo;
+        hi = k1 > hi ? k1 : hi;
+    }
+    RBF_FN(ready_rows)(f, pk, win, lo, hi);
+    rbf_job_chunk ramp;
+    for (int i = 0; i < RBF_JOB_CHUNK; ++i)
+        ramp[i] = i;
+    int nj = 0;
+    uint64_t slots = 0;
+    for (int s = 0; s < n; ++s) {
+        const int k0 = (int)sv->first[s], k1 = (int)sv->last[s], c = k1 - k0 + 1;
+        if (nj + c > RBF_JOBS_MAX) { /* rare: c <= K <= RBF_JOBS_MAX */
+            RBF_FN(run_jobs)(f, win, sv, nj, cnt, v);
+            nj = 0;
+        }
+        /* whole chunks (one vector store each) instead of exactly c entries */
+        for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
+            *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
+            *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
+        }
+        nj += c;
+        sv->touched[s] = 0;
+        slots += (uint64_t)c * L;
+    }
+    RBF_FN(run_jobs)(f, win, sv, nj, cnt, v);
+    win->filled_lo = lo;
+    win->filled_hi = hi;
+    if (f->count_work) {
+        cnt->slots += slots;
+        for (int s = 0; s < n; ++s)
+            cd->reached[(int)sv->cand[s]] |= sv->touched[s] != 0;
+    }
+    sv->n = 0;
+}
+
+#endif
