@@ -2,8 +2,11 @@
  * functable.c): the backend table (names, packet shapes, entry points),
  * RBFVOL_ISA, the resolution of RBF_ISA_AUTO, and the variant a frame runs.
  * CPU detection itself is lib/cpu.c. */
+#include <fcntl.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "dispatch.h"
 #include "error.h"
@@ -92,7 +95,54 @@ rbf_variant rbf_frame_variant(const rbf_frame *f)
     return v;
 }
 
+static const char *const feature_names[] = {"exp_fast", "multi_field", "per_radius"};
+
+const char *rbf_variant_name(rbf_variant v, char *buf, size_t size)
+{
+    size_t at = 0;
+    buf[0] = '\0';
+    for (unsigned bit = 0; bit < sizeof feature_names / sizeof *feature_names; ++bit)
+        if (v >> bit & 1u)
+            at += (size_t)snprintf(buf + at, at < size ? size - at : 0, "%s%s", at ? "+" : "",
+                                   feature_names[bit]);
+    if (at == 0)
+        snprintf(buf, size, "lean");
+    return buf;
+}
+
+/* Entry points run by this process, counted for the tests; with
+ * RBFVOL_VARIANT_LOG=PATH each one's first run also appends
+ * "ISA VARIANT NAME" to PATH, so a check after the whole suite can name the
+ * compiled entry points no test ran (tools/check_variant_coverage.sh). */
+static uint64_t runs[RBF_ISA_COUNT][RBF_VARIANT_COUNT];
+
+static void log_first_run(rbf_isa isa, rbf_variant v)
+{
+    const char *path = getenv("RBFVOL_VARIANT_LOG");
+    if (!path || !*path)
+        return;
+    const int fd = open(path, O_WRONLY | O_APPEND | O_CREAT, 0644);
+    if (fd < 0)
+        return; /* a diagnostic: never fails a render */
+    char name[96], line[128];
+    const int n = snprintf(line, sizeof line, "%s %u %s\n", rbf_isa_name(isa), v,
+                           rbf_variant_name(v, name, sizeof name));
+    if (n > 0 && write(fd, line, (size_t)n) != n) { /* one short append: nothing to retry */
+    }
+    close(fd);
+}
+
 rbf_tile_fn rbf_tile_for(const rbf_backend *b, const rbf_frame *f)
 {
-    return b->tiles[rbf_frame_variant(f)];
+    const rbf_variant v = rbf_frame_variant(f);
+    if (__atomic_fetch_add(&runs[b->isa][v], 1, __ATOMIC_RELAXED) == 0)
+        log_first_run((rbf_isa)b->isa, v);
+    return b->tiles[v];
+}
+
+uint64_t rbf_variant_runs(rbf_isa isa, rbf_variant v)
+{
+    if ((int)isa <= RBF_ISA_AUTO || isa >= RBF_ISA_COUNT || v >= RBF_VARIANT_COUNT)
+        return 0;
+    return __atomic_load_n(&runs[isa][v], __ATOMIC_RELAXED);
 }

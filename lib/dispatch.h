@@ -2,6 +2,9 @@
  * are declared in rbfvol.h. */
 #ifndef RBF_DISPATCH_H
 #define RBF_DISPATCH_H
+#include <stddef.h>
+#include <stdint.h>
+
 #include "kernel_api.h"
 #include "rbfvol.h"
 
@@ -12,7 +15,13 @@ const rbf_backend *rbf_backend_for(rbf_isa isa);
 /* The variant a prepared frame needs: the leanest the scene and parameters allow. */
 rbf_variant rbf_frame_variant(const rbf_frame *f);
 
-/* The entry point of backend b for frame f. */
+/* The entry point of backend b for frame f (counted, see rbf_variant_runs). */
 rbf_tile_fn rbf_tile_for(const rbf_backend *b, const rbf_frame *f);
+
+/* "lean" or the variant's features joined by '+' (e.g. "multi_field+per_radius"). */
+const char *rbf_variant_name(rbf_variant v, char *buf, size_t size);
+
+/* How many frames this process rendered with entry point (isa, v). */
+uint64_t rbf_variant_runs(rbf_isa isa, rbf_variant v);
 
 #endif

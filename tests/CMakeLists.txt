@@ -37,6 +37,12 @@ rbf_add_test(errors ONCE)
 rbf_add_test(dispatch ONCE)
 rbf_add_test(projection ONCE)
 rbf_add_test(kernel_shape ONCE)
+rbf_add_test(variants ONCE)
+
+# Not a test: lists the entry points a suite run logged (tools/check_variant_coverage.sh).
+add_executable(variant_coverage variant_coverage.c)
+target_link_libraries(variant_coverage PRIVATE rbfvol)
+target_include_directories(variant_coverage PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 
 foreach(sub io tools viewer)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
