@@ -12,6 +12,9 @@ add_library(rbftools STATIC
   rbft_error.c
   cli_parse.c
   paths.c
+  camera_fit.c
+  field_sample.c
+  tfn_auto.c
   scenes.c
   raw_particles.c
   particle_file.c

@@ -82,8 +82,11 @@ static rbft_status load_io(const char *path, rbf_format format, const rbf_read_o
     out->value = d.const_value;
     out->fields = d.field;
     out->num_fields = d.num_fields;
-    for (f = 0; f < d.num_fields; ++f)
-        free(d.field_names[f]);
+    for (f = 0; f < d.num_fields; ++f) {
+        if (d.field_names && d.field_names[f])
+            snprintf(out->field_names[f], sizeof out->field_names[f], "%s", d.field_names[f]);
+        free(d.field_names ? d.field_names[f] : NULL);
+    }
     free(d.field_names);
     return RBFT_OK;
 }

@@ -15,6 +15,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "camera_fit.h"
 #include "cli_parse.h"
 #include "image_io.h"
 #include "particle_file.h"
@@ -23,11 +24,14 @@
 #include "rbfvol.h"
 #include "scene_file.h"
 #include "scenes.h"
+#include "tfn_auto.h"
 #include "tfn_colormap.h"
 
 #define EXIT_LIB 1
 #define EXIT_USAGE 2
 #define MAX_FRAMES 10000
+#define AUTO_RES 64    /* rays per side of the quick look at Phi (tfn_auto.h) */
+#define AUTO_STEPS 192 /* samples per ray across the supports */
 
 /* The demo: a scene that looks good and renders 1 MP in well under a second. */
 #define DEMO_SCENE RBFT_SCENE_CLUSTERED
@@ -42,7 +46,9 @@ typedef struct options {
     const char *save_scene; /* --save-scene */
     const char *write_raw;  /* --write-raw */
     int frames;             /* --frames, 0 = not given */
+    double orbit[4];        /* --azimuth --elevation --roll (degrees), --zoom */
     int demo, quiet;
+    int range_auto;         /* --range auto */
 } options;
 
 static void usage(FILE *f)
@@ -63,17 +69,26 @@ static void usage(FILE *f)
         "                      unless -o or --demo is given)\n"
         "  --bvh-quality Q     low | medium | high   --leaf-size N   (1..32)\n"
         "\n"
-        "Camera (default: the scene's preset, framing the particles):\n"
+        "Camera (default: the scene's preset; files: a fit to the supports, sigma r\n"
+        "around each centre, leaving out a few far outliers):\n"
         "  --projection P      perspective | orthographic\n"
         "  --eye X,Y,Z  --look-at X,Y,Z  --up X,Y,Z\n"
         "  --fovy DEG          perspective vertical field of view\n"
         "  --ortho-height H    orthographic view height (world units)\n"
+        "  --azimuth DEG --elevation DEG --roll DEG   orbit the camera around its look-at\n"
+        "                      (about up, then right, then the view direction)\n"
+        "  --zoom Z            move Z times closer (orthographic: Z times smaller view)\n"
         "\n"
         "Classification and rendering:\n"
         "  --colormap LIST     one colour map per field, comma-separated (the last\n"
         "                      repeats): %s,\n"
         "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
         "  --tf LIST           alias of --colormap\n"
+        "  --range LO:HI       value range of the colour maps; 'auto' (default for\n"
+        "                      files): from percentiles of the field seen by a quick\n"
+        "                      low-resolution pass; signed fields get a diverging map\n"
+        "                      centred at 0 whose opacity grows with |value|\n"
+        "  --log               colour maps linear in log(value) (LO > 0)\n"
         "  --dt DT             sample spacing (default: the scene's preset)\n"
         "  --sigma S --kappa K --opacity SCALE --alpha-ext A\n"
         "  --buffer-len K      samples per ray per pass\n"
@@ -118,7 +133,8 @@ enum opt_id {
     O_BVH_QUALITY, O_LEAF_SIZE, O_PROJECTION, O_EYE, O_LOOK_AT, O_UP, O_FOVY, O_ORTHO_HEIGHT,
     O_TF, O_DT, O_SIGMA, O_KAPPA, O_OPACITY, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS,
     O_ISA, O_EXP, O_WIDTH, O_HEIGHT, O_BACKGROUND, O_FRAMES, O_REFERENCE, O_OUTPUT, O_DEMO,
-    O_QUIET, O_HELP, O_READ /* a read option of particle_file.h */
+    O_QUIET, O_HELP, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG,
+    O_READ /* a read option of particle_file.h */
 };
 
 typedef struct opt_def {
@@ -146,6 +162,9 @@ static const opt_def opt_defs[] = {
     {"frames", O_FRAMES, 1},         {"reference", O_REFERENCE, 0},
     {"output", O_OUTPUT, 1},         {"demo", O_DEMO, 0},
     {"quiet", O_QUIET, 0},           {"help", O_HELP, 0},
+    {"azimuth", O_AZIMUTH, 1},       {"elevation", O_ELEVATION, 1},
+    {"roll", O_ROLL, 1},             {"zoom", O_ZOOM, 1},
+    {"range", O_RANGE, 1},           {"log", O_LOG, 0},
 };
 
 /* Marks a read option (particle_file.h) as given, and keeps its column name
@@ -182,6 +201,20 @@ static int record_read_option(rbft_desc *d, const char *name)
         d->read.value_column = NULL;
     }
     return 0;
+}
+
+/* "LO:HI" with finite floats LO < HI. */
+static int parse_range(const char *arg, float range[2])
+{
+    char buf[128];
+    const char *colon = strchr(arg, ':');
+    size_t len = colon ? (size_t)(colon - arg) : 0;
+    if (!colon || len >= sizeof buf)
+        return 0;
+    memcpy(buf, arg, len);
+    buf[len] = '\0';
+    return rbft_parse_float(buf, &range[0]) && rbft_parse_float(colon + 1, &range[1]) &&
+           range[0] < range[1] && isfinite(range[1] - range[0]);
 }
 
 /* Applies one option; returns 0 or EXIT_USAGE. */
@@ -326,6 +359,35 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         if (!copy_path(d->output, sizeof d->output, arg))
             return BAD();
         d->set |= RBFT_SET_OUTPUT;
+        break;
+    case O_AZIMUTH:
+    case O_ELEVATION:
+    case O_ROLL:
+        if (!rbft_parse_double(arg, &o->orbit[def->id - O_AZIMUTH]) ||
+            fabs(o->orbit[def->id - O_AZIMUTH]) > 36000.0)
+            return usage_error("--%s needs an angle in degrees, got '%s'", def->name, arg);
+        break;
+    case O_ZOOM:
+        if (!rbft_parse_double(arg, &o->orbit[3]) || !(o->orbit[3] >= 1e-6) ||
+            o->orbit[3] > 1e6)
+            return usage_error("--zoom needs a factor in [1e-6, 1e6] (2 = twice as close), "
+                               "got '%s'%s", arg, "");
+        break;
+    case O_RANGE:
+        if (strcmp(arg, "auto") == 0) {
+            o->range_auto = 1;
+            d->set &= ~RBFT_SET_RANGE;
+            break;
+        }
+        if (!parse_range(arg, d->range))
+            return usage_error("--range needs LO:HI (finite, LO < HI) or auto, got '%s'%s", arg,
+                               "");
+        o->range_auto = 0;
+        d->set |= RBFT_SET_RANGE;
+        break;
+    case O_LOG:
+        d->log_scale = 1;
+        d->set |= RBFT_SET_LOG;
         break;
     case O_DEMO: o->demo = 1; break;
     case O_QUIET: o->quiet = 1; break;
@@ -503,6 +565,82 @@ static void print_params(const rbft_desc *d)
            rbft_exp_mode_name(p->exp_mode), d->reference ? ", reference" : "");
 }
 
+/* The transfer functions: from the command line's classification options, or
+ * for a file without transfer functions in its scene file, chosen from the
+ * data (tfn_auto.h); otherwise the preset's or the scene file's points.
+ * Records what was used in d (colormap, range, log). Returns 0 or an exit code. */
+static int classify(const options *o, const rbft_desc *file_d, const rbft_preset *preset,
+                    const rbft_particles *l, rbft_desc *d)
+{
+    const int from_cli = (o->d.set & (RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_LOG)) ||
+                         o->range_auto;
+    const int from_data = d->source == RBFT_SOURCE_FILE &&
+                          !((file_d->set | o->d.set) & RBFT_SET_TFNS);
+    float range[2], a_max = preset->tf_amax;
+    int is_signed = 0, want_auto;
+    rbft_phi_samples smp;
+    rbft_error e;
+    char list[RBFT_PATH_LEN];
+    if (!from_cli && !from_data) {
+        if (!(d->set & RBFT_SET_RANGE)) { /* record the range the colour maps span */
+            d->range[0] = preset->tf_x0;
+            d->range[1] = preset->tf_x1;
+        }
+        return 0;
+    }
+    range[0] = preset->tf_x0;
+    range[1] = preset->tf_x1;
+    if (d->set & RBFT_SET_RANGE)
+        memcpy(range, d->range, sizeof range);
+    want_auto = o->range_auto || (d->source == RBFT_SOURCE_FILE && !(d->set & RBFT_SET_RANGE));
+    memset(&smp, 0, sizeof smp);
+    if (want_auto || d->source == RBFT_SOURCE_FILE) {
+        double t0 = now_ms();
+        if (rbft_phi_sample(l, &d->camera, d->params.width, d->params.height, d->params.sigma,
+                            d->params.kappa, AUTO_RES, AUTO_STEPS, &smp, &e) != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            return EXIT_LIB;
+        }
+        if (want_auto &&
+            rbft_auto_range(&smp, rbft_values_signed(l), d->log_scale, range, &is_signed, &e) !=
+                RBFT_OK) {
+            rbft_phi_samples_free(&smp);
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            return EXIT_USAGE;
+        }
+        if (!(range[1] > range[0]) || (d->log_scale && !(range[0] > 0.0f))) {
+            rbft_phi_samples_free(&smp);
+            fprintf(stderr, "rbfrender: --range %g:%g%s\n", (double)range[0], (double)range[1],
+                    d->log_scale ? ": --log needs 0 < LO < HI" : ": need LO < HI");
+            return EXIT_USAGE;
+        }
+        a_max = rbft_auto_peak(&smp, range[0], range[1], d->log_scale);
+        say("classify    range %g:%g%s%s, peak extinction %g (from %zu samples of %d x %d "
+            "rays, %.1f ms)\n",
+            (double)range[0], (double)range[1], d->log_scale ? " log" : "",
+            is_signed ? " signed" : "", (double)a_max, smp.count, AUTO_RES, AUTO_RES,
+            now_ms() - t0);
+        rbft_phi_samples_free(&smp);
+    }
+    if (d->colormap[0])
+        snprintf(list, sizeof list, "%s", d->colormap);
+    else
+        snprintf(list, sizeof list, "%s",
+                 range[0] < 0.0f && range[1] > 0.0f && !d->log_scale ? "diverging"
+                 : d->source == RBFT_SOURCE_FILE && d->read.field_mode == RBF_FIELD_ELEMENT
+                     ? "cpk"
+                     : "viridis");
+    if (rbft_classify(list, l, range[0], range[1], a_max, d->log_scale, &d->tfns, &e) !=
+        RBFT_OK) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
+    }
+    snprintf(d->colormap, sizeof d->colormap, "%s", list);
+    memcpy(d->range, range, sizeof range);
+    d->set |= RBFT_SET_TFNS | RBFT_SET_COLORMAP | RBFT_SET_RANGE;
+    return 0;
+}
+
 /* ------------------------------------------------------------------- main */
 int main(int argc, char **argv)
 {
@@ -522,6 +660,7 @@ int main(int argc, char **argv)
 
     memset(&o, 0, sizeof o);
     rbft_desc_init(&o.d);
+    o.orbit[3] = 1.0;
     rc = parse_args(argc, argv, &o);
     if (rc)
         return rc;
@@ -576,6 +715,15 @@ int main(int argc, char **argv)
         rbft_particles_free(&l);
         return EXIT_LIB;
     }
+    if (d.source == RBFT_SOURCE_FILE) { /* frame the supports, not just the centres */
+        size_t outliers = 0;
+        rbft_desc sig = d; /* sigma as it will be rendered */
+        rbft_desc_merge(&sig, &file_d);
+        rbft_desc_merge(&sig, &o.d);
+        preset.camera = rbft_camera_fit(&l, sig.params.sigma, &outliers);
+        if (outliers)
+            say("camera      fitted, %zu far outlier(s) left out of the view\n", outliers);
+    }
     {
         rbft_desc base = d;
         base.camera = preset.camera;
@@ -589,18 +737,21 @@ int main(int argc, char **argv)
         rbft_desc_merge(&base, &o.d);
         d = base;
     }
-    if (o.d.set & RBFT_SET_COLORMAP) {
-        if (rbft_colormap_list(d.colormap, (int)l.num_fields, preset.tf_x0, preset.tf_x1,
-                               preset.tf_amax, &d.tfns, &e) != RBFT_OK) {
-            rbft_particles_free(&l);
-            fprintf(stderr, "rbfrender: %s\n", e.message);
-            return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
-        }
-        d.set |= RBFT_SET_TFNS;
+    if ((o.orbit[0] != 0.0 || o.orbit[1] != 0.0 || o.orbit[2] != 0.0 || o.orbit[3] != 1.0) &&
+        !rbft_camera_orbit(&d.camera, o.orbit[0], o.orbit[1], o.orbit[2], o.orbit[3])) {
+        fprintf(stderr, "rbfrender: cannot orbit: the camera eye equals its look-at point\n");
+        rbft_particles_free(&l);
+        return EXIT_USAGE;
     }
-    if (!(d.set & RBFT_SET_RANGE)) { /* record the range the colour maps span */
-        d.range[0] = preset.tf_x0;
-        d.range[1] = preset.tf_x1;
+    rc = check_camera(&d.camera);
+    if (rc) {
+        rbft_particles_free(&l);
+        return rc;
+    }
+    rc = classify(&o, &file_d, &preset, &l, &d);
+    if (rc) {
+        rbft_particles_free(&l);
+        return rc;
     }
     if ((uint32_t)d.tfns.count != l.num_fields) {
         fprintf(stderr, "rbfrender: %d transfer function(s) for a scene with %u field(s)\n",
@@ -623,12 +774,6 @@ int main(int argc, char **argv)
         return 0;
     }
 
-    rc = check_camera(&d.camera);
-    if (rc) {
-        rbft_particles_free(&l);
-        return rc;
-    }
-
     /* Build the scene. */
     st = rbf_scene_create(&scene);
     if (st != RBF_OK) {
@@ -648,7 +793,7 @@ int main(int argc, char **argv)
     }
     print_scene(&d, &l, &info);
     say("tfns        %d (%s)\n", d.tfns.count,
-        (o.d.set & RBFT_SET_COLORMAP) ? d.colormap : "preset or scene file");
+        d.colormap[0] ? d.colormap : "preset or scene file");
 
     /* Record exactly what will be rendered, with the backend resolved. */
     if (o.save_scene) {

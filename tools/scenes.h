@@ -58,6 +58,7 @@ typedef struct rbft_particles {
     float value;
     uint32_t *fields;    /* n ids in [0, num_fields), or NULL: all in field 0 */
     uint32_t num_fields; /* >= 1 */
+    char field_names[RBFT_MAX_FIELDS][16]; /* "Si", "type 2" from files; "" otherwise */
 } rbft_particles;
 
 /* Allocates arrays for n particles: xyz always, the others when asked.

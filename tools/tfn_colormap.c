@@ -8,39 +8,51 @@
 #include <string.h>
 
 #include "rbfvol_io.h"
+#include "tfn_auto.h"
 
 typedef struct ramp {
     const char *name;
     int n;
+    int from_black; /* 1: a transparent black point precedes the colours */
     float rgb[5][3];
 } ramp;
 
-/* Only maps rbfvol_io does not have; every other colour table lives there. */
+/* Only maps rbfvol_io does not have; every other colour table lives there.
+ * "diverging" is Moreland's cool-warm (blue, grey, red) for signed fields. */
 static const ramp tool_ramps[] = {
-    {"cool", 2, {{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 1.0f}}},
-    {"rainbow", 5,
+    {"cool", 2, 1, {{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 1.0f}}},
+    {"rainbow", 5, 1,
      {{0.1f, 0.2f, 1.0f}, {0.0f, 0.9f, 1.0f}, {0.2f, 1.0f, 0.2f}, {1.0f, 0.9f, 0.0f},
       {1.0f, 0.15f, 0.05f}}},
+    {"diverging", 5, 0,
+     {{0.230f, 0.299f, 0.754f}, {0.552f, 0.690f, 0.996f}, {0.866f, 0.866f, 0.866f},
+      {0.956f, 0.604f, 0.486f}, {0.706f, 0.016f, 0.150f}}},
 };
 
-const char *rbft_tfn_ramp_names(void) { return "viridis inferno heat grey cool rainbow"; }
+const char *rbft_tfn_ramp_names(void)
+{
+    return "viridis inferno heat grey cool rainbow diverging, cpk (per-element colours)";
+}
 
-/* Point 0 transparent black, points 1..n the colours, opacity linear to a_max. */
+/* The colours over [x0, x1] (after a transparent black point if from_black),
+ * opacity linear from 0 to a_max. */
 static void tool_ramp(const ramp *rp, float x0, float x1, float a_max, rbf_tfn_point *pts,
                       int *num_points)
 {
-    int i, c;
-    pts[0].x = x0;
-    for (c = 0; c < 4; ++c)
-        pts[0].rgba[c] = 0.0f;
-    for (i = 0; i < rp->n; ++i) {
-        float t = (float)(i + 1) / (float)rp->n;
-        pts[i + 1].x = i + 1 == rp->n ? x1 : x0 + (x1 - x0) * t;
-        for (c = 0; c < 3; ++c)
-            pts[i + 1].rgba[c] = rp->rgb[i][c];
-        pts[i + 1].rgba[3] = a_max * t;
+    int i, c, k = rp->from_black, n = rp->n + k;
+    if (k) {
+        pts[0].x = x0;
+        for (c = 0; c < 4; ++c)
+            pts[0].rgba[c] = 0.0f;
     }
-    *num_points = rp->n + 1;
+    for (i = 0; i < rp->n; ++i) {
+        float t = (float)(i + k) / (float)(n - 1);
+        pts[i + k].x = i + k == n - 1 ? x1 : x0 + (x1 - x0) * t;
+        for (c = 0; c < 3; ++c)
+            pts[i + k].rgba[c] = rp->rgb[i][c];
+        pts[i + k].rgba[3] = a_max * t;
+    }
+    *num_points = n;
 }
 
 /* Copies map (opacity times a_scale) into pts, resampling evenly if it is long. */
@@ -107,6 +119,8 @@ rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
             return RBFT_OK;
         }
     memset(&ioe, 0, sizeof ioe);
+    if (strcmp(name, "coolwarm") == 0)
+        return rbft_tfn_ramp("diverging", x0, x1, a_max, points, num_points, err);
     st = rbf_colormap_builtin(strcmp(name, "hot") == 0 ? "heat" : name, x0, x1, 0.0f, a_max,
                               &map, &ioe);
     if (st == RBF_ERR_BAD_PARAMETER)
@@ -199,5 +213,175 @@ rbft_status rbft_colormap_list(const char *list, int num_fields, float x0, float
         out->num_points[f] = out->num_points[f - 1];
     }
     out->count = num_fields;
+    return RBFT_OK;
+}
+
+/* ------------------------------------------------------------ classification */
+/* Jmol's CPK colours (0xRRGGBB) by atomic number; 0 = none in the table. */
+static const unsigned cpk[] = {
+    0xFF1493, /* X: unknown, deep pink */
+    0xFFFFFF, 0xD9FFFF, 0xCC80FF, 0xC2FF00, 0xFFB5B5, 0x909090, 0x3050F8, 0xFF0D0D, 0x90E050,
+    0xB3E3F5, 0xAB5CF2, 0x8AFF00, 0xBFA6A6, 0xF0C8A0, 0xFF8000, 0xFFFF30, 0x1FF01F, 0x80D1E3,
+    0x8F40D4, 0x3DFF00, 0xE6E6E6, 0xBFC2C7, 0xA6A6AB, 0x8A99C7, 0x9C7AC7, 0xE06633, 0xF090A0,
+    0x50D050, 0xC88033, 0x7D80B0, 0xC28F8F, 0x668F8F, 0xBD80E3, 0xFFA100, 0xA62929, 0x5CB8D1,
+    0x702EB0, 0x00FF00, 0x94FFFF, 0x94E0E0, 0x73C2C9, 0x54B5B5, 0x3B9E9E, 0x248F8F, 0x0A7D8C,
+    0x006985, 0xC0C0C0, 0xFFD98F, 0xA67573, 0x668080, 0x9E63B5, 0xD47A00, 0x940094, 0x429EB0,
+    0x57178F, 0x00C900, 0x70D4FF, 0xFFFFC7, 0xD9FFC7, 0xC7FFC7, 0xA3FFC7, 0x8FFFC7, 0x61FFC7,
+    0x45FFC7, 0x30FFC7, 0x1FFFC7, 0x00FF9C, 0x00E675, 0x00D452, 0x00BF38, 0x00AB24, 0x4DC2FF,
+    0x4DA6FF, 0x2194D6, 0x267DAB, 0x266696, 0x175487, 0xD0D0E0, 0xFFD123, 0xB8B8D0, 0xA6544D,
+    0x575961, 0x9E4FB5, 0xAB5C00, 0x754F45, 0x428296, 0x420066, 0x007D00, 0x70ABFA, 0x00BAFF,
+    0x00A1FF, 0x008FFF};
+
+int rbft_element_rgb(const char *symbol, float rgb[3])
+{
+    int z = symbol ? rbf_element_from_symbol(symbol, strlen(symbol)) : 0, c;
+    unsigned v;
+    if (z < 0 || z >= (int)(sizeof cpk / sizeof cpk[0]))
+        z = 0;
+    v = cpk[z];
+    for (c = 0; c < 3; ++c)
+        rgb[c] = (float)((v >> (16 - 8 * c)) & 0xFFu) / 255.0f;
+    return z != 0;
+}
+
+/* Colour and opacity of the points pts[0..n) at x (linear, clamped). */
+static void eval_points(const rbf_tfn_point *pts, int n, float x, float rgba[4])
+{
+    int i = 1, c;
+    float t;
+    if (x <= pts[0].x) {
+        memcpy(rgba, pts[0].rgba, 4 * sizeof(float));
+        return;
+    }
+    while (i < n - 1 && x > pts[i].x)
+        ++i;
+    if (x >= pts[n - 1].x) {
+        memcpy(rgba, pts[n - 1].rgba, 4 * sizeof(float));
+        return;
+    }
+    t = (x - pts[i - 1].x) / (pts[i].x - pts[i - 1].x);
+    for (c = 0; c < 4; ++c)
+        rgba[c] = pts[i - 1].rgba[c] + t * (pts[i].rgba[c] - pts[i - 1].rgba[c]);
+}
+
+/* One entry over the unit range: a name, FILE.json[:MAP], or "cpk" (the solid
+ * colour of field f's element). */
+static rbft_status unit_entry(const char *spec, const char *element, float a_max,
+                              rbf_tfn_point *pts, int *n, rbft_error *err)
+{
+    if (strcmp(spec, "cpk") == 0 || strcmp(spec, "element") == 0) {
+        int k, c;
+        float rgb[3];
+        rbft_element_rgb(element, rgb);
+        for (k = 0; k < 2; ++k) {
+            pts[k].x = (float)k;
+            for (c = 0; c < 3; ++c)
+                pts[k].rgba[c] = rgb[c];
+            pts[k].rgba[3] = a_max * (float)k;
+        }
+        *n = 2;
+        return RBFT_OK;
+    }
+    return rbft_colormap_entry(spec, 0.0f, 1.0f, a_max, pts, n, err);
+}
+
+/* Field f's transfer function from a unit-range entry u[0..nu). */
+static void place(const rbf_tfn_point *u, int nu, float lo, float hi, float a_max,
+                  int log_scale, rbf_tfn_point *pts, int *num_points)
+{
+    int k, n = RBFT_MAX_TFN_POINTS, c;
+    if (log_scale) { /* geometric x: the map is linear in log(Phi) */
+        double ratio = (double)hi / lo;
+        for (k = 0; k < n; ++k) {
+            double t = (double)k / (n - 1);
+            pts[k].x = k == n - 1 ? hi : (float)(lo * pow(ratio, t));
+            eval_points(u, nu, (float)t, pts[k].rgba);
+        }
+    } else { /* signed: colours over [lo, hi], opacity |x| / max(|lo|, |hi|), a point at 0 */
+        int m = 0;
+        for (k = 0; k < n - 1; ++k) {
+            float x = k == n - 2 ? hi : lo + (hi - lo) * (float)k / (float)(n - 2);
+            if (m > 0 && pts[m - 1].x < 0.0f && x > 0.0f)
+                pts[m++].x = 0.0f;
+            pts[m++].x = x;
+        }
+        if (m < n && pts[m - 1].x < 0.0f) /* cannot happen with hi > 0; keeps m <= n */
+            pts[m++].x = 0.0f;
+        n = m;
+        for (k = 0; k < n; ++k) {
+            eval_points(u, nu, (pts[k].x - lo) / (hi - lo), pts[k].rgba);
+            pts[k].rgba[3] = a_max * rbft_opacity_shape(pts[k].x, lo, hi, 0);
+        }
+    }
+    for (k = 1; k < n; ++k) /* rounding must not break the strict order */
+        if (!(pts[k].x > pts[k - 1].x))
+            pts[k].x = nextafterf(pts[k - 1].x, INFINITY);
+    (void)c;
+    *num_points = n;
+}
+
+rbft_status rbft_classify(const char *list, const rbft_particles *p, float lo, float hi,
+                          float a_max, int log_scale, rbft_tfns *out, rbft_error *err)
+{
+    char entry[4096 + 256];
+    const char *q = list;
+    int f, nf, is_signed;
+    rbft_status st;
+    if (!list || !p || !out)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: NULL argument");
+    nf = (int)p->num_fields;
+    if (nf < 1 || nf > RBFT_MAX_FIELDS)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: %d fields", nf);
+    if (!(hi > lo) || !isfinite(lo) || !isfinite(hi) || !isfinite(hi - lo))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--range %g:%g: need finite LO < HI", (double)lo, (double)hi);
+    if (log_scale && !(lo > 0.0f))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--log needs a range above 0, got %g:%g", (double)lo, (double)hi);
+    if (!(a_max >= 0.0f) || !isfinite(a_max))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: peak opacity %g",
+                         (double)a_max);
+    is_signed = !log_scale && lo < 0.0f && hi > 0.0f;
+    memset(out, 0, sizeof *out);
+    for (f = 0; f < nf; ++f) {
+        const char *comma;
+        size_t len;
+        if (q) { /* the next entry; the last one repeats */
+            comma = strchr(q, ',');
+            len = comma ? (size_t)(comma - q) : strlen(q);
+            if (len == 0 || len >= sizeof entry)
+                return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                                 "colour maps '%s': empty or too long entry", list);
+            memcpy(entry, q, len);
+            entry[len] = '\0';
+            q = comma ? comma + 1 : NULL;
+        }
+        if (!is_signed && !log_scale) {
+            if (strcmp(entry, "cpk") == 0 || strcmp(entry, "element") == 0) {
+                rbf_tfn_point u[2];
+                int nu, k;
+                st = unit_entry(entry, p->field_names[f], a_max, u, &nu, err);
+                for (k = 0; k < nu; ++k)
+                    u[k].x = k ? hi : lo;
+                memcpy(out->points[f], u, sizeof u);
+                out->num_points[f] = nu;
+            } else {
+                st = rbft_colormap_entry(entry, lo, hi, a_max, out->points[f],
+                                         &out->num_points[f], err);
+            }
+        } else {
+            rbf_tfn_point u[RBFT_MAX_TFN_POINTS];
+            int nu;
+            st = unit_entry(entry, p->field_names[f], a_max, u, &nu, err);
+            if (st == RBFT_OK)
+                place(u, nu, lo, hi, a_max, log_scale, out->points[f], &out->num_points[f]);
+        }
+        if (st != RBFT_OK)
+            return st;
+    }
+    if (q)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "colour maps '%s': more entries than the scene's %d field(s)", list, nf);
+    out->count = nf;
     return RBFT_OK;
 }

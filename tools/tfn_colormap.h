@@ -2,7 +2,8 @@
  *
  * A colour-map entry is
  *   - a name: rbfvol_io's built-ins "viridis", "inferno", "heat" (alias "hot"),
- *     "grey" (alias "gray"), or the tools' own "cool" and "rainbow"
+ *     "grey" (alias "gray"), or the tools' own "cool", "rainbow" and
+ *     "diverging" (alias "coolwarm": blue, grey, red, for signed fields)
  *     (rbft_tfn_ramp in scenes.h);
  *   - or "PATH.json" / "PATH.json:MAP": the first map (or the one named MAP) of a
  *     ParaView colour-map file, its x range rescaled onto [x0, x1].
@@ -30,6 +31,22 @@ rbft_status rbft_colormap_entry(const char *spec, float x0, float x1, float a_ma
  * functions. More entries than fields is RBFT_ERR_ARGUMENT. */
 rbft_status rbft_colormap_list(const char *list, int num_fields, float x0, float x1,
                                float a_max, rbft_tfns *out, rbft_error *err);
+
+/* Jmol's CPK colour of an element symbol ("C", "Fe"; deep pink for unknown
+ * ones, then returns 0). */
+int rbft_element_rgb(const char *symbol, float rgb[3]);
+
+/* Transfer functions for every field of p from a colour-map list (entries as
+ * above, plus "cpk": the solid colour of the field's element, from
+ * p->field_names), over the value range [lo, hi] with peak extinction a_max:
+ *   linear (default): as rbft_colormap_list, opacity rising from 0 at lo;
+ *   log_scale (lo > 0): 64 points at geometric x, colour and opacity linear in
+ *     log(Phi);
+ *   signed (lo < 0 < hi, not log): colours over [lo, hi], opacity a_max |x| /
+ *     max(|lo|, |hi|), so negative values are as visible as positive ones.
+ * The last entry repeats; more entries than fields is RBFT_ERR_ARGUMENT. */
+rbft_status rbft_classify(const char *list, const rbft_particles *p, float lo, float hi,
+                          float a_max, int log_scale, rbft_tfns *out, rbft_error *err);
 
 #ifdef __cplusplus
 }

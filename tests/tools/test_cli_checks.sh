@@ -59,6 +59,43 @@ echo '[{"Name":"m","RGBPoints":[0,0,0,0, 1,1,0,0, 0.5,1,1,1]}]' >"$D/md.json"
 expect_rc 1 "ParaView map with decreasing x" "$R" $SMALL --tf "$D/md.json"
 has "x values decrease at entry 8 (0.5 after 1)" "decreasing x message"
 
+# Transfer functions from the command line.
+expect_rc 2 "--range without colon" "$R" $SMALL --range 5
+has "--range needs LO:HI (finite, LO < HI) or auto, got '5'" "--range message"
+expect_rc 2 "--range reversed" "$R" $SMALL --range 2:1
+expect_rc 2 "--log with a range through 0" "$R" $SMALL --range -1:2 --log
+has "--log needs a range above 0" "--log range message"
+expect_rc 0 "--range saved" "$R" $SMALL --range 0.5:2.5 --colormap inferno --save-scene "$D/r.json"
+grep -Eq '"range":[[:space:]]*\[0.5, 2.5\]' "$D/r.json" && pass "range recorded" || fail "range recorded"
+grep -Eq '"colormap":[[:space:]]*"inferno"' "$D/r.json" && pass "colour map recorded" || fail "colour map recorded"
+# signed values (charges of both signs): a diverging map centred at 0
+cat >"$D/ions.extxyz" <<'XYZ'
+4
+Properties=species:S:1:pos:R:3:charge:R:1
+Na 0 0 0 1
+Cl 2.8 0 0 -1
+Na 2.8 2.8 0 1
+Cl 0 2.8 0 -1
+XYZ
+expect_rc 0 "signed values" "$R" --file "$D/ions.extxyz" --value-column charge --width 16 --height 16
+has "signed" "signed field detected"
+has "tfns        1 (diverging)" "diverging map for a signed field"
+has "classify    range -" "range centred at 0"
+expect_rc 0 "element fields get CPK colours" "$R" --file "$D/ions.extxyz" --field-mode element --width 16 --height 16
+has "tfns        2 (cpk)" "cpk for element fields"
+expect_rc 0 "--log on a file" "$R" --file "$D/ions.extxyz" --log --width 16 --height 16
+has "log, peak" "log range reported"
+
+# Camera: orbit options and their messages.
+expect_rc 0 "orbit" "$R" $SMALL --azimuth 30 --elevation -20 --roll 5 --zoom 1.5
+expect_rc 2 "bad zoom" "$R" $SMALL --zoom 0
+has "--zoom needs a factor in .1e-6, 1e6. (2 = twice as close)" "zoom message"
+expect_rc 2 "bad azimuth" "$R" $SMALL --azimuth north
+has "--azimuth needs an angle in degrees, got 'north'" "azimuth message"
+printf '5\n\nC 0 0 0\nC 1.4 0 0\nO 0 1.4 0\nN 0.7 0.7 1\nC 5000 0 0\n' >"$D/stray.xyz"
+expect_rc 0 "outlier left out of the view" "$R" --file "$D/stray.xyz" --width 16 --height 16
+has "camera      fitted, 1 far outlier(s) left out of the view" "outlier message"
+
 if [ "$fails" -eq 0 ]; then echo "cli checks: all passed"; exit 0; fi
 echo "cli checks: $fails failed"
 exit 1

@@ -1,0 +1,295 @@
+/* Low-resolution sampling of Phi along camera rays (field_sample.h). */
+#include "field_sample.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "camera_fit.h"
+
+#define PI_D 3.14159265358979323846
+#define GRID_MAX 64               /* cells per axis at most */
+#define INSERT_MAX (32u << 20)    /* particle-in-cell entries at most */
+
+typedef struct grid {
+    double lo[3], cell;
+    int dim[3];
+    uint32_t *start; /* dim^3 + 1 offsets into ids */
+    uint32_t *ids;
+} grid;
+
+static float radius_of(const rbft_particles *p, size_t i)
+{
+    return p->radii ? p->radii[i] : p->radius;
+}
+
+static int cell_range(const grid *g, double c, double r, int a, int *c0, int *c1)
+{
+    double u0 = (c - r - g->lo[a]) / g->cell, u1 = (c + r - g->lo[a]) / g->cell;
+    *c0 = u0 < 0 ? 0 : (int)u0;
+    *c1 = u1 >= g->dim[a] ? g->dim[a] - 1 : (int)u1;
+    return *c0 <= *c1;
+}
+
+/* Counting sort of particles into every cell their support touches. */
+static int grid_build(grid *g, const rbft_particles *p, float sigma, const double lo[3],
+                      const double hi[3])
+{
+    double ext = 0.0, rsum = 0.0;
+    size_t i, total, cells;
+    uint32_t *fill;
+    int a, pass;
+    for (a = 0; a < 3; ++a)
+        ext = hi[a] - lo[a] > ext ? hi[a] - lo[a] : ext;
+    total = 0;
+    for (i = 0; i < p->n; i += 1 + p->n / 4096) {
+        rsum += sigma * radius_of(p, i);
+        ++total;
+    }
+    g->cell = rsum / (double)total; /* about one support radius per cell */
+    if (g->cell < ext / GRID_MAX)
+        g->cell = ext / GRID_MAX;
+    if (!(g->cell > 0.0))
+        g->cell = 1.0;
+    for (;;) {
+        cells = 1;
+        for (a = 0; a < 3; ++a) {
+            g->lo[a] = lo[a];
+            g->dim[a] = (int)((hi[a] - lo[a]) / g->cell) + 1;
+            if (g->dim[a] > GRID_MAX)
+                g->dim[a] = GRID_MAX;
+            cells *= (size_t)g->dim[a];
+        }
+        g->start = (uint32_t *)calloc(cells + 1, sizeof *g->start);
+        if (!g->start)
+            return 0;
+        total = 0;
+        for (i = 0; i < p->n && total <= INSERT_MAX; ++i) {
+            const float *c = p->xyz + 3 * i;
+            double r = sigma * radius_of(p, i);
+            int c0[3], c1[3];
+            if (cell_range(g, c[0], r, 0, &c0[0], &c1[0]) &&
+                cell_range(g, c[1], r, 1, &c0[1], &c1[1]) &&
+                cell_range(g, c[2], r, 2, &c0[2], &c1[2]))
+                total += (size_t)(c1[0] - c0[0] + 1) * (size_t)(c1[1] - c0[1] + 1) *
+                         (size_t)(c1[2] - c0[2] + 1);
+        }
+        if (total <= INSERT_MAX)
+            break;
+        free(g->start); /* big supports: coarser cells */
+        g->cell *= 2.0;
+    }
+    g->ids = (uint32_t *)malloc((total ? total : 1) * sizeof *g->ids);
+    fill = (uint32_t *)malloc(cells * sizeof *fill);
+    if (!g->ids || !fill) {
+        free(fill);
+        return 0;
+    }
+    for (pass = 0; pass < 2; ++pass) {
+        if (pass == 1) { /* counts to offsets: cell k holds ids[start[k] .. start[k+1]) */
+            size_t k;
+            for (k = 1; k <= cells; ++k)
+                g->start[k] += g->start[k - 1];
+            memcpy(fill, g->start, cells * sizeof *fill);
+        }
+        for (i = 0; i < p->n; ++i) {
+            const float *c = p->xyz + 3 * i;
+            double r = sigma * radius_of(p, i);
+            int c0[3], c1[3], x, y, z;
+            if (!cell_range(g, c[0], r, 0, &c0[0], &c1[0]) ||
+                !cell_range(g, c[1], r, 1, &c0[1], &c1[1]) ||
+                !cell_range(g, c[2], r, 2, &c0[2], &c1[2]))
+                continue;
+            for (z = c0[2]; z <= c1[2]; ++z)
+                for (y = c0[1]; y <= c1[1]; ++y)
+                    for (x = c0[0]; x <= c1[0]; ++x) {
+                        size_t k = ((size_t)z * g->dim[1] + y) * g->dim[0] + x;
+                        if (pass == 0)
+                            g->start[k + 1]++;
+                        else
+                            g->ids[fill[k]++] = (uint32_t)i;
+                    }
+        }
+    }
+    free(fill);
+    return 1;
+}
+
+/* Phi_m at x for every field into phi[0..num_fields). */
+static void eval(const grid *g, const rbft_particles *p, float sigma, float kappa,
+                 const double x[3], double *phi)
+{
+    int c[3], a;
+    uint32_t k, j;
+    size_t cell;
+    for (a = 0; a < (int)p->num_fields; ++a)
+        phi[a] = 0.0;
+    for (a = 0; a < 3; ++a) {
+        double u = (x[a] - g->lo[a]) / g->cell;
+        if (u < 0 || u >= g->dim[a])
+            return;
+        c[a] = (int)u;
+    }
+    cell = ((size_t)c[2] * g->dim[1] + c[1]) * g->dim[0] + c[0];
+    for (k = g->start[cell], j = g->start[cell + 1]; k < j; ++k) {
+        uint32_t i = g->ids[k];
+        const float *q = p->xyz + 3 * i;
+        double r = radius_of(p, i), dx = x[0] - q[0], dy = x[1] - q[1], dz = x[2] - q[2];
+        double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 <= (double)sigma * sigma * r * r)
+            phi[p->fields ? p->fields[i] : 0] +=
+                (double)kappa * (p->values ? p->values[i] : p->value) * exp(-d2 / (2.0 * r * r));
+    }
+}
+
+/* Entry and exit of the ray o + t d through the box, t >= 0. */
+static int clip(const double o[3], const double d[3], const double lo[3], const double hi[3],
+                double *t0, double *t1)
+{
+    int a;
+    *t0 = 0.0;
+    *t1 = INFINITY;
+    for (a = 0; a < 3; ++a) {
+        double inv = 1.0 / d[a], u = (lo[a] - o[a]) * inv, v = (hi[a] - o[a]) * inv;
+        if (u > v) {
+            double w = u;
+            u = v;
+            v = w;
+        }
+        if (d[a] == 0.0) {
+            if (o[a] < lo[a] || o[a] > hi[a])
+                return 0;
+            continue;
+        }
+        if (u > *t0) *t0 = u;
+        if (v < *t1) *t1 = v;
+    }
+    return *t1 > *t0;
+}
+
+static int push(rbft_phi_samples *s, size_t *cap, float v, uint32_t ray)
+{
+    if (s->count == *cap) {
+        size_t nc = *cap ? 2 * *cap : 4096;
+        float *np = (float *)realloc(s->phi, nc * sizeof *np);
+        uint32_t *nr;
+        if (!np)
+            return 0;
+        s->phi = np;
+        nr = (uint32_t *)realloc(s->ray, nc * sizeof *nr);
+        if (!nr)
+            return 0;
+        s->ray = nr;
+        *cap = nc;
+    }
+    s->phi[s->count] = v;
+    s->ray[s->count++] = ray;
+    return 1;
+}
+
+rbft_status rbft_phi_sample(const rbft_particles *p, const rbf_camera *cam, int width,
+                            int height, float sigma, float kappa, int res, int max_steps,
+                            rbft_phi_samples *out, rbft_error *err)
+{
+    double lo[3], hi[3], fwd[3], right[3], up[3], diag = 0.0, tanh_, aspect, phi[RBFT_MAX_FIELDS];
+    grid g;
+    size_t cap = 0;
+    int a, i, j;
+    if (!p || !cam || !out || p->n == 0 || res < 1 || res > 1024 || max_steps < 1 ||
+        width < 1 || height < 1)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "field sample: bad argument");
+    memset(out, 0, sizeof *out);
+    memset(&g, 0, sizeof g);
+    rbft_support_box(p, sigma, lo, hi);
+    for (a = 0; a < 3; ++a) {
+        lo[a] -= 1e-6 * (fabs(lo[a]) + 1e-30);
+        hi[a] += 1e-6 * (fabs(hi[a]) + 1e-30);
+        diag += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+    }
+    diag = sqrt(diag);
+    if (!grid_build(&g, p, sigma, lo, hi)) {
+        free(g.start);
+        free(g.ids);
+        return rbft_fail(err, RBFT_ERR_MEMORY, "field sample: out of memory");
+    }
+    /* camera basis */
+    for (a = 0; a < 3; ++a)
+        fwd[a] = cam->look_at[a] - cam->eye[a];
+    {
+        double l = sqrt(fwd[0] * fwd[0] + fwd[1] * fwd[1] + fwd[2] * fwd[2]), m;
+        for (a = 0; a < 3; ++a)
+            fwd[a] /= l;
+        right[0] = fwd[1] * cam->up[2] - fwd[2] * cam->up[1];
+        right[1] = fwd[2] * cam->up[0] - fwd[0] * cam->up[2];
+        right[2] = fwd[0] * cam->up[1] - fwd[1] * cam->up[0];
+        m = sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
+        for (a = 0; a < 3; ++a)
+            right[a] /= m;
+        up[0] = right[1] * fwd[2] - right[2] * fwd[1];
+        up[1] = right[2] * fwd[0] - right[0] * fwd[2];
+        up[2] = right[0] * fwd[1] - right[1] * fwd[0];
+    }
+    aspect = (double)width / (double)height;
+    tanh_ = tan(0.5 * cam->fovy_degrees * PI_D / 180.0);
+    out->num_rays = res * res;
+    out->step = (float)(diag / max_steps);
+    for (j = 0; j < res; ++j)
+        for (i = 0; i < res; ++i) {
+            double sx = (2.0 * (i + 0.5) / res - 1.0) * aspect, sy = 1.0 - 2.0 * (j + 0.5) / res;
+            double o[3], d[3], t0, t1, t;
+            for (a = 0; a < 3; ++a) {
+                if (cam->projection == RBF_ORTHOGRAPHIC) {
+                    o[a] = cam->eye[a] + 0.5 * cam->height * (sx * right[a] + sy * up[a]);
+                    d[a] = fwd[a];
+                } else {
+                    o[a] = cam->eye[a];
+                    d[a] = fwd[a] + tanh_ * (sx * right[a] + sy * up[a]);
+                }
+            }
+            {
+                double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                for (a = 0; a < 3; ++a)
+                    d[a] /= l;
+            }
+            if (!clip(o, d, lo, hi, &t0, &t1))
+                continue;
+            for (t = t0 + 0.5 * out->step; t < t1; t += out->step) {
+                double x[3];
+                uint32_t f;
+                for (a = 0; a < 3; ++a)
+                    x[a] = o[a] + t * d[a];
+                eval(&g, p, sigma, kappa, x, phi);
+                for (f = 0; f < p->num_fields; ++f)
+                    if (phi[f] != 0.0 && !push(out, &cap, (float)phi[f], (uint32_t)(j * res + i))) {
+                        free(g.start);
+                        free(g.ids);
+                        rbft_phi_samples_free(out);
+                        return rbft_fail(err, RBFT_ERR_MEMORY, "field sample: out of memory");
+                    }
+            }
+        }
+    free(g.start);
+    free(g.ids);
+    return RBFT_OK;
+}
+
+void rbft_phi_samples_free(rbft_phi_samples *s)
+{
+    if (!s)
+        return;
+    free(s->phi);
+    free(s->ray);
+    memset(s, 0, sizeof *s);
+}
+
+static int cmp_float(const void *a, const void *b)
+{
+    float x = *(const float *)a, y = *(const float *)b;
+    return (x > y) - (x < y);
+}
+
+float rbft_quantile(float *v, size_t n, double q)
+{
+    qsort(v, n, sizeof *v, cmp_float);
+    return v[(size_t)(q * (double)(n - 1) + 0.5)];
+}
