@@ -15,6 +15,8 @@ add_library(rbftools STATIC
   camera_fit.c
   field_sample.c
   tfn_auto.c
+  frame_sequence.c
+  legend.c
   scenes.c
   raw_particles.c
   particle_file.c

@@ -158,6 +158,82 @@ rbft_status rbft_particles_check(const rbft_particles *p, const char *source, rb
     return RBFT_OK;
 }
 
+/* ------------------------------------------------------------ trajectories */
+#define TRAJECTORY_MAX_FRAMES 1000000
+
+struct rbft_trajectory {
+    const char *path, *format;
+    rbf_read_options opt;
+    size_t frames;
+};
+
+/* Frames are counted by reading frame k until the reader says it is missing
+ * (text formats re-read the file for each; a reader-side index would avoid it). */
+rbft_status rbft_trajectory_open(const char *path, const char *format,
+                                 const rbf_read_options *opt, rbft_trajectory **out,
+                                 size_t *frames, rbft_error *err)
+{
+    rbft_trajectory *t;
+    int k;
+    rbft_status st;
+    if (!path || !out || !frames)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "trajectory: NULL argument");
+    *out = NULL;
+    *frames = 0;
+    if ((st = rbft_format_check(format ? format : "auto", err)) != RBFT_OK)
+        return st;
+    t = (rbft_trajectory *)calloc(1, sizeof *t);
+    if (!t)
+        return rbft_fail(err, RBFT_ERR_MEMORY, "trajectory: out of memory");
+    t->path = path;
+    t->format = format ? format : "auto";
+    t->opt = opt ? *opt : rbf_read_options_default();
+    k = pick(t->format, format_names, 7);
+    if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp")) ||
+        rbf_format_from_path(path) == RBF_FORMAT_NPY || k == (int)RBF_FORMAT_NPY) {
+        t->frames = 1;
+    } else {
+        for (;;) {
+            rbf_read_options o = t->opt;
+            rbf_particle_data d;
+            rbf_io_error ioe;
+            char buf[600];
+            o.format = (rbf_format)k;
+            o.frame = (unsigned)t->frames;
+            memset(&ioe, 0, sizeof ioe);
+            if (rbf_read_particles(path, &o, &d, &ioe) != RBF_OK) {
+                if ((int)ioe.status == RBF_IO_ERR_MISSING && t->frames > 0)
+                    break; /* past the last frame */
+                free(t);
+                return rbft_fail(err, status_from_io(ioe.status), "%s",
+                                 rbf_io_error_format(&ioe, buf, sizeof buf));
+            }
+            rbf_particle_data_free(&d);
+            if (++t->frames >= TRAJECTORY_MAX_FRAMES)
+                break;
+        }
+    }
+    *frames = t->frames;
+    *out = t;
+    return RBFT_OK;
+}
+
+rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particles *out,
+                                 rbft_error *err)
+{
+    rbf_read_options o;
+    if (!t || !out)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "trajectory: NULL argument");
+    if (frame >= t->frames)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s: frame %zu of %zu (frames count from 0)",
+                         t->path, frame, t->frames);
+    o = t->opt;
+    o.frame = (unsigned)frame;
+    return rbft_load_particles(t->path, t->format, &o, out, err);
+}
+
+void rbft_trajectory_close(rbft_trajectory *t) { free(t); }
+
 /* ------------------------------------------------------------ command line */
 typedef enum read_opt {
     R_RADIUS_MODE, R_RADIUS, R_RADIUS_SCALE, R_RADIUS_COLUMN, R_VALUE_MODE, R_VALUE_COLUMN,

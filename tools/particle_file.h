@@ -30,6 +30,19 @@ rbft_status rbft_load_particles(const char *path, const char *format,
                                 const rbf_read_options *opt, rbft_particles *out,
                                 rbft_error *err);
 
+/* The frames of a particle file, read one at a time with the same options
+ * (opt->frame is ignored). Raw .rbfp and .npy files have one frame. */
+typedef struct rbft_trajectory rbft_trajectory;
+/* Opens path and counts its frames (*frames >= 1). opt (may be NULL) and its
+ * strings must outlive the trajectory. Errors as rbft_load_particles. */
+rbft_status rbft_trajectory_open(const char *path, const char *format,
+                                 const rbf_read_options *opt, rbft_trajectory **out,
+                                 size_t *frames, rbft_error *err);
+/* Reads frame (0-based) into *out, as rbft_load_particles. */
+rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particles *out,
+                                 rbft_error *err);
+void rbft_trajectory_close(rbft_trajectory *t); /* NULL ok */
+
 /* Radii the renderer can use: normal floats (not denormal) whose square is a
  * finite float. */
 #define RBFT_MIN_RADIUS 1.17549435e-38f /* FLT_MIN */

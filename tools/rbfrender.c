@@ -14,10 +14,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "camera_fit.h"
 #include "cli_parse.h"
+#include "frame_sequence.h"
 #include "image_io.h"
+#include "legend.h"
 #include "particle_file.h"
 #include "paths.h"
 #include "raw_particles.h"
@@ -49,6 +52,9 @@ typedef struct options {
     double orbit[4];        /* --azimuth --elevation --roll (degrees), --zoom */
     int demo, quiet;
     int range_auto;         /* --range auto */
+    int all_frames;         /* --all-frames: every frame of the file */
+    const char *mp4;        /* --mp4 PATH */
+    int fps;                /* --fps */
 } options;
 
 static void usage(FILE *f)
@@ -89,6 +95,7 @@ static void usage(FILE *f)
         "                      low-resolution pass; signed fields get a diverging map\n"
         "                      centred at 0 whose opacity grows with |value|\n"
         "  --log               colour maps linear in log(value) (LO > 0)\n"
+        "  --legend            draw a colour bar with the range into the image\n"
         "  --dt DT             sample spacing (default: the scene's preset)\n"
         "  --sigma S --kappa K --opacity SCALE --alpha-ext A\n"
         "  --buffer-len K      samples per ray per pass\n"
@@ -99,6 +106,11 @@ static void usage(FILE *f)
         "  --width W --height H   image size (default 1024 x 1024)\n"
         "  --background R,G,B,A   premultiplied background for the writers\n"
         "  --frames N          render N frames; prints each, the median and min\n"
+        "  --all-frames        render every frame of the file (PDB models, LAMMPS\n"
+        "                      timesteps, XYZ frames) to numbered images NAME_0000.png\n"
+        "                      ... with the first frame's camera and transfer functions\n"
+        "  --mp4 PATH          with --all-frames and -o NAME.png: encode the frames\n"
+        "                      with ffmpeg   --fps N  frames per second (24)\n"
         "  --reference         use rbf_render_reference (double precision, slow)\n"
         "  -o, --output PATH   write the image: .png (8-bit sRGB) | .exr | .pfm\n"
         "\n"
@@ -133,7 +145,7 @@ enum opt_id {
     O_BVH_QUALITY, O_LEAF_SIZE, O_PROJECTION, O_EYE, O_LOOK_AT, O_UP, O_FOVY, O_ORTHO_HEIGHT,
     O_TF, O_DT, O_SIGMA, O_KAPPA, O_OPACITY, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS,
     O_ISA, O_EXP, O_WIDTH, O_HEIGHT, O_BACKGROUND, O_FRAMES, O_REFERENCE, O_OUTPUT, O_DEMO,
-    O_QUIET, O_HELP, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG,
+    O_QUIET, O_HELP, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG, O_ALL_FRAMES, O_MP4, O_FPS, O_LEGEND,
     O_READ /* a read option of particle_file.h */
 };
 
@@ -165,6 +177,8 @@ static const opt_def opt_defs[] = {
     {"azimuth", O_AZIMUTH, 1},       {"elevation", O_ELEVATION, 1},
     {"roll", O_ROLL, 1},             {"zoom", O_ZOOM, 1},
     {"range", O_RANGE, 1},           {"log", O_LOG, 0},
+    {"all-frames", O_ALL_FRAMES, 0}, {"mp4", O_MP4, 1},
+    {"fps", O_FPS, 1},               {"legend", O_LEGEND, 0},
 };
 
 /* Marks a read option (particle_file.h) as given, and keeps its column name
@@ -385,6 +399,16 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         o->range_auto = 0;
         d->set |= RBFT_SET_RANGE;
         break;
+    case O_ALL_FRAMES: o->all_frames = 1; break;
+    case O_LEGEND:
+        d->legend = 1;
+        d->set |= RBFT_SET_LEGEND;
+        break;
+    case O_MP4: o->mp4 = arg; break;
+    case O_FPS:
+        if (!rbft_parse_int(arg, 1, 240, &o->fps))
+            return BAD();
+        break;
     case O_LOG:
         d->log_scale = 1;
         d->set |= RBFT_SET_LOG;
@@ -509,9 +533,29 @@ static int check_outputs(const options *o, const rbft_desc *d)
     rbft_error e;
     if ((d->output[0] && rbft_check_image_output(d->output, "-o", &e) != RBFT_OK) ||
         (o->save_scene && rbft_check_writable(o->save_scene, "--save-scene", &e) != RBFT_OK) ||
-        (o->write_raw && rbft_check_writable(o->write_raw, "--write-raw", &e) != RBFT_OK)) {
+        (o->write_raw && rbft_check_writable(o->write_raw, "--write-raw", &e) != RBFT_OK) ||
+        (o->mp4 && rbft_check_writable(o->mp4, "--mp4", &e) != RBFT_OK)) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
         return e.status == RBFT_ERR_IO ? EXIT_LIB : EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* --all-frames and --mp4 need a file, and --mp4 numbered PNGs and ffmpeg. */
+static int check_trajectory_options(const options *o, const rbft_desc *d)
+{
+    if (!o->all_frames && !o->mp4)
+        return 0;
+    if (d->source != RBFT_SOURCE_FILE)
+        return usage_error("--all-frames and --mp4 need a particle file (--file)%s%s", "", "");
+    if (o->mp4 && !o->all_frames)
+        return usage_error("--mp4 needs --all-frames%s%s", "", "");
+    if (o->mp4 && (rbft_image_kind_of(d->output) != RBFT_IMAGE_PNG))
+        return usage_error("--mp4 encodes the numbered PNG frames: give -o NAME.png%s%s", "", "");
+    if (o->mp4 && !rbft_have_ffmpeg()) {
+        fprintf(stderr, "rbfrender: --mp4: ffmpeg is not installed (Debian package ffmpeg); "
+                        "the PNG frames can be rendered without --mp4\n");
+        return EXIT_LIB;
     }
     return 0;
 }
@@ -641,6 +685,147 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
     return 0;
 }
 
+/* Writes the framebuffer to path, with the colour bar when d asks for it. */
+static rbft_status write_image(const rbft_desc *d, const rbf_framebuffer *fb, const char *path,
+                               rbft_error *e)
+{
+    const int w = d->params.width, h = d->params.height;
+    const float *px = rbf_framebuffer_pixels(fb);
+    float *copy;
+    rbft_status st;
+    if (!d->legend)
+        return rbft_image_write(path, w, h, px, d->params.background, 0, e);
+    copy = (float *)malloc((size_t)w * (size_t)h * 4 * sizeof *copy);
+    if (!copy)
+        return rbft_fail(e, RBFT_ERR_MEMORY, "image '%s': out of memory for the legend", path);
+    memcpy(copy, px, (size_t)w * (size_t)h * 4 * sizeof *copy);
+    rbft_draw_legend(copy, w, h, &d->tfns, d->range[0], d->range[1], d->log_scale);
+    st = rbft_image_write(path, w, h, copy, d->params.background, 0, e);
+    free(copy);
+    return st;
+}
+
+static double median(double *v, size_t n)
+{
+    qsort(v, n, sizeof *v, cmp_double);
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/* Every frame of d's file with d's camera and transfer functions (fixed, from
+ * the first frame, so a movie does not shake), rebuilding the BVH per frame
+ * (quality low unless --bvh-quality says otherwise), to numbered images. */
+static int render_trajectory(const options *o, const rbft_desc *d)
+{
+    rbf_read_options ro = rbft_desc_read_options(d);
+    rbft_trajectory *t = NULL;
+    rbf_framebuffer *fb = NULL;
+    rbf_tfn views[RBFT_MAX_FIELDS];
+    rbft_error e;
+    size_t frames = 0, f;
+    double *bvh_ms = NULL, *render_ms = NULL, t0 = now_ms();
+    int digits, num_tfns, rc = 0, bar = !quiet && isatty(2);
+    rbf_bvh_quality quality = (d->set & RBFT_SET_BVH_QUALITY) ? d->bvh_quality : RBF_BVH_LOW;
+    rbf_status st;
+    if (rbft_trajectory_open(d->file, d->format, &ro, &t, &frames, &e) != RBFT_OK) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
+    }
+    digits = rbft_frame_digits(frames);
+    say("trajectory  %zu frame(s) of %s, one camera and transfer function, bvh quality %s\n",
+        frames, d->file, rbft_bvh_quality_name(quality));
+    bvh_ms = (double *)calloc(frames, sizeof *bvh_ms);
+    render_ms = (double *)calloc(frames, sizeof *render_ms);
+    st = rbf_framebuffer_create(d->params.width, d->params.height, &fb);
+    if (!bvh_ms || !render_ms || st != RBF_OK) {
+        rc = st != RBF_OK ? lib_error("rbf_framebuffer_create", st) : EXIT_LIB;
+        goto done;
+    }
+    num_tfns = rbft_tfns_view(&d->tfns, views);
+    for (f = 0; f < frames; ++f) {
+        rbft_particles p;
+        rbf_scene *scene = NULL;
+        rbf_scene_info info;
+        rbf_render_stats stats;
+        char path[RBFT_PATH_LEN + 64];
+        if (rbft_trajectory_read(t, f, &p, &e) != RBFT_OK ||
+            rbft_particles_check(&p, d->file, &e) != RBFT_OK) {
+            if (bar)
+                fputc('\n', stderr);
+            fprintf(stderr, "rbfrender: frame %zu: %s\n", f, e.message);
+            rbft_particles_free(&p);
+            rc = EXIT_LIB;
+            goto done;
+        }
+        if ((uint32_t)num_tfns != p.num_fields) {
+            fprintf(stderr, "rbfrender: frame %zu has %u field(s), frame 0 had %d\n", f,
+                    p.num_fields, num_tfns);
+            rbft_particles_free(&p);
+            rc = EXIT_LIB;
+            goto done;
+        }
+        st = rbf_scene_create(&scene);
+        if (st == RBF_OK)
+            st = rbft_particles_apply(&p, scene);
+        if (st == RBF_OK)
+            st = rbf_scene_set_bvh_options(scene, quality, d->leaf_size);
+        if (st == RBF_OK)
+            st = rbf_scene_commit(scene);
+        if (st == RBF_OK)
+            st = rbf_scene_get_info(scene, &info);
+        if (st == RBF_OK)
+            st = rbf_render(scene, &d->camera, views, num_tfns, &d->params, fb, &stats);
+        rbf_scene_release(scene);
+        if (st != RBF_OK) {
+            rbft_particles_free(&p);
+            rc = lib_error("frame", st);
+            goto done;
+        }
+        bvh_ms[f] = info.build_ms;
+        render_ms[f] = stats.ms;
+        if (d->output[0]) {
+            if (!rbft_frame_path(d->output, f, digits, 0, path, sizeof path) ||
+                write_image(d, fb, path, &e) != RBFT_OK) {
+                fprintf(stderr, "rbfrender: %s\n", e.message);
+                rbft_particles_free(&p);
+                rc = EXIT_LIB;
+                goto done;
+            }
+        }
+        if (bar)
+            rbft_progress(stderr, f + 1, frames);
+        else
+            say("frame %-5zu %zu particles, bvh %.2f ms, render %.2f ms%s%s\n", f, p.n,
+                bvh_ms[f], render_ms[f], d->output[0] ? ", wrote " : "",
+                d->output[0] ? path : "");
+        rbft_particles_free(&p);
+    }
+    {
+        double total = now_ms() - t0;
+        say("frames      %zu: bvh median %.2f ms, render median %.2f ms, %.1f s in all "
+            "(reading included)\n",
+            frames, median(bvh_ms, frames), median(render_ms, frames), total * 1e-3);
+    }
+    if (d->output[0]) {
+        char first[RBFT_PATH_LEN + 64];
+        rbft_frame_path(d->output, 0, digits, 1, first, sizeof first);
+        say("wrote       %zu images %s\n", frames, first);
+    }
+    if (o->mp4) {
+        if (rbft_encode_mp4(d->output, digits, o->fps, o->mp4, &e) != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            rc = EXIT_LIB;
+            goto done;
+        }
+        say("wrote       %s (%d frames/s)\n", o->mp4, o->fps);
+    }
+done:
+    free(bvh_ms);
+    free(render_ms);
+    rbf_framebuffer_release(fb);
+    rbft_trajectory_close(t);
+    return rc;
+}
+
 /* ------------------------------------------------------------------- main */
 int main(int argc, char **argv)
 {
@@ -661,6 +846,7 @@ int main(int argc, char **argv)
     memset(&o, 0, sizeof o);
     rbft_desc_init(&o.d);
     o.orbit[3] = 1.0;
+    o.fps = 24;
     rc = parse_args(argc, argv, &o);
     if (rc)
         return rc;
@@ -693,6 +879,8 @@ int main(int argc, char **argv)
     rbft_desc_merge(&d, &o.d);
 
     rc = check_outputs(&o, &d);
+    if (!rc)
+        rc = check_trajectory_options(&o, &d);
     if (rc)
         return rc;
     rc = load_particles(&d, &l);
@@ -808,6 +996,10 @@ int main(int argc, char **argv)
         }
         say("saved       %s\n", o.save_scene);
     }
+    if (o.all_frames) {
+        rc = render_trajectory(&o, &d);
+        goto out;
+    }
 
     st = rbf_framebuffer_create(d.params.width, d.params.height, &fb);
     if (st != RBF_OK) {
@@ -875,9 +1067,7 @@ int main(int argc, char **argv)
         }
     }
     if (d.output[0]) {
-        if (rbft_image_write(d.output, d.params.width, d.params.height,
-                             rbf_framebuffer_pixels(fb), d.params.background, 0,
-                             &e) != RBFT_OK) {
+        if (write_image(&d, fb, d.output, &e) != RBFT_OK) {
             fprintf(stderr, "rbfrender: %s\n", e.message);
             rc = EXIT_LIB;
             goto out;

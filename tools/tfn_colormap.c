@@ -244,8 +244,7 @@ int rbft_element_rgb(const char *symbol, float rgb[3])
     return z != 0;
 }
 
-/* Colour and opacity of the points pts[0..n) at x (linear, clamped). */
-static void eval_points(const rbf_tfn_point *pts, int n, float x, float rgba[4])
+void rbft_tfn_eval(const rbf_tfn_point *pts, int n, float x, float rgba[4])
 {
     int i = 1, c;
     float t;
@@ -295,7 +294,7 @@ static void place(const rbf_tfn_point *u, int nu, float lo, float hi, float a_ma
         for (k = 0; k < n; ++k) {
             double t = (double)k / (n - 1);
             pts[k].x = k == n - 1 ? hi : (float)(lo * pow(ratio, t));
-            eval_points(u, nu, (float)t, pts[k].rgba);
+            rbft_tfn_eval(u, nu, (float)t, pts[k].rgba);
         }
     } else { /* signed: colours over [lo, hi], opacity |x| / max(|lo|, |hi|), a point at 0 */
         int m = 0;
@@ -309,7 +308,7 @@ static void place(const rbf_tfn_point *u, int nu, float lo, float hi, float a_ma
             pts[m++].x = 0.0f;
         n = m;
         for (k = 0; k < n; ++k) {
-            eval_points(u, nu, (pts[k].x - lo) / (hi - lo), pts[k].rgba);
+            rbft_tfn_eval(u, nu, (pts[k].x - lo) / (hi - lo), pts[k].rgba);
             pts[k].rgba[3] = a_max * rbft_opacity_shape(pts[k].x, lo, hi, 0);
         }
     }

@@ -32,6 +32,10 @@ rbft_status rbft_colormap_entry(const char *spec, float x0, float x1, float a_ma
 rbft_status rbft_colormap_list(const char *list, int num_fields, float x0, float x1,
                                float a_max, rbft_tfns *out, rbft_error *err);
 
+/* Colour and opacity of the control points pts[0..n) at x: linear between
+ * points, the end points' values beyond them. */
+void rbft_tfn_eval(const rbf_tfn_point *pts, int n, float x, float rgba[4]);
+
 /* Jmol's CPK colour of an element symbol ("C", "Fe"; deep pink for unknown
  * ones, then returns 0). */
 int rbft_element_rgb(const char *symbol, float rgb[3]);

@@ -9,7 +9,7 @@ endif()
 # Debian's cmocka config sets CMOCKA_INCLUDE_DIR and CMOCKA_LIBRARIES only.
 find_package(cmocka REQUIRED)
 
-foreach(name scenes raw_particles particle_file scene_file image_io colormaps_paths camera_fit tfn_auto)
+foreach(name scenes raw_particles particle_file scene_file image_io colormaps_paths camera_fit tfn_auto legend)
   add_executable(test_tools_${name} test_${name}.c)
   target_include_directories(test_tools_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(test_tools_${name} PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
@@ -53,4 +53,11 @@ endif()
 if(TARGET test_tools_tfn_auto)
   target_compile_definitions(test_tools_tfn_auto PRIVATE
     DATA_DIR="${PROJECT_SOURCE_DIR}/tests/io/data")
+endif()
+
+# --all-frames: numbered images with one camera, timings, MP4 if ffmpeg is installed.
+if(TARGET rbfrender)
+  add_test(NAME tools_trajectory_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_trajectory_cli.sh $<TARGET_FILE:rbfrender>
+            ${CMAKE_CURRENT_BINARY_DIR}/trajectory_cli)
 endif()

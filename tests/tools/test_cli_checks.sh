@@ -86,6 +86,15 @@ has "tfns        2 (cpk)" "cpk for element fields"
 expect_rc 0 "--log on a file" "$R" --file "$D/ions.extxyz" --log --width 16 --height 16
 has "log, peak" "log range reported"
 
+# --legend: drawn into the image, recorded, replayed bit for bit.
+LEG="--scene uniform --n 500 --width 64 --height 64 --threads 1"
+expect_rc 0 "legend" "$R" $LEG --legend -o "$D/l.pfm" --save-scene "$D/l.json"
+grep -Eq '"legend":[[:space:]]*true' "$D/l.json" && pass "legend recorded" || fail "legend recorded"
+expect_rc 0 "legend replay" "$R" --scene-file "$D/l.json" -o "$D/l2.pfm"
+cmp -s "$D/l.pfm" "$D/l2.pfm" && pass "legend replay is bit-identical" || fail "legend replay is bit-identical"
+expect_rc 0 "no legend" "$R" $LEG -o "$D/l0.pfm"
+cmp -s "$D/l.pfm" "$D/l0.pfm" && fail "the legend changes the image" || pass "the legend changes the image"
+
 # Camera: orbit options and their messages.
 expect_rc 0 "orbit" "$R" $SMALL --azimuth 30 --elevation -20 --roll 5 --zoom 1.5
 expect_rc 2 "bad zoom" "$R" $SMALL --zoom 0

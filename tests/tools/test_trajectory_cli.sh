@@ -1,0 +1,59 @@
+#!/bin/sh
+# rbfrender --all-frames: every frame of a multi-frame file to numbered images
+# with one camera and one transfer function (a frame rendered alone from the
+# saved scene of the run, with --frame, is bit-identical), per-frame BVH and
+# render times, an MP4 when ffmpeg is installed (skipped otherwise).
+# usage: test_trajectory_cli.sh PATH/TO/rbfrender WORKDIR
+set -u
+R="$1"
+D="$2"
+. "$(dirname "$0")/cli_lib.sh"
+TINY="--width 40 --height 30 --threads 2"
+
+# Three frames of extended XYZ; the molecule drifts and stretches.
+for s in 0.0 0.6 1.5; do
+  cat <<XYZ
+4
+Properties=species:S:1:pos:R:3
+C 0.0 0.0 0.0
+O 1.4 $s 0.0
+N 0.0 1.4 0.0
+C 1.4 1.4 $s
+XYZ
+done >"$D/t.extxyz"
+
+expect_rc 0 "all frames" "$R" --file "$D/t.extxyz" --all-frames $TINY -o "$D/f.pfm" \
+  --save-scene "$D/t.json"
+has "trajectory  3 frame(s)" "counts the frames"
+has "bvh quality low" "rebuilds with the fast BVH quality"
+has "frame 2     4 particles, bvh" "per-frame BVH and render times"
+has "frames      3: bvh median" "summary of the times"
+for f in 0000 0001 0002; do
+  [ -s "$D/f_$f.pfm" ] && pass "wrote f_$f.pfm" || fail "wrote f_$f.pfm"
+done
+cmp -s "$D/f_0000.pfm" "$D/f_0002.pfm" && fail "frames differ" || pass "frames differ"
+
+# Frame 2 alone with the run's camera and transfer functions: the same image.
+expect_rc 0 "frame 2 alone" "$R" --scene-file "$D/t.json" --frame 2 --bvh-quality low -o "$D/alone.pfm"
+cmp -s "$D/alone.pfm" "$D/f_0002.pfm" && pass "one camera and transfer function for all frames" ||
+  fail "one camera and transfer function for all frames"
+# ... whereas fitting frame 2 on its own gives another camera
+expect_rc 0 "frame 2 fitted alone" "$R" --file "$D/t.extxyz" --frame 2 --bvh-quality low $TINY -o "$D/fit.pfm"
+cmp -s "$D/fit.pfm" "$D/f_0002.pfm" && fail "a refit would move the camera" || pass "a refit would move the camera"
+
+expect_rc 2 "--mp4 without --all-frames" "$R" --file "$D/t.extxyz" $TINY -o "$D/m.png" --mp4 "$D/m.mp4"
+has "--mp4 needs --all-frames" "--mp4 message"
+expect_rc 2 "--all-frames needs a file" "$R" --scene uniform --n 100 --all-frames $TINY
+has "need a particle file" "--all-frames message"
+if command -v ffmpeg >/dev/null 2>&1; then
+  expect_rc 0 "mp4" "$R" --file "$D/t.extxyz" --all-frames $TINY -o "$D/m.png" --mp4 "$D/m.mp4" --fps 10
+  [ -s "$D/m.mp4" ] && pass "wrote m.mp4" || fail "wrote m.mp4"
+else
+  echo "skipped mp4 (ffmpeg is not installed)"
+  expect_rc 1 "mp4 without ffmpeg" "$R" --file "$D/t.extxyz" --all-frames $TINY -o "$D/m.png" --mp4 "$D/m.mp4"
+  has "ffmpeg is not installed" "mp4 message without ffmpeg"
+fi
+
+if [ "$fails" -eq 0 ]; then echo "trajectory cli: all passed"; exit 0; fi
+echo "trajectory cli: $fails failed"
+exit 1
