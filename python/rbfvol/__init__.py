@@ -14,17 +14,18 @@ framebuffer, handed to numpy without a copy). See docs/python.md.
 from ._core import RbfError
 from .camera import Camera
 from .transfer import TransferFunction, colormap, from_matplotlib, constant_color
-from .scene import Scene
+from .scene import Scene, colorize_projection
 from .elements import atomic_number, element_symbol, element_radius, element_color
 from .sources import from_mdanalysis, from_ase, from_hdf5, read_file
 from .image import to_srgb8, save_png, display
+from .rawfile import write_rbfp
 from . import _core
 
 __all__ = [
-    "RbfError", "Camera", "Scene", "TransferFunction", "colormap", "from_matplotlib",
+    "RbfError", "Camera", "Scene", "colorize_projection", "TransferFunction", "colormap", "from_matplotlib",
     "constant_color", "atomic_number", "element_symbol", "element_radius", "element_color",
     "from_mdanalysis", "from_ase", "from_hdf5", "read_file", "to_srgb8", "save_png",
-    "display", "isa_supported", "isa_resolve",
+    "display", "write_rbfp", "isa_supported", "isa_resolve",
 ]
 __version__ = "0.1.0"
 

@@ -131,7 +131,8 @@ class Scene:
         dt: sample spacing (default half the median radius). Other keywords are
         rbf_render_params fields: sigma, kappa, opacity_scale, alpha_ext,
         buffer_len, threads, tile_size, isa ("auto", "scalar", "sse", "avx2",
-        "avx512"), exp_mode ("accurate", "fast"), count_work, background;
+        "avx512"), exp_mode ("accurate", "fast"), kernel ("gaussian"; "smooth" only
+        in render_reference and projections), count_work, background;
         an unknown keyword is a TypeError. Library errors raise RbfError."""
         return self._render(camera, transfer_functions, width, height, dt, return_stats,
                             params, reference=False)
@@ -143,12 +144,41 @@ class Scene:
         return self._render(camera, transfer_functions, width, height, dt, return_stats,
                             params, reference=True)
 
+    def render_projection(self, camera=None, width=512, height=512, *, return_stats=False,
+                          reference=False, **params):
+        """Projection mode (rbf_render_projection, docs/accuracy.md): per pixel and
+        field the line integral of the field along the ray (column density), in
+        closed form per particle, no dt. Returns an (height, width, num_fields)
+        array, float32 (float64 with reference=True: the library's sum over every
+        particle without the BVH, slow). Keywords: sigma, kappa, kernel, threads.
+        colorize_projection() maps it to an image."""
+        camera = self._camera_for(camera, width, height, params)
+        params = dict(params, width=int(width), height=int(height))
+        values, stats = self._core.projection(camera._as_tuple(), params, bool(reference))
+        return (values, stats) if return_stats else values
+
+    def _camera_for(self, camera, width, height, params):
+        if camera is not None:
+            return camera
+        aspect = width / height if width > 0 and height > 0 else 1.0  # else the library says why
+        return Camera.fit(self, aspect=aspect, sigma=params.get("sigma", 2.0))
+
     def _render(self, camera, tfs, width, height, dt, return_stats, params, reference):
-        if camera is None:
-            aspect = width / height if width > 0 and height > 0 else 1.0  # else the library says why
-            camera = Camera.fit(self, aspect=aspect, sigma=params.get("sigma", 2.0))
+        camera = self._camera_for(camera, width, height, params)
         params = dict(params, width=int(width), height=int(height),
                       dt=float(dt) if dt is not None else 0.5 * self._median_radius)
         tfns = transfer.resolve(tfs, self.num_fields, self.default_range())
         image, stats = self._core.render(camera._as_tuple(), tfns, params, reference)
         return (image, stats) if return_stats else image
+
+
+def colorize_projection(values, colormap, field=0, log_scale=False):
+    """Field `field` of a render_projection() result through a transfer function
+    (its colour at the value, or at log10 of it with log_scale: x is then in
+    decades; A clamped to [0, 1], colour premultiplied), by
+    rbf_projection_colorize. Returns an (H, W, 4) float32 image."""
+    v = np.ascontiguousarray(values, dtype=np.float32)
+    if v.ndim != 3:
+        raise ValueError(f"values must have shape (H, W, num_fields), got {v.shape}")
+    tf = transfer.resolve(colormap, 1, (0.0, float(np.max(v)) if v.size else 1.0, 0.0, 1.0))[0]
+    return _core.projection_colorize(v, int(field), tf, bool(log_scale))

@@ -142,6 +142,7 @@ public:
 
     nb::tuple render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict params,
                      bool reference);
+    nb::tuple projection(nb::tuple camera, nb::dict params, bool reference);
 
 private:
     rbf_scene *s_ = nullptr;
@@ -197,6 +198,9 @@ void apply_params(rbf_render_params &p, nb::dict d)
         } else if (key == "exp_mode") {
             std::string s = nb::cast<std::string>(v);
             check(rbf_exp_mode_from_name(s.c_str(), &p.exp_mode));
+        } else if (key == "kernel") {
+            std::string s = nb::cast<std::string>(v);
+            check(rbf_kernel_from_name(s.c_str(), &p.kernel));
         } else if (key == "background") {
             std::vector<float> b = nb::cast<std::vector<float>>(v);
             if (b.size() != 4)
@@ -270,9 +274,86 @@ nb::tuple scene::render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict par
     s["particles_visited"] = st.particles_visited;
     s["nodes_visited"] = st.nodes_visited;
     s["passes"] = st.passes;
+    s["kernel"] = std::string(rbf_kernel_name(reference ? p.kernel : st.kernel));
+    s["sigma"] = reference ? p.sigma : st.sigma;
+    s["dt"] = reference ? p.dt : st.dt;
     s["nogil_start"] = t0; // the GIL was released from here ...
     s["nogil_end"] = t1;   // ... to here (time.monotonic() clock)
     return nb::make_tuple(image, s);
+}
+
+// Projection mode: per pixel and field the line integral of the field (no dt),
+// an (H, W, F) array; float from the BVH path, double from the reference.
+nb::tuple scene::projection(nb::tuple camera, nb::dict params, bool reference)
+{
+    rbf_camera cam = camera_from_tuple(camera);
+    rbf_render_params p = rbf_render_params_default();
+    apply_params(p, params);
+    rbf_scene_info info;
+    check(rbf_scene_get_info(s_, &info));
+    if (p.width <= 0 || p.height <= 0)
+        throw rbf_exception{(int)RBF_ERR_BAD_IMAGE_SIZE, "width and height must be > 0"};
+    size_t count = (size_t)p.width * (size_t)p.height * info.num_fields;
+    float *out_f = reference ? nullptr : new float[count];
+    double *out_d = reference ? new double[count] : nullptr;
+    rbf_render_stats st;
+    std::memset(&st, 0, sizeof st);
+    rbf_status status;
+    std::string message;
+    double t0, t1;
+    {
+        nb::gil_scoped_release nogil;
+        std::shared_lock<std::shared_mutex> lock(mutex_);
+        t0 = monotonic_seconds();
+        status = reference ? rbf_render_projection_reference(s_, &cam, &p, out_d)
+                           : rbf_render_projection(s_, &cam, &p, out_f, &st);
+        t1 = monotonic_seconds();
+        if (status != RBF_OK)
+            message = rbf_last_error();
+    }
+    if (status != RBF_OK) {
+        delete[] out_f;
+        delete[] out_d;
+        throw rbf_exception{(int)status, message};
+    }
+    nb::dict s;
+    s["ms"] = reference ? 1e3 * (t1 - t0) : st.ms;
+    s["evaluations"] = st.evaluations;
+    s["threads"] = st.threads;
+    s["nogil_start"] = t0;
+    s["nogil_end"] = t1;
+    std::initializer_list<size_t> shape = {(size_t)p.height, (size_t)p.width, (size_t)info.num_fields};
+    if (reference) {
+        nb::capsule owner(out_d, [](void *q) noexcept { delete[] (double *)q; });
+        return nb::make_tuple(nb::ndarray<nb::numpy, double, nb::ndim<3>>(out_d, shape, owner), s);
+    }
+    nb::capsule owner(out_f, [](void *q) noexcept { delete[] (float *)q; });
+    return nb::make_tuple(nb::ndarray<nb::numpy, float, nb::ndim<3>>(out_f, shape, owner), s);
+}
+
+// Field `field` of an (H, W, F) projection through a colour map, as an image.
+image_out projection_colorize(nb::ndarray<const float, nb::ndim<3>, nb::c_contig, nb::device::cpu> values,
+                              int field, tfn_in cmap, bool log_scale)
+{
+    std::vector<rbf_tfn_point> pts(cmap.shape(0));
+    for (size_t j = 0; j < pts.size(); ++j) {
+        pts[j].x = cmap(j, 0);
+        for (int c = 0; c < 4; ++c)
+            pts[j].rgba[c] = cmap(j, 1 + c);
+    }
+    rbf_tfn tf = {pts.data(), (int)pts.size()};
+    rbf_framebuffer *fb = nullptr;
+    check(rbf_framebuffer_create((int)values.shape(1), (int)values.shape(0), &fb));
+    rbf_status st = rbf_projection_colorize(values.data(), (int)values.shape(2), field, &tf,
+                                            log_scale ? 1 : 0, fb);
+    if (st != RBF_OK) {
+        std::string message = rbf_last_error();
+        rbf_framebuffer_release(fb);
+        throw rbf_exception{(int)st, message};
+    }
+    nb::capsule owner(fb, [](void *f) noexcept { rbf_framebuffer_release((rbf_framebuffer *)f); });
+    float *pixels = const_cast<float *>(rbf_framebuffer_pixels(fb));
+    return image_out(pixels, {values.shape(0), values.shape(1), 4}, owner);
 }
 
 // ------------------------------------------------------------------ rbfvol_io
@@ -390,7 +471,10 @@ NB_MODULE(_core, m)
         .def("commit", &scene::commit)
         .def("info", &scene::info)
         .def("render", &scene::render, "camera"_a, "tfns"_a.noconvert(), "params"_a,
-             "reference"_a);
+             "reference"_a)
+        .def("projection", &scene::projection, "camera"_a, "params"_a, "reference"_a);
+    m.def("projection_colorize", &projection_colorize, "values"_a.noconvert(), "field"_a,
+          "colormap"_a.noconvert(), "log_scale"_a);
 
     m.def("read_particles", &read_particles, "path"_a, "options"_a);
     m.def("colormap_builtin", [](const std::string &name, float v0, float v1, float a0, float a1) {

@@ -3,11 +3,11 @@ written to a raw .rbfp file and the same camera, transfer functions and
 parameters written to a JSON scene file are rendered by the C tool rbfrender
 (its own file reader, scene-file parser and image writer), whose float PFM
 output (RGB, over a transparent background, so the values are the framebuffer's)
-is compared with the Python render."""
+is compared with the Python render. (The .rbfp file is written by
+rbfvol.write_rbfp; if it wrote other particles, the images would differ.)"""
 import json
 import os
 import pathlib
-import struct
 import subprocess
 
 import numpy as np
@@ -21,17 +21,6 @@ def rbfrender_path():
     p = os.environ.get("RBFRENDER", str(REPO / "build" / "tools" / "rbfrender"))
     need(os.access(p, os.X_OK), f"rbfrender not built at {p} (build the C tools, or set RBFRENDER)")
     return p
-
-
-def write_rbfp(path, xyz, radii, values, fields, num_fields):
-    """The raw layout of docs/tools.md: header, xyz, radii, values, field ids."""
-    n = len(xyz)
-    with open(path, "wb") as f:
-        f.write(struct.pack("<4sIQIIff", b"RBFP", 1, n, 7, num_fields, 1.0, 1.0))
-        f.write(np.ascontiguousarray(xyz, "<f4").tobytes())
-        f.write(np.ascontiguousarray(radii, "<f4").tobytes())
-        f.write(np.ascontiguousarray(values, "<f4").tobytes())
-        f.write(np.ascontiguousarray(fields, "<u4").tobytes())
 
 
 def read_pfm(path):
@@ -63,7 +52,7 @@ def test_python_render_equals_rbfrender(tmp_path, projection):
     scene = rbfvol.Scene(xyz.astype(np.float64), radii, values, fields=fields)
     img = scene.render(cam, tfs, w, h, **params)
 
-    write_rbfp(tmp_path / "p.rbfp", xyz, radii, values, fields, 2)
+    rbfvol.write_rbfp(tmp_path / "p.rbfp", xyz, radii, values, fields, 2)
     desc = {
         "version": 1,
         "scene": {"file": str(tmp_path / "p.rbfp"), "format": "raw"},
