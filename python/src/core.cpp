@@ -54,6 +54,54 @@ double monotonic_seconds()
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+// Framebuffers of images numpy has dropped, kept for the next render of the
+// same size: a C program renders into one framebuffer again and again, and so
+// does a Python loop `img = scene.render(...)` after its first two frames
+// (the previous image is alive while the next renders), without allocating
+// and page-faulting 16 MB per 1 MP frame. rbf_render writes every pixel, so a
+// reused framebuffer holds nothing of its last frame (tested).
+class framebuffer_pool {
+public:
+    rbf_framebuffer *acquire(int w, int h, rbf_status *status)
+    {
+        {
+            std::lock_guard<std::mutex> lock(m_);
+            for (size_t i = 0; i < free_.size(); ++i) {
+                int fw, fh;
+                rbf_framebuffer_size(free_[i], &fw, &fh);
+                if (fw == w && fh == h) {
+                    rbf_framebuffer *fb = free_[i];
+                    free_.erase(free_.begin() + (long)i);
+                    *status = RBF_OK;
+                    return fb;
+                }
+            }
+        }
+        rbf_framebuffer *fb = nullptr;
+        *status = rbf_framebuffer_create(w, h, &fb);
+        return fb;
+    }
+    void give_back(rbf_framebuffer *fb)
+    {
+        rbf_framebuffer *drop = nullptr;
+        {
+            std::lock_guard<std::mutex> lock(m_);
+            free_.push_back(fb);
+            if (free_.size() > kept) {
+                drop = free_.front();
+                free_.erase(free_.begin());
+            }
+        }
+        rbf_framebuffer_release(drop);
+    }
+
+private:
+    static constexpr size_t kept = 2;
+    std::mutex m_;
+    std::vector<rbf_framebuffer *> free_;
+};
+framebuffer_pool g_pool;
+
 using positions_in = nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 using floats_in = nb::ndarray<const float, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using ids_in = nb::ndarray<const uint32_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
@@ -243,7 +291,7 @@ nb::tuple scene::render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict par
         nb::gil_scoped_release nogil;
         std::shared_lock<std::shared_mutex> lock(mutex_);
         t0 = monotonic_seconds();
-        status = rbf_framebuffer_create(p.width, p.height, &fb);
+        fb = g_pool.acquire(p.width, p.height, &status);
         if (status == RBF_OK) {
             status = reference
                          ? rbf_render_reference(s_, &cam, tf.data(), (int)tf.size(), &p, fb)
@@ -254,12 +302,13 @@ nb::tuple scene::render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict par
             message = rbf_last_error();
     }
     if (status != RBF_OK) {
-        rbf_framebuffer_release(fb);
+        if (fb)
+            g_pool.give_back(fb);
         throw rbf_exception{(int)status, message};
     }
 
-    // The image is the framebuffer itself: no copy; freed with the last view.
-    nb::capsule owner(fb, [](void *f) noexcept { rbf_framebuffer_release((rbf_framebuffer *)f); });
+    // The image is the framebuffer itself: no copy; back to the pool with the last view.
+    nb::capsule owner(fb, [](void *f) noexcept { g_pool.give_back((rbf_framebuffer *)f); });
     float *pixels = const_cast<float *>(rbf_framebuffer_pixels(fb));
     image_out image(pixels, {(size_t)p.height, (size_t)p.width, 4}, owner);
 

@@ -136,3 +136,19 @@ def test_update_replaces_one_array(cloud):
     s = rbfvol.Scene(xyz, radii, np.ones(300))
     s.update(values=values)
     assert np.array_equal(small_render(s), small_render(rbfvol.Scene(xyz, radii, values)))
+
+
+def test_a_reused_framebuffer_holds_nothing_of_its_last_frame(cloud):
+    """Dropped images' framebuffers are reused for the next render of that size:
+    a frame of nothing after bright frames must still be all zeros."""
+    import gc
+    s = rbfvol.Scene(*cloud)
+    away = rbfvol.Camera.look_at((0.5, 0.5, 3.0), (0.5, 0.5, 9.0))
+    for render in (s.render, s.render_reference):
+        for _ in range(3):
+            bright = small_render(s)
+            assert bright[..., 3].max() > 0.1
+            del bright
+            gc.collect()
+        empty = render(away, "viridis", 48, 40, dt=0.02, threads=1)
+        assert not empty.any()
