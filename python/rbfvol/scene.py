@@ -2,11 +2,10 @@
 
 Copies (docs/python.md, "Copies"): the C setters copy every array into the scene,
 so rbfvol never keeps a reference to yours. Before that copy the binding converts
-only when it must: a float32, C-contiguous (N, 3) positions array (and float32
-C-contiguous (N,) radii/values, uint32 C-contiguous fields) is handed to the C
-setter as it is; any other dtype or layout (float64, Fortran order, a strided
-view) is first converted into one temporary float32 C-contiguous array, freed on
-return. The rendered image is the C framebuffer itself, wrapped without a copy."""
+only when it must: a C-contiguous (N, 3) float32 or float64 positions array (and
+float32 C-contiguous (N,) radii/values, uint32 C-contiguous fields) is handed to
+the C setter as it is; any other layout (Fortran order, a strided view) or dtype
+is first converted into one temporary C-contiguous array, freed on return. The rendered image is the C framebuffer itself, wrapped without a copy."""
 import numpy as np
 
 from . import _core
@@ -16,15 +15,15 @@ from . import transfer
 _QUALITY = {"low": 0, "medium": 1, "high": 2}
 
 
-def _float_array(a, what, shape_ok, shape_text):
+def _float_array(a, what, shape_ok, shape_text, dtype=np.float32):
     arr = np.asarray(a)
     if arr.dtype.kind not in "fiu":
         raise TypeError(f"{what} must be a real numeric array (float32 or float64), got dtype {arr.dtype}")
     if not shape_ok(arr.shape):
         raise ValueError(f"{what} must have shape {shape_text}, got {arr.shape}")
-    # No copy when it is already float32 and C-contiguous (np.ascontiguousarray
-    # returns the same buffer then); otherwise exactly one conversion.
-    return np.ascontiguousarray(arr, dtype=np.float32)
+    # No copy when it already has this dtype and is C-contiguous
+    # (np.ascontiguousarray returns the same buffer then); otherwise one conversion.
+    return np.ascontiguousarray(arr, dtype=dtype)
 
 
 def _per_particle(a, n, what):
@@ -62,9 +61,14 @@ class Scene:
                num_fields=None, field_names=None):
         """Replaces the given arrays (the others stay) and commits again."""
         if positions is not None:
+            # float32 goes to rbf_scene_set_positions; anything else (float64, ints)
+            # to rbf_scene_set_positions_d, which keeps the precision of data far
+            # from the origin (the library centres in double)
+            f32 = np.asarray(positions).dtype == np.float32
             pos = _float_array(positions, "positions",
-                               lambda s: len(s) == 2 and s[1] == 3 and s[0] > 0, "(N, 3) with N > 0")
-            self._core.set_positions(pos)
+                               lambda s: len(s) == 2 and s[1] == 3 and s[0] > 0, "(N, 3) with N > 0",
+                               np.float32 if f32 else np.float64)
+            (self._core.set_positions if f32 else self._core.set_positions_d)(pos)
             self.num_particles = pos.shape[0]
         n = self.num_particles
         if radii is not None:

@@ -103,6 +103,7 @@ private:
 framebuffer_pool g_pool;
 
 using positions_in = nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
+using positions_d_in = nb::ndarray<const double, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 using floats_in = nb::ndarray<const float, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using ids_in = nb::ndarray<const uint32_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using tfn_in = nb::ndarray<const float, nb::shape<-1, 5>, nb::c_contig, nb::device::cpu>;
@@ -128,6 +129,10 @@ public:
     void set_positions(positions_in xyz)
     {
         change([&] { check(rbf_scene_set_positions(s_, xyz.data(), xyz.shape(0))); });
+    }
+    void set_positions_d(positions_d_in xyz)
+    {
+        change([&] { check(rbf_scene_set_positions_d(s_, xyz.data(), xyz.shape(0))); });
     }
     void set_radius(float r)
     {
@@ -511,6 +516,7 @@ NB_MODULE(_core, m)
     nb::class_<scene>(m, "Scene")
         .def(nb::init<>())
         .def("set_positions", &scene::set_positions, "xyz"_a.noconvert())
+        .def("set_positions_d", &scene::set_positions_d, "xyz"_a.noconvert())
         .def("set_radius", &scene::set_radius)
         .def("set_radii", &scene::set_radii, "radii"_a.noconvert())
         .def("set_value", &scene::set_value)

@@ -152,3 +152,18 @@ def test_a_reused_framebuffer_holds_nothing_of_its_last_frame(cloud):
             gc.collect()
         empty = render(away, "viridis", 48, 40, dt=0.02, threads=1)
         assert not empty.any()
+
+
+def test_float64_positions_far_from_the_origin_keep_their_precision(cloud):
+    """float64 positions go to rbf_scene_set_positions_d: a cloud 1e7 from the
+    origin (float32 spacing there: 1) renders like the same cloud at the origin."""
+    xyz, radii, values = cloud
+    near = small_render(rbfvol.Scene(xyz.astype(np.float64), radii, values))
+    off = np.array([1e7, -2e7, 5e6])
+    far_scene = rbfvol.Scene(xyz.astype(np.float64) + off, radii, values)
+    cam = rbfvol.Camera.look_at(np.array((0.5, 0.6, 2.2)) + off, np.array((0.5, 0.5, 0.5)) + off,
+                                fovy=40)
+    far = far_scene.render(cam, rbfvol.colormap("viridis", 0.0, 2.0, 0.0, 8.0), 48, 40,
+                           dt=0.02, sigma=2.5, threads=1)
+    assert near[..., 3].max() > 0.1
+    assert np.abs(far - near).max() < 1e-3
