@@ -101,6 +101,12 @@ typedef struct rbf_read_options {
     const char *npy_values;    /* .npy file with N values (needs RBF_VALUE_COLUMN) */
     const char *npy_radii;     /* .npy file with N radii (needs RBF_RADIUS_COLUMN or AUTO) */
     size_t max_particles;      /* refuse more (default 2^31 - 1) */
+    int trust_counts;          /* HDF5: 0 (default) believes a dataset's shape only as far
+                                  as its stored bytes can hold it (expanded at most 1032:1
+                                  when filtered, deflate's limit); 1 reads what the shape
+                                  says (fill values of unwritten chunks, exotic filters).
+                                  Text and .npy counts are always checked against the bytes
+                                  left, which every row needs. */
 } rbf_read_options;
 
 rbf_read_options rbf_read_options_default(void);

@@ -1,10 +1,15 @@
-/* Raw particle file reader and writer (layout in raw_particles.h). */
+/* Raw particle file reader and writer (layout in raw_particles.h). The reader
+ * computes the exact length the header implies and compares it with the file's
+ * size before allocating anything: a 32-byte file claiming 2^28 particles costs
+ * nothing. The format has no compression, so the size is a proof, not a guess. */
+#define _POSIX_C_SOURCE 200809L /* fseeko, ftello, fstat */
 #include "raw_particles.h"
 
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 static int host_is_little_endian(void)
 {
@@ -122,7 +127,8 @@ rbft_status rbft_raw_read(const char *path, rbft_particles *out, rbft_error *err
 {
     unsigned char hdr[RBFT_RAW_HEADER_BYTES];
     uint32_t version, flags, num_fields;
-    uint64_t n;
+    uint64_t n, expect;
+    struct stat sb;
     size_t i;
     FILE *f;
     rbft_status st;
@@ -133,6 +139,10 @@ rbft_status rbft_raw_read(const char *path, rbft_particles *out, rbft_error *err
     f = fopen(path, "rb");
     if (!f)
         return rbft_fail(err, RBFT_ERR_IO, "cannot open '%s': %s", path, strerror(errno));
+    if (fstat(fileno(f), &sb) != 0 || S_ISDIR(sb.st_mode)) {
+        fclose(f);
+        return rbft_fail(err, RBFT_ERR_IO, "'%s' is a directory, not a particle file", path);
+    }
     if (fread(hdr, 1, sizeof hdr, f) != sizeof hdr) {
         fclose(f);
         return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': truncated header (need %u bytes)", path,
@@ -163,6 +173,18 @@ rbft_status rbft_raw_read(const char *path, rbft_particles *out, rbft_error *err
     if (num_fields == 0) {
         fclose(f);
         return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': num_fields is 0", path);
+    }
+    expect = RBFT_RAW_HEADER_BYTES +
+             n * (12u + 4u * (uint64_t)(((flags & RBFT_RAW_PER_PARTICLE_RADIUS) != 0) +
+                                         ((flags & RBFT_RAW_PER_PARTICLE_VALUE) != 0) +
+                                         ((flags & RBFT_RAW_PER_PARTICLE_FIELD) != 0)));
+    if (S_ISREG(sb.st_mode) && (uint64_t)sb.st_size != expect) {
+        fclose(f);
+        return rbft_fail(err, RBFT_ERR_FORMAT,
+                         "'%s': %s (header says %llu particles, %llu bytes; the file has %llu)",
+                         path, (uint64_t)sb.st_size < expect ? "truncated" : "trailing bytes",
+                         (unsigned long long)n, (unsigned long long)expect,
+                         (unsigned long long)sb.st_size);
     }
     st = rbft_particles_alloc(out, (size_t)n, (flags & RBFT_RAW_PER_PARTICLE_RADIUS) != 0,
                               (flags & RBFT_RAW_PER_PARTICLE_VALUE) != 0,

@@ -1,7 +1,11 @@
 /* HDF5 snapshots in the GADGET-2/4, SWIFT and AREPO layout: /PartTypeN/Coordinates
  * (N x 3), SmoothingLength, Masses (or /Header MassTable[N]), Density; float or
  * double (HDF5 converts to float while reading, in its own small buffer). One file
- * of a multi-file snapshot is read. */
+ * of a multi-file snapshot is read. HDF5's own error printing is switched off
+ * while reading: every failure becomes one message naming the dataset.
+ * A dataset's shape is believed only as far as the bytes stored for it can hold:
+ * a 3 KB file declaring a never-written (2^24, 3) chunked dataset would otherwise
+ * cost 200 MB of fill values per column (options.trust_counts overrides). */
 #include "io_internal.h"
 
 #include <hdf5.h>
@@ -13,17 +17,58 @@
  * that matches a Voronoi cell of volume m/rho (AREPO stores no smoothing length). */
 #define IO_CELL_FACTOR 0.4472136f
 
+/* Deflate expands at most 1032:1 (zlib's technical notes); other filters are
+ * taken to be no better. */
+#define IO_MAX_FILTER_RATIO 1032.0
+
 typedef struct h5_ctx {
     hid_t file, group;
     char group_name[16];
     rbf_io_error *err;
+    const rbf_read_options *opt;
+    int corrupt;            /* an HDF5 call failed where the file should answer */
 } h5_ctx;
 
-static int exists(hid_t loc, const char *name)
+/* 1 if the link exists, 0 if not; a failing lookup marks the file corrupt, so
+ * that a damaged file is reported as such, not as a missing dataset. */
+static int exists(h5_ctx *c, hid_t loc, const char *name)
 {
-    htri_t r;
-    H5E_BEGIN_TRY { r = H5Lexists(loc, name, H5P_DEFAULT); } H5E_END_TRY;
+    htri_t r = H5Lexists(loc, name, H5P_DEFAULT);
+    if (r < 0)
+        c->corrupt = 1;
     return r > 0;
+}
+
+static rbf_status corrupt(h5_ctx *c, const char *what)
+{
+    return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "HDF5 cannot read %s (corrupt file?)", what);
+}
+
+/* Refuses a shape the stored bytes cannot hold: a never-written dataset (no
+ * storage), or more data than the filters could expand the stored bytes into. */
+static rbf_status check_storage(h5_ctx *c, const char *name, hid_t ds, hsize_t rows, int cols)
+{
+    hid_t type = H5Dget_type(ds), dcpl = H5Dget_create_plist(ds);
+    double need = (double)rows * cols * (double)(type >= 0 ? H5Tget_size(type) : 4);
+    double stored = (double)H5Dget_storage_size(ds);
+    H5D_layout_t layout = dcpl >= 0 ? H5Pget_layout(dcpl) : H5D_LAYOUT_ERROR;
+    int filters = dcpl >= 0 ? H5Pget_nfilters(dcpl) : 0;
+    if (type >= 0)
+        H5Tclose(type);
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    if (c->opt->trust_counts || rows == 0 || layout == H5D_COMPACT)
+        return RBF_OK;
+    if (stored <= 0)
+        return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "%s/%s declares %llu rows but no data "
+                       "was ever written to it (set trust_counts to read its fill values)",
+                       c->group_name, name, (unsigned long long)rows);
+    if (need > stored * (filters > 0 ? IO_MAX_FILTER_RATIO : 1.0))
+        return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "%s/%s declares %llu rows (%.0f bytes) "
+                       "but stores only %.0f bytes%s (set trust_counts to read it anyway)",
+                       c->group_name, name, (unsigned long long)rows, need, stored,
+                       filters > 0 ? ", more than compression can expand" : "");
+    return RBF_OK;
 }
 
 /* Opens a numeric dataset of shape (n) or (n, cols) and checks it. */
@@ -32,20 +77,26 @@ static rbf_status open_dataset(h5_ctx *c, const char *name, int cols, hsize_t *n
     hid_t ds, space, type;
     hsize_t dims[3] = {0, 0, 0};
     int rank, ok;
+    rbf_status st;
     H5T_class_t cls;
-    if (!exists(c->group, name))
-        return io_fail(c->err, RBF_IO_ERR_MISSING, 0, "no dataset %s/%s", c->group_name, name);
-    H5E_BEGIN_TRY { ds = H5Dopen2(c->group, name, H5P_DEFAULT); } H5E_END_TRY;
+    if (!exists(c, c->group, name))
+        return c->corrupt ? corrupt(c, name)
+                          : io_fail(c->err, RBF_IO_ERR_MISSING, 0, "no dataset %s/%s",
+                                    c->group_name, name);
+    ds = H5Dopen2(c->group, name, H5P_DEFAULT);
     if (ds < 0)
-        return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "%s/%s is not a dataset", c->group_name, name);
+        return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "%s/%s is not a dataset (or the file is "
+                       "corrupt)", c->group_name, name);
     space = H5Dget_space(ds);
-    rank = H5Sget_simple_extent_ndims(space);
-    if (rank >= 1 && rank <= 2)
-        H5Sget_simple_extent_dims(space, dims, NULL);
-    H5Sclose(space);
+    rank = space >= 0 ? H5Sget_simple_extent_ndims(space) : -1;
+    if (rank >= 1 && rank <= 2 && H5Sget_simple_extent_dims(space, dims, NULL) < 0)
+        rank = -1;
+    if (space >= 0)
+        H5Sclose(space);
     type = H5Dget_type(ds);
-    cls = H5Tget_class(type);
-    H5Tclose(type);
+    cls = type >= 0 ? H5Tget_class(type) : H5T_NO_CLASS;
+    if (type >= 0)
+        H5Tclose(type);
     ok = (cls == H5T_FLOAT || cls == H5T_INTEGER) &&
          (cols == 1 ? (rank == 1 || (rank == 2 && dims[1] == 1)) : (rank == 2 && dims[1] == (hsize_t)cols));
     if (!ok || (*n && dims[0] != *n)) {
@@ -55,6 +106,10 @@ static rbf_status open_dataset(h5_ctx *c, const char *name, int cols, hsize_t *n
                            c->group_name, name, (unsigned long long)dims[0], (unsigned long long)*n);
         return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "%s/%s must be numeric with shape (N%s)",
                        c->group_name, name, cols == 3 ? ", 3" : "");
+    }
+    if ((st = check_storage(c, name, ds, dims[0], cols)) != RBF_OK) {
+        H5Dclose(ds);
+        return st;
     }
     *n = dims[0];
     *out = ds;
@@ -68,8 +123,7 @@ static rbf_status read_floats(h5_ctx *c, const char *name, int cols, hsize_t n, 
     rbf_status st = open_dataset(c, name, cols, &n, &ds);
     if (st != RBF_OK)
         return st;
-    H5E_BEGIN_TRY { r = H5Dread(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, dst); }
-    H5E_END_TRY;
+    r = n ? H5Dread(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, dst) : 0;
     H5Dclose(ds);
     if (r < 0)
         return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "cannot read %s/%s (truncated or "
@@ -81,21 +135,31 @@ static rbf_status read_floats(h5_ctx *c, const char *name, int cols, hsize_t n, 
 static rbf_status read_masses(h5_ctx *c, int type, hsize_t n, float *dst)
 {
     double table[64];
-    hid_t attr, space;
+    hid_t attr, space, atype;
     hssize_t len;
     hsize_t i;
-    if (exists(c->group, "Masses"))
+    H5T_class_t cls;
+    if (exists(c, c->group, "Masses"))
         return read_floats(c, "Masses", 1, n, dst);
-    if (!exists(c->file, "Header"))
+    if (!exists(c, c->file, "Header"))
         return io_fail(c->err, RBF_IO_ERR_MISSING, 0, "no %s/Masses and no /Header", c->group_name);
-    H5E_BEGIN_TRY { attr = H5Aopen_by_name(c->file, "Header", "MassTable", H5P_DEFAULT, H5P_DEFAULT); }
-    H5E_END_TRY;
+    attr = H5Aopen_by_name(c->file, "Header", "MassTable", H5P_DEFAULT, H5P_DEFAULT);
     if (attr < 0)
         return io_fail(c->err, RBF_IO_ERR_MISSING, 0, "no %s/Masses and no Header/MassTable",
                        c->group_name);
+    atype = H5Aget_type(attr);
+    cls = atype >= 0 ? H5Tget_class(atype) : H5T_NO_CLASS;
+    if (atype >= 0)
+        H5Tclose(atype);
+    if (cls != H5T_FLOAT && cls != H5T_INTEGER) {
+        H5Aclose(attr);
+        return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "Header/MassTable is not numeric (a "
+                       "string or compound attribute): cannot take masses from it");
+    }
     space = H5Aget_space(attr);
-    len = H5Sget_simple_extent_npoints(space);
-    H5Sclose(space);
+    len = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+    if (space >= 0)
+        H5Sclose(space);
     if (len <= type || len > 64 || H5Aread(attr, H5T_NATIVE_DOUBLE, table) < 0 ||
         !(table[type] > 0)) {
         H5Aclose(attr);
@@ -122,7 +186,7 @@ static float smoothing_factor(h5_ctx *c, const rbf_read_options *opt)
 {
     if (opt->smoothing_factor > 0)
         return opt->smoothing_factor;
-    return exists(c->file, "HydroScheme") ? RBF_SMOOTHING_FACTOR_SWIFT
+    return exists(c, c->file, "HydroScheme") ? RBF_SMOOTHING_FACTOR_SWIFT
                                           : RBF_SMOOTHING_FACTOR_GADGET;
 }
 
@@ -155,14 +219,17 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
     if ((st = open_dataset(c, coords, 3, &n, &ds)) != RBF_OK)
         return st;
     H5Dclose(ds);
+    if (n == 0)
+        return io_fail(c->err, RBF_ERR_NO_PARTICLES, 0, "/%s/%s has 0 rows: no particles of "
+                       "part type %d in this file", c->group_name, coords, opt->hdf5_part_type);
     if (rm == RBF_RADIUS_AUTO)
-        rm = exists(c->group, "SmoothingLength") ? RBF_RADIUS_SMOOTHING
-             : exists(c->group, "Density") ? RBF_RADIUS_SMOOTHING : RBF_RADIUS_CONSTANT;
+        rm = exists(c, c->group, "SmoothingLength") ? RBF_RADIUS_SMOOTHING
+             : exists(c, c->group, "Density") ? RBF_RADIUS_SMOOTHING : RBF_RADIUS_CONSTANT;
     if (rm == RBF_RADIUS_COVALENT || rm == RBF_RADIUS_VDW)
         return io_fail(c->err, RBF_ERR_BAD_PARAMETER, 0, "snapshots have no elements: use "
                        "smoothing, column or constant radii");
     if (rm == RBF_RADIUS_SMOOTHING) {
-        cells = !exists(c->group, "SmoothingLength");
+        cells = !exists(c, c->group, "SmoothingLength");
         factor = cells ? 1.0f : smoothing_factor(c, opt);
     }
     if (n > opt->max_particles)
@@ -192,43 +259,71 @@ done:
     return st;
 }
 
+static rbf_status read_file(h5_ctx *c, const char *path, const rbf_read_options *opt,
+                            rbf_particle_data *out)
+{
+    rbf_status st;
+    hid_t fapl;
+    if (H5Fis_hdf5(path) <= 0)
+        return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "not an HDF5 file (wrong magic)");
+    /* Strong close: H5Fclose releases everything even when a damaged file made
+     * some object's close fail, so nothing stays open in the library. */
+    fapl = H5Pcreate(H5P_FILE_ACCESS);
+    H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
+    c->file = H5Fopen(path, H5F_ACC_RDONLY, fapl);
+    H5Pclose(fapl);
+    if (c->file < 0)
+        return io_fail(c->err, RBF_IO_ERR_FORMAT, 0,
+                       "HDF5 cannot open it (truncated or corrupt?)");
+    snprintf(c->group_name, sizeof c->group_name, "PartType%d", opt->hdf5_part_type);
+    if (!exists(c, c->file, c->group_name)) {
+        char have[128] = "";
+        int t;
+        for (t = 0; t < 10 && !c->corrupt; t++) {
+            char g[16];
+            snprintf(g, sizeof g, "PartType%d", t);
+            if (exists(c, c->file, g))
+                snprintf(have + strlen(have), sizeof have - strlen(have), " %d", t);
+        }
+        /* No PartTypeN at all: not a snapshot (the file's fault, not the option's). */
+        st = c->corrupt ? corrupt(c, "the list of groups")
+             : have[0]  ? io_fail(c->err, RBF_IO_ERR_MISSING, 0,
+                                  "no group /%s (part types present:%s)", c->group_name, have)
+                        : io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "no /PartTypeN group: not a "
+                                  "GADGET, SWIFT or AREPO snapshot");
+    } else {
+        c->group = H5Gopen2(c->file, c->group_name, H5P_DEFAULT);
+        st = c->group < 0 ? io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "/%s is not a group (or the "
+                                    "file is corrupt)", c->group_name)
+                          : read_group(c, opt, out);
+        if (c->group >= 0)
+            H5Gclose(c->group);
+    }
+    H5Fclose(c->file);
+    return st;
+}
+
 rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err)
 {
     h5_ctx c;
-    htri_t is;
+    H5E_auto2_t print;
+    void *print_data;
     rbf_status st;
-    FILE *probe = fopen(path, "rb");
-    if (!probe)
+    FILE *probe;
+    if ((st = io_check_regular(path, err)) != RBF_OK)
+        return st;
+    if (!(probe = fopen(path, "rb")))
         return io_fail(err, RBF_IO_ERR_OPEN, 0, "cannot open the file");
     fclose(probe);
-    H5E_BEGIN_TRY { is = H5Fis_hdf5(path); } H5E_END_TRY;
-    if (is <= 0)
-        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "not an HDF5 file (wrong magic)");
     memset(&c, 0, sizeof c);
     c.err = err;
-    H5E_BEGIN_TRY { c.file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT); } H5E_END_TRY;
-    if (c.file < 0)
-        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "HDF5 cannot open it (truncated or corrupt?)");
-    snprintf(c.group_name, sizeof c.group_name, "PartType%d", opt->hdf5_part_type);
-    if (!exists(c.file, c.group_name)) {
-        char have[128] = "";
-        int t;
-        for (t = 0; t < 10; t++) {
-            char g[16];
-            snprintf(g, sizeof g, "PartType%d", t);
-            if (exists(c.file, g))
-                snprintf(have + strlen(have), sizeof have - strlen(have), " %d", t);
-        }
-        st = io_fail(err, RBF_IO_ERR_MISSING, 0, "no group /%s (part types present:%s)",
-                     c.group_name, have[0] ? have : " none");
-    } else {
-        H5E_BEGIN_TRY { c.group = H5Gopen2(c.file, c.group_name, H5P_DEFAULT); } H5E_END_TRY;
-        st = c.group < 0 ? io_fail(err, RBF_IO_ERR_FORMAT, 0, "/%s is not a group", c.group_name)
-                         : read_group(&c, opt, out);
-        if (c.group >= 0)
-            H5Gclose(c.group);
-    }
-    H5Fclose(c.file);
+    c.opt = opt;
+    /* HDF5 prints its error stack to stderr by default: off while we read, so a
+     * failure is our one message; the caller's setting is restored. */
+    H5Eget_auto2(H5E_DEFAULT, &print, &print_data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    st = read_file(&c, path, opt, out);
+    H5Eset_auto2(H5E_DEFAULT, print, print_data);
     return st;
 }

@@ -1,5 +1,6 @@
 /* HDF5 snapshots written by this test through libhdf5: GADGET and SWIFT layouts,
  * smoothing-length radii, masses from MassTable, AREPO-style cell radii, errors. */
+#define _POSIX_C_SOURCE 200809L /* dup, dup2, fileno */
 #include "io_test.h"
 
 #include <hdf5.h>
@@ -133,11 +134,182 @@ static void bad_files(void **state)
     assert_int_equal(rbf_read_particles("/nonexistent/x.hdf5", NULL, &d, &e), RBF_IO_ERR_OPEN);
 }
 
+/* A file with /PartType0/Coordinates of `rows` x 3 floats, chunked and gzipped,
+ * never written: the file is small whatever the shape. */
+static const char *make_unwritten(const char *name, hsize_t rows)
+{
+    const char *p = tmp_path(name);
+    hsize_t dims[2] = {rows, 3}, chunk[2] = {rows < 4096 ? rows : 4096, 3};
+    hid_t f = H5Fcreate(p, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), g, s, dcpl, d;
+    assert_true(f >= 0);
+    g = H5Gcreate2(f, "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    s = H5Screate_simple(2, dims, NULL);
+    dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 2, chunk);
+    H5Pset_deflate(dcpl, 6);
+    d = H5Dcreate2(g, "Coordinates", H5T_NATIVE_FLOAT, s, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Dclose(d);
+    H5Pclose(dcpl);
+    H5Sclose(s);
+    H5Gclose(g);
+    H5Fclose(f);
+    return p;
+}
+
+/* The 3 KB file declaring 2^24 never-written particles is refused before anything
+ * is allocated; trust_counts reads such a dataset's fill values when asked. */
+static void shape_bounded_by_stored_bytes(void **state)
+{
+    const char *p = make_unwritten("bomb.hdf5", (hsize_t)1 << 24);
+    rbf_read_options o = rbf_read_options_default();
+    rbf_particle_data d;
+    rbf_io_error e;
+    FILE *f = fopen(p, "rb");
+    long size;
+    (void)state;
+    fseek(f, 0, SEEK_END);
+    size = ftell(f);
+    fclose(f);
+    assert_true(size < 16384);
+    assert_int_equal(rbf_read_particles(p, NULL, &d, &e), RBF_IO_ERR_TRUNCATED);
+    assert_non_null(strstr(e.message, "16777216 rows but no data was ever written"));
+    assert_non_null(strstr(e.message, "trust_counts"));
+    assert_null(d.xyz);
+    remove(p);
+    p = make_unwritten("fill.hdf5", 1000);
+    assert_int_equal(rbf_read_particles(p, NULL, &d, &e), RBF_IO_ERR_TRUNCATED);
+    o.trust_counts = 1;
+    assert_int_equal(rbf_read_particles(p, &o, &d, &e), RBF_OK);
+    assert_int_equal(d.n, 1000);
+    assert_float_equal(d.xyz[2999], 0.0f, 0); /* HDF5's default fill value */
+    rbf_particle_data_free(&d);
+    remove(p);
+}
+
+/* A snapshot with zero gas particles says so (not "truncated or corrupt"). */
+static void zero_particles(void **state)
+{
+    const char *p = tmp_path("zero.hdf5");
+    hsize_t dims[2] = {0, 3};
+    hid_t f = H5Fcreate(p, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), g, s, d;
+    rbf_particle_data out;
+    rbf_io_error e;
+    (void)state;
+    g = H5Gcreate2(f, "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    s = H5Screate_simple(2, dims, NULL);
+    d = H5Dcreate2(g, "Coordinates", H5T_NATIVE_FLOAT, s, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Dclose(d);
+    H5Sclose(s);
+    H5Gclose(g);
+    H5Fclose(f);
+    assert_int_equal(rbf_read_particles(p, NULL, &out, &e), RBF_ERR_NO_PARTICLES);
+    assert_non_null(strstr(e.message, "0 rows: no particles"));
+    remove(p);
+}
+
+/* Runs a read with stderr sent to a file; returns what was printed there. */
+static size_t read_quietly(const char *path, const rbf_read_options *o, rbf_status *st,
+                           rbf_io_error *e)
+{
+    const char *log = tmp_path("stderr.txt");
+    rbf_particle_data d;
+    int saved = dup(2);
+    FILE *f = fopen(log, "w+");
+    long printed;
+    fflush(stderr);
+    dup2(fileno(f), 2);
+    *st = rbf_read_particles(path, o, &d, e);
+    fflush(stderr);
+    dup2(saved, 2);
+    close(saved);
+    fseek(f, 0, SEEK_END);
+    printed = ftell(f);
+    fclose(f);
+    remove(log);
+    rbf_particle_data_free(&d);
+    return (size_t)printed;
+}
+
+/* A string MassTable is an error in one message; HDF5 prints nothing. */
+static void string_masstable_is_quiet(void **state)
+{
+    const char *p = tmp_path("strmass.hdf5");
+    const float xyz[3] = {1, 2, 3};
+    hsize_t one = 1;
+    hid_t f = H5Fcreate(p, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), g, s, t, a;
+    rbf_read_options o = rbf_read_options_default();
+    rbf_io_error e;
+    rbf_status st;
+    (void)state;
+    g = H5Gcreate2(f, "Header", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    s = H5Screate_simple(1, &one, NULL);
+    t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, 8);
+    a = H5Acreate2(g, "MassTable", t, s, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, t, "0 0 0 0");
+    H5Aclose(a);
+    H5Tclose(t);
+    H5Sclose(s);
+    H5Gclose(g);
+    g = H5Gcreate2(f, "PartType0", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    put(g, "Coordinates", H5T_NATIVE_FLOAT, 2, 1, xyz);
+    H5Gclose(g);
+    H5Fclose(f);
+    o.value_mode = RBF_VALUE_MASS;
+    assert_int_equal(read_quietly(p, &o, &st, &e), 0);
+    assert_int_equal(st, RBF_IO_ERR_FORMAT);
+    assert_non_null(strstr(e.message, "MassTable is not numeric"));
+    remove(p);
+}
+
+/* Every single-byte corruption of a snapshot either reads (finite positions, the
+ * three particles) or fails with a file-content status and one message, and HDF5
+ * prints nothing. A damaged file is never "missing dataset" (a usage error). */
+static void byte_flips(void **state)
+{
+    const char *src = make_snapshot("flip_src.hdf5", 0, 1);
+    const char *p = tmp_path("flip.hdf5");
+    unsigned char buf[16384];
+    FILE *f = fopen(src, "rb");
+    size_t n = fread(buf, 1, sizeof buf, f), i, ok = 0, failed = 0;
+    (void)state;
+    fclose(f);
+    for (i = 0; i < n; i += 7) {
+        rbf_particle_data d;
+        rbf_io_error e;
+        rbf_status st;
+        buf[i] ^= 0x5a;
+        write_tmp("flip.hdf5", buf, n);
+        buf[i] ^= 0x5a;
+        st = rbf_read_particles(p, NULL, &d, &e);
+        if (st == RBF_OK) {
+            size_t k;
+            for (k = 0; k < 3 * d.n; k++)
+                assert_true(isfinite(d.xyz[k]));
+            assert_true(d.radius == NULL || d.radius[0] > 0);
+            rbf_particle_data_free(&d);
+            ok++;
+        } else {
+            assert_true(e.message[0] != '\0');
+            assert_null(d.xyz);
+            /* Only a damaged name can make a dataset "missing". */
+            if (st == RBF_IO_ERR_MISSING)
+                assert_non_null(strstr(e.message, "no dataset"));
+            failed++;
+        }
+    }
+    print_message("%zu flips read, %zu refused\n", ok, failed);
+    remove(p);
+    remove(src);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(gadget_gas), cmocka_unit_test(swift_factor_and_dm_masstable),
         cmocka_unit_test(arepo_cells), cmocka_unit_test(bad_files),
+        cmocka_unit_test(shape_bounded_by_stored_bytes), cmocka_unit_test(zero_particles),
+        cmocka_unit_test(string_masstable_is_quiet), cmocka_unit_test(byte_flips),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

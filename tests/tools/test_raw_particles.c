@@ -182,6 +182,14 @@ static void huge_n(unsigned char *b, long *len) { (void)len; b[15] = 0x7f; }
 static void zero_fields(unsigned char *b, long *len) { (void)len; memset(b + 20, 0, 4); }
 static void trailing(unsigned char *b, long *len) { b[*len] = 0; *len += 1; }
 static void bad_field_id(unsigned char *b, long *len) { b[*len - 4] = 9; }
+/* Header only, claiming 2^28 particles (the maximum): refused from the file size,
+ * before the 4 GiB the header asks for would be allocated. */
+static void header_only_max_n(unsigned char *b, long *len)
+{
+    memset(b + 8, 0, 8);
+    b[11] = 0x10;
+    *len = 32;
+}
 
 static void test_rejects_bad_files(void **state)
 {
@@ -197,6 +205,9 @@ static void test_rejects_bad_files(void **state)
     expect_format_error(f, zero_fields, "num_fields");
     expect_format_error(f, trailing, "trailing");
     expect_format_error(f, bad_field_id, "field id");
+    expect_format_error(f, header_only_max_n,
+                        "truncated (header says 268435456 particles");
+    expect_format_error(f, cut_one, "the file has");
 }
 
 static void test_io_errors(void **state)
