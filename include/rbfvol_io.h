@@ -50,8 +50,11 @@ const char *rbf_io_status_name(int status);
 
 /* ---------------------------------------------------------------- options */
 typedef enum rbf_format {
-    RBF_FORMAT_AUTO = 0, /* by extension: .xyz .extxyz .pdb .ent .lammpstrj .dump .h5 .hdf5 .npy */
-    RBF_FORMAT_XYZ, RBF_FORMAT_PDB, RBF_FORMAT_LAMMPS, RBF_FORMAT_HDF5, RBF_FORMAT_NPY
+    RBF_FORMAT_AUTO = 0, /* by extension: .xyz .extxyz .pdb .ent .lammpstrj .dump .h5 .hdf5
+                            .npy .gro .data .lmp, each also with .gz or .bz2 */
+    RBF_FORMAT_XYZ, RBF_FORMAT_PDB, RBF_FORMAT_LAMMPS, RBF_FORMAT_HDF5, RBF_FORMAT_NPY,
+    RBF_FORMAT_GRO,          /* GROMACS .gro (nm, converted to angstrom) */
+    RBF_FORMAT_LAMMPS_DATA   /* LAMMPS data file (read_data / write_data) */
 } rbf_format;
 
 typedef enum rbf_radius_mode {
@@ -174,7 +177,7 @@ rbf_status rbf_count_frames(const char *path, const rbf_read_options *opt, size_
                             rbf_io_error *err);
 
 rbf_format rbf_format_from_path(const char *path); /* RBF_FORMAT_AUTO if unknown */
-const char *rbf_format_name(rbf_format format);     /* "xyz", "pdb", ... */
+const char *rbf_format_name(rbf_format format);     /* "xyz", "pdb", ..., "gro", "lammps-data" */
 
 /* --------------------------------------------------------------- elements */
 /* Atomic number of a symbol ("Si", case-insensitive, or a number "14"); 0 if unknown. */

@@ -176,6 +176,10 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt, rbf_parti
                           rbf_io_error *err);
 rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options *opt,
                        rbf_particle_data *out, rbf_io_error *err);
+rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                       rbf_io_error *err);
+rbf_status io_read_lammps_data(io_source *src, const rbf_read_options *opt,
+                               rbf_particle_data *out, rbf_io_error *err);
 rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err);
 

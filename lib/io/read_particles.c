@@ -4,11 +4,12 @@
 
 #include <string.h>
 
-static const char *const format_names[] = {"auto", "xyz", "pdb", "lammps", "hdf5", "npy"};
+static const char *const format_names[] = {"auto", "xyz",  "pdb", "lammps",
+                                           "hdf5", "npy", "gro", "lammps-data"};
 
 const char *rbf_format_name(rbf_format f)
 {
-    return (unsigned)f <= RBF_FORMAT_NPY ? format_names[f] : "unknown";
+    return (unsigned)f <= RBF_FORMAT_LAMMPS_DATA ? format_names[f] : "unknown";
 }
 
 rbf_format rbf_format_from_path(const char *path)
@@ -18,7 +19,8 @@ rbf_format rbf_format_from_path(const char *path)
         {"ent", RBF_FORMAT_PDB},       {"lammpstrj", RBF_FORMAT_LAMMPS},
         {"dump", RBF_FORMAT_LAMMPS},   {"lammps", RBF_FORMAT_LAMMPS},
         {"h5", RBF_FORMAT_HDF5},       {"hdf5", RBF_FORMAT_HDF5},  {"hdf", RBF_FORMAT_HDF5},
-        {"npy", RBF_FORMAT_NPY}};
+        {"npy", RBF_FORMAT_NPY},       {"gro", RBF_FORMAT_GRO},
+        {"data", RBF_FORMAT_LAMMPS_DATA}, {"lmp", RBF_FORMAT_LAMMPS_DATA}};
     const char *slash, *end;
     char ext[16];
     size_t i, len;
@@ -57,7 +59,7 @@ rbf_status io_pick_format(const char *name, const rbf_read_options *opt,
     if (*f == RBF_FORMAT_AUTO)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0,
                        "unknown file extension: set the format option (xyz, pdb, lammps, "
-                       "hdf5, npy)");
+                       "hdf5, npy, gro, lammps-data)");
     return RBF_OK;
 }
 
@@ -69,6 +71,8 @@ rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
     case RBF_FORMAT_PDB: return io_read_pdb(src, opt, out, err);
     case RBF_FORMAT_LAMMPS: return io_read_lammps(src, opt, out, err);
     case RBF_FORMAT_NPY: return io_read_npy(src, path, opt, out, err);
+    case RBF_FORMAT_GRO: return io_read_gro(src, opt, out, err);
+    case RBF_FORMAT_LAMMPS_DATA: return io_read_lammps_data(src, opt, out, err);
     default: return io_fail(err, RBF_IO_ERR_FORMAT, 0, "format cannot be read from here");
     }
 }

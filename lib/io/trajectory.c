@@ -82,7 +82,7 @@ static rbf_status find_series(rbf_trajectory *t, rbf_io_error *err)
     return RBF_OK;
 }
 
-/* A one-frame file (.npy): frame 0 starts at byte 0. */
+/* A one-frame file (.npy, LAMMPS data): frame 0 starts at byte 0. */
 static rbf_status find_single(rbf_trajectory *t, rbf_io_error *err)
 {
     t->pos = (io_frame_pos *)calloc(1, sizeof *t->pos);
@@ -158,7 +158,7 @@ rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
         (st = io_check_regular(path, err)) == RBF_OK) {
         if (t->format == RBF_FORMAT_HDF5)
             st = find_series(t, err);
-        else if (t->format == RBF_FORMAT_NPY)
+        else if (t->format == RBF_FORMAT_NPY || t->format == RBF_FORMAT_LAMMPS_DATA)
             st = find_single(t, err);
         else
             st = index_frames(t, err);

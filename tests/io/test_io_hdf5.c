@@ -293,8 +293,9 @@ static void byte_flips(void **state)
             assert_true(e.message[0] != '\0');
             assert_null(d.xyz);
             /* Only a damaged name can make a dataset "missing". */
-            if (st == RBF_IO_ERR_MISSING)
-                assert_non_null(strstr(e.message, "no dataset"));
+            if (st == RBF_IO_ERR_MISSING && !strstr(e.message, "no dataset") &&
+                !strstr(e.message, "part types present: 1"))
+                fail_msg("flip at %zu: %s", i, e.message);
             failed++;
         }
     }

@@ -1,0 +1,334 @@
+/* LAMMPS data file (read_data / write_data, also written by ASE and VMD's
+ * topotools): a comment line, header lines ("N atoms", "M atom types", box
+ * bounds), then sections ("Masses", "Atoms # style", "Velocities", ...), each a
+ * keyword line followed by rows. The Atoms columns depend on the atom style,
+ * named after '#' on the Atoms line as write_data does; without it the style is
+ * guessed from the column count (5 atomic, 7 full; 6 is ambiguous). Rows may end
+ * with three image flags (ignored: positions are read as stored). "# Si" after a
+ * Masses row, or an "Atom Type Labels" section, gives that type an element.
+ * Sections after Atoms are not read; Masses must come before Atoms, as
+ * write_data writes them. */
+#include "io_internal.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#define LMP_MAX_TYPES 65536u
+
+typedef struct lmp_style {
+    const char *name;
+    int ncols, type, x, q, mol, diameter, density;
+} lmp_style;
+
+static const lmp_style styles[] = {
+    {"atomic", 5, 1, 2, -1, -1, -1, -1},    {"charge", 6, 1, 3, 2, -1, -1, -1},
+    {"bond", 6, 2, 3, -1, 1, -1, -1},       {"angle", 6, 2, 3, -1, 1, -1, -1},
+    {"molecular", 6, 2, 3, -1, 1, -1, -1},  {"full", 7, 2, 4, 3, 1, -1, -1},
+    {"sphere", 7, 1, 4, -1, -1, 2, 3},      {"dipole", 9, 1, 3, 2, -1, -1, -1},
+    {"ellipsoid", 7, 1, 4, -1, -1, -1, 3},  {NULL, 0, 0, 0, 0, 0, 0, 0}};
+
+typedef struct lmp_data {
+    unsigned long long natoms, ntypes;
+    double *mass;          /* ntypes + 1, 0 = not given */
+    int *z;                /* ntypes + 1 element from a type label, 0 = none */
+    const lmp_style *style;
+    int value_col, radius_col; /* row columns, -1 none */
+    rbf_radius_mode rm;
+} lmp_data;
+
+static int is_keyword_line(const char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    return (*s >= 'A' && *s <= 'Z') || (*s >= 'a' && *s <= 'z');
+}
+
+static void strip_comment(char *s)
+{
+    char *h = strchr(s, '#');
+    if (h)
+        *h = '\0';
+}
+
+/* Header line "N atoms", "M atom types"; others (bonds, box) are not needed. */
+static rbf_status header_line(lmp_data *d, io_lines *lr, const rbf_read_options *opt,
+                              rbf_io_error *err)
+{
+    io_tokens t;
+    unsigned long long v;
+    strip_comment(lr->line);
+    io_tokenize(lr->line, &t);
+    if (t.count < 2 || io_parse_ulong(t.tok[0], &v))
+        return RBF_OK;
+    if (t.count == 2 && strcmp(t.tok[1], "atoms") == 0) {
+        if (v > opt->max_particles)
+            return io_fail(err, RBF_IO_ERR_TOO_LARGE, lr->lineno,
+                           "%llu atoms exceed max_particles (%zu)", v, opt->max_particles);
+        /* Every Atoms row takes at least 10 bytes ("1 1 0 0 0\n"). */
+        if (lr->src->size_known && v > io_lines_bytes_left(lr) / 10)
+            return io_fail(err, RBF_IO_ERR_TRUNCATED, lr->lineno,
+                           "header promises %llu atoms but only %llu bytes follow", v,
+                           io_lines_bytes_left(lr));
+        d->natoms = v;
+    } else if (t.count == 3 && strcmp(t.tok[1], "atom") == 0 && strcmp(t.tok[2], "types") == 0) {
+        if (v == 0 || v > LMP_MAX_TYPES)
+            return io_fail(err, RBF_IO_ERR_TOO_LARGE, lr->lineno,
+                           "%llu atom types (1 to %u are read)", v, LMP_MAX_TYPES);
+        d->ntypes = v;
+        d->mass = (double *)calloc((size_t)v + 1, sizeof *d->mass);
+        d->z = (int *)calloc((size_t)v + 1, sizeof *d->z);
+        if (!d->mass || !d->z)
+            return io_fail(err, RBF_ERR_OUT_OF_MEMORY, lr->lineno, "out of memory");
+    }
+    return RBF_OK;
+}
+
+/* "type mass [# label]" */
+static rbf_status mass_row(lmp_data *d, io_lines *lr, rbf_io_error *err)
+{
+    char *label = strchr(lr->line, '#');
+    io_tokens t;
+    unsigned long long type;
+    double m;
+    if (label)
+        *label++ = '\0';
+    io_tokenize(lr->line, &t);
+    if (t.count != 2 || io_parse_ulong(t.tok[0], &type) || io_parse_double(t.tok[1], &m))
+        return io_fail(err, RBF_IO_ERR_PARSE, lr->lineno, "Masses row must be 'type mass'");
+    if (!d->mass || type == 0 || type > d->ntypes)
+        return io_fail(err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "Masses row for type %llu, the header declares %llu atom types", type,
+                       d->ntypes);
+    d->mass[type] = m;
+    if (label) {
+        io_tokens l;
+        io_tokenize(label, &l);
+        if (l.count >= 1)
+            d->z[type] = rbf_element_from_symbol(l.tok[0], strlen(l.tok[0]));
+    }
+    return RBF_OK;
+}
+
+/* "type label" (Atom Type Labels section, LAMMPS 2022 and later) */
+static rbf_status label_row(lmp_data *d, io_lines *lr, rbf_io_error *err)
+{
+    io_tokens t;
+    unsigned long long type;
+    io_tokenize(lr->line, &t);
+    if (t.count != 2 || io_parse_ulong(t.tok[0], &type) || !d->z || type == 0 ||
+        type > d->ntypes)
+        return io_fail(err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "Atom Type Labels row must be 'type label' with a declared type");
+    d->z[type] = rbf_element_from_symbol(t.tok[1], strlen(t.tok[1]));
+    return RBF_OK;
+}
+
+/* The style named after '#' on the Atoms line, or NULL. */
+static const lmp_style *named_style(const char *line)
+{
+    const char *h = strchr(line, '#');
+    size_t i;
+    char name[32];
+    if (!h || sscanf(h + 1, "%31s", name) != 1)
+        return NULL;
+    for (i = 0; styles[i].name; i++)
+        if (strcmp(name, styles[i].name) == 0)
+            return &styles[i];
+    return NULL;
+}
+
+static const lmp_style *guessed_style(size_t ncols)
+{
+    if (ncols == 5 || ncols == 8)
+        return &styles[0]; /* atomic */
+    if (ncols == 7 || ncols == 10)
+        return &styles[5]; /* full */
+    return NULL;
+}
+
+static rbf_status resolve(lmp_data *d, const rbf_read_options *opt, unsigned long long line,
+                          rbf_io_error *err)
+{
+    const lmp_style *s = d->style;
+    const char *v = opt->value_column, *r = io_radius_column(opt);
+    int labelled = d->ntypes > 0;
+    unsigned long long t;
+    for (t = 1; t <= d->ntypes; t++)
+        labelled = labelled && d->z[t] != 0;
+    d->value_col = d->radius_col = -1;
+    d->rm = opt->radius_mode;
+    if (d->rm == RBF_RADIUS_AUTO)
+        d->rm = s->diameter >= 0 ? RBF_RADIUS_COLUMN
+                : labelled       ? RBF_RADIUS_COVALENT
+                                 : RBF_RADIUS_CONSTANT;
+    if (d->rm == RBF_RADIUS_SMOOTHING)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, line, "smoothing-length radii need HDF5");
+    if (d->rm == RBF_RADIUS_COLUMN) {
+        if (s->diameter < 0 || !(io_streq_nocase(r, "radius") || io_streq_nocase(r, "diameter")))
+            return io_fail(err, RBF_IO_ERR_MISSING, line, "no radius column '%s' in atom style "
+                           "%s (only sphere has a diameter)", r, s->name);
+        d->radius_col = s->diameter;
+    }
+    if (opt->value_mode == RBF_VALUE_COLUMN) {
+        d->value_col = (v && (io_streq_nocase(v, "q") || io_streq_nocase(v, "charge"))) ? s->q
+                       : (v && io_streq_nocase(v, "density"))                          ? s->density
+                       : (v && (io_streq_nocase(v, "mol") || io_streq_nocase(v, "molecule")))
+                           ? s->mol
+                           : -1;
+        if (d->value_col < 0)
+            return io_fail(err, RBF_IO_ERR_MISSING, line, "no value column '%s' in atom style %s "
+                           "(columns: q, density, mol as the style has them)", v ? v : "",
+                           s->name);
+    } else if (opt->value_mode == RBF_VALUE_DENSITY) {
+        if ((d->value_col = s->density) < 0)
+            return io_fail(err, RBF_IO_ERR_MISSING, line, "atom style %s has no density",
+                           s->name);
+    } else if (opt->value_mode == RBF_VALUE_MASS && !d->mass) {
+        return io_fail(err, RBF_IO_ERR_MISSING, line, "masses need 'atom types' and Masses");
+    }
+    return RBF_OK;
+}
+
+static rbf_status atom_row(lmp_data *d, io_builder *b, io_lines *lr)
+{
+    io_tokens t;
+    io_atom a;
+    unsigned long long type;
+    int k;
+    strip_comment(lr->line);
+    io_tokenize(lr->line, &t);
+    if (t.count != (size_t)d->style->ncols && t.count != (size_t)d->style->ncols + 3)
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "Atoms row has %zu columns, atom style %s has %d (+3 image flags)",
+                       t.count, d->style->name, d->style->ncols);
+    memset(&a, 0, sizeof a);
+    if (io_parse_ulong(t.tok[d->style->type], &type) || type == 0 ||
+        (d->ntypes && type > d->ntypes) || type > 0xffffffffull)
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "atom type '%s' is not in 1..%llu", t.tok[d->style->type], d->ntypes);
+    for (k = 0; k < 3; k++)
+        if (io_parse_double(t.tok[d->style->x + k], &a.xyz[k]))
+            return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                           "coordinate '%s' is not a number", t.tok[d->style->x + k]);
+    if (d->radius_col >= 0) {
+        if (io_parse_double(t.tok[d->radius_col], &a.radius))
+            return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "diameter '%s' is not a number",
+                           t.tok[d->radius_col]);
+        a.radius *= 0.5;
+    }
+    if (d->value_col >= 0 && io_parse_double(t.tok[d->value_col], &a.value))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "value '%s' is not a number",
+                       t.tok[d->value_col]);
+    if (b->opt->value_mode == RBF_VALUE_MASS) {
+        if (!(d->mass[type] > 0))
+            return io_fail(b->err, RBF_IO_ERR_MISSING, lr->lineno,
+                           "no mass for type %llu (Masses section before Atoms)", type);
+        a.value = d->mass[type];
+    }
+    a.type = (uint32_t)type;
+    a.z = d->z ? d->z[type] : 0;
+    if (a.z == 0 && !b->opt->unknown_element_ok &&
+        (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
+         b->radius_mode == RBF_RADIUS_VDW))
+        return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
+                       "type %llu has no element (label Masses rows with '# Si')" IO_UNKNOWN_HINT,
+                       type);
+    return io_builder_add(b, &a, lr->lineno);
+}
+
+rbf_status io_read_lammps_data(io_source *src, const rbf_read_options *opt,
+                               rbf_particle_data *out, rbf_io_error *err)
+{
+    enum { HEADER, SKIP, MASSES, LABELS, ATOMS } where = HEADER;
+    lmp_data d;
+    io_lines lr;
+    io_builder b;
+    rbf_status st = RBF_OK;
+    int r, atoms_seen = 0, started = 0;
+    unsigned long long atoms_line = 0;
+    memset(&d, 0, sizeof d);
+    memset(&b, 0, sizeof b);
+    io_lines_init(&lr, src);
+    if ((r = io_lines_next(&lr, err, &st)) <= 0) /* line 1: a comment */
+        st = r == 0 ? io_fail(err, RBF_IO_ERR_TRUNCATED, 0, "file is empty") : st;
+    while (st == RBF_OK && (r = io_lines_next(&lr, err, &st)) > 0) {
+        io_tokens t;
+        char copy[64];
+        if (is_keyword_line(lr.line)) {
+            snprintf(copy, sizeof copy, "%s", lr.line);
+            strip_comment(copy);
+            io_tokenize(copy, &t);
+            /* Header lines start with numbers ("0 5.43 xlo xhi"), sections with words. */
+            if (atoms_seen)
+                break; /* Atoms done: Velocities, Bonds ... are not needed */
+            if (t.count == 1 && strcmp(t.tok[0], "Masses") == 0) {
+                where = MASSES;
+            } else if (t.count == 3 && strcmp(t.tok[0], "Atom") == 0 &&
+                       strcmp(t.tok[1], "Type") == 0 && strcmp(t.tok[2], "Labels") == 0) {
+                where = LABELS;
+            } else if (t.count == 1 && strcmp(t.tok[0], "Atoms") == 0) {
+                where = ATOMS;
+                atoms_line = lr.lineno;
+                d.style = named_style(lr.line);
+                atoms_seen = 1;
+            } else {
+                where = SKIP;
+            }
+            continue;
+        }
+        if (where == HEADER) {
+            st = header_line(&d, &lr, opt, err);
+            continue;
+        }
+        snprintf(copy, sizeof copy, "%s", lr.line);
+        strip_comment(copy);
+        io_tokenize(copy, &t);
+        if (t.count == 0 || where == SKIP)
+            continue;
+        if (where == MASSES || where == LABELS) {
+            st = where == MASSES ? mass_row(&d, &lr, err) : label_row(&d, &lr, err);
+            continue;
+        }
+        if (!started) { /* first Atoms row: settle the style and the modes */
+            io_tokens all;
+            char row[1024];
+            snprintf(row, sizeof row, "%s", lr.line);
+            strip_comment(row);
+            io_tokenize(row, &all);
+            if (!d.style && !(d.style = guessed_style(all.count))) {
+                st = io_fail(err, RBF_IO_ERR_FORMAT, atoms_line,
+                             "Atoms rows have %zu columns and the atom style is not named: "
+                             "write it as 'Atoms # charge' (or molecular, full, ...)",
+                             all.count);
+                break;
+            }
+            if ((st = resolve(&d, opt, atoms_line, err)) != RBF_OK)
+                break;
+            io_builder_init(&b, opt, err, d.rm, opt->value_mode != RBF_VALUE_CONSTANT,
+                            opt->field_mode == RBF_FIELD_ONE     ? IO_KEY_NONE
+                            : opt->field_mode == RBF_FIELD_TYPE ? IO_KEY_TYPE
+                                                                 : IO_KEY_ELEMENT);
+            if ((st = io_builder_reserve(&b, io_plausible_count(src, d.natoms))) != RBF_OK)
+                break;
+            started = 1;
+        }
+        st = atom_row(&d, &b, &lr);
+    }
+    if (st == RBF_OK) {
+        if (!atoms_seen)
+            st = io_fail(err, RBF_IO_ERR_FORMAT, 0, "no Atoms section (not a LAMMPS data file?)");
+        else if (b.n == 0)
+            st = io_fail(err, RBF_ERR_NO_PARTICLES, atoms_line, "the Atoms section is empty");
+        else if (d.natoms && b.n != d.natoms)
+            st = io_fail(err, RBF_IO_ERR_TRUNCATED, atoms_line,
+                         "the header promises %llu atoms, the Atoms section has %zu", d.natoms,
+                         b.n);
+        else
+            st = io_builder_finish(&b, RBF_FORMAT_LAMMPS_DATA, out);
+    }
+    io_builder_free(&b);
+    io_lines_free(&lr);
+    free(d.mass);
+    free(d.z);
+    return st;
+}
