@@ -6,6 +6,7 @@
 #include "raw_particles.h"
 
 #include <errno.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -213,6 +214,29 @@ rbft_status rbft_raw_read(const char *path, rbft_particles *out, rbft_error *err
         rbft_particles_free(out);
         return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': trailing bytes after %llu particles",
                          path, (unsigned long long)n);
+    }
+    for (i = 0; i < out->n; ++i) {
+        const float *x = out->xyz + 3 * i;
+        const char *bad =
+            !(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])) ? "position (not finite)"
+            : out->radii && !(isfinite(out->radii[i]) && out->radii[i] > 0)
+                ? "radius (must be finite and > 0)"
+            : out->values && !isfinite(out->values[i]) ? "value (not finite)"
+                                                       : NULL;
+        if (bad) {
+            rbft_particles_free(out);
+            return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': particle %zu has a bad %s",
+                             path, i, bad);
+        }
+    }
+    if (!out->radii && !(isfinite(out->radius) && out->radius > 0)) {
+        rbft_particles_free(out);
+        return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': the constant radius must be finite and "
+                         "> 0", path);
+    }
+    if (!out->values && !isfinite(out->value)) {
+        rbft_particles_free(out);
+        return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': the constant value is not finite", path);
     }
     if (out->fields) {
         for (i = 0; i < out->n; ++i) {

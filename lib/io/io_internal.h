@@ -50,6 +50,7 @@ typedef struct io_source {
     int size_known;
     unsigned long long consumed; /* (decompressed) bytes handed out so far */
     unsigned long long line_base; /* lines before the first one read (frame seeks) */
+    unsigned frame_base;         /* frames before the first one read (for messages) */
     io_frame_list *frames;       /* when set, readers record frame starts here */
     char fail[96];               /* why a read failed (errno text, corrupt data) */
 } io_source;

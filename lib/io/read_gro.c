@@ -145,7 +145,8 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
         if (f < opt->frame)
             continue;
         if (b.n == 0)
-            st = io_fail(err, RBF_ERR_NO_PARTICLES, lr.lineno, "frame %u has no atoms", f);
+            st = io_fail(err, RBF_ERR_NO_PARTICLES, lr.lineno, "frame %u has no atoms",
+                         f + src->frame_base);
         else
             st = io_builder_finish(&b, RBF_FORMAT_GRO, out);
         break;

@@ -226,9 +226,10 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
                 st = io_fail(err, RBF_IO_ERR_FORMAT, 1, "not a LAMMPS dump: no 'ITEM:' line");
             continue; /* values of items we do not use (TIMESTEP, UNITS, TIME) */
         }
-        if (frame_starts) { /* the first item of a timestep */
+        if (frame_starts) { /* the first item of a timestep: nothing carries over */
             io_frame_mark(src, lr.line_offset, lr.lineno);
             frame_starts = 0;
+            memset(&box, 0, sizeof box);
         }
         if (strstr(lr.line, "NUMBER OF ATOMS")) {
             st = read_natoms(&lr, opt, &natoms, err);

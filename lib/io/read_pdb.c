@@ -113,7 +113,12 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     while ((r = io_lines_next(&lr, err, &st)) > 0) {
         const char *l = lr.line;
         if (strncmp(l, "MODEL ", 6) == 0 || strcmp(l, "MODEL") == 0) {
-            io_frame_mark(src, lr.line_offset, lr.lineno);
+            /* Frame 0 starts at the file's start: atoms before the first MODEL
+             * belong to it, as when reading frame 0 directly. */
+            if (models == 0)
+                io_frame_mark(src, 0, 1);
+            else
+                io_frame_mark(src, lr.line_offset, lr.lineno);
             in_target = models == opt->frame;
             models++;
         } else if (strncmp(l, "ENDMDL", 6) == 0) {

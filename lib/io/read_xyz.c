@@ -216,7 +216,7 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
         if ((r = io_lines_next(&lr, err, &st)) <= 0) {
             if (r == 0)
                 st = io_fail(err, RBF_IO_ERR_TRUNCATED, lr.lineno, "file ends before the "
-                             "comment line of frame %u", f);
+                             "comment line of frame %u", f + src->frame_base);
             break;
         }
         if (f < opt->frame) {

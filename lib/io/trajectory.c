@@ -212,6 +212,7 @@ rbf_status rbf_trajectory_read(rbf_trajectory *t, size_t frame, rbf_particle_dat
         return st;
     if ((st = io_source_seek(&src, t->pos[frame].offset, err)) == RBF_OK) {
         src.line_base = t->pos[frame].line ? t->pos[frame].line - 1 : 0;
+        src.frame_base = (unsigned)frame;
         st = io_run_reader(&src, t->path, t->format, &o, out, err);
     }
     io_source_close(&src);

@@ -1,36 +1,65 @@
 #!/bin/sh
-# Builds the rbfvol_io fuzz targets with clang-14 (libFuzzer + ASan + UBSan),
-# straight from the sources (not through CMake), and runs each for SECONDS
-# (default 20) on a copy of its seed corpus. Exits non-zero if any target crashes.
-# Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev, libbz2-dev.
+# Builds the fuzz targets with clang-14 (libFuzzer + ASan + UBSan) straight from
+# the sources (not through CMake) and runs each for SECONDS (default 20) on a
+# copy of its seed corpus in tests/fuzz/corpus/<target>. Exits non-zero if any
+# target crashes or breaks an invariant (the harnesses abort on a broken one).
+#   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
+# Readers (xyz pdb lammps lammps_data gro npy npy_side hdf5 trajectory paraview)
+# need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file.c)
+# also link the core library librbfvol.a from a Release build (RBFVOL_BUILD,
+# default build/: run tools/run_tests.sh first); without it they are skipped.
+# Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
+# libbz2-dev, libembree-dev.
 set -eu
 SECONDS_PER_TARGET=${1:-20}
+[ $# -gt 0 ] && shift
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
 OUT=${FUZZ_OUT:-/tmp/rbfvol_fuzz}
 CC=${CC_FUZZ:-clang-14}
+BUILD=${RBFVOL_BUILD:-$ROOT/build}
+TARGETS=${*:-"xyz pdb lammps lammps_data gro npy npy_side hdf5 trajectory paraview rbfp scene_file"}
 mkdir -p "$OUT"
 
 # The readers without the two files that need the core library (apply.c,
-# status_name.c); fuzzing needs neither.
-SRCS=""
+# status_name.c); the reader targets need neither.
+IO_SRCS=""
 for f in "$ROOT"/lib/io/*.c; do
-  case "$(basename "$f")" in apply.c|status_name.c) ;; *) SRCS="$SRCS $f" ;; esac
+  case "$(basename "$f")" in apply.c|status_name.c) ;; *) IO_SRCS="$IO_SRCS $f" ;; esac
+done
+TOOL_SRCS=""
+for f in raw_particles scenes rbft_error scene_file paths particle_file cli_parse tfn_colormap; do
+  TOOL_SRCS="$TOOL_SRCS $ROOT/tools/$f.c"
 done
 HDF5_CFLAGS=$(pkg-config --cflags hdf5 2>/dev/null || echo "-I/usr/include/hdf5/serial")
 HDF5_LIBS=$(pkg-config --libs hdf5 2>/dev/null || echo "-L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5")
-FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io $HDF5_CFLAGS"
+CJSON_CFLAGS=$(pkg-config --cflags libcjson)
+LIBS="$HDF5_LIBS $(pkg-config --libs libcjson) -lz -lbz2 -lm"
+FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io -I$ROOT/tools $HDF5_CFLAGS $CJSON_CFLAGS"
 
 status=0
-for t in xyz pdb lammps npy paraview; do
+for t in $TARGETS; do
+  max_len=4096
+  srcs="$IO_SRCS"
+  extra=""
+  case $t in
+    hdf5) max_len=16384 ;;
+    rbfp|scene_file)
+      if [ ! -f "$BUILD/lib/librbfvol.a" ]; then
+        echo "skip fuzz_$t: no $BUILD/lib/librbfvol.a (build Release first)"
+        continue
+      fi
+      srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/status_name.c $TOOL_SRCS"
+      extra="$BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;
+  esac
   echo "== fuzz_$t: build"
   # shellcheck disable=SC2086
-  $CC $FLAGS -o "$OUT/fuzz_$t" "$HERE/fuzz_$t.c" $SRCS $HDF5_LIBS $(pkg-config --libs libcjson) -lz -lbz2 -lm
+  $CC $FLAGS -o "$OUT/fuzz_$t" "$HERE/fuzz_$t.c" $srcs $extra $LIBS
   rm -rf "$OUT/corpus_$t" "$OUT/artifacts_$t"
   mkdir -p "$OUT/corpus_$t" "$OUT/artifacts_$t"
   cp "$HERE/corpus/$t"/* "$OUT/corpus_$t/" 2>/dev/null || true
   echo "== fuzz_$t: run ${SECONDS_PER_TARGET}s"
-  if ! "$OUT/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -max_len=4096 -timeout=10 \
+  if ! "$OUT/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -max_len=$max_len -timeout=10 \
        -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/artifacts_$t/" \
        "$OUT/corpus_$t" > "$OUT/fuzz_$t.log" 2>&1; then
     echo "FAIL fuzz_$t: crash, see $OUT/fuzz_$t.log and $OUT/artifacts_$t/"

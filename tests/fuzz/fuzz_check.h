@@ -1,0 +1,64 @@
+/* Invariants every fuzz harness asserts on a successful read: a non-empty cloud,
+ * finite positions and values, radii > 0 and finite, field ids in range, names
+ * present. On failure the container must be empty and the message filled. A
+ * broken invariant aborts, which libFuzzer reports as a crash with the input. */
+#ifndef RBFVOL_FUZZ_CHECK_H
+#define RBFVOL_FUZZ_CHECK_H
+
+#include "rbfvol_io.h"
+
+#include <math.h>
+#include <stdlib.h>
+
+static void fuzz_check_data(const rbf_particle_data *d)
+{
+    size_t i;
+    uint32_t f;
+    if (!d->xyz || d->n == 0 || d->num_fields == 0 || (d->num_fields > 1 && !d->field) ||
+        !d->field_names)
+        abort();
+    if (!d->radius && !(isfinite(d->const_radius) && d->const_radius > 0))
+        abort();
+    if (!d->value && !isfinite(d->const_value))
+        abort();
+    for (i = 0; i < 3 * d->n; i++)
+        if (!isfinite(d->xyz[i]))
+            abort();
+    for (i = 0; i < d->n; i++) {
+        if (d->field && d->field[i] >= d->num_fields)
+            abort();
+        if (d->radius && !(isfinite(d->radius[i]) && d->radius[i] > 0))
+            abort();
+        if (d->value && !isfinite(d->value[i]))
+            abort();
+    }
+    for (f = 0; f < d->num_fields; f++)
+        if (!d->field_names[f])
+            abort();
+}
+
+static void fuzz_check_failure(const rbf_particle_data *d, const rbf_io_error *e)
+{
+    if (d->xyz || d->n || d->radius || d->value || d->field || d->field_names || !e->message[0])
+        abort();
+}
+
+/* Picks reader options from one selector byte, so every mode is reached. */
+static rbf_read_options fuzz_options(unsigned char sel, rbf_format format)
+{
+    rbf_read_options o = rbf_read_options_default();
+    o.format = format;
+    o.field_mode = (rbf_field_mode)(sel % 3);
+    o.radius_mode = (rbf_radius_mode)((sel / 3) % 6);
+    o.unknown_element_ok = (sel >> 5) & 1;
+    o.frame = (sel >> 6) & 1;
+    o.max_particles = 1u << 20; /* keep allocations bounded like a real caller would */
+    if (sel & 0x80) {
+        o.value_mode = RBF_VALUE_COLUMN;
+        o.value_column = (sel & 1) ? "charge" : "q";
+        o.radius_column = "occupancy";
+    }
+    return o;
+}
+
+#endif

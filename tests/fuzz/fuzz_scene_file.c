@@ -1,0 +1,39 @@
+/* libFuzzer target for the JSON scene-file parser (tools/scene_file.c): parse
+ * the input; a description that parses must write back to JSON and that JSON
+ * must parse again to the same JSON (rbfrender --save-scene relies on it). */
+#include "scene_file.h"
+
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    char *json = (char *)malloc(size + 1), *out = NULL, *again = NULL;
+    rbft_desc *d = (rbft_desc *)malloc(sizeof *d), *e = (rbft_desc *)malloc(sizeof *e);
+    rbft_error err;
+    if (!json || !d || !e)
+        abort();
+    memcpy(json, data, size);
+    json[size] = '\0';
+    rbft_desc_init(d);
+    if (rbft_desc_parse(json, d, &err) == RBFT_OK) {
+        if (rbft_desc_to_json(d, &out, &err) != RBFT_OK)
+            abort();
+        rbft_desc_init(e);
+        if (rbft_desc_parse(out, e, &err) != RBFT_OK)
+            abort();
+        if (rbft_desc_to_json(e, &again, &err) != RBFT_OK || strcmp(out, again) != 0)
+            abort();
+    } else if (!err.message[0]) {
+        abort();
+    }
+    free(out);
+    free(again);
+    free(json);
+    free(d);
+    free(e);
+    return 0;
+}
