@@ -230,13 +230,16 @@ rbft_status rbft_raw_read(const char *path, rbft_particles *out, rbft_error *err
         }
     }
     if (!out->radii && !(isfinite(out->radius) && out->radius > 0)) {
+        st = rbft_fail(err, RBFT_ERR_FORMAT, "'%s': the constant radius is %g: radii must be "
+                       "finite and > 0", path, (double)out->radius);
         rbft_particles_free(out);
-        return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': the constant radius must be finite and "
-                         "> 0", path);
+        return st;
     }
     if (!out->values && !isfinite(out->value)) {
+        st = rbft_fail(err, RBFT_ERR_FORMAT, "'%s': the constant value is %g: values must be "
+                       "finite", path, (double)out->value);
         rbft_particles_free(out);
-        return rbft_fail(err, RBFT_ERR_FORMAT, "'%s': the constant value is not finite", path);
+        return st;
     }
     if (out->fields) {
         for (i = 0; i < out->n; ++i) {

@@ -955,7 +955,8 @@ static cJSON *build_json(const rbft_desc *d, const char *base_dir)
     ok = ok && cJSON_AddNumberToObject(o, "height", d->camera.height);
 
     ok = ok && add_classification(root, d, base_dir);
-    ok = ok && (tfs = cJSON_AddArrayToObject(root, "transfer_functions")) != NULL;
+    if (d->tfns.count > 0) /* an empty list would not read back (1 to 16): omit it */
+        ok = ok && (tfs = cJSON_AddArrayToObject(root, "transfer_functions")) != NULL;
     for (f = 0; ok && f < d->tfns.count; ++f) {
         cJSON *tf = cJSON_CreateObject(), *pts;
         ok = tf && cJSON_AddItemToArray(tfs, tf);

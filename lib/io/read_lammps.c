@@ -217,6 +217,7 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
     unsigned long long natoms = 0, i;
     unsigned frame = 0;
     int have_n = 0, r = 0, done = 0, frame_starts = 1;
+    unsigned long long head_offset = 0, head_line = 1; /* where this timestep began */
     memset(&box, 0, sizeof box);
     io_lines_init(&lr, src);
     io_builder_init(&b, opt, err, RBF_RADIUS_CONSTANT, 0, IO_KEY_NONE);
@@ -227,7 +228,8 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
             continue; /* values of items we do not use (TIMESTEP, UNITS, TIME) */
         }
         if (frame_starts) { /* the first item of a timestep: nothing carries over */
-            io_frame_mark(src, lr.line_offset, lr.lineno);
+            head_offset = lr.line_offset;
+            head_line = lr.lineno;
             frame_starts = 0;
             memset(&box, 0, sizeof box);
         }
@@ -246,6 +248,8 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
                              "ITEM: ATOMS before ITEM: NUMBER OF ATOMS");
                 break;
             }
+            /* A timestep is a frame once it has atoms (a cut-off last one is not). */
+            io_frame_mark(src, head_offset, head_line);
             if (frame++ < opt->frame) { /* skip this timestep's rows */
                 for (i = 0; i < natoms && (r = io_lines_next(&lr, err, &st)) > 0; i++)
                     ;

@@ -71,6 +71,8 @@ static rbf_status header_line(lmp_data *d, io_lines *lr, const rbf_read_options 
                            io_lines_bytes_left(lr));
         d->natoms = v;
     } else if (t.count == 3 && strcmp(t.tok[1], "atom") == 0 && strcmp(t.tok[2], "types") == 0) {
+        if (d->mass)
+            return io_fail(err, RBF_IO_ERR_PARSE, lr->lineno, "'atom types' given twice");
         if (v == 0 || v > LMP_MAX_TYPES)
             return io_fail(err, RBF_IO_ERR_TOO_LARGE, lr->lineno,
                            "%llu atom types (1 to %u are read)", v, LMP_MAX_TYPES);

@@ -139,6 +139,7 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "HDF5 is read from files only");
     io_source_mem(&src, data, size);
     st = io_run_reader(&src, NULL, f, opt, out, err);
+    io_source_close(&src); /* frees the decompressor of gzip/bzip2 data */
     if (st != RBF_OK)
         rbf_particle_data_free(out);
     return st;

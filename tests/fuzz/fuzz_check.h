@@ -10,7 +10,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-static void fuzz_check_data(const rbf_particle_data *d)
+static inline void fuzz_check_data(const rbf_particle_data *d)
 {
     size_t i;
     uint32_t f;
@@ -37,14 +37,14 @@ static void fuzz_check_data(const rbf_particle_data *d)
             abort();
 }
 
-static void fuzz_check_failure(const rbf_particle_data *d, const rbf_io_error *e)
+static inline void fuzz_check_failure(const rbf_particle_data *d, const rbf_io_error *e)
 {
     if (d->xyz || d->n || d->radius || d->value || d->field || d->field_names || !e->message[0])
         abort();
 }
 
 /* Picks reader options from one selector byte, so every mode is reached. */
-static rbf_read_options fuzz_options(unsigned char sel, rbf_format format)
+static inline rbf_read_options fuzz_options(unsigned char sel, rbf_format format)
 {
     rbf_read_options o = rbf_read_options_default();
     o.format = format;

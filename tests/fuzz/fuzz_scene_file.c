@@ -4,10 +4,18 @@
 #include "scene_file.h"
 
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+static void fail(const char *what, const char *a, const char *b, const char *msg)
+{
+    fprintf(stderr, "scene file round trip: %s (%s)\n--- in:\n%s\n--- out:\n%s\n", what, msg,
+            a, b ? b : "(none)");
+    abort();
+}
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
@@ -21,12 +29,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rbft_desc_init(d);
     if (rbft_desc_parse(json, d, &err) == RBFT_OK) {
         if (rbft_desc_to_json(d, &out, &err) != RBFT_OK)
-            abort();
+            fail("cannot write back", json, out, err.message);
         rbft_desc_init(e);
         if (rbft_desc_parse(out, e, &err) != RBFT_OK)
-            abort();
+            fail("written JSON does not parse", json, out, err.message);
         if (rbft_desc_to_json(e, &again, &err) != RBFT_OK || strcmp(out, again) != 0)
-            abort();
+            fail("second write differs", out, again, err.message);
     } else if (!err.message[0]) {
         abort();
     }

@@ -9,7 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
-static const char *fuzz_tmpfile(const char *tag, const void *data, size_t size)
+static inline const char *fuzz_tmpfile(const char *tag, const void *data, size_t size)
 {
     static char path[8][256];
     static int next;

@@ -51,8 +51,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         o.frame = (unsigned)k;
         sb = rbf_read_particles(path, &o, &b, &eb);
         if (sa != sb || (sa == RBF_OK && !same(&a, &b)) ||
-            (sa != RBF_OK && (ea.line != eb.line || strcmp(ea.message, eb.message) != 0)))
+            (sa != RBF_OK && (ea.line != eb.line || strcmp(ea.message, eb.message) != 0))) {
+            fprintf(stderr, "frame %zu of %zu differs: index %d line %llu '%s', direct %d "
+                    "line %llu '%s'\n", k, rbf_trajectory_frames(t), (int)sa, ea.line,
+                    ea.message, (int)sb, eb.line, eb.message);
             abort();
+        }
         if (sa == RBF_OK) {
             fuzz_check_data(&a);
             rbf_particle_data_free(&a);

@@ -37,6 +37,8 @@ CJSON_CFLAGS=$(pkg-config --cflags libcjson)
 LIBS="$HDF5_LIBS $(pkg-config --libs libcjson) -lz -lbz2 -lm"
 FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io -I$ROOT/tools $HDF5_CFLAGS $CJSON_CFLAGS"
 
+# libhdf5 (not ours) leaks on some corrupt files: suppressed by name only.
+export LSAN_OPTIONS="suppressions=$HERE/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 status=0
 for t in $TARGETS; do
   max_len=4096
