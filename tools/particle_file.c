@@ -51,21 +51,12 @@ static rbft_status status_from_io(rbf_status st)
     }
 }
 
-static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
-                           rbft_particles *out, rbft_error *err)
+/* Hands d's arrays over to out (rbft_particles_free releases them with free()). */
+static rbft_status take_data(const char *path, rbf_particle_data *dp, rbft_particles *out,
+                             rbft_error *err)
 {
-    rbf_read_options o = opt ? *opt : rbf_read_options_default();
-    rbf_particle_data d;
-    rbf_io_error ioe;
-    char buf[600];
+    rbf_particle_data d = *dp;
     uint32_t f;
-    o.format = format;
-    if (o.max_particles > RBFT_MAX_PARTICLES)
-        o.max_particles = (size_t)RBFT_MAX_PARTICLES;
-    memset(&ioe, 0, sizeof ioe);
-    if (rbf_read_particles(path, &o, &d, &ioe) != RBF_OK)
-        return rbft_fail(err, status_from_io(ioe.status), "%s",
-                         rbf_io_error_format(&ioe, buf, sizeof buf));
     if (d.num_fields > RBFT_MAX_FIELDS) {
         rbft_status st = rbft_fail(err, RBFT_ERR_ARGUMENT,
                                    "%s: %u fields (the tools handle at most %d; try "
@@ -73,7 +64,6 @@ static rbft_status load_io(const char *path, rbf_format format, const rbf_read_o
         rbf_particle_data_free(&d);
         return st;
     }
-    /* Hand the arrays over: rbft_particles_free releases them with free(). */
     out->n = d.n;
     out->xyz = d.xyz;
     out->radii = d.radius;
@@ -89,6 +79,23 @@ static rbft_status load_io(const char *path, rbf_format format, const rbf_read_o
     }
     free(d.field_names);
     return RBFT_OK;
+}
+
+static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
+                           rbft_particles *out, rbft_error *err)
+{
+    rbf_read_options o = opt ? *opt : rbf_read_options_default();
+    rbf_particle_data d;
+    rbf_io_error ioe;
+    char buf[600];
+    o.format = format;
+    if (o.max_particles > RBFT_MAX_PARTICLES)
+        o.max_particles = (size_t)RBFT_MAX_PARTICLES;
+    memset(&ioe, 0, sizeof ioe);
+    if (rbf_read_particles(path, &o, &d, &ioe) != RBF_OK)
+        return rbft_fail(err, status_from_io(ioe.status), "%s",
+                         rbf_io_error_format(&ioe, buf, sizeof buf));
+    return take_data(path, &d, out, err);
 }
 
 rbft_status rbft_load_particles(const char *path, const char *format,
@@ -121,12 +128,12 @@ static rbft_status bad_radius(float r, size_t i, int per_particle, const char *s
                          (double)r);
     if (r < RBFT_MIN_RADIUS)
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                         "%s: %s %g, too small: radii must be at least %g (a normal float; "
-                         "rescale the coordinates, or use --radius-scale)",
+                         "%s: %s %g, too small: radii must be at least %g (rescale the "
+                         "coordinates, or use --radius-scale)",
                          source, which, (double)r, (double)RBFT_MIN_RADIUS);
     return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                     "%s: %s %g, too large: radii must be at most %g (r squared must fit a "
-                     "float; use --radius-scale)",
+                     "%s: %s %g, too large: radii must be at most %g (rescale the "
+                     "coordinates, or use --radius-scale)",
                      source, which, (double)r, (double)RBFT_MAX_RADIUS);
 }
 
@@ -159,16 +166,15 @@ rbft_status rbft_particles_check(const rbft_particles *p, const char *source, rb
 }
 
 /* ------------------------------------------------------------ trajectories */
-#define TRAJECTORY_MAX_FRAMES 1000000
-
+/* rbfvol_io's trajectories (one indexing pass, then a seek per frame); raw
+ * .rbfp files are one frame. */
 struct rbft_trajectory {
-    const char *path, *format;
+    const char *path;
     rbf_read_options opt;
+    rbf_trajectory *io; /* NULL for a raw file */
     size_t frames;
 };
 
-/* Frames are counted by reading frame k until the reader says it is missing
- * (text formats re-read the file for each; a reader-side index would avoid it). */
 rbft_status rbft_trajectory_open(const char *path, const char *format,
                                  const rbf_read_options *opt, rbft_trajectory **out,
                                  size_t *frames, rbft_error *err)
@@ -186,32 +192,23 @@ rbft_status rbft_trajectory_open(const char *path, const char *format,
     if (!t)
         return rbft_fail(err, RBFT_ERR_MEMORY, "trajectory: out of memory");
     t->path = path;
-    t->format = format ? format : "auto";
     t->opt = opt ? *opt : rbf_read_options_default();
-    k = pick(t->format, format_names, 7);
-    if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp")) ||
-        rbf_format_from_path(path) == RBF_FORMAT_NPY || k == (int)RBF_FORMAT_NPY) {
+    k = pick(format ? format : "auto", format_names, 7);
+    if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp"))) {
         t->frames = 1;
     } else {
-        for (;;) {
-            rbf_read_options o = t->opt;
-            rbf_particle_data d;
-            rbf_io_error ioe;
-            char buf[600];
-            o.format = (rbf_format)k;
-            o.frame = (unsigned)t->frames;
-            memset(&ioe, 0, sizeof ioe);
-            if (rbf_read_particles(path, &o, &d, &ioe) != RBF_OK) {
-                if ((int)ioe.status == RBF_IO_ERR_MISSING && t->frames > 0)
-                    break; /* past the last frame */
-                free(t);
-                return rbft_fail(err, status_from_io(ioe.status), "%s",
-                                 rbf_io_error_format(&ioe, buf, sizeof buf));
-            }
-            rbf_particle_data_free(&d);
-            if (++t->frames >= TRAJECTORY_MAX_FRAMES)
-                break;
+        rbf_io_error ioe;
+        char buf[600];
+        t->opt.format = (rbf_format)k;
+        if (t->opt.max_particles > RBFT_MAX_PARTICLES)
+            t->opt.max_particles = (size_t)RBFT_MAX_PARTICLES;
+        memset(&ioe, 0, sizeof ioe);
+        if (rbf_trajectory_open(path, &t->opt, &t->io, &ioe) != RBF_OK) {
+            free(t);
+            return rbft_fail(err, status_from_io(ioe.status), "%s",
+                             rbf_io_error_format(&ioe, buf, sizeof buf));
         }
+        t->frames = rbf_trajectory_frames(t->io);
     }
     *frames = t->frames;
     *out = t;
@@ -221,18 +218,31 @@ rbft_status rbft_trajectory_open(const char *path, const char *format,
 rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particles *out,
                                  rbft_error *err)
 {
-    rbf_read_options o;
+    rbf_particle_data d;
+    rbf_io_error ioe;
+    char buf[600];
     if (!t || !out)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "trajectory: NULL argument");
+    memset(out, 0, sizeof *out);
     if (frame >= t->frames)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s: frame %zu of %zu (frames count from 0)",
                          t->path, frame, t->frames);
-    o = t->opt;
-    o.frame = (unsigned)frame;
-    return rbft_load_particles(t->path, t->format, &o, out, err);
+    if (!t->io)
+        return rbft_raw_read(t->path, out, err);
+    memset(&ioe, 0, sizeof ioe);
+    if (rbf_trajectory_read(t->io, frame, &d, &ioe) != RBF_OK)
+        return rbft_fail(err, status_from_io(ioe.status), "%s",
+                         rbf_io_error_format(&ioe, buf, sizeof buf));
+    return take_data(t->path, &d, out, err);
 }
 
-void rbft_trajectory_close(rbft_trajectory *t) { free(t); }
+void rbft_trajectory_close(rbft_trajectory *t)
+{
+    if (!t)
+        return;
+    rbf_trajectory_close(t->io);
+    free(t);
+}
 
 /* ------------------------------------------------------------ command line */
 typedef enum read_opt {

@@ -43,10 +43,9 @@ rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particle
                                  rbft_error *err);
 void rbft_trajectory_close(rbft_trajectory *t); /* NULL ok */
 
-/* Radii the renderer can use: normal floats (not denormal) whose square is a
- * finite float. */
-#define RBFT_MIN_RADIUS 1.17549435e-38f /* FLT_MIN */
-#define RBFT_MAX_RADIUS 1.8446743e19f   /* sqrt(FLT_MAX), rounded down */
+/* Radii the renderer can use: rbfvol's representable range (rbfvol.h). */
+#define RBFT_MIN_RADIUS ((float)RBF_RADIUS_MIN)
+#define RBFT_MAX_RADIUS ((float)RBF_RADIUS_MAX)
 
 /* Checks what the renderer and the transfer functions need from particles,
  * with a message that says what is wrong and which option helps: every radius

@@ -107,7 +107,7 @@ static void usage(FILE *f)
         "  --background R,G,B,A   premultiplied background for the writers\n"
         "  --frames N          render N frames; prints each, the median and min\n"
         "  --all-frames        render every frame of the file (PDB models, LAMMPS\n"
-        "                      timesteps, XYZ frames) to numbered images NAME_0000.png\n"
+        "                      timesteps, XYZ frames, HDF5 series) to NAME_0000.png ...\n"
         "                      ... with the first frame's camera and transfer functions\n"
         "  --mp4 PATH          with --all-frames and -o NAME.png: encode the frames\n"
         "                      with ffmpeg   --fps N  frames per second (24)\n"
@@ -562,7 +562,7 @@ static int check_trajectory_options(const options *o, const rbft_desc *d)
 
 /* Camera coordinates beyond RBFT_MAX_COORD make eye - look_at overflow (the
  * library would then say "eye equals look_at"): say what is wrong instead. */
-#define RBFT_MAX_COORD 1e30
+#define RBFT_MAX_COORD RBF_COORD_MAX
 static int check_camera(const rbf_camera *c)
 {
     static const char *const names[3] = {"eye", "look_at", "up"};

@@ -38,9 +38,9 @@ else fail "--quiet still prints errors"; fi
 # "must be finite and > 0" or "unknown colour map 'viridis'").
 printf '2\n\nC 0 0 0\nC 1 0 0\n' >"$D/a.xyz"
 expect_rc 1 "radius 2e19" "$R" --file "$D/a.xyz" --radius-mode constant --radius 2e19 --width 8 --height 8
-has "the radius is 2e+19, too large: radii must be at most 1.84467e+19" "huge radius message"
+has "the radius is 2e+19, too large: radii must be at most 1e+18" "huge radius message"
 expect_rc 1 "radius 1e-40" "$R" --file "$D/a.xyz" --radius-mode constant --radius 1e-40 --width 8 --height 8
-has "too small: radii must be at least 1.17549e-38" "denormal radius message"
+has "too small: radii must be at least 1e-18" "denormal radius message"
 grep -q "colour map" "$D/out.txt" && fail "tiny radius does not blame the colour map"
 # raw file: 2 particles, constant radius 0.5, constant value +inf
 printf 'RBFP\001\000\000\000\002\000\000\000\000\000\000\000\000\000\000\000\001\000\000\000\000\000\000\077\000\000\200\177' >"$D/inf.rbfp"

@@ -41,6 +41,14 @@ cmp -s "$D/alone.pfm" "$D/f_0002.pfm" && pass "one camera and transfer function 
 expect_rc 0 "frame 2 fitted alone" "$R" --file "$D/t.extxyz" --frame 2 --bvh-quality low $TINY -o "$D/fit.pfm"
 cmp -s "$D/fit.pfm" "$D/f_0002.pfm" && fail "a refit would move the camera" || pass "a refit would move the camera"
 
+# A compressed trajectory: the same frames.
+if command -v gzip >/dev/null 2>&1; then
+  gzip -c "$D/t.extxyz" >"$D/tz.extxyz.gz"
+  expect_rc 0 "gzip trajectory" "$R" --file "$D/tz.extxyz.gz" --format xyz --all-frames $TINY -o "$D/z.pfm"
+  cmp -s "$D/z_0002.pfm" "$D/f_0002.pfm" && pass "gzip frames equal the plain ones" ||
+    fail "gzip frames equal the plain ones"
+fi
+
 expect_rc 2 "--mp4 without --all-frames" "$R" --file "$D/t.extxyz" $TINY -o "$D/m.png" --mp4 "$D/m.mp4"
 has "--mp4 needs --all-frames" "--mp4 message"
 expect_rc 2 "--all-frames needs a file" "$R" --scene uniform --n 100 --all-frames $TINY
