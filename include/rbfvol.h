@@ -101,12 +101,16 @@ void rbf_scene_release(rbf_scene *scene); /* NULL is a no-op */
  *   |coordinate| <= RBF_COORD_MAX     positions, camera eye and look_at
  *   extent <= RBF_EXTENT_MAX          hi - lo of the particle centres, per axis
  *   RBF_RADIUS_MIN <= r <= RBF_RADIUS_MAX
- *   kappa * sum_i |k_i| <= RBF_FIELD_MAX   no partial sum of the field overflows */
+ *   kappa * sum_i |k_i| <= RBF_FIELD_MAX   no partial sum of the field overflows
+ *   |colour| <= 1e6                   transfer functions' RGB
+ * Extinction (A times opacity_scale) above RBF_TAU_MAX is taken as RBF_TAU_MAX:
+ * opaque within any step longer than 1e-28. */
 #define RBF_COORD_MAX 1e30
 #define RBF_EXTENT_MAX 1e18
 #define RBF_RADIUS_MIN 1e-18
 #define RBF_RADIUS_MAX 1e18
 #define RBF_FIELD_MAX 1e38
+#define RBF_TAU_MAX 1e30
 
 /* n particle centres, xyz interleaved (3n floats). Replaces any earlier positions;
  * per-particle radii/values/fields of a different length must be set again. */
@@ -162,9 +166,13 @@ typedef struct rbf_camera {
 rbf_camera rbf_camera_default(void);
 
 /* --------------------------------------------------------- transfer function */
-/* Piecewise-linear RGBA over control points with increasing values x. Values
- * below x[0] or above x[n-1] clamp to the end colours. A (times the opacity
- * scale) is the extinction coefficient per unit length. */
+/* Piecewise-linear RGBA over control points with non-decreasing values x: a
+ * value v with x[j] < v <= x[j+1] gets the interpolation on that segment;
+ * values below x[0] or above x[n-1] clamp to the end colours. Two points with
+ * the same x make a step (the values above it get the second colour); one
+ * point is a constant. A (times the opacity scale) is the extinction
+ * coefficient per unit length. Exact however steep a segment (steps nudged by
+ * one ulp included). */
 typedef struct rbf_tfn_point {
     float x;
     float rgba[4];
@@ -172,7 +180,7 @@ typedef struct rbf_tfn_point {
 
 typedef struct rbf_tfn {
     const rbf_tfn_point *points; /* borrowed for the duration of rbf_render */
-    int num_points;              /* >= 2; x strictly increasing, all finite, A >= 0 */
+    int num_points;              /* >= 1; x not decreasing, all finite, A >= 0 */
 } rbf_tfn;
 
 /* --------------------------------------------------------------- rendering */
@@ -200,7 +208,8 @@ typedef struct rbf_render_params {
     float sigma;            /* kernel truncation in radii (default 2) */
     float kappa;            /* global value scale (default 1) */
     float opacity_scale;    /* multiplies the transfer functions' A (default 1) */
-    float alpha_ext;        /* early termination opacity in (0, 1]; 1 disables (default 0.99) */
+    float alpha_ext;        /* early termination opacity in (0, 1]; 1 disables (default 0.99);
+                               0 is refused: every ray would stop before its first sample */
     int buffer_len;         /* samples per ray per pass, K (default 128, 1..4096) */
     int threads;            /* worker threads; 0 = one per core */
     int tile_size;          /* tile edge in pixels (default 32) */

@@ -18,6 +18,10 @@
 typedef struct rbf_ray {
     float o[3], d[3], inv_d[3];
     float klo, khi;
+    /* sample k's position times table_scale, (base_hi + base_lo) + k (step_hi +
+     * step_lo): split from double, so that it is exact to about one float ulp
+     * of the position itself, whatever o, d and t */
+    float base_hi[3], base_lo[3], step_hi[3], step_lo[3];
 } rbf_ray;
 
 /* The variant descriptor: which compile-time specialisation of the kernel a

@@ -51,23 +51,17 @@ static float safe_inverse(float d)
     return 1.0f / d;
 }
 
-/* The first sample index of the frame no ray can take before: the rays'
- * origins are moved to it (in double, then rounded once), so that a camera
- * far from the data (1e6 radii) keeps the float sample positions o + t d
- * small, instead of cancelling two large floats at every sample. The same
- * for every ray of the frame, so sample positions stay independent of the
- * packet, tile and thread. */
-/* Moved origins spread along the rays, which widens the packets' bounding
- * cylinders (their row bounds cost 8-12% of a frame with the camera near the
- * data): so rays start at the eye unless it is this many samples away, where
- * float t from the eye still resolves a sample to 1/32768 of dt. */
-#define RBF_SHIFT_MIN 512.0
-
+/* The first sample index of the frame no ray can take before. The rays'
+ * float origins are moved there (in double, then rounded once) and their
+ * indices counted from it, so that with a camera far from the data (1e6
+ * radii) float t and the traversal stay as accurate as near it, and the
+ * counters as small. The same for every ray of the frame, so sample
+ * positions stay independent of the packet, tile and thread. */
 double rbf_frame_sample_base(const rbf_frame *f)
 {
     const double near = rbf_view_near(&f->view, f->box_lo, f->box_hi);
     const double k = floor(near / f->dt - 1.0);
-    return k > RBF_SHIFT_MIN ? k : 0.0;
+    return k > 0.0 ? k : 0.0;
 }
 
 void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
@@ -79,6 +73,16 @@ void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
         ray->o[a] = (float)(o[a] + shift * d[a]);
         ray->d[a] = (float)d[a];
         ray->inv_d[a] = safe_inverse(ray->d[a]);
+    }
+    /* sample k' (index from kbase) at o + (kbase + k' + 0.5) dt d, times the
+     * kernel's table scale, as a float pair for base and step (rbf_ray) */
+    for (int a = 0; a < 3; ++a) {
+        const double base = (o[a] + (kbase + 0.5) * f->dt * d[a]) * f->table_scale;
+        const double step = f->dt * d[a] * f->table_scale;
+        ray->base_hi[a] = (float)base;
+        ray->base_lo[a] = (float)(base - ray->base_hi[a]);
+        ray->step_hi[a] = (float)step;
+        ray->step_lo[a] = (float)(step - ray->step_hi[a]);
     }
     double te, tx;
     ray->klo = ray->khi = 0.0f;

@@ -152,7 +152,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                     for (int m = 0; m < num_tfns; ++m) {
                         double q[4];
                         rbf_tfn_eval(&tfns[m], phi[m], q);
-                        const double tau_m = q[3] * params->opacity_scale;
+                        const double tau_m = rbf_tfn_extinction(q[3], params->opacity_scale);
                         tau += tau_m;
                         for (int ch = 0; ch < 3; ++ch)
                             c[ch] += tau_m * q[ch];

@@ -167,8 +167,8 @@ static void transfer_functions(void **state)
     TU_EXPECT(rbf_framebuffer_create(4, 4, &fb), RBF_OK);
     rbf_tfn_point pts[3] = {{0, {0, 0, 0, 0}}, {1, {1, 1, 1, 1}}, {2, {1, 1, 1, 1}}};
     rbf_tfn tf = {pts, 3};
-    pts[2].x = 1.0f; /* not increasing */
-    EXPECT_NAMES(rbf_render(s, &cam, &tf, 1, &p, fb, NULL), RBF_ERR_BAD_TRANSFER_FUNCTION, "increasing");
+    pts[2].x = 0.5f; /* decreasing (equal x is a step, allowed) */
+    EXPECT_NAMES(rbf_render(s, &cam, &tf, 1, &p, fb, NULL), RBF_ERR_BAD_TRANSFER_FUNCTION, "decrease");
     pts[2].x = NAN;
     EXPECT_NAMES(rbf_render(s, &cam, &tf, 1, &p, fb, NULL), RBF_ERR_BAD_TRANSFER_FUNCTION, "points[2].x");
     pts[2].x = 2.0f;
@@ -178,7 +178,7 @@ static void transfer_functions(void **state)
     pts[1].rgba[0] = INFINITY;
     EXPECT_NAMES(rbf_render(s, &cam, &tf, 1, &p, fb, NULL), RBF_ERR_BAD_TRANSFER_FUNCTION, "rgba[0]");
     pts[1].rgba[0] = 1.0f;
-    tf.num_points = 1;
+    tf.num_points = 0; /* one point is a constant, allowed */
     EXPECT_NAMES(rbf_render(s, &cam, &tf, 1, &p, fb, NULL), RBF_ERR_BAD_TRANSFER_FUNCTION, "num_points");
     tf.num_points = 3;
     tf.points = NULL;

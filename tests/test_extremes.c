@@ -432,6 +432,60 @@ static void termination_and_window(void **state)
     tu_cloud_free(&cloud);
 }
 
+/* Transfer functions at the extremes, each against the reference: steps (x
+ * repeated, or nudged by one ulp as ParaView maps do) in small (<= 8 points:
+ * the sum of ramps cancelled, RMSE 0.37) and large (11 points) maps; control
+ * points 1e-44 apart (their slope overflowed float: NaN); a single point (a
+ * constant) and a zero-width function (one step); opacity_scale 1e38 (the
+ * table overflowed: NaN in up to 96% of the pixels). */
+static void transfer_function_extremes(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud cloud = tu_cloud_random(500, 19, 1.0, NULL, 0.1f, 0.25f, 0.2f, 1.2f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+    const double zero[3] = {0, 0, 0};
+    rbf_camera cam = camera_at(zero, 4.0, 2.6, RBF_PERSPECTIVE);
+    rbf_render_params p = params_for(isa, 24, 0.02f);
+    const float ulp0 = nextafterf(0.0f, 1.0f), half_up = nextafterf(0.5f, 1.0f);
+    rbf_tfn_point issue[3] = {{0.0f, {0, 0, 1, 0}}, {ulp0, {1, 0, 0, 2}}, {1.0f, {1, 1, 0, 2}}};
+    rbf_tfn_point step_half[4] = {{0.0f, {0, 0, 0, 0}}, {0.5f, {0.2f, 0.2f, 1, 0.5f}},
+                                  {half_up, {1, 0.6f, 0, 3}}, {2.0f, {1, 1, 1, 3}}};
+    rbf_tfn_point tiny_gap[3] = {{0.0f, {0, 0, 0, 0}}, {1e-44f, {0.5f, 0.2f, 0.1f, 2}},
+                                 {1.5f, {1, 1, 1, 3}}};
+    rbf_tfn_point one[1] = {{0.5f, {1.0f, 0.5f, 0.2f, 0.8f}}};
+    rbf_tfn_point zero_width[2] = {{0.6f, {0, 0, 1, 0}}, {0.6f, {1, 0.5f, 0, 4}}};
+    rbf_tfn_point eleven[11];
+    for (int i = 0; i < 11; ++i) {
+        eleven[i].x = 0.15f * (float)i;
+        for (int c = 0; c < 3; ++c)
+            eleven[i].rgba[c] = (float)((i * (c + 1)) % 4) / 3.0f;
+        eleven[i].rgba[3] = (float)(i % 3);
+    }
+    eleven[3].x = eleven[2].x;                     /* a repeated x */
+    eleven[6].x = nextafterf(eleven[5].x, 2.0f);   /* a nudged one */
+    const struct {
+        const char *name;
+        rbf_tfn tf;
+        float opacity;
+    } cases[] = {
+        {"step at 0 (issue's 3 points)", {issue, 3}, 1.0f},
+        {"step at 0.5 (4 points)", {step_half, 4}, 1.0f},
+        {"points 1e-44 apart", {tiny_gap, 3}, 1.0f},
+        {"single point (constant)", {one, 1}, 1.0f},
+        {"zero width (one step)", {zero_width, 2}, 1.0f},
+        {"11 points with steps", {eleven, 11}, 1.0f},
+        {"opacity_scale 1e38", {step_half, 4}, 1e38f},
+        {"opacity_scale 1e38, 11 points", {eleven, 11}, 1e38f},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        p.opacity_scale = cases[k].opacity;
+        against_reference(cases[k].name, s, &cam, &cases[k].tf, 1, &p, RMSE_BOUND, MAX_BOUND);
+    }
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -445,6 +499,7 @@ int main(void)
         cmocka_unit_test(sample_counters),
         cmocka_unit_test(degenerate_clouds),
         cmocka_unit_test(termination_and_window),
+        cmocka_unit_test(transfer_function_extremes),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

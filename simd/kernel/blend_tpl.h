@@ -3,35 +3,44 @@
 #ifndef RBF_KERNEL_BLEND_TPL_H
 #define RBF_KERNEL_BLEND_TPL_H
 
-/* Exact piecewise-linear classification of v by one table: small tables
- * (the common case) as a sum of ramps, others by a segment search and gathers. */
+/* Exact piecewise-linear classification of v by one table (lib/tfn.h).
+ * Small tables (the common case): c_0 + sum_j s_j (c_{j+1} - c_j), s_j = (v -
+ * x_j) / (x_{j+1} - x_j) clamped to [0, 1]: every term is bounded by its
+ * segment's rise, so steep segments neither cancel (as unclamped ramps did)
+ * nor overflow. Others: the segment holding v by a cell search and gathers,
+ * then c_j + s_j (c_{j+1} - c_j). tau is kept >= 0 against rounding. */
 RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4])
 {
-    const vfloat x0 = vf_set1(t->x_first);
-    const vfloat vc = vf_min(vf_max(v, x0), vf_set1(t->x_last));
-    if (t->num_points <= RBF_TFN_RAMPS_MAX) {
-        const vfloat from = vf_sub(vc, x0);
+    const vfloat zero = vf_set1(0.0f), one = vf_set1(1.0f);
+    if (t->num_points <= RBF_TFN_SELECT_MAX) {
         for (int ch = 0; ch < 4; ++ch)
-            rgba[ch] = vf_fma(from, vf_set1(t->slope[ch][0]), vf_set1(t->c[ch][0]));
-        for (int j = 1; j + 1 < t->num_points; ++j) {
-            const vfloat ramp = vf_max(vf_sub(vc, vf_set1(t->x[j])), vf_set1(0.0f));
+            rgba[ch] = vf_set1(t->c[ch][0]);
+        for (int j = 0; j + 1 < t->num_points; ++j) {
+            const vfloat s = vf_min(vf_max(vf_mul(vf_sub(v, vf_set1(t->x[j])), vf_set1(t->inv_w[j])),
+                                           zero), one);
             for (int ch = 0; ch < 4; ++ch)
-                rgba[ch] = vf_fma(ramp, vf_set1(t->kink[ch][j]), rgba[ch]);
+                rgba[ch] = vf_fma(s, vf_set1(t->dc[ch][j]), rgba[ch]);
         }
+        rgba[3] = vf_max(rgba[3], zero);
         return;
     }
+    const vfloat x0 = vf_set1(t->x_first);
+    const vfloat vc = vf_min(vf_max(v, x0), vf_set1(t->x_last));
     const vfloat cell = vf_min(vf_floor(vf_mul(vf_sub(vc, x0), vf_set1(t->inv_cell))),
                                vf_set1(t->last_cell));
     vfloat seg = vf_gather(t->cell_segment, cell);
     for (;;) { /* a cell may hold several kinks: step to the segment holding vc */
-        const vmask advance = vf_gt(vc, vf_gather(t->x, vf_add(seg, vf_set1(1.0f))));
+        const vmask advance = vf_gt(vc, vf_gather(t->x, vf_add(seg, one)));
         if (!vm_any(advance))
             break;
-        seg = vf_mask_add(advance, seg, vf_set1(1.0f));
+        seg = vf_mask_add(advance, seg, one);
     }
-    const vfloat from = vf_sub(vc, vf_gather(t->x, seg));
+    const vfloat s = vf_min(vf_max(vf_mul(vf_sub(v, vf_gather(t->x, seg)), vf_gather(t->inv_w, seg)),
+                                   zero), one);
+    const vmask above = vf_gt(v, vf_set1(t->x_last)); /* a step at the top ends in c_last */
     for (int ch = 0; ch < 4; ++ch)
-        rgba[ch] = vf_fma(from, vf_gather(t->slope[ch], seg), vf_gather(t->c[ch], seg));
+        rgba[ch] = vf_select(above, vf_set1(t->c_last[ch]),
+                             vf_fma(s, vf_gather(t->dc[ch], seg), vf_gather(t->c[ch], seg)));
 }
 
 /* alpha = 1 - exp(-x), x = tau dt >= 0, accurate relative to alpha also for

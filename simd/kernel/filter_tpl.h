@@ -28,9 +28,11 @@ RBF_INLINE vmask RBF_FN(cylinder_test)(const rbf_cylinder *c, vfloat x, vfloat y
 
 /* The window rows [k0, k1] a particle's support may reach on the rays of the
  * cylinder (none: k0 > k1). With r0 = max |o_l - co|, r1 = max |d_l - cd|,
+ * a0 = max |(o_l - co) . cd| (origins moved along their rays, lib/rays.c,
+ * spread across the axis: a0 << r0),
  * cmin = min d_l . cd over the lanes, a lane l has
  *   h_l >= hc - (r0 + (tb + R) r1)          (distance of p to the lane ray)
- *   |t_l - tc| <= r0 + |tc| (1 - cmin) + hc r1 = eps  (its closest approach)
+ *   |t_l - tc| <= a0 + r0 r1 + |tc| (1 - cmin) + hc r1 = eps  (its closest approach)
  * so its samples inside the support lie within tc +- (eps + chord), chord =
  * sqrt(R^2 - h_min^2): rows are per-particle exact up to the packet's spread,
  * and a particle grazing the packet costs a row or two, not a diameter. */

@@ -6,7 +6,7 @@
 
 /* A bound of a set of rays over one pass: every active ray over [ta, tb]
  * lies within `spread` of the central ray co + t cd (plus rounding margin);
- * r0, r1, slack as in cylinder_rows. */
+ * r0 (there: a0 + r0 r1), r1, slack as in cylinder_rows. */
 typedef struct rbf_cylinder {
     float co[3], cd[3], ta, tb, spread, r0, r1, slack;
 } rbf_cylinder;
@@ -15,6 +15,8 @@ typedef struct RBF_FN(packet) {
     /* lane rays */
     float ox[L], oy[L], oz[L], dx[L], dy[L], dz[L], ix[L], iy[L], iz[L];
     float klo[L], khi[L];
+    /* sample positions (rbf_ray): base_hi, base_lo, step_hi, step_lo, each x y z */
+    float pos[4][3][L];
     /* this pass: sample indices [plo, phi) and their t extent [tlo, thi] */
     float plo[L], phi[L], tlo[L], thi[L];
     float out[5][L];
@@ -45,6 +47,10 @@ static void RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx,
         pk->dx[l] = r->d[0], pk->dy[l] = r->d[1], pk->dz[l] = r->d[2];
         pk->ix[l] = r->inv_d[0], pk->iy[l] = r->inv_d[1], pk->iz[l] = r->inv_d[2];
         pk->klo[l] = r->klo, pk->khi[l] = r->khi;
+        for (int c = 0; c < 3; ++c) {
+            pk->pos[0][c][l] = r->base_hi[c], pk->pos[1][c][l] = r->base_lo[c];
+            pk->pos[2][c][l] = r->step_hi[c], pk->pos[3][c][l] = r->step_lo[c];
+        }
     }
 }
 
@@ -88,7 +94,7 @@ static void RBF_FN(bound_pass)(const RBF_FN(packet) *pk, const vmask *in_pass, i
         cyl->cd[a] = d[a] / dl;
     const vfloat cox = vf_set1(cyl->co[0]), coy = vf_set1(cyl->co[1]), coz = vf_set1(cyl->co[2]);
     const vfloat cdx = vf_set1(cyl->cd[0]), cdy = vf_set1(cyl->cd[1]), cdz = vf_set1(cyl->cd[2]);
-    vfloat r0v = zero, r1v = zero, cminv = vf_set1(1.0f);
+    vfloat r0v = zero, r1v = zero, cminv = vf_set1(1.0f), axv = zero;
     for (int q = 0; q < n; ++q) {
         const vmask m = in_pass[q];
         const RBF_FN(packet) *p = &pk[q];
@@ -99,17 +105,19 @@ static void RBF_FN(bound_pass)(const RBF_FN(packet) *pk, const vmask *in_pass, i
         const vfloat o2 = vf_fma(ex, ex, vf_fma(ey, ey, vf_mul(ez, ez)));
         const vfloat d2 = vf_fma(fx, fx, vf_fma(fy, fy, vf_mul(fz, fz)));
         const vfloat c = vf_fma(dx, cdx, vf_fma(dy, cdy, vf_mul(dz, cdz)));
+        const vfloat ax = vf_fma(ex, cdx, vf_fma(ey, cdy, vf_mul(ez, cdz)));
+        axv = vf_max(axv, vf_select(m, vf_max(ax, vf_sub(zero, ax)), zero));
         r0v = vf_max(r0v, vf_select(m, o2, zero));
         r1v = vf_max(r1v, vf_select(m, d2, zero));
         cminv = vf_min(cminv, vf_select(m, c, vf_set1(1.0f)));
     }
     const double r0 = sqrt((double)vf_hmax(r0v)), r1 = sqrt((double)vf_hmax(r1v));
-    const double cmin = vf_hmin(cminv);
+    const double cmin = vf_hmin(cminv), axial = vf_hmax(axv);
     cyl->ta = ta;
     cyl->tb = tb;
     /* margins: relative on the geometric terms, absolute for float rounding of
      * this bound's and the filter's arithmetic at distances up to |co| + tb */
-    cyl->r0 = (float)(r0 * 1.0001 + 2e-6 * (scale + fabs(tb)));
+    cyl->r0 = (float)((axial + r0 * r1) * 1.0001 + 2e-6 * (scale + fabs(tb)));
     cyl->r1 = (float)(r1 * 1.0001 + 1e-6);
     cyl->slack = (float)((1.0 - cmin) * 1.0001 + 1e-6);
     cyl->spread = (float)((r0 + r1 * tb) * 1.0001 + 2e-6 * (scale + fabs(tb)));

@@ -27,24 +27,24 @@ static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields,
         memset(win->buf + ((size_t)m * K + (size_t)a) * L, 0, (size_t)(b - a + 1) * L * sizeof(float));
 }
 
-/* Tabulates the sample positions of rows [a, b] and clears them in the
- * sample buffer. */
+/* Tabulates the sample positions of rows [a, b] (exact to about one float
+ * ulp of each position: rbf_ray) and clears them in the sample buffer. */
 static void RBF_FN(fill_rows)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win,
                               int a, int b)
 {
-    const float dt = f->dt;
-    const vfloat s = vf_set1(f->table_scale);
     RBF_FN(clear_rows)(win, f->K, f->num_fields, a, b);
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
-    const vfloat ox = vf_load(pk->ox), oy = vf_load(pk->oy), oz = vf_load(pk->oz);
-    const vfloat dx = vf_load(pk->dx), dy = vf_load(pk->dy), dz = vf_load(pk->dz);
-    for (int row = a; row <= b; ++row) {
-        const int k = win->kw + row;
-        const vfloat kf = vf_set1((float)k), t = vf_set1(((float)k + 0.5f) * dt);
-        const vmask act = vm_and(vf_ge(kf, plo), vf_lt(kf, phi)); /* plo = BIG off-pass */
-        vf_store(win->x + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dx, ox), s), far));
-        vf_store(win->y + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dy, oy), s), far));
-        vf_store(win->z + (size_t)row * L, vf_select(act, vf_mul(vf_fma(t, dz, oz), s), far));
+    float *const out[3] = {win->x, win->y, win->z};
+    for (int c = 0; c < 3; ++c) {
+        const vfloat bh = vf_load(pk->pos[0][c]), bl = vf_load(pk->pos[1][c]);
+        const vfloat sh = vf_load(pk->pos[2][c]), sl = vf_load(pk->pos[3][c]);
+        for (int row = a; row <= b; ++row) {
+            const vfloat kf = vf_set1((float)(win->kw + row));
+            const vmask act = vm_and(vf_ge(kf, plo), vf_lt(kf, phi)); /* plo = BIG off-pass */
+            /* the split position, rounded about once (rbf_ray) */
+            const vfloat x = vf_add(vf_fma(kf, sh, bh), vf_fma(kf, sl, bl));
+            vf_store(out[c] + (size_t)row * L, vf_select(act, x, far));
+        }
     }
 }
 
