@@ -104,6 +104,10 @@ typedef struct rbf_read_options {
     const char *npy_values;    /* .npy file with N values (needs RBF_VALUE_COLUMN) */
     const char *npy_radii;     /* .npy file with N radii (needs RBF_RADIUS_COLUMN or AUTO) */
     size_t max_particles;      /* refuse more (default 2^31 - 1) */
+    int positions_double;      /* 1: positions are kept as parsed, in doubles (out->xyz64;
+                                  out->xyz is NULL): coordinates far from the origin (1e7
+                                  offsets, galaxy snapshots stored in double) keep their
+                                  digits up to rbf_scene_set_positions_d. 0 (default): floats */
     int trust_counts;          /* HDF5: 0 (default) believes a dataset's shape only as far
                                   as its stored bytes can hold it (expanded at most 1032:1
                                   when filtered, deflate's limit); 1 reads what the shape
@@ -117,7 +121,8 @@ rbf_read_options rbf_read_options_default(void);
 /* -------------------------------------------------------------- container */
 typedef struct rbf_particle_data {
     size_t n;
-    float *xyz;             /* 3n, interleaved */
+    float *xyz;             /* 3n, interleaved (NULL when read with positions_double) */
+    double *xyz64;          /* 3n doubles, only when read with positions_double */
     float *radius;          /* n, or NULL: every particle has const_radius */
     float *value;           /* n, or NULL: every particle has const_value */
     uint32_t *field;        /* n ids in [0, num_fields), or NULL when num_fields == 1 */
@@ -136,7 +141,8 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
                                   const rbf_read_options *opt, rbf_particle_data *out,
                                   rbf_io_error *err);
 void rbf_particle_data_free(rbf_particle_data *data); /* NULL ok; leaves it empty */
-/* Sets positions, radii, values and fields on the scene (not committed). */
+/* Sets positions (double ones through rbf_scene_set_positions_d), radii, values and
+ * fields on the scene (not committed). */
 rbf_status rbf_particle_data_apply(const rbf_particle_data *data, rbf_scene *scene);
 
 /* ----------------------------------------------------------- trajectories

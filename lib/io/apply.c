@@ -5,13 +5,14 @@
 rbf_status rbf_particle_data_apply(const rbf_particle_data *d, rbf_scene *scene)
 {
     rbf_status st;
-    if (!d || !scene || !d->xyz)
+    if (!d || !scene || (!d->xyz && !d->xyz64))
         return RBF_ERR_NULL_ARGUMENT;
     if (d->n == 0)
         return RBF_ERR_NO_PARTICLES;
     if (d->num_fields > 1 && !d->field)
         return RBF_ERR_BAD_FIELD_ID;
-    if ((st = rbf_scene_set_positions(scene, d->xyz, d->n)) != RBF_OK)
+    if ((st = d->xyz64 ? rbf_scene_set_positions_d(scene, d->xyz64, d->n)
+                       : rbf_scene_set_positions(scene, d->xyz, d->n)) != RBF_OK)
         return st;
     st = d->radius ? rbf_scene_set_radii(scene, d->radius, d->n)
                    : rbf_scene_set_radius(scene, d->const_radius);

@@ -23,6 +23,8 @@ void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *e
 void io_builder_free(io_builder *b)
 {
     free(b->xyz);
+    free(b->xyz64);
+    b->xyz64 = NULL;
     free(b->radius);
     free(b->value);
     free(b->key);
@@ -42,7 +44,8 @@ static int grow(void **p, size_t count, size_t elem)
 
 static rbf_status resize(io_builder *b, size_t cap)
 {
-    if (grow((void **)&b->xyz, cap, 3 * sizeof(float)) ||
+    if ((b->opt->positions_double ? grow((void **)&b->xyz64, cap, 3 * sizeof(double))
+                                  : grow((void **)&b->xyz, cap, 3 * sizeof(float))) ||
         (b->per_radius && grow((void **)&b->radius, cap, sizeof(float))) ||
         (b->per_value && grow((void **)&b->value, cap, sizeof(float))) ||
         (b->key_kind != IO_KEY_NONE && grow((void **)&b->key, cap, sizeof(uint32_t))))
@@ -92,10 +95,10 @@ rbf_status io_check_particle(io_builder *b, size_t i, unsigned long long record)
     static const char axis[3] = {'x', 'y', 'z'};
     int k;
     for (k = 0; k < 3; k++)
-        if (!isfinite(b->xyz[3 * i + k]))
+        if (!isfinite(IO_POS(b, i, k)))
             return io_fail(b->err, RBF_ERR_NONFINITE_POSITION, record,
-                           "coordinate %c = %g is not a finite float", axis[k],
-                           (double)b->xyz[3 * i + k]);
+                           "coordinate %c = %g is not a finite %s", axis[k], IO_POS(b, i, k),
+                           b->xyz64 ? "double" : "float");
     if (b->per_radius && !(isfinite(b->radius[i]) && b->radius[i] > 0.0f))
         return io_fail(b->err, RBF_ERR_BAD_RADIUS, record,
                        "radius %g is not positive and finite", (double)b->radius[i]);
@@ -120,8 +123,12 @@ rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long li
         if ((st = resize(b, cap)) != RBF_OK)
             return st;
     }
-    for (k = 0; k < 3; k++)
-        b->xyz[3 * i + k] = (float)a->xyz[k];
+    for (k = 0; k < 3; k++) {
+        if (b->xyz64)
+            b->xyz64[3 * i + k] = a->xyz[k];
+        else
+            b->xyz[3 * i + k] = (float)a->xyz[k];
+    }
     if (b->per_radius) {
         if (b->radius_mode == RBF_RADIUS_COVALENT || b->radius_mode == RBF_RADIUS_VDW) {
             if ((st = io_element_radius(b, a->z, NULL, line, &b->radius[i])) != RBF_OK)

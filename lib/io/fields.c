@@ -100,6 +100,7 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     if (b->n == 0)
         return io_fail(b->err, RBF_ERR_NO_PARTICLES, 0, "no particles found");
     shrink((void **)&b->xyz, b->n * 3 * sizeof(float));
+    shrink((void **)&b->xyz64, b->n * 3 * sizeof(double));
     shrink((void **)&b->radius, b->n * sizeof(float));
     shrink((void **)&b->value, b->n * sizeof(float));
     shrink((void **)&b->key, b->n * sizeof(uint32_t));
@@ -121,6 +122,7 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     }
     out->n = b->n;
     out->xyz = b->xyz;
+    out->xyz64 = b->xyz64;
     out->radius = b->radius;
     out->value = b->value;
     out->field = b->key;
@@ -128,6 +130,7 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     out->const_value = b->opt->value;
     out->format = format;
     b->xyz = b->radius = b->value = NULL;
+    b->xyz64 = NULL;
     b->key = NULL;
     b->n = b->cap = 0;
     return RBF_OK;

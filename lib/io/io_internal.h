@@ -116,7 +116,8 @@ typedef struct io_builder {
     int per_radius, per_value;
     io_key_kind key_kind;
     size_t n, cap;
-    float *xyz, *radius, *value;
+    float *xyz, *radius, *value;  /* xyz, or xyz64 when opt->positions_double */
+    double *xyz64;
     uint32_t *key;                /* atomic number or type; becomes the field id */
 } io_builder;
 
@@ -137,6 +138,8 @@ rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long li
 /* A header count to reserve: exact when the file size vouched for it, else (pipes)
  * at most 64Ki, growing as rows arrive, so a lying header cannot reserve gigabytes. */
 size_t io_plausible_count(const io_source *src, unsigned long long count);
+/* Coordinate k of particle i, whichever precision the builder keeps. */
+#define IO_POS(b, i, k) ((b)->xyz64 ? (b)->xyz64[3 * (i) + (k)] : (double)(b)->xyz[3 * (i) + (k)])
 /* Validates a per-particle radius (already in final units) / value / position. */
 rbf_status io_check_particle(io_builder *b, size_t i, unsigned long long record);
 /* Shrinks, maps keys to field ids, names the fields, moves everything into out. */

@@ -61,6 +61,7 @@ void rbf_particle_data_free(rbf_particle_data *d)
     if (!d)
         return;
     free(d->xyz);
+    free(d->xyz64);
     free(d->radius);
     free(d->value);
     free(d->field);

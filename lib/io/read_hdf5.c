@@ -116,19 +116,26 @@ static rbf_status open_dataset(h5_ctx *c, const char *name, int cols, hsize_t *n
     return RBF_OK;
 }
 
-static rbf_status read_floats(h5_ctx *c, const char *name, int cols, hsize_t n, float *dst)
+/* Reads a dataset converted by HDF5 to memtype (float or double) into dst. */
+static rbf_status read_as(h5_ctx *c, const char *name, int cols, hsize_t n, hid_t memtype,
+                          void *dst)
 {
     hid_t ds;
     herr_t r;
     rbf_status st = open_dataset(c, name, cols, &n, &ds);
     if (st != RBF_OK)
         return st;
-    r = n ? H5Dread(ds, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, dst) : 0;
+    r = n ? H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, dst) : 0;
     H5Dclose(ds);
     if (r < 0)
         return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "cannot read %s/%s (truncated or "
                        "corrupt file?)", c->group_name, name);
     return RBF_OK;
+}
+
+static rbf_status read_floats(h5_ctx *c, const char *name, int cols, hsize_t n, float *dst)
+{
+    return read_as(c, name, cols, n, H5T_NATIVE_FLOAT, dst);
 }
 
 /* Masses from the dataset, else the Header's MassTable entry for this type. */
@@ -237,7 +244,8 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
                        (unsigned long long)n);
     io_builder_init(&b, opt, c->err, rm, opt->value_mode != RBF_VALUE_CONSTANT, IO_KEY_NONE);
     if ((st = io_builder_reserve(&b, (size_t)n)) != RBF_OK ||
-        (st = read_floats(c, coords, 3, n, b.xyz)) != RBF_OK)
+        (st = b.xyz64 ? read_as(c, coords, 3, n, H5T_NATIVE_DOUBLE, b.xyz64)
+                      : read_floats(c, coords, 3, n, b.xyz)) != RBF_OK)
         goto done;
     if (rm == RBF_RADIUS_SMOOTHING)
         st = cells ? cell_radii(c, opt, n, b.radius)

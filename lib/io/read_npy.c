@@ -129,9 +129,9 @@ static rbf_status read_header(io_source *src, const rbf_read_options *opt, npy_a
     return RBF_OK;
 }
 
-/* Reads count numbers into dst as float. */
-static rbf_status read_floats(io_source *src, const npy_array *a, float *dst, size_t count,
-                              rbf_io_error *err)
+/* Reads count numbers into dst as float, or into dst64 as double when it is set. */
+static rbf_status read_numbers(io_source *src, const npy_array *a, float *dst, double *dst64,
+                               size_t count, rbf_io_error *err)
 {
     unsigned char buf[1 << 16];
     size_t per = sizeof buf / (size_t)a->elsize, done = 0;
@@ -142,14 +142,19 @@ static rbf_status read_floats(io_source *src, const npy_array *a, float *dst, si
                            "file ends inside the array data");
         for (i = 0; i < n; i++) {
             unsigned long long bits = le(buf + i * (size_t)a->elsize, a->elsize);
+            double d;
             if (a->elsize == 4) {
                 uint32_t u = (uint32_t)bits;
-                memcpy(&dst[done + i], &u, 4);
+                float f;
+                memcpy(&f, &u, 4);
+                d = f;
             } else {
-                double d;
                 memcpy(&d, &bits, 8);
-                dst[done + i] = (float)d;
             }
+            if (dst64)
+                dst64[done + i] = d;
+            else
+                dst[done + i] = (float)d;
         }
         done += n;
     }
@@ -172,7 +177,7 @@ static rbf_status read_vector(const char *path, const rbf_read_options *opt, siz
                              "shape (%llu, %llu) does not match %zu positions", a.shape[0],
                              a.shape[1], n);
             else
-                st = read_floats(&src, &a, dst, n, &e);
+                st = read_numbers(&src, &a, dst, NULL, n, &e);
         }
         io_source_close(&src);
     }
@@ -211,7 +216,7 @@ rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options 
     n = (size_t)a.shape[0];
     io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT, IO_KEY_NONE);
     if ((st = io_builder_reserve(&b, n)) == RBF_OK &&
-        (st = read_floats(src, &a, b.xyz, 3 * n, err)) == RBF_OK && b.per_radius)
+        (st = read_numbers(src, &a, b.xyz, b.xyz64, 3 * n, err)) == RBF_OK && b.per_radius)
         st = read_vector(opt->npy_radii, opt, n, b.radius, err);
     if (st == RBF_OK && b.per_value)
         st = read_vector(opt->npy_values, opt, n, b.value, err);

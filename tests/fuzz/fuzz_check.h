@@ -14,7 +14,7 @@ static inline void fuzz_check_data(const rbf_particle_data *d)
 {
     size_t i;
     uint32_t f;
-    if (!d->xyz || d->n == 0 || d->num_fields == 0 || (d->num_fields > 1 && !d->field) ||
+    if (!d->xyz == !d->xyz64 || d->n == 0 || d->num_fields == 0 || (d->num_fields > 1 && !d->field) ||
         !d->field_names)
         abort();
     if (!d->radius && !(isfinite(d->const_radius) && d->const_radius > 0))
@@ -22,7 +22,7 @@ static inline void fuzz_check_data(const rbf_particle_data *d)
     if (!d->value && !isfinite(d->const_value))
         abort();
     for (i = 0; i < 3 * d->n; i++)
-        if (!isfinite(d->xyz[i]))
+        if (!isfinite(d->xyz ? (double)d->xyz[i] : d->xyz64[i]))
             abort();
     for (i = 0; i < d->n; i++) {
         if (d->field && d->field[i] >= d->num_fields)
@@ -39,7 +39,7 @@ static inline void fuzz_check_data(const rbf_particle_data *d)
 
 static inline void fuzz_check_failure(const rbf_particle_data *d, const rbf_io_error *e)
 {
-    if (d->xyz || d->n || d->radius || d->value || d->field || d->field_names || !e->message[0])
+    if (d->xyz || d->xyz64 || d->n || d->radius || d->value || d->field || d->field_names || !e->message[0])
         abort();
 }
 
@@ -52,6 +52,7 @@ static inline rbf_read_options fuzz_options(unsigned char sel, rbf_format format
     o.radius_mode = (rbf_radius_mode)((sel / 3) % 6);
     o.unknown_element_ok = (sel >> 5) & 1;
     o.frame = (sel >> 6) & 1;
+    o.positions_double = (sel >> 4) & 1;
     o.max_particles = 1u << 20; /* keep allocations bounded like a real caller would */
     if (sel & 0x80) {
         o.value_mode = RBF_VALUE_COLUMN;

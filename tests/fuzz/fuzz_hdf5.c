@@ -22,6 +22,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     o.value_column = values[(sel >> 4) & 3] ? values[(sel >> 4) & 3] : "Masses";
     o.radius_column = "SmoothingLength";
     o.field_mode = RBF_FIELD_ONE;
+    o.positions_double = sel & 1;
     if (rbf_read_particles(path, &o, &d, &e) != RBF_OK)
         fuzz_check_failure(&d, &e);
     else {

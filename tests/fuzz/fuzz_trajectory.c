@@ -15,7 +15,8 @@ static int same(const rbf_particle_data *a, const rbf_particle_data *b)
     uint32_t f;
     if (a->n != b->n || a->num_fields != b->num_fields || !a->radius != !b->radius ||
         !a->value != !b->value || !a->field != !b->field ||
-        memcmp(a->xyz, b->xyz, 3 * a->n * sizeof(float)) != 0 ||
+        !a->xyz != !b->xyz || (a->xyz && memcmp(a->xyz, b->xyz, 3 * a->n * sizeof(float)) != 0) ||
+        (a->xyz64 && memcmp(a->xyz64, b->xyz64, 3 * a->n * sizeof(double)) != 0) ||
         (a->radius && memcmp(a->radius, b->radius, a->n * sizeof(float)) != 0) ||
         (a->value && memcmp(a->value, b->value, a->n * sizeof(float)) != 0) ||
         (a->field && memcmp(a->field, b->field, a->n * sizeof(uint32_t)) != 0))
