@@ -7,6 +7,7 @@
 #include <cJSON.h>
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -246,8 +247,9 @@ static rbft_status get_num(reader *r, const cJSON *obj, const char *sec, const c
     *present = it != NULL;
     if (!it)
         return RBFT_OK;
-    if (!cJSON_IsNumber(it))
-        return bad_type(r, sec, key, "a number");
+    /* Items are stored in float: a larger number would become inf and not write back. */
+    if (!cJSON_IsNumber(it) || !(fabs(it->valuedouble) <= FLT_MAX))
+        return bad_type(r, sec, key, "a number (|x| <= 3.4e38)");
     *out = it->valuedouble;
     return RBFT_OK;
 }
@@ -320,7 +322,7 @@ static rbft_status get_vec(reader *r, const cJSON *obj, const char *sec, const c
     if (!cJSON_IsArray(it) || cJSON_GetArraySize(it) != n)
         return bad_type(r, sec, key, what);
     for (e = it->child; e; e = e->next, ++i) {
-        if (!cJSON_IsNumber(e))
+        if (!cJSON_IsNumber(e) || !(fabs(e->valuedouble) <= FLT_MAX))
             return bad_type(r, sec, key, what);
         out[i] = e->valuedouble;
     }

@@ -6,7 +6,7 @@
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
 # Readers (xyz pdb lammps lammps_data gro npy npy_side hdf5 trajectory paraview)
 # need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file.c)
-# also link the core library librbfvol.a from a Release build (RBFVOL_BUILD,
+# also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
 # default build/: run tools/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
 # libbz2-dev, libembree-dev.
@@ -27,10 +27,6 @@ IO_SRCS=""
 for f in "$ROOT"/lib/io/*.c; do
   case "$(basename "$f")" in apply.c|status_name.c) ;; *) IO_SRCS="$IO_SRCS $f" ;; esac
 done
-TOOL_SRCS=""
-for f in raw_particles scenes rbft_error scene_file paths particle_file cli_parse tfn_colormap; do
-  TOOL_SRCS="$TOOL_SRCS $ROOT/tools/$f.c"
-done
 HDF5_CFLAGS=$(pkg-config --cflags hdf5 2>/dev/null || echo "-I/usr/include/hdf5/serial")
 HDF5_LIBS=$(pkg-config --libs hdf5 2>/dev/null || echo "-L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5")
 CJSON_CFLAGS=$(pkg-config --cflags libcjson)
@@ -47,12 +43,16 @@ for t in $TARGETS; do
   case $t in
     hdf5) max_len=16384 ;;
     rbfp|scene_file)
-      if [ ! -f "$BUILD/lib/librbfvol.a" ]; then
-        echo "skip fuzz_$t: no $BUILD/lib/librbfvol.a (build Release first)"
+      # The file under test is instrumented; the rest of the tools and the core
+      # come uninstrumented from the Release build's static libraries.
+      if [ ! -f "$BUILD/lib/librbfvol.a" ] || [ ! -f "$BUILD/tools/librbftools.a" ]; then
+        echo "skip fuzz_$t: no $BUILD/lib/librbfvol.a or librbftools.a (build Release first)"
         continue
       fi
-      srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/status_name.c $TOOL_SRCS"
-      extra="$BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;
+      under_test=$ROOT/tools/raw_particles.c
+      [ "$t" = scene_file ] && under_test=$ROOT/tools/scene_file.c
+      srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/status_name.c $under_test"
+      extra="$BUILD/tools/librbftools.a $BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;
   esac
   echo "== fuzz_$t: build"
   # shellcheck disable=SC2086
