@@ -128,6 +128,9 @@ rbf_status rbf_scene_set_values(rbf_scene *scene, const float *values, size_t n)
 /* Field ids in [0, num_fields); NULL ids with num_fields = 1 clears them (one field). */
 rbf_status rbf_scene_set_fields(rbf_scene *scene, const uint32_t *ids, size_t n,
                                 uint32_t num_fields);
+/* A per-particle attribute a_i (finite), for colouring by attribute
+ * (rbf_render_params.attribute_colormap); NULL with n = 0 removes it. */
+rbf_status rbf_scene_set_attribute(rbf_scene *scene, const float *attribute, size_t n);
 /* BVH build options: quality and maximum particles per leaf (1..32, default 32:
  * leaves are filtered 16 particles at a time, so big leaves are cheap and make
  * a small tree; rbfbench --sweep leaf-size measures it). */
@@ -220,6 +223,25 @@ typedef struct rbf_render_params {
                                stats (default 0: the counting costs 5-10% of a frame;
                                samples, nodes and passes are always counted) */
     rbf_kernel kernel;      /* kernel shape (default RBF_KERNEL_GAUSSIAN) */
+    /* Shading (off by default): per field, the normal n = -grad Phi / |grad Phi| from the
+     * analytic gradient (summed in the same pass as Phi) lights the field's colour c:
+     * c (ambient + diffuse max(0, n.l)) + specular max(0, n.h)^shininess, with one
+     * directional light l and h = normalize(l - ray direction). Where |grad Phi| <=
+     * 1e-3 |Phi| / (the largest radius) the sample keeps c unlit (no defined normal). */
+    int lighting;           /* 1 on, 0 off (default) */
+    float light_dir[3];     /* towards the light, world space, any length; all 0 (default):
+                               a headlight, from the eye along the view axis */
+    float ambient, diffuse, specular; /* >= 0, finite (defaults 0.25, 0.75, 0.3) */
+    int shininess;          /* Blinn-Phong exponent, 1..1024 (default 24) */
+    /* Colour by attribute (off by default): with a scene attribute a_i
+     * (rbf_scene_set_attribute), field m's colour at x is this map's RGB (its own A is
+     * unused) at the kernel-weighted attribute sum k_i g_i a_i / sum k_i g_i over
+     * field m's particles, clamped to the map's value range; opacity still comes from
+     * Phi_m through the field's transfer function. */
+    const rbf_tfn *attribute_colormap; /* NULL: off (default); borrowed during rendering */
+    /* Fields shown: bit m shows field m (m < 64); 0 (default) shows every field. A
+     * hidden field costs no kernel evaluations; changing the set needs no commit. */
+    uint64_t visible_fields;
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);

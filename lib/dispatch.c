@@ -88,14 +88,19 @@ rbf_variant rbf_frame_variant(const rbf_frame *f)
     rbf_variant v = 0;
     if (f->exp_mode == RBF_EXP_FAST)
         v |= RBF_VARIANT_EXP_FAST;
-    if (f->num_fields > 1)
+    if (f->p->num_fields > 1) /* hidden fields are dropped by the multi-field filter */
         v |= RBF_VARIANT_MULTI_FIELD;
     if (f->p->radius != NULL)
         v |= RBF_VARIANT_PER_RADIUS;
+    if (f->lighting)
+        v |= RBF_VARIANT_LIT;
+    if (f->attribute_map)
+        v |= RBF_VARIANT_ATTRIBUTE;
     return v;
 }
 
-static const char *const feature_names[] = {"exp_fast", "multi_field", "per_radius"};
+static const char *const feature_names[] = {"exp_fast", "multi_field", "per_radius", "lit",
+                                            "attribute"};
 
 const char *rbf_variant_name(rbf_variant v, char *buf, size_t size)
 {

@@ -1,6 +1,7 @@
 #include "frame.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -26,6 +27,13 @@ rbf_render_params rbf_render_params_default(void)
     p.isa = RBF_ISA_AUTO;
     p.exp_mode = RBF_EXP_ACCURATE;
     p.count_work = 0;
+    p.lighting = 0;
+    p.ambient = 0.25f;
+    p.diffuse = 0.75f;
+    p.specular = 0.3f;
+    p.shininess = 24;
+    p.attribute_colormap = NULL;
+    p.visible_fields = 0;
     return p;
 }
 
@@ -52,6 +60,66 @@ rbf_status rbf_exp_mode_from_name(const char *name, rbf_exp_mode *out)
 }
 
 static int positive_finite(float v) { return isfinite(v) && v > 0.0f; }
+
+static int finite_nonneg(float v) { return isfinite(v) && v >= 0.0f; }
+
+/* Shading, attribute colouring and the field subset. */
+static rbf_status check_analysis_params(const rbf_scene *scene, const rbf_render_params *p)
+{
+    if (p->lighting != 0 && p->lighting != 1)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "lighting = %d must be 0 or 1", p->lighting);
+    for (int a = 0; a < 3; ++a)
+        if (!isfinite(p->light_dir[a]))
+            return rbf_fail(RBF_ERR_BAD_PARAMETER, "light_dir[%d] is not finite", a);
+    if (p->lighting) {
+        if (!finite_nonneg(p->ambient) || !finite_nonneg(p->diffuse) || !finite_nonneg(p->specular))
+            return rbf_fail(RBF_ERR_BAD_PARAMETER,
+                            "ambient = %g, diffuse = %g, specular = %g must be finite and >= 0",
+                            (double)p->ambient, (double)p->diffuse, (double)p->specular);
+        if (p->shininess < 1 || p->shininess > 1024)
+            return rbf_fail(RBF_ERR_BAD_PARAMETER, "shininess = %d must be in [1, 1024]",
+                            p->shininess);
+    }
+    if (p->attribute_colormap) {
+        rbf_status st = rbf_tfn_validate(p->attribute_colormap, 0);
+        if (st) {
+            char why[256];
+            snprintf(why, sizeof why, "%s", rbf_last_error());
+            return rbf_fail(st, "attribute_colormap: %s", why);
+        }
+        if (!scene->p.attribute)
+            return rbf_fail(RBF_ERR_BAD_PARAMETER, "attribute_colormap is set but the scene has no "
+                            "attribute (rbf_scene_set_attribute, then commit)");
+    }
+    const uint32_t nf = scene->p.num_fields;
+    if (nf < 64 && (p->visible_fields >> nf) != 0)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER,
+                        "visible_fields = 0x%llx names a field >= num_fields = %u",
+                        (unsigned long long)p->visible_fields, nf);
+    return RBF_OK;
+}
+
+void rbf_light_direction(const rbf_render_params *p, const rbf_camera *camera, double l[3])
+{
+    double n = 0.0;
+    for (int a = 0; a < 3; ++a) {
+        l[a] = p->light_dir[a];
+        n += l[a] * l[a];
+    }
+    if (n == 0.0) /* headlight: from the eye along the view axis */
+        for (int a = 0; a < 3; ++a) {
+            l[a] = camera->eye[a] - camera->look_at[a];
+            n += l[a] * l[a];
+        }
+    n = sqrt(n);
+    for (int a = 0; a < 3; ++a)
+        l[a] /= n;
+}
+
+int rbf_field_shown(const rbf_render_params *p, uint32_t m)
+{
+    return p->visible_fields == 0 || (m < 64 && (p->visible_fields >> m & 1u));
+}
 
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_tfn *tfns, int num_tfns,
@@ -101,6 +169,8 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     for (int c = 0; c < 4; ++c)
         if (!isfinite(p->background[c]))
             return rbf_fail(RBF_ERR_BAD_PARAMETER, "background[%d] is not finite", c);
+    if ((st = check_analysis_params(scene, p)))
+        return st;
     if (num_tfns != (int)scene->p.num_fields)
         return rbf_fail(RBF_ERR_BAD_TRANSFER_FUNCTION,
                         "num_tfns = %d but the scene has %u field(s): one transfer function per field",
@@ -161,14 +231,31 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     out->tables = calloc((size_t)num_tfns, sizeof *out->tables);
     if (!out->tables)
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate transfer function tables");
-    out->num_tables = num_tfns;
+    /* tables of the shown fields only, in field order; hidden fields map to
+     * no buffer and their particles are dropped before any evaluation */
     f->transparent_at_zero = 1;
+    int shown = 0;
     for (int m = 0; m < num_tfns; ++m) {
-        if ((st = rbf_tfn_table_build(&tfns[m], p->opacity_scale, &out->tables[m]))) {
+        if (!rbf_field_shown(p, (uint32_t)m)) {
+            f->field_slot[m] = RBF_FIELD_HIDDEN;
+            f->field_subset = 1;
+            continue;
+        }
+        if ((st = rbf_tfn_table_build(&tfns[m], p->opacity_scale, &out->tables[shown]))) {
             rbf_frame_release(out);
             return st;
         }
-        f->transparent_at_zero &= out->tables[m].transparent_at_zero;
+        out->num_tables = shown + 1;
+        f->transparent_at_zero &= out->tables[shown].transparent_at_zero;
+        f->field_slot[m] = (uint32_t)shown++;
+    }
+    if (p->attribute_colormap) {
+        if ((st = rbf_tfn_table_build(p->attribute_colormap, 1.0f, &out->attribute_table))) {
+            rbf_frame_release(out);
+            return st;
+        }
+        out->has_attribute_table = 1;
+        f->attribute_map = &out->attribute_table;
     }
     const double grow = (double)p->sigma * q->max_radius;
     for (int a = 0; a < 3; ++a) {
@@ -193,8 +280,23 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     const float rc = q->radius_const;
     f->table_scale = q->radius ? 1.0f : sqrtf(1.4426950408889634f / (2.0f * rc * rc));
     f->K = p->buffer_len;
-    f->num_fields = (int)q->num_fields;
+    f->num_fields = shown;
     f->tfn = out->tables;
+    f->lighting = p->lighting;
+    f->channels = 1 + (p->lighting ? 3 : 0) + (f->attribute_map ? 1 : 0);
+    if (p->lighting) {
+        double l[3];
+        rbf_light_direction(p, camera, l);
+        for (int a = 0; a < 3; ++a)
+            f->light[a] = (float)l[a];
+        f->ambient = p->ambient;
+        f->diffuse = p->diffuse;
+        f->specular = p->specular;
+        f->shininess = p->shininess;
+        /* one radius: the gradient sums run in positions scaled by table_scale */
+        f->grad_scale = q->radius ? 1.0f : 1.0f / (f->table_scale * rc * rc);
+        f->unlit_ratio = (float)(RBF_UNLIT_RATIO / q->max_radius);
+    }
     f->exp_mode = (int)p->exp_mode;
     f->count_work = p->count_work;
     f->rgba = fb->rgba;
@@ -203,6 +305,8 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
 
 void rbf_frame_release(rbf_frame_storage *s)
 {
+    if (s->has_attribute_table)
+        rbf_tfn_table_free(&s->attribute_table);
     for (int m = 0; m < s->num_tables; ++m)
         rbf_tfn_table_free(&s->tables[m]);
     free(s->tables);

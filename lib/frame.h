@@ -7,9 +7,19 @@
 
 typedef struct rbf_frame_storage {
     rbf_frame frame;
-    rbf_tfn_table *tables;
+    rbf_tfn_table *tables;       /* the shown fields' */
     int num_tables;
+    rbf_tfn_table attribute_table;
+    int has_attribute_table;
 } rbf_frame_storage;
+
+/* Shading: unlit where |grad Phi| <= RBF_UNLIT_RATIO |Phi| / (largest radius). */
+#define RBF_UNLIT_RATIO 1e-3
+
+/* The unit direction towards the light: params' light_dir, or the headlight. */
+void rbf_light_direction(const rbf_render_params *p, const rbf_camera *camera, double l[3]);
+/* Whether params show scene field m. */
+int rbf_field_shown(const rbf_render_params *p, uint32_t m);
 
 /* Checks every argument of rbf_render / rbf_render_reference. */
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,

@@ -34,8 +34,17 @@ typedef unsigned rbf_variant;
 #define RBF_VARIANT_EXP_FAST 1u    /* exp2 by the degree-3 polynomial */
 #define RBF_VARIANT_MULTI_FIELD 2u /* more than one field */
 #define RBF_VARIANT_PER_RADIUS 4u  /* one radius per particle (else one for all) */
-#define RBF_VARIANT_COUNT 8
-#define RBF_VARIANTS(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7)
+#define RBF_VARIANT_LIT 8u         /* shading: gradient sums, Blinn-Phong */
+#define RBF_VARIANT_ATTRIBUTE 16u  /* colour by the kernel-weighted attribute */
+#define RBF_VARIANT_COUNT 32
+#define RBF_VARIANTS(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11) \
+    X(12) X(13) X(14) X(15) X(16) X(17) X(18) X(19) X(20) X(21) X(22) X(23) X(24) X(25) \
+    X(26) X(27) X(28) X(29) X(30) X(31)
+
+/* Scene fields beyond which the field table of a frame does not go (the
+ * scene's own limit, rbf_scene_set_fields). */
+#define RBF_FIELDS_MAX 64
+#define RBF_FIELD_HIDDEN 0xFFFFFFFFu
 
 typedef struct rbf_frame {
     const rbf_particles *p;
@@ -47,9 +56,20 @@ typedef struct rbf_frame {
     float sigma2_eff;            /* sigma^2, capped where exp2 would underflow */
     float table_scale;           /* one radius: sqrt(log2(e) / 2 r^2), else 1 */
     int K;                       /* samples per ray per pass */
-    int num_fields;
-    const rbf_tfn_table *tfn;    /* one per field */
-    int transparent_at_zero;     /* every field: A(0) == 0 */
+    int num_fields;              /* fields shown (buffered): the visible ones */
+    const rbf_tfn_table *tfn;    /* one per shown field */
+    int field_subset;            /* some scene field is hidden */
+    uint32_t field_slot[RBF_FIELDS_MAX]; /* scene field -> shown field, or RBF_FIELD_HIDDEN */
+    int channels;                /* sums per shown field: Phi, then grad (3, lit), attribute */
+    int transparent_at_zero;     /* every shown field: A(0) == 0 */
+    /* shading (rbf_render_params.lighting) */
+    int lighting;
+    float light[3];              /* unit, towards the light */
+    float ambient, diffuse, specular;
+    int shininess;
+    float grad_scale;            /* grad Phi = -grad_scale * (the gradient sum) */
+    float unlit_ratio;           /* unlit where |grad Phi| <= unlit_ratio |Phi| */
+    const rbf_tfn_table *attribute_map; /* colour by attribute, or NULL */
     int exp_mode;                /* rbf_exp_mode */
     int count_work;              /* count evaluations, slots, particles (traced runs: always) */
     float *rgba;                 /* width * height * 4 */
@@ -96,14 +116,15 @@ typedef struct rbf_backend {
 #define RBF_JOBS_MAX 4096
 #define RBF_JOB_CHUNK 16
 
-static inline size_t rbf_kernel_scratch_floats(int K, int num_fields, int lanes)
+/* num_slots: shown fields x channels per field */
+static inline size_t rbf_kernel_scratch_floats(int K, int num_slots, int lanes)
 {
-    /* per packet of the group: the sample buffer (K rows per field) and the
-     * window's x, y, z positions; then 11 survivor arrays, 2 job arrays and 8
-     * candidate arrays (simd/kernel/lists_tpl.h, lists_init) */
-    return RBF_GROUP * ((size_t)K * (size_t)num_fields * (size_t)lanes + 3 * (size_t)K * (size_t)lanes) +
-           11 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
-           8 * (RBF_CANDIDATES_MAX + 64) + 64;
+    /* per packet of the group: the sample buffer (K rows per field and
+     * channel) and the window's x, y, z positions; then 13 survivor arrays, 2
+     * job arrays and 9 candidate arrays (simd/kernel/lists_tpl.h, lists_init) */
+    return RBF_GROUP * ((size_t)K * (size_t)num_slots * (size_t)lanes + 3 * (size_t)K * (size_t)lanes) +
+           13 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
+           9 * (RBF_CANDIDATES_MAX + 64) + 64;
 }
 
 /* Shared, ISA-independent ray set-up (lib/rays.c). */

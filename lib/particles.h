@@ -16,6 +16,7 @@ typedef struct rbf_particles {
     float *radius;        /* NULL: radius_const for all */
     float *value;         /* NULL: value_const for all */
     uint32_t *field;      /* NULL: field 0 for all */
+    float *attribute;     /* NULL: none (rbf_scene_set_attribute) */
     float radius_const, value_const;
     uint32_t num_fields;
     float max_radius;

@@ -12,6 +12,7 @@
 #include "framebuffer.h"
 #include "kernel_shape.h"
 #include "rays.h"
+#include "render_internal.h"
 #include "scene.h"
 
 typedef struct grid {
@@ -79,11 +80,18 @@ static rbf_status grid_build(const rbf_particles *p, double support, grid *g)
     return RBF_OK;
 }
 
-/* Phi_m at x, every field, in double. */
+/* Phi_m at x, every field, in double; with grad (3 per field) its analytic
+ * gradient, with asum (one per field) the sum of k_i g_i a_i (kappa
+ * included: asum / phi is the kernel-weighted attribute). */
 static void evaluate(const rbf_particles *p, const grid *g, const rbf_kernel_shape *shape,
-                     double sigma, double kappa, const double x[3], double *phi)
+                     double sigma, double kappa, const double x[3], double *phi, double *grad,
+                     double *asum)
 {
     memset(phi, 0, p->num_fields * sizeof *phi);
+    if (grad)
+        memset(grad, 0, 3 * p->num_fields * sizeof *grad);
+    if (asum)
+        memset(asum, 0, p->num_fields * sizeof *asum);
     int c[3];
     grid_coords(g, x, c);
     for (int dz = -1; dz <= 1; ++dz)
@@ -104,10 +112,53 @@ static void evaluate(const rbf_particles *p, const grid *g, const rbf_kernel_sha
                     if (d2 > sigma * sigma * r * r)
                         continue;
                     double k_i = p->value ? p->value[i] : p->value_const;
-                    phi[p->field ? p->field[i] : 0] +=
-                        kappa * k_i * rbf_kernel_eval(shape, d2, r, sigma);
+                    const uint32_t m = p->field ? p->field[i] : 0;
+                    const double w = kappa * k_i * rbf_kernel_eval(shape, d2, r, sigma);
+                    phi[m] += w;
+                    if (asum)
+                        asum[m] += w * p->attribute[i];
+                    if (grad) { /* d/dx of scale (exp(-d2 / 2r^2) - offset) */
+                        const double q = -kappa * k_i * shape->scale * exp(-d2 / (2.0 * r * r)) /
+                                         (r * r);
+                        grad[3 * m] += q * ex;
+                        grad[3 * m + 1] += q * ey;
+                        grad[3 * m + 2] += q * ez;
+                    }
                 }
             }
+}
+
+/* The field and its gradient at x, in double: the truth of the gradient test. */
+rbf_status rbf_reference_field_at(const rbf_scene *scene, float sigma, float kappa,
+                                  const double x[3], double *phi, double *grad)
+{
+    const rbf_particles *p = &scene->p;
+    grid g;
+    rbf_status st = grid_build(p, (double)sigma * p->max_radius, &g);
+    if (st)
+        return st;
+    const rbf_kernel_shape shape = rbf_kernel_shape_of(RBF_KERNEL_GAUSSIAN, sigma);
+    evaluate(p, &g, &shape, sigma, kappa, x, phi, grad, NULL);
+    free(g.start);
+    free(g.items);
+    return RBF_OK;
+}
+
+/* Blinn-Phong of colour c (DESIGN conventions, as simd/kernel/blend_tpl.h):
+ * n = -grad / |grad|, unlit where |grad| <= RBF_UNLIT_RATIO |phi| / max radius. */
+static void shade(const rbf_render_params *pr, const double l[3], const double h[3],
+                  double unlit_ratio, double phi, const double grad[3], double c[3])
+{
+    const double g = sqrt(grad[0] * grad[0] + grad[1] * grad[1] + grad[2] * grad[2]);
+    if (!(g > unlit_ratio * fabs(phi)) || g == 0.0)
+        return;
+    const double n[3] = {-grad[0] / g, -grad[1] / g, -grad[2] / g};
+    const double ndl = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+    const double ndh = n[0] * h[0] + n[1] * h[1] + n[2] * h[2];
+    const double k = pr->ambient + pr->diffuse * (ndl > 0.0 ? ndl : 0.0);
+    const double spec = pr->specular * pow(ndh > 0.0 ? ndh : 0.0, pr->shininess);
+    for (int ch = 0; ch < 3; ++ch)
+        c[ch] = c[ch] * k + spec;
 }
 
 rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera,
@@ -126,7 +177,13 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
     grid g;
     if ((st = grid_build(p, grow, &g)))
         return st;
-    double *phi = malloc(p->num_fields * sizeof *phi);
+    const int lit = params->lighting, by_attribute = params->attribute_colormap != NULL;
+    double *phi = malloc(5 * p->num_fields * sizeof *phi);
+    double *grad = lit ? phi + p->num_fields : NULL;
+    double *asum = by_attribute ? phi + 4 * p->num_fields : NULL;
+    double light[3];
+    rbf_light_direction(params, camera, light);
+    const double unlit_ratio = RBF_UNLIT_RATIO / p->max_radius;
     if (!phi) {
         free(g.start);
         free(g.items);
@@ -141,17 +198,31 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
         for (int i = 0; i < params->width; ++i) {
             double o[3], d[3], te, tx, C[3] = {0, 0, 0}, A = 0.0;
             rbf_view_ray(&view, i, j, o, d);
+            double h[3] = {light[0] - d[0], light[1] - d[1], light[2] - d[2]};
+            const double hn = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+            for (int a = 0; a < 3; ++a)
+                h[a] = hn > 0.0 ? h[a] / hn : 0.0;
             if (rbf_ray_box(o, d, lo, hi, &te, &tx)) {
                 const double k0 = rbf_first_sample_at_or_after(te, dt);
                 const double k1 = rbf_first_sample_at_or_after(tx, dt);
                 for (double k = k0; k < k1; k += 1.0) {
                     const double t = (k + 0.5) * dt;
                     const double x[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-                    evaluate(p, &g, &shape, sigma, params->kappa, x, phi);
+                    evaluate(p, &g, &shape, sigma, params->kappa, x, phi, grad, asum);
                     double tau = 0.0, c[3] = {0, 0, 0};
                     for (int m = 0; m < num_tfns; ++m) {
+                        if (!rbf_field_shown(params, (uint32_t)m))
+                            continue;
                         double q[4];
                         rbf_tfn_eval(&tfns[m], phi[m], q);
+                        if (by_attribute) { /* colour from the weighted attribute */
+                            double a[4] = {0, 0, 0, 0};
+                            if (phi[m] != 0.0)
+                                rbf_tfn_eval(params->attribute_colormap, asum[m] / phi[m], a);
+                            q[0] = a[0], q[1] = a[1], q[2] = a[2];
+                        }
+                        if (lit)
+                            shade(params, light, h, unlit_ratio, phi[m], grad + 3 * m, q);
                         const double tau_m = rbf_tfn_extinction(q[3], params->opacity_scale);
                         tau += tau_m;
                         for (int ch = 0; ch < 3; ++ch)

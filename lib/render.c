@@ -86,7 +86,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
     jb.tile = params->tile_size;
     jb.tiles_x = (params->width + jb.tile - 1) / jb.tile;
     jb.tiles_total = jb.tiles_x * ((params->height + jb.tile - 1) / jb.tile);
-    jb.scratch_floats = rbf_kernel_scratch_floats(params->buffer_len, fs.frame.num_fields,
+    jb.scratch_floats = rbf_kernel_scratch_floats(params->buffer_len, fs.frame.num_fields * fs.frame.channels,
                                                   backend->lanes);
     int nthreads = params->threads ? params->threads : rbf_workers_default();
     if (trace) {

@@ -42,6 +42,7 @@ static void free_committed(rbf_scene *s)
     free(s->p.radius);
     free(s->p.value);
     free(s->p.field);
+    free(s->p.attribute);
     memset(&s->p, 0, sizeof s->p);
     rbf_bvh_free(&s->bvh);
     s->committed = 0;
@@ -57,6 +58,7 @@ void rbf_scene_release(rbf_scene *s)
     free(s->radii);
     free(s->values);
     free(s->fields);
+    free(s->attribute);
     free(s);
 }
 
@@ -220,6 +222,31 @@ rbf_status rbf_scene_set_values(rbf_scene *s, const float *values, size_t n)
     return rbf_ok();
 }
 
+rbf_status rbf_scene_set_attribute(rbf_scene *s, const float *attribute, size_t n)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (!attribute && n != 0)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "attribute is NULL with n = %zu", n);
+    if (attribute && n == 0)
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "n = 0 attribute values");
+    for (size_t i = 0; i < n; ++i)
+        if (!isfinite(attribute[i]))
+            return rbf_fail(RBF_ERR_NONFINITE_VALUE, "attribute[%zu] = %g must be finite", i,
+                            (double)attribute[i]);
+    void *copy = NULL;
+    if (attribute) {
+        rbf_status st = copy_array(attribute, n, sizeof(float), &copy, "attribute");
+        if (st)
+            return st;
+    }
+    free(s->attribute);
+    s->attribute = copy;
+    s->attribute_n = n;
+    s->committed = 0;
+    return rbf_ok();
+}
+
 rbf_status rbf_scene_set_fields(rbf_scene *s, const uint32_t *ids, size_t n, uint32_t num_fields)
 {
     if (!s)
@@ -301,6 +328,9 @@ rbf_status rbf_scene_commit(rbf_scene *s)
         return rbf_fail(RBF_ERR_SIZE_MISMATCH, "%zu values for %zu particles", s->values_n, n);
     if (s->fields && s->fields_n != n)
         return rbf_fail(RBF_ERR_SIZE_MISMATCH, "%zu field ids for %zu particles", s->fields_n, n);
+    if (s->attribute && s->attribute_n != n)
+        return rbf_fail(RBF_ERR_SIZE_MISMATCH, "%zu attribute values for %zu particles",
+                        s->attribute_n, n);
 
     /* Centre = middle of the box of centres, in double; relative positions are
      * then exact to float rounding of small numbers. */
@@ -362,9 +392,12 @@ rbf_status rbf_scene_commit(rbf_scene *s)
         ok = ok && (p.value = permute(s->values, order, n, sizeof(float)));
     if (s->fields)
         ok = ok && (p.field = permute(s->fields, order, n, sizeof(uint32_t)));
+    if (s->attribute)
+        ok = ok && (p.attribute = permute(s->attribute, order, n, sizeof(float)));
     free(order);
     if (!ok) {
         free(p.x); free(p.y); free(p.z); free(p.radius); free(p.value); free(p.field);
+        free(p.attribute);
         rbf_bvh_free(&bvh);
         st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the committed particle arrays");
         goto fail_rel;
@@ -409,7 +442,8 @@ rbf_status rbf_scene_get_info(const rbf_scene *s, rbf_scene_info *info)
     info->builds = s->builds;
     info->staged_bytes = (s->xyz ? 3 * s->n * sizeof(float) : 0) +
                          (s->xyz_d ? 3 * s->n * sizeof(double) : 0) + s->radii_n * sizeof(float) +
-                         s->values_n * sizeof(float) + s->fields_n * sizeof(uint32_t);
+                         s->values_n * sizeof(float) + s->fields_n * sizeof(uint32_t) +
+                         s->attribute_n * sizeof(float);
     info->build_ms = s->build_ms;
     if (!s->committed)
         return rbf_ok();
@@ -424,7 +458,8 @@ rbf_status rbf_scene_get_info(const rbf_scene *s, rbf_scene_info *info)
     info->bvh_leaves = s->bvh.num_leaves;
     info->bvh_depth = s->bvh.depth;
     size_t per = 3 * sizeof(float) + (p->radius ? sizeof(float) : 0) +
-                 (p->value ? sizeof(float) : 0) + (p->field ? sizeof(uint32_t) : 0);
+                 (p->value ? sizeof(float) : 0) + (p->field ? sizeof(uint32_t) : 0) +
+                 (p->attribute ? sizeof(float) : 0);
     info->bytes = p->n * per + s->bvh.num_nodes * sizeof(rbf_bvh_node);
     return rbf_ok();
 }

@@ -14,7 +14,8 @@ struct rbf_scene {
     float *radii;            /* NULL: radius_const */
     float *values;           /* NULL: value_const */
     uint32_t *fields;        /* NULL: one field */
-    size_t radii_n, values_n, fields_n;
+    float *attribute;        /* NULL: none */
+    size_t radii_n, values_n, fields_n, attribute_n;
     float radius_const, value_const;
     uint32_t num_fields;
     rbf_bvh_quality quality;

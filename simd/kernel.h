@@ -34,7 +34,8 @@
  *
  * Specialised at compile time by one variant descriptor (rbf_variant in
  * kernel_api.h, a constant in every entry point): per-particle radius or one
- * radius; one field or many; how exp is computed. */
+ * radius; one field or many; how exp is computed; shading (gradient sums)
+ * or not; colour by attribute (attribute sums) or not. */
 #include <math.h>
 #include <string.h>
 
@@ -54,6 +55,8 @@
 #define RBF_PER_RADIUS(v) (((v) & RBF_VARIANT_PER_RADIUS) != 0)
 #define RBF_MULTI_FIELD(v) (((v) & RBF_VARIANT_MULTI_FIELD) != 0)
 #define RBF_EXP_MODE(v) (((v) & RBF_VARIANT_EXP_FAST) ? RBF_EXP_FAST : RBF_EXP_ACCURATE)
+#define RBF_LIT(v) (((v) & RBF_VARIANT_LIT) != 0)
+#define RBF_ATTRIBUTE(v) (((v) & RBF_VARIANT_ATTRIBUTE) != 0)
 
 #include "kernel/packet_tpl.h"
 #include "kernel/window_tpl.h"

@@ -34,6 +34,20 @@ static void render_entry(void **state)
     tu_cloud cloud = tu_cloud_random(1500, 11 + e->v, 1.0, NULL, per_radius ? 0.04f : 0.07f,
                                      per_radius ? 0.1f : 0.07f, 0.5f, 1.5f, fields);
     rbf_scene *s = tu_scene(&cloud);
+    const int by_attribute = (e->v & RBF_VARIANT_ATTRIBUTE) != 0;
+    float *attr = NULL;
+    if (by_attribute) { /* an attribute that varies across the cloud: x + 0.5 y */
+        attr = malloc(cloud.n * sizeof *attr);
+        assert_non_null(attr);
+        for (size_t i = 0; i < cloud.n; ++i)
+            attr[i] = cloud.xyz[3 * i] + 0.5f * cloud.xyz[3 * i + 1];
+        TU_EXPECT(rbf_scene_set_attribute(s, attr, cloud.n), RBF_OK);
+        TU_EXPECT(rbf_scene_commit(s), RBF_OK);
+    }
+    const rbf_tfn_point map_pts[3] = {{-1.0f, {0.1f, 0.2f, 0.9f, 1.0f}},
+                                      {0.0f, {0.9f, 0.9f, 0.9f, 1.0f}},
+                                      {1.0f, {0.9f, 0.1f, 0.1f, 1.0f}}};
+    const rbf_tfn map = {map_pts, 3};
     rbf_camera cam = rbf_camera_default();
     cam.eye[0] = 0.7, cam.eye[1] = 0.9, cam.eye[2] = 3.2;
     cam.fovy_degrees = 40.0;
@@ -51,6 +65,10 @@ static void render_entry(void **state)
     p.alpha_ext = 1.0f;
     p.isa = e->isa;
     p.exp_mode = (e->v & RBF_VARIANT_EXP_FAST) ? RBF_EXP_FAST : RBF_EXP_ACCURATE;
+    p.lighting = (e->v & RBF_VARIANT_LIT) != 0;
+    p.light_dir[0] = 0.3f, p.light_dir[1] = 0.8f, p.light_dir[2] = 0.6f; /* not the headlight */
+    if (by_attribute)
+        p.attribute_colormap = &map;
     rbf_framebuffer *ref = tu_reference(s, &cam, tf, (int)fields, &p);
     const uint64_t before = rbf_variant_runs(e->isa, e->v);
     rbf_framebuffer *fb = tu_render(s, &cam, tf, (int)fields, &p, NULL);
@@ -65,10 +83,12 @@ static void render_entry(void **state)
     rbf_framebuffer_release(ref);
     rbf_scene_release(s);
     tu_cloud_free(&cloud);
+    free(attr);
 }
 
 int main(void)
 {
+    /* 4 backends x RBF_VARIANT_COUNT */
     static entry entries[(RBF_ISA_COUNT - 1) * RBF_VARIANT_COUNT];
     static struct CMUnitTest tests[(RBF_ISA_COUNT - 1) * RBF_VARIANT_COUNT];
     int n = 0;

@@ -67,6 +67,69 @@ RBF_INLINE vfloat RBF_FN(opacity)(vfloat x, vfloat neg_log2e)
     return vf_select(small, series, direct);
 }
 
+/* x^n for a positive integer n known per frame (the Blinn-Phong exponent),
+ * by binary powering: exact up to float rounding, no log or exp. */
+RBF_INLINE vfloat RBF_FN(pow_int)(vfloat x, int n)
+{
+    vfloat r = vf_set1(1.0f);
+    for (unsigned e = (unsigned)n; e; e >>= 1) {
+        if (e & 1u)
+            r = vf_mul(r, x);
+        x = vf_mul(x, x);
+    }
+    return r;
+}
+
+/* Blinn-Phong of a field's colour q[0..2] at value phi with gradient sums
+ * (sx, sy, sz) (grad Phi = -grad_scale s, so n = s / |s|): lit colour
+ * c (ambient + diffuse max(0, n.l)) + specular max(0, n.h)^shininess; lanes
+ * where |grad Phi| <= unlit_ratio |Phi| keep c. */
+RBF_INLINE void RBF_FN(shade)(const rbf_frame *f, vfloat q[4], vfloat phi, vfloat sx, vfloat sy,
+                              vfloat sz, vfloat hx, vfloat hy, vfloat hz)
+{
+    const vfloat zero = vf_set1(0.0f);
+    const vfloat s2 = vf_fma(sx, sx, vf_fma(sy, sy, vf_mul(sz, sz)));
+    /* |grad| > ratio |phi|  <=>  s2 > (ratio / grad_scale)^2 phi^2 */
+    const vfloat lim = vf_mul(vf_set1(f->unlit_ratio / f->grad_scale), phi);
+    const vmask lit = vm_and(vf_gt(s2, vf_mul(lim, lim)), vf_gt(s2, zero));
+    if (!vm_any(lit))
+        return;
+    const vfloat inv = vf_select(lit, vf_div(vf_set1(1.0f), vf_sqrt(s2)), zero);
+    const vfloat nx = vf_mul(sx, inv), ny = vf_mul(sy, inv), nz = vf_mul(sz, inv);
+    const vfloat ndl = vf_fma(nx, vf_set1(f->light[0]),
+                              vf_fma(ny, vf_set1(f->light[1]), vf_mul(nz, vf_set1(f->light[2]))));
+    const vfloat ndh = vf_fma(nx, hx, vf_fma(ny, hy, vf_mul(nz, hz)));
+    const vfloat k = vf_fma(vf_set1(f->diffuse), vf_max(ndl, zero), vf_set1(f->ambient));
+    const vfloat spec = vf_mul(vf_set1(f->specular), RBF_FN(pow_int)(vf_max(ndh, zero), f->shininess));
+    for (int ch = 0; ch < 3; ++ch)
+        q[ch] = vf_select(lit, vf_fma(q[ch], k, spec), q[ch]);
+}
+
+/* Field m's RGB and tau at one row (b: its Phi row; the gradient and
+ * attribute sums follow at multiples of stride): tau from Phi through the
+ * transfer function; colour from it, or from the attribute map at
+ * attribute sum / Phi (0 where Phi = 0); then shaded. */
+RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t stride, int m,
+                                     vfloat hx, vfloat hy, vfloat hz, vfloat q[4],
+                                     const rbf_variant v)
+{
+    const vfloat phi = vf_load(b);
+    RBF_FN(classify)(&f->tfn[m], phi, q);
+    if (RBF_ATTRIBUTE(v)) {
+        const vfloat zero = vf_set1(0.0f);
+        const vfloat sum = vf_load(b + (RBF_LIT(v) ? 4 : 1) * stride);
+        const vmask some = vm_or(vf_lt(phi, zero), vf_gt(phi, zero));
+        const vfloat abar = vf_select(some, vf_div(sum, vf_select(some, phi, vf_set1(1.0f))), zero);
+        vfloat a[4];
+        RBF_FN(classify)(f->attribute_map, abar, a);
+        for (int ch = 0; ch < 3; ++ch)
+            q[ch] = vf_select(some, a[ch], zero);
+    }
+    if (RBF_LIT(v))
+        RBF_FN(shade)(f, q, phi, vf_load(b + stride), vf_load(b + 2 * stride),
+                      vf_load(b + 3 * stride), hx, hy, hz);
+}
+
 /* Integrates the window front to back; returns the lanes still alive.
  * Blending keeps the transmittance T = 1 - A and multiplies it by each
  * sample's exp(-tau dt): the same sums as DESIGN.md's C += (1 - A) alpha c,
@@ -75,13 +138,26 @@ RBF_INLINE vfloat RBF_FN(opacity)(vfloat x, vfloat neg_log2e)
 RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
                                    const RBF_FN(window) *win, int row_lo, int row_hi,
                                    const float *buf, vmask alive, vfloat C[3], vfloat *T,
-                                   rbf_counters *cnt, const int multi_field)
+                                   rbf_counters *cnt, const rbf_variant v)
 {
+    const int multi_field = RBF_MULTI_FIELD(v);
+    /* shading: per lane, h = normalize(l - d) (towards the light and the eye) */
+    vfloat hx = vf_set1(0.0f), hy = hx, hz = hx;
+    if (RBF_LIT(v)) {
+        hx = vf_sub(vf_set1(f->light[0]), vf_load(pk->dx));
+        hy = vf_sub(vf_set1(f->light[1]), vf_load(pk->dy));
+        hz = vf_sub(vf_set1(f->light[2]), vf_load(pk->dz));
+        const vfloat n2 = vf_fma(hx, hx, vf_fma(hy, hy, vf_mul(hz, hz)));
+        /* l = d (light from behind the eye's view): no half vector, no highlight */
+        const vfloat inv = vf_select(vf_gt(n2, vf_set1(0.0f)),
+                                     vf_div(vf_set1(1.0f), vf_sqrt(n2)), vf_set1(0.0f));
+        hx = vf_mul(hx, inv), hy = vf_mul(hy, inv), hz = vf_mul(hz, inv);
+    }
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi);
     const vfloat dt = vf_set1(f->dt), neg_log2e = vf_set1(-RBF_LOG2E), one = vf_set1(1.0f);
     /* A >= alpha_ext  <=>  T <= 1 - alpha_ext (alpha_ext = 1: never, T > 0) */
     const vfloat t_ext = vf_set1(1.0f - f->alpha_ext);
-    const size_t field_stride = (size_t)f->K * L;
+    const size_t stride = (size_t)f->K * L, field_stride = stride * (size_t)f->channels;
     for (int row = row_lo; row <= row_hi; ++row) {
         const vfloat kf = vf_set1((float)(win->kw + row));
         const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
@@ -106,14 +182,15 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
         vfloat c[3], tau;
         if (!multi_field) {
             vfloat q[4];
-            RBF_FN(classify)(&f->tfn[0], vf_load(buf + (size_t)row * L), q);
+            RBF_FN(field_colour)(f, buf + (size_t)row * L, stride, 0, hx, hy, hz, q, v);
             c[0] = q[0], c[1] = q[1], c[2] = q[2], tau = q[3];
         } else {
             /* tau = sum tau_m, c = sum tau_m c_m / tau: independent of field order */
             tau = c[0] = c[1] = c[2] = vf_set1(0.0f);
             for (int m = 0; m < f->num_fields; ++m) {
                 vfloat q[4];
-                RBF_FN(classify)(&f->tfn[m], vf_load(buf + m * field_stride + (size_t)row * L), q);
+                RBF_FN(field_colour)(f, buf + m * field_stride + (size_t)row * L, stride, m, hx,
+                                     hy, hz, q, v);
                 tau = vf_add(tau, q[3]);
                 for (int ch = 0; ch < 3; ++ch)
                     c[ch] = vf_fma(q[3], q[ch], c[ch]);

@@ -14,7 +14,8 @@
  * measured slower than exp2 per row on every backend here: README.md.) */
 RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
                                     vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
-                                    const int exp_mode, const int scaled)
+                                    vfloat vgw, vfloat vwa, size_t stride, const int exp_mode,
+                                    const int scaled, const int lit, const int attribute)
 {
     const size_t o = (size_t)k * L;
     const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
@@ -31,6 +32,16 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
     }
     const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
     vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    float *c = b + stride; /* the next channels of this field */
+    if (lit) { /* gradient sums: vgw g (x_k - p), in add_row's (maybe scaled) positions */
+        const vfloat gg = vf_mul(vgw, g);
+        vf_store(c, vf_mask_fma(m, gg, rx, vf_load(c)));
+        vf_store(c + stride, vf_mask_fma(m, gg, ry, vf_load(c + stride)));
+        vf_store(c + 2 * stride, vf_mask_fma(m, gg, rz, vf_load(c + 2 * stride)));
+        c += 3 * stride;
+    }
+    if (attribute)
+        vf_store(c, vf_mask_fma(m, vwa, g, vf_load(c)));
     return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
 }
 
@@ -46,14 +57,14 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
     /* one radius: the bound of the scaled exponent (add_row) */
     const vfloat r2_const = vf_set1(-(scale * scale) * (f->sigma2_eff * rc * rc));
-    const size_t field_stride = (size_t)f->K * L;
+    const size_t stride = (size_t)f->K * L, field_stride = stride * (size_t)f->channels;
     /* local copies: the stores below could alias the structs' fields as far
      * as the compiler knows, which reloaded every pointer on every job */
     const RBF_FN(window) w = *win;
     float *const buf = win->buf;
     const int *const job_row = sv->job_row, *const job_of = sv->job_of;
     const float *const x = sv->x, *const y = sv->y, *const z = sv->z, *const wt = sv->w;
-    const float *const a = sv->a, *const r2 = sv->r2;
+    const float *const a = sv->a, *const r2 = sv->r2, *const gw = sv->gw, *const wa = sv->wa;
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
     const int count = f->count_work; /* the loop is unswitched on it */
@@ -64,7 +75,9 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
         const unsigned t = RBF_FN(add_row)(
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
             RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const, RBF_PER_RADIUS(v) ? vf_set1(r2[s]) : r2_const,
-            vf_set1(wt[s]), RBF_EXP_MODE(v), !RBF_PER_RADIUS(v));
+            vf_set1(wt[s]), RBF_PER_RADIUS(v) && RBF_LIT(v) ? vf_set1(gw[s]) : vf_set1(wt[s]),
+            RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, RBF_EXP_MODE(v),
+            !RBF_PER_RADIUS(v), RBF_LIT(v), RBF_ATTRIBUTE(v));
         if (count) {
             touched[s] += t;
             evaluations += t;

@@ -104,7 +104,12 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
                 vf_storeu(sv->a + i, vf_compress(keep, a));
                 vf_storeu(sv->r2 + i,
                           vf_compress(keep, vf_mul(vf_mul(vf_set1(f->sigma2_eff), r), r)));
+                if (RBF_LIT(v)) /* the gradient's weight w / r^2 */
+                    vf_storeu(sv->gw + i, vf_compress(keep, vf_div(vf_loadu(cd->w + base),
+                                                                   vf_mul(r, r))));
             }
+            if (RBF_ATTRIBUTE(v))
+                vf_storeu(sv->wa + i, vf_compress(keep, vf_loadu(cd->wa + base)));
             if (RBF_MULTI_FIELD(v)) {
                 int t = i;
                 for (unsigned bits = vm_bits(keep); bits; bits &= bits - 1, ++t)
@@ -172,6 +177,17 @@ RBF_INLINE void RBF_FN(collect_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
             continue;
         const vfloat w = vf_mul(kappa, p->value ? vf_loadu(p->value + base) : value_c);
         m = vm_and(m, vm_or(vf_lt(w, zero), vf_gt(w, zero))); /* w = 0 adds exactly nothing */
+        if (RBF_MULTI_FIELD(v) && f->field_subset && vm_any(m)) {
+            /* particles of hidden fields go no further: no evaluations */
+            float shown[L] __attribute__((aligned(64)));
+            for (int l = 0; l < L; ++l)
+                shown[l] = 0.0f;
+            for (unsigned bits = vm_bits(m); bits; bits &= bits - 1) {
+                const int l = __builtin_ctz(bits);
+                shown[l] = f->field_slot[p->field[base + (uint32_t)l]] != RBF_FIELD_HIDDEN;
+            }
+            m = vm_and(m, vf_gt(vf_load(shown), zero));
+        }
         if (!vm_any(m))
             continue;
         if (cd->n + L > RBF_CANDIDATES_MAX)
@@ -183,11 +199,13 @@ RBF_INLINE void RBF_FN(collect_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         vf_storeu(cd->w + i, vf_compress(m, w));
         if (RBF_PER_RADIUS(v))
             vf_storeu(cd->r + i, vf_compress(m, r));
+        if (RBF_ATTRIBUTE(v))
+            vf_storeu(cd->wa + i, vf_compress(m, vf_mul(w, vf_loadu(p->attribute + base))));
         if (RBF_MULTI_FIELD(v) || trace) {
             int t = i;
             for (unsigned bits = vm_bits(m); bits; bits &= bits - 1, ++t) {
                 const uint32_t j = base + (uint32_t)__builtin_ctz(bits);
-                cd->field[t] = RBF_MULTI_FIELD(v) && p->field ? p->field[j] : 0;
+                cd->field[t] = RBF_MULTI_FIELD(v) && p->field ? f->field_slot[p->field[j]] : 0;
                 cd->index[t] = j;
             }
         }

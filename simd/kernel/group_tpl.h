@@ -26,7 +26,7 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
         C[q][0] = C[q][1] = C[q][2] = vf_set1(0.0f);
         T[q] = vf_set1(1.0f);
         grp.win[q].buf = at;
-        grp.win[q].x = at + KL * (size_t)f->num_fields;
+        grp.win[q].x = at + KL * (size_t)f->num_fields * (size_t)f->channels;
         grp.win[q].y = grp.win[q].x + KL;
         grp.win[q].z = grp.win[q].y + KL;
         at = grp.win[q].z + KL;
@@ -95,19 +95,19 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                 cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->lo,
                                                   kw + win->filled_lo);
                 alive[q] = RBF_FN(integrate)(f, pk, win, win->filled_lo, win->filled_hi, win->buf,
-                                             alive[q], C[q], &T[q], cnt, RBF_MULTI_FIELD(v));
+                                             alive[q], C[q], &T[q], cnt, v);
                 cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->filled_hi + 1,
                                                   kw + win->hi + 1);
             } else {
                 /* rows no particle came to hold zeros */
                 if (win->table_lo > win->table_hi) {
-                    RBF_FN(clear_rows)(win, f->K, f->num_fields, win->lo, win->hi);
+                    RBF_FN(clear_rows)(win, f->K, f->num_fields * f->channels, win->lo, win->hi);
                 } else {
-                    RBF_FN(clear_rows)(win, f->K, f->num_fields, win->lo, win->table_lo - 1);
-                    RBF_FN(clear_rows)(win, f->K, f->num_fields, win->table_hi + 1, win->hi);
+                    RBF_FN(clear_rows)(win, f->K, f->num_fields * f->channels, win->lo, win->table_lo - 1);
+                    RBF_FN(clear_rows)(win, f->K, f->num_fields * f->channels, win->table_hi + 1, win->hi);
                 }
                 alive[q] = RBF_FN(integrate)(f, pk, win, win->lo, win->hi, win->buf, alive[q],
-                                             C[q], &T[q], cnt, RBF_MULTI_FIELD(v));
+                                             C[q], &T[q], cnt, v);
             }
         }
         int left = 0; /* packets without lanes in this pass may still live */

@@ -15,6 +15,7 @@ typedef struct RBF_FN(survivors) {
     float *x, *y, *z, *w;     /* position, kappa * value */
     float *a, *r2;            /* -log2(e) / 2r^2 and the support (per-particle radii only) */
     float *first, *last;      /* window rows the support may reach */
+    float *gw, *wa;           /* lit, per-particle radii: w / r^2; attribute: w a */
     float *cand;              /* candidate number (exact: < 2^24) */
     uint32_t *field;          /* multi-field scenes only */
     uint32_t *touched;        /* lane-samples the particle reached */
@@ -26,6 +27,7 @@ typedef struct RBF_FN(survivors) {
  * traversal order: each packet filters these instead of the leaves. */
 typedef struct RBF_FN(candidates) {
     float *x, *y, *z, *w, *r;           /* r: per-particle radii only */
+    float *wa;                /* attribute: w a */
     uint32_t *field, *index;  /* multi-field or traced runs only */
     uint32_t *reached;        /* some packet's sample got the particle */
     int n;
@@ -41,9 +43,9 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
 {
     const size_t n = RBF_SURVIVORS_MAX + 64, nj = RBF_JOBS_MAX + RBF_JOB_CHUNK + 64;
     const size_t nc = RBF_CANDIDATES_MAX + 64;
-    float **fl[9] = {&sv->x,  &sv->y,     &sv->z,    &sv->w,   &sv->a,
-                     &sv->r2, &sv->first, &sv->last, &sv->cand};
-    for (int i = 0; i < 9; ++i, at += n)
+    float **fl[11] = {&sv->x,  &sv->y,     &sv->z,    &sv->w,    &sv->a,  &sv->r2,
+                      &sv->first, &sv->last, &sv->cand, &sv->gw, &sv->wa};
+    for (int i = 0; i < 11; ++i, at += n)
         *fl[i] = at;
     uint32_t **u[2] = {&sv->field, &sv->touched};
     for (int i = 0; i < 2; ++i, at += n)
@@ -52,8 +54,8 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
     sv->job_of = (int *)(void *)(at + nj);
     at += 2 * nj;
     sv->n = 0;
-    float **fc[5] = {&cd->x, &cd->y, &cd->z, &cd->w, &cd->r};
-    for (int i = 0; i < 5; ++i, at += nc)
+    float **fc[6] = {&cd->x, &cd->y, &cd->z, &cd->w, &cd->r, &cd->wa};
+    for (int i = 0; i < 6; ++i, at += nc)
         *fc[i] = at;
     uint32_t **uc[3] = {&cd->field, &cd->index, &cd->reached};
     for (int i = 0; i < 3; ++i, at += nc)
@@ -65,7 +67,7 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
 /* Floats of scratch the group's windows take before the lists. */
 static inline size_t RBF_FN(windows_floats)(const rbf_frame *f)
 {
-    return RBF_GROUP * (size_t)f->K * L * ((size_t)f->num_fields + 3);
+    return RBF_GROUP * (size_t)f->K * L * ((size_t)f->num_fields * (size_t)f->channels + 3);
 }
 
 /* A group of RBF_GROUP packets (2 x 2) that traverse the BVH and filter the

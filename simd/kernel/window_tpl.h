@@ -9,7 +9,8 @@
  * that no particle can reach it: inactive lane-rows need no mask). */
 typedef struct RBF_FN(window) {
     float *x, *y, *z;       /* K rows x L lanes each, rows filled as particles need them */
-    float *buf;             /* the sample buffer: K rows x L lanes per field */
+    float *buf;             /* the sample buffer: K rows x L lanes per field and channel
+                               (Phi; lit: the 3 gradient sums; attribute: its sum) */
     int table_lo, table_hi; /* rows tabulated and cleared (table_lo > table_hi: none) */
     int kw;                 /* first sample index of the window */
     int lo, hi;             /* rows [lo, hi] hold some active lane-sample */
@@ -18,12 +19,13 @@ typedef struct RBF_FN(window) {
 
 #define RBF_FAR 1.0e18f
 
-/* Zeroes rows [a, b] of the window's sample buffer, every field. */
-static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields, int a, int b)
+/* Zeroes rows [a, b] of the window's sample buffer, every field and
+ * channel (slabs = fields x channels, K rows each). */
+static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int slabs, int a, int b)
 {
     if (a > b)
         return;
-    for (int m = 0; m < num_fields; ++m)
+    for (int m = 0; m < slabs; ++m)
         memset(win->buf + ((size_t)m * K + (size_t)a) * L, 0, (size_t)(b - a + 1) * L * sizeof(float));
 }
 
@@ -32,7 +34,7 @@ static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int num_fields,
 static void RBF_FN(fill_rows)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win,
                               int a, int b)
 {
-    RBF_FN(clear_rows)(win, f->K, f->num_fields, a, b);
+    RBF_FN(clear_rows)(win, f->K, f->num_fields * f->channels, a, b);
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi), far = vf_set1(RBF_FAR);
     float *const out[3] = {win->x, win->y, win->z};
     for (int c = 0; c < 3; ++c) {
