@@ -11,6 +11,7 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 add_library(rbftools STATIC
   rbft_error.c
   cli_parse.c
+  analysis_options.c
   paths.c
   camera_fit.c
   field_sample.c
@@ -37,7 +38,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-viewer.cmake)
 
 # ---- rbfbench (owned by another engineer: edit this block freely) ----------
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rbfbench.c)
-  add_executable(rbfbench rbfbench.c)
+  add_executable(rbfbench rbfbench.c bench_variants.c)
   target_link_libraries(rbfbench PRIVATE rbftools rbfvol Threads::Threads m)
 endif()
 # ---- end rbfbench -----------------------------------------------------------

@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_variants.h"
 #include "cli_parse.h"
 #include "particle_file.h"
 #include "rbfvol.h"
@@ -62,6 +63,7 @@ typedef struct options {
     const char *json, *csv;
     int progress; /* -1 auto (stderr is a terminal), 0 off, 1 on */
     int quiet;
+    int variants; /* --variants: every kernel variant on the scene (bench_variants.c) */
     /* which of the above were given (presets and scene defaults fill the rest) */
     int set_kind, set_n, set_dt, set_sigma, set_kappa, set_alpha, set_buffer, set_tile,
         set_leaf, set_quality, set_backends, set_width, set_height, set_err;
@@ -103,6 +105,8 @@ static void usage(FILE *f)
         "  --kernel-seconds S  length of each bare-kernel measurement (default 0.3)\n"
         "  --error-size W[xH]  resolution of the error check (default 128, same camera\n"
         "                      and aspect)      --no-error   skip the error check\n"
+        "  --variants          time every kernel variant (lighting, attribute, exp,\n"
+        "                      radius kind, fields) on the scene, widest backend\n"
         "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size:\n"
         "                      ms/frame and error for each value (speed/accuracy trade)\n"
         "  --values LIST       sweep values (comma list; dt: world units)\n"
@@ -209,7 +213,7 @@ enum opt_id {
     O_PRESET, O_SCENE, O_N, O_SEED, O_FILE, O_BVH_QUALITY, O_LEAF_SIZE, O_WIDTH, O_HEIGHT, O_DT,
     O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
-    O_NO_PROGRESS, O_QUIET, O_HELP, O_FORMAT, O_COLORMAP, O_READ
+    O_NO_PROGRESS, O_QUIET, O_HELP, O_FORMAT, O_COLORMAP, O_READ, O_VARIANTS
 };
 
 typedef struct opt_def {
@@ -234,6 +238,7 @@ static const opt_def opt_defs[] = {
     {"progress", O_PROGRESS, 0},   {"no-progress", O_NO_PROGRESS, 0},
     {"quiet", O_QUIET, 0},         {"help", O_HELP, 0},
     {"format", O_FORMAT, 1},       {"colormap", O_COLORMAP, 1},
+    {"variants", O_VARIANTS, 0},
 };
 
 static int apply_option(options *o, const opt_def *def, const char *arg)
@@ -359,6 +364,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         o->set_err = 1;
         break;
     case O_NO_ERROR: o->no_error = 1; break;
+    case O_VARIANTS: o->variants = 1; break;
     case O_SWEEP:
         for (i = 1; i < (int)(sizeof sweep_names / sizeof *sweep_names); ++i)
             if (strcmp(arg, sweep_names[i]) == 0)
@@ -1572,6 +1578,14 @@ int main(int argc, char **argv)
     if ((rc = check_values(&o)) != 0) {
         rbft_particles_free(&s.parts);
         return rc;
+    }
+    if (o.variants) {
+        printf("rbfbench  --variants: %s, N = %zu, %dx%d, dt %g, sigma %g; load average %.2f\n",
+               s.name, s.parts.n, s.params.width, s.params.height, (double)s.params.dt,
+               (double)s.params.sigma, load_average());
+        rc = rbft_bench_variants(&s.parts, &s.camera, &s.views[0], &s.params, o.frames, stdout);
+        rbft_particles_free(&s.parts);
+        return rc ? EXIT_LIB : 0;
     }
 
     memset(&ri, 0, sizeof ri);

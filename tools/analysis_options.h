@@ -1,0 +1,40 @@
+/* The analysis-feature options of rbfrender (tools/analysis_options.c):
+ * shading (--light, --light-dir, --ambient, --diffuse, --specular,
+ * --shininess), colour by attribute (--color-by, --color-map, --color-range)
+ * and the shown fields (--fields). */
+#ifndef RBFT_ANALYSIS_OPTIONS_H
+#define RBFT_ANALYSIS_OPTIONS_H
+
+#include "rbft_error.h"
+#include "rbfvol.h"
+#include "scenes.h"
+
+typedef struct rbft_analysis {
+    char color_by[32];  /* "" off; x | y | z | value | radius */
+    char color_map[256];
+    int range_set;
+    float range[2];
+    rbf_tfn_point map_pts[RBFT_MAX_TFN_POINTS];
+    rbf_tfn map;
+    float *attribute;   /* n values, owned */
+} rbft_analysis;
+
+/* Usage text of these options. */
+extern const char rbft_analysis_usage[];
+
+/* Whether `name` (without "--") is one of these options; has_arg says if it takes one. */
+int rbft_analysis_is_option(const char *name, int *has_arg);
+
+/* Applies one option to a and params. RBFT_ERR_ARGUMENT with a message on bad values. */
+rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *params, const char *name,
+                                 const char *arg, rbft_error *err);
+
+/* With --color-by: computes the attribute from the particles, sets it on the
+ * (uncommitted) scene and the colour map (over --color-range, default the
+ * attribute's min:max) into params. */
+rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_scene *scene,
+                                rbf_render_params *params, rbft_error *err);
+
+void rbft_analysis_free(rbft_analysis *a);
+
+#endif
