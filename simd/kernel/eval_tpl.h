@@ -34,10 +34,11 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
     vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
     float *c = b + stride; /* the next channels of this field */
     if (lit) { /* gradient sums: vgw g (x_k - p), in add_row's (maybe scaled) positions */
-        const vfloat gg = vf_mul(vgw, g);
-        vf_store(c, vf_mask_fma(m, gg, rx, vf_load(c)));
-        vf_store(c + stride, vf_mask_fma(m, gg, ry, vf_load(c + stride)));
-        vf_store(c + 2 * stride, vf_mask_fma(m, gg, rz, vf_load(c + 2 * stride)));
+        /* masked once: 0 outside the support adds exactly nothing (rx is finite) */
+        const vfloat gg = vf_select(m, vf_mul(vgw, g), vf_set1(0.0f));
+        vf_store(c, vf_fma(gg, rx, vf_load(c)));
+        vf_store(c + stride, vf_fma(gg, ry, vf_load(c + stride)));
+        vf_store(c + 2 * stride, vf_fma(gg, rz, vf_load(c + 2 * stride)));
         c += 3 * stride;
     }
     if (attribute)
