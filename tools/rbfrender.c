@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "camera_fit.h"
+#include "analysis_options.h"
 #include "cli_parse.h"
 #include "frame_sequence.h"
 #include "image_io.h"
@@ -55,6 +56,9 @@ typedef struct options {
     int all_frames;         /* --all-frames: every frame of the file */
     const char *mp4;        /* --mp4 PATH */
     int fps;                /* --fps */
+    /* analysis options (analysis_options.c), applied to the final parameters */
+    const char *analysis_name[32], *analysis_arg[32];
+    int num_analysis;
 } options;
 
 static void usage(FILE *f)
@@ -114,6 +118,8 @@ static void usage(FILE *f)
         "  --reference         use rbf_render_reference (double precision, slow)\n"
         "  -o, --output PATH   write the image: .png (8-bit sRGB) | .exr | .pfm\n"
         "\n"
+        "%s"
+        "\n"
         "Other:\n"
         "  --demo              render the built-in demo (clustered, 200k particles,\n"
         "                      1024 x 1024, 3 frames) to demo.png unless -o is given\n"
@@ -121,7 +127,7 @@ static void usage(FILE *f)
         "  -h, --help          this text\n"
         "\n"
         "Exit status: 0 ok, 1 library or I/O error, 2 bad options or scene file.\n",
-        rbft_read_options_help(), rbft_tfn_ramp_names());
+        rbft_read_options_help(), rbft_tfn_ramp_names(), rbft_analysis_usage);
 }
 
 static int usage_error(const char *fmt, const char *a, const char *b)
@@ -457,6 +463,23 @@ static int parse_args(int argc, char **argv, options *o)
             read_def.has_arg = rbft_read_option_arity(read_name);
             if (read_def.has_arg >= 0)
                 def = &read_def;
+        }
+        if (!def && len < sizeof read_name) {
+            int has_arg;
+            memcpy(read_name, name, len);
+            read_name[len] = '\0';
+            if (rbft_analysis_is_option(read_name, &has_arg)) {
+                if (has_arg && !val) {
+                    if (i + 1 >= argc)
+                        return usage_error("option '%s' needs a value%s", arg, "");
+                    val = argv[++i];
+                }
+                if (o->num_analysis == 32)
+                    return usage_error("too many analysis options%s%s", "", "");
+                o->analysis_name[o->num_analysis] = strncmp(arg, "--", 2) == 0 ? arg + 2 : arg;
+                o->analysis_arg[o->num_analysis++] = val;
+                continue;
+            }
         }
         if (!def)
             return usage_error("unknown option '%s'%s", arg, "");
@@ -842,8 +865,10 @@ int main(int argc, char **argv)
     double *frame_ms = NULL;
     rbf_status st;
     int rc, num_tfns, frames, i, want_render;
+    rbft_analysis analysis;
 
     memset(&o, 0, sizeof o);
+    memset(&analysis, 0, sizeof analysis);
     rbft_desc_init(&o.d);
     o.orbit[3] = 1.0;
     o.fps = 24;
@@ -941,6 +966,13 @@ int main(int argc, char **argv)
         rbft_particles_free(&l);
         return rc;
     }
+    for (i = 0; i < o.num_analysis; ++i)
+        if (rbft_analysis_option(&analysis, &d.params, o.analysis_name[i], o.analysis_arg[i], &e) !=
+            RBFT_OK) {
+            rbft_particles_free(&l);
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            return EXIT_USAGE;
+        }
     if ((uint32_t)d.tfns.count != l.num_fields) {
         fprintf(stderr, "rbfrender: %d transfer function(s) for a scene with %u field(s)\n",
                 d.tfns.count, l.num_fields);
@@ -969,6 +1001,11 @@ int main(int argc, char **argv)
         return lib_error("rbf_scene_create", st);
     }
     st = rbft_particles_apply(&l, scene);
+    if (st == RBF_OK && rbft_analysis_apply(&analysis, &l, scene, &d.params, &e) != RBFT_OK) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        rc = EXIT_LIB;
+        goto out;
+    }
     if (st == RBF_OK && (d.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
         st = rbf_scene_set_bvh_options(scene, d.bvh_quality, d.leaf_size);
     if (st == RBF_OK)
@@ -1076,6 +1113,7 @@ int main(int argc, char **argv)
     }
     rc = 0;
 out:
+    rbft_analysis_free(&analysis);
     free(frame_ms);
     rbf_framebuffer_release(fb);
     rbf_scene_release(scene);
