@@ -242,6 +242,18 @@ typedef struct rbf_render_params {
     /* Fields shown: bit m shows field m (m < 64); 0 (default) shows every field. A
      * hidden field costs no kernel evaluations; changing the set needs no commit. */
     uint64_t visible_fields;
+    /* Opaque spheres (off by default): particle i is also a ball of radius
+     * sphere_scale * r_i, found by the same BVH. A ray's first hit at t_hit (t >= 0;
+     * from inside a ball, its far side) ends its volume integration (samples with
+     * t < t_hit are taken) and the ball's colour, shaded by Blinn-Phong with the
+     * lighting parameters above (light_dir, ambient, diffuse, specular, shininess;
+     * whether or not `lighting` is on), is composited behind: C += (1 - A) c, A = 1.
+     * With a transparent transfer function this is the classic ball rendering. */
+    float sphere_scale;         /* s in (0, sigma]; 0 = no spheres (default) */
+    uint64_t sphere_fields;     /* bit m: field m's particles are balls; 0 (default) = every
+                                   field (independent of visible_fields) */
+    const float *sphere_colors; /* 3 linear RGB in [0, inf) per scene field; NULL (default):
+                                   each field's transfer-function colour at its last point */
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);

@@ -8,6 +8,7 @@
 #include "camera.h"
 #include "error.h"
 #include "framebuffer.h"
+#include "rays.h"
 #include "scene.h"
 
 rbf_render_params rbf_render_params_default(void)
@@ -34,6 +35,9 @@ rbf_render_params rbf_render_params_default(void)
     p.shininess = 24;
     p.attribute_colormap = NULL;
     p.visible_fields = 0;
+    p.sphere_scale = 0.0f;
+    p.sphere_fields = 0;
+    p.sphere_colors = NULL;
     return p;
 }
 
@@ -71,7 +75,25 @@ static rbf_status check_analysis_params(const rbf_scene *scene, const rbf_render
     for (int a = 0; a < 3; ++a)
         if (!isfinite(p->light_dir[a]))
             return rbf_fail(RBF_ERR_BAD_PARAMETER, "light_dir[%d] is not finite", a);
-    if (p->lighting) {
+    if (!isfinite(p->sphere_scale) || p->sphere_scale < 0.0f)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "sphere_scale = %g must be finite and >= 0 (0: no "
+                        "spheres)", (double)p->sphere_scale);
+    if (p->sphere_scale > 0.0f && p->sphere_scale > p->sigma)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "sphere_scale = %g must be <= sigma = %g: a sphere "
+                        "must lie inside its particle's support (the volume's box bounds both)",
+                        (double)p->sphere_scale, (double)p->sigma);
+    const uint32_t nfs = scene->p.num_fields;
+    if (p->sphere_scale > 0.0f && nfs < 64 && (p->sphere_fields >> nfs) != 0)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER,
+                        "sphere_fields = 0x%llx names a field >= num_fields = %u",
+                        (unsigned long long)p->sphere_fields, nfs);
+    if (p->sphere_scale > 0.0f && p->sphere_colors)
+        for (uint32_t i = 0; i < 3 * (nfs < 64 ? nfs : 64); ++i)
+            if (!finite_nonneg(p->sphere_colors[i]))
+                return rbf_fail(RBF_ERR_BAD_PARAMETER,
+                                "sphere_colors[%u] (field %u) = %g must be finite and >= 0", i,
+                                i / 3, (double)p->sphere_colors[i]);
+    if (p->lighting || p->sphere_scale > 0.0f) {
         if (!finite_nonneg(p->ambient) || !finite_nonneg(p->diffuse) || !finite_nonneg(p->specular))
             return rbf_fail(RBF_ERR_BAD_PARAMETER,
                             "ambient = %g, diffuse = %g, specular = %g must be finite and >= 0",
@@ -114,6 +136,21 @@ void rbf_light_direction(const rbf_render_params *p, const rbf_camera *camera, d
     n = sqrt(n);
     for (int a = 0; a < 3; ++a)
         l[a] /= n;
+}
+
+void rbf_sphere_color(const rbf_render_params *p, const rbf_tfn *tfns, uint32_t m, float rgb[3])
+{
+    /* default: the field's transfer-function colour at its last point (a solid
+     * per-element map gives the element's colour) */
+    const float *c = p->sphere_colors ? p->sphere_colors + 3 * m
+                                      : tfns[m].points[tfns[m].num_points - 1].rgba;
+    for (int ch = 0; ch < 3; ++ch)
+        rgb[ch] = c[ch];
+}
+
+int rbf_field_is_sphere(const rbf_render_params *p, uint32_t m)
+{
+    return p->sphere_fields == 0 || (m < 64 && (p->sphere_fields >> m & 1u));
 }
 
 int rbf_field_shown(const rbf_render_params *p, uint32_t m)
@@ -296,6 +333,25 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
         /* one radius: the gradient sums run in positions scaled by table_scale */
         f->grad_scale = q->radius ? 1.0f : 1.0f / (f->table_scale * rc * rc);
         f->unlit_ratio = (float)(RBF_UNLIT_RATIO / q->max_radius);
+    }
+    if (p->sphere_scale > 0.0f) {
+        f->spheres = 1;
+        f->sphere_scale = p->sphere_scale;
+        f->sphere_fields = p->sphere_fields ? p->sphere_fields : ~(uint64_t)0;
+        /* rays start kbase samples past the eye (lib/rays.c): t >= 0 from the eye */
+        f->sphere_tmin = (float)(-rbf_frame_sample_base(f) * (double)p->dt);
+        for (int m = 0; m < num_tfns && m < RBF_FIELDS_MAX; ++m)
+            rbf_sphere_color(p, tfns, (uint32_t)m, f->sphere_rgb[m]);
+        if (!p->lighting) { /* spheres are shaded whether or not the volume is */
+            double l[3];
+            rbf_light_direction(p, camera, l);
+            for (int a = 0; a < 3; ++a)
+                f->light[a] = (float)l[a];
+            f->ambient = p->ambient;
+            f->diffuse = p->diffuse;
+            f->specular = p->specular;
+            f->shininess = p->shininess;
+        }
     }
     f->exp_mode = (int)p->exp_mode;
     f->count_work = p->count_work;

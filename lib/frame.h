@@ -18,6 +18,11 @@ typedef struct rbf_frame_storage {
 
 /* The unit direction towards the light: params' light_dir, or the headlight. */
 void rbf_light_direction(const rbf_render_params *p, const rbf_camera *camera, double l[3]);
+/* Opaque spheres: field m's ball colour (params' sphere_colors, else the
+ * transfer function's colour at its last point), and whether field m's
+ * particles are balls. */
+void rbf_sphere_color(const rbf_render_params *p, const rbf_tfn *tfns, uint32_t m, float rgb[3]);
+int rbf_field_is_sphere(const rbf_render_params *p, uint32_t m);
 /* Whether params show scene field m. */
 int rbf_field_shown(const rbf_render_params *p, uint32_t m);
 

@@ -70,6 +70,13 @@ typedef struct rbf_frame {
     float grad_scale;            /* grad Phi = -grad_scale * (the gradient sum) */
     float unlit_ratio;           /* unlit where |grad Phi| <= unlit_ratio |Phi| */
     const rbf_tfn_table *attribute_map; /* colour by attribute, or NULL */
+    /* opaque spheres (rbf_render_params.sphere_scale > 0): the light above is
+     * filled for them whether or not the volume is lit */
+    int spheres;
+    float sphere_scale;          /* sphere i has radius sphere_scale * r_i */
+    float sphere_tmin;           /* ray t (from the ray's moved origin) of the eye */
+    uint64_t sphere_fields;      /* bit m: scene field m's particles are spheres (m < 64) */
+    float sphere_rgb[RBF_FIELDS_MAX][3]; /* per scene field, linear RGB */
     int exp_mode;                /* rbf_exp_mode */
     int count_work;              /* count evaluations, slots, particles (traced runs: always) */
     float *rgba;                 /* width * height * 4 */
@@ -104,6 +111,10 @@ typedef struct rbf_backend {
      * with the inner loop of the renderer (exp_mode: rbf_exp_mode). Returns
      * lane-sample slots computed. */
     uint64_t (*kernel_block)(float *block, int rows, int particles, int exp_mode);
+    /* The spheres' first hits of the rays of the packet at pixel (gx, gy)
+     * (lanes in the backend's packet order), t from the eye, or -1 where a ray
+     * hits none; for tests (f->spheres must be set). */
+    void (*sphere_hits)(const rbf_frame *f, int gx, int gy, float *t);
 } rbf_backend;
 
 /* Packets per group (2 x 2) that share one traversal and leaf filter;

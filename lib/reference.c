@@ -161,6 +161,55 @@ static void shade(const rbf_render_params *pr, const double l[3], const double h
         c[ch] = c[ch] * k + spec;
 }
 
+/* The first ball (radius sphere_scale r_i) that ray o + t d hits at t >= 0,
+ * by brute force over every particle in double: its t (INFINITY: none), centre,
+ * radius and field. The nearer root, or the farther from inside a ball. */
+static double sphere_first_hit(const rbf_particles *p, const rbf_render_params *pr,
+                               const double o[3], const double d[3], double c[3], double *R,
+                               uint32_t *field)
+{
+    double best = INFINITY;
+    for (size_t i = 0; i < p->n; ++i) {
+        const uint32_t m = p->field ? p->field[i] : 0;
+        if (!rbf_field_is_sphere(pr, m))
+            continue;
+        const double r = pr->sphere_scale * (p->radius ? p->radius[i] : p->radius_const);
+        const double x[3] = {p->center[0] + p->x[i], p->center[1] + p->y[i],
+                             p->center[2] + p->z[i]};
+        const double q[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]};
+        const double b = q[0] * d[0] + q[1] * d[1] + q[2] * d[2];
+        const double e[3] = {q[0] - b * d[0], q[1] - b * d[1], q[2] - b * d[2]};
+        const double disc = r * r - (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+        if (disc < 0.0)
+            continue;
+        const double sq = sqrt(disc);
+        const double t = b - sq >= 0.0 ? b - sq : b + sq;
+        if (t < 0.0 || t >= best)
+            continue;
+        best = t;
+        c[0] = x[0], c[1] = x[1], c[2] = x[2];
+        *R = r;
+        *field = m;
+    }
+    return best;
+}
+
+/* Blinn-Phong of a ball at its hit point x (conventions: the spheres). */
+static void shade_sphere(const rbf_render_params *pr, const rbf_tfn *tfns, const double l[3],
+                         const double h[3], const double x[3], const double c[3], double R,
+                         uint32_t m, double out[3])
+{
+    float rgb[3];
+    rbf_sphere_color(pr, tfns, m, rgb);
+    const double n[3] = {(x[0] - c[0]) / R, (x[1] - c[1]) / R, (x[2] - c[2]) / R};
+    const double ndl = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+    const double ndh = n[0] * h[0] + n[1] * h[1] + n[2] * h[2];
+    const double k = pr->ambient + pr->diffuse * (ndl > 0.0 ? ndl : 0.0);
+    const double spec = pr->specular * pow(ndh > 0.0 ? ndh : 0.0, pr->shininess);
+    for (int ch = 0; ch < 3; ++ch)
+        out[ch] = rgb[ch] * k + spec;
+}
+
 rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera,
                                 const rbf_tfn *tfns, int num_tfns,
                                 const rbf_render_params *params, rbf_framebuffer *fb)
@@ -202,11 +251,17 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
             const double hn = sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
             for (int a = 0; a < 3; ++a)
                 h[a] = hn > 0.0 ? h[a] / hn : 0.0;
+            double t_hit = INFINITY, sc[3] = {0, 0, 0}, sR = 1.0;
+            uint32_t sm = 0;
+            if (params->sphere_scale > 0.0f)
+                t_hit = sphere_first_hit(p, params, o, d, sc, &sR, &sm);
             if (rbf_ray_box(o, d, lo, hi, &te, &tx)) {
                 const double k0 = rbf_first_sample_at_or_after(te, dt);
                 const double k1 = rbf_first_sample_at_or_after(tx, dt);
                 for (double k = k0; k < k1; k += 1.0) {
                     const double t = (k + 0.5) * dt;
+                    if (t >= t_hit) /* the volume ends at the ball */
+                        break;
                     const double x[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
                     evaluate(p, &g, &shape, sigma, params->kappa, x, phi, grad, asum);
                     double tau = 0.0, c[3] = {0, 0, 0};
@@ -239,6 +294,15 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                     if (params->alpha_ext < 1.0f && A >= params->alpha_ext)
                         break;
                 }
+            }
+            if (t_hit < INFINITY) { /* the ball behind the volume in front of it */
+                const double x[3] = {o[0] + t_hit * d[0], o[1] + t_hit * d[1],
+                                     o[2] + t_hit * d[2]};
+                double c[3];
+                shade_sphere(params, tfns, light, h, x, sc, sR, sm, c);
+                for (int ch = 0; ch < 3; ++ch)
+                    C[ch] += (1.0 - A) * c[ch];
+                A = 1.0;
             }
             float *dst = fb->rgba + ((size_t)j * params->width + i) * 4;
             for (int ch = 0; ch < 3; ++ch)

@@ -29,6 +29,7 @@
  *   filter_tpl.h    leaf and packet filters, the per-variant processing
  *   traverse_tpl.h  BVH traversal by the group
  *   blend_tpl.h     classification, opacity, front-to-back compositing
+ *   sphere_tpl.h    opaque spheres: first hits through the BVH, clip, composite
  *   group_tpl.h     one group from set-up to pixels; the tile entry points
  *   backend_tpl.h   the exported rbf_backend record and its test helpers
  *
@@ -65,6 +66,7 @@
 #include "kernel/filter_tpl.h"
 #include "kernel/traverse_tpl.h"
 #include "kernel/blend_tpl.h"
+#include "kernel/sphere_tpl.h"
 #include "kernel/group_tpl.h"
 #include "kernel/backend_tpl.h"
 

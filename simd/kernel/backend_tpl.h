@@ -53,7 +53,7 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
 #define RBF_TILE_NAME(v) RBF_FN(tile_##v),
 const rbf_backend RBF_CAT(rbf_backend, RBF_ISA_SUFFIX) = {
     RBF_ISA_ENUM, RBF_LANES, RBF_PACKET_W, RBF_PACKET_H, {RBF_VARIANTS(RBF_TILE_NAME)},
-    RBF_FN(exp2_array), RBF_FN(kernel_block),
+    RBF_FN(exp2_array), RBF_FN(kernel_block), RBF_FN(sphere_hits),
 };
 
 #endif

@@ -22,6 +22,8 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
     for (int q = 0; q < RBF_GROUP; ++q) {
         RBF_FN(packet) *pk = &grp.pk[q];
         RBF_FN(setup_packet)(f, pk, gx, gy, q, x1, y1);
+        if (f->spheres)
+            RBF_FN(clip_at_spheres)(f, pk);
         alive[q] = vf_lt(vf_load(pk->klo), vf_load(pk->khi));
         C[q][0] = C[q][1] = C[q][2] = vf_set1(0.0f);
         T[q] = vf_set1(1.0f);
@@ -118,6 +120,8 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
     }
     for (int q = 0; q < RBF_GROUP; ++q) {
         RBF_FN(packet) *pk = &grp.pk[q];
+        if (f->spheres)
+            RBF_FN(composite_spheres)(f, pk, C[q], &T[q]);
         for (int ch = 0; ch < 3; ++ch)
             vf_store(pk->out[ch], C[q][ch]);
         vf_store(pk->out[3], vf_sub(vf_set1(1.0f), T[q]));

@@ -19,6 +19,8 @@ typedef struct RBF_FN(packet) {
     float pos[4][3][L];
     /* this pass: sample indices [plo, phi) and their t extent [tlo, thi] */
     float plo[L], phi[L], tlo[L], thi[L];
+    /* the first sphere hit (sphere_tpl.h): t (RBF_BIG: none), centre, radius, colour */
+    float sph_t[L], sph_x[L], sph_y[L], sph_z[L], sph_r[L], sph_c[3][L];
     float out[5][L];
     rbf_ray rays[L];
     int active[L];
