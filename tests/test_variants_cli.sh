@@ -8,7 +8,8 @@ trap 'rm -rf "$tmp"' EXIT
 base=(--scene nanosphere --n 3000 --width 48 --height 48 --frames 1 --quiet --isa scalar)
 "$render" "${base[@]}" -o "$tmp/plain.pfm"
 for opt in "--light" "--light-dir 1,0,0" "--color-by x" "--color-by z --color-range -1:1" \
-           "--fields 1" "--light --shininess 4 --specular 0.8"; do
+           "--fields 1" "--light --shininess 4 --specular 0.8" "--spheres 0.5" \
+           "--spheres 0.5 --sphere-fields 1" "--spheres 0.5 --sphere-color 0.2,0.9,0.2"; do
   # shellcheck disable=SC2086
   "$render" "${base[@]}" $opt -o "$tmp/t.pfm"
   if cmp -s "$tmp/plain.pfm" "$tmp/t.pfm"; then
@@ -16,7 +17,8 @@ for opt in "--light" "--light-dir 1,0,0" "--color-by x" "--color-by z --color-ra
   fi
   echo "ok: $opt changes the image"
 done
-for bad in "--shininess 0" "--color-range 2:1" "--color-by mass" "--fields 1,x" "--light-dir 0,0,0"; do
+for bad in "--shininess 0" "--color-range 2:1" "--color-by mass" "--fields 1,x" "--light-dir 0,0,0" \
+           "--spheres -1" "--sphere-color 1,x,0" "--sphere-fields -2"; do
   # shellcheck disable=SC2086
   if "$render" "${base[@]}" --light $bad -o "$tmp/t.pfm" 2> "$tmp/err"; then
     echo "FAIL: $bad accepted"; exit 1
@@ -25,6 +27,11 @@ for bad in "--shininess 0" "--color-range 2:1" "--color-by mass" "--fields 1,x" 
   grep -q -- "${name#--}" "$tmp/err" || { echo "FAIL: message for $bad: $(cat "$tmp/err")"; exit 1; }
   echo "ok: $bad refused: $(cat "$tmp/err")"
 done
+# balls larger than the support: the library refuses them, naming sphere_scale
+if "$render" "${base[@]}" --spheres 3 -o "$tmp/t.pfm" 2> "$tmp/err"; then
+  echo "FAIL: --spheres 3 (sigma 2) accepted"; exit 1
+fi
+grep -q sphere_scale "$tmp/err" && echo "ok: --spheres 3 refused: $(cat "$tmp/err")"
 # a field the scene lacks: the library refuses it, naming visible_fields
 if "$render" "${base[@]}" --fields 5 -o "$tmp/t.pfm" 2> "$tmp/err"; then
   echo "FAIL: --fields 5 accepted"; exit 1

@@ -18,14 +18,19 @@ const char rbft_analysis_usage[] =
     "                      x | y | z | value | radius (opacity still from the field)\n"
     "  --color-map M       its colour map (viridis, ... or PATH.json[:MAP]; default viridis)\n"
     "  --color-range LO:HI its value range (default: the quantity's min:max)\n"
-    "  --fields LIST       show only these fields (comma-separated ids), no rebuild\n";
+    "  --fields LIST       show only these fields (comma-separated ids), no rebuild\n"
+    "  --spheres S         opaque balls of radius S r_i (0 < S <= sigma) inside the volume\n"
+    "  --sphere-fields LIST  balls for these fields only (comma-separated ids; default all)\n"
+    "  --sphere-color R,G,B  one ball colour for every field (default: each field's\n"
+    "                      colour-map colour at its top)\n";
 
 static const struct {
     const char *name;
     int has_arg;
 } names[] = {{"light", 0},     {"light-dir", 1}, {"ambient", 1},   {"diffuse", 1},
              {"specular", 1},  {"shininess", 1}, {"color-by", 1},  {"color-map", 1},
-             {"color-range", 1}, {"fields", 1}};
+             {"color-range", 1}, {"fields", 1}, {"spheres", 1}, {"sphere-fields", 1},
+             {"sphere-color", 1}};
 
 int rbft_analysis_is_option(const char *name, int *has_arg)
 {
@@ -82,7 +87,17 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *p, const c
             return bad(err, name, arg, "expected LO:HI with LO < HI");
         a->range[0] = lo;
         a->range_set = 1;
-    } else if (strcmp(name, "fields") == 0) {
+    } else if (strcmp(name, "spheres") == 0) {
+        if (!rbft_parse_float(arg, &p->sphere_scale) || !(p->sphere_scale > 0.0f))
+            return bad(err, name, arg, "expected a ball scale > 0 (and <= sigma)");
+    } else if (strcmp(name, "sphere-color") == 0) {
+        if (!rbft_parse_vec(arg, 3, v) || v[0] < 0.0 || v[1] < 0.0 || v[2] < 0.0)
+            return bad(err, name, arg, "expected R,G,B, each >= 0");
+        for (int m = 0; m < 64; ++m)
+            for (int k = 0; k < 3; ++k)
+                a->sphere_rgb[3 * m + k] = (float)v[k];
+        p->sphere_colors = a->sphere_rgb;
+    } else if (strcmp(name, "fields") == 0 || strcmp(name, "sphere-fields") == 0) {
         uint64_t mask = 0;
         const char *s = arg;
         for (;;) {
@@ -97,7 +112,7 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *p, const c
                 return bad(err, name, arg, "expected field ids in [0, 63], comma-separated");
             s = end + 1;
         }
-        p->visible_fields = mask;
+        *(name[0] == 'f' ? &p->visible_fields : &p->sphere_fields) = mask;
     } else {
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "unknown analysis option --%s", name);
     }

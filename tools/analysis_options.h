@@ -1,7 +1,8 @@
 /* The analysis-feature options of rbfrender (tools/analysis_options.c):
  * shading (--light, --light-dir, --ambient, --diffuse, --specular,
  * --shininess), colour by attribute (--color-by, --color-map, --color-range)
- * and the shown fields (--fields). */
+ * the shown fields (--fields) and opaque balls (--spheres, --sphere-fields,
+ * --sphere-color). */
 #ifndef RBFT_ANALYSIS_OPTIONS_H
 #define RBFT_ANALYSIS_OPTIONS_H
 
@@ -17,6 +18,7 @@ typedef struct rbft_analysis {
     rbf_tfn_point map_pts[RBFT_MAX_TFN_POINTS];
     rbf_tfn map;
     float *attribute;   /* n values, owned */
+    float sphere_rgb[64 * 3]; /* --sphere-color, for every field */
 } rbft_analysis;
 
 /* Usage text of these options. */
