@@ -2,7 +2,8 @@
 # shared libraries (built from the static libraries' objects, with every symbol
 # not declared in the public headers hidden), and what `cmake --install`
 # installs: headers, static and shared libraries, the CMake package
-# (find_package(rbfvol) -> rbfvol::rbfvol, rbfvol::io) and pkg-config files.
+# (find_package(rbfvol) -> rbfvol::rbfvol, rbfvol::io, rbfvol::image) and
+# pkg-config files.
 # Included from the top CMakeLists.txt after the library targets exist.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -19,9 +20,11 @@ target_include_directories(rbfvol PUBLIC ${PROJECT_BINARY_DIR}/include)
 # (tests/package/check_exports.sh checks it).
 set(RBFVOL_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 set(RBFVOL_LIBRARIES rbfvol)   # static targets that get a shared twin
-if(TARGET rbfvol_io)
-  list(APPEND RBFVOL_LIBRARIES rbfvol_io)
-endif()
+foreach(lib rbfvol_io rbfvol_image)
+  if(TARGET ${lib})
+    list(APPEND RBFVOL_LIBRARIES ${lib})
+  endif()
+endforeach()
 foreach(lib ${RBFVOL_LIBRARIES})
   set_target_properties(${lib} PROPERTIES C_VISIBILITY_PRESET hidden CXX_VISIBILITY_PRESET hidden
                         VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
@@ -43,6 +46,10 @@ if(TARGET rbfvol_io)
   target_link_libraries(rbfvol_io_shared PRIVATE rbfvol_shared ${HDF5_C_LIBRARIES}
                         PkgConfig::RBFVOL_PKG_CJSON ZLIB::ZLIB BZip2::BZip2 m)
 endif()
+if(TARGET rbfvol_image)
+  pkg_check_modules(RBFVOL_PKG_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+  target_link_libraries(rbfvol_image_shared PRIVATE rbfvol_shared PkgConfig::RBFVOL_PKG_OIIO)
+endif()
 if(NOT RBFVOL_SANITIZE) # the sanitizer runtimes resolve at load time
   foreach(lib ${RBFVOL_LIBRARIES})
     target_link_options(${lib}_shared PRIVATE -Wl,--no-undefined)
@@ -62,15 +69,24 @@ install(TARGETS ${RBFVOL_INSTALLED_TARGETS}
 install(FILES ${PROJECT_SOURCE_DIR}/include/rbfvol.h
               ${PROJECT_BINARY_DIR}/include/rbfvol_version.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-if(TARGET rbfvol_io)
-  install(FILES ${PROJECT_SOURCE_DIR}/include/rbfvol_io.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-endif()
+install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/docs/conventions.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})
+foreach(part io image)
+  if(TARGET rbfvol_${part})
+    install(FILES ${PROJECT_SOURCE_DIR}/include/rbfvol_${part}.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endif()
+endforeach()
 foreach(tool rbfrender rbfbench rbfload)
   if(TARGET ${tool})
     install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()
 endforeach()
 
+if(TARGET rbfvol_image) # rbfvolConfig.cmake defines rbfvol::image only if built
+  set(RBFVOL_HAVE_IMAGE ON)
+else()
+  set(RBFVOL_HAVE_IMAGE OFF)
+endif()
 # CMake package: imported targets written by hand (cmake/rbfvolConfig.cmake.in)
 # with paths relative to the installed file, so the prefix can move.
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/rbfvolConfig.cmake.in
@@ -85,7 +101,11 @@ install(FILES ${PROJECT_BINARY_DIR}/cmake/rbfvolConfig.cmake
 
 # pkg-config: prefix found from the .pc file's own place (relocatable).
 file(RELATIVE_PATH RBFVOL_PC_TO_PREFIX /prefix/${RBFVOL_PKGCONFIG_DIR} /prefix)
-foreach(pc rbfvol rbfvol-io)
+set(RBFVOL_PC_FILES rbfvol rbfvol-io)
+if(TARGET rbfvol_image)
+  list(APPEND RBFVOL_PC_FILES rbfvol-image)
+endif()
+foreach(pc ${RBFVOL_PC_FILES})
   configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/${pc}.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/${pc}.pc DESTINATION ${RBFVOL_PKGCONFIG_DIR})
 endforeach()
@@ -93,4 +113,7 @@ endforeach()
 # ---- tests of the package -------------------------------------------------
 if(RBFVOL_BUILD_TESTS)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/package ${PROJECT_BINARY_DIR}/tests/package)
+  if(TARGET rbfvol_image)
+    add_subdirectory(${PROJECT_SOURCE_DIR}/tests/image ${PROJECT_BINARY_DIR}/tests/image)
+  endif()
 endif()

@@ -1,11 +1,14 @@
 /* The README's library example as a complete program: a cloud of Gaussian
- * particles rendered once, errors checked at every call.
+ * particles rendered once, errors checked at every call, and the image written
+ * with rbfvol_image if a path is given.
  *
  * Build against an installed rbfvol (see examples/README.md):
  *   cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH=/your/prefix && cmake --build build-examples
- *   cc -std=c99 render_cloud.c $(pkg-config --cflags --libs rbfvol) -o render_cloud
- * Run: ./render_cloud  (prints the version, the image's coverage and the render time) */
+ *   cc -std=c99 render_cloud.c $(pkg-config --cflags --libs rbfvol-image) -o render_cloud
+ * Run: ./render_cloud [OUT.png|.exr|.pfm|.raw]  (prints the version, the image's
+ * coverage and the render time; exits 1 on any error, a failed write included) */
 #include <rbfvol.h>
+#include <rbfvol_image.h>
 #include <rbfvol_version.h>
 
 #include <stdio.h>
@@ -27,7 +30,7 @@ static float uniform(unsigned long *state)
     return (float)((*state >> 40) & 0xffffff) / 16777216.0f;
 }
 
-int main(void)
+int main(int argc, char **argv)
 {
     if (strcmp(rbf_version(), RBFVOL_VERSION_STRING) != 0) {
         fprintf(stderr, "render_cloud: built with rbfvol %s headers, runs with library %s\n",
@@ -75,6 +78,12 @@ int main(void)
     printf("rbfvol %s: %d x %d, %s backend, %.1f ms, %zu of %d pixels covered\n", rbf_version(),
            p.width, p.height, rbf_isa_name(st.isa), st.ms, covered, p.width * p.height);
 
+    if (argc > 1) { /* composited over opaque black; every failure is reported */
+        rbf_image_options io = rbf_image_options_default();
+        io.background[3] = 1.0f;
+        CHECK(rbf_image_write_framebuffer(argv[1], fb, &io));
+        printf("wrote %s\n", argv[1]);
+    }
     rbf_framebuffer_release(fb);
     rbf_scene_release(scene);
     return covered > 0 ? 0 : 1;

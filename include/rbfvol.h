@@ -1,8 +1,9 @@
 /* rbfvol: direct volume rendering of Gaussian radial basis functions on CPUs.
  *
  * Method: Knoll et al., "RBF Volume Ray Casting on Multicore and Manycore CPUs",
- * EuroVis 2014. Conventions (sample placement, blending, field mixing) follow
- * shared/DESIGN.md; they are restated briefly next to each parameter.
+ * EuroVis 2014. The conventions (field, samples, classification, blending, the
+ * reference) are defined in docs/conventions.md; they are restated briefly next
+ * to each parameter.
  *
  * Life cycle (OSPRay-like):
  *   rbf_scene_create -> rbf_scene_set_* -> rbf_scene_commit (builds the BVH)
@@ -59,6 +60,14 @@ typedef enum rbf_status {
 const char *rbf_last_error(void);
 /* Stable symbolic name of a status code, e.g. "RBF_ERR_BAD_DT". */
 const char *rbf_status_name(rbf_status status);
+/* Sets the message rbf_last_error() returns on the calling thread (printf-style,
+ * used as given: no status name is prepended) and returns status. For libraries
+ * layered on rbfvol (rbfvol_image reports through it) and for callers' own checks. */
+rbf_status rbf_set_error(rbf_status status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
 
 /* ---------------------------------------------------------------- backends */
 typedef enum rbf_isa {

@@ -24,3 +24,7 @@ target_link_libraries(rbfvol PUBLIC embree Threads::Threads m)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
   add_subdirectory(io)
 endif()
+# Image output (PNG/EXR/PFM/raw) needs OpenImageIO, as the tools do.
+if(RBFVOL_BUILD_TOOLS)
+  add_subdirectory(image)
+endif()

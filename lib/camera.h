@@ -1,4 +1,4 @@
-/* Camera conventions (DESIGN.md): pixel (i, j), row 0 at the top, shoots
+/* Camera conventions (docs/conventions.md): pixel (i, j), row 0 at the top, shoots
  * through the image-plane point (i + 0.5, j + 0.5); directions are unit, so t
  * is a world distance; orthographic rays start on the plane through the eye. */
 #ifndef RBF_CAMERA_H

@@ -28,6 +28,15 @@ rbf_status rbf_fail(rbf_status status, const char *fmt, ...)
     return status;
 }
 
+rbf_status rbf_set_error(rbf_status status, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(last_error, sizeof last_error, fmt ? fmt : "", ap);
+    va_end(ap);
+    return status;
+}
+
 const char *rbf_status_name(rbf_status status)
 {
     static const char *const names[RBF_STATUS_COUNT] = {

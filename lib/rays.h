@@ -1,4 +1,4 @@
-/* Ray extent and sample range (DESIGN.md "Ray extent", "Samples"): the ray is
+/* Ray extent and sample range (docs/conventions.md "Ray extent", "Samples"): the ray is
  * clipped to the sigma-expanded box and t >= 0; sample k at (k + 0.5) dt is
  * taken iff t_enter <= t_k < t_exit. Shared by the packet kernels (through
  * rbf_ray_setup) and by the reference, so both take the same samples. */

@@ -1,4 +1,4 @@
-/* The direct-method reference (DESIGN.md "Reference"): every sample is
+/* The direct-method reference (docs/conventions.md "Reference"): every sample is
  * evaluated in double precision by summing all particles whose support holds
  * it, found through a uniform grid of cells no smaller than the largest
  * support radius (never through the BVH or the packet code). Slow by design. */

@@ -1,4 +1,4 @@
-# rbfview (issue 13): an SDL2 window over rbfvol, built when SDL2 is found
+# rbfview: an SDL2 window over rbfvol, built when SDL2 is found
 # (Debian libsdl2-dev, installed by tools/setup.sh). Included from
 # tools/CMakeLists.txt; tests in tests/viewer.
 pkg_check_modules(SDL2 IMPORTED_TARGET sdl2)

@@ -1,11 +1,9 @@
 # rbfvol tools: rbftools (scene generators, particle files of every format
 # through one loader, colour maps, JSON scene files, image output through
-# OpenImageIO), rbfrender, rbfbench, rbfload. Needs rbfvol_io (lib/io).
+# rbfvol_image), rbfrender, rbfbench, rbfload. Needs rbfvol_io (lib/io).
 #
-# Debian bookworm's OpenImageIO CMake package config is broken, so both
-# OpenImageIO and cJSON are found through pkg-config.
+# cJSON is found through pkg-config (image output: lib/image, rbfvol_image).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 add_library(rbftools STATIC
@@ -21,12 +19,11 @@ add_library(rbftools STATIC
   raw_particles.c
   particle_file.c
   tfn_colormap.c
-  scene_file.c
-  image_io.cpp)
+  scene_file.c)
 target_include_directories(rbftools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rbftools
-  PUBLIC rbfvol rbfvol_io
-  PRIVATE PkgConfig::CJSON PkgConfig::OIIO m)
+  PUBLIC rbfvol rbfvol_io rbfvol_image
+  PRIVATE PkgConfig::CJSON m)
 
 add_executable(rbfrender rbfrender.c)
 target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)

@@ -3,7 +3,7 @@
  * against each backend's bare kernel rate and the double-precision reference.
  * `rbfbench --help` lists the options; docs/rbfbench.md explains the columns.
  *
- * Protocol (shared/BENCHMARKS.md): one warm-up frame per variant, then
+ * Protocol: one warm-up frame per variant, then
  * --frames rounds in which every variant renders one frame (round-robin), so
  * that load from other tenants of the machine hits all variants alike; the
  * table reports the median and the minimum, and ratios of medians.

@@ -19,8 +19,8 @@
 #include "camera_fit.h"
 #include "cli_parse.h"
 #include "frame_sequence.h"
-#include "image_io.h"
 #include "legend.h"
+#include "rbfvol_image.h"
 #include "particle_file.h"
 #include "paths.h"
 #include "raw_particles.h"
@@ -686,6 +686,12 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
 }
 
 /* Writes the framebuffer to path, with the colour bar when d asks for it. */
+/* rbfvol_image reports through rbf_last_error(); the tools through rbft_error. */
+static rbft_status image_status(rbf_status s, rbft_error *e)
+{
+    return s == RBF_OK ? RBFT_OK : rbft_fail(e, RBFT_ERR_IO, "%s", rbf_last_error());
+}
+
 static rbft_status write_image(const rbft_desc *d, const rbf_framebuffer *fb, const char *path,
                                rbft_error *e)
 {
@@ -693,14 +699,16 @@ static rbft_status write_image(const rbft_desc *d, const rbf_framebuffer *fb, co
     const float *px = rbf_framebuffer_pixels(fb);
     float *copy;
     rbft_status st;
+    rbf_image_options io = rbf_image_options_default();
+    memcpy(io.background, d->params.background, sizeof io.background);
     if (!d->legend)
-        return rbft_image_write(path, w, h, px, d->params.background, 0, e);
+        return image_status(rbf_image_write(path, px, w, h, &io), e);
     copy = (float *)malloc((size_t)w * (size_t)h * 4 * sizeof *copy);
     if (!copy)
         return rbft_fail(e, RBFT_ERR_MEMORY, "image '%s': out of memory for the legend", path);
     memcpy(copy, px, (size_t)w * (size_t)h * 4 * sizeof *copy);
     rbft_draw_legend(copy, w, h, &d->tfns, d->range[0], d->range[1], d->log_scale);
-    st = rbft_image_write(path, w, h, copy, d->params.background, 0, e);
+    st = image_status(rbf_image_write(path, copy, w, h, &io), e);
     free(copy);
     return st;
 }

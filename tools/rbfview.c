@@ -1,4 +1,4 @@
-/* rbfview: an interactive SDL2 window over rbfvol (issue 13). Loads what
+/* rbfview: an interactive SDL2 window over rbfvol. Loads what
  * rbfrender loads; the mouse orbits / pans / zooms, keys change the render
  * settings; rendering runs on its own thread, at reduced resolution and
  * coarser dt while the view changes, then refines to full quality. The
@@ -15,7 +15,7 @@
 #include <time.h>
 
 #include "cli_parse.h"
-#include "image_io.h"
+#include "rbfvol_image.h"
 #include "rbfview_font.h"
 #include "rbfview_orbit.h"
 
@@ -409,7 +409,8 @@ static void capture_window(rbfv_viewer *v, const char *path)
     size_t i, n;
     uint32_t *px;
     float *rgba;
-    rbft_error e;
+    rbf_image_options io = rbf_image_options_default();
+    io.png_linear = 1; /* the window's pixels are already display-encoded */
     SDL_GetRendererOutputSize(v->ren, &w, &h);
     n = (size_t)w * (size_t)h;
     px = (uint32_t *)malloc(n * sizeof *px);
@@ -422,10 +423,10 @@ static void capture_window(rbfv_viewer *v, const char *path)
             rgba[4 * i + 2] = (float)(px[i] & 0xFF) / 255.0f;
             rgba[4 * i + 3] = 1.0f;
         }
-        if (rbft_image_write(path, w, h, rgba, NULL, RBFT_IMAGE_PNG_LINEAR, &e) == RBFT_OK)
+        if (rbf_image_write(path, rgba, w, h, &io) == RBF_OK)
             printf("wrote       %s (window)\n", path);
         else
-            fprintf(stderr, "rbfview: %s\n", e.message);
+            fprintf(stderr, "rbfview: %s\n", rbf_last_error());
     } else {
         fprintf(stderr, "rbfview: cannot read the window's pixels: %s\n", SDL_GetError());
     }

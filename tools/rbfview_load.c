@@ -7,7 +7,7 @@
 #include <string.h>
 
 #include "cli_parse.h"
-#include "image_io.h"
+#include "rbfvol_image.h"
 #include "particle_file.h"
 #include "rbfview.h"
 #include "tfn_colormap.h"
@@ -353,16 +353,17 @@ int rbfv_write_screenshot(rbfv_viewer *v, const char *path)
 {
     int w = 0, h = 0;
     const float *px;
-    rbft_error e;
+    rbf_image_options io = rbf_image_options_default();
     rbfv_renderer_wait_idle(v->rt);
     px = rbfv_renderer_full_pixels(v->rt, v->generation, &w, &h);
     if (!px) {
         fprintf(stderr, "rbfview: no full-quality frame of the current view to save\n");
         return RBFV_EXIT_LIB;
     }
-    if (rbft_image_write(path, w, h, px, v->desc.params.background, 0, &e) != RBFT_OK) {
-        snprintf(v->status, sizeof v->status, "%s", e.message);
-        fprintf(stderr, "rbfview: %s\n", e.message);
+    memcpy(io.background, v->desc.params.background, sizeof io.background);
+    if (rbf_image_write(path, px, w, h, &io) != RBF_OK) {
+        snprintf(v->status, sizeof v->status, "%s", rbf_last_error());
+        fprintf(stderr, "rbfview: %s\n", rbf_last_error());
         return RBFV_EXIT_LIB;
     }
     snprintf(v->status, sizeof v->status, "wrote %s", path);

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "image_io.h"
+#include "rbfvol_image.h"
 
 #define LUT_SIZE 4096
 
@@ -41,7 +41,7 @@ static uint8_t encode(const uint8_t *lut, float v)
     return lut[(int)(v * (LUT_SIZE - 1) + 0.5f)];
 }
 
-/* Composites over the background (as rbft_image_write does) and encodes. */
+/* Composites over the background (as rbf_image_write does) and encodes. */
 static void to_display(const uint8_t *lut, const float *rgba, size_t n, const float bg[4],
                        uint32_t *out)
 {
@@ -167,7 +167,7 @@ rbfv_renderer *rbfv_renderer_create(void (*notify)(void *user), void *user)
     if (!r)
         return NULL;
     for (i = 0; i < LUT_SIZE; ++i)
-        r->lut[i] = (uint8_t)lroundf(255.0f * rbft_png_encode((float)i / (LUT_SIZE - 1), 1));
+        r->lut[i] = (uint8_t)lroundf(255.0f * rbf_image_png_encode((float)i / (LUT_SIZE - 1), 1));
     r->notify = notify;
     r->user = user;
     pthread_mutex_init(&r->lock, NULL);

@@ -1,8 +1,8 @@
 /* rbftools: built-in particle scenes, deterministic from a seed, at any N.
  *
  *   uniform     N points uniform in the unit cube [0,1]^3, one radius
- *               0.5 * N^(-1/3), value 1, one field (the peer-comparison scene of
- *               shared/BENCHMARKS.md).
+ *               0.5 * N^(-1/3), value 1, one field (the scene rbfvol is compared
+ *               with other renderers on: rbfbench --preset peer).
  *   clustered   24 Gaussian blobs (fewer when N < 1536) with blob centres in
  *               [0.12,0.88]^3; per-particle radii (scaled to each blob's particle
  *               spacing, log-normal spread) and values (normalised so a blob's

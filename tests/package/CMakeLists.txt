@@ -14,16 +14,23 @@ add_test(NAME package.version COMMAND test_package_version)
 add_test(NAME package.exports.rbfvol
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${CMAKE_C_COMPILER} ${CMAKE_NM}
           $<TARGET_FILE:rbfvol_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol.h)
-if(TARGET rbfvol_io_shared)
-  add_test(NAME package.exports.io
-    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${CMAKE_C_COMPILER} ${CMAKE_NM}
-            $<TARGET_FILE:rbfvol_io_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol_io.h)
-endif()
+foreach(part io image)
+  if(TARGET rbfvol_${part}_shared)
+    add_test(NAME package.exports.${part}
+      COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${CMAKE_C_COMPILER} ${CMAKE_NM}
+              $<TARGET_FILE:rbfvol_${part}_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol_${part}.h)
+  endif()
+endforeach()
+
+# What users read (README, docs/, public headers, tools, examples) names no
+# notes outside the repository and no issue numbers.
+add_test(NAME package.user_facing_references
+  COMMAND sh ${PROJECT_SOURCE_DIR}/.ci/check_user_facing.sh ${PROJECT_SOURCE_DIR})
 
 # Install into a temporary prefix, build examples/ with find_package (shared
 # and static) and with pkg-config, run them. Not under the sanitizers: the
 # examples are plain builds and cannot link instrumented static libraries.
-if(NOT RBFVOL_SANITIZE AND TARGET rbfvol_io_shared)
+if(NOT RBFVOL_SANITIZE AND TARGET rbfvol_io_shared AND TARGET rbfvol_image_shared)
   add_test(NAME package.installed_examples
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_installed_examples.sh ${PROJECT_BINARY_DIR}
             ${PROJECT_SOURCE_DIR}/examples ${CMAKE_CURRENT_BINARY_DIR}/installed)

@@ -7,6 +7,7 @@
 # from the build or source tree is on the include or library path.
 set -eu
 BUILD=$1 EXAMPLES=$2 WORK=$3
+DATA=$EXAMPLES/../tests/io/data/si8.xyz   # a small particle file for render_file
 rm -rf "$WORK"
 mkdir -p "$WORK"
 PREFIX=$WORK/prefix
@@ -14,10 +15,11 @@ step() { echo "== $*"; }
 
 step "install into $PREFIX"
 cmake --install "$BUILD" --prefix "$PREFIX" > "$WORK/install.log"
-for f in include/rbfvol.h include/rbfvol_io.h include/rbfvol_version.h \
+for f in include/rbfvol.h include/rbfvol_io.h include/rbfvol_image.h include/rbfvol_version.h \
          lib/librbfvol.a lib/librbfvol.so lib/librbfvol_io.a lib/librbfvol_io.so \
+         lib/librbfvol_image.a lib/librbfvol_image.so \
          lib/cmake/rbfvol/rbfvolConfig.cmake lib/cmake/rbfvol/rbfvolConfigVersion.cmake \
-         lib/pkgconfig/rbfvol.pc lib/pkgconfig/rbfvol-io.pc; do
+         lib/pkgconfig/rbfvol.pc lib/pkgconfig/rbfvol-io.pc lib/pkgconfig/rbfvol-image.pc; do
   [ -e "$PREFIX/$f" ] || { echo "FAIL: not installed: $f"; exit 1; }
 done
 
@@ -30,18 +32,29 @@ for kind in shared static; do
     { cat "$WORK/configure-$kind.log"; exit 1; }
   cmake --build "$WORK/build-$kind" > "$WORK/build-$kind.log" 2>&1 ||
     { cat "$WORK/build-$kind.log"; exit 1; }
-  exe=$WORK/build-$kind/render_cloud
-  # shared: loads the installed librbfvol.so; static: needs no librbfvol.so at all
-  if [ $kind = shared ]; then
-    ldd "$exe" | grep -q "$PREFIX/lib/librbfvol.so" ||
-      { echo "FAIL: $kind example does not load the installed librbfvol.so"; ldd "$exe"; exit 1; }
-  elif ldd "$exe" | grep -q librbfvol; then
-    echo "FAIL: static example loads a shared rbfvol"; ldd "$exe"; exit 1
+  for exe in "$WORK/build-$kind/render_cloud" "$WORK/build-$kind/render_file"; do
+    # shared: loads the installed libraries; static: needs no shared rbfvol at all
+    if [ $kind = shared ]; then
+      ldd "$exe" | grep -q "$PREFIX/lib/librbfvol.so" ||
+        { echo "FAIL: $exe does not load the installed librbfvol.so"; ldd "$exe"; exit 1; }
+    elif ldd "$exe" | grep -q librbfvol; then
+      echo "FAIL: static $exe loads a shared rbfvol"; ldd "$exe"; exit 1
+    fi
+  done
+  "$WORK/build-$kind/render_cloud" "$WORK/cloud-$kind.png"
+  [ -s "$WORK/cloud-$kind.png" ] || { echo "FAIL: no cloud-$kind.png"; exit 1; }
+  "$WORK/build-$kind/render_file" "$DATA" "$WORK/file-$kind.exr"
+  [ -s "$WORK/file-$kind.exr" ] || { echo "FAIL: no file-$kind.exr"; exit 1; }
+  if [ -w /dev/full ]; then # a failed write is an error exit, not "wrote"
+    ln -sf /dev/full "$WORK/full.png"
+    if "$WORK/build-$kind/render_cloud" "$WORK/full.png" > "$WORK/full.txt" 2>&1; then
+      echo "FAIL: render_cloud to /dev/full exited 0"; cat "$WORK/full.txt"; exit 1
+    fi
+    echo "   (a write to /dev/full fails as it should: $(grep RBF_IMAGE_ERR "$WORK/full.txt"))"
   fi
-  "$exe"
 done
 
-step "pkg-config rbfvol, shared library"
+step "pkg-config rbfvol-image, rbfvol-io, shared libraries"
 PKG_CONFIG_PATH=$PREFIX/lib/pkgconfig
 export PKG_CONFIG_PATH
 [ "$(pkg-config --modversion rbfvol)" = "$(sed -n 's/^#define RBFVOL_VERSION_STRING "\(.*\)"/\1/p' "$PREFIX/include/rbfvol_version.h")" ] ||
@@ -49,6 +62,10 @@ export PKG_CONFIG_PATH
 pkg-config --exists rbfvol-io || { echo "FAIL: rbfvol-io.pc unusable"; exit 1; }
 # shellcheck disable=SC2046
 cc -std=c99 -Wall -Wextra -Werror "$EXAMPLES/render_cloud.c" -o "$WORK/render_cloud_pc" \
-   $(pkg-config --cflags --libs rbfvol)
-LD_LIBRARY_PATH=$PREFIX/lib "$WORK/render_cloud_pc"
+   $(pkg-config --cflags --libs rbfvol-image)
+# shellcheck disable=SC2046
+cc -std=c99 -Wall -Wextra -Werror "$EXAMPLES/render_file.c" -o "$WORK/render_file_pc" \
+   $(pkg-config --cflags --libs rbfvol-io rbfvol-image)
+LD_LIBRARY_PATH=$PREFIX/lib "$WORK/render_cloud_pc" "$WORK/cloud-pc.pfm"
+LD_LIBRARY_PATH=$PREFIX/lib "$WORK/render_file_pc" "$DATA" "$WORK/file-pc.png"
 echo "ok: examples built and ran against the installed package"
