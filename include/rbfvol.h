@@ -133,6 +133,15 @@ rbf_status rbf_scene_set_fields(rbf_scene *scene, const uint32_t *ids, size_t n,
  * a small tree; rbfbench --sweep leaf-size measures it). */
 rbf_status rbf_scene_set_bvh_options(rbf_scene *scene, rbf_bvh_quality quality,
                                      int max_leaf_size);
+/* keep = 1 (default): the setters' copies stay after commit, so one attribute
+ * can be replaced and the scene re-committed. keep = 0: each successful commit
+ * frees them (rbf_scene_info.staged_bytes becomes 0; 12 B/particle for float
+ * positions, 24 for doubles, + 4 per radius/value/field id). What it gives up:
+ * a later commit needs every dropped array set again (positions, and the
+ * per-particle radii/values/fields it had, or their constant setters); until
+ * then rbf_scene_commit refuses with RBF_ERR_NO_PARTICLES naming the missing
+ * array. The committed scene renders exactly as with keep = 1. */
+rbf_status rbf_scene_set_keep_staged(rbf_scene *scene, int keep);
 /* Validates that all arrays agree, centres the data, builds the BVH. */
 rbf_status rbf_scene_commit(rbf_scene *scene);
 

@@ -30,6 +30,7 @@ rbf_status rbf_scene_create(rbf_scene **out)
     s->num_fields = 1;
     s->quality = RBF_BVH_MEDIUM;
     s->max_leaf_size = 32;
+    s->keep_staged = 1;
     *out = s;
     return rbf_ok();
 }
@@ -105,6 +106,7 @@ static rbf_status stage_positions(rbf_scene *s, const float *xf, const double *x
     s->xyz = xf ? copy : NULL;
     s->xyz_d = xf ? NULL : copy;
     s->n = n;
+    s->dropped &= ~(unsigned)DROPPED_POSITIONS;
     s->committed = 0;
     return rbf_ok();
 }
@@ -155,6 +157,7 @@ rbf_status rbf_scene_set_radius(rbf_scene *s, float radius)
     s->radii = NULL;
     s->radii_n = 0;
     s->radius_const = radius;
+    s->dropped &= ~(unsigned)DROPPED_RADII;
     s->committed = 0;
     return rbf_ok();
 }
@@ -179,6 +182,7 @@ rbf_status rbf_scene_set_radii(rbf_scene *s, const float *radii, size_t n)
     free(s->radii);
     s->radii = copy;
     s->radii_n = n;
+    s->dropped &= ~(unsigned)DROPPED_RADII;
     s->committed = 0;
     return rbf_ok();
 }
@@ -193,6 +197,7 @@ rbf_status rbf_scene_set_value(rbf_scene *s, float value)
     s->values = NULL;
     s->values_n = 0;
     s->value_const = value;
+    s->dropped &= ~(unsigned)DROPPED_VALUES;
     s->committed = 0;
     return rbf_ok();
 }
@@ -216,6 +221,7 @@ rbf_status rbf_scene_set_values(rbf_scene *s, const float *values, size_t n)
     free(s->values);
     s->values = copy;
     s->values_n = n;
+    s->dropped &= ~(unsigned)DROPPED_VALUES;
     s->committed = 0;
     return rbf_ok();
 }
@@ -233,6 +239,7 @@ rbf_status rbf_scene_set_fields(rbf_scene *s, const uint32_t *ids, size_t n, uin
         s->fields = NULL;
         s->fields_n = 0;
         s->num_fields = 1;
+        s->dropped &= ~(unsigned)DROPPED_FIELDS;
         s->committed = 0;
         return rbf_ok();
     }
@@ -250,6 +257,7 @@ rbf_status rbf_scene_set_fields(rbf_scene *s, const uint32_t *ids, size_t n, uin
     s->fields = copy;
     s->fields_n = n;
     s->num_fields = num_fields;
+    s->dropped &= ~(unsigned)DROPPED_FIELDS;
     s->committed = 0;
     return rbf_ok();
 }
@@ -266,6 +274,35 @@ rbf_status rbf_scene_set_bvh_options(rbf_scene *s, rbf_bvh_quality quality, int 
     s->max_leaf_size = max_leaf_size;
     s->committed = 0;
     return rbf_ok();
+}
+
+rbf_status rbf_scene_set_keep_staged(rbf_scene *s, int keep)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (keep != 0 && keep != 1)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "keep = %d must be 0 or 1", keep);
+    s->keep_staged = keep;
+    return rbf_ok();
+}
+
+/* After a commit with keep_staged = 0: frees the copies, remembering which
+ * per-particle arrays existed so a re-commit cannot silently fall back to
+ * constants. */
+static void drop_staged(rbf_scene *s)
+{
+    s->dropped = DROPPED_POSITIONS | (s->radii ? DROPPED_RADII : 0u) |
+                 (s->values ? DROPPED_VALUES : 0u) | (s->fields ? DROPPED_FIELDS : 0u);
+    free(s->xyz);
+    free(s->xyz_d);
+    free(s->radii);
+    free(s->values);
+    free(s->fields);
+    s->xyz = NULL;
+    s->xyz_d = NULL;
+    s->radii = s->values = NULL;
+    s->fields = NULL;
+    s->radii_n = s->values_n = s->fields_n = 0;
 }
 
 static double now_ms(void)
@@ -292,6 +329,14 @@ rbf_status rbf_scene_commit(rbf_scene *s)
 {
     if (!s)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (s->dropped) {
+        const unsigned d = s->dropped;
+        return rbf_fail(RBF_ERR_NO_PARTICLES,
+                        "the staged %s%s%s%s were dropped by the last commit "
+                        "(rbf_scene_set_keep_staged(scene, 0)): set them again before committing",
+                        d & DROPPED_POSITIONS ? "positions " : "", d & DROPPED_RADII ? "radii " : "",
+                        d & DROPPED_VALUES ? "values " : "", d & DROPPED_FIELDS ? "fields " : "");
+    }
     if ((!s->xyz && !s->xyz_d) || s->n == 0)
         return rbf_fail(RBF_ERR_NO_PARTICLES, "commit without positions: call rbf_scene_set_positions");
     const size_t n = s->n;
@@ -390,6 +435,8 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     s->build_ms = t1 - t0;
     s->builds++;
     s->committed = 1;
+    if (!s->keep_staged)
+        drop_staged(s);
 fail_rel:
     free(rel[0]);
     free(rel[1]);
@@ -404,8 +451,9 @@ rbf_status rbf_scene_get_info(const rbf_scene *s, rbf_scene_info *info)
     memset(info, 0, sizeof *info);
     info->num_particles = s->n;
     info->num_fields = s->num_fields;
-    info->per_particle_radius = s->radii != NULL;
-    info->per_particle_value = s->values != NULL;
+    /* staged arrays may have been dropped: the committed ones then tell */
+    info->per_particle_radius = s->radii != NULL || (s->committed && s->p.radius);
+    info->per_particle_value = s->values != NULL || (s->committed && s->p.value);
     info->builds = s->builds;
     info->staged_bytes = (s->xyz ? 3 * s->n * sizeof(float) : 0) +
                          (s->xyz_d ? 3 * s->n * sizeof(double) : 0) + s->radii_n * sizeof(float) +

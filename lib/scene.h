@@ -19,6 +19,9 @@ struct rbf_scene {
     uint32_t num_fields;
     rbf_bvh_quality quality;
     int max_leaf_size;
+    int keep_staged;         /* 0: commit frees the staged copies */
+    unsigned dropped;        /* DROPPED_* bits: staged arrays freed by a commit and
+                                not set again since (commit refuses until they are) */
     /* made by commit */
     int committed;           /* 1 while nothing changed since the last commit */
     rbf_particles p;
@@ -27,6 +30,8 @@ struct rbf_scene {
     double build_ms;
     unsigned builds;
 };
+
+enum { DROPPED_POSITIONS = 1, DROPPED_RADII = 2, DROPPED_VALUES = 4, DROPPED_FIELDS = 8 };
 
 /* kappa * sum |k_i| <= RBF_FIELD_MAX (after commit), or why not. */
 rbf_status rbf_scene_check_kappa(const rbf_scene *scene, float kappa);

@@ -52,7 +52,7 @@ typedef struct options {
     rbf_read_options read; /* --radius-mode etc. (particle_file.h) */
     int width, height, err_w, err_h, no_error;
     double dt, sigma, kappa, alpha_ext, kernel_seconds;
-    int buffer_len, tile, threads, frames, leaf_size;
+    int buffer_len, tile, threads, frames, leaf_size, drop_staged;
     rbf_bvh_quality quality;
     rbf_exp_mode exp_mode;
     unsigned backends; /* bit per rbf_isa */
@@ -112,6 +112,8 @@ static void usage(FILE *f)
         "                      text table then goes to stderr)\n"
         "  --progress | --no-progress    progress line on stderr (default: if a tty)\n"
         "  --quiet             no text table (with --json/--csv)\n"
+        "  --drop-staged       commit with rbf_scene_set_keep_staged(scene, 0): the\n"
+        "                      staged copies are freed after commit (staged_bytes 0)\n"
         "  -h, --help          this text\n"
         "\n"
         "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n",
@@ -209,7 +211,7 @@ enum opt_id {
     O_PRESET, O_SCENE, O_N, O_SEED, O_FILE, O_BVH_QUALITY, O_LEAF_SIZE, O_WIDTH, O_HEIGHT, O_DT,
     O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
-    O_NO_PROGRESS, O_QUIET, O_HELP, O_FORMAT, O_COLORMAP, O_READ
+    O_NO_PROGRESS, O_QUIET, O_DROP_STAGED, O_HELP, O_FORMAT, O_COLORMAP, O_READ
 };
 
 typedef struct opt_def {
@@ -233,6 +235,7 @@ static const opt_def opt_defs[] = {
     {"json", O_JSON, 1},           {"csv", O_CSV, 1},
     {"progress", O_PROGRESS, 0},   {"no-progress", O_NO_PROGRESS, 0},
     {"quiet", O_QUIET, 0},         {"help", O_HELP, 0},
+    {"drop-staged", O_DROP_STAGED, 0},
     {"format", O_FORMAT, 1},       {"colormap", O_COLORMAP, 1},
 };
 
@@ -375,6 +378,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_PROGRESS: o->progress = 1; break;
     case O_NO_PROGRESS: o->progress = 0; break;
     case O_QUIET: o->quiet = 1; break;
+    case O_DROP_STAGED: o->drop_staged = 1; break;
     default: break;
     }
     return 0;
@@ -553,6 +557,7 @@ typedef struct bench_scene {
     int num_tfns;
     rbf_render_params params; /* base parameters (isa set per variant) */
     double mean_radius;
+    int drop_staged;  /* --drop-staged */
     char name[64];    /* scene kind or file name */
     char dt_note[160]; /* where dt came from */
     char tf_note[96];
@@ -725,6 +730,10 @@ static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
     if (rbf_scene_set_bvh_options(sc, quality, leaf) != RBF_OK) {
         rbf_scene_release(sc);
         return lib_error("rbf_scene_set_bvh_options");
+    }
+    if (s->drop_staged && rbf_scene_set_keep_staged(sc, 0) != RBF_OK) {
+        rbf_scene_release(sc);
+        return lib_error("rbf_scene_set_keep_staged");
     }
     if (rbf_scene_commit(sc) != RBF_OK) {
         rbf_scene_release(sc);
@@ -1291,6 +1300,7 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
             ri->info.bvh_nodes, ri->info.bvh_leaves, ri->info.bvh_depth, o->leaf_size,
             ri->info.bytes);
     json_num(f, (double)ri->info.bytes / (double)ri->info.num_particles);
+    fprintf(f, ", \"staged_bytes\": %zu", ri->info.staged_bytes);
     fprintf(f, "},\n  \"camera\": {\"projection\": \"%s\", \"eye\": [%g, %g, %g], \"look_at\": "
                "[%g, %g, %g], \"up\": [%g, %g, %g], \"fovy_degrees\": %g},\n",
             c->projection == RBF_PERSPECTIVE ? "perspective" : "orthographic", c->eye[0],
@@ -1568,6 +1578,7 @@ int main(int argc, char **argv)
 
     if ((rc = make_scene(&o, &s)) != 0)
         return rc;
+    s.drop_staged = o.drop_staged;
     default_values(&o, &s.params);
     if ((rc = check_values(&o)) != 0) {
         rbft_particles_free(&s.parts);
