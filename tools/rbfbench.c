@@ -52,7 +52,7 @@ typedef struct options {
     rbf_read_options read; /* --radius-mode etc. (particle_file.h) */
     int width, height, err_w, err_h, no_error;
     double dt, sigma, kappa, alpha_ext, kernel_seconds;
-    int buffer_len, tile, threads, frames, leaf_size, drop_staged;
+    int buffer_len, tile, threads, frames, leaf_size, drop_staged, build_only;
     rbf_bvh_quality quality;
     rbf_exp_mode exp_mode;
     unsigned backends; /* bit per rbf_isa */
@@ -114,6 +114,9 @@ static void usage(FILE *f)
         "  --quiet             no text table (with --json/--csv)\n"
         "  --drop-staged       commit with rbf_scene_set_keep_staged(scene, 0): the\n"
         "                      staged copies are freed after commit (staged_bytes 0)\n"
+        "  --build-only        no rendering: commit the scene --frames times at each BVH\n"
+        "                      quality (low, medium, high alternating; or --bvh-quality)\n"
+        "                      and print build/commit wall ms, process CPU ms, particles/s\n"
         "  -h, --help          this text\n"
         "\n"
         "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n",
@@ -211,7 +214,7 @@ enum opt_id {
     O_PRESET, O_SCENE, O_N, O_SEED, O_FILE, O_BVH_QUALITY, O_LEAF_SIZE, O_WIDTH, O_HEIGHT, O_DT,
     O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
-    O_NO_PROGRESS, O_QUIET, O_DROP_STAGED, O_HELP, O_FORMAT, O_COLORMAP, O_READ
+    O_NO_PROGRESS, O_QUIET, O_DROP_STAGED, O_BUILD_ONLY, O_HELP, O_FORMAT, O_COLORMAP, O_READ
 };
 
 typedef struct opt_def {
@@ -235,7 +238,7 @@ static const opt_def opt_defs[] = {
     {"json", O_JSON, 1},           {"csv", O_CSV, 1},
     {"progress", O_PROGRESS, 0},   {"no-progress", O_NO_PROGRESS, 0},
     {"quiet", O_QUIET, 0},         {"help", O_HELP, 0},
-    {"drop-staged", O_DROP_STAGED, 0},
+    {"drop-staged", O_DROP_STAGED, 0}, {"build-only", O_BUILD_ONLY, 0},
     {"format", O_FORMAT, 1},       {"colormap", O_COLORMAP, 1},
 };
 
@@ -379,6 +382,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_NO_PROGRESS: o->progress = 0; break;
     case O_QUIET: o->quiet = 1; break;
     case O_DROP_STAGED: o->drop_staged = 1; break;
+    case O_BUILD_ONLY: o->build_only = 1; break;
     default: break;
     }
     return 0;
@@ -740,6 +744,73 @@ static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
         return lib_error("rbf_scene_commit");
     }
     *out = sc;
+    return 0;
+}
+
+static double cpu_ms(void)
+{
+    struct rusage ru;
+    if (getrusage(RUSAGE_SELF, &ru) != 0)
+        return 0.0;
+    return (ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) * 1e3 +
+           (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec) * 1e-3;
+}
+
+static int cmp_double(const void *a, const void *b); /* below */
+
+/* --build-only: commits alternate between the qualities (same-run ratios on a
+ * shared machine); build = the BVH alone (rbf_scene_info.build_ms), commit =
+ * the whole rbf_scene_commit (centring, BVH, reordering), CPU = the process's
+ * user + sys time during the commit (all threads). */
+static int build_table(const options *o, const bench_scene *s)
+{
+    enum { MAXR = 64 };
+    const char *names[] = {"low", "medium", "high"};
+    double build[3][MAXR], commit[3][MAXR], cpu[3][MAXR];
+    rbf_scene_info inf[3];
+    const int reps = o->frames < MAXR ? o->frames : MAXR;
+    const int q0 = o->set_quality ? (int)o->quality : 0, q1 = o->set_quality ? q0 : 2;
+    for (int r = 0; r < reps; ++r)
+        for (int q = q0; q <= q1; ++q) {
+            rbf_scene *sc = NULL;
+            progress("build %d/%d, quality %s", r + 1, reps, names[q]);
+            if (rbf_scene_create(&sc) != RBF_OK)
+                return lib_error("rbf_scene_create");
+            if (rbft_particles_apply(&s->parts, sc) != RBF_OK ||
+                rbf_scene_set_bvh_options(sc, (rbf_bvh_quality)q, o->leaf_size) != RBF_OK ||
+                (s->drop_staged && rbf_scene_set_keep_staged(sc, 0) != RBF_OK)) {
+                rbf_scene_release(sc);
+                return lib_error("setting up the scene");
+            }
+            const double c0 = cpu_ms(), t0 = now_ms();
+            const rbf_status st = rbf_scene_commit(sc);
+            const double t1 = now_ms(), c1 = cpu_ms();
+            if (st != RBF_OK) {
+                rbf_scene_release(sc);
+                return lib_error("rbf_scene_commit");
+            }
+            rbf_scene_get_info(sc, &inf[q]);
+            commit[q][r] = t1 - t0;
+            build[q][r] = inf[q].build_ms;
+            cpu[q][r] = c1 - c0;
+            rbf_scene_release(sc);
+        }
+    progress_done();
+    printf("build-only: %zu particles, leaf <= %d, %d commits per quality (medians), Embree "
+           "builds on all %d logical CPUs\n",
+           s->parts.n, o->leaf_size, reps, online_cpus());
+    printf("%-12s %10s %10s %11s %11s %9s %9s %9s %7s %8s\n", "quality", "build ms", "min ms",
+           "commit ms", "CPU ms", "M/s wall", "M/CPU-s", "nodes", "depth", "B/part");
+    for (int q = q0; q <= q1; ++q) {
+        qsort(build[q], (size_t)reps, sizeof(double), cmp_double);
+        qsort(commit[q], (size_t)reps, sizeof(double), cmp_double);
+        qsort(cpu[q], (size_t)reps, sizeof(double), cmp_double);
+        const double n = (double)s->parts.n;
+        printf("build %-6s %10.1f %10.1f %11.1f %11.1f %9.2f %9.2f %9zu %7zu %8.2f\n", names[q],
+               build[q][reps / 2], build[q][0], commit[q][reps / 2], cpu[q][reps / 2],
+               n / (build[q][reps / 2] * 1e3), n / (cpu[q][reps / 2] * 1e3), inf[q].bvh_nodes,
+               inf[q].bvh_depth, (double)(inf[q].bytes + inf[q].staged_bytes) / n);
+    }
     return 0;
 }
 
@@ -1609,6 +1680,9 @@ int main(int argc, char **argv)
             if (rc == 0)
                 ++num_scenes;
         }
+    } else if (o.build_only) {
+        rc = build_table(&o, &s);
+        goto done;
     } else {
         progress("building BVH (N = %zu)", s.parts.n);
         rc = commit_scene(&s, o.quality, o.leaf_size, &scenes[0]);
