@@ -7,6 +7,7 @@
 #include "camera.h"
 #include "error.h"
 #include "framebuffer.h"
+#include "rays.h"
 #include "scene.h"
 
 rbf_render_params rbf_render_params_default(void)
@@ -198,6 +199,8 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->exp_mode = (int)p->exp_mode;
     f->count_work = p->count_work;
     f->rgba = fb->rgba;
+    /* per frame, not per ray: it was a tenth of the rays' set-up */
+    f->sample_base = rbf_frame_sample_base(f);
     return RBF_OK;
 }
 

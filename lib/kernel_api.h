@@ -53,6 +53,7 @@ typedef struct rbf_frame {
     int exp_mode;                /* rbf_exp_mode */
     int count_work;              /* count evaluations, slots, particles (traced runs: always) */
     float *rgba;                 /* width * height * 4 */
+    double sample_base;          /* rbf_frame_sample_base(), once per frame */
 } rbf_frame;
 
 typedef struct rbf_counters {

@@ -68,7 +68,7 @@ void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
 {
     double o[3], d[3];
     rbf_view_ray(&f->view, i, j, o, d);
-    const double kbase = rbf_frame_sample_base(f), shift = kbase * f->dt;
+    const double kbase = f->sample_base, shift = kbase * f->dt;
     for (int a = 0; a < 3; ++a) {
         ray->o[a] = (float)(o[a] + shift * d[a]);
         ray->d[a] = (float)d[a];
