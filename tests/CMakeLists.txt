@@ -45,6 +45,7 @@ if(RBFVOL_BUILD_TOOLS) # rbfrender's analysis options
   add_test(NAME variants_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_variants_cli.sh
                                      $<TARGET_FILE:rbfrender>)
 endif()
+rbf_add_test(scene_memory ONCE)
 
 # Not a test: lists the entry points a suite run logged (tools/check_variant_coverage.sh).
 add_executable(variant_coverage variant_coverage.c)
