@@ -21,8 +21,9 @@
 
 #define SETTLE_MS 150.0      /* no change for this long: refine to full quality */
 #define TARGET_MOVING_MS 70.0 /* frame time aimed at while moving (> 10 fps) */
-#define MAX_SCALE 16
-#define MOVING_DT_FACTOR 2.0f
+#define MAX_SCALE 8
+#define MOVING_DT_FACTOR 2.0f     /* dt while moving, times the set dt, at least */
+#define MAX_MOVING_DT_FACTOR 4.0f
 #define ORBIT_DEG_PER_PIXEL 0.4
 #define ZOOM_PER_STEP 0.9
 #define PLAY_FRAME_MS 200.0
@@ -310,19 +311,41 @@ static void schedule(rbfv_viewer *v)
     job.tfns = v->desc.tfns;
     job.params = v->desc.params;
     job.scale = mov ? v->coarse_scale : 1;
-    job.dt_factor = mov ? MOVING_DT_FACTOR : 1.0f;
+    job.dt_factor = mov ? v->moving_dt : 1.0f;
     job.generation = v->generation;
     rbfv_renderer_submit(v->rt, &job);
     v->submitted_gen = v->generation;
     v->submitted_full = !mov;
 }
 
-/* The resolution divisor for the next moving frames, from the last frame. */
-static void adapt_scale(rbfv_viewer *v, const rbfv_frame *f)
+/* The resolution divisor and dt factor of the next moving frames, from the
+ * last frame's time. A packet's rays spread over more of the scene as the
+ * resolution drops, so below some size a frame stops getting cheaper
+ * (measured: 1M clustered particles cost about as much at 50 x 50 as at
+ * 100 x 100): past MAX_SCALE the dt grows instead. */
+static void adapt_moving(rbfv_viewer *v, const rbfv_frame *f)
 {
-    double full_ms = f->stats.ms * f->scale * f->scale * (f->dt_factor == 1.0f ? 0.5 : 1.0);
-    int s = (int)ceil(sqrt(full_ms / TARGET_MOVING_MS));
-    v->coarse_scale = s < 1 ? 1 : s > MAX_SCALE ? MAX_SCALE : s;
+    double ms = f->stats.ms;
+    if (f->scale == 1 && f->dt_factor == 1.0f) { /* a full frame: a first guess */
+        if (v->moving_tuned)
+            return;
+        int s = (int)ceil(sqrt(ms / MOVING_DT_FACTOR / TARGET_MOVING_MS));
+        v->coarse_scale = s < 1 ? 1 : s > MAX_SCALE ? MAX_SCALE : s;
+        v->moving_dt = MOVING_DT_FACTOR;
+        return;
+    }
+    v->moving_tuned = 1;
+    if (ms > 1.15 * TARGET_MOVING_MS) {
+        if (v->coarse_scale < MAX_SCALE)
+            v->coarse_scale = (int)ceil(fmin(MAX_SCALE, v->coarse_scale * 1.3));
+        else if (v->moving_dt < MAX_MOVING_DT_FACTOR)
+            v->moving_dt = fminf(MAX_MOVING_DT_FACTOR, v->moving_dt * 1.4142f);
+    } else if (ms < 0.5 * TARGET_MOVING_MS) {
+        if (v->moving_dt > MOVING_DT_FACTOR)
+            v->moving_dt = fmaxf(MOVING_DT_FACTOR, v->moving_dt / 1.4142f);
+        else if (v->coarse_scale > 1)
+            --v->coarse_scale;
+    }
 }
 
 static int take_frame(rbfv_viewer *v)
@@ -345,8 +368,9 @@ static int take_frame(rbfv_viewer *v)
         if (v->num_moving < (int)(sizeof v->moving_ms / sizeof v->moving_ms[0]))
             v->moving_ms[v->num_moving++] = v->shown.stats.ms;
         v->moving_scale = v->shown.scale;
+        v->moving_dt_shown = v->shown.dt_factor;
     }
-    adapt_scale(v, &v->shown);
+    adapt_moving(v, &v->shown);
     if (!v->tex || v->tex_w != v->shown.width || v->tex_h != v->shown.height) {
         if (v->tex)
             SDL_DestroyTexture(v->tex);
@@ -381,24 +405,27 @@ static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
     const rbf_render_params *p = &v->desc.params;
     const rbfv_frame *f = &v->shown;
     double sec = f->stats.ms * 1e-3, rate = fps(v);
-    char fields[64] = "";
+    char fields[64] = "", res[96];
     uint32_t k;
     size_t len = 0;
     for (k = 0; k < v->num_fields && k < 8 && len + 4 < sizeof fields; ++k)
         len += (size_t)snprintf(fields + len, sizeof fields - len, "%s%u%s", k ? " " : "",
                                 k + 1, v->hidden >> k & 1 ? "-" : "+");
+    if (rbfv_is_refined(v))
+        snprintf(res, sizeof res, "%dX%d FULL", f->width, f->height);
+    else
+        snprintf(res, sizeof res, "%dX%d MOVING: 1/%d RES, DT X%.2g", f->width, f->height,
+                 f->scale, (double)f->dt_factor);
     snprintf(out, cap,
-             "%.1f FPS  %.1f MS/FRAME  %.3f G EVAL/S  %dx%d %s\n"
-             "SIGMA %g  KAPPA %g  DT %.4g  ALPHA_EXT %g  OPACITY %g\n"
-             "TF %s [%.3g, %.3g]  FIELDS %s  %s  THREADS %d\n"
-             "%zu PARTICLES  FRAME %u%s\n%s",
-             rate, f->stats.ms, sec > 0 ? (double)f->stats.evaluations / sec * 1e-9 : 0.0,
-             f->width, f->height,
-             rbfv_is_refined(v) ? "FULL" : f->scale > 1 ? "(MOVING: 1/N RES, 2 DT)" : "(MOVING)",
+             "%.1f FPS  %.1f MS/FRAME  %.3f G EVAL/S\n%s\n"
+             "SIGMA %g  KAPPA %g  DT %.4g\nALPHA_EXT %g  OPACITY %g\n"
+             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS\n%zu PARTICLES  FRAME %u%s%s%s",
+             rate, f->stats.ms, sec > 0 ? (double)f->stats.evaluations / sec * 1e-9 : 0.0, res,
              (double)p->sigma, (double)p->kappa, (double)p->dt, (double)p->alpha_ext,
              (double)p->opacity_scale, rbfv_colormap_name(v->colormap), (double)v->range_x0,
              (double)v->range_x1, fields, rbf_isa_name(f->stats.isa), f->stats.threads,
-             v->num_particles, v->frame, v->playing ? " PLAYING" : "", v->status);
+             v->num_particles, v->frame, v->playing ? " PLAYING" : "", v->status[0] ? "\n" : "",
+             v->status);
 }
 
 /* Writes what the window shows (overlay included) as PNG through the image
@@ -441,7 +468,7 @@ static void draw(rbfv_viewer *v)
         SDL_RenderCopy(v->ren, v->tex, NULL, NULL);
     if (v->show_overlay && v->have_shown) {
         char text[1024];
-        int scale = v->desc.params.width >= 700 ? 2 : 1, w, h, i;
+        int scale = v->desc.params.width >= 900 ? 2 : 1, w, h, i;
         overlay_text(v, text, sizeof text);
         rbfv_text_size(text, scale, &w, &h);
         w += 8;
@@ -544,6 +571,7 @@ int main(int argc, char **argv)
         return RBFV_EXIT_USAGE;
     v->show_overlay = 1;
     v->coarse_scale = 4;
+    v->moving_dt = MOVING_DT_FACTOR;
     v->frame = v->opt.read.frame;
     if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_EVENTS) != 0) {
         fprintf(stderr, "rbfview: SDL_Init failed: %s\n", SDL_GetError());

@@ -62,6 +62,8 @@ typedef struct rbfv_viewer {
     double changed_ms;     /* last change of the view or settings */
     int dragging;          /* mouse button held: 1 orbit, 2 pan */
     int coarse_scale;      /* resolution divisor while moving */
+    float moving_dt;       /* dt factor while moving */
+    int moving_tuned;      /* the two above come from a moving frame of this scene */
     double frame_times[32];
     int num_frame_times;
     double play_next_ms;
@@ -73,6 +75,7 @@ typedef struct rbfv_viewer {
     int num_moving;
     double moving_ms[1024];
     int moving_scale;
+    float moving_dt_shown;
     int quit, exit_code;
     rbfv_script *script;
 } rbfv_viewer;

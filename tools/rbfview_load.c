@@ -289,6 +289,7 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         v->hidden = 0;
     }
     rbfv_update_tfns(v);
+    v->moving_tuned = 0;
     rbfv_renderer_set_scene(v->rt, v->scene);
     rbfv_changed(v);
     return 0;

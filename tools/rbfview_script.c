@@ -173,10 +173,11 @@ static int spin_step(rbfv_script *s, rbfv_viewer *v, double now)
         if (n)
             med = n % 2 ? v->moving_ms[n / 2] : 0.5 * (v->moving_ms[n / 2 - 1] + v->moving_ms[n / 2]);
         printf("spin        %d frames while moving in %.0f ms: %.1f fps, median %.1f ms/frame, "
-               "1/%d resolution (%dx%d), dt x2\n",
+               "last: 1/%d resolution (%dx%d), dt x%.2g\n",
                n, dur, dur > 0 ? n * 1e3 / dur : 0.0, med, v->moving_scale,
                (v->desc.params.width + v->moving_scale - 1) / (v->moving_scale ? v->moving_scale : 1),
-               (v->desc.params.height + v->moving_scale - 1) / (v->moving_scale ? v->moving_scale : 1));
+               (v->desc.params.height + v->moving_scale - 1) / (v->moving_scale ? v->moving_scale : 1),
+               (double)v->moving_dt_shown);
     }
     s->spin_until = 0.0;
     return 0;

@@ -8,3 +8,8 @@ add_test(NAME viewer_script
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfview.sh $<TARGET_FILE:rbfview>
           $<TARGET_FILE:rbfrender> ${PROJECT_SOURCE_DIR}/tests/io/data
           ${CMAKE_CURRENT_BINARY_DIR}/viewer_script)
+# SDL's software renderer and window framebuffer: no Mesa GL driver is loaded,
+# whose unloading before LeakSanitizer runs left unresolvable frames in the
+# ASan run; lsan.supp covers libdbus, which SDL never shuts down.
+set_tests_properties(viewer_script PROPERTIES ENVIRONMENT
+  "SDL_RENDER_DRIVER=software;SDL_FRAMEBUFFER_ACCELERATION=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
