@@ -72,7 +72,8 @@ void rbfv_resize(rbfv_viewer *v, int w, int h)
 int rbfv_step_frame(rbfv_viewer *v, int delta)
 {
     unsigned old = v->frame;
-    if (v->desc.source != RBFT_SOURCE_FILE || (delta < 0 && (unsigned)-delta > old))
+    if (v->desc.source != RBFT_SOURCE_FILE || (delta < 0 && (unsigned)-delta > old) ||
+        old + (unsigned)delta >= v->num_frames)
         return 1;
     if (delta == 0)
         return 0;
@@ -419,12 +420,12 @@ static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
     snprintf(out, cap,
              "%.1f FPS  %.1f MS/FRAME  %.3f G EVAL/S\n%s\n"
              "SIGMA %g  KAPPA %g  DT %.4g\nALPHA_EXT %g  OPACITY %g\n"
-             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS\n%zu PARTICLES  FRAME %u%s%s%s",
+             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS\n%zu PARTICLES  FRAME %u/%zu%s%s%s",
              rate, f->stats.ms, sec > 0 ? (double)f->stats.evaluations / sec * 1e-9 : 0.0, res,
              (double)p->sigma, (double)p->kappa, (double)p->dt, (double)p->alpha_ext,
              (double)p->opacity_scale, rbfv_colormap_name(v->colormap), (double)v->range_x0,
              (double)v->range_x1, fields, rbf_isa_name(f->stats.isa), f->stats.threads,
-             v->num_particles, v->frame, v->playing ? " PLAYING" : "", v->status[0] ? "\n" : "",
+             v->num_particles, v->frame + 1, v->num_frames, v->playing ? " PLAYING" : "", v->status[0] ? "\n" : "",
              v->status);
 }
 

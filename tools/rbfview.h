@@ -12,6 +12,7 @@
 #include <SDL.h>
 
 #include "rbfview_render.h"
+#include "particle_file.h"
 #include "rbfvol_io.h"
 #include "scene_file.h"
 
@@ -25,6 +26,7 @@ typedef struct rbfv_options {
     const char *colormap;   /* --colormap */
     const char *script;     /* --script */
     rbf_read_options read;  /* --radius-mode etc., --frame */
+    int read_given;         /* some read option was given (else the scene file's) */
 } rbfv_options;
 
 typedef struct rbfv_script rbfv_script;
@@ -46,6 +48,14 @@ typedef struct rbfv_viewer {
     int colormap;          /* index into rbfv_colormaps(); 0 = the loaded ones */
     uint32_t hidden;       /* bit f: field f is not drawn */
     unsigned frame;        /* trajectory frame (read option) */
+    rbft_trajectory *traj; /* the frames of the file shown (NULL for a built-in scene) */
+    char traj_file[RBFT_PATH_LEN];
+    /* strings the open trajectory points at; two slots, so that opening the
+     * next file cannot overwrite those of the one still installed */
+    char traj_path[2][RBFT_PATH_LEN], traj_format[2][32];
+    char traj_radius_column[2][256], traj_value_column[2][256];
+    int traj_slot, traj_new_slot; /* of the installed / the newly opened one */
+    size_t num_frames;
     int playing, last_frame_reached;
     /* UI */
     SDL_Window *window;

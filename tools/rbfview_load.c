@@ -121,6 +121,8 @@ static int apply_option(rbfv_options *o, const char *name, const char *arg)
         d->set |= is_w ? RBFT_SET_WIDTH : RBFT_SET_HEIGHT;
     } else if (rbft_read_option_apply(&o->read, name, arg, &e) != RBFT_OK) {
         return usage_error(e.message, arg ? arg : "");
+    } else {
+        o->read_given = 1;
     }
     return 0;
 }
@@ -188,6 +190,45 @@ static int lib_error(const char *what)
     return RBFV_EXIT_LIB;
 }
 
+static void copy_column(char *dst, size_t cap, const char *src)
+{
+    dst[0] = '\0';
+    if (src && strlen(src) < cap)
+        strcpy(dst, src);
+}
+
+/* The frames of d's file: the open trajectory when stepping through it,
+ * else a newly opened one (which the caller closes unless it installs it). */
+static rbft_status open_frames(rbfv_viewer *v, const rbft_desc *d, const rbf_read_options *read,
+                               int keep_view, rbft_trajectory **traj, size_t *frames,
+                               rbft_error *e)
+{
+    if (keep_view && v->traj && strcmp(v->traj_file, d->file) == 0) {
+        *traj = v->traj;
+        *frames = v->num_frames;
+        return RBFT_OK;
+    }
+    if (strlen(d->file) >= sizeof v->traj_file)
+        return rbft_fail(e, RBFT_ERR_ARGUMENT, "path too long");
+    /* the trajectory keeps pointers to the path, format and option strings: give
+     * it copies that live as long as the viewer (one open file at a time) */
+    {
+        rbf_read_options keep = *read;
+        int slot = v->traj ? !v->traj_slot : 0; /* not the strings the open one uses */
+        v->traj_new_slot = slot;
+        copy_column(v->traj_path[slot], sizeof v->traj_path[slot], d->file);
+        copy_column(v->traj_format[slot], sizeof v->traj_format[slot], d->format);
+        copy_column(v->traj_radius_column[slot], sizeof v->traj_radius_column[slot],
+                    read->radius_column);
+        copy_column(v->traj_value_column[slot], sizeof v->traj_value_column[slot],
+                    read->value_column);
+        keep.radius_column = read->radius_column ? v->traj_radius_column[slot] : NULL;
+        keep.value_column = read->value_column ? v->traj_value_column[slot] : NULL;
+        return rbft_trajectory_open(v->traj_path[slot], v->traj_format[slot], &keep, traj,
+                                    frames, e);
+    }
+}
+
 int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
 {
     const rbfv_options *o = &v->opt;
@@ -197,6 +238,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     rbft_error e;
     rbf_scene *scene = NULL;
     rbf_read_options read = o->read;
+    rbft_trajectory *traj = NULL;
+    size_t frames = 1;
     rbf_status st;
     rbft_status ts;
 
@@ -205,10 +248,24 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     rbft_desc_merge(&d, &o->cli);
     if (src)
         rbft_desc_merge(&d, src);
+    if (!o->read_given)
+        read = rbft_desc_read_options(&d); /* a scene file's, or the defaults */
     read.frame = v->frame;
-    ts = d.source == RBFT_SOURCE_GENERATOR
-             ? rbft_scene_generate(d.generator, d.n, d.seed, &p, &e)
-             : rbft_load_particles(d.file, d.format, &read, &p, &e);
+    if (d.source == RBFT_SOURCE_GENERATOR) {
+        ts = rbft_scene_generate(d.generator, d.n, d.seed, &p, &e);
+        if (ts == RBFT_OK && v->frame > 0)
+            ts = rbft_fail(&e, RBFT_ERR_ARGUMENT, "a built-in scene has one frame, not %u",
+                           v->frame + 1);
+    } else {
+        ts = open_frames(v, &d, &read, keep_view, &traj, &frames, &e);
+        if (ts == RBFT_OK && v->frame >= frames)
+            ts = rbft_fail(&e, RBFT_ERR_ARGUMENT, "%s: frame %u requested, the file has %zu",
+                           d.file, v->frame, frames);
+        if (ts == RBFT_OK)
+            ts = rbft_trajectory_read(traj, v->frame, &p, &e);
+        if (ts != RBFT_OK && traj != v->traj)
+            rbft_trajectory_close(traj);
+    }
     if (ts != RBFT_OK) {
         print_error(&e);
         return ts == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
@@ -218,6 +275,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     if (ts != RBFT_OK) {
         print_error(&e);
         rbft_particles_free(&p);
+        if (traj != v->traj)
+            rbft_trajectory_close(traj);
         return RBFV_EXIT_LIB;
     }
     /* preset < scene file < options, as in rbfrender */
@@ -232,17 +291,25 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     rbft_desc_merge(&base, &o->cli);
     if (src)
         rbft_desc_merge(&base, src);
+    base.read = read;
+    base.set |= d.source == RBFT_SOURCE_FILE ? RBFT_SET_READ_ALL : 0;
+    copy_column(base.radius_column, sizeof base.radius_column, read.radius_column);
+    copy_column(base.value_column, sizeof base.value_column, read.value_column);
     if (o->colormap &&
         rbft_colormap_list(o->colormap, (int)p.num_fields, preset.tf_x0, preset.tf_x1,
                            preset.tf_amax, &base.tfns, &e) != RBFT_OK) {
         print_error(&e);
         rbft_particles_free(&p);
+        if (traj != v->traj)
+            rbft_trajectory_close(traj);
         return e.status == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
     }
     if ((uint32_t)base.tfns.count != p.num_fields) {
         fprintf(stderr, "rbfview: %d transfer function(s) for a scene with %u field(s)\n",
                 base.tfns.count, p.num_fields);
         rbft_particles_free(&p);
+        if (traj != v->traj)
+            rbft_trajectory_close(traj);
         return RBFV_EXIT_USAGE;
     }
 
@@ -257,6 +324,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         int rc = lib_error("scene set-up");
         rbf_scene_release(scene);
         rbft_particles_free(&p);
+        if (traj != v->traj)
+            rbft_trajectory_close(traj);
         return rc;
     }
 
@@ -264,6 +333,14 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     rbfv_renderer_set_scene(v->rt, NULL);
     rbf_scene_release(v->scene);
     v->scene = scene;
+    if (traj != v->traj) {
+        rbft_trajectory_close(v->traj);
+        v->traj = traj;
+        v->traj_slot = v->traj_new_slot;
+    }
+    v->num_frames = frames;
+    if (traj)
+        strcpy(v->traj_file, base.file);
     v->num_particles = p.n;
     v->num_fields = p.num_fields;
     rbft_particles_free(&p); /* the scene holds its own copy */
@@ -301,6 +378,8 @@ void rbfv_unload(rbfv_viewer *v)
         rbfv_renderer_set_scene(v->rt, NULL);
     rbf_scene_release(v->scene);
     v->scene = NULL;
+    rbft_trajectory_close(v->traj);
+    v->traj = NULL;
 }
 
 int rbfv_update_tfns(rbfv_viewer *v)

@@ -21,6 +21,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "cli_parse.h"
 #include "rbfview.h"
@@ -33,6 +34,7 @@ struct rbfv_script {
     int count, pos;
     double sleep_until;
     double spin_start, spin_until; /* `spin` in progress when spin_until > 0 */
+    double spin_cpu_start;         /* process CPU time at its start, ms */
     const char *path;
 };
 
@@ -144,6 +146,13 @@ static int push_key(const char *name)
     return 1;
 }
 
+static double cpu_ms(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -168,7 +177,7 @@ static int spin_step(rbfv_script *s, rbfv_viewer *v, double now)
     SDL_PushEvent(&ev);
     {
         int n = v->num_moving;
-        double med = 0.0, dur = now - s->spin_start;
+        double med = 0.0, dur = now - s->spin_start, cpu = cpu_ms() - s->spin_cpu_start;
         qsort(v->moving_ms, (size_t)n, sizeof v->moving_ms[0], cmp_double);
         if (n)
             med = n % 2 ? v->moving_ms[n / 2] : 0.5 * (v->moving_ms[n / 2 - 1] + v->moving_ms[n / 2]);
@@ -178,6 +187,13 @@ static int spin_step(rbfv_script *s, rbfv_viewer *v, double now)
                (v->desc.params.width + v->moving_scale - 1) / (v->moving_scale ? v->moving_scale : 1),
                (v->desc.params.height + v->moving_scale - 1) / (v->moving_scale ? v->moving_scale : 1),
                (double)v->moving_dt_shown);
+        /* on a shared machine the wall time says little: the CPU time the
+         * process used per frame (render threads + UI) does not depend on
+         * the load; over the render threads it is the wall time of a frame
+         * on that many idle cores */
+        printf("spin        process CPU %.1f ms per moving frame (%.1f ms over %d render threads)\n",
+               n ? cpu / n : 0.0, n && v->shown.stats.threads ? cpu / n / v->shown.stats.threads : 0.0,
+               v->shown.stats.threads);
     }
     s->spin_until = 0.0;
     return 0;
@@ -251,6 +267,7 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
             SDL_PushEvent(&ev);
             v->num_moving = 0;
             s->spin_start = now;
+            s->spin_cpu_start = cpu_ms();
             s->spin_until = now + ia;
             return 0;
         } else if (strcmp(cmd, "save-scene") == 0 && n == 2) {

@@ -13,3 +13,10 @@ add_test(NAME viewer_script
 # ASan run; lsan.supp covers libdbus, which SDL never shuts down.
 set_tests_properties(viewer_script PROPERTIES ENVIRONMENT
   "SDL_RENDER_DRIVER=software;SDL_FRAMEBUFFER_ACCELERATION=0;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+
+# The camera control alone (no window): closed-form geometry.
+find_package(cmocka REQUIRED)
+add_executable(test_viewer_orbit test_orbit.c ${PROJECT_SOURCE_DIR}/tools/rbfview_orbit.c)
+target_include_directories(test_viewer_orbit PRIVATE ${CMOCKA_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(test_viewer_orbit PRIVATE rbfvol ${CMOCKA_LIBRARIES} m)
+add_test(NAME viewer_orbit COMMAND test_viewer_orbit)

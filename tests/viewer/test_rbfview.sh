@@ -55,6 +55,15 @@ expect_rc 0 "preset render" "$R" $SMALL -o "$D/preset.png"
 if cmp -s "$D/shot.png" "$D/preset.png"; then fail "the script changed the view"
 else pass "the script changed the view"; fi
 
+# A trajectory: the second frame of a LAMMPS dump, replayed by rbfrender.
+printf 'wait\nnext\nwait\nscreenshot %s/traj.png\nsave-scene %s/traj.json\nquit\n' "$D" "$D" >"$D/traj.txt"
+expect_rc 0 "trajectory: next frame" run_view --file "$DATA/si8.lammpstrj" --width 96 --height 64 \
+  --threads 2 --script "$D/traj.txt"
+grep -q '"frame":[[:space:]]*1' "$D/traj.json" && pass "saved frame 1" || fail "saved frame 1"
+expect_rc 0 "offline render of the saved frame" "$R" --scene-file "$D/traj.json" -o "$D/traj_ref.png"
+if cmp -s "$D/traj.png" "$D/traj_ref.png"; then pass "frame 1 screenshot = rbfrender of its scene"
+else fail "frame 1 screenshot = rbfrender of its scene"; fi
+
 cat >"$D/stress.txt" <<S
 key s
 key S
