@@ -300,6 +300,33 @@ rbf_status rbf_render_projection_reference(const rbf_scene *scene, const rbf_cam
 rbf_status rbf_projection_colorize(const float *values, int num_fields, int field,
                                    const rbf_tfn *colormap, int log_scale, rbf_framebuffer *fb);
 
+/* ----------------------------------------------------------- grid baseline */
+/* The structured-grid baseline (docs/accuracy.md): the scene's fields
+ * resampled onto a regular grid of spacing h (world units) over the
+ * sigma-expanded box, each particle adding its kernel (params' sigma, kappa,
+ * kernel) to the nodes of its support; then ray-cast with trilinear
+ * interpolation at rbf_render's sample positions, classification, blending
+ * and early termination. The grid borrows the scene: release the grid first. */
+typedef struct rbf_grid rbf_grid;
+typedef struct rbf_grid_info {
+    int dims[3];        /* nodes per axis */
+    uint32_t num_fields;
+    double spacing;
+    size_t bytes;       /* memory held by the grid */
+    double resample_ms; /* wall time of rbf_grid_create */
+} rbf_grid_info;
+/* Refuses (RBF_ERR_BAD_PARAMETER) grids of more than 2^30 values. Uses
+ * params->threads. */
+rbf_status rbf_grid_create(const rbf_scene *scene, double spacing, const rbf_render_params *params,
+                           rbf_grid **out);
+void rbf_grid_release(rbf_grid *grid); /* NULL is a no-op */
+rbf_status rbf_grid_get_info(const rbf_grid *grid, rbf_grid_info *out);
+/* Like rbf_render, on the grid (params' sigma, kappa and kernel are those of
+ * rbf_grid_create; the stats report them and count samples). */
+rbf_status rbf_render_grid(const rbf_grid *grid, const rbf_camera *camera, const rbf_tfn *tfns,
+                           int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
+                           rbf_render_stats *stats);
+
 /* ------------------------------------------------------------- diagnostics */
 /* The bare kernel rate of a backend: Gaussians added one at a time into an
  * L1-resident block of samples with the renderer's inner loop and exp, no

@@ -1,20 +1,18 @@
 /* Projection mode, fast path: per ray, the scene's BVH (node boxes of the
  * centres grown by sigma times the node's largest radius) finds the particles
  * whose support the ray crosses, and each adds its closed-form line integral
- * (lib/projection.h) in double. Rows are spread over threads; every pixel is
- * computed by the same code whichever thread takes it. */
+ * (lib/projection.h) in double. Rows are spread over threads (lib/parallel.h);
+ * every pixel is computed by the same code whichever thread takes it. */
 #include "projection.h"
 
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
-#include <unistd.h>
 
 #include "bvh.h"
 #include "error.h"
 #include "framebuffer.h"
+#include "parallel.h"
 #include "scene.h"
 #include "tfn.h"
 
@@ -43,7 +41,7 @@ rbf_status rbf_check_projection_args(const rbf_scene *scene, const rbf_camera *c
     return rbf_view_setup(camera, p->width, p->height, &view);
 }
 
-rbf_status rbf_projection_view(const rbf_scene *scene, const rbf_camera *camera, int width,
+rbf_status rbf_scene_relative_view(const rbf_scene *scene, const rbf_camera *camera, int width,
                                int height, rbf_view *view)
 {
     rbf_camera rel = *camera;
@@ -77,21 +75,20 @@ typedef struct proj_job {
     rbf_view view;
     rbf_kernel_shape shape;
     float *out;
-    int next_row; /* atomic */
-    uint64_t evaluations;
+    uint32_t *stacks; /* per worker, stack_len each */
+    size_t stack_len;
+    uint64_t terms[256]; /* per worker */
 } proj_job;
 
-static uint64_t project_ray(const proj_job *jb, int i, int j, uint32_t *stack)
+/* Projects pixel (i, j); returns the particle terms that were non-zero. */
+static uint64_t project_ray(const proj_job *jb, int i, int j, uint32_t *stack, double *sum)
 {
     const rbf_particles *p = &jb->scene->p;
     const rbf_bvh_node *nodes = jb->scene->bvh.nodes;
     const double sigma = jb->params->sigma, kappa = jb->params->kappa;
     const size_t M = p->num_fields;
-    double o[3], d[3], inv[3], acc[64];
-    double *sum = M <= 64 ? acc : calloc(M, sizeof *sum);
-    if (!sum)
-        return 0;
-    memset(sum, 0, (M <= 64 ? M : 0) * sizeof *sum);
+    double o[3], d[3], inv[3];
+    memset(sum, 0, M * sizeof *sum);
     rbf_view_ray(&jb->view, i, j, o, d);
     for (int a = 0; a < 3; ++a)
         inv[a] = d[a] == 0.0 ? (signbit(d[a]) ? -1e300 : 1e300) : 1.0 / d[a];
@@ -117,79 +114,62 @@ static uint64_t project_ray(const proj_job *jb, int i, int j, uint32_t *stack)
     float *px = jb->out + ((size_t)j * jb->params->width + i) * M;
     for (size_t m = 0; m < M; ++m)
         px[m] = (float)sum[m];
-    if (sum != acc)
-        free(sum);
     return terms;
 }
 
-static void *project_rows(void *arg)
+static void project_row(void *user, int j, int worker)
 {
-    proj_job *jb = arg;
-    uint32_t *stack = malloc((jb->scene->bvh.depth + 2) * 2 * sizeof *stack);
+    proj_job *jb = user;
+    uint32_t *stack = jb->stacks + (size_t)worker * jb->stack_len;
+    double *sum = (double *)(stack + jb->stack_len - 2 * jb->scene->p.num_fields);
     uint64_t terms = 0;
-    if (stack)
-        for (;;) {
-            const int j = __atomic_fetch_add(&jb->next_row, 1, __ATOMIC_RELAXED);
-            if (j >= jb->params->height)
-                break;
-            for (int i = 0; i < jb->params->width; ++i)
-                terms += project_ray(jb, i, j, stack);
-        }
-    free(stack);
-    __atomic_fetch_add(&jb->evaluations, terms, __ATOMIC_RELAXED);
-    return NULL;
-}
-
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+    for (int i = 0; i < jb->params->width; ++i)
+        terms += project_ray(jb, i, j, stack, sum);
+    jb->terms[worker] += terms;
 }
 
 rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_render_params *params, float *out,
                                  rbf_render_stats *stats)
 {
-    const double t0 = now_ms();
+    const double t0 = rbf_now_ms();
     rbf_status st = rbf_check_projection_args(scene, camera, params, out);
     if (st)
         return st;
-    proj_job jb;
-    memset(&jb, 0, sizeof jb);
-    if ((st = rbf_projection_view(scene, camera, params->width, params->height, &jb.view)))
+    proj_job *jb = calloc(1, sizeof *jb);
+    if (!jb)
+        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "projection: cannot allocate its job");
+    if ((st = rbf_scene_relative_view(scene, camera, params->width, params->height, &jb->view))) {
+        free(jb);
         return st;
-    jb.scene = scene;
-    jb.params = params;
-    jb.shape = rbf_kernel_shape_of(params->kernel, params->sigma);
-    jb.out = out;
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    int nthreads = params->threads ? params->threads : (cores < 1 ? 1 : (int)cores);
-    if (nthreads > params->height)
-        nthreads = params->height;
-    pthread_t *th = calloc((size_t)nthreads, sizeof *th);
-    if (!th)
-        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %d projection workers", nthreads);
-    int started = 1;
-    for (int k = 1; k < nthreads; ++k, ++started)
-        if (pthread_create(&th[k], NULL, project_rows, &jb))
-            break;
-    project_rows(&jb);
-    for (int k = 1; k < started; ++k)
-        pthread_join(th[k], NULL);
-    free(th);
-    if (jb.next_row < params->height)
-        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "projection: a worker could not allocate its stack");
+    }
+    const int threads = rbf_parallel_threads(params->threads > 256 ? 256 : params->threads);
+    /* per worker: the traversal stack (depth + 2 pairs), then the field sums
+     * (2 uint32 per double, 8-byte aligned since stack_len is even) */
+    jb->stack_len = 2 * (scene->bvh.depth + 2) + 2 * (size_t)scene->p.num_fields;
+    jb->stacks = malloc((size_t)threads * jb->stack_len * sizeof *jb->stacks);
+    if (!jb->stacks) {
+        free(jb);
+        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "projection: cannot allocate traversal stacks");
+    }
+    jb->scene = scene;
+    jb->params = params;
+    jb->shape = rbf_kernel_shape_of(params->kernel, params->sigma);
+    jb->out = out;
+    const int ran = rbf_parallel_rows(params->height, threads, project_row, jb);
     if (stats) {
         memset(stats, 0, sizeof *stats);
-        stats->ms = now_ms() - t0;
+        for (int w = 0; w < 256; ++w)
+            stats->evaluations += jb->terms[w];
+        stats->ms = rbf_now_ms() - t0;
         stats->isa = RBF_ISA_SCALAR;
-        stats->threads = started;
-        stats->evaluations = jb.evaluations;
+        stats->threads = ran;
         stats->kernel = params->kernel;
         stats->sigma = params->sigma;
         stats->dt = 0.0f; /* exact: no samples */
     }
+    free(jb->stacks);
+    free(jb);
     return rbf_ok();
 }
 

@@ -14,7 +14,7 @@ rbf_status rbf_render_projection_reference(const rbf_scene *scene, const rbf_cam
     if (st)
         return st;
     rbf_view view;
-    if ((st = rbf_projection_view(scene, camera, params->width, params->height, &view)))
+    if ((st = rbf_scene_relative_view(scene, camera, params->width, params->height, &view)))
         return st;
     const rbf_particles *p = &scene->p;
     const rbf_kernel_shape shape = rbf_kernel_shape_of(params->kernel, params->sigma);
