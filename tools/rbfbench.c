@@ -38,11 +38,11 @@ typedef enum preset_id { PRESET_NONE = 0, PRESET_PEER, PRESET_CLUSTERED1M } pres
 
 typedef enum sweep_id {
     SWEEP_NONE = 0, SWEEP_DT, SWEEP_SIGMA, SWEEP_ALPHA_EXT, SWEEP_EXP, SWEEP_BUFFER_LEN,
-    SWEEP_LEAF_SIZE
+    SWEEP_LEAF_SIZE, SWEEP_KERNEL
 } sweep_id;
 
 static const char *const sweep_names[] = {"none", "dt", "sigma", "alpha-ext", "exp", "buffer-len",
-                                          "leaf-size"};
+                                          "leaf-size", "kernel"};
 
 typedef struct options {
     preset_id preset;
@@ -63,6 +63,12 @@ typedef struct options {
     int progress; /* -1 auto (stderr is a terminal), 0 off, 1 on */
     int quiet;
     /* which of the above were given (presets and scene defaults fill the rest) */
+    rbf_kernel kernel;
+    int set_conv;                 /* --converged DT,SIGMA given */
+    double conv_dt, conv_sigma;
+    int baseline_grid;            /* --baseline grid */
+    double spacings[MAX_VALUES];  /* --grid-spacing */
+    int num_spacings;
     int set_kind, set_n, set_dt, set_sigma, set_kappa, set_alpha, set_buffer, set_tile,
         set_leaf, set_quality, set_backends, set_width, set_height, set_err;
 } options;
@@ -92,6 +98,7 @@ static void usage(FILE *f)
         "  --buffer-len K --tile T\n"
         "  --threads N         worker threads (default 0 = one per core)\n"
         "  --exp MODE          accurate | fast\n"
+        "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
         "  --colormap LIST     one colour map per field, comma-separated (the last\n"
         "                      repeats): %s,\n"
         "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
@@ -106,6 +113,12 @@ static void usage(FILE *f)
         "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size:\n"
         "                      ms/frame and error for each value (speed/accuracy trade)\n"
         "  --values LIST       sweep values (comma list; dt: world units)\n"
+        "                      (--sweep kernel: gaussian,smooth)\n"
+        "  --converged DT[,SIGMA]  'conv' errors against a reference at this dt, no\n"
+        "                      early termination, and each variant's own sigma and\n"
+        "                      kernel, or the truncated Gaussian at SIGMA\n"
+        "  --baseline grid     also time the structured-grid baseline (resampled,\n"
+        "                      trilinear ray casting) at each --grid-spacing H[,H...]\n"
         "\n"
         "Output:\n"
         "  --json PATH|-  --csv PATH|-   machine-readable results (- = stdout; the\n"
@@ -196,8 +209,11 @@ static int parse_values(const char *s, options *o)
         double v;
         if (o->num_values == MAX_VALUES)
             return 0;
+        rbf_kernel kn;
         if (parse_exp(tok, &m))
             v = (double)m;
+        else if (rbf_kernel_from_name(tok, &kn) == RBF_OK)
+            v = (double)kn;
         else if (!rbft_parse_double(tok, &v))
             return 0;
         o->values[o->num_values++] = v;
@@ -209,7 +225,8 @@ enum opt_id {
     O_PRESET, O_SCENE, O_N, O_SEED, O_FILE, O_BVH_QUALITY, O_LEAF_SIZE, O_WIDTH, O_HEIGHT, O_DT,
     O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
-    O_NO_PROGRESS, O_QUIET, O_HELP, O_FORMAT, O_COLORMAP, O_READ
+    O_NO_PROGRESS, O_QUIET, O_HELP, O_FORMAT, O_COLORMAP, O_READ, O_KERNEL, O_CONVERGED,
+    O_BASELINE, O_GRID_SPACING
 };
 
 typedef struct opt_def {
@@ -234,6 +251,8 @@ static const opt_def opt_defs[] = {
     {"progress", O_PROGRESS, 0},   {"no-progress", O_NO_PROGRESS, 0},
     {"quiet", O_QUIET, 0},         {"help", O_HELP, 0},
     {"format", O_FORMAT, 1},       {"colormap", O_COLORMAP, 1},
+    {"kernel", O_KERNEL, 1},       {"converged", O_CONVERGED, 1},
+    {"baseline", O_BASELINE, 1},   {"grid-spacing", O_GRID_SPACING, 1},
 };
 
 static int apply_option(options *o, const opt_def *def, const char *arg)
@@ -375,6 +394,39 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_PROGRESS: o->progress = 1; break;
     case O_NO_PROGRESS: o->progress = 0; break;
     case O_QUIET: o->quiet = 1; break;
+    case O_KERNEL:
+        if (rbf_kernel_from_name(arg, &o->kernel) != RBF_OK)
+            return usage_error("unknown --kernel '%s' (gaussian | smooth)", arg);
+        break;
+    case O_CONVERGED: {
+        double v[2];
+        if (rbft_parse_double(arg, &v[0]))
+            v[1] = 0.0; /* DT alone */
+        else if (!rbft_parse_vec(arg, 2, v) || !(v[1] > 0.0 && v[1] <= 1000.0))
+            return usage_error("--converged needs DT or DT,SIGMA (> 0), got '%s'", arg);
+        if (!(v[0] > 0.0))
+            return usage_error("--converged needs DT > 0, got '%s'", arg);
+        o->conv_dt = v[0], o->conv_sigma = v[1], o->set_conv = 1;
+        break;
+    }
+    case O_BASELINE:
+        if (strcmp(arg, "grid") != 0)
+            return usage_error("unknown --baseline '%s' (grid)", arg);
+        o->baseline_grid = 1;
+        break;
+    case O_GRID_SPACING: {
+        char buf[512], *tok, *save = NULL;
+        if (strlen(arg) >= sizeof buf)
+            return BAD();
+        strcpy(buf, arg);
+        o->num_spacings = 0;
+        for (tok = strtok_r(buf, ",", &save); tok; tok = strtok_r(NULL, ",", &save))
+            if (o->num_spacings == MAX_VALUES ||
+                !rbft_parse_double(tok, &o->spacings[o->num_spacings++]) ||
+                !(o->spacings[o->num_spacings - 1] > 0.0))
+                return BAD();
+        break;
+    }
     default: break;
     }
     return 0;
@@ -456,6 +508,13 @@ static int parse_args(int argc, char **argv, options *o)
         return usage_error("--json and --csv cannot both go to stdout");
     if (o->num_values && o->sweep == SWEEP_NONE)
         return usage_error("--values needs --sweep");
+    if (o->baseline_grid != (o->num_spacings > 0))
+        return usage_error("--baseline grid and --grid-spacing go together");
+    if (o->sweep == SWEEP_KERNEL)
+        for (i = 0; i < o->num_values; ++i)
+            if (o->values[i] != floor(o->values[i]) || o->values[i] < RBF_KERNEL_GAUSSIAN ||
+                o->values[i] > RBF_KERNEL_SMOOTH)
+                return usage_error("--sweep kernel takes the values gaussian,smooth");
     if (o->sweep == SWEEP_EXP)
         for (i = 0; i < o->num_values; ++i)
             if (o->values[i] != floor(o->values[i]) || o->values[i] < 0 ||
@@ -687,6 +746,7 @@ static int make_scene(options *o, bench_scene *s)
     s->params.tile_size = o->tile;
     s->params.threads = o->threads;
     s->params.exp_mode = o->exp_mode;
+    s->params.kernel = o->kernel;
     if (!o->set_err) {
         o->err_w = o->err_h = 128;
     }
@@ -874,6 +934,7 @@ static int measure_kernel_rates(variant *v, int nv, double seconds)
 /* References at the error resolution, cached by the parameters they depend on. */
 typedef struct ref_entry {
     float dt, sigma, kappa, alpha_ext;
+    rbf_kernel kernel;
     rbf_framebuffer *fb;
     double ms;
 } ref_entry;
@@ -894,7 +955,7 @@ static int get_reference(ref_cache *c, const bench_scene *s, const rbf_scene *sc
     for (i = 0; i < c->count; ++i) {
         r = &c->e[i];
         if (r->dt == p->dt && r->sigma == p->sigma && r->kappa == p->kappa &&
-            r->alpha_ext == p->alpha_ext) {
+            r->alpha_ext == p->alpha_ext && r->kernel == p->kernel) {
             *out = r;
             return 0;
         }
@@ -904,11 +965,12 @@ static int get_reference(ref_cache *c, const bench_scene *s, const rbf_scene *sc
     r = &c->e[c->count];
     memset(r, 0, sizeof *r);
     r->dt = p->dt, r->sigma = p->sigma, r->kappa = p->kappa, r->alpha_ext = p->alpha_ext;
+    r->kernel = p->kernel;
     rp.width = w, rp.height = h;
     if (rbf_framebuffer_create(w, h, &r->fb) != RBF_OK)
         return lib_error("rbf_framebuffer_create");
-    progress("reference %dx%d (dt %g, sigma %g, alpha-ext %g) ...", w, h, p->dt, p->sigma,
-             p->alpha_ext);
+    progress("reference %dx%d (dt %g, sigma %g, alpha-ext %g, %s kernel) ...", w, h, p->dt,
+             p->sigma, p->alpha_ext, rbf_kernel_name(p->kernel));
     t0 = now_ms();
     if (rbf_render_reference(scene, &s->camera, s->views, s->num_tfns, &rp, r->fb) != RBF_OK) {
         rbf_framebuffer_release(r->fb);
@@ -935,7 +997,15 @@ static rbf_render_params converged_params(const options *o, const rbf_render_par
 {
     rbf_render_params c = *p;
     int i;
-    if (o->sweep == SWEEP_DT) {
+    if (o->set_conv) {
+        /* DT alone: the variant's own sigma and kernel at a finer step */
+        c.dt = (float)o->conv_dt;
+        if (o->conv_sigma > 0.0) {
+            c.sigma = (float)o->conv_sigma;
+            c.kernel = RBF_KERNEL_GAUSSIAN;
+        }
+        c.alpha_ext = 1.0f;
+    } else if (o->sweep == SWEEP_DT) {
         float lo = p->dt;
         for (i = 0; i < o->num_values; ++i)
             if ((float)o->values[i] < lo)
@@ -953,6 +1023,13 @@ static rbf_render_params converged_params(const options *o, const rbf_render_par
     return c;
 }
 
+/* Is there a converged reference ('conv' errors) besides the same-parameter one? */
+static int has_conv(const options *o)
+{
+    return o->set_conv || o->sweep == SWEEP_DT || o->sweep == SWEEP_SIGMA ||
+           o->sweep == SWEEP_ALPHA_EXT;
+}
+
 static int measure_errors(variant *v, int nv, const options *o, const bench_scene *s,
                           ref_cache *refs, rbf_render_params *conv_out)
 {
@@ -964,13 +1041,13 @@ static int measure_errors(variant *v, int nv, const options *o, const bench_scen
         return lib_error("rbf_framebuffer_create");
     conv = converged_params(o, &v[0].params);
     *conv_out = conv;
-    if (o->sweep == SWEEP_DT || o->sweep == SWEEP_SIGMA || o->sweep == SWEEP_ALPHA_EXT) {
-        if ((rv = get_reference(refs, s, v[0].scene, &conv, o->err_w, o->err_h, &rc)) != 0) {
+    for (i = 0; i < nv; ++i) {
+        conv = converged_params(o, &v[i].params);
+        if (has_conv(o) &&
+            (rv = get_reference(refs, s, v[i].scene, &conv, o->err_w, o->err_h, &rc)) != 0) {
             rbf_framebuffer_release(fb);
             return rv;
         }
-    }
-    for (i = 0; i < nv; ++i) {
         rbf_render_params p = v[i].params;
         p.width = o->err_w;
         p.height = o->err_h;
@@ -991,6 +1068,83 @@ static int measure_errors(variant *v, int nv, const options *o, const bench_scen
     return 0;
 }
 
+/* ----------------------------------------------------------- grid baseline */
+/* One grid spacing of --baseline grid: resampled once, then timed like a
+ * variant (warm-up, then --frames frames; after the RBF variants, not
+ * interleaved with them), and its error measured against the same references. */
+typedef struct grid_result {
+    double spacing;
+    rbf_grid_info info;
+    double median, min;
+    uint64_t samples;
+    metrics err_same, err_conv;
+} grid_result;
+
+static int run_grid_baseline(const options *o, const bench_scene *s, const rbf_scene *scene,
+                             ref_cache *refs, const rbf_render_params *conv, grid_result *out)
+{
+    rbf_framebuffer *fb = NULL, *efb = NULL;
+    double *ms = malloc((size_t)o->frames * sizeof *ms);
+    int i, f, rv = 0;
+    if (!ms)
+        return EXIT_LIB;
+    if (rbf_framebuffer_create(s->params.width, s->params.height, &fb) != RBF_OK ||
+        rbf_framebuffer_create(o->err_w, o->err_h, &efb) != RBF_OK) {
+        rv = lib_error("rbf_framebuffer_create");
+        goto done;
+    }
+    for (i = 0; i < o->num_spacings && rv == 0; ++i) {
+        grid_result *r = &out[i];
+        rbf_grid *g = NULL;
+        rbf_render_stats st;
+        rbf_render_params p = s->params, ep;
+        memset(r, 0, sizeof *r);
+        r->spacing = o->spacings[i];
+        progress("grid baseline %d/%d: resampling at spacing %g", i + 1, o->num_spacings,
+                 r->spacing);
+        if (rbf_grid_create(scene, r->spacing, &p, &g) != RBF_OK ||
+            rbf_grid_get_info(g, &r->info) != RBF_OK) {
+            rv = lib_error("rbf_grid_create");
+            break;
+        }
+        for (f = -1; f < o->frames && rv == 0; ++f) {
+            progress("grid baseline %d/%d: frame %d/%d", i + 1, o->num_spacings, f + 1, o->frames);
+            if (rbf_render_grid(g, &s->camera, s->views, s->num_tfns, &p, fb, &st) != RBF_OK)
+                rv = lib_error("rbf_render_grid");
+            else if (f >= 0)
+                ms[f] = st.ms;
+        }
+        if (rv == 0) {
+            r->median = median_of(ms, o->frames);
+            r->min = ms[0];
+            for (f = 1; f < o->frames; ++f)
+                r->min = ms[f] < r->min ? ms[f] : r->min;
+            r->samples = st.samples;
+        }
+        if (rv == 0 && !o->no_error) {
+            ref_entry *rs = NULL, *rc = NULL;
+            ep = p;
+            ep.width = o->err_w, ep.height = o->err_h;
+            if ((rv = get_reference(refs, s, scene, &p, o->err_w, o->err_h, &rs)) == 0 &&
+                has_conv(o))
+                rv = get_reference(refs, s, scene, conv, o->err_w, o->err_h, &rc);
+            if (rv == 0 && rbf_render_grid(g, &s->camera, s->views, s->num_tfns, &ep, efb, NULL) !=
+                               RBF_OK)
+                rv = lib_error("rbf_render_grid (error check)");
+            if (rv == 0) {
+                r->err_same = compare(efb, rs->fb);
+                r->err_conv = rc ? compare(efb, rc->fb) : r->err_same;
+            }
+        }
+        rbf_grid_release(g);
+    }
+done:
+    rbf_framebuffer_release(fb);
+    rbf_framebuffer_release(efb);
+    free(ms);
+    return rv;
+}
+
 /* ---------------------------------------------------------------- output */
 typedef struct run_info {
     char cpu[256];
@@ -1006,6 +1160,8 @@ typedef struct run_info {
     int ref_count;
     rbf_render_params conv;
     long rss_kb;
+    const grid_result *grid; /* --baseline grid: one per spacing */
+    int num_grid;
 } run_info;
 
 static double ratio_to(const variant *v, int nv, int i, rbf_isa base)
@@ -1053,6 +1209,8 @@ static const char *value_label(const options *o, double value, char *buf, size_t
 {
     if (o->sweep == SWEEP_EXP)
         snprintf(buf, cap, "%s", exp_name((rbf_exp_mode)(int)value));
+    else if (o->sweep == SWEEP_KERNEL)
+        snprintf(buf, cap, "%s", rbf_kernel_name((rbf_kernel)(int)value));
     else if (o->sweep == SWEEP_BUFFER_LEN || o->sweep == SWEEP_LEAF_SIZE)
         snprintf(buf, cap, "%d", (int)value);
     else
@@ -1087,9 +1245,9 @@ static void print_header(FILE *f, const run_info *ri)
             c->eye[1], c->eye[2], c->look_at[0], c->look_at[1], c->look_at[2], c->up[0], c->up[1],
             c->up[2], c->projection == RBF_PERSPECTIVE ? c->fovy_degrees : c->height);
     fprintf(f, "render    %dx%d, dt %.6g (%s), sigma %g, kappa %g, alpha-ext %g, buffer-len %d, "
-               "tile %d, exp %s, no lighting\n",
+               "tile %d, exp %s, kernel %s, no lighting\n",
             p->width, p->height, p->dt, s->dt_note, p->sigma, p->kappa, p->alpha_ext,
-            p->buffer_len, p->tile_size, exp_name(p->exp_mode));
+            p->buffer_len, p->tile_size, exp_name(p->exp_mode), rbf_kernel_name(p->kernel));
     fprintf(f, "tfn       %s\n", s->tf_note);
     fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
                "round-robin; kernel rate: median of %d x %.2g s\n",
@@ -1150,23 +1308,37 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
             fprintf(f, "\nerror vs rbf_render_reference (double, direct method) at %dx%d, same "
                        "camera and parameters; premultiplied RGBA (reference: %.1f s):\n",
                     o->err_w, o->err_h, ri->ref_ms * 1e-3);
-            fprintf(f, "%-7s %12s %12s %9s\n", "backend", "RMSE", "max abs", "PSNR dB");
+            fprintf(f, "%-7s %12s %12s %9s", "backend", "RMSE", "max abs", "PSNR dB");
+            if (o->set_conv)
+                fprintf(f, " %12s %12s   (conv: dt %g, sigma %g, %s, alpha-ext 1)",
+                        "RMSE conv", "maxabs conv", ri->conv.dt, ri->conv.sigma,
+                        rbf_kernel_name(ri->conv.kernel));
+            fprintf(f, "\n");
             for (i = 0; i < nv; ++i) {
                 fmt_num(a, sizeof a, "%.2f", v[i].err_same.psnr);
-                fprintf(f, "%-7s %12.3e %12.3e %9s\n", rbf_isa_name(v[i].params.isa),
+                fprintf(f, "%-7s %12.3e %12.3e %9s", rbf_isa_name(v[i].params.isa),
                         v[i].err_same.rmse, v[i].err_same.max_abs, a);
+                if (o->set_conv)
+                    fprintf(f, " %12.3e %12.3e", v[i].err_conv.rmse, v[i].err_conv.max_abs);
+                fprintf(f, "\n");
             }
         }
     } else {
-        const int conv = o->sweep == SWEEP_DT || o->sweep == SWEEP_SIGMA ||
-                         o->sweep == SWEEP_ALPHA_EXT;
+        const int conv = has_conv(o);
         fprintf(f, "sweep     %s over %d values", sweep_names[o->sweep], o->num_values);
         if (o->sweep == SWEEP_LEAF_SIZE)
             fprintf(f, " (one BVH per value, built up front)");
         fprintf(f, "\n");
         if (!o->no_error) {
             fprintf(f, "error     at %dx%d vs rbf_render_reference", o->err_w, o->err_h);
-            if (conv)
+            if (o->set_conv && o->conv_sigma > 0.0)
+                fprintf(f, " converged at dt = %g, sigma = %g, gaussian, alpha-ext 1 ('conv') "
+                           "and at the same parameters ('same')",
+                        ri->conv.dt, ri->conv.sigma);
+            else if (o->set_conv)
+                fprintf(f, " converged at dt = %g, alpha-ext 1, each variant's sigma and kernel "
+                           "('conv') and at the same parameters ('same')", ri->conv.dt);
+            else if (conv)
                 fprintf(f, " converged at %s = %g ('conv', the answer the knob trades "
                            "against) and at the same parameters ('same', float/kernel error)",
                         sweep_names[o->sweep],
@@ -1210,6 +1382,30 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
                     fmt_num(e, sizeof e, "%.3e", v[i].err_same.rmse);
                     fprintf(f, " %12s", e);
                 }
+            }
+            fprintf(f, "\n");
+        }
+    }
+    if (ri->num_grid) {
+        fprintf(f, "\ngrid baseline (resampled onto a regular grid, trilinear ray casting, same "
+                   "dt, camera, transfer function; timed after the RBF variants)\n");
+        fprintf(f, "%10s %16s %9s %12s %10s %10s %12s %12s", "spacing", "nodes", "grid MB",
+                "resample ms", "median ms", "min ms", "RMSE", "max abs");
+        if (has_conv(o))
+            fprintf(f, " %12s", "RMSE conv");
+        fprintf(f, "\n");
+        for (i = 0; i < ri->num_grid; ++i) {
+            const grid_result *r = &ri->grid[i];
+            char dims[48];
+            snprintf(dims, sizeof dims, "%dx%dx%d", r->info.dims[0], r->info.dims[1],
+                     r->info.dims[2]);
+            fmt_num(a, sizeof a, "%.3e", r->err_same.valid ? r->err_same.rmse : NAN);
+            fmt_num(b, sizeof b, "%.3e", r->err_same.valid ? r->err_same.max_abs : NAN);
+            fprintf(f, "%10.4g %16s %9.1f %12.1f %10.1f %10.1f %12s %12s", r->spacing, dims,
+                    r->info.bytes / 1048576.0, r->info.resample_ms, r->median, r->min, a, b);
+            if (has_conv(o)) {
+                fmt_num(c, sizeof c, "%.3e", r->err_conv.valid ? r->err_conv.rmse : NAN);
+                fprintf(f, " %12s", c);
             }
             fprintf(f, "\n");
         }
@@ -1301,10 +1497,10 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
     json_string(f, s->dt_note);
     fprintf(f, ", \"sigma\": %g, \"kappa\": %g, \"alpha_ext\": %g, \"buffer_len\": %d, "
                "\"tile\": %d, \"threads_requested\": %d, \"exp\": \"%s\", \"frames\": %d, "
-               "\"kernel_seconds\": %g, \"kernel_reps\": %d},\n",
+               "\"kernel_seconds\": %g, \"kernel_reps\": %d, \"kernel\": \"%s\"},\n",
             p->sigma, p->kappa, p->alpha_ext, p->buffer_len, p->tile_size, p->threads,
             exp_name(p->exp_mode), o->frames, o->kernel_seconds,
-            KERNEL_REPS);
+            KERNEL_REPS, rbf_kernel_name(p->kernel));
     fprintf(f, "  \"sweep\": ");
     if (o->sweep == SWEEP_NONE)
         fprintf(f, "null");
@@ -1317,8 +1513,9 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         fprintf(f, "{\"width\": %d, \"height\": %d, \"references\": %d, \"reference_ms\": ",
                 o->err_w, o->err_h, ri->ref_count);
         json_num(f, ri->ref_ms);
-        fprintf(f, ", \"converged\": {\"dt\": %.9g, \"sigma\": %g, \"alpha_ext\": %g}}",
-                ri->conv.dt, ri->conv.sigma, ri->conv.alpha_ext);
+        fprintf(f, ", \"converged\": {\"dt\": %.9g, \"sigma\": %g, \"alpha_ext\": %g, "
+                   "\"kernel\": \"%s\"}}",
+                ri->conv.dt, ri->conv.sigma, ri->conv.alpha_ext, rbf_kernel_name(ri->conv.kernel));
     }
     fprintf(f, ",\n  \"results\": [\n");
     for (i = 0; i < nv; ++i) {
@@ -1329,6 +1526,8 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
             fprintf(f, "\"value\": ");
             if (o->sweep == SWEEP_EXP)
                 json_string(f, exp_name((rbf_exp_mode)(int)x->value));
+            else if (o->sweep == SWEEP_KERNEL)
+                json_string(f, rbf_kernel_name((rbf_kernel)(int)x->value));
             else
                 json_num(f, x->value);
             fprintf(f, ", ");
@@ -1370,11 +1569,31 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         json_num(f, x->build_ms);
         fprintf(f, ", \"bytes\": %zu", x->bytes);
         json_metrics(f, "error", &x->err_same);
-        if (o->sweep != SWEEP_NONE)
+        fprintf(f, ", \"kernel\": \"%s\", \"dt\": %.9g, \"sigma\": %g",
+                rbf_kernel_name(x->params.kernel), x->params.dt, x->params.sigma);
+        if (o->sweep != SWEEP_NONE || o->set_conv)
             json_metrics(f, "error_converged", &x->err_conv);
         fprintf(f, "}%s\n", i + 1 < nv ? "," : "");
     }
-    fprintf(f, "  ],\n  \"peak_rss_kb\": %ld\n}\n", ri->rss_kb);
+    fprintf(f, "  ],\n  \"grid_baseline\": [");
+    for (i = 0; i < ri->num_grid; ++i) {
+        const grid_result *r = &ri->grid[i];
+        fprintf(f, "%s\n    {\"spacing\": ", i ? "," : "");
+        json_num(f, r->spacing);
+        fprintf(f, ", \"dims\": [%d, %d, %d], \"bytes\": %zu, \"resample_ms\": ", r->info.dims[0],
+                r->info.dims[1], r->info.dims[2], r->info.bytes);
+        json_num(f, r->info.resample_ms);
+        fprintf(f, ", \"median_ms\": ");
+        json_num(f, r->median);
+        fprintf(f, ", \"min_ms\": ");
+        json_num(f, r->min);
+        fprintf(f, ", \"samples\": %llu", (unsigned long long)r->samples);
+        json_metrics(f, "error", &r->err_same);
+        if (has_conv(o))
+            json_metrics(f, "error_converged", &r->err_conv);
+        fprintf(f, "}");
+    }
+    fprintf(f, "%s],\n  \"peak_rss_kb\": %ld\n}\n", ri->num_grid ? "\n  " : "", ri->rss_kb);
 }
 
 static void csv_num(FILE *f, double x)
@@ -1476,6 +1695,11 @@ static void default_values(options *o, const rbf_render_params *p)
         return;
     case SWEEP_BUFFER_LEN: src = buf, n = 6; break;
     case SWEEP_LEAF_SIZE: src = leaf, n = 5; break;
+    case SWEEP_KERNEL:
+        o->values[0] = RBF_KERNEL_GAUSSIAN;
+        o->values[1] = RBF_KERNEL_SMOOTH;
+        o->num_values = 2;
+        return;
     default: return;
     }
     for (i = 0; i < n; ++i)
@@ -1513,6 +1737,7 @@ static void apply_value(sweep_id sw, double x, rbf_render_params *p)
     case SWEEP_ALPHA_EXT: p->alpha_ext = (float)x; break;
     case SWEEP_EXP: p->exp_mode = (rbf_exp_mode)(int)x; break;
     case SWEEP_BUFFER_LEN: p->buffer_len = (int)x; break;
+    case SWEEP_KERNEL: p->kernel = (rbf_kernel)(int)x; break;
     default: break;
     }
 }
@@ -1531,6 +1756,7 @@ int main(int argc, char **argv)
     double *frames_ms = NULL;
     rbf_framebuffer *fb = NULL;
     ref_cache *refs = NULL;
+    grid_result *grid = NULL;
     FILE *text;
     size_t len = 0;
 
@@ -1661,6 +1887,17 @@ int main(int argc, char **argv)
     ri.conv = converged_params(&o, &s.params);
     if (!o.no_error && (rc = measure_errors(v, nv, &o, &s, refs, &ri.conv)) != 0)
         goto done;
+    if (o.baseline_grid) {
+        grid = calloc((size_t)o.num_spacings, sizeof *grid);
+        if (!grid) {
+            rc = EXIT_LIB;
+            goto done;
+        }
+        if ((rc = run_grid_baseline(&o, &s, scenes[0], refs, &ri.conv, grid)) != 0)
+            goto done;
+        ri.grid = grid;
+        ri.num_grid = o.num_spacings;
+    }
     ri.ref_ms = refs->total_ms;
     ri.ref_count = refs->count;
     progress_done();
@@ -1687,6 +1924,7 @@ done:
     if (refs)
         free_references(refs);
     free(refs);
+    free(grid);
     rbf_framebuffer_release(fb);
     for (i = 0; i < num_scenes; ++i)
         rbf_scene_release(scenes[i]);

@@ -14,7 +14,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 grep -q '^usage: rbfbench' "$TMP/help" || fail "--help text"
 
 for bad in "--bogus" "--n" "--n 0" "--frames 0" "--backends foo" "--sweep nope" \
-           "--values 1" "--dt -1" "--alpha-ext 2" "--preset nope" "--exp slow" "stray"; do
+           "--values 1" "--dt -1" "--alpha-ext 2" "--preset nope" "--exp slow" "stray" \
+           "--kernel nope" "--baseline grid" "--grid-spacing 0.1" "--converged 0,2"; do
     # shellcheck disable=SC2086
     "$BENCH" $bad > /dev/null 2> "$TMP/err"
     rc=$?
@@ -44,4 +45,12 @@ fi
 "$BENCH" $SMALL --sweep dt --values 0.01,0.02 --backends scalar --quiet --json - \
     > "$TMP/d.json" 2> /dev/null || fail "dt sweep exit status"
 grep -q '"error_converged"' "$TMP/d.json" || fail "dt sweep has no converged error"
+# shellcheck disable=SC2086
+"$BENCH" $SMALL --backends scalar --converged 0.005 --baseline grid --grid-spacing 0.05,0.03 \
+    --quiet --json - > "$TMP/g.json" 2> /dev/null || fail "grid baseline exit status"
+if command -v python3 > /dev/null; then
+    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); g=d["grid_baseline"]
+assert len(g) == 2 and g[0]["error"]["rmse"] > 0 and "error_converged" in d["results"][0]' \
+        "$TMP/g.json" || fail "grid baseline JSON"
+fi
 echo "rbfbench CLI smoke test passed"
