@@ -220,6 +220,9 @@ typedef struct rbf_render_params {
                                stats (default 0: the counting costs 5-10% of a frame;
                                samples, nodes and passes are always counted) */
     rbf_kernel kernel;      /* kernel shape (default RBF_KERNEL_GAUSSIAN) */
+    float target_error;     /* > 0: rbf_render chooses sigma, dt, alpha_ext and exp_mode for
+                               this max abs error of the image (in [1e-6, 1]; see
+                               rbf_plan_target_error); 0: off (default) */
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);
@@ -259,7 +262,9 @@ typedef struct rbf_render_stats {
     uint64_t passes;               /* packet passes (windows) */
     /* how the frame was made, so that a saved image can be reproduced */
     rbf_kernel kernel;
-    float sigma, dt;
+    float sigma, dt, alpha_ext;
+    rbf_exp_mode exp_mode;
+    double predicted_error;        /* with params.target_error: the plan's prediction, else 0 */
 } rbf_render_stats;
 
 /* Renders one frame. tfns has one transfer function per field (num_tfns must
@@ -277,6 +282,29 @@ rbf_status rbf_render(const rbf_scene *scene, const rbf_camera *camera,
 rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera,
                                 const rbf_tfn *tfns, int num_tfns,
                                 const rbf_render_params *params, rbf_framebuffer *fb);
+
+/* ------------------------------------------------------------ target error */
+/* What rbf_plan_target_error chose and why (docs/accuracy.md "Target error"). */
+typedef struct rbf_error_plan {
+    double target;      /* params.target_error */
+    double predicted;   /* truncation + step + termination: the predicted max abs error */
+    double truncation;  /* sigma's pilot difference from sigma = 6 */
+    double step;        /* 2 x the pilot difference between dt and dt/2 */
+    double termination; /* 1 - alpha_ext (exact bound) */
+    float dt, sigma, alpha_ext;
+    rbf_exp_mode exp_mode;
+    int pilot_renders, pilot_width, pilot_height;
+} rbf_error_plan;
+
+/* Chooses alpha_ext, exp_mode, sigma and dt for params->target_error (the
+ * max abs error of the premultiplied RGBA image against the converged image:
+ * fine step, practically untruncated Gaussian, no early termination), from
+ * exact bounds and pilot renders of this scene, camera and transfer
+ * functions at a small resolution. *out is *params with those four set and
+ * target_error 0; render with it to skip re-planning at every frame. */
+rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camera,
+                                 const rbf_tfn *tfns, int num_tfns, const rbf_render_params *params,
+                                 rbf_render_params *out, rbf_error_plan *plan);
 
 /* ------------------------------------------------------------- projection */
 /* Projection mode (docs/accuracy.md): per pixel and field, the line integral

@@ -71,6 +71,14 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
     if (params->kernel != RBF_KERNEL_GAUSSIAN) /* until the packet kernels have it */
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "kernel %s: only rbf_render_reference and "
                         "rbf_render_projection implement it so far", rbf_kernel_name(params->kernel));
+    rbf_render_params planned;
+    rbf_error_plan plan;
+    memset(&plan, 0, sizeof plan);
+    if (params->target_error > 0.0f) { /* choose the settings, then render with them */
+        if ((st = rbf_plan_target_error(scene, camera, tfns, num_tfns, params, &planned, &plan)))
+            return st;
+        params = &planned;
+    }
     rbf_isa isa;
     if ((st = rbf_isa_resolve(params->isa, &isa)))
         return st;
@@ -134,6 +142,9 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         stats->kernel = params->kernel;
         stats->sigma = params->sigma;
         stats->dt = params->dt;
+        stats->alpha_ext = params->alpha_ext;
+        stats->exp_mode = params->exp_mode;
+        stats->predicted_error = plan.predicted;
     }
     return rbf_ok();
 }
