@@ -28,7 +28,7 @@ target_link_libraries(rbftools
   PUBLIC rbfvol rbfvol_io
   PRIVATE PkgConfig::CJSON PkgConfig::OIIO m)
 
-add_executable(rbfrender rbfrender.c)
+add_executable(rbfrender rbfrender.c projection_image.c)
 target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 # rbfload (owned by the io engineer).
 include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-io.cmake)

@@ -29,6 +29,7 @@
 #include "scenes.h"
 #include "tfn_auto.h"
 #include "tfn_colormap.h"
+#include "projection_image.h"
 
 #define EXIT_LIB 1
 #define EXIT_USAGE 2
@@ -50,6 +51,8 @@ typedef struct options {
     const char *write_raw;  /* --write-raw */
     int frames;             /* --frames, 0 = not given */
     double orbit[4];        /* --azimuth --elevation --roll (degrees), --zoom */
+    int projection_mode;    /* --mode projection */
+    int projection_linear;  /* --projection-scale linear */
     int demo, quiet;
     int range_auto;         /* --range auto */
     int all_frames;         /* --all-frames: every frame of the file */
@@ -103,6 +106,12 @@ static void usage(FILE *f)
         "  --threads N         worker threads (0 = one per core)\n"
         "  --isa I             scalar | sse | avx2 | avx512 | auto\n"
         "  --exp M             accurate | fast\n"
+        "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
+        "  --target-error E    choose sigma, dt, alpha-ext and exp for this max abs\n"
+        "                      image error (1e-6 .. 1; docs/accuracy.md)\n"
+        "  --mode M            volume (default) | projection: column density, exact\n"
+        "                      (no dt), all fields summed, own colour map\n"
+        "  --projection-scale S  log (default: 4 decades below the maximum) | linear\n"
         "  --width W --height H   image size (default 1024 x 1024)\n"
         "  --background R,G,B,A   premultiplied background for the writers\n"
         "  --frames N          render N frames; prints each, the median and min\n"
@@ -146,6 +155,7 @@ enum opt_id {
     O_TF, O_DT, O_SIGMA, O_KAPPA, O_OPACITY, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS,
     O_ISA, O_EXP, O_WIDTH, O_HEIGHT, O_BACKGROUND, O_FRAMES, O_REFERENCE, O_OUTPUT, O_DEMO,
     O_QUIET, O_HELP, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG, O_ALL_FRAMES, O_MP4, O_FPS, O_LEGEND,
+    O_KERNEL, O_TARGET_ERROR, O_MODE, O_PROJECTION_SCALE,
     O_READ /* a read option of particle_file.h */
 };
 
@@ -170,6 +180,8 @@ static const opt_def opt_defs[] = {
     {"buffer-len", O_BUFFER_LEN, 1}, {"tile", O_TILE, 1},
     {"threads", O_THREADS, 1},       {"isa", O_ISA, 1},
     {"exp", O_EXP, 1},               {"width", O_WIDTH, 1},
+    {"kernel", O_KERNEL, 1},         {"target-error", O_TARGET_ERROR, 1},
+    {"mode", O_MODE, 1},             {"projection-scale", O_PROJECTION_SCALE, 1},
     {"height", O_HEIGHT, 1},         {"background", O_BACKGROUND, 1},
     {"frames", O_FRAMES, 1},         {"reference", O_REFERENCE, 0},
     {"output", O_OUTPUT, 1},         {"demo", O_DEMO, 0},
@@ -353,6 +365,28 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         if (rbft_exp_mode_from_name(arg, &d->params.exp_mode, &e) != RBFT_OK)
             return usage_error("%s%s", e.message, "");
         d->set |= RBFT_SET_EXP;
+        break;
+    case O_KERNEL:
+        if (rbf_kernel_from_name(arg, &d->params.kernel) != RBF_OK)
+            return usage_error("unknown --kernel '%s'%s (expected gaussian or smooth)", arg, "");
+        d->set |= RBFT_SET_KERNEL;
+        break;
+    case O_TARGET_ERROR:
+        if (!rbft_parse_float(arg, &d->params.target_error) ||
+            !(d->params.target_error >= 1e-6f && d->params.target_error <= 1.0f))
+            return usage_error("--target-error needs a value in [1e-6, 1], got '%s'%s", arg, "");
+        d->set |= RBFT_SET_TARGET_ERROR;
+        break;
+    case O_MODE:
+        if (strcmp(arg, "volume") != 0 && strcmp(arg, "projection") != 0)
+            return usage_error("unknown --mode '%s'%s (expected volume or projection)", arg, "");
+        o->projection_mode = strcmp(arg, "projection") == 0;
+        break;
+    case O_PROJECTION_SCALE:
+        if (strcmp(arg, "log") != 0 && strcmp(arg, "linear") != 0)
+            return usage_error("unknown --projection-scale '%s'%s (expected log or linear)", arg,
+                               "");
+        o->projection_linear = strcmp(arg, "linear") == 0;
         break;
     case O_BACKGROUND:
         if (!rbft_parse_vec(arg, 4, v))
@@ -603,10 +637,14 @@ static void print_params(const rbft_desc *d)
 {
     const rbf_render_params *p = &d->params;
     say("render      %dx%d, dt %g, sigma %g, kappa %g, opacity %g, alpha_ext %g, "
-           "K %d, tile %d, exp %s%s\n",
+           "K %d, tile %d, exp %s, kernel %s%s\n",
            p->width, p->height, (double)p->dt, (double)p->sigma, (double)p->kappa,
            (double)p->opacity_scale, (double)p->alpha_ext, p->buffer_len, p->tile_size,
-           rbft_exp_mode_name(p->exp_mode), d->reference ? ", reference" : "");
+           rbft_exp_mode_name(p->exp_mode), rbf_kernel_name(p->kernel),
+           d->reference ? ", reference" : "");
+    if (p->target_error > 0.0f)
+        say("target      max abs error %g: sigma, dt, alpha_ext and exp are chosen per frame\n",
+            (double)p->target_error);
 }
 
 /* The transfer functions: from the command line's classification options, or
@@ -1017,7 +1055,15 @@ int main(int argc, char **argv)
     print_params(&d);
     memset(&stats, 0, sizeof stats);
     for (i = 0; i < frames; ++i) {
-        if (d.reference) {
+        if (o.projection_mode) {
+            double lo, hi;
+            st = rbft_projection_image(scene, &d.camera, &d.params, (int)l.num_fields,
+                                       !o.projection_linear, fb, &stats, &lo, &hi);
+            frame_ms[i] = stats.ms;
+            if (st == RBF_OK && i == 0)
+                say("projection  column density, exact (no dt), %s colour map over [%.4g, %.4g]\n",
+                    o.projection_linear ? "linear" : "log", lo, hi);
+        } else if (d.reference) {
             double t0 = now_ms();
             st = rbf_render_reference(scene, &d.camera, views, num_tfns, &d.params, fb);
             frame_ms[i] = now_ms() - t0;
@@ -1033,7 +1079,9 @@ int main(int argc, char **argv)
                 stats = frame_stats;
         }
         if (st != RBF_OK) {
-            rc = lib_error(d.reference ? "rbf_render_reference" : "rbf_render", st);
+            rc = lib_error(o.projection_mode ? "rbf_render_projection"
+                           : d.reference   ? "rbf_render_reference"
+                                           : "rbf_render", st);
             goto out;
         }
         say("frame %-5d %.2f ms\n", i + 1, frame_ms[i]);
@@ -1064,6 +1112,12 @@ int main(int argc, char **argv)
                    sec > 0 ? (double)stats.evaluations / sec : 0.0,
                    sec > 0 ? (double)stats.evaluations / sec * 1e-9 : 0.0);
             say("backend     %s, threads %d\n", rbf_isa_name(stats.isa), stats.threads);
+            if (d.params.target_error > 0.0f)
+                say("chosen      sigma %g, dt %g, alpha_ext %g, exp %s: predicted max abs "
+                    "error %.3g (target %g)\n",
+                    (double)stats.sigma, (double)stats.dt, (double)stats.alpha_ext,
+                    rbft_exp_mode_name(stats.exp_mode), stats.predicted_error,
+                    (double)d.params.target_error);
         }
     }
     if (d.output[0]) {

@@ -127,6 +127,8 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (s & RBFT_SET_THREADS) dst->params.threads = src->params.threads;
     if (s & RBFT_SET_ISA) dst->params.isa = src->params.isa;
     if (s & RBFT_SET_EXP) dst->params.exp_mode = src->params.exp_mode;
+    if (s & RBFT_SET_KERNEL) dst->params.kernel = src->params.kernel;
+    if (s & RBFT_SET_TARGET_ERROR) dst->params.target_error = src->params.target_error;
     if (s & RBFT_SET_WIDTH) dst->params.width = src->params.width;
     if (s & RBFT_SET_HEIGHT) dst->params.height = src->params.height;
     if (s & RBFT_SET_BACKGROUND)
@@ -669,9 +671,9 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
     static const char *const keys[] = {"width",     "height",   "dt",         "sigma",
                                        "kappa",     "opacity_scale", "alpha_ext", "buffer_len",
                                        "tile_size", "threads",  "isa",        "exp",
-                                       "background", "reference", NULL};
+                                       "background", "reference", "kernel", "target_error", NULL};
     rbf_render_params *p = &d->params;
-    const char *isa, *ex;
+    const char *isa, *ex, *kn;
     const cJSON *ref;
     double bg[4];
     int present, c;
@@ -696,8 +698,18 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
         (st = get_int(r, o, "render", "threads", 0, 4096, &p->threads, RBFT_SET_THREADS,
                       &d->set)) ||
         (st = get_str(r, o, "render", "isa", &isa)) ||
-        (st = get_str(r, o, "render", "exp", &ex)))
+        (st = get_str(r, o, "render", "exp", &ex)) ||
+        (st = get_str(r, o, "render", "kernel", &kn)) ||
+        (st = get_float(r, o, "render", "target_error", &p->target_error, RBFT_SET_TARGET_ERROR,
+                        &d->set)))
         return st;
+    if (kn) {
+        if (rbf_kernel_from_name(kn, &p->kernel) != RBF_OK)
+            return rbft_fail(r->err, RBFT_ERR_FORMAT,
+                             "scene file: 'render.kernel': unknown kernel '%s' (expected gaussian "
+                             "or smooth)", kn);
+        d->set |= RBFT_SET_KERNEL;
+    }
     if (isa) {
         if (rbf_isa_from_name(isa, &p->isa) != RBF_OK)
             return rbft_fail(r->err, RBFT_ERR_FORMAT,
@@ -989,6 +1001,8 @@ static cJSON *build_json(const rbft_desc *d, const char *base_dir)
          cJSON_AddNumberToObject(o, "threads", p->threads) &&
          cJSON_AddStringToObject(o, "isa", rbf_isa_name(p->isa)) &&
          cJSON_AddStringToObject(o, "exp", rbft_exp_mode_name(p->exp_mode)) &&
+         cJSON_AddStringToObject(o, "kernel", rbf_kernel_name(p->kernel)) &&
+         cJSON_AddNumberToObject(o, "target_error", p->target_error) &&
          add_fvec(o, "background", p->background, 4) &&
          cJSON_AddBoolToObject(o, "reference", d->reference != 0);
     ok = ok && add_path(root, "output", d->output, base_dir);

@@ -70,6 +70,8 @@ enum {
 #define RBFT_SET_RANGE RBFT_SET_BIT(39)
 #define RBFT_SET_LOG RBFT_SET_BIT(40)
 #define RBFT_SET_LEGEND RBFT_SET_BIT(41)
+#define RBFT_SET_KERNEL RBFT_SET_BIT(42)       /* render.kernel */
+#define RBFT_SET_TARGET_ERROR RBFT_SET_BIT(43) /* render.target_error */
 #define RBFT_SET_READ_ALL                                                                   \
     (RBFT_SET_RADIUS_MODE | RBFT_SET_RADIUS | RBFT_SET_RADIUS_SCALE | RBFT_SET_RADIUS_COLUMN | \
      RBFT_SET_VALUE_MODE | RBFT_SET_VALUE_COLUMN | RBFT_SET_FIELD_MODE | RBFT_SET_FRAME |     \

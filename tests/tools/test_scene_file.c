@@ -61,6 +61,8 @@ static void make_full(rbft_desc *d)
     d->params.threads = 3;
     d->params.isa = RBF_ISA_SSE;
     d->params.exp_mode = RBF_EXP_FAST;
+    d->params.kernel = RBF_KERNEL_SMOOTH;
+    d->params.target_error = 1e-3f;
     d->params.background[0] = 0.1f;
     d->params.background[1] = 0.2f;
     d->params.background[2] = 1.0f / 3.0f;
@@ -161,7 +163,8 @@ static void test_round_trip_text(void **state)
     /* Every item was written, so every set bit is on after reading (a
      * generator source has no file format). */
     assert_true(b.set == (((((uint64_t)RBFT_SET_OUTPUT << 1) - 1u) & ~(uint64_t)RBFT_SET_FORMAT) |
-                          RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_LOG | RBFT_SET_LEGEND));
+                          RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_LOG | RBFT_SET_LEGEND |
+                          RBFT_SET_KERNEL | RBFT_SET_TARGET_ERROR));
 }
 
 static void test_round_trip_file_source(void **state)
