@@ -52,3 +52,9 @@ foreach(sub io tools viewer)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# tools/plot_tradeoff.py: its Pareto front on hand-made rbfbench JSON, and the PNG.
+add_test(NAME plot_tradeoff
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_tradeoff.sh
+                 ${PROJECT_SOURCE_DIR}/tools/plot_tradeoff.py)
+set_tests_properties(plot_tradeoff PROPERTIES SKIP_RETURN_CODE 77)

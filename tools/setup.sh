@@ -10,6 +10,7 @@ PACKAGES=(
   valgrind clang-14 libclang-rt-14-dev
   python3 python3-dev python3-venv python3-pip
   libsdl2-dev xvfb xauth
+  python3-matplotlib
 )
 
 missing=()
