@@ -171,27 +171,31 @@ rbf_status rbf_grid_get_info(const rbf_grid *g, rbf_grid_info *out)
     return rbf_ok();
 }
 
-/* Trilinear value of field m at scene-relative x (0 outside the grid). */
-static float trilinear(const rbf_grid *g, const float *f, const double x[3])
+/* The cell holding grid coordinates u (position / spacing from the origin)
+ * and the weights within it; 0 outside the grid. */
+static int cell_of(const rbf_grid *g, const float u[3], size_t *base, float w[3])
 {
-    int i[3];
-    double w[3];
+    size_t i[3];
     for (int a = 0; a < 3; ++a) {
-        const double u = (x[a] - g->origin[a]) / g->h;
-        const double fl = floor(u);
-        if (!(fl >= 0.0 && fl < g->dims[a] - 1))
-            return 0.0f;
-        i[a] = (int)fl;
-        w[a] = u - fl;
+        const float fl = floorf(u[a]);
+        if (!(fl >= 0.0f && fl < (float)(g->dims[a] - 1)))
+            return 0;
+        i[a] = (size_t)fl;
+        w[a] = u[a] - fl;
     }
-    const size_t sx = 1, sy = (size_t)g->dims[0], sz = sy * g->dims[1];
-    const float *c = f + i[2] * sz + i[1] * sy + i[0];
-    const double c00 = c[0] + w[0] * (c[sx] - c[0]);
-    const double c10 = c[sy] + w[0] * (c[sy + sx] - c[sy]);
-    const double c01 = c[sz] + w[0] * (c[sz + sx] - c[sz]);
-    const double c11 = c[sz + sy] + w[0] * (c[sz + sy + sx] - c[sz + sy]);
-    const double c0 = c00 + w[1] * (c10 - c00), c1 = c01 + w[1] * (c11 - c01);
-    return (float)(c0 + w[2] * (c1 - c0));
+    *base = (i[2] * (size_t)g->dims[1] + i[1]) * (size_t)g->dims[0] + i[0];
+    return 1;
+}
+
+static float trilinear(const rbf_grid *g, const float *c, const float w[3])
+{
+    const size_t sy = (size_t)g->dims[0], sz = sy * g->dims[1];
+    const float c00 = c[0] + w[0] * (c[1] - c[0]);
+    const float c10 = c[sy] + w[0] * (c[sy + 1] - c[sy]);
+    const float c01 = c[sz] + w[0] * (c[sz + 1] - c[sz]);
+    const float c11 = c[sz + sy] + w[0] * (c[sz + sy + 1] - c[sz + sy]);
+    const float c0 = c00 + w[1] * (c10 - c00), c1 = c01 + w[1] * (c11 - c01);
+    return c0 + w[2] * (c1 - c0);
 }
 
 /* RGBA of the table at v (A already scaled by the opacity scale). */
@@ -221,7 +225,7 @@ static void cast_row(void *user, int j, int worker)
     cast_job *jb = user;
     const rbf_grid *g = jb->g;
     const rbf_render_params *p = jb->params;
-    const double dt = p->dt;
+    const double dt = p->dt, inv_h = 1.0 / g->h;
     uint64_t samples = 0;
     for (int i = 0; i < p->width; ++i) {
         double o[3], d[3], te, tx;
@@ -229,13 +233,24 @@ static void cast_row(void *user, int j, int worker)
         rbf_view_ray(&jb->view, i, j, o, d);
         if (rbf_ray_box(o, d, g->box_lo, g->box_hi, &te, &tx)) {
             const double k1 = rbf_first_sample_at_or_after(tx, dt);
+            /* grid coordinates of the ray, so that a sample costs a multiply-add */
+            float u0[3], du[3];
+            for (int a = 0; a < 3; ++a) {
+                u0[a] = (float)((o[a] - g->origin[a]) * inv_h);
+                du[a] = (float)(d[a] * inv_h);
+            }
             for (double k = rbf_first_sample_at_or_after(te, dt); k < k1; k += 1.0) {
-                const double t = (k + 0.5) * dt;
-                const double x[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-                float tau = 0.0f, c[3] = {0, 0, 0};
+                const float t = (float)((k + 0.5) * dt);
+                const float u[3] = {u0[0] + t * du[0], u0[1] + t * du[1], u0[2] + t * du[2]};
+                float tau = 0.0f, c[3] = {0, 0, 0}, cw[3];
+                size_t base = 0;
+                const int inside = cell_of(g, u, &base, cw);
                 for (uint32_t m = 0; m < g->num_fields; ++m) {
                     float q[4];
-                    classify(&jb->tables[m], trilinear(g, g->values + m * g->nodes, x), q);
+                    const float v = inside ? trilinear(g, g->values + m * g->nodes + base, cw) : 0.0f;
+                    if (v == 0.0f && jb->tables[m].transparent_at_zero)
+                        continue; /* A(0) = 0: adds nothing */
+                    classify(&jb->tables[m], v, q);
                     tau += q[3];
                     for (int ch = 0; ch < 3; ++ch)
                         c[ch] += q[3] * q[ch];
