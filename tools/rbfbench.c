@@ -64,6 +64,8 @@ typedef struct options {
     int quiet;
     /* which of the above were given (presets and scene defaults fill the rest) */
     rbf_kernel kernel;
+    double target_error;          /* --target-error: plan the settings (0 = off) */
+    rbf_error_plan plan;          /* what the plan chose */
     int set_conv;                 /* --converged DT,SIGMA given */
     double conv_dt, conv_sigma;
     int baseline_grid;            /* --baseline grid */
@@ -99,6 +101,9 @@ static void usage(FILE *f)
         "  --threads N         worker threads (default 0 = one per core)\n"
         "  --exp MODE          accurate | fast\n"
         "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
+        "  --target-error E    let the library choose sigma, dt, alpha-ext and exp for\n"
+        "                      this max abs error; the error check then measures it\n"
+        "                      against dt/8, sigma 6 (unless --converged is given)\n"
         "  --colormap LIST     one colour map per field, comma-separated (the last\n"
         "                      repeats): %s,\n"
         "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
@@ -226,7 +231,7 @@ enum opt_id {
     O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
     O_NO_PROGRESS, O_QUIET, O_HELP, O_FORMAT, O_COLORMAP, O_READ, O_KERNEL, O_CONVERGED,
-    O_BASELINE, O_GRID_SPACING
+    O_BASELINE, O_GRID_SPACING, O_TARGET_ERROR
 };
 
 typedef struct opt_def {
@@ -253,6 +258,7 @@ static const opt_def opt_defs[] = {
     {"format", O_FORMAT, 1},       {"colormap", O_COLORMAP, 1},
     {"kernel", O_KERNEL, 1},       {"converged", O_CONVERGED, 1},
     {"baseline", O_BASELINE, 1},   {"grid-spacing", O_GRID_SPACING, 1},
+    {"target-error", O_TARGET_ERROR, 1},
 };
 
 static int apply_option(options *o, const opt_def *def, const char *arg)
@@ -409,6 +415,11 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         o->conv_dt = v[0], o->conv_sigma = v[1], o->set_conv = 1;
         break;
     }
+    case O_TARGET_ERROR:
+        if (!rbft_parse_double(arg, &o->target_error) ||
+            !(o->target_error >= 1e-6 && o->target_error <= 1.0))
+            return BAD();
+        break;
     case O_BASELINE:
         if (strcmp(arg, "grid") != 0)
             return usage_error("unknown --baseline '%s' (grid)", arg);
@@ -1249,6 +1260,14 @@ static void print_header(FILE *f, const run_info *ri)
             p->width, p->height, p->dt, s->dt_note, p->sigma, p->kappa, p->alpha_ext,
             p->buffer_len, p->tile_size, exp_name(p->exp_mode), rbf_kernel_name(p->kernel));
     fprintf(f, "tfn       %s\n", s->tf_note);
+    if (o->target_error > 0.0)
+        fprintf(f, "target    max abs error %g: chose sigma %g, dt %g, alpha-ext %g, exp %s; "
+                   "predicted %.3g (truncation %.2g + step %.2g + termination %.2g; %d pilot "
+                   "renders at %dx%d)\n",
+                o->target_error, o->plan.sigma, o->plan.dt, o->plan.alpha_ext,
+                exp_name(o->plan.exp_mode), o->plan.predicted, o->plan.truncation, o->plan.step,
+                o->plan.termination, o->plan.pilot_renders, o->plan.pilot_width,
+                o->plan.pilot_height);
     fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
                "round-robin; kernel rate: median of %d x %.2g s\n",
             o->frames, KERNEL_REPS, o->kernel_seconds);
@@ -1322,6 +1341,10 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
                     fprintf(f, " %12.3e %12.3e", v[i].err_conv.rmse, v[i].err_conv.max_abs);
                 fprintf(f, "\n");
             }
+            for (i = 0; i < nv && o->target_error > 0.0; ++i)
+                fprintf(f, "target    %s: measured max abs %.3g vs target %g (predicted %.3g): %s\n",
+                        rbf_isa_name(v[i].params.isa), v[i].err_conv.max_abs, o->target_error,
+                        o->plan.predicted, v[i].err_conv.max_abs <= o->target_error ? "met" : "NOT met");
         }
     } else {
         const int conv = has_conv(o);
@@ -1506,6 +1529,20 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         fprintf(f, "null");
     else
         json_string(f, sweep_names[o->sweep]);
+    fprintf(f, ",\n  \"target\": ");
+    if (o->target_error > 0.0) {
+        fprintf(f, "{\"target_error\": %g, \"predicted\": ", o->target_error);
+        json_num(f, o->plan.predicted);
+        fprintf(f, ", \"truncation\": ");
+        json_num(f, o->plan.truncation);
+        fprintf(f, ", \"step\": ");
+        json_num(f, o->plan.step);
+        fprintf(f, ", \"termination\": ");
+        json_num(f, o->plan.termination);
+        fprintf(f, ", \"pilot_renders\": %d}", o->plan.pilot_renders);
+    } else {
+        fprintf(f, "null");
+    }
     fprintf(f, ",\n  \"error\": ");
     if (o->no_error) {
         fprintf(f, "null");
@@ -1832,6 +1869,23 @@ int main(int argc, char **argv)
     }
     if (rc)
         goto done;
+    if (o.target_error > 0.0) {
+        rbf_render_params want = s.params, chosen;
+        want.target_error = (float)o.target_error;
+        progress("planning settings for max abs error %g", o.target_error);
+        if (rbf_plan_target_error(scenes[0], &s.camera, s.views, s.num_tfns, &want, &chosen,
+                                  &o.plan) != RBF_OK) {
+            rc = lib_error("rbf_plan_target_error");
+            goto done;
+        }
+        s.params = chosen;
+        snprintf(s.dt_note, sizeof s.dt_note, "--target-error %g", o.target_error);
+        if (!o.set_conv) { /* the converged image the target is defined against */
+            o.set_conv = 1;
+            o.conv_dt = chosen.dt / 8.0;
+            o.conv_sigma = 6.0;
+        }
+    }
     /* The particle arrays are copied into the scenes; free them early. */
     rbft_particles_free(&s.parts);
     if (rbf_scene_get_info(scenes[0], &ri.info) != RBF_OK) {
