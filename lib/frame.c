@@ -7,6 +7,7 @@
 #include "camera.h"
 #include "error.h"
 #include "framebuffer.h"
+#include "kernel_shape.h"
 #include "scene.h"
 
 rbf_render_params rbf_render_params_default(void)
@@ -185,7 +186,9 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->dt = p->dt;
     f->inv_dt = 1.0f / p->dt;
     f->sigma = p->sigma;
-    f->kappa = p->kappa;
+    const rbf_kernel_shape shape = rbf_kernel_shape_of(p->kernel, p->sigma);
+    f->kappa = (float)(p->kappa * shape.scale); /* the smooth kernel keeps its peak */
+    f->kernel_offset = (float)shape.offset;
     f->alpha_ext = p->alpha_ext;
     /* supports end at d = sigma r, or where exp2(-d^2 log2(e) / 2r^2) would
      * fall below 2^-125 (sigma > 13.2: terms < 1e-37 are dropped) */

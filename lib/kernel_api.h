@@ -43,7 +43,9 @@ typedef struct rbf_frame {
     int width, height;
     rbf_view view;               /* camera, scene-relative */
     double box_lo[3], box_hi[3]; /* sigma-expanded box, scene-relative */
-    float dt, inv_dt, sigma, kappa, alpha_ext;
+    float dt, inv_dt, sigma, kappa, alpha_ext; /* kappa: times the kernel's peak scale */
+    float kernel_offset;         /* subtracted from each exp term: e^(-sigma^2/2) for the smooth
+                                    kernel, 0 for the Gaussian (lib/kernel_shape.h) */
     float sigma2_eff;            /* sigma^2, capped where exp2 would underflow */
     float table_scale;           /* one radius: sqrt(log2(e) / 2 r^2), else 1 */
     int K;                       /* samples per ray per pass */

@@ -68,9 +68,6 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
     rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb);
     if (st)
         return st;
-    if (params->kernel != RBF_KERNEL_GAUSSIAN) /* until the packet kernels have it */
-        return rbf_fail(RBF_ERR_BAD_PARAMETER, "kernel %s: only rbf_render_reference and "
-                        "rbf_render_projection implement it so far", rbf_kernel_name(params->kernel));
     rbf_render_params planned;
     rbf_error_plan plan;
     memset(&plan, 0, sizeof plan);

@@ -45,7 +45,7 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
         const vfloat vw = vf_set1(1.0f + (float)(i & 7));
         for (int k = 0; k < rows; ++k)
             touched += RBF_FN(add_row)(&win, block + (size_t)k * L, k, px, py, pz, va, R2, vw,
-                                       exp_mode, 0);
+                                       vf_set1(0.0f), 0, exp_mode, 0);
     }
     return (uint64_t)rows * (uint64_t)particles * L + (touched == 0); /* keep the count live */
 }

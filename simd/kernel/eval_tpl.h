@@ -1,4 +1,5 @@
-/* The kernel proper: w exp2(a |x_k - p|^2) added to the sample buffer,
+/* The kernel proper: w exp2(a |x_k - p|^2) (smooth kernel: minus the edge
+ * value, lib/kernel_shape.h) added to the sample buffer,
  * one flat loop over (row, survivor) jobs per flush. */
 #ifndef RBF_KERNEL_EVAL_TPL_H
 #define RBF_KERNEL_EVAL_TPL_H
@@ -14,7 +15,8 @@
  * measured slower than exp2 per row on every backend here: README.md.) */
 RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
                                     vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
-                                    const int exp_mode, const int scaled)
+                                    vfloat off, const int smooth, const int exp_mode,
+                                    const int scaled)
 {
     const size_t o = (size_t)k * L;
     const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
@@ -30,7 +32,9 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
         e = vf_mul(va, d2);
     }
     const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
-    vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    /* smooth: minus the kernel's edge value off (the caller's loop is
+     * unswitched on it, so the Gaussian pays nothing) */
+    vf_store(b, vf_mask_fma(m, vw, smooth ? vf_sub(g, off) : g, vf_load(b)));
     return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
 }
 
@@ -57,6 +61,8 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
     const int count = f->count_work; /* the loop is unswitched on it */
+    const vfloat off = vf_set1(f->kernel_offset);
+    const int smooth = f->kernel_offset != 0.0f; /* and on this */
     uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
@@ -64,7 +70,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
         const unsigned t = RBF_FN(add_row)(
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
             RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const, RBF_PER_RADIUS(v) ? vf_set1(r2[s]) : r2_const,
-            vf_set1(wt[s]), RBF_EXP_MODE(v), !RBF_PER_RADIUS(v));
+            vf_set1(wt[s]), off, smooth, RBF_EXP_MODE(v), !RBF_PER_RADIUS(v));
         if (count) {
             touched[s] += t;
             evaluations += t;
