@@ -34,7 +34,7 @@ def label_value(sweep, entry):
     v = entry.get("value")
     if v is None:
         return entry.get("backend", "")
-    return str(v) if isinstance(v, str) else "%g" % v
+    return str(v) if isinstance(v, str) else "%.3g" % v
 
 
 def load_series(path, metric):
@@ -60,7 +60,7 @@ def load_series(path, metric):
         elif sweep == "kernel":
             name = "%s: kernel (sigma %g)" % (base, p.get("sigma", 0))
         series.append((name, pts))
-    grid = [(g["median_ms"], error_of(g, metric), "h=%g" % g["spacing"])
+    grid = [(g["median_ms"], error_of(g, metric), "h=%.3g" % g["spacing"])
             for g in d.get("grid_baseline", []) if error_of(g, metric) is not None]
     if grid:
         series.append(("%s: grid baseline" % base, grid))
