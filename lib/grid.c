@@ -198,17 +198,33 @@ static float trilinear(const rbf_grid *g, const float *c, const float w[3])
     return c0 + w[2] * (c1 - c0);
 }
 
-/* RGBA of the table at v (A already scaled by the opacity scale). */
+/* RGBA of the table at v (A already scaled by the opacity scale), by the
+ * convention of lib/tfn.h: segment j holds x_j < v <= x_{j+1}; c_0 below the
+ * range, c_last above it. */
 static void classify(const rbf_tfn_table *t, float v, float rgba[4])
 {
-    v = v < t->x_first ? t->x_first : (v > t->x_last ? t->x_last : v);
+    const int n = t->num_points;
+    if (v <= t->x[0] || n == 1) {
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[ch] = v <= t->x[0] ? t->c[ch][0] : t->c_last[ch];
+        return;
+    }
+    if (v > t->x[n - 1]) {
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[ch] = t->c_last[ch];
+        return;
+    }
     float cell = (v - t->x_first) * t->inv_cell;
-    cell = cell > t->last_cell ? t->last_cell : cell;
-    int s = (int)t->cell_segment[(int)cell];
-    while (s + 2 < t->num_points && v >= t->x[s + 1])
-        ++s;
+    cell = cell < 0.0f ? 0.0f : (cell > t->last_cell ? t->last_cell : cell);
+    int j = (int)t->cell_segment[(int)cell];
+    while (j > 0 && v <= t->x[j])
+        --j;
+    while (j + 2 < n && v > t->x[j + 1])
+        ++j;
+    float s = (v - t->x[j]) * t->inv_w[j];
+    s = s < 0.0f ? 0.0f : (s > 1.0f ? 1.0f : s);
     for (int ch = 0; ch < 4; ++ch)
-        rgba[ch] = t->c[ch][s] + (v - t->x[s]) * t->slope[ch][s];
+        rgba[ch] = t->c[ch][j] + s * t->dc[ch][j];
 }
 
 typedef struct cast_job {
