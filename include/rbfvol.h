@@ -272,6 +272,9 @@ typedef struct rbf_render_params {
                                    field (independent of visible_fields) */
     const float *sphere_colors; /* 3 linear RGB in [0, inf) per scene field; NULL (default):
                                    each field's transfer-function colour at its last point */
+    float target_error;     /* > 0: rbf_render chooses sigma, dt, alpha_ext and exp_mode for
+                               this max abs error of the image (in [1e-6, 1]; see
+                               rbf_plan_target_error); 0: off (default) */
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);
@@ -311,7 +314,9 @@ typedef struct rbf_render_stats {
     uint64_t passes;               /* packet passes (windows) */
     /* how the frame was made, so that a saved image can be reproduced */
     rbf_kernel kernel;
-    float sigma, dt;
+    float sigma, dt, alpha_ext;
+    rbf_exp_mode exp_mode;
+    double predicted_error;        /* with params.target_error: the plan's prediction, else 0 */
 } rbf_render_stats;
 
 /* Renders one frame. tfns has one transfer function per field (num_tfns must
@@ -329,6 +334,29 @@ rbf_status rbf_render(const rbf_scene *scene, const rbf_camera *camera,
 rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera,
                                 const rbf_tfn *tfns, int num_tfns,
                                 const rbf_render_params *params, rbf_framebuffer *fb);
+
+/* ------------------------------------------------------------ target error */
+/* What rbf_plan_target_error chose and why (docs/accuracy.md "Target error"). */
+typedef struct rbf_error_plan {
+    double target;      /* params.target_error */
+    double predicted;   /* truncation + step + termination: the predicted max abs error */
+    double truncation;  /* sigma's pilot difference from sigma = 6 */
+    double step;        /* 2 x the pilot difference between dt and dt/2 */
+    double termination; /* 1 - alpha_ext (exact bound) */
+    float dt, sigma, alpha_ext;
+    rbf_exp_mode exp_mode;
+    int pilot_renders, pilot_width, pilot_height;
+} rbf_error_plan;
+
+/* Chooses alpha_ext, exp_mode, sigma and dt for params->target_error (the
+ * max abs error of the premultiplied RGBA image against the converged image:
+ * fine step, practically untruncated Gaussian, no early termination), from
+ * exact bounds and pilot renders of this scene, camera and transfer
+ * functions at a small resolution. *out is *params with those four set and
+ * target_error 0; render with it to skip re-planning at every frame. */
+rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camera,
+                                 const rbf_tfn *tfns, int num_tfns, const rbf_render_params *params,
+                                 rbf_render_params *out, rbf_error_plan *plan);
 
 /* ------------------------------------------------------------- projection */
 /* Projection mode (docs/accuracy.md): per pixel and field, the line integral
@@ -351,6 +379,33 @@ rbf_status rbf_render_projection_reference(const rbf_scene *scene, const rbf_cam
  * clamped to [0, 1] and the colour premultiplied by it. */
 rbf_status rbf_projection_colorize(const float *values, int num_fields, int field,
                                    const rbf_tfn *colormap, int log_scale, rbf_framebuffer *fb);
+
+/* ----------------------------------------------------------- grid baseline */
+/* The structured-grid baseline (docs/accuracy.md): the scene's fields
+ * resampled onto a regular grid of spacing h (world units) over the
+ * sigma-expanded box, each particle adding its kernel (params' sigma, kappa,
+ * kernel) to the nodes of its support; then ray-cast with trilinear
+ * interpolation at rbf_render's sample positions, classification, blending
+ * and early termination. The grid borrows the scene: release the grid first. */
+typedef struct rbf_grid rbf_grid;
+typedef struct rbf_grid_info {
+    int dims[3];        /* nodes per axis */
+    uint32_t num_fields;
+    double spacing;
+    size_t bytes;       /* memory held by the grid */
+    double resample_ms; /* wall time of rbf_grid_create */
+} rbf_grid_info;
+/* Refuses (RBF_ERR_BAD_PARAMETER) grids of more than 2^30 values. Uses
+ * params->threads. */
+rbf_status rbf_grid_create(const rbf_scene *scene, double spacing, const rbf_render_params *params,
+                           rbf_grid **out);
+void rbf_grid_release(rbf_grid *grid); /* NULL is a no-op */
+rbf_status rbf_grid_get_info(const rbf_grid *grid, rbf_grid_info *out);
+/* Like rbf_render, on the grid (params' sigma, kappa and kernel are those of
+ * rbf_grid_create; the stats report them and count samples). */
+rbf_status rbf_render_grid(const rbf_grid *grid, const rbf_camera *camera, const rbf_tfn *tfns,
+                           int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
+                           rbf_render_stats *stats);
 
 /* ------------------------------------------------------------- diagnostics */
 /* The bare kernel rate of a backend: Gaussians added one at a time into an

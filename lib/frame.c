@@ -8,6 +8,7 @@
 #include "camera.h"
 #include "error.h"
 #include "framebuffer.h"
+#include "kernel_shape.h"
 #include "rays.h"
 #include "scene.h"
 
@@ -201,6 +202,9 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "exp_mode = %d is not an rbf_exp_mode", (int)p->exp_mode);
     if ((int)p->kernel < RBF_KERNEL_GAUSSIAN || p->kernel > RBF_KERNEL_SMOOTH)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "kernel = %d is not an rbf_kernel", (int)p->kernel);
+    if (!(p->target_error == 0.0f || (p->target_error >= 1e-6f && p->target_error <= 1.0f)))
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "target_error = %g must be 0 (off) or in [1e-6, 1]",
+                        (double)p->target_error);
     if (p->count_work != 0 && p->count_work != 1)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "count_work = %d must be 0 or 1", p->count_work);
     for (int c = 0; c < 4; ++c)
@@ -306,7 +310,9 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->dt = p->dt;
     f->inv_dt = 1.0f / p->dt;
     f->sigma = p->sigma;
-    f->kappa = p->kappa;
+    const rbf_kernel_shape shape = rbf_kernel_shape_of(p->kernel, p->sigma);
+    f->kappa = (float)(p->kappa * shape.scale); /* the smooth kernel keeps its peak */
+    f->kernel_offset = (float)shape.offset;
     f->alpha_ext = p->alpha_ext;
     /* supports end at d = sigma r, or where exp2(-d^2 log2(e) / 2r^2) would
      * fall below 2^-125 (sigma > 13.2: terms < 1e-37 are dropped) */

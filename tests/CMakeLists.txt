@@ -46,6 +46,9 @@ if(RBFVOL_BUILD_TOOLS) # rbfrender's analysis options
                                      $<TARGET_FILE:rbfrender>)
 endif()
 rbf_add_test(scene_memory ONCE)
+rbf_add_test(grid ONCE)
+rbf_add_test(target_error ONCE)
+rbf_add_test(smooth_kernel PER_BACKEND)
 
 # Not a test: lists the entry points a suite run logged (tools/check_variant_coverage.sh).
 add_executable(variant_coverage variant_coverage.c)
@@ -57,3 +60,9 @@ foreach(sub io tools viewer)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# tools/plot_tradeoff.py: its Pareto front on hand-made rbfbench JSON, and the PNG.
+add_test(NAME plot_tradeoff
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_tradeoff.sh
+                 ${PROJECT_SOURCE_DIR}/tools/plot_tradeoff.py)
+set_tests_properties(plot_tradeoff PROPERTIES SKIP_RETURN_CODE 77)

@@ -26,7 +26,7 @@ target_link_libraries(rbftools
   PUBLIC rbfvol rbfvol_io rbfvol_image
   PRIVATE PkgConfig::CJSON m)
 
-add_executable(rbfrender rbfrender.c)
+add_executable(rbfrender rbfrender.c projection_image.c)
 target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 # rbfload (owned by the io engineer).
 include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-io.cmake)

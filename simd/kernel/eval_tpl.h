@@ -1,4 +1,5 @@
-/* The kernel proper: w exp2(a |x_k - p|^2) added to the sample buffer,
+/* The kernel proper: w exp2(a |x_k - p|^2) (smooth kernel: minus the edge
+ * value, lib/kernel_shape.h) added to the sample buffer,
  * one flat loop over (row, survivor) jobs per flush. */
 #ifndef RBF_KERNEL_EVAL_TPL_H
 #define RBF_KERNEL_EVAL_TPL_H
@@ -14,8 +15,9 @@
  * measured slower than exp2 per row on every backend here: README.md.) */
 RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, vfloat px,
                                     vfloat py, vfloat pz, vfloat va, vfloat R2, vfloat vw,
-                                    vfloat vgw, vfloat vwa, size_t stride, const int exp_mode,
-                                    const int scaled, const int lit, const int attribute)
+                                    vfloat vgw, vfloat vwa, size_t stride, vfloat off,
+                                    const int smooth, const int exp_mode, const int scaled,
+                                    const int lit, const int attribute)
 {
     const size_t o = (size_t)k * L;
     const vfloat rx = vf_sub(vf_load(win->x + o), px), ry = vf_sub(vf_load(win->y + o), py),
@@ -31,7 +33,11 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
         e = vf_mul(va, d2);
     }
     const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
-    vf_store(b, vf_mask_fma(m, vw, g, vf_load(b)));
+    /* smooth: minus the kernel's edge value off (the caller's loop is
+     * unswitched on it, so the Gaussian pays nothing); the gradient of the
+     * smooth kernel is the Gaussian's (the offset is a constant) */
+    const vfloat gk = smooth ? vf_sub(g, off) : g;
+    vf_store(b, vf_mask_fma(m, vw, gk, vf_load(b)));
     float *c = b + stride; /* the next channels of this field */
     if (lit) { /* gradient sums: vgw g (x_k - p), in add_row's (maybe scaled) positions */
         /* masked once: 0 outside the support adds exactly nothing (rx is finite) */
@@ -42,7 +48,7 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
         c += 3 * stride;
     }
     if (attribute)
-        vf_store(c, vf_mask_fma(m, vwa, g, vf_load(c)));
+        vf_store(c, vf_mask_fma(m, vwa, gk, vf_load(c)));
     return (unsigned)vm_count(m); /* a scalar popcount keeps the vector ports free */
 }
 
@@ -69,6 +75,8 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
     const int count = f->count_work; /* the loop is unswitched on it */
+    const vfloat off = vf_set1(f->kernel_offset);
+    const int smooth = f->kernel_offset != 0.0f; /* and on this */
     uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
@@ -77,7 +85,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
             RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const, RBF_PER_RADIUS(v) ? vf_set1(r2[s]) : r2_const,
             vf_set1(wt[s]), RBF_PER_RADIUS(v) && RBF_LIT(v) ? vf_set1(gw[s]) : vf_set1(wt[s]),
-            RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, RBF_EXP_MODE(v),
+            RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, off, smooth, RBF_EXP_MODE(v),
             !RBF_PER_RADIUS(v), RBF_LIT(v), RBF_ATTRIBUTE(v));
         if (count) {
             touched[s] += t;
