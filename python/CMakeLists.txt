@@ -13,6 +13,15 @@ set(RBFVOL_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. rbfvol EXCLUDE_FROM_ALL)
 
 nanobind_add_module(_core NB_STATIC src/core.cpp)
+# Shading, attribute colouring and field subsets are bound when the header has
+# them (so the package builds against the library before and after they exist).
+include(CheckStructHasMember)
+set(CMAKE_REQUIRED_INCLUDES ${CMAKE_CURRENT_SOURCE_DIR}/../include)
+check_struct_has_member("rbf_render_params" attribute_colormap rbfvol.h RBFVOL_PY_ANALYSIS LANGUAGE C)
+unset(CMAKE_REQUIRED_INCLUDES)
+if(RBFVOL_PY_ANALYSIS)
+  target_compile_definitions(_core PRIVATE RBFVOL_PY_ANALYSIS=1)
+endif()
 target_compile_features(_core PRIVATE cxx_std_17)
 target_link_libraries(_core PRIVATE rbfvol_io rbfvol)
 install(TARGETS _core LIBRARY DESTINATION rbfvol COMPONENT python)

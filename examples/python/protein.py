@@ -36,13 +36,15 @@ protein = universe.select_atoms("protein")
 scene = rbfvol.from_mdanalysis(protein, radius="covalent", radius_scale=1.2)
 print(f"{pdb}: {protein.n_atoms} atoms, elements {scene.field_names}")
 
-# %% One transfer function per element: its Jmol colour, opacity rising with density
+# %% One transfer function per element: its Jmol colour, opacity rising with density;
+# lit by a headlight (the field's gradient as the normal)
 r = rbfvol.element_radius("C") * 1.2
 tfs = [rbfvol.constant_color(rbfvol.element_color(sym), 0.05, 1.0, 0.0, 3.0 / r)
        for sym in scene.field_names]
 camera = scene.camera(azimuth=35, elevation=20, fovy=35)
+lit = {"lighting": True} if rbfvol.HAS_ANALYSIS else {}  # unlit with a library without shading
 image, stats = scene.render(camera, tfs, args.size, args.size, dt=0.4 * r, sigma=2.5,
-                            return_stats=True)
+                            return_stats=True, **lit)
 print(f"rendered {args.size} x {args.size} in {stats['ms']:.0f} ms ({stats['isa']})")
 
 # %% Show (in Jupyter) and save with matplotlib

@@ -28,6 +28,8 @@ __all__ = [
     "display", "write_rbfp", "isa_supported", "isa_resolve",
 ]
 __version__ = "0.1.0"
+# True when the library has shading, attribute colouring and field subsets
+HAS_ANALYSIS = _core.HAS_ANALYSIS
 
 
 def isa_supported(name):

@@ -40,7 +40,7 @@ class Scene:
     the library's defaults); fields: (N,) integer field ids in [0, num_fields)
     (default one field; num_fields defaults to max id + 1); field_names: labels
     for the fields (the helpers fill them with element symbols); attribute:
-    per-particle attribute for attribute colouring (needs a library with it).
+    (N,) per-particle values to colour by (render's attribute_colormap).
     Arrays may be float32 or float64, C-contiguous or not (see the module doc for
     when a conversion copy is made). Bad arrays raise ValueError/TypeError (shape,
     dtype) or RbfError (the library's check: NaN/Inf, radius <= 0, lengths)."""
@@ -51,6 +51,7 @@ class Scene:
         self.field_names = None
         self._median_radius = 1.0
         self._max_abs_value = 1.0
+        self._attribute_range = None
         if bvh_quality not in _QUALITY:
             raise ValueError(f"bvh_quality must be one of {list(_QUALITY)}, got {bvh_quality!r}")
         self._core.set_bvh_options(_QUALITY[bvh_quality], int(leaf_size))
@@ -98,7 +99,12 @@ class Scene:
         elif num_fields is not None and int(num_fields) != 1:
             raise ValueError("num_fields > 1 needs fields (the field id of every particle)")
         if attribute is not None:
-            raise NotImplementedError("attribute colouring is not in this build of the rbfvol library")
+            if not _core.HAS_ANALYSIS:
+                raise NotImplementedError("this build of the rbfvol library has no attribute colouring")
+            a = _per_particle(attribute, n, "attribute")
+            a = np.full(n, a, dtype=np.float32) if isinstance(a, float) else a
+            self._core.set_attribute(a)
+            self._attribute_range = (float(a.min()), float(a.max())) if len(a) else (0.0, 1.0)
         self._core.commit()
         self._info = self._core.info()
         self.num_fields = self._info["num_fields"]
@@ -136,7 +142,12 @@ class Scene:
         rbf_render_params fields: sigma, kappa, opacity_scale, alpha_ext,
         buffer_len, threads, tile_size, isa ("auto", "scalar", "sse", "avx2",
         "avx512"), exp_mode ("accurate", "fast"), kernel ("gaussian"; "smooth" only
-        in render_reference and projections), count_work, background;
+        in render_reference and projections), count_work, background; shading:
+        lighting (bool), light_dir (3 numbers towards the light; default a
+        headlight), ambient, diffuse, specular, shininess; attribute_colormap
+        (colour by the scene's attribute: a TransferFunction, name or matplotlib
+        Colormap, by name spanning the attribute's range; its A is unused);
+        visible_fields (a bit mask, or a list of field indices to show);
         an unknown keyword is a TypeError. Library errors raise RbfError."""
         return self._render(camera, transfer_functions, width, height, dt, return_stats,
                             params, reference=False)
@@ -158,8 +169,28 @@ class Scene:
         colorize_projection() maps it to an image."""
         camera = self._camera_for(camera, width, height, params)
         params = dict(params, width=int(width), height=int(height))
+        self._resolve_feature_params(params)
         values, stats = self._core.projection(camera._as_tuple(), params, bool(reference))
         return (values, stats) if return_stats else values
+
+    def _resolve_feature_params(self, params):
+        """visible_fields as a list -> bit mask; attribute_colormap -> (M, 5) array."""
+        vis = params.get("visible_fields")
+        if vis is not None and not isinstance(vis, (int, np.integer)):
+            mask = 0
+            for m in vis:
+                if not 0 <= int(m) < min(64, self.num_fields):
+                    raise ValueError(f"visible_fields: field {m} not in [0, {self.num_fields})")
+                mask |= 1 << int(m)
+            if mask == 0:
+                raise ValueError("visible_fields: an empty list would show every field (mask 0)")
+            params["visible_fields"] = mask
+        cmap = params.get("attribute_colormap")
+        if cmap is not None:
+            lo, hi = self._attribute_range or (0.0, 1.0)
+            if hi <= lo:
+                hi = lo + 1.0
+            params["attribute_colormap"] = transfer.resolve(cmap, 1, (lo, hi, 1.0, 1.0))[0]
 
     def _camera_for(self, camera, width, height, params):
         if camera is not None:
@@ -171,6 +202,7 @@ class Scene:
         camera = self._camera_for(camera, width, height, params)
         params = dict(params, width=int(width), height=int(height),
                       dt=float(dt) if dt is not None else 0.5 * self._median_radius)
+        self._resolve_feature_params(params)
         tfns = transfer.resolve(tfs, self.num_fields, self.default_range())
         image, stats = self._core.render(camera._as_tuple(), tfns, params, reference)
         return (image, stats) if return_stats else image

@@ -159,6 +159,17 @@ public:
         ids_in a = nb::cast<ids_in>(ids, false);
         change([&] { check(rbf_scene_set_fields(s_, a.data(), a.shape(0), num_fields)); });
     }
+#ifdef RBFVOL_PY_ANALYSIS // rbfvol.h with shading, attribute colouring, field subsets
+    void set_attribute(nb::object a)
+    {
+        if (a.is_none()) {
+            change([&] { check(rbf_scene_set_attribute(s_, nullptr, 0)); });
+            return;
+        }
+        floats_in v = nb::cast<floats_in>(a, false);
+        change([&] { check(rbf_scene_set_attribute(s_, v.data(), v.shape(0))); });
+    }
+#endif
     void set_bvh_options(int quality, int max_leaf_size)
     {
         change([&] {
@@ -228,10 +239,31 @@ rbf_camera camera_from_tuple(nb::tuple t)
     return c;
 }
 
+// (M, 5) rows x, r, g, b, a as the C API's control points.
+std::vector<rbf_tfn_point> tfn_points(const tfn_in &t)
+{
+    std::vector<rbf_tfn_point> pts(t.shape(0));
+    const float *row = t.data();
+    for (size_t j = 0; j < pts.size(); ++j, row += 5) {
+        pts[j].x = row[0];
+        std::memcpy(pts[j].rgba, row + 1, 4 * sizeof(float));
+    }
+    return pts;
+}
+
+// What rbf_render_params borrows during the render (the attribute colour map).
+struct params_storage {
+#ifdef RBFVOL_PY_ANALYSIS
+    std::vector<rbf_tfn_point> attribute_points;
+    rbf_tfn attribute_tfn;
+#endif
+};
+
 // Applies the keyword parameters onto rbf_render_params; an unknown key is a
 // TypeError naming it, so a typo never renders silently with a default.
-void apply_params(rbf_render_params &p, nb::dict d)
+void apply_params(rbf_render_params &p, nb::dict d, params_storage &keep)
 {
+    (void)keep;
     for (auto [k, v] : d) {
         std::string key = nb::cast<std::string>(k);
         if (key == "width") p.width = nb::cast<int>(v);
@@ -251,6 +283,26 @@ void apply_params(rbf_render_params &p, nb::dict d)
         } else if (key == "exp_mode") {
             std::string s = nb::cast<std::string>(v);
             check(rbf_exp_mode_from_name(s.c_str(), &p.exp_mode));
+#ifdef RBFVOL_PY_ANALYSIS
+        } else if (key == "lighting") {
+            p.lighting = nb::cast<bool>(v) ? 1 : 0;
+        } else if (key == "light_dir") {
+            std::vector<float> l = nb::cast<std::vector<float>>(v);
+            if (l.size() != 3)
+                throw nb::value_error("light_dir needs 3 numbers (towards the light)");
+            std::memcpy(p.light_dir, l.data(), sizeof p.light_dir);
+        } else if (key == "ambient") p.ambient = nb::cast<float>(v);
+        else if (key == "diffuse") p.diffuse = nb::cast<float>(v);
+        else if (key == "specular") p.specular = nb::cast<float>(v);
+        else if (key == "shininess") p.shininess = nb::cast<int>(v);
+        else if (key == "visible_fields") p.visible_fields = nb::cast<uint64_t>(v);
+        else if (key == "attribute_colormap") {
+            if (!v.is_none()) {
+                keep.attribute_points = tfn_points(nb::cast<tfn_in>(v, false));
+                keep.attribute_tfn = {keep.attribute_points.data(), (int)keep.attribute_points.size()};
+                p.attribute_colormap = &keep.attribute_tfn;
+            }
+#endif
         } else if (key == "kernel") {
             std::string s = nb::cast<std::string>(v);
             check(rbf_kernel_from_name(s.c_str(), &p.kernel));
@@ -270,7 +322,8 @@ nb::tuple scene::render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict par
 {
     rbf_camera cam = camera_from_tuple(camera);
     rbf_render_params p = rbf_render_params_default();
-    apply_params(p, params);
+    params_storage keep;
+    apply_params(p, params, keep);
 
     // The C API takes rbf_tfn_point structs; the (M, 5) rows are x, r, g, b, a.
     std::vector<std::vector<rbf_tfn_point>> points(tfns.size());
@@ -342,7 +395,8 @@ nb::tuple scene::projection(nb::tuple camera, nb::dict params, bool reference)
 {
     rbf_camera cam = camera_from_tuple(camera);
     rbf_render_params p = rbf_render_params_default();
-    apply_params(p, params);
+    params_storage keep;
+    apply_params(p, params, keep);
     rbf_scene_info info;
     check(rbf_scene_get_info(s_, &info));
     if (p.width <= 0 || p.height <= 0)
@@ -522,6 +576,9 @@ NB_MODULE(_core, m)
         .def("set_value", &scene::set_value)
         .def("set_values", &scene::set_values, "values"_a.noconvert())
         .def("set_fields", &scene::set_fields, "ids"_a.none(), "num_fields"_a)
+#ifdef RBFVOL_PY_ANALYSIS
+        .def("set_attribute", &scene::set_attribute, "attribute"_a.none())
+#endif
         .def("set_bvh_options", &scene::set_bvh_options)
         .def("commit", &scene::commit)
         .def("info", &scene::info)
@@ -567,6 +624,11 @@ NB_MODULE(_core, m)
         return std::string(rbf_isa_name(out));
     });
 
+#ifdef RBFVOL_PY_ANALYSIS
+    m.attr("HAS_ANALYSIS") = true;
+#else
+    m.attr("HAS_ANALYSIS") = false;
+#endif
     m.attr("SMOOTHING_FACTOR_GADGET") = RBF_SMOOTHING_FACTOR_GADGET;
     m.attr("SMOOTHING_FACTOR_SWIFT") = RBF_SMOOTHING_FACTOR_SWIFT;
     m.attr("PERSPECTIVE") = (int)RBF_PERSPECTIVE;
