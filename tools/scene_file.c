@@ -927,7 +927,7 @@ static int add_classification(cJSON *root, const rbft_desc *d, const char *base_
 
 static cJSON *build_json(const rbft_desc *d, const char *base_dir)
 {
-    cJSON *root = cJSON_CreateObject(), *o, *tfs;
+    cJSON *root = cJSON_CreateObject(), *o, *tfs = NULL;
     const rbf_render_params *p = &d->params;
     int ok = root != NULL, f, i;
     if (!ok)

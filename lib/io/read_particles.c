@@ -103,7 +103,9 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
         io_error_reset(err, path);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
+    /* A directory or a missing file is named as such before its extension matters. */
     if ((st = io_start(path, &opt, &defaults, out, err)) != RBF_OK ||
+        (st = io_check_regular(path, err)) != RBF_OK ||
         (st = io_pick_format(path, opt, &f, err)) != RBF_OK)
         return st;
     if (f == RBF_FORMAT_HDF5)

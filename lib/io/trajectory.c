@@ -154,8 +154,8 @@ rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
     }
     t->opt = *opt;
-    if ((st = io_pick_format(path, opt, &t->format, err)) == RBF_OK &&
-        (st = io_check_regular(path, err)) == RBF_OK) {
+    if ((st = io_check_regular(path, err)) == RBF_OK &&
+        (st = io_pick_format(path, opt, &t->format, err)) == RBF_OK) {
         if (t->format == RBF_FORMAT_HDF5)
             st = find_series(t, err);
         else if (t->format == RBF_FORMAT_NPY || t->format == RBF_FORMAT_LAMMPS_DATA)

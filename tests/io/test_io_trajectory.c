@@ -105,7 +105,11 @@ static void single_frames_and_errors(void **state)
     assert_int_equal(e.line, 6); /* the line in the file, not in the frame */
     rbf_trajectory_close(t);
     remove(p);
-    assert_int_equal(rbf_trajectory_open("/tmp", NULL, &t, &e), RBF_IO_ERR_FORMAT);
+    assert_int_equal(rbf_trajectory_open("/tmp", NULL, &t, &e), RBF_IO_ERR_OPEN);
+    assert_non_null(strstr(e.message, "is a directory"));
+    assert_int_equal(rbf_read_particles("/tmp", NULL, &d, &e), RBF_IO_ERR_OPEN);
+    assert_string_equal(e.file, "/tmp");
+    assert_non_null(strstr(e.message, "is a directory"));
     assert_int_equal(rbf_trajectory_open(NULL, NULL, &t, &e), RBF_ERR_NULL_ARGUMENT);
     assert_int_equal(rbf_count_frames(IO_TEST_DATA "/si8.xyz", NULL, NULL, &e),
                      RBF_ERR_NULL_ARGUMENT);
