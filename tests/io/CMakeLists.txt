@@ -15,3 +15,7 @@ foreach(t test_io_hdf5 test_io_double) # these write their own HDF5 files
   target_compile_definitions(${t} PRIVATE ${HDF5_C_DEFINITIONS})
   target_link_libraries(${t} PRIVATE ${HDF5_C_LIBRARIES})
 endforeach()
+# libhdf5 leaks some of its own state when it gives up on a corrupt file (the
+# byte-flip test makes it do so): suppressed by library name, as for the fuzzers.
+set_tests_properties(io_hdf5 PROPERTIES ENVIRONMENT
+  "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan.supp")
