@@ -138,6 +138,8 @@ int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value)
         p->alpha_ext = f;
     } else if (strcmp(name, "threads") == 0) {
         p->threads = (int)f;
+    } else if (strcmp(name, "lighting") == 0) {
+        p->lighting = f != 0.0f;
     } else if (strcmp(name, "tf_min") == 0 || strcmp(name, "tf_max") == 0) {
         float lo = name[3] == 'i' ? f : v->range_x0, hi = name[3] == 'i' ? v->range_x1 : f;
         if (!(hi > lo))
@@ -198,6 +200,10 @@ static void on_key(rbfv_viewer *v, const SDL_KeyboardEvent *k)
             v->colormap = rbfv_colormap_name(v->colormap + 1) ? v->colormap + 1 : 0;
             break;
         case SDLK_b: p->isa = (rbf_isa)next_backend(p->isa, up ? -1 : 1); break;
+        case SDLK_l: p->lighting = !p->lighting; break; /* headlight unless light_dir set */
+        case SDLK_g: /* opaque balls of half the radius (at most sigma radii) */
+            p->sphere_scale = p->sphere_scale > 0.0f ? 0.0f : fminf(0.5f, p->sigma);
+            break;
         case SDLK_r: v->desc.camera = v->home; break;
         case SDLK_p: {
             static int shots;
@@ -420,11 +426,12 @@ static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
     snprintf(out, cap,
              "%.1f FPS  %.1f MS/FRAME  %.3f G EVAL/S\n%s\n"
              "SIGMA %g  KAPPA %g  DT %.4g\nALPHA_EXT %g  OPACITY %g\n"
-             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS\n%zu PARTICLES  FRAME %u/%zu%s%s%s",
+             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS  LIGHT %s  SPHERES %s\n%zu PARTICLES  FRAME %u/%zu%s%s%s",
              rate, f->stats.ms, sec > 0 ? (double)f->stats.evaluations / sec * 1e-9 : 0.0, res,
              (double)p->sigma, (double)p->kappa, (double)p->dt, (double)p->alpha_ext,
              (double)p->opacity_scale, rbfv_colormap_name(v->colormap), (double)v->range_x0,
              (double)v->range_x1, fields, rbf_isa_name(f->stats.isa), f->stats.threads,
+             p->lighting ? "ON" : "OFF", p->sphere_scale > 0.0f ? "ON" : "OFF",
              v->num_particles, v->frame + 1, v->num_frames, v->playing ? " PLAYING" : "", v->status[0] ? "\n" : "",
              v->status);
 }

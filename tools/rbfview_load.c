@@ -34,7 +34,7 @@ static void usage(FILE *f)
         "Mouse: left drag orbits, right drag (or shift + left) pans, wheel zooms.\n"
         "Keys (shift = up): s sigma, k kappa, d dt, a alpha_ext, o opacity,\n"
         "  1/2 lower/raise the low end of the colour range, 3/4 the high end,\n"
-        "  c colour map, F1..F8 toggle fields, b backend, r reset view,\n"
+        "  c colour map, F1..F8 toggle fields, b backend, l lighting, g spheres,\n  r reset view,\n"
         "  p screenshot, w save scene, space play/pause frames, left/right step,\n"
         "  h overlay, q or Esc quit.\n",
         rbft_read_options_help(), rbft_tfn_ramp_names(), DEFAULT_SIZE, DEFAULT_SIZE);
@@ -426,6 +426,9 @@ int rbfv_save_scene(rbfv_viewer *v, const char *path)
     }
     snprintf(v->status, sizeof v->status, "saved %s", path);
     printf("saved       %s\n", path);
+    if (rec.params.lighting || rec.params.sphere_scale > 0.0f) /* not in the schema yet */
+        printf("note        lighting and spheres are not in the scene file: rbfrender "
+               "renders without them\n");
     return 0;
 }
 

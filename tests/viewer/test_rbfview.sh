@@ -83,6 +83,10 @@ key c
 key F1
 key F1
 key b
+key l
+key g
+key l
+key g
 key r
 key h
 key h
