@@ -44,8 +44,15 @@ static void RBF_FN(sphere_search)(const rbf_frame *f, RBF_FN(packet) *pk)
         if (!vm_any(vf_le(tn, tf)))
             continue;
         if (!nd->count) {
-            stack[top++] = nd->index;
-            stack[top++] = ni + 1;
+            /* nearer child first (along the packet's first ray), so that the
+             * lanes' best hits shrink early and prune the farther subtrees */
+            const rbf_bvh_node *a = &nodes[ni + 1], *c = &nodes[nd->index];
+            const float da = (a->lo[0] + a->hi[0]) * pk->dx[0] + (a->lo[1] + a->hi[1]) * pk->dy[0] +
+                             (a->lo[2] + a->hi[2]) * pk->dz[0];
+            const float dc = (c->lo[0] + c->hi[0]) * pk->dx[0] + (c->lo[1] + c->hi[1]) * pk->dy[0] +
+                             (c->lo[2] + c->hi[2]) * pk->dz[0];
+            stack[top++] = da <= dc ? nd->index : ni + 1;
+            stack[top++] = da <= dc ? ni + 1 : nd->index;
             continue;
         }
         for (uint32_t i = nd->index; i < nd->index + nd->count; ++i) {
