@@ -148,6 +148,10 @@ class Scene:
         (colour by the scene's attribute: a TransferFunction, name or matplotlib
         Colormap, by name spanning the attribute's range; its A is unused);
         visible_fields (a bit mask, or a list of field indices to show);
+        opaque spheres: sphere_scale (ball radius / particle radius, 0 = none),
+        sphere_fields (mask or list of fields drawn as balls), sphere_colors
+        ((num_fields, 3) linear RGB); target_error (rbf_render picks sigma, dt,
+        alpha_ext and exp mode for this max error; stats' predicted_error);
         an unknown keyword is a TypeError. Library errors raise RbfError."""
         return self._render(camera, transfer_functions, width, height, dt, return_stats,
                             params, reference=False)
@@ -175,22 +179,32 @@ class Scene:
 
     def _resolve_feature_params(self, params):
         """visible_fields as a list -> bit mask; attribute_colormap -> (M, 5) array."""
-        vis = params.get("visible_fields")
-        if vis is not None and not isinstance(vis, (int, np.integer)):
-            mask = 0
-            for m in vis:
-                if not 0 <= int(m) < min(64, self.num_fields):
-                    raise ValueError(f"visible_fields: field {m} not in [0, {self.num_fields})")
-                mask |= 1 << int(m)
-            if mask == 0:
-                raise ValueError("visible_fields: an empty list would show every field (mask 0)")
-            params["visible_fields"] = mask
+        for key in ("visible_fields", "sphere_fields"):
+            self._field_mask(params, key)
+        if params.get("sphere_colors") is not None:
+            c = np.ascontiguousarray(params["sphere_colors"], dtype=np.float32)
+            if c.shape != (self.num_fields, 3):
+                raise ValueError(f"sphere_colors must have shape ({self.num_fields}, 3), got {c.shape}")
+            params["sphere_colors"] = c
         cmap = params.get("attribute_colormap")
         if cmap is not None:
             lo, hi = self._attribute_range or (0.0, 1.0)
             if hi <= lo:
                 hi = lo + 1.0
             params["attribute_colormap"] = transfer.resolve(cmap, 1, (lo, hi, 1.0, 1.0))[0]
+
+    def _field_mask(self, params, key):
+        """A list of field indices -> the bit mask the library takes."""
+        vis = params.get(key)
+        if vis is not None and not isinstance(vis, (int, np.integer)):
+            mask = 0
+            for m in vis:
+                if not 0 <= int(m) < min(64, self.num_fields):
+                    raise ValueError(f"{key}: field {m} not in [0, {self.num_fields})")
+                mask |= 1 << int(m)
+            if mask == 0:
+                raise ValueError(f"{key}: an empty list would mean every field (mask 0)")
+            params[key] = mask
 
     def _camera_for(self, camera, width, height, params):
         if camera is not None:

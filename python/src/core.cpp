@@ -253,6 +253,7 @@ std::vector<rbf_tfn_point> tfn_points(const tfn_in &t)
 
 // What rbf_render_params borrows during the render (the attribute colour map).
 struct params_storage {
+    std::vector<float> sphere_colors;
 #ifdef RBFVOL_PY_ANALYSIS
     std::vector<rbf_tfn_point> attribute_points;
     rbf_tfn attribute_tfn;
@@ -303,6 +304,18 @@ void apply_params(rbf_render_params &p, nb::dict d, params_storage &keep)
                 p.attribute_colormap = &keep.attribute_tfn;
             }
 #endif
+        } else if (key == "sphere_scale") {
+            p.sphere_scale = nb::cast<float>(v);
+        } else if (key == "sphere_fields") {
+            p.sphere_fields = nb::cast<uint64_t>(v);
+        } else if (key == "sphere_colors") {
+            if (!v.is_none()) {
+                auto c = nb::cast<nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>>(v, false);
+                keep.sphere_colors.assign(c.data(), c.data() + 3 * c.shape(0));
+                p.sphere_colors = keep.sphere_colors.data();
+            }
+        } else if (key == "target_error") {
+            p.target_error = nb::cast<float>(v);
         } else if (key == "kernel") {
             std::string s = nb::cast<std::string>(v);
             check(rbf_kernel_from_name(s.c_str(), &p.kernel));
@@ -384,6 +397,7 @@ nb::tuple scene::render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict par
     s["kernel"] = std::string(rbf_kernel_name(reference ? p.kernel : st.kernel));
     s["sigma"] = reference ? p.sigma : st.sigma;
     s["dt"] = reference ? p.dt : st.dt;
+    s["predicted_error"] = st.predicted_error;
     s["nogil_start"] = t0; // the GIL was released from here ...
     s["nogil_end"] = t1;   // ... to here (time.monotonic() clock)
     return nb::make_tuple(image, s);
