@@ -25,6 +25,8 @@ rbft_image_kind rbft_image_kind_of(const char *path)
         return RBFT_IMAGE_EXR;
     if (strcasecmp(dot, ".pfm") == 0)
         return RBFT_IMAGE_PFM;
+    if (strcasecmp(dot, ".raw") == 0) /* float RGBA, no header (rbfvol_image.h) */
+        return RBFT_IMAGE_RAW;
     return RBFT_IMAGE_NONE;
 }
 
@@ -72,7 +74,7 @@ rbft_status rbft_check_image_output(const char *path, const char *what, rbft_err
     rbft_status st = rbft_check_writable(path, what, err);
     if (st == RBFT_OK && rbft_image_kind_of(path) == RBFT_IMAGE_NONE)
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                         "%s '%s': unknown image format (expected .png, .exr or .pfm)", what,
+                         "%s '%s': unknown image format (expected .png, .exr, .pfm or .raw)", what,
                          path);
     return st;
 }

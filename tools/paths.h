@@ -16,7 +16,8 @@ extern "C" {
 #endif
 
 /* Image extensions rbftools writes. */
-typedef enum rbft_image_kind { RBFT_IMAGE_NONE = 0, RBFT_IMAGE_PNG, RBFT_IMAGE_EXR, RBFT_IMAGE_PFM } rbft_image_kind;
+typedef enum rbft_image_kind { RBFT_IMAGE_NONE = 0, RBFT_IMAGE_PNG, RBFT_IMAGE_EXR, RBFT_IMAGE_PFM,
+               RBFT_IMAGE_RAW } rbft_image_kind;
 rbft_image_kind rbft_image_kind_of(const char *path); /* by extension, case-insensitive */
 
 /* Checks that path can be created: not empty, not a directory, its directory

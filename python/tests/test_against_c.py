@@ -3,7 +3,8 @@ written to a raw .rbfp file and the same camera, transfer functions and
 parameters written to a JSON scene file are rendered by the C tool rbfrender
 (its own file reader, scene-file parser and image writer), whose float PFM
 output (RGB, over a transparent background, so the values are the framebuffer's)
-is compared with the Python render. (The .rbfp file is written by
+is compared with the Python render, and its raw float RGBA output (alpha
+included) likewise. (The .rbfp file is written by
 rbfvol.write_rbfp; if it wrote other particles, the images would differ.)"""
 import json
 import os
@@ -71,3 +72,11 @@ def test_python_render_equals_rbfrender(tmp_path, projection):
     c_rgb = read_pfm(tmp_path / "c.pfm")
     assert img[..., 3].max() > 0.5 and c_rgb.max() > 0.1  # something is in view
     assert np.array_equal(img[..., :3], c_rgb)
+    # the raw float file keeps alpha: all four channels, bit for bit
+    desc["output"] = str(tmp_path / "c.raw")
+    (tmp_path / "s.json").write_text(json.dumps(desc))
+    run = subprocess.run([exe, "--scene-file", str(tmp_path / "s.json"), "--quiet"],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    c_rgba = np.fromfile(tmp_path / "c.raw", dtype="<f4").reshape(h, w, 4)
+    assert np.array_equal(img, c_rgba)

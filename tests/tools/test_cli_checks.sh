@@ -16,7 +16,7 @@ has "unexpected argument '--bogus'" "rbfload names the bad option"
 
 # Output paths: refused before rendering (no "render" line is printed).
 expect_rc 2 "-o unknown extension" "$R" $SMALL -o "$D/x.jpg"
-has "unknown image format (expected .png, .exr or .pfm)" "-o extension message"
+has "unknown image format (expected .png, .exr, .pfm or .raw)" "-o extension message"
 grep -q "^render" "$D/out.txt" && fail "-o checked before rendering"
 expect_rc 1 "-o missing directory" "$R" $SMALL -o "$D/nope/x.png"
 has "directory '$D/nope' does not exist" "-o directory message"
