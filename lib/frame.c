@@ -159,6 +159,14 @@ int rbf_field_shown(const rbf_render_params *p, uint32_t m)
     return p->visible_fields == 0 || (m < 64 && (p->visible_fields >> m & 1u));
 }
 
+rbf_status rbf_check_committed(const rbf_scene *scene)
+{
+    if (!scene->committed)
+        return rbf_fail(RBF_ERR_NOT_COMMITTED, "scene has %s: call rbf_scene_commit first",
+                        scene->builds ? "changed since its last commit" : "never been committed");
+    return RBF_OK;
+}
+
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_tfn *tfns, int num_tfns,
                                  const rbf_render_params *p, const rbf_framebuffer *fb)
@@ -168,9 +176,9 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     if (!tfns) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "tfns is NULL");
     if (!p) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "params is NULL");
     if (!fb) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "framebuffer is NULL");
-    if (!scene->committed)
-        return rbf_fail(RBF_ERR_NOT_COMMITTED, "scene has %s: call rbf_scene_commit first",
-                        scene->builds ? "changed since its last commit" : "never been committed");
+    rbf_status st0 = rbf_check_committed(scene);
+    if (st0)
+        return st0;
     rbf_status st = rbf_check_image_size(p->width, p->height);
     if (st)
         return st;

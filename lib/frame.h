@@ -26,6 +26,9 @@ int rbf_field_is_sphere(const rbf_render_params *p, uint32_t m);
 /* Whether params show scene field m. */
 int rbf_field_shown(const rbf_render_params *p, uint32_t m);
 
+/* RBF_ERR_NOT_COMMITTED, saying why, unless the (non-NULL) scene is committed:
+ * shared by every entry point that renders a scene. */
+rbf_status rbf_check_committed(const rbf_scene *scene);
 /* Checks every argument of rbf_render / rbf_render_reference. */
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_tfn *tfns, int num_tfns,

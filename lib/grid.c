@@ -92,9 +92,9 @@ rbf_status rbf_grid_create(const rbf_scene *scene, double spacing, const rbf_ren
     *out = NULL;
     if (!scene) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
     if (!params) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "params is NULL");
-    if (!scene->committed)
-        return rbf_fail(RBF_ERR_NOT_COMMITTED, "scene has %s: call rbf_scene_commit first",
-                        scene->builds ? "changed since its last commit" : "never been committed");
+    const rbf_status st0 = rbf_check_committed(scene);
+    if (st0)
+        return st0;
     if (!(isfinite(spacing) && spacing > 0.0))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "spacing = %g must be finite and > 0", spacing);
     if (!(isfinite(params->sigma) && params->sigma > 0.0f && params->sigma <= 1e3f))

@@ -11,6 +11,7 @@
 
 #include "bvh.h"
 #include "error.h"
+#include "frame.h"
 #include "framebuffer.h"
 #include "parallel.h"
 #include "scene.h"
@@ -23,9 +24,9 @@ rbf_status rbf_check_projection_args(const rbf_scene *scene, const rbf_camera *c
     if (!camera) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "camera is NULL");
     if (!p) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "params is NULL");
     if (!out) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "out is NULL");
-    if (!scene->committed)
-        return rbf_fail(RBF_ERR_NOT_COMMITTED, "scene has %s: call rbf_scene_commit first",
-                        scene->builds ? "changed since its last commit" : "never been committed");
+    rbf_status st0 = rbf_check_committed(scene);
+    if (st0)
+        return st0;
     rbf_status st = rbf_check_image_size(p->width, p->height);
     if (st)
         return st;
