@@ -20,7 +20,8 @@ add_library(rbftools STATIC
   raw_particles.c
   particle_file.c
   tfn_colormap.c
-  scene_file.c)
+  scene_file.c
+  scene_layers.c)
 target_include_directories(rbftools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rbftools
   PUBLIC rbfvol rbfvol_io rbfvol_image

@@ -27,6 +27,7 @@
 #include "raw_particles.h"
 #include "rbfvol.h"
 #include "scene_file.h"
+#include "scene_layers.h"
 #include "scenes.h"
 #include "tfn_auto.h"
 #include "tfn_colormap.h"
@@ -52,8 +53,6 @@ typedef struct options {
     const char *write_raw;  /* --write-raw */
     int frames;             /* --frames, 0 = not given */
     double orbit[4];        /* --azimuth --elevation --roll (degrees), --zoom */
-    int projection_mode;    /* --mode projection */
-    int projection_linear;  /* --projection-scale linear */
     int demo, quiet;
     int range_auto;         /* --range auto */
     int all_frames;         /* --all-frames: every frame of the file */
@@ -386,13 +385,15 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_MODE:
         if (strcmp(arg, "volume") != 0 && strcmp(arg, "projection") != 0)
             return usage_error("unknown --mode '%s'%s (expected volume or projection)", arg, "");
-        o->projection_mode = strcmp(arg, "projection") == 0;
+        d->projection_mode = strcmp(arg, "projection") == 0;
+        d->set |= RBFT_SET_MODE;
         break;
     case O_PROJECTION_SCALE:
         if (strcmp(arg, "log") != 0 && strcmp(arg, "linear") != 0)
             return usage_error("unknown --projection-scale '%s'%s (expected log or linear)", arg,
                                "");
-        o->projection_linear = strcmp(arg, "linear") == 0;
+        d->projection_linear = strcmp(arg, "linear") == 0;
+        d->set |= RBFT_SET_PROJECTION_SCALE;
         break;
     case O_BACKGROUND:
         if (!rbft_parse_vec(arg, 4, v))
@@ -900,6 +901,7 @@ int main(int argc, char **argv)
 {
     options o;
     rbft_desc file_d, d;
+    const rbft_desc *layers[2];
     rbft_particles l;
     rbft_preset preset;
     rbft_error e;
@@ -923,8 +925,10 @@ int main(int argc, char **argv)
         return rc;
     quiet = o.quiet;
 
-    /* Scene file, then the command line on top (source items only, for now). */
+    /* Scene file, then the command line on top. */
     rbft_desc_init(&file_d);
+    layers[0] = &file_d;
+    layers[1] = &o.d;
     if (o.scene_file && rbft_desc_read(o.scene_file, &file_d, &e) != RBFT_OK) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
         return e.status == RBFT_ERR_IO ? EXIT_LIB : EXIT_USAGE;
@@ -945,9 +949,7 @@ int main(int argc, char **argv)
         if (!o.frames)
             o.frames = DEMO_FRAMES;
     }
-    rbft_desc_init(&d);
-    rbft_desc_merge(&d, &file_d);
-    rbft_desc_merge(&d, &o.d);
+    rbft_desc_stack(&d, layers, 2);
 
     rc = check_outputs(&o, &d);
     if (!rc)
@@ -964,37 +966,17 @@ int main(int argc, char **argv)
         return EXIT_LIB;
     }
 
-    /* Preset < scene file < command line. */
-    if (d.source == RBFT_SOURCE_GENERATOR)
-        rc = rbft_scene_preset(d.generator, &l, &preset, &e) != RBFT_OK;
-    else
-        rc = rbft_particles_preset(&l, &preset, &e) != RBFT_OK;
-    if (rc) {
-        fprintf(stderr, "rbfrender: %s\n", e.message);
-        rbft_particles_free(&l);
-        return EXIT_LIB;
-    }
-    if (d.source == RBFT_SOURCE_FILE) { /* frame the supports, not just the centres */
+    /* Preset < scene file < command line (scene_layers.h, as in rbfview). */
+    {
         size_t outliers = 0;
-        rbft_desc sig = d; /* sigma as it will be rendered */
-        rbft_desc_merge(&sig, &file_d);
-        rbft_desc_merge(&sig, &o.d);
-        preset.camera = rbft_camera_fit(&l, sig.params.sigma, &outliers);
+        if (rbft_desc_preset(&d, &l, &preset, &outliers, &e) != RBFT_OK) {
+            fprintf(stderr, "rbfrender: %s\n", e.message);
+            rbft_particles_free(&l);
+            return EXIT_LIB;
+        }
         if (outliers)
             say("camera      fitted, %zu far outlier(s) left out of the view\n", outliers);
-    }
-    {
-        rbft_desc base = d;
-        base.camera = preset.camera;
-        base.tfns = preset.tfns;
-        base.params.dt = preset.dt;
-        memcpy(base.params.background, preset.background, sizeof preset.background);
-        base.params.width = base.params.height = DEMO_SIZE;
-        base.set = d.set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT |
-                            RBFT_SET_READ_ALL);
-        rbft_desc_merge(&base, &file_d);
-        rbft_desc_merge(&base, &o.d);
-        d = base;
+        rbft_desc_on_preset(&d, &preset, DEMO_SIZE, DEMO_SIZE, layers, 2, &d);
     }
     if ((o.orbit[0] != 0.0 || o.orbit[1] != 0.0 || o.orbit[2] != 0.0 || o.orbit[3] != 1.0) &&
         !rbft_camera_orbit(&d.camera, o.orbit[0], o.orbit[1], o.orbit[2], o.orbit[3])) {
@@ -1012,6 +994,12 @@ int main(int argc, char **argv)
         rbft_particles_free(&l);
         return rc;
     }
+    /* the scene file's analysis features, the command line's on top */
+    if (rbft_desc_analysis(&d, l.num_fields, &analysis, &d.params, &e) != RBFT_OK) {
+        fprintf(stderr, "rbfrender: %s\n", e.message);
+        rbft_particles_free(&l);
+        return e.status == RBFT_ERR_IO ? EXIT_LIB : EXIT_USAGE;
+    }
     for (i = 0; i < o.num_analysis; ++i)
         if (rbft_analysis_option(&analysis, &d.params, o.analysis_name[i], o.analysis_arg[i], &e) !=
             RBFT_OK) {
@@ -1019,6 +1007,7 @@ int main(int argc, char **argv)
             fprintf(stderr, "rbfrender: %s\n", e.message);
             return EXIT_USAGE;
         }
+    rbft_desc_record_analysis(&analysis, &d.params, l.num_fields, &d);
     if ((uint32_t)d.tfns.count != l.num_fields) {
         fprintf(stderr, "rbfrender: %d transfer function(s) for a scene with %u field(s)\n",
                 d.tfns.count, l.num_fields);
@@ -1049,7 +1038,7 @@ int main(int argc, char **argv)
     st = rbft_particles_apply(&l, scene);
     if (st == RBF_OK && rbft_analysis_apply(&analysis, &l, scene, &d.params, &e) != RBFT_OK) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
-        rc = EXIT_LIB;
+        rc = e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
         goto out;
     }
     if (st == RBF_OK && (d.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
@@ -1100,14 +1089,14 @@ int main(int argc, char **argv)
     print_params(&d);
     memset(&stats, 0, sizeof stats);
     for (i = 0; i < frames; ++i) {
-        if (o.projection_mode) {
+        if (d.projection_mode) {
             double lo, hi;
             st = rbft_projection_image(scene, &d.camera, &d.params, (int)l.num_fields,
-                                       !o.projection_linear, fb, &stats, &lo, &hi);
+                                       !d.projection_linear, fb, &stats, &lo, &hi);
             frame_ms[i] = stats.ms;
             if (st == RBF_OK && i == 0)
                 say("projection  column density, exact (no dt), %s colour map over [%.4g, %.4g]\n",
-                    o.projection_linear ? "linear" : "log", lo, hi);
+                    d.projection_linear ? "linear" : "log", lo, hi);
         } else if (d.reference) {
             double t0 = now_ms();
             st = rbf_render_reference(scene, &d.camera, views, num_tfns, &d.params, fb);
@@ -1124,7 +1113,7 @@ int main(int argc, char **argv)
                 stats = frame_stats;
         }
         if (st != RBF_OK) {
-            rc = lib_error(o.projection_mode ? "rbf_render_projection"
+            rc = lib_error(d.projection_mode ? "rbf_render_projection"
                            : d.reference   ? "rbf_render_reference"
                                            : "rbf_render", st);
             goto out;

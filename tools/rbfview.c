@@ -87,6 +87,39 @@ int rbfv_step_frame(rbfv_viewer *v, int delta)
 }
 
 /* ---------------------------------------------------------------- settings */
+/* Colour by attribute: what key v steps through ("" = off). */
+static const char *const color_sources[] = {"", "x", "y", "z", "value", "radius"};
+#define NUM_COLOR_SOURCES ((int)(sizeof color_sources / sizeof color_sources[0]))
+
+/* Colours the volume by a per-particle quantity ("" = off): the scene is
+ * rebuilt with that attribute, view and settings kept. 0 ok, 1 refused. */
+static int set_color_by(rbfv_viewer *v, const char *source)
+{
+    char old[sizeof v->desc.color_by];
+    int k = 0;
+    while (k < NUM_COLOR_SOURCES && strcmp(source, color_sources[k]) != 0)
+        ++k;
+    if (k == NUM_COLOR_SOURCES)
+        return 1;
+    memcpy(old, v->desc.color_by, sizeof old);
+    snprintf(v->desc.color_by, sizeof v->desc.color_by, "%s", source);
+    v->desc.set &= ~RBFT_SET_COLOR_RANGE; /* the new quantity's own min:max */
+    if (rbfv_load(v, v->has_source ? &v->source : NULL, 1) != 0) {
+        memcpy(v->desc.color_by, old, sizeof old);
+        return 1;
+    }
+    snprintf(v->status, sizeof v->status, "colour by %s", source[0] ? source : "off");
+    return 0;
+}
+
+static int next_color_source(const rbfv_viewer *v)
+{
+    int k = 0;
+    while (k < NUM_COLOR_SOURCES && strcmp(v->desc.color_by, color_sources[k]) != 0)
+        ++k;
+    return k + 1 < NUM_COLOR_SOURCES ? k + 1 : 0;
+}
+
 static int next_backend(rbf_isa cur, int step)
 {
     int k, i = (int)cur;
@@ -119,6 +152,9 @@ int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value)
         v->colormap = k;
         if (rbfv_update_tfns(v))
             return 1;
+    } else if (strcmp(name, "color_by") == 0) {
+        if (set_color_by(v, strcmp(value, "off") == 0 ? "" : value))
+            return 1;
     } else if (strcmp(name, "isa") == 0) {
         rbf_isa isa;
         if (rbf_isa_from_name(value, &isa) != RBF_OK || !rbf_isa_supported(isa))
@@ -140,6 +176,10 @@ int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value)
         p->threads = (int)f;
     } else if (strcmp(name, "lighting") == 0) {
         p->lighting = f != 0.0f;
+    } else if (strcmp(name, "sphere_scale") == 0) {
+        if (!(f >= 0.0f))
+            return 1;
+        p->sphere_scale = f;
     } else if (strcmp(name, "tf_min") == 0 || strcmp(name, "tf_max") == 0) {
         float lo = name[3] == 'i' ? f : v->range_x0, hi = name[3] == 'i' ? v->range_x1 : f;
         if (!(hi > lo))
@@ -204,6 +244,7 @@ static void on_key(rbfv_viewer *v, const SDL_KeyboardEvent *k)
         case SDLK_g: /* opaque balls of half the radius (at most sigma radii) */
             p->sphere_scale = p->sphere_scale > 0.0f ? 0.0f : fminf(0.5f, p->sigma);
             break;
+        case SDLK_v: set_color_by(v, color_sources[next_color_source(v)]); break;
         case SDLK_r: v->desc.camera = v->home; break;
         case SDLK_p: {
             static int shots;
@@ -426,12 +467,13 @@ static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
     snprintf(out, cap,
              "%.1f FPS  %.1f MS/FRAME  %.3f G EVAL/S\n%s\n"
              "SIGMA %g  KAPPA %g  DT %.4g\nALPHA_EXT %g  OPACITY %g\n"
-             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS  LIGHT %s  SPHERES %s\n%zu PARTICLES  FRAME %u/%zu%s%s%s",
+             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS  LIGHT %s  SPHERES %s  COLOUR BY %s\n%zu PARTICLES  FRAME %u/%zu%s%s%s",
              rate, f->stats.ms, sec > 0 ? (double)f->stats.evaluations / sec * 1e-9 : 0.0, res,
              (double)p->sigma, (double)p->kappa, (double)p->dt, (double)p->alpha_ext,
              (double)p->opacity_scale, rbfv_colormap_name(v->colormap), (double)v->range_x0,
              (double)v->range_x1, fields, rbf_isa_name(f->stats.isa), f->stats.threads,
              p->lighting ? "ON" : "OFF", p->sphere_scale > 0.0f ? "ON" : "OFF",
+             v->desc.color_by[0] ? v->desc.color_by : "OFF",
              v->num_particles, v->frame + 1, v->num_frames, v->playing ? " PLAYING" : "", v->status[0] ? "\n" : "",
              v->status);
 }

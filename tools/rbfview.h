@@ -11,6 +11,7 @@
 
 #include <SDL.h>
 
+#include "analysis_options.h"
 #include "rbfview_render.h"
 #include "particle_file.h"
 #include "rbfvol_io.h"
@@ -35,6 +36,7 @@ typedef struct rbfv_viewer {
     rbfv_options opt;
     /* the loaded scene */
     rbf_scene *scene;
+    rbft_analysis *analysis; /* colour by attribute, ball colours: what desc.params points at */
     size_t num_particles;
     uint32_t num_fields;
     rbft_desc desc;        /* what a full-quality frame renders (desc.tfns: see tf_*) */

@@ -10,6 +10,7 @@
 #include "rbfvol_image.h"
 #include "particle_file.h"
 #include "rbfview.h"
+#include "scene_layers.h"
 #include "tfn_colormap.h"
 
 #define DEFAULT_SIZE 800
@@ -229,9 +230,24 @@ static rbft_status open_frames(rbfv_viewer *v, const rbft_desc *d, const rbf_rea
     }
 }
 
+/* Frees what rbfv_load built and did not install. */
+static void drop(rbfv_viewer *v, rbf_scene *scene, rbft_particles *p, rbft_trajectory *traj,
+                 rbft_analysis *a)
+{
+    rbf_scene_release(scene);
+    rbft_particles_free(p);
+    if (traj != v->traj)
+        rbft_trajectory_close(traj);
+    if (a) {
+        rbft_analysis_free(a);
+        free(a);
+    }
+}
+
 int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
 {
     const rbfv_options *o = &v->opt;
+    const rbft_desc *layers[3];
     rbft_desc d, base;
     rbft_particles p;
     rbft_preset preset;
@@ -239,15 +255,17 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     rbf_scene *scene = NULL;
     rbf_read_options read = o->read;
     rbft_trajectory *traj = NULL;
+    rbft_analysis *analysis = NULL;
+    rbf_render_params ap;
     size_t frames = 1;
     rbf_status st;
     rbft_status ts;
+    int keep;
 
-    rbft_desc_init(&d);
-    rbft_desc_merge(&d, &o->file);
-    rbft_desc_merge(&d, &o->cli);
-    if (src)
-        rbft_desc_merge(&d, src);
+    layers[0] = &o->file;
+    layers[1] = &o->cli;
+    layers[2] = src;
+    rbft_desc_stack(&d, layers, 3);
     if (!o->read_given)
         read = rbft_desc_read_options(&d); /* a scene file's, or the defaults */
     read.frame = v->frame;
@@ -270,27 +288,13 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         print_error(&e);
         return ts == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
     }
-    ts = d.source == RBFT_SOURCE_GENERATOR ? rbft_scene_preset(d.generator, &p, &preset, &e)
-                                           : rbft_particles_preset(&p, &preset, &e);
-    if (ts != RBFT_OK) {
+    if (rbft_desc_preset(&d, &p, &preset, NULL, &e) != RBFT_OK) {
         print_error(&e);
-        rbft_particles_free(&p);
-        if (traj != v->traj)
-            rbft_trajectory_close(traj);
+        drop(v, NULL, &p, traj, NULL);
         return RBFV_EXIT_LIB;
     }
-    /* preset < scene file < options, as in rbfrender */
-    base = d;
-    base.camera = preset.camera;
-    base.tfns = preset.tfns;
-    base.params.dt = preset.dt;
-    memcpy(base.params.background, preset.background, sizeof preset.background);
-    base.params.width = base.params.height = DEFAULT_SIZE;
-    base.set = d.set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT);
-    rbft_desc_merge(&base, &o->file);
-    rbft_desc_merge(&base, &o->cli);
-    if (src)
-        rbft_desc_merge(&base, src);
+    /* preset < scene file < options (< the source switched to), as in rbfrender */
+    rbft_desc_on_preset(&d, &preset, DEFAULT_SIZE, DEFAULT_SIZE, layers, 3, &base);
     base.read = read;
     base.set |= d.source == RBFT_SOURCE_FILE ? RBFT_SET_READ_ALL : 0;
     copy_column(base.radius_column, sizeof base.radius_column, read.radius_column);
@@ -299,40 +303,58 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         rbft_colormap_list(o->colormap, (int)p.num_fields, preset.tf_x0, preset.tf_x1,
                            preset.tf_amax, &base.tfns, &e) != RBFT_OK) {
         print_error(&e);
-        rbft_particles_free(&p);
-        if (traj != v->traj)
-            rbft_trajectory_close(traj);
+        drop(v, NULL, &p, traj, NULL);
         return e.status == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
     }
     if ((uint32_t)base.tfns.count != p.num_fields) {
         fprintf(stderr, "rbfview: %d transfer function(s) for a scene with %u field(s)\n",
                 base.tfns.count, p.num_fields);
-        rbft_particles_free(&p);
-        if (traj != v->traj)
-            rbft_trajectory_close(traj);
+        drop(v, NULL, &p, traj, NULL);
         return RBFV_EXIT_USAGE;
     }
+    /* a trajectory frame (or a colour-by change) keeps the view and settings */
+    keep = keep_view && p.num_fields == (uint32_t)v->base_tfns.count;
 
+    /* the analysis features (colour by attribute, ball colours) of what is shown */
+    analysis = (rbft_analysis *)calloc(1, sizeof *analysis);
+    ap = keep ? v->desc.params : base.params;
+    if (!analysis ||
+        rbft_desc_analysis(keep ? &v->desc : &base, p.num_fields, analysis, &ap, &e) !=
+            RBFT_OK) {
+        if (analysis)
+            print_error(&e);
+        else
+            fprintf(stderr, "rbfview: out of memory\n");
+        drop(v, NULL, &p, traj, analysis);
+        return analysis ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
+    }
     st = rbf_scene_create(&scene);
     if (st == RBF_OK)
         st = rbft_particles_apply(&p, scene);
+    if (st == RBF_OK && rbft_analysis_apply(analysis, &p, scene, &ap, &e) != RBFT_OK) {
+        print_error(&e);
+        drop(v, scene, &p, traj, analysis);
+        return RBFV_EXIT_LIB;
+    }
     if (st == RBF_OK && (base.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
         st = rbf_scene_set_bvh_options(scene, base.bvh_quality, base.leaf_size);
     if (st == RBF_OK)
         st = rbf_scene_commit(scene);
     if (st != RBF_OK) {
         int rc = lib_error("scene set-up");
-        rbf_scene_release(scene);
-        rbft_particles_free(&p);
-        if (traj != v->traj)
-            rbft_trajectory_close(traj);
+        drop(v, scene, &p, traj, analysis);
         return rc;
     }
 
-    /* install: the render thread lets go of the old scene first */
+    /* install: the render thread lets go of the old scene (and analysis) first */
     rbfv_renderer_set_scene(v->rt, NULL);
     rbf_scene_release(v->scene);
     v->scene = scene;
+    if (v->analysis) {
+        rbft_analysis_free(v->analysis);
+        free(v->analysis);
+    }
+    v->analysis = analysis;
     if (traj != v->traj) {
         rbft_trajectory_close(v->traj);
         v->traj = traj;
@@ -348,11 +370,17 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         v->source = *src;
         v->has_source = 1;
     }
-    if (keep_view && v->num_fields == (uint32_t)v->base_tfns.count) {
-        rbft_desc keep = v->desc;
+    if (keep) {
+        rbft_desc kept = v->desc;
         v->desc = base;
-        v->desc.camera = keep.camera;
-        v->desc.params = keep.params;
+        v->desc.camera = kept.camera;
+        v->desc.params = kept.params;
+        memcpy(v->desc.color_by, kept.color_by, sizeof kept.color_by);
+        memcpy(v->desc.color_map, kept.color_map, sizeof kept.color_map);
+        memcpy(v->desc.color_range, kept.color_range, sizeof kept.color_range);
+        memcpy(v->desc.sphere_colors, kept.sphere_colors, sizeof kept.sphere_colors);
+        v->desc.num_sphere_colors = kept.num_sphere_colors;
+        v->desc.set = (v->desc.set & ~(RBFT_SET_COLOR_RANGE)) | (kept.set & RBFT_SET_COLOR_RANGE);
     } else {
         if (v->desc.params.width > 0 && v->window) /* keep the window's size */
             base.params.width = v->desc.params.width, base.params.height = v->desc.params.height;
@@ -363,8 +391,16 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         v->tf_x1 = v->range_x1 = preset.tf_x1;
         v->tf_amax = preset.tf_amax;
         v->colormap = 0;
-        v->hidden = 0;
+        /* fields a scene file hides start hidden (F1 ... F8 show them) */
+        v->hidden = base.params.visible_fields
+                        ? (uint32_t)(~base.params.visible_fields &
+                                     (v->num_fields >= 32 ? 0xffffffffu
+                                                          : (1u << v->num_fields) - 1u))
+                        : 0;
     }
+    /* the pointers into the installed analysis */
+    v->desc.params.attribute_colormap = ap.attribute_colormap;
+    v->desc.params.sphere_colors = ap.sphere_colors;
     rbfv_update_tfns(v);
     v->moving_tuned = 0;
     rbfv_renderer_set_scene(v->rt, v->scene);
@@ -380,14 +416,20 @@ void rbfv_unload(rbfv_viewer *v)
     v->scene = NULL;
     rbft_trajectory_close(v->traj);
     v->traj = NULL;
+    if (v->analysis) {
+        rbft_analysis_free(v->analysis);
+        free(v->analysis);
+        v->analysis = NULL;
+    }
 }
 
 int rbfv_update_tfns(rbfv_viewer *v)
 {
     rbft_tfns t = v->base_tfns;
     const char *name = rbfv_colormap_name(v->colormap);
+    const uint32_t all = v->num_fields >= 32 ? 0xffffffffu : (1u << v->num_fields) - 1u;
     float scale;
-    int f, k;
+    int f, k, none_shown;
     if (v->colormap > 0 && name) {
         rbft_error e;
         if (rbft_colormap_list(name, (int)v->num_fields, v->tf_x0, v->tf_x1, v->tf_amax, &t,
@@ -396,6 +438,12 @@ int rbfv_update_tfns(rbfv_viewer *v)
             return 1;
         }
     }
+    /* Hidden fields are left out by visible_fields (no evaluations for them); with
+     * every field hidden (0 would show all) the volume turns transparent instead,
+     * keeping the colours the balls take from the transfer functions. */
+    none_shown = v->num_fields > 0 && (v->hidden & all) == all;
+    v->desc.params.visible_fields =
+        none_shown || !(v->hidden & all) ? 0 : (uint64_t)(all & ~v->hidden);
     /* stretch [tf_x0, tf_x1] onto [range_x0, range_x1] (x stays increasing) */
     scale = v->tf_x1 > v->tf_x0 ? (v->range_x1 - v->range_x0) / (v->tf_x1 - v->tf_x0) : 1.0f;
     for (f = 0; f < t.count; ++f)
@@ -403,8 +451,8 @@ int rbfv_update_tfns(rbfv_viewer *v)
             rbf_tfn_point *pt = &t.points[f][k];
             if (v->range_x0 != v->tf_x0 || v->range_x1 != v->tf_x1)
                 pt->x = v->range_x0 + (pt->x - v->tf_x0) * scale;
-            if (v->hidden >> f & 1)
-                memset(pt->rgba, 0, sizeof pt->rgba);
+            if (none_shown)
+                pt->rgba[3] = 0.0f;
         }
     v->desc.tfns = t;
     return 0;
@@ -426,9 +474,6 @@ int rbfv_save_scene(rbfv_viewer *v, const char *path)
     }
     snprintf(v->status, sizeof v->status, "saved %s", path);
     printf("saved       %s\n", path);
-    if (rec.params.lighting || rec.params.sphere_scale > 0.0f) /* not in the schema yet */
-        printf("note        lighting and spheres are not in the scene file: rbfrender "
-               "renders without them\n");
     return 0;
 }
 

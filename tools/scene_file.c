@@ -152,6 +152,26 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (s & RBFT_SET_RANGE) memcpy(dst->range, src->range, sizeof dst->range);
     if (s & RBFT_SET_LOG) dst->log_scale = src->log_scale;
     if (s & RBFT_SET_LEGEND) dst->legend = src->legend;
+    if (s & RBFT_SET_LIGHTING) dst->params.lighting = src->params.lighting;
+    if (s & RBFT_SET_LIGHT_DIR)
+        memcpy(dst->params.light_dir, src->params.light_dir, sizeof dst->params.light_dir);
+    if (s & RBFT_SET_AMBIENT) dst->params.ambient = src->params.ambient;
+    if (s & RBFT_SET_DIFFUSE) dst->params.diffuse = src->params.diffuse;
+    if (s & RBFT_SET_SPECULAR) dst->params.specular = src->params.specular;
+    if (s & RBFT_SET_SHININESS) dst->params.shininess = src->params.shininess;
+    if (s & RBFT_SET_VISIBLE_FIELDS) dst->params.visible_fields = src->params.visible_fields;
+    if (s & RBFT_SET_SPHERE_SCALE) dst->params.sphere_scale = src->params.sphere_scale;
+    if (s & RBFT_SET_SPHERE_FIELDS) dst->params.sphere_fields = src->params.sphere_fields;
+    if (s & RBFT_SET_SPHERE_COLORS) {
+        memcpy(dst->sphere_colors, src->sphere_colors, sizeof dst->sphere_colors);
+        dst->num_sphere_colors = src->num_sphere_colors;
+    }
+    if (s & RBFT_SET_COLOR_BY) memcpy(dst->color_by, src->color_by, sizeof dst->color_by);
+    if (s & RBFT_SET_COLOR_MAP) memcpy(dst->color_map, src->color_map, sizeof dst->color_map);
+    if (s & RBFT_SET_COLOR_RANGE)
+        memcpy(dst->color_range, src->color_range, sizeof dst->color_range);
+    if (s & RBFT_SET_MODE) dst->projection_mode = src->projection_mode;
+    if (s & RBFT_SET_PROJECTION_SCALE) dst->projection_linear = src->projection_linear;
     dst->set |= s;
 }
 
@@ -210,6 +230,17 @@ static rbft_status take_path(reader *r, const char *key, const char *s, char *ds
         return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s' is too long", key);
     if (!r->base_dir)
         strcpy(dst, s);
+    return RBFT_OK;
+}
+
+/* A colour-map list read from the file: its PATH.json entries resolved against r->base_dir. */
+static rbft_status take_colormap(reader *r, const char *key, const char *list, char *dst,
+                                 size_t cap)
+{
+    if (!(r->base_dir ? map_colormap_paths(list, r->base_dir, 0, dst, cap) : strlen(list) < cap))
+        return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s' is too long", key);
+    if (!r->base_dir)
+        strcpy(dst, list);
     return RBFT_OK;
 }
 
@@ -464,13 +495,9 @@ static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
         (st = get_str(r, o, "classification", "colormap", &cm)) != RBFT_OK)
         return st;
     if (cm) {
-        if (!(r->base_dir ? map_colormap_paths(cm, r->base_dir, 0, d->colormap,
-                                               sizeof d->colormap)
-                          : strlen(cm) < sizeof d->colormap))
-            return rbft_fail(r->err, RBFT_ERR_FORMAT,
-                             "scene file: 'classification.colormap' is too long");
-        if (!r->base_dir)
-            strcpy(d->colormap, cm);
+        if ((st = take_colormap(r, "classification.colormap", cm, d->colormap,
+                                sizeof d->colormap)))
+            return st;
         d->set |= RBFT_SET_COLORMAP;
     }
     if ((st = get_vec(r, o, "classification", "range", 2, v, &present)) != RBFT_OK)
@@ -668,12 +695,175 @@ static rbft_status read_tfns(reader *r, const cJSON *arr, rbft_desc *d)
     return RBFT_OK;
 }
 
+/* true / false into *out (0/1), with bit in d->set when present. */
+static rbft_status get_bool(reader *r, const cJSON *obj, const char *sec, const char *key,
+                            int *out, uint64_t bit, uint64_t *set)
+{
+    const cJSON *it = member(obj, key);
+    if (!it)
+        return RBFT_OK;
+    if (!cJSON_IsBool(it))
+        return bad_type(r, sec, key, "true or false");
+    *out = cJSON_IsTrue(it) ? 1 : 0;
+    *set |= bit;
+    return RBFT_OK;
+}
+
+/* An array of field ids (integers 0..63) as a bit mask; [] = 0 (every field). */
+static rbft_status get_fields(reader *r, const cJSON *obj, const char *sec, const char *key,
+                              uint64_t *mask, uint64_t bit, uint64_t *set)
+{
+    const cJSON *it = member(obj, key), *e;
+    uint64_t m = 0;
+    if (!it)
+        return RBFT_OK;
+    if (!cJSON_IsArray(it))
+        return bad_type(r, sec, key, "an array of field ids (integers in [0, 63]; [] = all)");
+    for (e = it->child; e; e = e->next) {
+        if (!cJSON_IsNumber(e) || e->valuedouble != floor(e->valuedouble) ||
+            e->valuedouble < 0.0 || e->valuedouble > 63.0)
+            return bad_type(r, sec, key, "an array of field ids (integers in [0, 63]; [] = all)");
+        m |= (uint64_t)1 << (int)e->valuedouble;
+    }
+    *mask = m;
+    *set |= bit;
+    return RBFT_OK;
+}
+
+/* A number >= 0 (shading coefficients, the ball scale). */
+static rbft_status get_nonneg(reader *r, const cJSON *obj, const char *sec, const char *key,
+                              float *out, uint64_t bit, uint64_t *set)
+{
+    float v = 0.0f;
+    uint64_t s = 0;
+    rbft_status st = get_float(r, obj, sec, key, &v, bit, &s);
+    if (st != RBFT_OK || !s)
+        return st;
+    if (!(v >= 0.0f))
+        return bad_type(r, sec, key, "a number >= 0");
+    *out = v;
+    *set |= bit;
+    return RBFT_OK;
+}
+
+/* render: the image mode and the analysis features (docs/analysis.md). */
+static rbft_status read_render_features(reader *r, const cJSON *o, rbft_desc *d)
+{
+    rbf_render_params *p = &d->params;
+    const char *mode, *scale;
+    const cJSON *cols;
+    double v[3];
+    int present, k;
+    rbft_status st;
+    if ((st = get_str(r, o, "render", "mode", &mode)) ||
+        (st = get_str(r, o, "render", "projection_scale", &scale)) ||
+        (st = get_bool(r, o, "render", "lighting", &p->lighting, RBFT_SET_LIGHTING, &d->set)) ||
+        (st = get_nonneg(r, o, "render", "ambient", &p->ambient, RBFT_SET_AMBIENT, &d->set)) ||
+        (st = get_nonneg(r, o, "render", "diffuse", &p->diffuse, RBFT_SET_DIFFUSE, &d->set)) ||
+        (st = get_nonneg(r, o, "render", "specular", &p->specular, RBFT_SET_SPECULAR, &d->set)) ||
+        (st = get_int(r, o, "render", "shininess", 1, 1024, &p->shininess, RBFT_SET_SHININESS,
+                      &d->set)) ||
+        (st = get_fields(r, o, "render", "visible_fields", &p->visible_fields,
+                         RBFT_SET_VISIBLE_FIELDS, &d->set)) ||
+        (st = get_nonneg(r, o, "render", "sphere_scale", &p->sphere_scale,
+                         RBFT_SET_SPHERE_SCALE, &d->set)) ||
+        (st = get_fields(r, o, "render", "sphere_fields", &p->sphere_fields,
+                         RBFT_SET_SPHERE_FIELDS, &d->set)) ||
+        (st = get_vec(r, o, "render", "light_dir", 3, v, &present)))
+        return st;
+    if (mode) {
+        if (strcmp(mode, "volume") != 0 && strcmp(mode, "projection") != 0)
+            return bad_type(r, "render", "mode", "\"volume\" or \"projection\"");
+        d->projection_mode = mode[0] == 'p';
+        d->set |= RBFT_SET_MODE;
+    }
+    if (scale) {
+        if (strcmp(scale, "log") != 0 && strcmp(scale, "linear") != 0)
+            return bad_type(r, "render", "projection_scale", "\"log\" or \"linear\"");
+        d->projection_linear = scale[1] == 'i';
+        d->set |= RBFT_SET_PROJECTION_SCALE;
+    }
+    if (present) {
+        for (k = 0; k < 3; ++k)
+            p->light_dir[k] = (float)v[k];
+        d->set |= RBFT_SET_LIGHT_DIR;
+    }
+    /* null (each field's transfer-function colour) or one [r, g, b] per field */
+    cols = member(o, "sphere_colors");
+    if (cols) {
+        static const char what[] = "null or an array of 1 to 16 [r, g, b] (each >= 0), one per "
+                                   "field";
+        const cJSON *c;
+        int n = 0;
+        if (cJSON_IsNull(cols)) {
+            d->num_sphere_colors = 0;
+        } else {
+            if (!cJSON_IsArray(cols) || cJSON_GetArraySize(cols) < 1 ||
+                cJSON_GetArraySize(cols) > RBFT_MAX_FIELDS)
+                return bad_type(r, "render", "sphere_colors", what);
+            for (c = cols->child; c; c = c->next, ++n) {
+                const cJSON *x;
+                if (!cJSON_IsArray(c) || cJSON_GetArraySize(c) != 3)
+                    return bad_type(r, "render", "sphere_colors", what);
+                for (x = c->child, k = 0; x; x = x->next, ++k) {
+                    if (!cJSON_IsNumber(x) || !(x->valuedouble >= 0.0) ||
+                        !(x->valuedouble <= FLT_MAX))
+                        return bad_type(r, "render", "sphere_colors", what);
+                    d->sphere_colors[n][k] = (float)x->valuedouble;
+                }
+            }
+            d->num_sphere_colors = n;
+        }
+        d->set |= RBFT_SET_SPHERE_COLORS;
+    }
+    return RBFT_OK;
+}
+
+/* attribute: colour by a per-particle quantity (docs/analysis.md). */
+static rbft_status read_attribute(reader *r, const cJSON *o, rbft_desc *d)
+{
+    static const char *const keys[] = {"source", "colormap", "range", NULL};
+    const char *src, *cm;
+    double v[2];
+    int present;
+    rbft_status st;
+    if (!cJSON_IsObject(o))
+        return bad_type(r, "", "attribute", "an object");
+    if ((st = check_keys(r, o, "attribute", keys)) ||
+        (st = get_str(r, o, "attribute", "source", &src)) ||
+        (st = get_str(r, o, "attribute", "colormap", &cm)) ||
+        (st = get_vec(r, o, "attribute", "range", 2, v, &present)))
+        return st;
+    if (src) {
+        if ((st = copy_str(r, "attribute", "source", src, d->color_by, sizeof d->color_by)))
+            return st;
+        d->set |= RBFT_SET_COLOR_BY;
+    }
+    if (cm) {
+        if ((st = take_colormap(r, "attribute.colormap", cm, d->color_map, sizeof d->color_map)))
+            return st;
+        d->set |= RBFT_SET_COLOR_MAP;
+    }
+    if (present) {
+        if (!((float)v[0] < (float)v[1]))
+            return bad_type(r, "attribute", "range", "[lo, hi] with lo < hi");
+        d->color_range[0] = (float)v[0];
+        d->color_range[1] = (float)v[1];
+        d->set |= RBFT_SET_COLOR_RANGE;
+    }
+    return RBFT_OK;
+}
+
 static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
 {
     static const char *const keys[] = {"width",     "height",   "dt",         "sigma",
                                        "kappa",     "opacity_scale", "alpha_ext", "buffer_len",
                                        "tile_size", "threads",  "isa",        "exp",
-                                       "background", "reference", "kernel", "target_error", NULL};
+                                       "background", "reference", "kernel", "target_error",
+                                       "mode", "projection_scale", "lighting", "light_dir",
+                                       "ambient", "diffuse", "specular", "shininess",
+                                       "visible_fields", "sphere_scale", "sphere_fields",
+                                       "sphere_colors", NULL};
     rbf_render_params *p = &d->params;
     const char *isa, *ex, *kn;
     const cJSON *ref;
@@ -740,7 +930,7 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
         d->reference = cJSON_IsTrue(ref) ? 1 : 0;
         d->set |= RBFT_SET_REFERENCE;
     }
-    return RBFT_OK;
+    return read_render_features(r, o, d);
 }
 
 static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d,
@@ -755,7 +945,8 @@ static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d
                             rbft_error *err)
 {
     static const char *const keys[] = {"version", "scene",  "camera", "classification",
-                                       "transfer_functions", "render",  "output", NULL};
+                                       "transfer_functions", "attribute", "render",  "output",
+                                       NULL};
     reader r;
     cJSON *root;
     const cJSON *it;
@@ -794,6 +985,8 @@ static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d
         (st = read_classification(&r, it, d)) != RBFT_OK)
         goto done;
     if ((it = member(root, "transfer_functions")) && (st = read_tfns(&r, it, d)) != RBFT_OK)
+        goto done;
+    if ((it = member(root, "attribute")) && (st = read_attribute(&r, it, d)) != RBFT_OK)
         goto done;
     if ((it = member(root, "render")) && (st = read_render(&r, it, d)) != RBFT_OK)
         goto done;
@@ -862,20 +1055,29 @@ rbft_status rbft_desc_read(const char *path, rbft_desc *d, rbft_error *err)
 }
 
 /* ---------------------------------------------------------------- writing */
-static int add_vec(cJSON *obj, const char *key, const double *v, int n)
+/* A JSON array of n numbers (NULL: out of memory). */
+static cJSON *vec_item(const double *v, int n)
 {
-    cJSON *arr = cJSON_AddArrayToObject(obj, key);
+    cJSON *arr = cJSON_CreateArray();
     int i;
-    if (!arr)
-        return 0;
-    for (i = 0; i < n; ++i) {
+    for (i = 0; arr && i < n; ++i) {
         cJSON *x = cJSON_CreateNumber(v[i]);
         if (!x || !cJSON_AddItemToArray(arr, x)) {
             cJSON_Delete(x);
-            return 0;
+            cJSON_Delete(arr);
+            return NULL;
         }
     }
-    return 1;
+    return arr;
+}
+
+static int add_vec(cJSON *obj, const char *key, const double *v, int n)
+{
+    cJSON *arr = vec_item(v, n);
+    if (arr && cJSON_AddItemToObject(obj, key, arr))
+        return 1;
+    cJSON_Delete(arr);
+    return 0;
 }
 
 static int add_fvec(cJSON *obj, const char *key, const float *v, int n)
@@ -935,6 +1137,77 @@ static int add_classification(cJSON *root, const rbft_desc *d, const char *base_
     return o && cJSON_AddStringToObject(o, "colormap", cm) && add_vec(o, "range", range, 2) &&
            cJSON_AddBoolToObject(o, "log", d->log_scale != 0) &&
            cJSON_AddBoolToObject(o, "legend", d->legend != 0);
+}
+
+/* A field mask as the array of its field ids ([] = every field). */
+static int add_fields(cJSON *obj, const char *key, uint64_t mask)
+{
+    cJSON *arr = cJSON_AddArrayToObject(obj, key);
+    int m;
+    if (!arr)
+        return 0;
+    for (m = 0; m < 64; ++m) {
+        cJSON *x;
+        if (!(mask >> m & 1))
+            continue;
+        x = cJSON_CreateNumber(m);
+        if (!x || !cJSON_AddItemToArray(arr, x)) {
+            cJSON_Delete(x);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int add_render_features(cJSON *o, const rbft_desc *d)
+{
+    const rbf_render_params *p = &d->params;
+    int ok = cJSON_AddStringToObject(o, "mode", d->projection_mode ? "projection" : "volume") &&
+             cJSON_AddStringToObject(o, "projection_scale",
+                                     d->projection_linear ? "linear" : "log") &&
+             cJSON_AddBoolToObject(o, "lighting", p->lighting != 0) &&
+             add_fvec(o, "light_dir", p->light_dir, 3) &&
+             cJSON_AddNumberToObject(o, "ambient", p->ambient) &&
+             cJSON_AddNumberToObject(o, "diffuse", p->diffuse) &&
+             cJSON_AddNumberToObject(o, "specular", p->specular) &&
+             cJSON_AddNumberToObject(o, "shininess", p->shininess) &&
+             add_fields(o, "visible_fields", p->visible_fields) &&
+             cJSON_AddNumberToObject(o, "sphere_scale", p->sphere_scale) &&
+             add_fields(o, "sphere_fields", p->sphere_fields);
+    cJSON *cols;
+    int f;
+    if (!ok)
+        return 0;
+    if (d->num_sphere_colors <= 0)
+        return cJSON_AddNullToObject(o, "sphere_colors") != NULL;
+    if (!(cols = cJSON_AddArrayToObject(o, "sphere_colors")))
+        return 0;
+    for (f = 0; f < d->num_sphere_colors && f < RBFT_MAX_FIELDS; ++f) {
+        double rgb[3];
+        cJSON *c;
+        int k;
+        for (k = 0; k < 3; ++k)
+            rgb[k] = d->sphere_colors[f][k];
+        if (!(c = vec_item(rgb, 3)) || !cJSON_AddItemToArray(cols, c)) {
+            cJSON_Delete(c);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+static int add_attribute(cJSON *root, const rbft_desc *d, const char *base_dir)
+{
+    cJSON *o = cJSON_AddObjectToObject(root, "attribute");
+    char cm[RBFT_PATH_LEN];
+    double range[2];
+    if (!base_dir || !map_colormap_paths(d->color_map, base_dir, 1, cm, sizeof cm))
+        strcpy(cm, d->color_map);
+    range[0] = d->color_range[0];
+    range[1] = d->color_range[1];
+    return o && cJSON_AddStringToObject(o, "source", d->color_by) &&
+           cJSON_AddStringToObject(o, "colormap", cm) &&
+           (!(d->set & RBFT_SET_COLOR_RANGE) || add_vec(o, "range", range, 2));
 }
 
 static cJSON *build_json(const rbft_desc *d, const char *base_dir)
@@ -1007,6 +1280,8 @@ static cJSON *build_json(const rbft_desc *d, const char *base_dir)
          cJSON_AddNumberToObject(o, "target_error", p->target_error) &&
          add_fvec(o, "background", p->background, 4) &&
          cJSON_AddBoolToObject(o, "reference", d->reference != 0);
+    ok = ok && add_render_features(o, d);
+    ok = ok && add_attribute(root, d, base_dir);
     ok = ok && add_path(root, "output", d->output, base_dir);
     if (!ok) {
         cJSON_Delete(root);

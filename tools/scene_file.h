@@ -72,6 +72,23 @@ enum {
 #define RBFT_SET_LEGEND RBFT_SET_BIT(41)
 #define RBFT_SET_KERNEL RBFT_SET_BIT(42)       /* render.kernel */
 #define RBFT_SET_TARGET_ERROR RBFT_SET_BIT(43) /* render.target_error */
+/* Analysis features (docs/analysis.md): render.lighting ... render.sphere_colors,
+ * the attribute section, and how the image is made (render.mode). */
+#define RBFT_SET_LIGHTING RBFT_SET_BIT(44)
+#define RBFT_SET_LIGHT_DIR RBFT_SET_BIT(45)
+#define RBFT_SET_AMBIENT RBFT_SET_BIT(46)
+#define RBFT_SET_DIFFUSE RBFT_SET_BIT(47)
+#define RBFT_SET_SPECULAR RBFT_SET_BIT(48)
+#define RBFT_SET_SHININESS RBFT_SET_BIT(49)
+#define RBFT_SET_VISIBLE_FIELDS RBFT_SET_BIT(50)
+#define RBFT_SET_SPHERE_SCALE RBFT_SET_BIT(51)
+#define RBFT_SET_SPHERE_FIELDS RBFT_SET_BIT(52)
+#define RBFT_SET_SPHERE_COLORS RBFT_SET_BIT(53)
+#define RBFT_SET_COLOR_BY RBFT_SET_BIT(54)    /* attribute.source */
+#define RBFT_SET_COLOR_MAP RBFT_SET_BIT(55)   /* attribute.colormap */
+#define RBFT_SET_COLOR_RANGE RBFT_SET_BIT(56) /* attribute.range (absent: min:max) */
+#define RBFT_SET_MODE RBFT_SET_BIT(57)        /* render.mode */
+#define RBFT_SET_PROJECTION_SCALE RBFT_SET_BIT(58) /* render.projection_scale */
 #define RBFT_SET_READ_ALL                                                                   \
     (RBFT_SET_RADIUS_MODE | RBFT_SET_RADIUS | RBFT_SET_RADIUS_SCALE | RBFT_SET_RADIUS_COLUMN | \
      RBFT_SET_VALUE_MODE | RBFT_SET_VALUE_COLUMN | RBFT_SET_FIELD_MODE | RBFT_SET_FRAME |     \
@@ -103,6 +120,15 @@ typedef struct rbft_desc {
     /* rendering */
     rbf_render_params params;     /* width, height, dt, ..., background, isa, exp_mode */
     int reference;                /* 1: rbf_render_reference */
+    int projection_mode;          /* 1: render.mode "projection" (column density) */
+    int projection_linear;        /* 1: render.projection_scale "linear" (else log) */
+    /* analysis features beyond params (lighting, visible_fields, sphere_scale and
+     * sphere_fields are in params; its two pointers are not used here) */
+    float sphere_colors[RBFT_MAX_FIELDS][3]; /* with RBFT_SET_SPHERE_COLORS */
+    int num_sphere_colors;
+    char color_by[64];            /* attribute source: "" off; x, y, z, value, radius, ... */
+    char color_map[RBFT_PATH_LEN]; /* its colour map ("" = viridis) */
+    float color_range[2];         /* with RBFT_SET_COLOR_RANGE; else the source's min:max */
     char output[RBFT_PATH_LEN];   /* "" = no image */
 } rbft_desc;
 

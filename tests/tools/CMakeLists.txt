@@ -61,3 +61,10 @@ if(TARGET rbfrender)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_trajectory_cli.sh $<TARGET_FILE:rbfrender>
             ${CMAKE_CURRENT_BINARY_DIR}/trajectory_cli)
 endif()
+
+# Scene files record the analysis features and the image mode: replays are bit-identical.
+if(TARGET rbfrender)
+  add_test(NAME tools_scene_features
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_features.sh $<TARGET_FILE:rbfrender>
+            ${CMAKE_CURRENT_BINARY_DIR}/scene_features)
+endif()

@@ -85,7 +85,29 @@ static void make_full(rbft_desc *d)
     d->range[1] = 7.25f;
     d->log_scale = 1;
     d->legend = 1;
-    d->set = RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE;
+    /* image mode and analysis features */
+    d->projection_mode = 1;
+    d->projection_linear = 1;
+    d->params.lighting = 1;
+    d->params.light_dir[0] = -1.0f / 3.0f;
+    d->params.light_dir[1] = 0.0f;
+    d->params.light_dir[2] = 2.5f;
+    d->params.ambient = 0.1f + 1e-7f;
+    d->params.diffuse = 2.0f / 3.0f;
+    d->params.specular = 0.0f;
+    d->params.shininess = 1024;
+    d->params.visible_fields = ((uint64_t)1 << 63) | 2u;
+    d->params.sphere_scale = 1.0f / 7.0f;
+    d->params.sphere_fields = 1u;
+    d->num_sphere_colors = 2;
+    for (f = 0; f < 2; ++f)
+        for (i = 0; i < 3; ++i)
+            d->sphere_colors[f][i] = 0.1f * (float)(f + 1) + (float)i / 3.0f;
+    strcpy(d->color_by, "radius");
+    strcpy(d->color_map, "inferno");
+    d->color_range[0] = -2.0f / 3.0f;
+    d->color_range[1] = 1e-3f;
+    d->set = RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE | RBFT_SET_COLOR_RANGE;
 }
 
 /* The read options and classification of two descriptions agree. */
@@ -145,6 +167,18 @@ static void check_same(const rbft_desc *a, const rbft_desc *b)
     assert_memory_equal(&a->params, &b->params, sizeof a->params);
     assert_int_equal(a->reference, b->reference);
     assert_string_equal(a->output, b->output);
+    assert_int_equal(a->projection_mode, b->projection_mode);
+    assert_int_equal(a->projection_linear, b->projection_linear);
+    assert_int_equal(a->num_sphere_colors, b->num_sphere_colors);
+    for (f = 0; f < a->num_sphere_colors; ++f)
+        for (c = 0; c < 3; ++c)
+            assert_true(a->sphere_colors[f][c] == b->sphere_colors[f][c]);
+    assert_string_equal(a->color_by, b->color_by);
+    assert_string_equal(a->color_map, b->color_map);
+    if (a->set & RBFT_SET_COLOR_RANGE) {
+        assert_true(a->color_range[0] == b->color_range[0]);
+        assert_true(a->color_range[1] == b->color_range[1]);
+    }
 }
 
 static void test_round_trip_text(void **state)
@@ -164,7 +198,8 @@ static void test_round_trip_text(void **state)
      * generator source has no file format). */
     assert_true(b.set == (((((uint64_t)RBFT_SET_OUTPUT << 1) - 1u) & ~(uint64_t)RBFT_SET_FORMAT) |
                           RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_LOG | RBFT_SET_LEGEND |
-                          RBFT_SET_KERNEL | RBFT_SET_TARGET_ERROR));
+                          RBFT_SET_KERNEL | RBFT_SET_TARGET_ERROR |
+                          (((RBFT_SET_PROJECTION_SCALE << 1) - 1u) & ~((RBFT_SET_LIGHTING) - 1u))));
 }
 
 static void test_round_trip_file_source(void **state)

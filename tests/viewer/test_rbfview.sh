@@ -3,6 +3,7 @@
 # the colour map, takes a screenshot and saves the scene; rbfrender renders the
 # saved scene offline and its PNG must be the same file, byte for byte (and
 # differ from the unchanged preset view, so the script really moved things).
+# Likewise with lighting, balls, colour by attribute and hidden fields on.
 # A second session exercises every key, resizing, a trajectory, switching
 # files and scenes, and quitting while a frame renders; a bad script is exit 2.
 # usage: test_rbfview.sh RBFVIEW RBFRENDER DATADIR WORKDIR
@@ -21,6 +22,9 @@ while [ ! -s "$D/display" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
 [ -s "$D/display" ] || { echo "Xvfb did not start"; cat "$D/xvfb.log"; exit 1; }
 DISPLAY=":$(cat "$D/display")"; export DISPLAY
 run_view() { "$V" "$@"; }
+# same A B NAME / differ A B NAME: the two files are (not) identical, byte for byte
+same() { if cmp -s "$1" "$2"; then pass "$3"; else fail "$3"; fi; }
+differ() { if cmp -s "$1" "$2"; then fail "$3"; else pass "$3"; fi; }
 SMALL="--scene clustered --n 20000 --width 160 --height 120 --threads 2"
 
 expect_rc 0 "help" "$V" --help
@@ -49,11 +53,44 @@ has "window.png (window)" "window capture written"
 has "frames while moving" "spin reports the frames while moving"
 grep -q '"sigma":[[:space:]]*2.5' "$D/scene.json" && pass "saved sigma 2.5" || fail "saved sigma 2.5"
 expect_rc 0 "offline render of the saved scene" "$R" --scene-file "$D/scene.json" -o "$D/ref.png"
-if cmp -s "$D/shot.png" "$D/ref.png"; then pass "screenshot = rbfrender of the saved scene"
-else fail "screenshot = rbfrender of the saved scene"; fi
+same "$D/shot.png" "$D/ref.png" "screenshot = rbfrender of the saved scene"
 expect_rc 0 "preset render" "$R" $SMALL -o "$D/preset.png"
-if cmp -s "$D/shot.png" "$D/preset.png"; then fail "the script changed the view"
-else pass "the script changed the view"; fi
+differ "$D/shot.png" "$D/preset.png" "the script changed the view"
+
+# Lighting, balls, colour by attribute and a hidden field (keys l, g, v, F1) on
+# the two-field nanosphere: the saved scene records them all, and rbfrender's
+# offline render of it is the screenshot, byte for byte.
+cat >"$D/features.txt" <<'S'
+wait
+drag 25 -10
+key l
+key g
+key v
+key F1
+wait
+screenshot DIR/features.png
+save-scene DIR/features.json
+key F2
+wait
+screenshot DIR/balls.png
+save-scene DIR/balls.json
+quit
+S
+sed -i "s|DIR|$D|g" "$D/features.txt"
+NANO="--scene nanosphere --n 3000 --width 120 --height 96 --threads 2"
+expect_rc 0 "lighting, spheres, colour by x, field 0 hidden" run_view $NANO --script "$D/features.txt"
+for key in '"lighting":[[:space:]]*true' '"sphere_scale":[[:space:]]*0.5' '"source":[[:space:]]*"x"' \
+           '"visible_fields":[[:space:]]*\[[[:space:]]*1[[:space:]]*\]'; do
+  grep -Eq "$key" "$D/features.json" && pass "saved $key" || fail "saved $key"
+done
+expect_rc 0 "offline render of the features scene" "$R" --scene-file "$D/features.json" -o "$D/features_ref.png"
+same "$D/features.png" "$D/features_ref.png" "features screenshot = rbfrender of its scene"
+expect_rc 0 "the same without the features" "$R" $NANO -o "$D/nano.png"
+differ "$D/features.png" "$D/nano.png" "the features change the image"
+# every field hidden: the classic ball rendering (transparent volume)
+expect_rc 0 "offline render of the balls-only scene" "$R" --scene-file "$D/balls.json" -o "$D/balls_ref.png"
+same "$D/balls.png" "$D/balls_ref.png" "balls-only screenshot = rbfrender of its scene"
+differ "$D/balls.png" "$D/features.png" "hiding the last field changes the image"
 
 # A trajectory: the second frame of a LAMMPS dump, replayed by rbfrender.
 printf 'wait\nnext\nwait\nscreenshot %s/traj.png\nsave-scene %s/traj.json\nquit\n' "$D" "$D" >"$D/traj.txt"
@@ -61,8 +98,7 @@ expect_rc 0 "trajectory: next frame" run_view --file "$DATA/si8.lammpstrj" --wid
   --threads 2 --script "$D/traj.txt"
 grep -q '"frame":[[:space:]]*1' "$D/traj.json" && pass "saved frame 1" || fail "saved frame 1"
 expect_rc 0 "offline render of the saved frame" "$R" --scene-file "$D/traj.json" -o "$D/traj_ref.png"
-if cmp -s "$D/traj.png" "$D/traj_ref.png"; then pass "frame 1 screenshot = rbfrender of its scene"
-else fail "frame 1 screenshot = rbfrender of its scene"; fi
+same "$D/traj.png" "$D/traj_ref.png" "frame 1 screenshot = rbfrender of its scene"
 
 cat >"$D/stress.txt" <<S
 key s
@@ -82,6 +118,8 @@ key 4
 key c
 key F1
 key F1
+key v
+key v
 key b
 key l
 key g

@@ -1,0 +1,139 @@
+/* The layering shared by rbfrender and rbfview (scene_layers.h). */
+#include "scene_layers.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "camera_fit.h"
+#include "tfn_colormap.h"
+
+void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n)
+{
+    int i;
+    rbft_desc_init(d);
+    for (i = 0; i < n; ++i)
+        if (layers[i])
+            rbft_desc_merge(d, layers[i]);
+}
+
+rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, rbft_preset *out,
+                             size_t *outliers, rbft_error *err)
+{
+    size_t far = 0;
+    rbft_status st = d->source == RBFT_SOURCE_GENERATOR
+                         ? rbft_scene_preset(d->generator, p, out, err)
+                         : rbft_particles_preset(p, out, err);
+    if (st == RBFT_OK && d->source == RBFT_SOURCE_FILE) /* the supports, not just the centres */
+        out->camera = rbft_camera_fit(p, d->params.sigma, &far);
+    if (outliers)
+        *outliers = far;
+    return st;
+}
+
+void rbft_desc_on_preset(const rbft_desc *d, const rbft_preset *preset, int width, int height,
+                         const rbft_desc *const *layers, int n, rbft_desc *out)
+{
+    rbft_desc base = *d;
+    int i;
+    base.camera = preset->camera;
+    base.tfns = preset->tfns;
+    base.params.dt = preset->dt;
+    memcpy(base.params.background, preset->background, sizeof preset->background);
+    base.params.width = width;
+    base.params.height = height;
+    base.set = d->set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT |
+                         RBFT_SET_READ_ALL);
+    for (i = 0; i < n; ++i)
+        if (layers[i])
+            rbft_desc_merge(&base, layers[i]);
+    *out = base;
+}
+
+/* One analysis option from a scene-file key; its message names the key. */
+static rbft_status key_option(rbft_analysis *a, rbf_render_params *params, const char *key,
+                              const char *option, const char *value, rbft_error *err)
+{
+    rbft_error e;
+    if (rbft_analysis_option(a, params, option, value, &e) == RBFT_OK)
+        return RBFT_OK;
+    return rbft_fail(err, RBFT_ERR_ARGUMENT, "scene file: '%s': %s", key, e.message);
+}
+
+/* A field mask of the scene file must name fields the scene has. */
+static rbft_status check_mask(const char *key, uint64_t mask, uint32_t num_fields,
+                              rbft_error *err)
+{
+    int m;
+    for (m = (int)num_fields; m < 64; ++m)
+        if (mask >> m & 1)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                             "scene file: '%s' names field %d, the scene has %u field(s)", key,
+                             m, num_fields);
+    return RBFT_OK;
+}
+
+rbft_status rbft_desc_analysis(const rbft_desc *d, uint32_t num_fields, rbft_analysis *a,
+                               rbf_render_params *params, rbft_error *err)
+{
+    rbft_status st = RBFT_OK;
+    int f, k;
+    memset(a, 0, sizeof *a);
+    params->attribute_colormap = NULL;
+    params->sphere_colors = NULL;
+    if ((st = check_mask("render.visible_fields", d->params.visible_fields, num_fields, err)) ||
+        (st = check_mask("render.sphere_fields", d->params.sphere_fields, num_fields, err)))
+        return st;
+    if (d->color_by[0] &&
+        (st = key_option(a, params, "attribute.source", "color-by", d->color_by, err)))
+        return st;
+    if (d->color_map[0]) {
+        rbf_tfn_point pts[RBFT_MAX_TFN_POINTS];
+        rbft_error e;
+        int np = 0;
+        if ((st = key_option(a, params, "attribute.colormap", "color-map", d->color_map, err)))
+            return st;
+        /* a bad map is found here, with the key, rather than when the scene is built */
+        if ((st = rbft_colormap_entry(d->color_map, 0.0f, 1.0f, 1.0f, pts, &np, &e)))
+            return rbft_fail(err, e.status, "scene file: 'attribute.colormap': %s", e.message);
+    }
+    if (d->set & RBFT_SET_COLOR_RANGE) {
+        char range[64]; /* %.9g reads back the same float */
+        snprintf(range, sizeof range, "%.9g:%.9g", (double)d->color_range[0],
+                 (double)d->color_range[1]);
+        if ((st = key_option(a, params, "attribute.range", "color-range", range, err)))
+            return st;
+    }
+    if (d->num_sphere_colors > 0) {
+        if ((uint32_t)d->num_sphere_colors != num_fields)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                             "scene file: 'render.sphere_colors' has %d colour(s) for a scene "
+                             "of %u field(s)",
+                             d->num_sphere_colors, num_fields);
+        for (f = 0; f < d->num_sphere_colors; ++f)
+            for (k = 0; k < 3; ++k)
+                a->sphere_rgb[3 * f + k] = d->sphere_colors[f][k];
+        params->sphere_colors = a->sphere_rgb;
+    }
+    return RBFT_OK;
+}
+
+void rbft_desc_record_analysis(const rbft_analysis *a, const rbf_render_params *params,
+                               uint32_t num_fields, rbft_desc *d)
+{
+    uint32_t f, n = num_fields < RBFT_MAX_FIELDS ? num_fields : RBFT_MAX_FIELDS;
+    int k;
+    snprintf(d->color_by, sizeof d->color_by, "%s", a->color_by);
+    snprintf(d->color_map, sizeof d->color_map, "%s", a->color_map);
+    d->set |= RBFT_SET_COLOR_BY | RBFT_SET_COLOR_MAP;
+    if (a->range_set) {
+        memcpy(d->color_range, a->range, sizeof d->color_range);
+        d->set |= RBFT_SET_COLOR_RANGE;
+    } else {
+        d->set &= ~RBFT_SET_COLOR_RANGE;
+    }
+    d->num_sphere_colors = params->sphere_colors ? (int)n : 0;
+    for (f = 0; params->sphere_colors && f < n; ++f)
+        for (k = 0; k < 3; ++k)
+            d->sphere_colors[f][k] = params->sphere_colors[3 * f + k];
+    d->set |= RBFT_SET_SPHERE_COLORS;
+}

@@ -1,0 +1,46 @@
+/* rbftools: how rbfrender and rbfview assemble the description they render,
+ * so that both show the same image of the same inputs.
+ *
+ * Layers, lowest first: the scene's preset (camera, transfer functions, dt,
+ * background chosen for the scene; for a particle file the camera is fitted to
+ * the supports), then --scene-file, then the command line (and in rbfview the
+ * source switched to). The analysis features a description carries beyond
+ * rbf_render_params (colour by attribute, ball colours) are made ready to render
+ * by rbft_desc_analysis; rbft_desc_record_analysis writes them back for
+ * --save-scene. */
+#ifndef RBFT_SCENE_LAYERS_H
+#define RBFT_SCENE_LAYERS_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "analysis_options.h"
+#include "scene_file.h"
+
+/* d = rbft_desc_init, then layers[0..n) merged in order (NULL entries skipped). */
+void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n);
+
+/* The preset of d's source for its particles p: the generator's; for a file the
+ * particle preset with the camera fitted to the supports (sigma r around each
+ * centre, d's sigma), far outliers left out (counted in *outliers, may be NULL). */
+rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, rbft_preset *out,
+                             size_t *outliers, rbft_error *err);
+
+/* out = d's source and read items on the preset's camera, transfer functions, dt
+ * and background at width x height, then layers[0..n) merged on top. */
+void rbft_desc_on_preset(const rbft_desc *d, const rbft_preset *preset, int width, int height,
+                         const rbft_desc *const *layers, int n, rbft_desc *out);
+
+/* Sets a (cleared first: rbft_analysis_free it after rendering) and params from
+ * d's colour by attribute (through the --color-by, --color-map, --color-range
+ * options) and ball colours (params->sphere_colors then points into a). The
+ * options of the command line may follow; then rbft_analysis_apply. Errors name
+ * the scene-file key: RBFT_ERR_ARGUMENT. */
+rbft_status rbft_desc_analysis(const rbft_desc *d, uint32_t num_fields, rbft_analysis *a,
+                               rbf_render_params *params, rbft_error *err);
+
+/* Records a and params' ball colours (num_fields of them) into d. */
+void rbft_desc_record_analysis(const rbft_analysis *a, const rbf_render_params *params,
+                               uint32_t num_fields, rbft_desc *d);
+
+#endif
