@@ -18,6 +18,7 @@
 #include "rbfvol_image.h"
 #include "rbfview_font.h"
 #include "rbfview_orbit.h"
+#include "scene_layers.h"
 
 #define SETTLE_MS 150.0      /* no change for this long: refine to full quality */
 #define TARGET_MOVING_MS 70.0 /* frame time aimed at while moving (> 10 fps) */
@@ -623,7 +624,15 @@ int main(int argc, char **argv)
     v->show_overlay = 1;
     v->coarse_scale = 4;
     v->moving_dt = MOVING_DT_FACTOR;
-    v->frame = v->opt.read.frame;
+    {
+        /* the first frame shown: the options' or the scene file's --frame */
+        static rbft_desc d; /* large: not on the stack */
+        const rbft_desc *layers[2];
+        layers[0] = &v->opt.file;
+        layers[1] = &v->opt.cli;
+        rbft_desc_stack(&d, layers, 2);
+        v->frame = d.read.frame;
+    }
     if (SDL_Init(SDL_INIT_VIDEO | SDL_INIT_EVENTS) != 0) {
         fprintf(stderr, "rbfview: SDL_Init failed: %s\n", SDL_GetError());
         rbfv_script_free(v->script);

@@ -22,12 +22,10 @@
 
 /* What the command line asked for (each layer keeps its set bits). */
 typedef struct rbfv_options {
-    rbft_desc cli;          /* items given as options */
+    rbft_desc cli;          /* items given as options (read options included) */
     rbft_desc file;         /* --scene-file, if any */
     const char *colormap;   /* --colormap */
     const char *script;     /* --script */
-    rbf_read_options read;  /* --radius-mode etc., --frame */
-    int read_given;         /* some read option was given (else the scene file's) */
 } rbfv_options;
 
 typedef struct rbfv_script rbfv_script;

@@ -120,10 +120,8 @@ static int apply_option(rbfv_options *o, const char *name, const char *arg)
         if (!rbft_parse_int(arg, 16, 16384, is_w ? &d->params.width : &d->params.height))
             return usage_error("bad window size", arg);
         d->set |= is_w ? RBFT_SET_WIDTH : RBFT_SET_HEIGHT;
-    } else if (rbft_read_option_apply(&o->read, name, arg, &e) != RBFT_OK) {
+    } else if (rbft_desc_read_option(d, name, arg, &e) != RBFT_OK) {
         return usage_error(e.message, arg ? arg : "");
-    } else {
-        o->read_given = 1;
     }
     return 0;
 }
@@ -134,7 +132,6 @@ int rbfv_parse_args(int argc, char **argv, rbfv_options *o)
     memset(o, 0, sizeof *o);
     rbft_desc_init(&o->cli);
     rbft_desc_init(&o->file);
-    o->read = rbf_read_options_default();
     for (i = 1; i < argc; ++i) {
         const char *name = argv[i], *arg = NULL, *eq;
         char buf[64];
@@ -253,7 +250,7 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     rbft_preset preset;
     rbft_error e;
     rbf_scene *scene = NULL;
-    rbf_read_options read = o->read;
+    rbf_read_options read;
     rbft_trajectory *traj = NULL;
     rbft_analysis *analysis = NULL;
     rbf_render_params ap;
@@ -266,8 +263,7 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     layers[1] = &o->cli;
     layers[2] = src;
     rbft_desc_stack(&d, layers, 3);
-    if (!o->read_given)
-        read = rbft_desc_read_options(&d); /* a scene file's, or the defaults */
+    read = rbft_desc_read_options(&d); /* defaults < scene file < options */
     read.frame = v->frame;
     if (d.source == RBFT_SOURCE_GENERATOR) {
         ts = rbft_scene_generate(d.generator, d.n, d.seed, &p, &e);
@@ -299,6 +295,7 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     base.set |= d.source == RBFT_SOURCE_FILE ? RBFT_SET_READ_ALL : 0;
     copy_column(base.radius_column, sizeof base.radius_column, read.radius_column);
     copy_column(base.value_column, sizeof base.value_column, read.value_column);
+    base.read.radius_column = base.read.value_column = NULL; /* d's buffers: not kept */
     if (o->colormap &&
         rbft_colormap_list(o->colormap, (int)p.num_fields, preset.tf_x0, preset.tf_x1,
                            preset.tf_amax, &base.tfns, &e) != RBFT_OK) {

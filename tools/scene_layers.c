@@ -5,7 +5,51 @@
 #include <string.h>
 
 #include "camera_fit.h"
+#include "particle_file.h"
 #include "tfn_colormap.h"
+
+rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *arg,
+                                  rbft_error *err)
+{
+    static const struct {
+        const char *name;
+        uint64_t bits;
+    } bits[] = {
+        {"radius-mode", RBFT_SET_RADIUS_MODE},
+        {"radius", RBFT_SET_RADIUS},
+        {"radius-scale", RBFT_SET_RADIUS_SCALE},
+        {"radius-column", RBFT_SET_RADIUS_COLUMN | RBFT_SET_RADIUS_MODE},
+        {"value-mode", RBFT_SET_VALUE_MODE},
+        {"value-column", RBFT_SET_VALUE_COLUMN | RBFT_SET_VALUE_MODE},
+        {"field-mode", RBFT_SET_FIELD_MODE},
+        {"frame", RBFT_SET_FRAME},
+        {"part-type", RBFT_SET_PART_TYPE},
+        {"unknown-element-ok", RBFT_SET_UNKNOWN_OK},
+    };
+    size_t k;
+    rbft_status st = rbft_read_option_apply(&d->read, name, arg, err);
+    if (st != RBFT_OK)
+        return st;
+    for (k = 0; k < sizeof bits / sizeof bits[0]; ++k)
+        if (strcmp(bits[k].name, name) == 0)
+            d->set |= bits[k].bits;
+    /* the option points at arg: keep a copy in d (rbft_desc_read_options points back) */
+    if (d->read.radius_column) {
+        if (strlen(d->read.radius_column) >= sizeof d->radius_column)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "--radius-column '%s' is too long",
+                             d->read.radius_column);
+        strcpy(d->radius_column, d->read.radius_column);
+        d->read.radius_column = NULL;
+    }
+    if (d->read.value_column) {
+        if (strlen(d->read.value_column) >= sizeof d->value_column)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "--value-column '%s' is too long",
+                             d->read.value_column);
+        strcpy(d->value_column, d->read.value_column);
+        d->read.value_column = NULL;
+    }
+    return RBFT_OK;
+}
 
 void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n)
 {

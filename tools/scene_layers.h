@@ -17,6 +17,14 @@
 #include "analysis_options.h"
 #include "scene_file.h"
 
+/* One read option of particle_file.h (name without "--", arg NULL for a flag)
+ * into d->read, with the set bits of the items it gives (--radius-column also
+ * gives the radius mode, ...) and its column name copied into d: the command
+ * line's layer, so a scene file's other read options stay. RBFT_ERR_ARGUMENT
+ * with a message on an unknown option or a bad value. */
+rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *arg,
+                                  rbft_error *err);
+
 /* d = rbft_desc_init, then layers[0..n) merged in order (NULL entries skipped). */
 void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n);
 

@@ -100,6 +100,16 @@ grep -q '"frame":[[:space:]]*1' "$D/traj.json" && pass "saved frame 1" || fail "
 expect_rc 0 "offline render of the saved frame" "$R" --scene-file "$D/traj.json" -o "$D/traj_ref.png"
 same "$D/traj.png" "$D/traj_ref.png" "frame 1 screenshot = rbfrender of its scene"
 
+# rbfview opens saved scenes as rbfrender renders them: the frame and read
+# options of a file, and the analysis features.
+printf 'wait\nscreenshot %s/reopen_traj.png\nquit\n' "$D" >"$D/reopen_traj.txt"
+expect_rc 0 "rbfview --scene-file of frame 1" run_view --scene-file "$D/traj.json" --script "$D/reopen_traj.txt"
+same "$D/reopen_traj.png" "$D/traj_ref.png" "rbfview of the saved frame-1 scene = rbfrender of it"
+printf 'wait\nscreenshot %s/reopen_features.png\nquit\n' "$D" >"$D/reopen_features.txt"
+expect_rc 0 "rbfview --scene-file of the features scene" run_view --scene-file "$D/features.json" \
+  --script "$D/reopen_features.txt"
+same "$D/reopen_features.png" "$D/features_ref.png" "rbfview of the saved features scene = rbfrender of it"
+
 cat >"$D/stress.txt" <<S
 key s
 key S
