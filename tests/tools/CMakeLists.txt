@@ -68,3 +68,9 @@ if(TARGET rbfrender)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_scene_features.sh $<TARGET_FILE:rbfrender>
             ${CMAKE_CURRENT_BINARY_DIR}/scene_features)
 endif()
+
+# The layering rbfrender and rbfview share (tools/scene_layers.h).
+add_executable(test_tools_scene_layers test_scene_layers.c)
+target_include_directories(test_tools_scene_layers PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_tools_scene_layers PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
+add_test(NAME tools_scene_layers COMMAND test_tools_scene_layers)
