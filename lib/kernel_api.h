@@ -118,6 +118,10 @@ typedef struct rbf_backend {
      * (lanes in the backend's packet order), t from the eye, or -1 where a ray
      * hits none; for tests (f->spheres must be set). */
     void (*sphere_hits)(const rbf_frame *f, int gx, int gy, float *t);
+    /* The rays of the packet at pixel (gx, gy) as the kernel sets them up
+     * (lanes in packet order; pixels at or beyond (x1, y1) get klo = khi = 0);
+     * for tests, which hold them against rbf_ray_setup bit for bit. */
+    void (*packet_rays)(const rbf_frame *f, int gx, int gy, int x1, int y1, rbf_ray *rays);
 } rbf_backend;
 
 /* Packets per group (2 x 2) that share one traversal and leaf filter;

@@ -95,3 +95,47 @@ void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
     ray->klo = (float)(klo - kbase);
     ray->khi = (float)(khi - kbase);
 }
+
+/* 3 x 3 determinant of the columns a, b, c */
+static double det3(const double a[3], const double b[3], const double c[3])
+{
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1]) +
+           c[0] * (a[1] * b[2] - a[2] * b[1]);
+}
+
+int rbf_view_box_pixels(const rbf_view *v, const double lo[3], const double hi[3],
+                        double rect[4])
+{
+    const int ortho = v->du[0] == 0.0 && v->du[1] == 0.0 && v->du[2] == 0.0 &&
+                      v->dv[0] == 0.0 && v->dv[1] == 0.0 && v->dv[2] == 0.0;
+    /* a point p - o00 = c0 a + c1 b + c2 d00 (Cramer): perspective a = du, b =
+     * dv, on the ray of pixel centre (c0, c1) / c2 when c2 > 0; orthographic a
+     * = ou, b = ov, on the ray of pixel centre (c0, c1) */
+    const double *a = ortho ? v->ou : v->du, *b = ortho ? v->ov : v->dv, *d = v->d00;
+    const double det = det3(a, b, d);
+    if (!(fabs(det) > 0.0) || !isfinite(det))
+        return 0;
+    rect[0] = rect[2] = INFINITY;
+    rect[1] = rect[3] = -INFINITY;
+    for (int corner = 0; corner < 8; ++corner) {
+        double q[3];
+        for (int k = 0; k < 3; ++k)
+            q[k] = ((corner >> k) & 1 ? hi[k] : lo[k]) - v->o00[k];
+        double c0 = det3(q, b, d) / det, c1 = det3(a, q, d) / det;
+        if (!ortho) {
+            const double c2 = det3(a, b, q) / det;
+            /* a corner at or behind the eye's plane: no finite bound */
+            if (!(c2 > 0.0))
+                return 0;
+            c0 /= c2;
+            c1 /= c2;
+        }
+        if (!isfinite(c0) || !isfinite(c1))
+            return 0;
+        rect[0] = c0 < rect[0] ? c0 : rect[0];
+        rect[1] = c0 > rect[1] ? c0 : rect[1];
+        rect[2] = c1 < rect[2] ? c1 : rect[2];
+        rect[3] = c1 > rect[3] ? c1 : rect[3];
+    }
+    return 1;
+}

@@ -11,6 +11,14 @@ int rbf_ray_box(const double o[3], const double d[3], const double lo[3], const 
 /* First sample index >= t (k with (k + 0.5) dt >= t), t >= 0. */
 double rbf_first_sample_at_or_after(double t, double dt);
 
+struct rbf_view;
+/* The box's projection: every ray of the view that meets the box [lo, hi]
+ * has its pixel centre (i + 1/2, j + 1/2) in [rect[0], rect[1]] x [rect[2],
+ * rect[3]] (exact arithmetic; add a margin for rounding). Returns 0 when there
+ * is no finite bound (part of the box at or behind a perspective eye). */
+int rbf_view_box_pixels(const struct rbf_view *view, const double lo[3], const double hi[3],
+                        double rect[4]);
+
 struct rbf_frame;
 /* Sample index the rays' float origins are moved to (rays.c): sample k' of a
  * kernel ray is sample kbase + k' of the camera ray. */

@@ -10,6 +10,7 @@
 #include "dispatch.h"
 #include "error.h"
 #include "frame.h"
+#include "rays.h"
 #include "render_internal.h"
 #include "scene.h"
 #include "workers.h"
@@ -29,7 +30,19 @@ typedef struct job {
     int next_tile;            /* atomic */
     size_t scratch_floats;
     struct slot *slots;       /* one per worker */
+    int cull;                 /* tiles outside `pixels` see no volume */
+    double pixels[4];         /* the box's pixel-centre bound, with a margin */
 } job;
+
+/* A tile whose pixel centres all lie outside the volume box's projection: no
+ * ray meets the box (so none meets a sphere in it either), and the kernel
+ * would write what this writes, transparent black, to every pixel. Half the
+ * tiles of a centred object are such; they cost the per-ray set-up alone. */
+static int tile_outside(const job *jb, int x0, int y0, int x1, int y1)
+{
+    const double *r = jb->pixels;
+    return jb->cull && (x1 - 0.5 < r[0] || x0 + 0.5 > r[1] || y1 - 0.5 < r[2] || y0 + 0.5 > r[3]);
+}
 
 static void work(void *arg, int w)
 {
@@ -48,6 +61,12 @@ static void work(void *arg, int w)
         int x1 = x0 + jb->tile, y1 = y0 + jb->tile;
         x1 = x1 < jb->frame->width ? x1 : jb->frame->width;
         y1 = y1 < jb->frame->height ? y1 : jb->frame->height;
+        if (tile_outside(jb, x0, y0, x1, y1)) {
+            for (int j = y0; j < y1; ++j)
+                memset(jb->frame->rgba + ((size_t)j * (size_t)jb->frame->width + (size_t)x0) * 4,
+                       0, (size_t)(x1 - x0) * 4 * sizeof(float));
+            continue;
+        }
         jb->tile_fn(jb->frame, x0, y0, x1, y1, scratch, &jb->slots[w].counters, jb->trace);
     }
     free(scratch);
@@ -99,6 +118,10 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         fs.frame.count_work = 1;  /* traced particles are the counted ones */
     }
     jb.tile_fn = rbf_tile_for(backend, &fs.frame);
+    /* a margin of 2 pixels: the bound is computed in double, the rays too */
+    jb.cull = !trace && rbf_view_box_pixels(&fs.frame.view, fs.frame.box_lo, fs.frame.box_hi,
+                                            jb.pixels);
+    jb.pixels[0] -= 2.0, jb.pixels[1] += 2.0, jb.pixels[2] -= 2.0, jb.pixels[3] += 2.0;
     if (nthreads > jb.tiles_total)
         nthreads = jb.tiles_total;
     if (posix_memalign((void **)&jb.slots, 64, (size_t)nthreads * sizeof *jb.slots)) {

@@ -22,7 +22,8 @@
  *
  * Each stage lives in its own template under kernel/ (included below in
  * dependency order; each says what it owns):
- *   packet_tpl.h    rays per lane, ray set-up, the bounding cylinder of a pass
+ *   packet_tpl.h    rays per lane, the bounding cylinder of a pass
+ *   rays_tpl.h      ray set-up, in double vectors, bit for bit lib/rays.c's
  *   window_tpl.h    the window's sample positions and buffer rows
  *   lists_tpl.h     candidates, survivors, jobs; the group's state
  *   eval_tpl.h      the kernel proper (add_row) over the jobs of one flush
@@ -60,6 +61,7 @@
 #define RBF_ATTRIBUTE(v) (((v) & RBF_VARIANT_ATTRIBUTE) != 0)
 
 #include "kernel/packet_tpl.h"
+#include "kernel/rays_tpl.h"
 #include "kernel/window_tpl.h"
 #include "kernel/lists_tpl.h"
 #include "kernel/eval_tpl.h"

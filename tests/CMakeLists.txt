@@ -41,6 +41,7 @@ rbf_add_test(kernel_shape ONCE)
 rbf_add_test(variants ONCE)
 rbf_add_test(variants_features PER_BACKEND)
 rbf_add_test(spheres PER_BACKEND)
+rbf_add_test(rays PER_BACKEND)
 if(RBFVOL_BUILD_TOOLS) # rbfrender's analysis options
   add_test(NAME variants_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_variants_cli.sh
                                      $<TARGET_FILE:rbfrender>)

@@ -50,10 +50,18 @@ static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int 
     return (uint64_t)rows * (uint64_t)particles * L + (touched == 0); /* keep the count live */
 }
 
+static void RBF_FN(packet_rays)(const rbf_frame *f, int gx, int gy, int x1, int y1, rbf_ray *rays)
+{
+    RBF_FN(packet) pk;
+    RBF_FN(setup_packet)(f, &pk, gx, gy, 0, x1, y1);
+    RBF_FN(record_rays)(&pk);
+    memcpy(rays, pk.rays, sizeof pk.rays);
+}
+
 #define RBF_TILE_NAME(v) RBF_FN(tile_##v),
 const rbf_backend RBF_CAT(rbf_backend, RBF_ISA_SUFFIX) = {
     RBF_ISA_ENUM, RBF_LANES, RBF_PACKET_W, RBF_PACKET_H, {RBF_VARIANTS(RBF_TILE_NAME)},
-    RBF_FN(exp2_array), RBF_FN(kernel_block), RBF_FN(sphere_hits),
+    RBF_FN(exp2_array), RBF_FN(kernel_block), RBF_FN(sphere_hits), RBF_FN(packet_rays),
 };
 
 #endif

@@ -31,31 +31,6 @@ typedef struct RBF_FN(packet) {
 #define RBF_GROUP_PX(gx, q, l) ((gx) + ((q) & 1) * RBF_PACKET_W + (l) % RBF_PACKET_W)
 #define RBF_GROUP_PY(gy, q, l) ((gy) + ((q) >> 1) * RBF_PACKET_H + (l) / RBF_PACKET_W)
 
-/* Sets up packet q's rays (live lanes: klo < khi). It returns nothing and
- * takes no vector: the compiler then clears the upper vector state before
- * calling it, and the shared scalar (SSE-encoded) ray set-up it calls does not
- * run with dirty upper registers: transition stalls there cost AVX2 a seventh
- * of a clustered1m frame when this returned a vmask. */
-static void RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
-                                  int x1, int y1)
-{
-    for (int l = 0; l < L; ++l) {
-        const int i = RBF_GROUP_PX(gx, q, l), j = RBF_GROUP_PY(gy, q, l);
-        rbf_ray *r = &pk->rays[l];
-        rbf_ray_setup(f, i, j, r);
-        if (i >= x1 || j >= y1)
-            r->klo = r->khi = 0.0f; /* outside the tile: another group owns it */
-        pk->ox[l] = r->o[0], pk->oy[l] = r->o[1], pk->oz[l] = r->o[2];
-        pk->dx[l] = r->d[0], pk->dy[l] = r->d[1], pk->dz[l] = r->d[2];
-        pk->ix[l] = r->inv_d[0], pk->iy[l] = r->inv_d[1], pk->iz[l] = r->inv_d[2];
-        pk->klo[l] = r->klo, pk->khi[l] = r->khi;
-        for (int c = 0; c < 3; ++c) {
-            pk->pos[0][c][l] = r->base_hi[c], pk->pos[1][c][l] = r->base_lo[c];
-            pk->pos[2][c][l] = r->step_hi[c], pk->pos[3][c][l] = r->step_lo[c];
-        }
-    }
-}
-
 /* The bounding cylinder of the active lanes (in_pass[q]) of packets
  * pk[0..n) for this pass (scalar: once per pass): central ray = mean of the
  * lanes' rays; every one stays within R0 + t R1 of it, R0 = max |o_l - co|,

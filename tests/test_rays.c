@@ -1,0 +1,197 @@
+/* The kernels' vectorised ray set-up (simd/kernel/rays_tpl.h, through
+ * rbf_backend.packet_rays) against the shared scalar one (lib/rays.c,
+ * rbf_ray_setup, which the reference uses): every field of every lane's ray
+ * bit for bit equal, for perspective and orthographic cameras, a camera far
+ * from the data (moved ray origins), one inside the volume (rays from t = 0),
+ * axis-parallel rays, and an image whose edge and tile cut packets.
+ * The box's pixel bound (rbf_view_box_pixels) against every ray's own box
+ * test, and frames with the tiles outside it skipped (lib/render.c) against
+ * frames that render every tile (a traced render culls none), bit for bit. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "camera.h"
+#include "dispatch.h"
+#include "frame.h"
+#include "rays.h"
+#include "render_internal.h"
+#include "scene.h"
+#include "test_util.h"
+
+static void check_camera(const rbf_backend *b, const rbf_scene *s, const rbf_camera *cam,
+                         int width, int height, float dt, const char *what)
+{
+    const rbf_tfn_point pts[2] = {{0.0f, {0, 0, 0, 0}}, {1.0f, {1, 1, 1, 1}}};
+    const rbf_tfn tf = {pts, 2};
+    rbf_render_params p = rbf_render_params_default();
+    p.width = width;
+    p.height = height;
+    p.dt = dt;
+    rbf_framebuffer *fb = NULL;
+    TU_EXPECT(rbf_framebuffer_create(p.width, p.height, &fb), RBF_OK);
+    TU_EXPECT(rbf_check_render_args(s, cam, &tf, 1, &p, fb), RBF_OK);
+    rbf_frame_storage fs;
+    TU_EXPECT(rbf_frame_prepare(s, cam, &tf, 1, &p, fb, &fs), RBF_OK);
+    const rbf_frame *f = &fs.frame;
+    /* a tile cut that is not packet-aligned, as the last tile of a row */
+    const int x1 = width - 3, y1 = height - 1;
+    rbf_ray rays[16];
+    long live = 0, lanes = 0;
+    for (int gy = 0; gy < height + b->packet_h; gy += b->packet_h)
+        for (int gx = 0; gx < width + b->packet_w; gx += b->packet_w) {
+            b->packet_rays(f, gx, gy, x1, y1, rays);
+            for (int l = 0; l < b->lanes; ++l, ++lanes) {
+                const int i = gx + l % b->packet_w, j = gy + l / b->packet_w;
+                rbf_ray ref;
+                rbf_ray_setup(f, i, j, &ref);
+                if (i >= x1 || j >= y1)
+                    ref.klo = ref.khi = 0.0f;
+                live += ref.klo < ref.khi;
+                if (memcmp(&ref, &rays[l], sizeof ref) != 0)
+                    fail_msg("%s, pixel (%d, %d): the kernel's ray differs from rbf_ray_setup's "
+                             "(klo %.9g/%.9g, khi %.9g/%.9g, o.x %.9g/%.9g, base_lo.x %.9g/%.9g)",
+                             what, i, j, (double)rays[l].klo, (double)ref.klo,
+                             (double)rays[l].khi, (double)ref.khi, (double)rays[l].o[0],
+                             (double)ref.o[0], (double)rays[l].base_lo[0], (double)ref.base_lo[0]);
+            }
+        }
+    printf("  %-34s %ld lanes, %ld in the volume: identical\n", what, lanes, live);
+    assert_true(live > 0 && live < lanes);
+    rbf_frame_release(&fs);
+    rbf_framebuffer_release(fb);
+}
+
+static void packet_rays_match_scalar_setup(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    const rbf_backend *b = rbf_backend_for(isa);
+    tu_cloud cloud = tu_cloud_random(200, 3, 1.0, NULL, 0.04f, 0.12f, 0.5f, 1.5f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+
+    rbf_camera cam = rbf_camera_default();
+    cam.eye[0] = 0.3, cam.eye[1] = -0.7, cam.eye[2] = 4.0;
+    cam.fovy_degrees = 50.0;
+    check_camera(b, s, &cam, 67, 45, 0.013f, "perspective");
+
+    cam.eye[0] = 2e4, cam.eye[1] = 1e4, cam.eye[2] = 3e4; /* rays start ~1e6 samples out */
+    cam.fovy_degrees = 0.01;
+    check_camera(b, s, &cam, 40, 40, 0.037f, "perspective, far away");
+
+    cam.eye[0] = 0.1, cam.eye[1] = 0.2, cam.eye[2] = 0.1; /* inside: samples from t = 0 */
+    cam.fovy_degrees = 90.0;
+    check_camera(b, s, &cam, 33, 50, 0.02f, "perspective, inside the volume");
+
+    cam = rbf_camera_default();
+    cam.projection = RBF_ORTHOGRAPHIC;
+    cam.eye[0] = 0.0, cam.eye[1] = 0.0, cam.eye[2] = 5.0; /* d = (0, 0, -1): flat x, y slabs */
+    cam.height = 3.0;
+    check_camera(b, s, &cam, 51, 38, 0.05f, "orthographic, axis-parallel");
+
+    cam.eye[0] = -3.0, cam.eye[1] = 2.0, cam.eye[2] = 1.5;
+    cam.height = 2.2;
+    check_camera(b, s, &cam, 29, 64, 0.008f, "orthographic, oblique");
+
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
+/* Every pixel whose ray meets the box has its centre inside the bound; the
+ * bound is not the whole image (so tiles do get skipped below). */
+static void check_bound(const rbf_scene *s, const rbf_camera *cam, int width, int height,
+                        const char *what)
+{
+    rbf_view view;
+    TU_EXPECT(rbf_view_setup(cam, width, height, &view), RBF_OK);
+    const rbf_particles *q = &s->p;
+    double lo[3], hi[3], rect[4];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = q->center[a] + q->lo[a] - 2.0 * q->max_radius;
+        hi[a] = q->center[a] + q->hi[a] + 2.0 * q->max_radius;
+    }
+    assert_int_equal(rbf_view_box_pixels(&view, lo, hi, rect), 1);
+    long hits = 0;
+    double worst = 0.0;
+    for (int j = 0; j < height; ++j)
+        for (int i = 0; i < width; ++i) {
+            double o[3], d[3], te, tx;
+            rbf_view_ray(&view, i, j, o, d);
+            if (!rbf_ray_box(o, d, lo, hi, &te, &tx))
+                continue;
+            ++hits;
+            const double x = i + 0.5, y = j + 0.5;
+            const double out = fmax(fmax(rect[0] - x, x - rect[1]), fmax(rect[2] - y, y - rect[3]));
+            worst = out > worst ? out : worst;
+        }
+    printf("  %-34s bound [%.1f, %.1f] x [%.1f, %.1f], %ld rays meet the box, worst %.2e px out\n",
+           what, rect[0], rect[1], rect[2], rect[3], hits, worst);
+    assert_true(hits > 0 && worst < 1e-6);
+    assert_true(rect[1] - rect[0] < 0.8 * width || rect[3] - rect[2] < 0.8 * height);
+}
+
+/* An observer that records nothing: a traced frame renders every tile. */
+static void observe_pass(void *user, int kw, int K, int lanes, const rbf_ray *rays,
+                         const int *active)
+{
+    (void)user, (void)kw, (void)K, (void)lanes, (void)rays, (void)active;
+}
+
+static void check_culled_frame(const rbf_scene *s, const rbf_camera *cam, int width, int height,
+                               int tile, const char *what)
+{
+    const rbf_isa isa = tu_backend_or_skip();
+    rbf_tfn_point pts[4];
+    rbf_tfn tf = tu_tfn_ramp(pts, 2.0f, 4.0f);
+    rbf_render_params p = rbf_render_params_default();
+    p.width = width;
+    p.height = height;
+    p.tile_size = tile;
+    p.dt = 0.03f;
+    p.isa = isa;
+    rbf_framebuffer *culled = NULL, *full = NULL;
+    TU_EXPECT(rbf_framebuffer_create(width, height, &culled), RBF_OK);
+    TU_EXPECT(rbf_framebuffer_create(width, height, &full), RBF_OK);
+    TU_EXPECT(rbf_render(s, cam, &tf, 1, &p, culled, NULL), RBF_OK);
+    const rbf_trace trace = {NULL, observe_pass, NULL, NULL};
+    TU_EXPECT(rbf_render_traced(s, cam, &tf, 1, &p, full, NULL, &trace), RBF_OK);
+    const float *a = rbf_framebuffer_pixels(culled), *b = rbf_framebuffer_pixels(full);
+    long covered = 0;
+    for (long k = 0; k < 4L * width * height; k += 4)
+        covered += b[k + 3] > 0.0f;
+    printf("  %-34s %ld of %d pixels covered: identical\n", what, covered, width * height);
+    assert_true(covered > 0 && covered < (long)width * height / 2);
+    assert_memory_equal(a, b, 4 * sizeof(float) * (size_t)width * (size_t)height);
+    rbf_framebuffer_release(culled);
+    rbf_framebuffer_release(full);
+}
+
+static void tiles_outside_the_box_are_skipped_exactly(void **state)
+{
+    (void)state;
+    const double off[3] = {0.9, -0.6, 0.2};
+    tu_cloud cloud = tu_cloud_random(300, 5, 0.4, off, 0.03f, 0.09f, 0.5f, 1.5f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+    rbf_camera cam = rbf_camera_default();
+    cam.eye[0] = 0.2, cam.eye[1] = 0.1, cam.eye[2] = 4.0;
+    cam.fovy_degrees = 60.0;
+    check_bound(s, &cam, 97, 80, "perspective, bound");
+    check_culled_frame(s, &cam, 97, 80, 8, "perspective, tiles of 8");
+    check_culled_frame(s, &cam, 97, 80, 13, "perspective, tiles of 13");
+    cam.projection = RBF_ORTHOGRAPHIC;
+    cam.height = 4.0;
+    cam.eye[0] = -2.0, cam.eye[1] = 3.0, cam.eye[2] = 2.5;
+    check_bound(s, &cam, 70, 90, "orthographic, bound");
+    check_culled_frame(s, &cam, 70, 90, 8, "orthographic, tiles of 8");
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(packet_rays_match_scalar_setup),
+        cmocka_unit_test(tiles_outside_the_box_are_skipped_exactly),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
