@@ -114,6 +114,20 @@ typedef struct rbf_read_options {
                                   says (fill values of unwritten chunks, exotic filters).
                                   Text and .npy counts are always checked against the bytes
                                   left, which every row needs. */
+    const char *attribute_column; /* NULL (default): none; else a per-particle column kept
+                                  in out->attribute (e.g. for colour by attribute): a
+                                  LAMMPS dump column, an extended-XYZ property (a
+                                  component of a wider one as "name[k]"), PDB
+                                  "occupancy" / "bfactor" / "charge", GROMACS "vx" "vy"
+                                  "vz", a LAMMPS data atom-style column ("q", "mol",
+                                  "diameter", "density", "id"), or an N-row HDF5 dataset
+                                  ("Velocities[0]" for a component). A missing column is
+                                  RBF_IO_ERR_MISSING, and the message lists the ones the
+                                  file has. */
+    const char *npy_fields;    /* .npy file with N per-particle field ids (integers >= 0,
+                                  < 65536, any integer or float dtype with integral
+                                  values; needs RBF_FIELD_TYPE): field k is id k, so
+                                  num_fields = the largest id + 1 */
 } rbf_read_options;
 
 rbf_read_options rbf_read_options_default(void);
@@ -126,6 +140,7 @@ typedef struct rbf_particle_data {
     float *radius;          /* n, or NULL: every particle has const_radius */
     float *value;           /* n, or NULL: every particle has const_value */
     uint32_t *field;        /* n ids in [0, num_fields), or NULL when num_fields == 1 */
+    float *attribute;       /* n values of options.attribute_column, or NULL (none asked) */
     uint32_t num_fields;    /* >= 1 */
     char **field_names;     /* num_fields names: "Si", "O", "type 1", or "all" */
     float const_radius, const_value;

@@ -1,6 +1,8 @@
 /* rbfrender's analysis options: shading, colour by attribute, shown fields.
  * --color-by takes a per-particle quantity the particle set carries (x, y, z,
- * value, radius); the colour map is any --colormap name or ParaView file. */
+ * value, radius) or a column of the file, which the reader keeps as the
+ * particles' attribute (rbf_read_options.attribute_column); the colour map is
+ * any --colormap name or ParaView file. */
 #include "analysis_options.h"
 
 #include <stdlib.h>
@@ -15,7 +17,10 @@ const char rbft_analysis_usage[] =
     "  --light-dir X,Y,Z   direction towards the light (implies --light)\n"
     "  --ambient A --diffuse D --specular S --shininess N   (0.25, 0.75, 0.3, 24)\n"
     "  --color-by Q        colour by the kernel-weighted per-particle quantity Q:\n"
-    "                      x | y | z | value | radius (opacity still from the field)\n"
+    "                      x | y | z | value | radius, or any column of the file (a\n"
+    "                      LAMMPS dump or extended-XYZ column, PDB bfactor | occupancy |\n"
+    "                      charge, .gro vx | vy | vz, an HDF5 dataset, NAME[k] for a\n"
+    "                      component); opacity still from the field\n"
     "  --color-map M       its colour map (viridis, ... or PATH.json[:MAP]; default viridis)\n"
     "  --color-range LO:HI its value range (default: the quantity's min:max)\n"
     "  --fields LIST       show only these fields (comma-separated ids), no rebuild\n"
@@ -31,6 +36,20 @@ static const struct {
              {"specular", 1},  {"shininess", 1}, {"color-by", 1},  {"color-map", 1},
              {"color-range", 1}, {"fields", 1}, {"spheres", 1}, {"sphere-fields", 1},
              {"sphere-color", 1}};
+
+static int builtin_quantity(const char *q)
+{
+    static const char *const names[] = {"x", "y", "z", "value", "radius"};
+    for (size_t k = 0; k < sizeof names / sizeof *names; ++k)
+        if (strcmp(q, names[k]) == 0)
+            return (int)k;
+    return -1;
+}
+
+const char *rbft_analysis_column(const char *color_by)
+{
+    return color_by && color_by[0] && builtin_quantity(color_by) < 0 ? color_by : NULL;
+}
 
 int rbft_analysis_is_option(const char *name, int *has_arg)
 {
@@ -69,12 +88,9 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *p, const c
         if (!rbft_parse_int(arg, 1, 1024, &p->shininess))
             return bad(err, name, arg, "expected an integer in [1, 1024]");
     } else if (strcmp(name, "color-by") == 0) {
-        static const char *const q[] = {"x", "y", "z", "value", "radius"};
-        size_t k = 0;
-        while (k < 5 && strcmp(arg, q[k]) != 0)
-            ++k;
-        if (k == 5)
-            return bad(err, name, arg, "expected x, y, z, value or radius");
+        if (!arg || !arg[0] || strlen(arg) >= sizeof a->color_by)
+            return bad(err, name, arg ? arg : "", "expected x, y, z, value, radius or a column "
+                       "name (at most 31 characters)");
         strcpy(a->color_by, arg);
     } else if (strcmp(name, "color-map") == 0) {
         if (strlen(arg) >= sizeof a->color_map)
@@ -122,20 +138,30 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *p, const c
 rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_scene *scene,
                                 rbf_render_params *params, rbft_error *err)
 {
+    if (!a || !p || !scene || !params)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "rbft_analysis_apply: NULL argument");
     if (!a->color_by[0])
         return RBFT_OK;
-    a->attribute = malloc(p->n * sizeof *a->attribute);
+    const int q = builtin_quantity(a->color_by);
+    if (q < 0 && !p->attribute)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--color-by '%s': the particles carry no such column (built-in scenes "
+                         "and .rbfp files have x, y, z, value, radius; a file's columns are read "
+                         "when --color-by names them)", a->color_by);
+    free(a->attribute);
+    a->attribute = malloc((p->n ? p->n : 1) * sizeof *a->attribute);
     if (!a->attribute)
         return rbft_fail(err, RBFT_ERR_MEMORY, "cannot allocate %zu attribute values", p->n);
     float lo = 0.0f, hi = 0.0f;
     for (size_t i = 0; i < p->n; ++i) {
         float v;
-        switch (a->color_by[0]) {
-        case 'x': v = p->xyz[3 * i]; break;
-        case 'y': v = p->xyz[3 * i + 1]; break;
-        case 'z': v = p->xyz[3 * i + 2]; break;
-        case 'v': v = p->values ? p->values[i] : p->value; break;
-        default: v = p->radii ? p->radii[i] : p->radius; break;
+        switch (q) {
+        case 0: v = p->xyz[3 * i]; break;
+        case 1: v = p->xyz[3 * i + 1]; break;
+        case 2: v = p->xyz[3 * i + 2]; break;
+        case 3: v = p->values ? p->values[i] : p->value; break;
+        case 4: v = p->radii ? p->radii[i] : p->radius; break;
+        default: v = p->attribute[i]; break;
         }
         a->attribute[i] = v;
         lo = i == 0 || v < lo ? v : lo;

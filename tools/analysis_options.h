@@ -11,7 +11,7 @@
 #include "scenes.h"
 
 typedef struct rbft_analysis {
-    char color_by[32];  /* "" off; x | y | z | value | radius */
+    char color_by[32];  /* "" off; x | y | z | value | radius, or a file's column */
     char color_map[256];
     int range_set;
     float range[2];
@@ -20,6 +20,11 @@ typedef struct rbft_analysis {
     float *attribute;   /* n values, owned */
     float sphere_rgb[64 * 3]; /* --sphere-color, for every field */
 } rbft_analysis;
+
+/* The file column --color-by Q needs the reader to keep (the
+ * attribute_column read option), or NULL when Q is a built-in quantity (x, y,
+ * z, value, radius) or empty. */
+const char *rbft_analysis_column(const char *color_by);
 
 /* Usage text of these options. */
 extern const char rbft_analysis_usage[];

@@ -26,15 +26,19 @@ static int pick(const char *s, const char *const *names, int count)
     return -1;
 }
 
-/* "auto", "raw", then rbfvol_io's formats in rbf_format order (auto = 0). */
-static const char *const format_names[] = {"auto", "xyz", "pdb", "lammps", "hdf5", "npy", "raw"};
-#define FORMAT_RAW 6
+/* rbfvol_io's formats in rbf_format order (auto = 0, as rbf_format_name spells
+ * them), then the tools' own raw .rbfp. */
+static const char *const format_names[] = {"auto", "xyz", "pdb", "lammps", "hdf5",
+                                           "npy",  "gro", "lammps-data", "raw"};
+#define FORMAT_RAW 8
+#define FORMAT_COUNT 9
 
 rbft_status rbft_format_check(const char *format, rbft_error *err)
 {
-    if (!format || pick(format, format_names, 7) < 0)
+    if (!format || pick(format, format_names, FORMAT_COUNT) < 0)
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                         "unknown format '%s' (expected auto, raw, xyz, pdb, lammps, hdf5 or npy)",
+                         "unknown format '%s' (expected auto, raw, xyz, pdb, lammps, hdf5, npy, "
+                         "gro or lammps-data)",
                          format ? format : "");
     return RBFT_OK;
 }
@@ -72,6 +76,7 @@ static rbft_status take_data(const char *path, rbf_particle_data *dp, rbft_parti
     out->value = d.const_value;
     out->fields = d.field;
     out->num_fields = d.num_fields;
+    out->attribute = d.attribute;
     for (f = 0; f < d.num_fields; ++f) {
         if (d.field_names && d.field_names[f])
             snprintf(out->field_names[f], sizeof out->field_names[f], "%s", d.field_names[f]);
@@ -109,7 +114,7 @@ rbft_status rbft_load_particles(const char *path, const char *format,
     memset(out, 0, sizeof *out);
     if ((st = rbft_format_check(format ? format : "auto", err)) != RBFT_OK)
         return st;
-    k = pick(format ? format : "auto", format_names, 7);
+    k = pick(format ? format : "auto", format_names, FORMAT_COUNT);
     if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp")))
         return rbft_raw_read(path, out, err);
     return load_io(path, (rbf_format)k, opt, out, err);
@@ -193,7 +198,7 @@ rbft_status rbft_trajectory_open(const char *path, const char *format,
         return rbft_fail(err, RBFT_ERR_MEMORY, "trajectory: out of memory");
     t->path = path;
     t->opt = opt ? *opt : rbf_read_options_default();
-    k = pick(format ? format : "auto", format_names, 7);
+    k = pick(format ? format : "auto", format_names, FORMAT_COUNT);
     if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp"))) {
         t->frames = 1;
     } else {
@@ -247,12 +252,14 @@ void rbft_trajectory_close(rbft_trajectory *t)
 /* ------------------------------------------------------------ command line */
 typedef enum read_opt {
     R_RADIUS_MODE, R_RADIUS, R_RADIUS_SCALE, R_RADIUS_COLUMN, R_VALUE_MODE, R_VALUE_COLUMN,
-    R_FIELD_MODE, R_FRAME, R_PART_TYPE, R_UNKNOWN_ELEMENT_OK, R_COUNT
+    R_FIELD_MODE, R_FRAME, R_PART_TYPE, R_UNKNOWN_ELEMENT_OK, R_NPY_VALUES, R_NPY_RADII,
+    R_NPY_FIELDS, R_COUNT
 } read_opt;
 
 static const char *const read_opt_names[R_COUNT] = {
     "radius-mode", "radius", "radius-scale", "radius-column", "value-mode", "value-column",
-    "field-mode", "frame", "part-type", "unknown-element-ok"};
+    "field-mode", "frame", "part-type", "unknown-element-ok", "npy-values", "npy-radii",
+    "npy-fields"};
 
 int rbft_read_option_arity(const char *name)
 {
@@ -323,6 +330,8 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "unknown read option '--%s'", name ? name : "");
     if (k != R_UNKNOWN_ELEMENT_OK && !arg)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s needs a value", name);
+    if (k != R_UNKNOWN_ELEMENT_OK && !arg[0])
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s needs a non-empty value", name);
     switch ((read_opt)k) {
     case R_RADIUS_MODE:
         if ((m = pick(arg, radius_modes, 6)) >= 0)
@@ -355,6 +364,18 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
         opt->hdf5_part_type = (int)u;
         break;
     case R_UNKNOWN_ELEMENT_OK: opt->unknown_element_ok = 1; break;
+    case R_NPY_VALUES: /* the values beside .npy positions: implies --value-mode column */
+        opt->npy_values = arg;
+        opt->value_mode = RBF_VALUE_COLUMN;
+        break;
+    case R_NPY_RADII:
+        opt->npy_radii = arg;
+        opt->radius_mode = RBF_RADIUS_COLUMN;
+        break;
+    case R_NPY_FIELDS: /* field ids: implies --field-mode type (the ids are the types) */
+        opt->npy_fields = arg;
+        opt->field_mode = RBF_FIELD_TYPE;
+        break;
     default: break;
     }
     if (m < 0)
@@ -365,7 +386,8 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
 const char *rbft_read_options_help(void)
 {
     return "  --format F          auto (default: .rbfp is raw, else by extension) | raw |\n"
-           "                      xyz | pdb | lammps | hdf5 | npy (docs/formats.md)\n"
+           "                      xyz | pdb | lammps | hdf5 | npy | gro | lammps-data\n"
+           "                      (docs/formats.md)\n"
            "  --radius-mode M     auto | covalent | vdw | constant | column | smoothing\n"
            "  --radius R          constant radius, and that of unknown elements (1)\n"
            "  --radius-scale S    multiplies every radius (1)\n"
@@ -375,5 +397,9 @@ const char *rbft_read_options_help(void)
            "  --field-mode M      one | element | type (one field per element or type)\n"
            "  --frame N           0-based PDB model, LAMMPS timestep or XYZ frame\n"
            "  --part-type N       HDF5 PartTypeN (0 = gas)\n"
-           "  --unknown-element-ok  unknown elements become X with --radius\n";
+           "  --unknown-element-ok  unknown elements become X with --radius\n"
+           "  --npy-values F.npy  N values beside .npy positions (implies --value-mode column)\n"
+           "  --npy-radii F.npy   N radii beside .npy positions (implies --radius-mode column)\n"
+           "  --npy-fields F.npy  N field ids (integers from 0) beside .npy positions\n"
+           "                      (implies --field-mode type)\n";
 }

@@ -17,7 +17,8 @@ extern "C" {
 #endif
 
 /* Checks a format name: "auto" (.rbfp is raw, other extensions go to rbfvol_io),
- * "raw", "xyz", "pdb", "lammps", "hdf5" or "npy". RBFT_ERR_ARGUMENT if unknown. */
+ * "raw", or an rbfvol_io format name as rbf_format_name spells it ("xyz", "pdb",
+ * "lammps", "hdf5", "npy", "gro", "lammps-data"). RBFT_ERR_ARGUMENT if unknown. */
 rbft_status rbft_format_check(const char *format, rbft_error *err);
 
 /* Reads path into *out (zeroed first, and again on error with everything freed).

@@ -216,6 +216,9 @@ static int record_read_option(rbft_desc *d, const char *name)
         {"frame", RBFT_SET_FRAME},
         {"part-type", RBFT_SET_PART_TYPE},
         {"unknown-element-ok", RBFT_SET_UNKNOWN_OK},
+        {"npy-values", RBFT_SET_NPY | RBFT_SET_VALUE_MODE},
+        {"npy-radii", RBFT_SET_NPY | RBFT_SET_RADIUS_MODE},
+        {"npy-fields", RBFT_SET_NPY | RBFT_SET_FIELD_MODE},
     };
     size_t k;
     for (k = 0; k < sizeof bits / sizeof bits[0]; ++k)
@@ -956,6 +959,10 @@ int main(int argc, char **argv)
         rc = check_trajectory_options(&o, &d);
     if (rc)
         return rc;
+    /* --color-by COLUMN: the reader keeps that column as the attribute */
+    for (i = 0; i < o.num_analysis; ++i)
+        if (strcmp(o.analysis_name[i], "color-by") == 0)
+            d.read.attribute_column = rbft_analysis_column(o.analysis_arg[i]);
     rc = load_particles(&d, &l);
     if (rc)
         return rc;

@@ -148,6 +148,11 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (s & RBFT_SET_FRAME) dst->read.frame = src->read.frame;
     if (s & RBFT_SET_PART_TYPE) dst->read.hdf5_part_type = src->read.hdf5_part_type;
     if (s & RBFT_SET_UNKNOWN_OK) dst->read.unknown_element_ok = src->read.unknown_element_ok;
+    if (s & RBFT_SET_NPY) { /* .npy side files beside .npy positions */
+        dst->read.npy_values = src->read.npy_values;
+        dst->read.npy_radii = src->read.npy_radii;
+        dst->read.npy_fields = src->read.npy_fields;
+    }
     if (s & RBFT_SET_COLORMAP) memcpy(dst->colormap, src->colormap, sizeof dst->colormap);
     if (s & RBFT_SET_RANGE) memcpy(dst->range, src->range, sizeof dst->range);
     if (s & RBFT_SET_LOG) dst->log_scale = src->log_scale;

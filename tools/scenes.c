@@ -132,6 +132,7 @@ void rbft_particles_free(rbft_particles *p)
     free(p->radii);
     free(p->values);
     free(p->fields);
+    free(p->attribute);
     memset(p, 0, sizeof *p);
 }
 

@@ -59,6 +59,8 @@ typedef struct rbft_particles {
     uint32_t *fields;    /* n ids in [0, num_fields), or NULL: all in field 0 */
     uint32_t num_fields; /* >= 1 */
     char field_names[RBFT_MAX_FIELDS][16]; /* "Si", "type 2" from files; "" otherwise */
+    float *attribute;    /* n floats of the file's attribute column (rbf_read_options'
+                            attribute_column), or NULL: none was read */
 } rbft_particles;
 
 /* Allocates arrays for n particles: xyz always, the others when asked.

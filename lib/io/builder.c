@@ -17,7 +17,34 @@ void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *e
     b->radius_mode = radius_mode;
     b->per_radius = radius_mode != RBF_RADIUS_CONSTANT;
     b->per_value = per_value;
+    b->per_attribute = opt->attribute_column != NULL;
     b->key_kind = key_kind;
+}
+
+rbf_status io_fail_attribute(rbf_io_error *err, unsigned long long line, const char *name,
+                             const char *have)
+{
+    return io_fail(err, RBF_IO_ERR_MISSING, line,
+                   "no attribute column '%.64s' (attribute_column, --color-by in the tools); "
+                   "the file has: %.150s", name, have && have[0] ? have : "no named columns");
+}
+
+int io_column_component(const char *name, size_t *base_len, unsigned *k)
+{
+    const char *open = strchr(name, '[');
+    unsigned long v = 0;
+    size_t i;
+    *k = 0;
+    *base_len = strlen(name);
+    if (!open)
+        return 1;
+    *base_len = (size_t)(open - name);
+    for (i = 1; open[i] >= '0' && open[i] <= '9' && i < 5; i++)
+        v = 10 * v + (unsigned long)(open[i] - '0');
+    if (i == 1 || open[i] != ']' || open[i + 1] != '\0' || *base_len == 0)
+        return 0;
+    *k = (unsigned)v;
+    return 1;
 }
 
 void io_builder_free(io_builder *b)
@@ -27,8 +54,9 @@ void io_builder_free(io_builder *b)
     b->xyz64 = NULL;
     free(b->radius);
     free(b->value);
+    free(b->attribute);
     free(b->key);
-    b->xyz = b->radius = b->value = NULL;
+    b->xyz = b->radius = b->value = b->attribute = NULL;
     b->key = NULL;
     b->n = b->cap = 0;
 }
@@ -48,6 +76,7 @@ static rbf_status resize(io_builder *b, size_t cap)
                                   : grow((void **)&b->xyz, cap, 3 * sizeof(float))) ||
         (b->per_radius && grow((void **)&b->radius, cap, sizeof(float))) ||
         (b->per_value && grow((void **)&b->value, cap, sizeof(float))) ||
+        (b->per_attribute && grow((void **)&b->attribute, cap, sizeof(float))) ||
         (b->key_kind != IO_KEY_NONE && grow((void **)&b->key, cap, sizeof(uint32_t))))
         return io_fail(b->err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory for %zu particles",
                        cap);
@@ -105,6 +134,10 @@ rbf_status io_check_particle(io_builder *b, size_t i, unsigned long long record)
     if (b->per_value && !isfinite(b->value[i]))
         return io_fail(b->err, RBF_ERR_NONFINITE_VALUE, record, "value %g is not finite",
                        (double)b->value[i]);
+    if (b->per_attribute && !isfinite(b->attribute[i]))
+        return io_fail(b->err, RBF_ERR_NONFINITE_VALUE, record,
+                       "attribute '%.64s' = %g is not finite", b->opt->attribute_column,
+                       (double)b->attribute[i]);
     return RBF_OK;
 }
 
@@ -139,9 +172,11 @@ rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long li
     }
     if (b->per_value)
         b->value[i] = (float)a->value;
+    if (b->per_attribute)
+        b->attribute[i] = (float)a->attribute;
     if (b->key_kind == IO_KEY_ELEMENT)
         b->key[i] = (uint32_t)a->z;
-    else if (b->key_kind == IO_KEY_TYPE)
+    else if (b->key_kind == IO_KEY_TYPE || b->key_kind == IO_KEY_INDEX)
         b->key[i] = a->type;
     if ((st = io_check_particle(b, i, line)) != RBF_OK)
         return st;

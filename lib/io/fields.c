@@ -76,6 +76,8 @@ static rbf_status name_fields(io_builder *b, const uint32_t *keys, size_t count,
             snprintf(buf, sizeof buf, "%s", rbf_element_symbol((int)keys[f]));
         else if (b->key_kind == IO_KEY_TYPE)
             snprintf(buf, sizeof buf, "type %lu", (unsigned long)keys[f]);
+        else if (b->key_kind == IO_KEY_INDEX)
+            snprintf(buf, sizeof buf, "field %lu", (unsigned long)f);
         else
             snprintf(buf, sizeof buf, "all");
         if (!(out->field_names[f] = dup_name(buf)))
@@ -103,8 +105,15 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     shrink((void **)&b->xyz64, b->n * 3 * sizeof(double));
     shrink((void **)&b->radius, b->n * sizeof(float));
     shrink((void **)&b->value, b->n * sizeof(float));
+    shrink((void **)&b->attribute, b->n * sizeof(float));
     shrink((void **)&b->key, b->n * sizeof(uint32_t));
-    if (b->key_kind != IO_KEY_NONE) {
+    if (b->key_kind == IO_KEY_INDEX) { /* ids as given: fields 0 .. the largest */
+        for (i = 0; i < b->n; i++)
+            count = b->key[i] >= count ? (size_t)b->key[i] + 1 : count;
+        if (count > IO_MAX_FIELDS)
+            return io_fail(b->err, RBF_IO_ERR_TOO_LARGE, 0, "field id %zu: ids must be below %u",
+                           count - 1, IO_MAX_FIELDS);
+    } else if (b->key_kind != IO_KEY_NONE) {
         if ((st = distinct_keys(b, &keys, &count)) != RBF_OK)
             return st;
         for (i = 0; i < b->n; i++)
@@ -125,11 +134,12 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     out->xyz64 = b->xyz64;
     out->radius = b->radius;
     out->value = b->value;
+    out->attribute = b->attribute;
     out->field = b->key;
     out->const_radius = b->opt->radius * b->opt->radius_scale;
     out->const_value = b->opt->value;
     out->format = format;
-    b->xyz = b->radius = b->value = NULL;
+    b->xyz = b->radius = b->value = b->attribute = NULL;
     b->xyz64 = NULL;
     b->key = NULL;
     b->n = b->cap = 0;

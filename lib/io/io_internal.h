@@ -107,16 +107,20 @@ void io_fixed_field(const char *line, size_t len, size_t from, size_t to, char *
                     size_t dst_size);
 
 /* ----------------------------------------------------------------- builder */
-typedef enum io_key_kind { IO_KEY_NONE = 0, IO_KEY_ELEMENT, IO_KEY_TYPE } io_key_kind;
+/* ELEMENT and TYPE keys are made dense in key order; INDEX keys are field ids
+ * already (npy_fields): kept as they are, num_fields = the largest + 1. */
+typedef enum io_key_kind { IO_KEY_NONE = 0, IO_KEY_ELEMENT, IO_KEY_TYPE, IO_KEY_INDEX } io_key_kind;
 
 typedef struct io_builder {
     const rbf_read_options *opt;
     rbf_io_error *err;
     rbf_radius_mode radius_mode;  /* resolved: never AUTO */
     int per_radius, per_value;
+    int per_attribute;            /* opt->attribute_column is set */
     io_key_kind key_kind;
     size_t n, cap;
     float *xyz, *radius, *value;  /* xyz, or xyz64 when opt->positions_double */
+    float *attribute;
     double *xyz64;
     uint32_t *key;                /* atomic number or type; becomes the field id */
 } io_builder;
@@ -128,6 +132,7 @@ typedef struct io_atom {
     uint32_t type;    /* LAMMPS type */
     double radius;    /* raw column or smoothing length (before scale and factor) */
     double value;
+    double attribute; /* options.attribute_column, when asked */
 } io_atom;
 
 void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *err,
@@ -161,6 +166,13 @@ rbf_status io_element_radius(io_builder *b, int z, const char *symbol, unsigned 
 /* Name of the radius column to read for RBF_RADIUS_COLUMN / AUTO ("radius"). */
 const char *io_radius_column(const rbf_read_options *opt);
 rbf_status io_check_options(const rbf_read_options *opt, rbf_io_error *err);
+/* The attribute column a reader cannot find: RBF_IO_ERR_MISSING naming it and the
+ * columns the file has (`have`, e.g. "id type x y z vx"). */
+rbf_status io_fail_attribute(rbf_io_error *err, unsigned long long line, const char *name,
+                             const char *have);
+/* "name[k]" -> base name length and component k (0 and strlen without brackets);
+ * returns 0 if the brackets are malformed. */
+int io_column_component(const char *name, size_t *base_len, unsigned *k);
 
 /* ----------------------------------------------------------------- readers */
 /* Shared by rbf_read_particles and the trajectory: resets err and out, applies

@@ -45,6 +45,10 @@ rbf_status io_check_options(const rbf_read_options *o, rbf_io_error *err)
         bad = "hdf5_part_type (0..99)";
     else if (o->max_particles == 0)
         bad = "max_particles";
+    else if (o->attribute_column && !o->attribute_column[0])
+        bad = "attribute_column (empty name: use NULL for none)";
+    else if (o->npy_fields && o->field_mode != RBF_FIELD_TYPE)
+        bad = "npy_fields (needs field_mode RBF_FIELD_TYPE: the ids are the types)";
     if (bad)
         return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "bad read option: %s", bad);
     return RBF_OK;
@@ -65,6 +69,7 @@ void rbf_particle_data_free(rbf_particle_data *d)
     free(d->radius);
     free(d->value);
     free(d->field);
+    free(d->attribute);
     if (d->field_names)
         for (f = 0; f < d->num_fields; f++)
             free(d->field_names[f]);

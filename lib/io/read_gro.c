@@ -22,8 +22,36 @@ static size_t field_width(const char *line, size_t len)
     return b && b - a >= 4 && b - a <= 20 ? (size_t)(b - a) : 8;
 }
 
+/* Velocity component 0..2 for the attribute "vx" "vy" "vz", else -1. */
+static int velocity_component(const char *name)
+{
+    static const char *const v[3] = {"vx", "vy", "vz"};
+    int k;
+    for (k = 0; name && k < 3; k++)
+        if (io_streq_nocase(name, v[k]))
+            return k;
+    return -1;
+}
+
+/* Velocity k (nm/ps, as stored) after the coordinates, same field width. */
+static rbf_status velocity(io_builder *b, const io_lines *lr, size_t width, int k, double *out)
+{
+    const size_t from = 21 + (3 + (size_t)k) * width, to = 20 + (4 + (size_t)k) * width;
+    char f[24];
+    if (lr->len < to)
+        return io_fail(b->err, RBF_IO_ERR_MISSING, lr->lineno,
+                       "attribute '%s': this atom line has no velocities (columns %zu-%zu)",
+                       b->opt->attribute_column, from, to);
+    io_fixed_field(lr->line, lr->len, from, to, f, sizeof f);
+    if (io_parse_double(f, out))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "velocity in columns %zu-%zu is '%s', not a number", from, to, f);
+    return RBF_OK;
+}
+
 static rbf_status parse_atom(io_builder *b, const io_lines *lr, size_t width)
 {
+    rbf_status st;
     static const char *const axis[3] = {"x", "y", "z"};
     char res[8], name[8], name4[5], f[24], sym[3];
     io_atom a;
@@ -57,6 +85,10 @@ static rbf_status parse_atom(io_builder *b, const io_lines *lr, size_t width)
                        "unknown element for atom '%s' in residue '%s'" IO_UNKNOWN_HINT, name,
                        res);
     a.type = (uint32_t)a.z;
+    if (b->per_attribute &&
+        (st = velocity(b, lr, width, velocity_component(b->opt->attribute_column),
+                       &a.attribute)) != RBF_OK)
+        return st;
     return io_builder_add(b, &a, lr->lineno);
 }
 
@@ -69,6 +101,9 @@ static rbf_status gro_modes(const rbf_read_options *opt, rbf_radius_mode *rm, rb
     if (opt->value_mode != RBF_VALUE_CONSTANT)
         return io_fail(err, RBF_IO_ERR_MISSING, 0,
                        "GRO files have no value columns: use a constant value");
+    if (opt->attribute_column && velocity_component(opt->attribute_column) < 0)
+        return io_fail_attribute(err, 0, opt->attribute_column,
+                                 "vx vy vz (the velocities, when the file has them)");
     return RBF_OK;
 }
 

@@ -120,7 +120,7 @@ static rbf_status open_dataset(h5_ctx *c, const char *name, int cols, hsize_t *n
 static rbf_status read_as(h5_ctx *c, const char *name, int cols, hsize_t n, hid_t memtype,
                           void *dst)
 {
-    hid_t ds;
+    hid_t ds = -1;
     herr_t r;
     rbf_status st = open_dataset(c, name, cols, &n, &ds);
     if (st != RBF_OK)
@@ -186,6 +186,91 @@ static rbf_status read_values(h5_ctx *c, const rbf_read_options *opt, hsize_t n,
     case RBF_VALUE_DENSITY: return read_floats(c, "Density", 1, n, dst);
     default: return read_floats(c, opt->value_column, 1, n, dst);
     }
+}
+
+/* Names of the group's members, for the message of a missing attribute. */
+static herr_t collect_name(hid_t group, const char *name, const H5L_info_t *info, void *data)
+{
+    char *have = (char *)data;
+    size_t len = strlen(have);
+    (void)group;
+    (void)info;
+    if (len + 1 < 160)
+        snprintf(have + len, 160 - len, "%s%.40s", len ? " " : "", name);
+    return 0;
+}
+
+/* The attribute: an N-row dataset, or component k of an (N, m) one ("Velocities[2]"). */
+static rbf_status read_attribute(h5_ctx *c, const char *spec, hsize_t n, float *dst)
+{
+    char name[128], have[160] = "";
+    size_t blen;
+    unsigned k;
+    hid_t ds, fspace, mspace;
+    hsize_t dims[2] = {0, 0}, start[2], count[2];
+    herr_t r;
+    if (!io_column_component(spec, &blen, &k) || blen >= sizeof name)
+        return io_fail(c->err, RBF_ERR_BAD_PARAMETER, 0, "attribute_column '%.64s': expected "
+                       "a dataset name, or NAME[k] for column k", spec);
+    memcpy(name, spec, blen);
+    name[blen] = '\0';
+    if (!exists(c, c->group, name)) {
+        if (c->corrupt)
+            return corrupt(c, name);
+        if (H5Literate(c->group, H5_INDEX_NAME, H5_ITER_INC, NULL, collect_name, have) < 0)
+            return corrupt(c, "the list of datasets");
+        return io_fail_attribute(c->err, 0, spec, have);
+    }
+    if (!strchr(spec, '['))
+        return read_floats(c, name, 1, n, dst);
+    if ((ds = H5Dopen2(c->group, name, H5P_DEFAULT)) < 0)
+        return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "%s/%s is not a dataset", c->group_name,
+                       name);
+    fspace = H5Dget_space(ds);
+    if (fspace < 0 || H5Sget_simple_extent_ndims(fspace) != 2 ||
+        H5Sget_simple_extent_dims(fspace, dims, NULL) < 0 || dims[0] != n || dims[1] <= k) {
+        if (fspace >= 0)
+            H5Sclose(fspace);
+        H5Dclose(ds);
+        return io_fail(c->err, RBF_IO_ERR_MISSING, 0, "attribute '%.64s': %s/%s must have "
+                       "shape (%llu, > %u)", spec, c->group_name, name, (unsigned long long)n, k);
+    }
+    H5Sclose(fspace);
+    {
+        hid_t type = H5Dget_type(ds);
+        H5T_class_t cls = type >= 0 ? H5Tget_class(type) : H5T_NO_CLASS;
+        rbf_status st;
+        if (type >= 0)
+            H5Tclose(type);
+        if (cls != H5T_FLOAT && cls != H5T_INTEGER) {
+            H5Dclose(ds);
+            return io_fail(c->err, RBF_IO_ERR_FORMAT, 0, "%s/%s is not numeric", c->group_name,
+                           name);
+        }
+        if ((st = check_storage(c, name, ds, dims[0], (int)dims[1])) != RBF_OK) {
+            H5Dclose(ds);
+            return st;
+        }
+    }
+    start[0] = 0;
+    start[1] = k;
+    count[0] = n;
+    count[1] = 1;
+    fspace = H5Dget_space(ds);
+    mspace = H5Screate_simple(1, count, NULL);
+    r = fspace >= 0 && mspace >= 0 &&
+                H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, NULL, count, NULL) >= 0
+            ? H5Dread(ds, H5T_NATIVE_FLOAT, mspace, fspace, H5P_DEFAULT, dst)
+            : -1;
+    if (mspace >= 0)
+        H5Sclose(mspace);
+    if (fspace >= 0)
+        H5Sclose(fspace);
+    H5Dclose(ds);
+    if (r < 0)
+        return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "cannot read %s/%s (truncated or "
+                       "corrupt file?)", c->group_name, name);
+    return RBF_OK;
 }
 
 /* SWIFT writes /HydroScheme; GADGET and AREPO do not. */
@@ -254,6 +339,8 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
         st = read_floats(c, io_radius_column(opt), 1, n, b.radius);
     if (st == RBF_OK && b.per_value)
         st = read_values(c, opt, n, b.value);
+    if (st == RBF_OK && b.per_attribute)
+        st = read_attribute(c, opt->attribute_column, n, b.attribute);
     for (i = 0; st == RBF_OK && i < n; i++) {
         if (b.per_radius)
             b.radius[i] *= factor * opt->radius_scale;

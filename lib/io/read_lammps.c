@@ -13,7 +13,7 @@ typedef struct lmp_box {
 
 typedef struct lmp_cols {
     size_t ncols;
-    int pos, scaled, type, element, radius, value;
+    int pos, scaled, type, element, radius, value, attribute;
     int pc[3];
 } lmp_cols;
 
@@ -63,6 +63,15 @@ static rbf_status parse_columns(char *header, const rbf_read_options *opt, lmp_c
     c->value = col_index(&t, vname);
     if (vname && c->value < 0)
         return io_fail(err, RBF_IO_ERR_MISSING, line, "ITEM: ATOMS has no column '%s'", vname);
+    c->attribute = col_index(&t, opt->attribute_column);
+    if (opt->attribute_column && c->attribute < 0) {
+        char have[160] = "";
+        size_t i;
+        for (i = 2; i < t.count && strlen(have) + 1 < sizeof have; i++)
+            snprintf(have + strlen(have), sizeof have - strlen(have), "%s%s", i > 2 ? " " : "",
+                     t.tok[i]);
+        return io_fail_attribute(err, line, opt->attribute_column, have);
+    }
     return RBF_OK;
 }
 
@@ -153,6 +162,9 @@ static rbf_status parse_atom(io_builder *b, io_lines *lr, const lmp_cols *c,
     if (c->value >= 0 && io_parse_double(t.tok[c->value], &a.value))
         return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "value '%s' is not a number",
                        t.tok[c->value]);
+    if (c->attribute >= 0 && io_parse_double(t.tok[c->attribute], &a.attribute))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "attribute '%s' is not a number",
+                       t.tok[c->attribute]);
     return io_builder_add(b, &a, lr->lineno);
 }
 

@@ -14,6 +14,7 @@
 #include <string.h>
 
 #define LMP_MAX_TYPES 65536u
+#define LMP_ATTR_MASS (-2) /* the attribute is the type's mass (Masses section) */
 
 typedef struct lmp_style {
     const char *name;
@@ -33,6 +34,7 @@ typedef struct lmp_data {
     int *z;                /* ntypes + 1 element from a type label, 0 = none */
     const lmp_style *style;
     int value_col, radius_col; /* row columns, -1 none */
+    int attr_col;              /* row column of attribute_column, LMP_ATTR_MASS, or -1 */
     rbf_radius_mode rm;
 } lmp_data;
 
@@ -148,6 +150,38 @@ static const lmp_style *guessed_style(size_t ncols)
     return NULL;
 }
 
+/* The Atoms column (or the per-type mass) named by the attribute option. */
+static rbf_status resolve_attribute(lmp_data *d, const rbf_read_options *opt,
+                                    unsigned long long line, rbf_io_error *err)
+{
+    const lmp_style *s = d->style;
+    const char *a = opt->attribute_column;
+    char have[96];
+    d->attr_col = -1;
+    if (!a)
+        return RBF_OK;
+    if (io_streq_nocase(a, "id"))
+        d->attr_col = 0;
+    else if (io_streq_nocase(a, "type"))
+        d->attr_col = s->type;
+    else if (io_streq_nocase(a, "q") || io_streq_nocase(a, "charge"))
+        d->attr_col = s->q;
+    else if (io_streq_nocase(a, "mol") || io_streq_nocase(a, "molecule"))
+        d->attr_col = s->mol;
+    else if (io_streq_nocase(a, "diameter"))
+        d->attr_col = s->diameter;
+    else if (io_streq_nocase(a, "density"))
+        d->attr_col = s->density;
+    else if (io_streq_nocase(a, "mass") && d->mass)
+        d->attr_col = LMP_ATTR_MASS;
+    if (d->attr_col != -1)
+        return RBF_OK;
+    snprintf(have, sizeof have, "id type%s%s%s%s%s (atom style %s)", s->mol >= 0 ? " mol" : "",
+             s->q >= 0 ? " q" : "", s->diameter >= 0 ? " diameter" : "",
+             s->density >= 0 ? " density" : "", d->mass ? " mass" : "", s->name);
+    return io_fail_attribute(err, line, a, have);
+}
+
 static rbf_status resolve(lmp_data *d, const rbf_read_options *opt, unsigned long long line,
                           rbf_io_error *err)
 {
@@ -188,7 +222,7 @@ static rbf_status resolve(lmp_data *d, const rbf_read_options *opt, unsigned lon
     } else if (opt->value_mode == RBF_VALUE_MASS && !d->mass) {
         return io_fail(err, RBF_IO_ERR_MISSING, line, "masses need 'atom types' and Masses");
     }
-    return RBF_OK;
+    return resolve_attribute(d, opt, line, err);
 }
 
 static rbf_status atom_row(lmp_data *d, io_builder *b, io_lines *lr)
@@ -226,6 +260,15 @@ static rbf_status atom_row(lmp_data *d, io_builder *b, io_lines *lr)
             return io_fail(b->err, RBF_IO_ERR_MISSING, lr->lineno,
                            "no mass for type %llu (Masses section before Atoms)", type);
         a.value = d->mass[type];
+    }
+    if (d->attr_col >= 0 && io_parse_double(t.tok[d->attr_col], &a.attribute))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "attribute '%s' is not a number",
+                       t.tok[d->attr_col]);
+    if (d->attr_col == LMP_ATTR_MASS) {
+        if (!(d->mass[type] > 0))
+            return io_fail(b->err, RBF_IO_ERR_MISSING, lr->lineno,
+                           "no mass for type %llu (Masses section before Atoms)", type);
+        a.attribute = d->mass[type];
     }
     a.type = (uint32_t)type;
     a.z = d->z ? d->z[type] : 0;

@@ -8,7 +8,8 @@
 #include <string.h>
 
 typedef struct npy_array {
-    int elsize;                 /* 4 or 8 */
+    char kind;                  /* 'f' float, 'i' signed, 'u' unsigned integer */
+    int elsize;                 /* 4 or 8 (floats), 1, 2, 4 or 8 (integers) */
     int ndim;
     unsigned long long shape[2];
 } npy_array;
@@ -42,6 +43,11 @@ static rbf_status parse_dict(const char *h, npy_array *a, rbf_io_error *err)
     if (!d || !f || !s || (*d != '\'' && *d != '"') || *s != '(')
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "npy header lacks descr, fortran_order or shape");
     if (strncmp(d + 1, "<f4", 3) == 0 || strncmp(d + 1, "<f8", 3) == 0) {
+        a->kind = 'f';
+        a->elsize = d[3] - '0';
+    } else if ((d[1] == '<' || d[1] == '|') && (d[2] == 'i' || d[2] == 'u') &&
+               (d[3] == '1' || d[3] == '2' || d[3] == '4' || d[3] == '8') && d[4] == d[0]) {
+        a->kind = d[2]; /* integers: field ids only (checked by the caller) */
         a->elsize = d[3] - '0';
     } else if (strncmp(d + 1, ">f", 2) == 0) {
         return io_fail(err, RBF_IO_ERR_FORMAT, 0,
@@ -143,7 +149,12 @@ static rbf_status read_numbers(io_source *src, const npy_array *a, float *dst, d
         for (i = 0; i < n; i++) {
             unsigned long long bits = le(buf + i * (size_t)a->elsize, a->elsize);
             double d;
-            if (a->elsize == 4) {
+            if (a->kind == 'u') {
+                d = (double)bits;
+            } else if (a->kind == 'i') { /* sign-extend from elsize bytes */
+                int shift = 64 - 8 * a->elsize;
+                d = (double)((long long)(bits << shift) >> shift);
+            } else if (a->elsize == 4) {
                 uint32_t u = (uint32_t)bits;
                 float f;
                 memcpy(&f, &u, 4);
@@ -161,9 +172,10 @@ static rbf_status read_numbers(io_source *src, const npy_array *a, float *dst, d
     return RBF_OK;
 }
 
-/* Reads an N-vector from a second .npy file (values or radii); errors name it. */
+/* Reads an N-vector from a second .npy file (values, radii, field ids: ints ok);
+ * errors name it. */
 static rbf_status read_vector(const char *path, const rbf_read_options *opt, size_t n,
-                              float *dst, rbf_io_error *err)
+                              int ints_ok, float *dst, rbf_io_error *err)
 {
     rbf_io_error e;
     io_source src;
@@ -172,7 +184,10 @@ static rbf_status read_vector(const char *path, const rbf_read_options *opt, siz
     io_error_reset(&e, path);
     if ((st = io_source_open(&src, path, &e)) == RBF_OK) {
         if ((st = read_header(&src, opt, &a, &e)) == RBF_OK) {
-            if (a.shape[1] != 1 || a.shape[0] != n)
+            if (a.kind != 'f' && !ints_ok)
+                st = io_fail(&e, RBF_IO_ERR_FORMAT, 0, "dtype is an integer: save values and "
+                             "radii as float32 or float64 (arr.astype('float32'))");
+            else if (a.shape[1] != 1 || a.shape[0] != n)
                 st = io_fail(&e, RBF_ERR_SIZE_MISMATCH, 0,
                              "shape (%llu, %llu) does not match %zu positions", a.shape[0],
                              a.shape[1], n);
@@ -183,6 +198,30 @@ static rbf_status read_vector(const char *path, const rbf_read_options *opt, siz
     }
     if (st != RBF_OK)
         *err = e;
+    return st;
+}
+
+/* Field ids from a side file: integers (any integer dtype, or floats with
+ * integral values) in [0, 65536). The ids land in keys as they are. */
+static rbf_status read_field_ids(const char *path, const rbf_read_options *opt, size_t n,
+                                 uint32_t *keys, rbf_io_error *err)
+{
+    float *v = (float *)malloc(n * sizeof *v + 1);
+    rbf_status st;
+    size_t i;
+    if (!v)
+        return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory for %zu field ids", n);
+    st = read_vector(path, opt, n, 1, v, err);
+    for (i = 0; st == RBF_OK && i < n; i++) {
+        if (!(v[i] >= 0.0f && v[i] < 65536.0f && v[i] == (float)(uint32_t)v[i])) {
+            io_error_reset(err, path);
+            st = io_fail(err, RBF_ERR_BAD_PARAMETER, (unsigned long long)i + 1,
+                         "field id %g is not an integer in [0, 65535]", (double)v[i]);
+        } else {
+            keys[i] = (uint32_t)v[i];
+        }
+    }
+    free(v);
     return st;
 }
 
@@ -201,25 +240,34 @@ rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options 
                        "npy radii come from options.npy_radii (or a constant)");
     if (opt->value_mode != RBF_VALUE_CONSTANT && !opt->npy_values)
         return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy values come from options.npy_values");
-    if (opt->field_mode != RBF_FIELD_ONE)
-        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy input has no elements or types");
-    if (!path && (opt->npy_radii || opt->npy_values))
-        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy_radii/npy_values need files");
+    if (opt->field_mode != RBF_FIELD_ONE && !(opt->field_mode == RBF_FIELD_TYPE && opt->npy_fields))
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy input has no elements or types "
+                       "(per-particle field ids come from options.npy_fields)");
+    if (opt->attribute_column)
+        return io_fail_attribute(err, 0, opt->attribute_column, "no named columns (.npy)");
+    if (!path && (opt->npy_radii || opt->npy_values || opt->npy_fields))
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "npy_radii/npy_values/npy_fields need files");
     if (src->compression)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "compressed .npy is not read: decompress "
                        "it (or save with np.save, uncompressed)");
     if ((st = read_header(src, opt, &a, err)) != RBF_OK)
         return st;
+    if (a.kind != 'f')
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions are integers: save them as "
+                       "float32 or float64 (arr.astype('float32'))");
     if (a.shape[1] != 3)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions must have shape (N, 3), not "
                        "(%llu, %llu)", a.shape[0], a.shape[1]);
     n = (size_t)a.shape[0];
-    io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT, IO_KEY_NONE);
+    io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT,
+                    opt->npy_fields ? IO_KEY_INDEX : IO_KEY_NONE);
     if ((st = io_builder_reserve(&b, n)) == RBF_OK &&
         (st = read_numbers(src, &a, b.xyz, b.xyz64, 3 * n, err)) == RBF_OK && b.per_radius)
-        st = read_vector(opt->npy_radii, opt, n, b.radius, err);
+        st = read_vector(opt->npy_radii, opt, n, 0, b.radius, err);
     if (st == RBF_OK && b.per_value)
-        st = read_vector(opt->npy_values, opt, n, b.value, err);
+        st = read_vector(opt->npy_values, opt, n, 0, b.value, err);
+    if (st == RBF_OK && opt->npy_fields)
+        st = read_field_ids(opt->npy_fields, opt, n, b.key, err);
     for (i = 0; st == RBF_OK && i < n; i++) {
         if (b.per_radius)
             b.radius[i] *= opt->radius_scale;

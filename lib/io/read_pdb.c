@@ -37,6 +37,27 @@ static int column_of(const char *name)
     return -1;
 }
 
+#define PDB_CHARGE_COLUMN 79
+
+/* The formal charge of columns 79-80: "2+", "1-" (the format's), also "+1", "-2",
+ * "2"; blank is 0. */
+static rbf_status charge(io_builder *b, const io_lines *lr, double *out)
+{
+    char f[4];
+    size_t n;
+    io_fixed_field(lr->line, lr->len, 79, 80, f, sizeof f);
+    n = strlen(f);
+    *out = 0.0;
+    if (n == 0)
+        return RBF_OK;
+    if (n == 2 && isdigit((unsigned char)f[0]) && (f[1] == '+' || f[1] == '-'))
+        *out = (f[1] == '-' ? -1.0 : 1.0) * (f[0] - '0');
+    else if (io_parse_double(f, out))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "charge in columns 79-80 is '%s', not a charge such as 1- or 2+", f);
+    return RBF_OK;
+}
+
 static rbf_status number(io_builder *b, const io_lines *lr, size_t from, const char *what,
                          double *out)
 {
@@ -49,7 +70,7 @@ static rbf_status number(io_builder *b, const io_lines *lr, size_t from, const c
     return RBF_OK;
 }
 
-static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int vcol)
+static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int vcol, int acol)
 {
     static const char *const axis[3] = {"x", "y", "z"};
     io_atom a;
@@ -69,6 +90,11 @@ static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int v
         return st;
     if (vcol > 0 && (st = number(b, lr, (size_t)vcol, "value column", &a.value)) != RBF_OK)
         return st;
+    if (acol == PDB_CHARGE_COLUMN && (st = charge(b, lr, &a.attribute)) != RBF_OK)
+        return st;
+    if (acol > 0 && acol != PDB_CHARGE_COLUMN &&
+        (st = number(b, lr, (size_t)acol, "attribute column", &a.attribute)) != RBF_OK)
+        return st;
     a.z = pdb_element(lr->line, lr->len, sym);
     if (a.z == 0 && !b->opt->unknown_element_ok &&
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
@@ -81,8 +107,9 @@ static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int v
 }
 
 static rbf_status pdb_modes(const rbf_read_options *opt, rbf_radius_mode *rm, int *rcol,
-                            int *vcol, rbf_io_error *err)
+                            int *vcol, int *acol, rbf_io_error *err)
 {
+    const char *a = opt->attribute_column;
     *rm = opt->radius_mode == RBF_RADIUS_AUTO ? RBF_RADIUS_COVALENT : opt->radius_mode;
     *rcol = *rm == RBF_RADIUS_COLUMN ? column_of(io_radius_column(opt)) : 0;
     *vcol = opt->value_mode == RBF_VALUE_COLUMN ? column_of(opt->value_column) : 0;
@@ -92,6 +119,9 @@ static rbf_status pdb_modes(const rbf_read_options *opt, rbf_radius_mode *rm, in
         opt->value_mode == RBF_VALUE_DENSITY)
         return io_fail(err, RBF_IO_ERR_MISSING, 0,
                        "PDB columns are 'occupancy' and 'bfactor' (no mass or density)");
+    *acol = a && io_streq_nocase(a, "charge") ? PDB_CHARGE_COLUMN : column_of(a);
+    if (*acol < 0)
+        return io_fail_attribute(err, 0, a, "occupancy bfactor (alias tempfactor, b) charge");
     return RBF_OK;
 }
 
@@ -102,10 +132,10 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     io_builder b;
     rbf_radius_mode rm;
     rbf_status st;
-    int rcol, vcol, r;
+    int rcol, vcol, acol, r;
     unsigned models = 0;
     int in_target = opt->frame == 0; /* atoms before any MODEL belong to model 0 */
-    if ((st = pdb_modes(opt, &rm, &rcol, &vcol, err)) != RBF_OK)
+    if ((st = pdb_modes(opt, &rm, &rcol, &vcol, &acol, err)) != RBF_OK)
         return st;
     io_lines_init(&lr, src);
     io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT,
@@ -129,7 +159,7 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
             break;
         } else if (in_target && (strncmp(l, "ATOM  ", 6) == 0 ||
                                  strncmp(l, "HETATM", 6) == 0)) {
-            if ((st = atom_record(&b, &lr, rcol, vcol)) != RBF_OK)
+            if ((st = atom_record(&b, &lr, rcol, vcol, acol)) != RBF_OK)
                 break;
         }
     }

@@ -10,6 +10,8 @@ typedef struct xyz_layout {
     int extended;
     size_t ncols;                       /* tokens per atom row (plain: set by row 1) */
     int species, z, pos, radius, value; /* first token of each, -1 if absent */
+    int attribute;
+    char names[160];                    /* the Properties names, for messages */
 } xyz_layout;
 
 static int find_key(const char *s, const char *key)
@@ -61,6 +63,7 @@ static rbf_status parse_properties(const char *comment, const rbf_read_options *
                        "species:S:1:pos:R:3");
     lay->extended = 1;
     lay->ncols = 0;
+    lay->names[0] = '\0';
     lay->species = lay->z = lay->pos = -1;
     for (i = 0; i < nf; i += 3) {
         unsigned long long count;
@@ -81,6 +84,26 @@ static rbf_status parse_properties(const char *comment, const rbf_read_options *
             lay->radius = col;
         if (count == 1 && value_col && io_streq_nocase(name, value_col))
             lay->value = col;
+        if (opt->attribute_column) {
+            /* "charges", or one component of a wider column: "momenta[2]" */
+            char base[64];
+            size_t blen;
+            unsigned k;
+            if (io_column_component(opt->attribute_column, &blen, &k) && blen < sizeof base) {
+                memcpy(base, opt->attribute_column, blen);
+                base[blen] = '\0';
+                if (io_streq_nocase(name, base) && k < count &&
+                    (count > 1) == (strchr(opt->attribute_column, '[') != NULL))
+                    lay->attribute = col + (int)k;
+            }
+            len = strlen(lay->names);
+            if (count > 1)
+                snprintf(lay->names + len, sizeof lay->names - len, "%s%.20s[0..%llu]",
+                         len ? " " : "", name, count - 1);
+            else
+                snprintf(lay->names + len, sizeof lay->names - len, "%s%.20s", len ? " " : "",
+                         name);
+        }
         lay->ncols += (size_t)count;
     }
     if (lay->ncols > 256)
@@ -167,6 +190,9 @@ static rbf_status parse_atom(io_builder *b, io_lines *lr, xyz_layout *lay, io_at
     if (lay->value >= 0 && io_parse_double(t.tok[lay->value], &a->value))
         return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "value '%s' is not a number",
                        t.tok[lay->value]);
+    if (lay->attribute >= 0 && io_parse_double(t.tok[lay->attribute], &a->attribute))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno, "attribute '%s' is not a number",
+                       t.tok[lay->attribute]);
     a->type = (uint32_t)a->z;
     return io_builder_add(b, a, lr->lineno);
 }
@@ -186,6 +212,11 @@ static rbf_status resolve_modes(const rbf_read_options *opt, const xyz_layout *l
     if (value_col && lay->value < 0)
         return io_fail(err, RBF_IO_ERR_MISSING, line, "no column '%s' for the value%s",
                        value_col, lay->extended ? "" : " (plain XYZ has no named columns)");
+    if (opt->attribute_column && lay->attribute < 0)
+        return io_fail_attribute(err, line, opt->attribute_column,
+                                 lay->extended ? lay->names
+                                               : "no named columns (plain XYZ: write extended "
+                                                 "XYZ with Properties=)");
     return RBF_OK;
 }
 
@@ -200,7 +231,7 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
     io_lines_init(&lr, src);
     memset(&b, 0, sizeof b);
     for (f = 0;; f++) {
-        xyz_layout lay = {0, 0, 0, -1, 1, -1, -1}; /* plain: El x y z */
+        xyz_layout lay = {0, 0, 0, -1, 1, -1, -1, -1, ""}; /* plain: El x y z */
         const char *value_col;
         rbf_radius_mode rm;
         io_atom a;

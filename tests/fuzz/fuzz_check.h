@@ -31,6 +31,8 @@ static inline void fuzz_check_data(const rbf_particle_data *d)
             abort();
         if (d->value && !isfinite(d->value[i]))
             abort();
+        if (d->attribute && !isfinite(d->attribute[i]))
+            abort();
     }
     for (f = 0; f < d->num_fields; f++)
         if (!d->field_names[f])
@@ -39,7 +41,8 @@ static inline void fuzz_check_data(const rbf_particle_data *d)
 
 static inline void fuzz_check_failure(const rbf_particle_data *d, const rbf_io_error *e)
 {
-    if (d->xyz || d->xyz64 || d->n || d->radius || d->value || d->field || d->field_names || !e->message[0])
+    if (d->xyz || d->xyz64 || d->n || d->radius || d->value || d->field || d->field_names ||
+        d->attribute || !e->message[0])
         abort();
 }
 
@@ -58,6 +61,7 @@ static inline rbf_read_options fuzz_options(unsigned char sel, rbf_format format
         o.value_mode = RBF_VALUE_COLUMN;
         o.value_column = (sel & 1) ? "charge" : "q";
         o.radius_column = "occupancy";
+        o.attribute_column = (sel & 2) ? "vx" : "bfactor"; /* .gro velocities, PDB, a column */
     }
     return o;
 }

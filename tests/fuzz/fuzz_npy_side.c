@@ -1,7 +1,7 @@
-/* libFuzzer target for the .npy side files (values and radii beside positions):
- * the positions file is a fixed valid (4, 3) float32 array; the input (after a
- * selector byte) is the values file, the radii file, or both (split at its
- * middle). Invariants as in fuzz_check.h. */
+/* libFuzzer target for the .npy side files (values, radii and field ids beside
+ * positions): the positions file is a fixed valid (4, 3) float32 array; the
+ * input (after a selector byte) is the values file, the radii file, both (split
+ * at its middle), or the field ids file. Invariants as in fuzz_check.h. */
 #include "fuzz_check.h"
 #include "fuzz_tmpfile.h"
 
@@ -34,12 +34,18 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     rbf_read_options o = rbf_read_options_default();
     rbf_particle_data d;
     rbf_io_error e;
-    const char *p = fuzz_tmpfile("pos.npy", pos, positions_npy(pos)), *v = NULL, *r = NULL;
+    const char *p = fuzz_tmpfile("pos.npy", pos, positions_npy(pos)), *v = NULL, *r = NULL,
+               *f = NULL;
     o.format = RBF_FORMAT_NPY;
     o.max_particles = 1u << 20;
-    switch (sel % 3) {
+    switch (sel % 4) {
     case 0: v = fuzz_tmpfile("values.npy", body, len); break;
     case 1: r = fuzz_tmpfile("radii.npy", body, len); break;
+    case 3:
+        f = fuzz_tmpfile("fields.npy", body, len);
+        o.npy_fields = f;
+        o.field_mode = (sel & 8) ? RBF_FIELD_ONE : RBF_FIELD_TYPE; /* ONE: refused */
+        break;
     default:
         v = fuzz_tmpfile("values.npy", body, half);
         r = fuzz_tmpfile("radii.npy", body + half, len - half);
@@ -63,5 +69,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         unlink(v);
     if (r)
         unlink(r);
+    if (f)
+        unlink(f);
     return 0;
 }

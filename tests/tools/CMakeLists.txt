@@ -74,3 +74,11 @@ add_executable(test_tools_scene_layers test_scene_layers.c)
 target_include_directories(test_tools_scene_layers PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_tools_scene_layers PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
 add_test(NAME tools_scene_layers COMMAND test_tools_scene_layers)
+
+# File columns (--color-by), --format gro | lammps-data, .npy side files, rbfload options.
+if(TARGET rbfrender AND TARGET rbfbench AND TARGET rbfload)
+  add_test(NAME tools_read_columns_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_read_columns_cli.sh $<TARGET_FILE:rbfrender>
+            $<TARGET_FILE:rbfbench> $<TARGET_FILE:rbfload> ${PROJECT_SOURCE_DIR}/tests/io/data
+            ${CMAKE_CURRENT_BINARY_DIR}/read_columns_cli)
+endif()

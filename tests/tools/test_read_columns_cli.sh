@@ -1,0 +1,72 @@
+#!/bin/sh
+# Columns of real files through the tools: --color-by a file column (MDAnalysis'
+# LAMMPS dump, an MDAnalysis-written PDB), --format gro | lammps-data, the .npy
+# side files (values, radii, field ids written by NumPy), and rbfload's long read
+# options, parsed by the code rbfrender uses.
+# usage: test_read_columns_cli.sh RBFRENDER RBFBENCH RBFLOAD DATADIR WORKDIR
+set -u
+R="$1"; B="$2"; L="$3"; DATA="$4"; D="$5"
+. "$(dirname "$0")/cli_lib.sh"
+TINY="--width 48 --height 48 --threads 2 --isa scalar"
+
+# A column equal to x colours exactly as --color-by x does (the old path).
+printf 'ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n4\nITEM: BOX BOUNDS pp pp pp\n0 4\n0 4\n0 4\n' >"$D/c.lammpstrj"
+printf 'ITEM: ATOMS id type x y z c\n1 1 0.5 0.5 0.5 0.5\n2 1 2.5 0.7 0.4 2.5\n3 2 1.2 2.9 1.1 1.2\n4 2 3.1 2.2 2.6 3.1\n' >>"$D/c.lammpstrj"
+expect_rc 0 "color-by a dump column" "$R" --file "$D/c.lammpstrj" --radius 0.8 --color-by c $TINY -o "$D/c.pfm"
+expect_rc 0 "color-by x" "$R" --file "$D/c.lammpstrj" --radius 0.8 --color-by x $TINY -o "$D/x.pfm"
+cmp -s "$D/c.pfm" "$D/x.pfm" && pass "column c = x gives the --color-by x image" || fail "c and x images differ"
+expect_rc 0 "color-by type" "$R" --file "$D/c.lammpstrj" --radius 0.8 --color-by type $TINY -o "$D/t.pfm"
+cmp -s "$D/c.pfm" "$D/t.pfm" && fail "type colours like x" || pass "another column, another image"
+
+# MDAnalysis' dump with charges and masses: q and mass colour differently.
+expect_rc 0 "color-by q (MDAnalysisTests dump)" "$R" --file "$DATA/mass_q_elem.lammpstrj" --color-by q $TINY -o "$D/q.pfm"
+expect_rc 0 "color-by mass" "$R" --file "$DATA/mass_q_elem.lammpstrj" --color-by mass $TINY -o "$D/m.pfm"
+cmp -s "$D/q.pfm" "$D/m.pfm" && fail "q and mass images equal" || pass "q and mass images differ"
+expect_rc 2 "color-by a missing column" "$R" --file "$DATA/mass_q_elem.lammpstrj" --color-by charge $TINY
+has "no attribute column 'charge'" "names the column"
+has "id mol type x y z element q proc mass" "lists the dump's columns"
+expect_rc 0 "color-by bfactor (MDAnalysis PDB)" "$R" --file "$DATA/tempfactors_mda.pdb" --color-by bfactor $TINY -o "$D/b.pfm"
+expect_rc 2 "color-by a PDB column it lacks" "$R" --file "$DATA/tempfactors_mda.pdb" --color-by mass $TINY
+has "occupancy bfactor" "lists the PDB columns"
+expect_rc 2 "color-by a column of a built-in scene" "$R" --scene uniform --n 100 --color-by q $TINY
+has "no such column" "says the scene has none"
+
+# --format gro | lammps-data, whatever the extension.
+cp "$DATA/water_ase.gro" "$D/water.txt"; cp "$DATA/si8_ase.data" "$D/si8.txt"
+expect_rc 0 "--format gro" "$R" --file "$D/water.txt" --format gro $TINY
+has "particles   3" "gro: 3 atoms"
+expect_rc 0 "--format lammps-data" "$R" --file "$D/si8.txt" --format lammps-data $TINY
+has "particles   8" "lammps-data: 8 atoms"
+BT="--frames 1 --width 32 --height 32 --no-error --kernel-seconds 0.01 --no-progress --backends scalar"
+expect_rc 0 "rbfbench --format gro" "$B" --file "$D/water.txt" --format gro $BT
+expect_rc 0 "rbfload --format lammps-data" "$L" "$D/si8.txt" --format lammps-data
+has "particles 8" "rbfload: 8 atoms"
+expect_rc 0 "rbfload -f gro (short form)" "$L" "$D/water.txt" -f gro
+"$R" --help >"$D/out.txt" 2>&1; has "gro | lammps-data" "rbfrender --help lists gro and lammps-data"
+"$L" --help >"$D/out.txt" 2>&1; has "gro | lammps-data" "rbfload --help lists them too"
+has "npy-fields" "rbfload --help lists the npy side files"
+
+# rbfload takes rbfrender's long read options.
+expect_rc 0 "rbfload --field-mode element --radius-mode vdw" "$L" "$DATA/mass_q_elem.lammpstrj" --field-mode element --radius-mode vdw
+has "fields    4: H C N O" "element fields"
+expect_rc 0 "rbfload --frame=1 --unknown-element-ok" "$L" "$DATA/traj.pdb" --frame=1 --unknown-element-ok
+expect_rc 0 "rbfload --attribute-column q" "$L" "$DATA/mass_q_elem.lammpstrj" --attribute-column q
+has "attribute -0.51 .. 0.51" "the charges' range"
+expect_rc 2 "rbfload bad read option value" "$L" "$DATA/traj.pdb" --radius-mode huge
+has "bad value 'huge' for --radius-mode" "names the option"
+expect_rc 1 "rbfload missing frame" "$L" "$DATA/traj.pdb" --frame 9
+has "count from 0" "frames count from 0"
+
+# .npy side files written by NumPy: field ids, values; rbfrender and rbfload.
+expect_rc 0 "npy field ids" "$R" --file "$DATA/points16.npy" --npy-fields "$DATA/fields16_i4.npy" --radius 0.3 $TINY
+has "fields 3" "3 fields from the ids"
+expect_rc 0 "npy values" "$R" --file "$DATA/points16.npy" --npy-values "$DATA/values16.npy" --radius 0.3 $TINY
+has "value per particle" "values from the side file"
+expect_rc 0 "rbfload npy ids (uint8)" "$L" "$DATA/points16.npy" --npy-fields "$DATA/fields16_u1.npy"
+has "fields    3: field 0 field 1 field 2" "rbfload names the fields"
+expect_rc 1 "npy ids of another length" "$L" "$DATA/points16.npy" --npy-fields "$DATA/attr_snap.hdf5"
+has "attr_snap.hdf5" "names the side file"
+
+if [ "$fails" -eq 0 ]; then echo "read columns cli: all passed"; exit 0; fi
+echo "read columns cli: $fails failed"
+exit 1
