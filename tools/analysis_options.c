@@ -184,6 +184,38 @@ rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_s
     return RBFT_OK;
 }
 
+int rbft_analysis_cpk_balls(rbft_analysis *a, rbf_render_params *params,
+                            const rbft_particles *p)
+{
+    float rgb[3];
+    if (!a || !params || !p || !(params->sphere_scale > 0.0f) || params->sphere_colors ||
+        p->num_fields < 1 || p->num_fields > RBFT_MAX_FIELDS)
+        return 0;
+    for (uint32_t f = 0; f < p->num_fields; ++f) /* every field an element ("X": unknown) */
+        if (!rbft_element_rgb(p->field_names[f], rgb) && strcmp(p->field_names[f], "X") != 0)
+            return 0;
+    for (uint32_t f = 0; f < p->num_fields; ++f) {
+        rbft_element_rgb(p->field_names[f], rgb);
+        memcpy(a->sphere_rgb + 3 * f, rgb, sizeof rgb);
+    }
+    params->sphere_colors = a->sphere_rgb;
+    return 1;
+}
+
+int rbft_analysis_wants_balls(const char *const *names, const char *const *args, int count,
+                              int *colored)
+{
+    int balls = 0;
+    *colored = 0;
+    for (int i = 0; i < count; ++i) {
+        if (strcmp(names[i], "spheres") == 0)
+            balls = args[i] && strtof(args[i], NULL) > 0.0f;
+        if (strcmp(names[i], "sphere-color") == 0)
+            *colored = 1;
+    }
+    return balls;
+}
+
 void rbft_analysis_free(rbft_analysis *a)
 {
     free(a->attribute);

@@ -42,6 +42,18 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *params, co
 rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_scene *scene,
                                 rbf_render_params *params, rbft_error *err);
 
+/* Default ball colours: with spheres on (params->sphere_scale > 0), no
+ * --sphere-color, and every field an element (field mode element: names are
+ * symbols), each field's balls get the element's CPK (Jmol) colour, the colour
+ * of the "cpk" map. Returns 1 if it set params->sphere_colors (into a). */
+int rbft_analysis_cpk_balls(rbft_analysis *a, rbf_render_params *params,
+                            const rbft_particles *p);
+
+/* Whether the analysis options names[0..count) (args: their values) turn balls
+ * on; *colored: --sphere-color was given. */
+int rbft_analysis_wants_balls(const char *const *names, const char *const *args, int count,
+                              int *colored);
+
 void rbft_analysis_free(rbft_analysis *a);
 
 #endif

@@ -167,12 +167,13 @@ static int clip(const double o[3], const double d[3], const double lo[3], const 
     return *t1 > *t0;
 }
 
-static int push(rbft_phi_samples *s, size_t *cap, float v, uint32_t ray)
+static int push(rbft_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_t field)
 {
     if (s->count == *cap) {
         size_t nc = *cap ? 2 * *cap : 4096;
         float *np = (float *)realloc(s->phi, nc * sizeof *np);
         uint32_t *nr;
+        uint8_t *nf;
         if (!np)
             return 0;
         s->phi = np;
@@ -180,9 +181,14 @@ static int push(rbft_phi_samples *s, size_t *cap, float v, uint32_t ray)
         if (!nr)
             return 0;
         s->ray = nr;
+        nf = (uint8_t *)realloc(s->field, nc * sizeof *nf);
+        if (!nf)
+            return 0;
+        s->field = nf;
         *cap = nc;
     }
     s->phi[s->count] = v;
+    s->field[s->count] = (uint8_t)field;
     s->ray[s->count++] = ray;
     return 1;
 }
@@ -260,7 +266,8 @@ rbft_status rbft_phi_sample(const rbft_particles *p, const rbf_camera *cam, int 
                     x[a] = o[a] + t * d[a];
                 eval(&g, p, sigma, kappa, x, phi);
                 for (f = 0; f < p->num_fields; ++f)
-                    if (phi[f] != 0.0 && !push(out, &cap, (float)phi[f], (uint32_t)(j * res + i))) {
+                    if (phi[f] != 0.0 &&
+                        !push(out, &cap, (float)phi[f], (uint32_t)(j * res + i), f)) {
                         free(g.start);
                         free(g.ids);
                         rbft_phi_samples_free(out);
@@ -279,6 +286,7 @@ void rbft_phi_samples_free(rbft_phi_samples *s)
         return;
     free(s->phi);
     free(s->ray);
+    free(s->field);
     memset(s, 0, sizeof *s);
 }
 

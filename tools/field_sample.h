@@ -24,6 +24,7 @@ typedef struct rbft_phi_samples {
     size_t count;    /* nonzero (sample, field) values */
     float *phi;      /* count values of Phi_m */
     uint32_t *ray;   /* count ray indices, in [0, num_rays) */
+    uint8_t *field;  /* count field ids (< RBFT_MAX_FIELDS), or NULL: all field 0 */
     int num_rays;
     float step;      /* spacing of the samples along a ray (world units) */
 } rbft_phi_samples;

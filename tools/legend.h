@@ -4,7 +4,8 @@
  * from the range's low end (bottom) to its high end (top) — logarithmically
  * spaced with log_scale — opaque, labelled with the two ends (and 0 for a
  * signed range) in a tiny built-in 3x5 pixel font, scaled with the image.
- * Several fields (e.g. one per element) add one swatch per field above it. */
+ * Several fields (e.g. one per element) add one swatch per field above it,
+ * labelled with the field's name (the element symbol). */
 #ifndef RBFT_LEGEND_H
 #define RBFT_LEGEND_H
 
@@ -18,8 +19,12 @@ extern "C" {
  * Images smaller than 48 x 48 get no legend. */
 void rbft_draw_legend(float *rgba, int width, int height, const rbft_tfns *tfns, float lo,
                       float hi, int log_scale);
+/* The same, with each field's swatch labelled by names[f] (its element, "type 2";
+ * the field number where the name is empty); names NULL: no labels. */
+void rbft_draw_legend_fields(float *rgba, int width, int height, const rbft_tfns *tfns,
+                             float lo, float hi, int log_scale, const char (*names)[16]);
 
-/* Draws text (digits, '.', '-', '+', 'e') with its top-left corner at (x, y),
+/* Draws text (digits, '.', '-', '+', ' ', letters A-Z a-z) with its top-left corner at (x, y),
  * each font pixel a scale x scale block of colour rgb (opaque). Returns the
  * width drawn. Characters outside the font are skipped. */
 int rbft_draw_text(float *rgba, int width, int height, int x, int y, int scale,

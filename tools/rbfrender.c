@@ -588,6 +588,37 @@ static int load_particles(const rbft_desc *d, rbft_particles *p)
     return 0;
 }
 
+/* Balls on a molecular file, no --sphere-color, no --field-mode: CPK ball
+ * colours need each atom's element, so the fields become one per element
+ * (docs/tools.md). Loads into *p and returns 0 when that works; -1 to load as
+ * asked (not molecular, a field mode given, or the file names no elements). */
+static int cpk_fields(const options *o, rbft_desc *d, rbft_particles *p)
+{
+    static const char *const molecular[] = {"xyz", "pdb", "gro", "lammps", "lammps-data"};
+    rbf_read_options ro;
+    rbft_error e;
+    const char *fmt = strcmp(d->format, "auto") == 0 ? rbf_format_name(rbf_format_from_path(d->file))
+                                                     : d->format;
+    int colored, k, known = 0;
+    if (d->source != RBFT_SOURCE_FILE || (d->set & RBFT_SET_FIELD_MODE) ||
+        !rbft_analysis_wants_balls(o->analysis_name, o->analysis_arg, o->num_analysis, &colored) ||
+        colored)
+        return -1;
+    for (k = 0; k < 5; ++k)
+        known |= strcmp(fmt, molecular[k]) == 0;
+    if (!known)
+        return -1;
+    ro = rbft_desc_read_options(d);
+    ro.field_mode = RBF_FIELD_ELEMENT;
+    if (rbft_load_particles(d->file, d->format, &ro, p, &e) != RBFT_OK)
+        return -1; /* e.g. a LAMMPS dump without an element column */
+    d->read.field_mode = RBF_FIELD_ELEMENT;
+    d->set |= RBFT_SET_FIELD_MODE;
+    say("fields      one per element, for CPK ball colours (--field-mode one keeps one "
+        "field, --sphere-color sets the colour)\n");
+    return 0;
+}
+
 /* Every file we will write, checked before the work: name, extension, directory. */
 static int check_outputs(const options *o, const rbft_desc *d)
 {
@@ -677,7 +708,10 @@ static void print_params(const rbft_desc *d)
 /* The transfer functions: from the command line's classification options, or
  * for a file without transfer functions in its scene file, chosen from the
  * data (tfn_auto.h); otherwise the preset's or the scene file's points.
- * Records what was used in d (colormap, range, log). Returns 0 or an exit code. */
+ * An automatic range is found per field (each field over its own data), so a
+ * sparse species is as visible as a dense one; --range LO:HI applies to all.
+ * Records what was used in d (colormap, range, field ranges, log).
+ * Returns 0 or an exit code. */
 static int classify(const options *o, const rbft_desc *file_d, const rbft_preset *preset,
                     const rbft_particles *l, rbft_desc *d)
 {
@@ -685,8 +719,9 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
                          o->range_auto;
     const int from_data = d->source == RBFT_SOURCE_FILE &&
                           !((file_d->set | o->d.set) & RBFT_SET_TFNS);
-    float range[2], a_max = preset->tf_amax;
-    int is_signed = 0, want_auto;
+    const int nf = (int)l->num_fields;
+    float range[2], ranges[RBFT_MAX_FIELDS][2], a_max = preset->tf_amax;
+    int is_signed = 0, want_auto, f, per_field = 0, any_signed;
     rbft_phi_samples smp;
     rbft_error e;
     char list[RBFT_PATH_LEN];
@@ -702,20 +737,41 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
     if (d->set & RBFT_SET_RANGE)
         memcpy(range, d->range, sizeof range);
     want_auto = o->range_auto || (d->source == RBFT_SOURCE_FILE && !(d->set & RBFT_SET_RANGE));
+    for (f = 0; f < RBFT_MAX_FIELDS; ++f)
+        memcpy(ranges[f], range, sizeof range);
+    /* a scene file's own per-field ranges, unless the command line gives a range */
+    if (!want_auto && !(o->d.set & RBFT_SET_RANGE) && (d->set & RBFT_SET_FIELD_RANGES) &&
+        d->num_field_ranges == nf) {
+        memcpy(ranges, d->field_ranges, sizeof ranges);
+        per_field = 1;
+    }
     memset(&smp, 0, sizeof smp);
     if (want_auto || d->source == RBFT_SOURCE_FILE) {
         double t0 = now_ms();
+        const int values_signed = rbft_values_signed(l);
         if (rbft_phi_sample(l, &d->camera, d->params.width, d->params.height, d->params.sigma,
                             d->params.kappa, AUTO_RES, AUTO_STEPS, &smp, &e) != RBFT_OK) {
             fprintf(stderr, "rbfrender: %s\n", e.message);
             return EXIT_LIB;
         }
         if (want_auto &&
-            rbft_auto_range(&smp, rbft_values_signed(l), d->log_scale, range, &is_signed, &e) !=
+            rbft_auto_range(&smp, values_signed, d->log_scale, range, &is_signed, &e) !=
                 RBFT_OK) {
             rbft_phi_samples_free(&smp);
             fprintf(stderr, "rbfrender: %s\n", e.message);
             return EXIT_USAGE;
+        }
+        for (f = 0; f < RBFT_MAX_FIELDS && want_auto; ++f)
+            memcpy(ranges[f], range, sizeof range);
+        /* each field over its own samples; one that the camera does not see keeps the
+         * range of all */
+        for (f = 0; want_auto && nf > 1 && f < nf; ++f) {
+            int sgn = 0;
+            float r[2];
+            if (rbft_auto_range_field(&smp, f, values_signed, d->log_scale, r, &sgn, &e) ==
+                RBFT_OK)
+                memcpy(ranges[f], r, sizeof r);
+            per_field = 1;
         }
         if (!(range[1] > range[0]) || (d->log_scale && !(range[0] > 0.0f))) {
             rbft_phi_samples_free(&smp);
@@ -723,30 +779,39 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
                     d->log_scale ? ": --log needs 0 < LO < HI" : ": need LO < HI");
             return EXIT_USAGE;
         }
-        a_max = rbft_auto_peak(&smp, range[0], range[1], d->log_scale);
+        a_max = rbft_auto_peak_fields(&smp, (const float (*)[2])ranges, nf, d->log_scale);
         say("classify    range %g:%g%s%s, peak extinction %g (from %zu samples of %d x %d "
             "rays, %.1f ms)\n",
             (double)range[0], (double)range[1], d->log_scale ? " log" : "",
             is_signed ? " signed" : "", (double)a_max, smp.count, AUTO_RES, AUTO_RES,
             now_ms() - t0);
+        for (f = 0; per_field && f < nf; ++f)
+            say("            field %d (%s): range %g:%g\n", f,
+                l->field_names[f][0] ? l->field_names[f] : "-", (double)ranges[f][0],
+                (double)ranges[f][1]);
         rbft_phi_samples_free(&smp);
     }
+    any_signed = 0;
+    for (f = 0; f < nf; ++f)
+        any_signed |= ranges[f][0] < 0.0f && ranges[f][1] > 0.0f;
     if (d->colormap[0])
         snprintf(list, sizeof list, "%s", d->colormap);
     else
         snprintf(list, sizeof list, "%s",
-                 range[0] < 0.0f && range[1] > 0.0f && !d->log_scale ? "diverging"
+                 any_signed && !d->log_scale ? "diverging"
                  : d->source == RBFT_SOURCE_FILE && d->read.field_mode == RBF_FIELD_ELEMENT
                      ? "cpk"
                      : "viridis");
-    if (rbft_classify(list, l, range[0], range[1], a_max, d->log_scale, &d->tfns, &e) !=
-        RBFT_OK) {
+    if (rbft_classify_fields(list, l, (const float (*)[2])ranges, a_max, d->log_scale, &d->tfns,
+                             &e) != RBFT_OK) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
         return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
     }
     snprintf(d->colormap, sizeof d->colormap, "%s", list);
     memcpy(d->range, range, sizeof range);
-    d->set |= RBFT_SET_TFNS | RBFT_SET_COLORMAP | RBFT_SET_RANGE;
+    d->num_field_ranges = per_field ? nf : 0;
+    memcpy(d->field_ranges, ranges, sizeof d->field_ranges);
+    d->set |= RBFT_SET_TFNS | RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_FIELD_RANGES;
     return 0;
 }
 
@@ -757,8 +822,8 @@ static rbft_status image_status(rbf_status s, rbft_error *e)
     return s == RBF_OK ? RBFT_OK : rbft_fail(e, RBFT_ERR_IO, "%s", rbf_last_error());
 }
 
-static rbft_status write_image(const rbft_desc *d, const rbf_framebuffer *fb, const char *path,
-                               rbft_error *e)
+static rbft_status write_image(const rbft_desc *d, const rbft_particles *p,
+                               const rbf_framebuffer *fb, const char *path, rbft_error *e)
 {
     const int w = d->params.width, h = d->params.height;
     const float *px = rbf_framebuffer_pixels(fb);
@@ -772,7 +837,11 @@ static rbft_status write_image(const rbft_desc *d, const rbf_framebuffer *fb, co
     if (!copy)
         return rbft_fail(e, RBFT_ERR_MEMORY, "image '%s': out of memory for the legend", path);
     memcpy(copy, px, (size_t)w * (size_t)h * 4 * sizeof *copy);
-    rbft_draw_legend(copy, w, h, &d->tfns, d->range[0], d->range[1], d->log_scale);
+    /* the bar spans field 0's range; every field's swatch is labelled with its name */
+    rbft_draw_legend_fields(copy, w, h, &d->tfns,
+                            d->num_field_ranges ? d->field_ranges[0][0] : d->range[0],
+                            d->num_field_ranges ? d->field_ranges[0][1] : d->range[1],
+                            d->log_scale, (const char (*)[16])p->field_names);
     st = image_status(rbf_image_write(path, copy, w, h, &io), e);
     free(copy);
     return st;
@@ -857,7 +926,7 @@ static int render_trajectory(const options *o, const rbft_desc *d)
         render_ms[f] = stats.ms;
         if (d->output[0]) {
             if (!rbft_frame_path(d->output, f, digits, 0, path, sizeof path) ||
-                write_image(d, fb, path, &e) != RBFT_OK) {
+                write_image(d, &p, fb, path, &e) != RBFT_OK) {
                 fprintf(stderr, "rbfrender: %s\n", e.message);
                 rbft_particles_free(&p);
                 rc = EXIT_LIB;
@@ -959,11 +1028,15 @@ int main(int argc, char **argv)
         rc = check_trajectory_options(&o, &d);
     if (rc)
         return rc;
-    /* --color-by COLUMN: the reader keeps that column as the attribute */
+    /* --color-by COLUMN (or the scene file's attribute.source): the reader keeps
+     * that column as the attribute */
+    d.read.attribute_column = rbft_analysis_column(d.color_by);
     for (i = 0; i < o.num_analysis; ++i)
         if (strcmp(o.analysis_name[i], "color-by") == 0)
             d.read.attribute_column = rbft_analysis_column(o.analysis_arg[i]);
-    rc = load_particles(&d, &l);
+    rc = cpk_fields(&o, &d, &l);
+    if (rc < 0)
+        rc = load_particles(&d, &l);
     if (rc)
         return rc;
     if (rbft_particles_check(&l, d.source == RBFT_SOURCE_FILE ? d.file : "scene", &e) !=
@@ -1014,6 +1087,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "rbfrender: %s\n", e.message);
             return EXIT_USAGE;
         }
+    if (d.source == RBFT_SOURCE_FILE && rbft_analysis_cpk_balls(&analysis, &d.params, &l))
+        say("balls       CPK colours of the fields' elements\n");
     rbft_desc_record_analysis(&analysis, &d.params, l.num_fields, &d);
     if ((uint32_t)d.tfns.count != l.num_fields) {
         fprintf(stderr, "rbfrender: %d transfer function(s) for a scene with %u field(s)\n",
@@ -1162,7 +1237,7 @@ int main(int argc, char **argv)
         }
     }
     if (d.output[0]) {
-        if (write_image(&d, fb, d.output, &e) != RBFT_OK) {
+        if (write_image(&d, &l, fb, d.output, &e) != RBFT_OK) {
             fprintf(stderr, "rbfrender: %s\n", e.message);
             rc = EXIT_LIB;
             goto out;

@@ -155,6 +155,10 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     }
     if (s & RBFT_SET_COLORMAP) memcpy(dst->colormap, src->colormap, sizeof dst->colormap);
     if (s & RBFT_SET_RANGE) memcpy(dst->range, src->range, sizeof dst->range);
+    if (s & RBFT_SET_FIELD_RANGES) {
+        memcpy(dst->field_ranges, src->field_ranges, sizeof dst->field_ranges);
+        dst->num_field_ranges = src->num_field_ranges;
+    }
     if (s & RBFT_SET_LOG) dst->log_scale = src->log_scale;
     if (s & RBFT_SET_LEGEND) dst->legend = src->legend;
     if (s & RBFT_SET_LIGHTING) dst->params.lighting = src->params.lighting;
@@ -488,9 +492,10 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
 /* classification: how the transfer functions were made (colour maps by name). */
 static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
 {
-    static const char *const keys[] = {"colormap", "range", "log", "legend", NULL};
+    static const char *const keys[] = {"colormap", "range", "field_ranges", "log", "legend",
+                                       NULL};
     const char *cm;
-    const cJSON *flag;
+    const cJSON *flag, *fr;
     double v[2];
     int present, k;
     rbft_status st;
@@ -511,6 +516,24 @@ static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
         d->range[0] = (float)v[0];
         d->range[1] = (float)v[1];
         d->set |= RBFT_SET_RANGE;
+    }
+    if ((fr = member(o, "field_ranges")) != NULL) { /* [[lo, hi], ...], one per field */
+        const cJSON *e;
+        int n = 0;
+        if (!cJSON_IsArray(fr) || cJSON_GetArraySize(fr) > RBFT_MAX_FIELDS)
+            return bad_type(r, "classification", "field_ranges",
+                            "an array of at most 16 [lo, hi] pairs");
+        for (e = fr->child; e; e = e->next, ++n) {
+            const cJSON *lo = cJSON_IsArray(e) && cJSON_GetArraySize(e) == 2 ? e->child : NULL;
+            if (!lo || !cJSON_IsNumber(lo) || !cJSON_IsNumber(lo->next) ||
+                !(fabs(lo->valuedouble) <= FLT_MAX) || !(fabs(lo->next->valuedouble) <= FLT_MAX))
+                return bad_type(r, "classification", "field_ranges",
+                                "an array of at most 16 [lo, hi] pairs");
+            d->field_ranges[n][0] = (float)lo->valuedouble;
+            d->field_ranges[n][1] = (float)lo->next->valuedouble;
+        }
+        d->num_field_ranges = n;
+        d->set |= RBFT_SET_FIELD_RANGES;
     }
     for (k = 0; k < 2; ++k) {
         const char *key = k ? "legend" : "log";
@@ -1139,8 +1162,26 @@ static int add_classification(cJSON *root, const rbft_desc *d, const char *base_
     range[1] = d->range[1];
     if (!base_dir || !map_colormap_paths(d->colormap, base_dir, 1, cm, sizeof cm))
         strcpy(cm, d->colormap);
-    return o && cJSON_AddStringToObject(o, "colormap", cm) && add_vec(o, "range", range, 2) &&
-           cJSON_AddBoolToObject(o, "log", d->log_scale != 0) &&
+    if (!o || !cJSON_AddStringToObject(o, "colormap", cm) || !add_vec(o, "range", range, 2))
+        return 0;
+    if (d->num_field_ranges > 0) {
+        cJSON *fr = cJSON_AddArrayToObject(o, "field_ranges");
+        int f;
+        for (f = 0; fr && f < d->num_field_ranges && f < RBFT_MAX_FIELDS; ++f) {
+            cJSON *pair;
+            range[0] = d->field_ranges[f][0];
+            range[1] = d->field_ranges[f][1];
+            if (!(pair = vec_item(range, 2)))
+                return 0;
+            if (!cJSON_AddItemToArray(fr, pair)) {
+                cJSON_Delete(pair);
+                return 0;
+            }
+        }
+        if (!fr)
+            return 0;
+    }
+    return cJSON_AddBoolToObject(o, "log", d->log_scale != 0) &&
            cJSON_AddBoolToObject(o, "legend", d->legend != 0);
 }
 

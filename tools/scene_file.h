@@ -89,11 +89,12 @@ enum {
 #define RBFT_SET_COLOR_RANGE RBFT_SET_BIT(56) /* attribute.range (absent: min:max) */
 #define RBFT_SET_MODE RBFT_SET_BIT(57)        /* render.mode */
 #define RBFT_SET_PROJECTION_SCALE RBFT_SET_BIT(58) /* render.projection_scale */
+#define RBFT_SET_FIELD_RANGES RBFT_SET_BIT(61) /* classification.field_ranges */
 #define RBFT_SET_NPY RBFT_SET_BIT(62) /* scene.read.npy_values, npy_radii, npy_fields */
 #define RBFT_SET_READ_ALL                                                                   \
     (RBFT_SET_RADIUS_MODE | RBFT_SET_RADIUS | RBFT_SET_RADIUS_SCALE | RBFT_SET_RADIUS_COLUMN | \
      RBFT_SET_VALUE_MODE | RBFT_SET_VALUE_COLUMN | RBFT_SET_FIELD_MODE | RBFT_SET_FRAME |     \
-     RBFT_SET_PART_TYPE | RBFT_SET_UNKNOWN_OK | RBFT_SET_NPY)
+     RBFT_SET_PART_TYPE | RBFT_SET_UNKNOWN_OK)
 
 typedef enum rbft_source { RBFT_SOURCE_GENERATOR = 0, RBFT_SOURCE_FILE } rbft_source;
 
@@ -116,6 +117,8 @@ typedef struct rbft_desc {
     rbft_tfns tfns;
     char colormap[RBFT_PATH_LEN]; /* --colormap list the tfns were made from ("" = preset) */
     float range[2];               /* value range of the colour maps */
+    float field_ranges[RBFT_MAX_FIELDS][2]; /* field f's own range (auto ranges per field) */
+    int num_field_ranges;         /* 0: every field uses range */
     int log_scale;                /* 1: colour maps spaced logarithmically over range */
     int legend;                   /* 1: a colour bar with the range in the image */
     /* rendering */

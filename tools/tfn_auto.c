@@ -23,6 +23,19 @@ int rbft_values_signed(const rbft_particles *p)
 rbft_status rbft_auto_range(const rbft_phi_samples *s, int values_signed, int log_scale,
                             float range[2], int *is_signed, rbft_error *err)
 {
+    return rbft_auto_range_field(s, -1, values_signed, log_scale, range, is_signed, err);
+}
+
+/* Whether sample i belongs to field (-1: any). */
+static int of_field(const rbft_phi_samples *s, size_t i, int field)
+{
+    return field < 0 || (s->field ? s->field[i] : 0) == field;
+}
+
+rbft_status rbft_auto_range_field(const rbft_phi_samples *s, int field, int values_signed,
+                                  int log_scale, float range[2], int *is_signed,
+                                  rbft_error *err)
+{
     size_t i, npos = 0, nneg = 0;
     float *pos, *neg, phi_pos, phi_neg;
     if (!s || !range || !is_signed)
@@ -40,10 +53,18 @@ rbft_status rbft_auto_range(const rbft_phi_samples *s, int values_signed, int lo
         return rbft_fail(err, RBFT_ERR_MEMORY, "auto range: out of memory");
     }
     for (i = 0; i < s->count; ++i) {
+        if (!of_field(s, i, field))
+            continue;
         if (s->phi[i] > 0.0f)
             pos[npos++] = s->phi[i];
         else if (s->phi[i] < 0.0f)
             neg[nneg++] = -s->phi[i];
+    }
+    if (npos + nneg == 0) {
+        free(pos);
+        free(neg);
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "auto range: field %d is 0 wherever the "
+                         "camera looks (give --range LO:HI, or check the camera)", field);
     }
     phi_pos = npos ? rbft_quantile(pos, npos, Q_HI) : 0.0f;
     phi_neg = nneg ? rbft_quantile(neg, nneg, Q_HI) : 0.0f;
@@ -101,14 +122,28 @@ static int cmp_float(const void *a, const void *b)
 
 float rbft_auto_peak(const rbft_phi_samples *s, float lo, float hi, int log_scale)
 {
+    const float r[1][2] = {{lo, hi}};
+    return rbft_auto_peak_fields(s, r, 1, log_scale);
+}
+
+float rbft_auto_peak_fields(const rbft_phi_samples *s, const float (*ranges)[2], int num_ranges,
+                            int log_scale)
+{
     float *tau = s && s->num_rays > 0 ? (float *)calloc((size_t)s->num_rays, sizeof *tau)
                                       : NULL;
     float fallback = s && s->step > 0.0f ? 1.0f / s->step : 1.0f, med;
     size_t i, m = 0;
     if (!tau)
         return fallback;
-    for (i = 0; i < s->count; ++i)
-        tau[s->ray[i]] += rbft_opacity_shape(s->phi[i], lo, hi, log_scale) * s->step;
+    if (!ranges || num_ranges < 1) {
+        free(tau);
+        return fallback;
+    }
+    for (i = 0; i < s->count; ++i) {
+        int f = s->field ? s->field[i] : 0;
+        const float *r = ranges[f < num_ranges ? f : num_ranges - 1];
+        tau[s->ray[i]] += rbft_opacity_shape(s->phi[i], r[0], r[1], log_scale) * s->step;
+    }
     for (i = 0; i < (size_t)s->num_rays; ++i)
         if (tau[i] > 0.0f)
             tau[m++] = tau[i];

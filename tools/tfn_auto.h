@@ -30,6 +30,12 @@ int rbft_values_signed(const rbft_particles *p);
 rbft_status rbft_auto_range(const rbft_phi_samples *s, int values_signed, int log_scale,
                             float range[2], int *is_signed, rbft_error *err);
 
+/* The same over the samples of one field (field >= 0), or of all (-1): each
+ * field's transfer function over its own range, the default for files. */
+rbft_status rbft_auto_range_field(const rbft_phi_samples *s, int field, int values_signed,
+                                  int log_scale, float range[2], int *is_signed,
+                                  rbft_error *err);
+
 /* The opacity ramp's shape over [lo, hi] at peak 1, at value v: linear
  * (v - lo) / (hi - lo), log in log(v / lo) / log(hi / lo), or |v| / max(|lo|, |hi|)
  * when lo < 0 < hi; clamped to [0, 1]. */
@@ -38,6 +44,10 @@ float rbft_opacity_shape(float v, float lo, float hi, int log_scale);
 /* Peak extinction a_max such that the median ray with any opacity reaches
  * optical depth RBFT_AUTO_TAU. 1 / step if no ray has any. */
 float rbft_auto_peak(const rbft_phi_samples *s, float lo, float hi, int log_scale);
+/* The same with each sample's opacity over its own field's range ranges[field]
+ * (num_ranges entries; samples of other fields use the last). */
+float rbft_auto_peak_fields(const rbft_phi_samples *s, const float (*ranges)[2], int num_ranges,
+                            int log_scale);
 
 #ifdef __cplusplus
 }

@@ -322,29 +322,46 @@ static void place(const rbf_tfn_point *u, int nu, float lo, float hi, float a_ma
 rbft_status rbft_classify(const char *list, const rbft_particles *p, float lo, float hi,
                           float a_max, int log_scale, rbft_tfns *out, rbft_error *err)
 {
+    float ranges[RBFT_MAX_FIELDS][2];
+    int f;
+    for (f = 0; f < RBFT_MAX_FIELDS; ++f) {
+        ranges[f][0] = lo;
+        ranges[f][1] = hi;
+    }
+    return rbft_classify_fields(list, p, (const float (*)[2])ranges, a_max, log_scale, out, err);
+}
+
+rbft_status rbft_classify_fields(const char *list, const rbft_particles *p,
+                                 const float (*ranges)[2], float a_max, int log_scale,
+                                 rbft_tfns *out, rbft_error *err)
+{
     char entry[4096 + 256];
     const char *q = list;
     int f, nf, is_signed;
     rbft_status st;
-    if (!list || !p || !out)
+    if (!list || !p || !out || !ranges)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: NULL argument");
     nf = (int)p->num_fields;
     if (nf < 1 || nf > RBFT_MAX_FIELDS)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: %d fields", nf);
-    if (!(hi > lo) || !isfinite(lo) || !isfinite(hi) || !isfinite(hi - lo))
-        return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                         "--range %g:%g: need finite LO < HI", (double)lo, (double)hi);
-    if (log_scale && !(lo > 0.0f))
-        return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                         "--log needs a range above 0, got %g:%g", (double)lo, (double)hi);
+    for (f = 0; f < nf; ++f) {
+        const float lo = ranges[f][0], hi = ranges[f][1];
+        if (!(hi > lo) || !isfinite(lo) || !isfinite(hi) || !isfinite(hi - lo))
+            return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                             "--range %g:%g: need finite LO < HI", (double)lo, (double)hi);
+        if (log_scale && !(lo > 0.0f))
+            return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                             "--log needs a range above 0, got %g:%g", (double)lo, (double)hi);
+    }
     if (!(a_max >= 0.0f) || !isfinite(a_max))
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: peak opacity %g",
                          (double)a_max);
-    is_signed = !log_scale && lo < 0.0f && hi > 0.0f;
     memset(out, 0, sizeof *out);
     for (f = 0; f < nf; ++f) {
+        const float lo = ranges[f][0], hi = ranges[f][1];
         const char *comma;
         size_t len;
+        is_signed = !log_scale && lo < 0.0f && hi > 0.0f;
         if (q) { /* the next entry; the last one repeats */
             comma = strchr(q, ',');
             len = comma ? (size_t)(comma - q) : strlen(q);

@@ -51,6 +51,11 @@ int rbft_element_rgb(const char *symbol, float rgb[3]);
  * The last entry repeats; more entries than fields is RBFT_ERR_ARGUMENT. */
 rbft_status rbft_classify(const char *list, const rbft_particles *p, float lo, float hi,
                           float a_max, int log_scale, rbft_tfns *out, rbft_error *err);
+/* The same with field f's transfer function over its own range ranges[f]
+ * (p->num_fields entries). */
+rbft_status rbft_classify_fields(const char *list, const rbft_particles *p,
+                                 const float (*ranges)[2], float a_max, int log_scale,
+                                 rbft_tfns *out, rbft_error *err);
 
 #ifdef __cplusplus
 }

@@ -185,8 +185,8 @@ static rbf_status read_vector(const char *path, const rbf_read_options *opt, siz
     if ((st = io_source_open(&src, path, &e)) == RBF_OK) {
         if ((st = read_header(&src, opt, &a, &e)) == RBF_OK) {
             if (a.kind != 'f' && !ints_ok)
-                st = io_fail(&e, RBF_IO_ERR_FORMAT, 0, "dtype is an integer: save values and "
-                             "radii as float32 or float64 (arr.astype('float32'))");
+                st = io_fail(&e, RBF_IO_ERR_FORMAT, 0, "an integer dtype, not float32 or "
+                             "float64: save values and radii as arr.astype('float32')");
             else if (a.shape[1] != 1 || a.shape[0] != n)
                 st = io_fail(&e, RBF_ERR_SIZE_MISMATCH, 0,
                              "shape (%llu, %llu) does not match %zu positions", a.shape[0],
@@ -253,8 +253,8 @@ rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options 
     if ((st = read_header(src, opt, &a, err)) != RBF_OK)
         return st;
     if (a.kind != 'f')
-        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions are integers: save them as "
-                       "float32 or float64 (arr.astype('float32'))");
+        return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions of an integer dtype, not "
+                       "float32 or float64: save arr.astype('float32')");
     if (a.shape[1] != 3)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions must have shape (N, 3), not "
                        "(%llu, %llu)", a.shape[0], a.shape[1]);

@@ -69,8 +69,9 @@ static void test_raw_and_formats(void **state)
     assert_null(q.xyz);
     assert_int_not_equal(rbft_load_particles(path, "xyz", NULL, &q, &e), RBFT_OK);
     assert_null(q.xyz);
-    assert_int_equal(rbft_load_particles(path, "gro", NULL, &q, &e), RBFT_ERR_ARGUMENT);
-    assert_non_null(strstr(e.message, "gro"));
+    assert_int_equal(rbft_load_particles(path, "pdbx", NULL, &q, &e), RBFT_ERR_ARGUMENT);
+    assert_non_null(strstr(e.message, "pdbx"));
+    assert_non_null(strstr(e.message, "lammps-data")); /* the names it takes */
     rbft_particles_free(&p);
 }
 

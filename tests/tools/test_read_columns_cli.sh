@@ -2,7 +2,8 @@
 # Columns of real files through the tools: --color-by a file column (MDAnalysis'
 # LAMMPS dump, an MDAnalysis-written PDB), --format gro | lammps-data, the .npy
 # side files (values, radii, field ids written by NumPy), and rbfload's long read
-# options, parsed by the code rbfrender uses.
+# options, parsed by the code rbfrender uses; CPK ball colours by default and
+# automatic ranges per field.
 # usage: test_read_columns_cli.sh RBFRENDER RBFBENCH RBFLOAD DATADIR WORKDIR
 set -u
 R="$1"; B="$2"; L="$3"; DATA="$4"; D="$5"
@@ -66,6 +67,39 @@ expect_rc 0 "rbfload npy ids (uint8)" "$L" "$DATA/points16.npy" --npy-fields "$D
 has "fields    3: field 0 field 1 field 2" "rbfload names the fields"
 expect_rc 1 "npy ids of another length" "$L" "$DATA/points16.npy" --npy-fields "$DATA/attr_snap.hdf5"
 has "attr_snap.hdf5" "names the side file"
+
+# Balls without a colour on a molecular file are CPK: one O atom seen head on
+# by an orthographic headlight, volume transparent: the ball's centre pixel is
+# c (ambient + diffuse) + specular = (1, 13/255, 13/255) + 0.3, Jmol's oxygen.
+printf '2\nOH\nO 0 0 0\nH 3 0 0\n' >"$D/oh.xyz"
+BALL="--spheres 0.5 --opacity 0 --projection orthographic --eye 0,0,10 --look-at 0,0,0 --up 0,1,0 --ortho-height 8 --width 33 --height 33 --background 0,0,0,0 --threads 2"
+expect_rc 0 "balls default to CPK" "$R" --file "$D/oh.xyz" $BALL -o "$D/oh.pfm"
+has "one per element, for CPK ball colours" "says why the fields are per element"
+has "balls       CPK colours" "says the balls are CPK"
+if command -v python3 > /dev/null; then
+  python3 - "$D/oh.pfm" <<'PY' && pass "O ball centre is CPK red, lit" || fail "O ball colour"
+import struct, sys
+d = open(sys.argv[1], "rb").read().split(b"\n", 3)
+w, h = map(int, d[1].split())
+o = 12 * ((h - 1 - 16) * w + 16)
+r, g, b = struct.unpack("<3f", d[3][o:o + 12])
+want = (1.3, 13 / 255 + 0.3, 13 / 255 + 0.3)
+sys.exit(0 if max(abs(r - want[0]), abs(g - want[1]), abs(b - want[2])) < 2e-3 else 1)
+PY
+fi
+expect_rc 0 "--sphere-color keeps one field" "$R" --file "$D/oh.xyz" $BALL --sphere-color 0,1,0 -o "$D/g.pfm"
+has "fields 1" "one field with --sphere-color"
+expect_rc 0 "--field-mode one keeps one field" "$R" --file "$D/oh.xyz" $BALL --field-mode one -o "$D/one.pfm"
+cmp -s "$D/oh.pfm" "$D/one.pfm" && fail "field-mode one gave the CPK image" || pass "field-mode one: not CPK"
+
+# Automatic ranges per field, recorded: the replay (legend included) is bit for bit.
+expect_rc 0 "per-field auto ranges" "$R" --file "$DATA/charmm_adk.pdb" --field-mode element --legend $TINY --save-scene "$D/adk.json" -o "$D/adk.pfm"
+has "field 7 (Ca): range" "prints each field's range"
+grep -q '"field_ranges"' "$D/adk.json" && pass "scene file records field_ranges" || fail "no field_ranges"
+expect_rc 0 "replay" "$R" --scene-file "$D/adk.json" -o "$D/adk2.pfm"
+cmp -s "$D/adk.pfm" "$D/adk2.pfm" && pass "replay is bit for bit" || fail "replay differs"
+expect_rc 0 "--range applies to all fields" "$R" --file "$DATA/charmm_adk.pdb" --field-mode element --range 0:1 $TINY
+grep -q "field 0 (H): range" "$D/out.txt" && fail "per-field ranges with --range" || pass "one range with --range"
 
 if [ "$fails" -eq 0 ]; then echo "read columns cli: all passed"; exit 0; fi
 echo "read columns cli: $fails failed"

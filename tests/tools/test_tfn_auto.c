@@ -106,6 +106,7 @@ static void test_range_and_peak_from_samples(void **state)
     s.count = 200;
     s.phi = phi;
     s.ray = ray;
+    s.field = NULL; /* all field 0 */
     s.num_rays = 9; /* 5 rays see nothing */
     s.step = 0.5f;
     assert_int_equal(rbft_auto_range(&s, 0, 0, range, &sgn, &e), RBFT_OK);
@@ -126,6 +127,58 @@ static void test_range_and_peak_from_samples(void **state)
     s.count = 0;
     assert_int_equal(rbft_auto_range(&s, 0, 0, range, &sgn, &e), RBFT_ERR_ARGUMENT);
     assert_non_null(strstr(e.message, "--range"));
+}
+
+/* Per field: field 0 holds 1..100, field 1 holds 1000..1099 (interleaved): each
+ * field's range is its own [0, p99.5]; all fields together give field 1's. A
+ * field with no samples is an error naming --range. The peak with per-field
+ * ranges is that of each sample over its own field's range. */
+static void test_range_per_field(void **state)
+{
+    float phi[200], range[2], r0[2], r1[2], a, ranges[2][2];
+    uint32_t ray[200];
+    uint8_t field[200];
+    rbft_phi_samples s;
+    rbft_error e;
+    int i, sgn;
+    (void)state;
+    for (i = 0; i < 200; ++i) {
+        field[i] = (uint8_t)(i % 2);
+        phi[i] = field[i] ? 1000.0f + (float)(i / 2) : 1.0f + (float)(i / 2);
+        ray[i] = (uint32_t)(i / 2 % 4);
+    }
+    memset(&s, 0, sizeof s);
+    s.count = 200;
+    s.phi = phi;
+    s.ray = ray;
+    s.field = field;
+    s.num_rays = 4;
+    s.step = 1.0f;
+    assert_int_equal(rbft_auto_range_field(&s, 0, 0, 0, r0, &sgn, &e), RBFT_OK);
+    assert_int_equal(rbft_auto_range_field(&s, 1, 0, 0, r1, &sgn, &e), RBFT_OK);
+    assert_int_equal(rbft_auto_range(&s, 0, 0, range, &sgn, &e), RBFT_OK);
+    assert_true(r0[0] == 0.0f && (r0[1] == 100.0f || r0[1] == 99.0f)); /* p99.5 of 1..100 */
+    assert_true(r1[0] == 0.0f && (r1[1] == 1099.0f || r1[1] == 1098.0f));
+    assert_true(range[1] >= 1097.0f && range[1] <= 1099.0f); /* p99.5 of both: field 1's top */
+    assert_int_equal(rbft_auto_range_field(&s, 2, 0, 0, range, &sgn, &e), RBFT_ERR_ARGUMENT);
+    assert_non_null(strstr(e.message, "--range"));
+    memcpy(ranges[0], r0, sizeof r0);
+    memcpy(ranges[1], r1, sizeof r1);
+    a = rbft_auto_peak_fields(&s, (const float (*)[2])ranges, 2, 0);
+    {
+        double tau[4] = {0, 0, 0, 0}, sorted[4], t;
+        int j, k;
+        for (i = 0; i < 200; ++i) {
+            double v = phi[i] / ranges[field[i]][1];
+            tau[ray[i]] += v > 1.0 ? 1.0 : v;
+        }
+        memcpy(sorted, tau, sizeof tau);
+        for (j = 0; j < 4; ++j)
+            for (k = j + 1; k < 4; ++k)
+                if (sorted[k] < sorted[j])
+                    t = sorted[j], sorted[j] = sorted[k], sorted[k] = t;
+        assert_float_equal(a, RBFT_AUTO_TAU / sorted[2], 1e-4 * a);
+    }
 }
 
 static void test_opacity_shape(void **state)
@@ -297,6 +350,7 @@ int main(void)
         cmocka_unit_test(test_samples_of_one_particle),
         cmocka_unit_test(test_auto_range_signed),
         cmocka_unit_test(test_range_and_peak_from_samples),
+        cmocka_unit_test(test_range_per_field),
         cmocka_unit_test(test_opacity_shape),
         cmocka_unit_test(test_classify_log),
         cmocka_unit_test(test_classify_signed),
