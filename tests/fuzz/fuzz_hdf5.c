@@ -30,6 +30,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     o.radius_column = "SmoothingLength";
     o.field_mode = RBF_FIELD_ONE;
     o.positions_double = sel & 1;
+    if (sel & 0x80) /* an attribute: a 1-column dataset, or a component of an (N, k) one */
+        o.attribute_column = (sel & 2) ? "Velocities[1]" : (sel & 4) ? "Masses" : "ParticleIDs";
     if (rbf_read_particles(path, &o, &d, &e) != RBF_OK)
         fuzz_check_failure(&d, &e);
     else {

@@ -40,12 +40,8 @@ for t in $TARGETS; do
   max_len=4096
   srcs="$IO_SRCS"
   extra=""
-  asan=""
   case $t in
-    hdf5) max_len=16384
-      # libhdf5 (not ours) asks malloc for hundreds of GB on some corrupt headers
-      # (corpus/hdf5/libhdf5_huge_alloc); a NULL return makes it fail cleanly.
-      asan="allocator_may_return_null=1" ;;
+    hdf5) max_len=16384 ;;
     rbfp|scene_file)
       # The file under test is instrumented; the rest of the tools and the core
       # come uninstrumented from the Release build's static libraries.
@@ -65,7 +61,7 @@ for t in $TARGETS; do
   mkdir -p "$OUT/corpus_$t" "$OUT/artifacts_$t"
   cp "$HERE/corpus/$t"/* "$OUT/corpus_$t/" 2>/dev/null || true
   echo "== fuzz_$t: run ${SECONDS_PER_TARGET}s"
-  if ! ASAN_OPTIONS="${asan}${ASAN_OPTIONS:+:$ASAN_OPTIONS}" "$OUT/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -max_len=$max_len -timeout=10 \
+  if ! "$OUT/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -max_len=$max_len -timeout=10 \
        -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/artifacts_$t/" \
        "$OUT/corpus_$t" > "$OUT/fuzz_$t.log" 2>&1; then
     echo "FAIL fuzz_$t: crash, see $OUT/fuzz_$t.log and $OUT/artifacts_$t/"
