@@ -84,7 +84,7 @@ bad "sphere colour count" '{"render": {"sphere_colors": [[1, 0, 0]]}}' "'render.
 bad "sphere colour value" '{"render": {"sphere_colors": [[1, 0, -1], [0, 0, 0]]}}' "'render.sphere_colors' must be null or"
 bad "mode name"         '{"render": {"mode": "surface"}}' "'render.mode' must be \"volume\" or \"projection\""
 bad "unknown attribute key" '{"attribute": {"column": "x"}}' "unknown key 'attribute.column'"
-bad "attribute source"  '{"attribute": {"source": "colour"}}' "'attribute.source': bad value 'colour' for --color-by"
+bad "attribute source"  '{"attribute": {"source": "colour"}}' "--color-by 'colour': the particles carry no such column" # any file column is a source
 bad "attribute range"   '{"attribute": {"range": [1, 0]}}' "'attribute.range' must be \[lo, hi\] with lo < hi"
 bad "attribute colormap" '{"attribute": {"source": "x", "colormap": "nosuchmap"}}' "nosuchmap"
 
