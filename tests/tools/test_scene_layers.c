@@ -109,7 +109,8 @@ static void test_analysis_from_the_scene_file(void **state)
     assert_non_null(strstr(e.message, "'render.sphere_colors'"));
     rbft_analysis_free(&a);
     rbft_desc_init(&file_d);
-    strcpy(file_d.color_by, "temperature?");
+    /* any column name is a source (the reader checks it), but not one too long */
+    strcpy(file_d.color_by, "a_column_name_of_more_than_31_chars");
     assert_int_equal(rbft_desc_analysis(&file_d, 1, &a, &p, &e), RBFT_ERR_ARGUMENT);
     assert_non_null(strstr(e.message, "'attribute.source'"));
     rbft_analysis_free(&a);
