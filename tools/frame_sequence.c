@@ -81,15 +81,16 @@ int rbft_have_ffmpeg(void)
     return 0;
 }
 
-rbft_status rbft_encode_mp4(const char *output, int digits, int fps, const char *mp4,
-                            rbft_error *err)
+rbft_status rbft_encode_mp4(const char *output, int digits, size_t first, int fps,
+                            const char *mp4, rbft_error *err)
 {
-    char pattern[4200], rate[32];
+    char pattern[4200], rate[32], start[32];
     pid_t pid;
     int status = 0;
     if (!rbft_frame_path(output, 0, digits, 1, pattern, sizeof pattern))
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--mp4: output path too long");
     snprintf(rate, sizeof rate, "%d", fps);
+    snprintf(start, sizeof start, "%zu", first);
     fflush(stdout);
     fflush(stderr);
     pid = fork();
@@ -97,7 +98,7 @@ rbft_status rbft_encode_mp4(const char *output, int digits, int fps, const char 
         return rbft_fail(err, RBFT_ERR_IO, "--mp4: cannot start ffmpeg: %s", strerror(errno));
     if (pid == 0) {
         char *argv[] = {"ffmpeg", "-hide_banner", "-loglevel", "error", "-y", "-framerate",
-                        rate, "-i", pattern, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                        rate, "-start_number", start, "-i", pattern, "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
                         "-pix_fmt", "yuv420p", (char *)mp4, NULL};
         execvp("ffmpeg", argv);
         _exit(127);

@@ -25,10 +25,11 @@ void rbft_progress(FILE *f, size_t done, size_t total);
 
 /* 1 if an ffmpeg executable is on PATH. */
 int rbft_have_ffmpeg(void);
-/* Runs ffmpeg to encode the numbered PNGs of `output` (frames 0..) at fps into
- * mp4 (H.264, yuv420p, even size). RBFT_ERR_IO with ffmpeg's exit status. */
-rbft_status rbft_encode_mp4(const char *output, int digits, int fps, const char *mp4,
-                            rbft_error *err);
+/* Runs ffmpeg to encode the numbered PNGs of `output` (frames first, first + 1,
+ * ...) at fps into mp4 (H.264, yuv420p, even size). RBFT_ERR_IO with ffmpeg's
+ * exit status. */
+rbft_status rbft_encode_mp4(const char *output, int digits, size_t first, int fps,
+                            const char *mp4, rbft_error *err);
 
 #ifdef __cplusplus
 }

@@ -121,6 +121,7 @@ static void usage(FILE *f)
         "  --all-frames        render every frame of the file (PDB models, LAMMPS\n"
         "                      timesteps, XYZ frames, HDF5 series) to NAME_0000.png ...\n"
         "                      ... with the first frame's camera and transfer functions\n"
+        "  --frame-range A:B   with --all-frames: frames A to B only (A: to the end)\n"
         "  --mp4 PATH          with --all-frames and -o NAME.png: encode the frames\n"
         "                      with ffmpeg   --fps N  frames per second (24)\n"
         "  --reference         use rbf_render_reference (double precision, slow)\n"
@@ -160,6 +161,7 @@ enum opt_id {
     O_TF, O_DT, O_SIGMA, O_KAPPA, O_OPACITY, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS,
     O_ISA, O_EXP, O_WIDTH, O_HEIGHT, O_BACKGROUND, O_FRAMES, O_REFERENCE, O_OUTPUT, O_DEMO,
     O_QUIET, O_HELP, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG, O_ALL_FRAMES, O_MP4, O_FPS, O_LEGEND,
+    O_FRAME_RANGE,
     O_KERNEL, O_TARGET_ERROR, O_MODE, O_PROJECTION_SCALE,
     O_READ /* a read option of particle_file.h */
 };
@@ -196,46 +198,8 @@ static const opt_def opt_defs[] = {
     {"range", O_RANGE, 1},           {"log", O_LOG, 0},
     {"all-frames", O_ALL_FRAMES, 0}, {"mp4", O_MP4, 1},
     {"fps", O_FPS, 1},               {"legend", O_LEGEND, 0},
+    {"frame-range", O_FRAME_RANGE, 1},
 };
-
-/* Marks a read option (particle_file.h) as given, and keeps its column name
- * in d (rbft_read_option_apply points at argv). Returns 0 or EXIT_USAGE. */
-static int record_read_option(rbft_desc *d, const char *name)
-{
-    static const struct {
-        const char *name;
-        uint64_t bits;
-    } bits[] = {
-        {"radius-mode", RBFT_SET_RADIUS_MODE},
-        {"radius", RBFT_SET_RADIUS},
-        {"radius-scale", RBFT_SET_RADIUS_SCALE},
-        {"radius-column", RBFT_SET_RADIUS_COLUMN | RBFT_SET_RADIUS_MODE},
-        {"value-mode", RBFT_SET_VALUE_MODE},
-        {"value-column", RBFT_SET_VALUE_COLUMN | RBFT_SET_VALUE_MODE},
-        {"field-mode", RBFT_SET_FIELD_MODE},
-        {"frame", RBFT_SET_FRAME},
-        {"part-type", RBFT_SET_PART_TYPE},
-        {"unknown-element-ok", RBFT_SET_UNKNOWN_OK},
-        {"npy-values", RBFT_SET_NPY | RBFT_SET_VALUE_MODE},
-        {"npy-radii", RBFT_SET_NPY | RBFT_SET_RADIUS_MODE},
-        {"npy-fields", RBFT_SET_NPY | RBFT_SET_FIELD_MODE},
-    };
-    size_t k;
-    for (k = 0; k < sizeof bits / sizeof bits[0]; ++k)
-        if (strcmp(bits[k].name, name) == 0)
-            d->set |= bits[k].bits;
-    if (d->read.radius_column) {
-        if (!copy_path(d->radius_column, sizeof d->radius_column, d->read.radius_column))
-            return usage_error("--radius-column '%s' is too long%s", d->read.radius_column, "");
-        d->read.radius_column = NULL;
-    }
-    if (d->read.value_column) {
-        if (!copy_path(d->value_column, sizeof d->value_column, d->read.value_column))
-            return usage_error("--value-column '%s' is too long%s", d->read.value_column, "");
-        d->read.value_column = NULL;
-    }
-    return 0;
-}
 
 /* "LO:HI" with finite floats LO < HI. */
 static int parse_range(const char *arg, float range[2])
@@ -336,9 +300,9 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         d->set |= RBFT_SET_COLORMAP;
         break;
     case O_READ:
-        if (rbft_read_option_apply(&d->read, def->name, arg, &e) != RBFT_OK)
+        if (rbft_desc_read_option(d, def->name, arg, &e) != RBFT_OK) /* scene_layers.h */
             return usage_error("%s%s", e.message, "");
-        return record_read_option(d, def->name);
+        return 0;
 #define FLOAT_OPT(ID, FIELD, BIT)                 \
     case ID:                                      \
         if (!rbft_parse_float(arg, &d->params.FIELD))  \
@@ -443,15 +407,39 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         o->range_auto = 0;
         d->set |= RBFT_SET_RANGE;
         break;
-    case O_ALL_FRAMES: o->all_frames = 1; break;
+    case O_ALL_FRAMES: /* recorded by --save-scene (trajectory) */
+        o->all_frames = d->all_frames = 1;
+        d->set |= RBFT_SET_TRAJECTORY;
+        break;
+    case O_FRAME_RANGE: { /* A:B or A: (to the end), 0-based; implies --all-frames */
+        char *end = NULL;
+        unsigned long a0 = strtoul(arg, &end, 10), b0 = 0xFFFFFFFFul;
+        if (end == arg || *end != ':' || arg[0] == '-' || a0 >= 0xFFFFFFFFul ||
+            (end[1] && (end[1] == '-' || (b0 = strtoul(end + 1, &end, 10)) < a0 || *end ||
+                        b0 >= 0xFFFFFFFFul)))
+            return usage_error("--frame-range needs FIRST:LAST or FIRST: (0-based frames, "
+                               "FIRST <= LAST), got '%s'%s", arg, "");
+        d->frame_first = (uint32_t)a0;
+        d->frame_last = (uint32_t)b0;
+        o->all_frames = d->all_frames = 1;
+        d->set |= RBFT_SET_TRAJECTORY;
+        break;
+    }
     case O_LEGEND:
         d->legend = 1;
         d->set |= RBFT_SET_LEGEND;
         break;
-    case O_MP4: o->mp4 = arg; break;
+    case O_MP4:
+        o->mp4 = arg;
+        if (!copy_path(d->mp4, sizeof d->mp4, arg))
+            return BAD();
+        d->set |= RBFT_SET_MP4;
+        break;
     case O_FPS:
         if (!rbft_parse_int(arg, 1, 240, &o->fps))
             return BAD();
+        d->fps = o->fps;
+        d->set |= RBFT_SET_FPS;
         break;
     case O_LOG:
         d->log_scale = 1;
@@ -856,8 +844,10 @@ static double median(double *v, size_t n)
 /* Every frame of d's file with d's camera and transfer functions (fixed, from
  * the first frame, so a movie does not shake), rebuilding the BVH per frame
  * (quality low unless --bvh-quality says otherwise), to numbered images. */
-static int render_trajectory(const options *o, const rbft_desc *d)
+static int render_trajectory(const options *o, const rbft_desc *d, rbft_analysis *a)
 {
+    rbf_render_params params = d->params;
+    size_t first = d->frame_first, last, count;
     rbf_read_options ro = rbft_desc_read_options(d);
     rbft_trajectory *t = NULL;
     rbf_framebuffer *fb = NULL;
@@ -873,8 +863,23 @@ static int render_trajectory(const options *o, const rbft_desc *d)
         return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
     }
     digits = rbft_frame_digits(frames);
-    say("trajectory  %zu frame(s) of %s, one camera and transfer function, bvh quality %s\n",
-        frames, d->file, rbft_bvh_quality_name(quality));
+    if (first >= frames) {
+        fprintf(stderr, "rbfrender: --frame-range starts at frame %zu, %s has %zu frame(s) "
+                "(frames count from 0)\n", first, d->file, frames);
+        rbft_trajectory_close(t);
+        return EXIT_USAGE;
+    }
+    last = d->frame_last < frames ? d->frame_last : frames - 1;
+    count = last - first + 1;
+    say("trajectory  frames %zu-%zu of %zu of %s, one camera and transfer function, bvh "
+        "quality %s\n",
+        first, last, frames, d->file, rbft_bvh_quality_name(quality));
+    /* colour by attribute: every frame over the first one's range */
+    if (a->color_by[0] && !a->range_set && a->map.num_points >= 2) {
+        a->range[0] = a->map_pts[0].x;
+        a->range[1] = a->map_pts[a->map.num_points - 1].x;
+        a->range_set = 1;
+    }
     bvh_ms = (double *)calloc(frames, sizeof *bvh_ms);
     render_ms = (double *)calloc(frames, sizeof *render_ms);
     st = rbf_framebuffer_create(d->params.width, d->params.height, &fb);
@@ -883,7 +888,7 @@ static int render_trajectory(const options *o, const rbft_desc *d)
         goto done;
     }
     num_tfns = rbft_tfns_view(&d->tfns, views);
-    for (f = 0; f < frames; ++f) {
+    for (f = first; f <= last; ++f) {
         rbft_particles p;
         rbf_scene *scene = NULL;
         rbf_scene_info info;
@@ -908,6 +913,14 @@ static int render_trajectory(const options *o, const rbft_desc *d)
         st = rbf_scene_create(&scene);
         if (st == RBF_OK)
             st = rbft_particles_apply(&p, scene);
+        if (st == RBF_OK && a->color_by[0] &&
+            rbft_analysis_apply(a, &p, scene, &params, &e) != RBFT_OK) {
+            fprintf(stderr, "rbfrender: frame %zu: %s\n", f, e.message);
+            rbf_scene_release(scene);
+            rbft_particles_free(&p);
+            rc = EXIT_LIB;
+            goto done;
+        }
         if (st == RBF_OK)
             st = rbf_scene_set_bvh_options(scene, quality, d->leaf_size);
         if (st == RBF_OK)
@@ -915,7 +928,7 @@ static int render_trajectory(const options *o, const rbft_desc *d)
         if (st == RBF_OK)
             st = rbf_scene_get_info(scene, &info);
         if (st == RBF_OK)
-            st = rbf_render(scene, &d->camera, views, num_tfns, &d->params, fb, &stats);
+            st = rbf_render(scene, &d->camera, views, num_tfns, &params, fb, &stats);
         rbf_scene_release(scene);
         if (st != RBF_OK) {
             rbft_particles_free(&p);
@@ -934,7 +947,7 @@ static int render_trajectory(const options *o, const rbft_desc *d)
             }
         }
         if (bar)
-            rbft_progress(stderr, f + 1, frames);
+            rbft_progress(stderr, f - first + 1, count);
         else
             say("frame %-5zu %zu particles, bvh %.2f ms, render %.2f ms%s%s\n", f, p.n,
                 bvh_ms[f], render_ms[f], d->output[0] ? ", wrote " : "",
@@ -945,15 +958,16 @@ static int render_trajectory(const options *o, const rbft_desc *d)
         double total = now_ms() - t0;
         say("frames      %zu: bvh median %.2f ms, render median %.2f ms, %.1f s in all "
             "(reading included)\n",
-            frames, median(bvh_ms, frames), median(render_ms, frames), total * 1e-3);
+            count, median(bvh_ms + first, count), median(render_ms + first, count),
+            total * 1e-3);
     }
     if (d->output[0]) {
-        char first[RBFT_PATH_LEN + 64];
-        rbft_frame_path(d->output, 0, digits, 1, first, sizeof first);
-        say("wrote       %zu images %s\n", frames, first);
+        char pattern[RBFT_PATH_LEN + 64];
+        rbft_frame_path(d->output, 0, digits, 1, pattern, sizeof pattern);
+        say("wrote       %zu images %s (frames %zu-%zu)\n", count, pattern, first, last);
     }
     if (o->mp4) {
-        if (rbft_encode_mp4(d->output, digits, o->fps, o->mp4, &e) != RBFT_OK) {
+        if (rbft_encode_mp4(d->output, digits, first, o->fps, o->mp4, &e) != RBFT_OK) {
             fprintf(stderr, "rbfrender: %s\n", e.message);
             rc = EXIT_LIB;
             goto done;
@@ -1022,6 +1036,16 @@ int main(int argc, char **argv)
             o.frames = DEMO_FRAMES;
     }
     rbft_desc_stack(&d, layers, 2);
+    /* a trajectory, from the scene file or the command line: its first frame gives
+     * the camera and the colours unless a frame is named */
+    o.all_frames = d.all_frames;
+    o.mp4 = d.mp4[0] ? d.mp4 : NULL;
+    o.fps = d.fps;
+    if ((o.d.set & RBFT_SET_FRAME) && !(o.d.set & RBFT_SET_TRAJECTORY))
+        o.all_frames = d.all_frames = 0; /* --frame N: that frame alone, even from a
+                                           trajectory's scene file */
+    if (d.all_frames && !(d.set & RBFT_SET_FRAME))
+        d.read.frame = d.frame_first;
 
     rc = check_outputs(&o, &d);
     if (!rc)
@@ -1123,6 +1147,15 @@ int main(int argc, char **argv)
         rc = e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
         goto out;
     }
+    /* a trajectory colours every frame over the first one's attribute range: fixed
+     * here, so that --save-scene records it and one frame replays alike */
+    if (st == RBF_OK && o.all_frames && analysis.color_by[0] && !analysis.range_set &&
+        analysis.map.num_points >= 2) {
+        analysis.range[0] = analysis.map_pts[0].x;
+        analysis.range[1] = analysis.map_pts[analysis.map.num_points - 1].x;
+        analysis.range_set = 1;
+        rbft_desc_record_analysis(&analysis, &d.params, l.num_fields, &d);
+    }
     if (st == RBF_OK && (d.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
         st = rbf_scene_set_bvh_options(scene, d.bvh_quality, d.leaf_size);
     if (st == RBF_OK)
@@ -1151,7 +1184,7 @@ int main(int argc, char **argv)
         say("saved       %s\n", o.save_scene);
     }
     if (o.all_frames) {
-        rc = render_trajectory(&o, &d);
+        rc = render_trajectory(&o, &d, &analysis);
         goto out;
     }
 

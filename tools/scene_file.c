@@ -85,6 +85,8 @@ void rbft_desc_init(rbft_desc *d)
     d->read = rbf_read_options_default();
     d->range[0] = 0.0f;
     d->range[1] = 1.0f;
+    d->frame_last = UINT32_MAX;
+    d->fps = 24;
 }
 
 rbf_read_options rbft_desc_read_options(const rbft_desc *d)
@@ -92,6 +94,9 @@ rbf_read_options rbft_desc_read_options(const rbft_desc *d)
     rbf_read_options o = d->read;
     o.radius_column = d->radius_column[0] ? d->radius_column : NULL;
     o.value_column = d->value_column[0] ? d->value_column : NULL;
+    o.npy_values = d->npy_values[0] ? d->npy_values : NULL;
+    o.npy_radii = d->npy_radii[0] ? d->npy_radii : NULL;
+    o.npy_fields = d->npy_fields[0] ? d->npy_fields : NULL;
     return o;
 }
 
@@ -149,10 +154,17 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (s & RBFT_SET_PART_TYPE) dst->read.hdf5_part_type = src->read.hdf5_part_type;
     if (s & RBFT_SET_UNKNOWN_OK) dst->read.unknown_element_ok = src->read.unknown_element_ok;
     if (s & RBFT_SET_NPY) { /* .npy side files beside .npy positions */
-        dst->read.npy_values = src->read.npy_values;
-        dst->read.npy_radii = src->read.npy_radii;
-        dst->read.npy_fields = src->read.npy_fields;
+        memcpy(dst->npy_values, src->npy_values, sizeof dst->npy_values);
+        memcpy(dst->npy_radii, src->npy_radii, sizeof dst->npy_radii);
+        memcpy(dst->npy_fields, src->npy_fields, sizeof dst->npy_fields);
     }
+    if (s & RBFT_SET_TRAJECTORY) {
+        dst->all_frames = src->all_frames;
+        dst->frame_first = src->frame_first;
+        dst->frame_last = src->frame_last;
+    }
+    if (s & RBFT_SET_MP4) memcpy(dst->mp4, src->mp4, sizeof dst->mp4);
+    if (s & RBFT_SET_FPS) dst->fps = src->fps;
     if (s & RBFT_SET_COLORMAP) memcpy(dst->colormap, src->colormap, sizeof dst->colormap);
     if (s & RBFT_SET_RANGE) memcpy(dst->range, src->range, sizeof dst->range);
     if (s & RBFT_SET_FIELD_RANGES) {
@@ -428,7 +440,8 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
     static const char *const keys[] = {"radius_mode", "radius",     "radius_scale",
                                        "radius_column", "value_mode", "value_column",
                                        "field_mode",  "frame",      "part_type",
-                                       "unknown_element_ok", NULL};
+                                       "unknown_element_ok", "npy_values", "npy_radii",
+                                       "npy_fields", NULL};
     const char *col;
     const cJSON *flag;
     uint64_t frame = 0;
@@ -477,6 +490,24 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
             return st;
         set |= RBFT_SET_VALUE_COLUMN;
     }
+    { /* .npy side files: paths relative to the scene file */
+        static const char *const npy_keys[3] = {"npy_values", "npy_radii", "npy_fields"};
+        char *const dst[3] = {d->npy_values, d->npy_radii, d->npy_fields};
+        int k;
+        for (k = 0; k < 3; ++k) {
+            char key[32];
+            if ((st = get_str(r, o, "scene.read", npy_keys[k], &col)) != RBFT_OK)
+                return st;
+            if (!col)
+                continue;
+            snprintf(key, sizeof key, "scene.read.%s", npy_keys[k]);
+            if (col[0] && (st = take_path(r, key, col, dst[k], RBFT_PATH_LEN)) != RBFT_OK)
+                return st;
+            if (!col[0])
+                dst[k][0] = '\0';
+            set |= RBFT_SET_NPY;
+        }
+    }
     flag = member(o, "unknown_element_ok");
     if (flag) {
         if (!cJSON_IsBool(flag))
@@ -488,6 +519,38 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
     return RBFT_OK;
 }
 #undef GET_MODE
+
+/* trajectory: every frame from first to last (absent: to the end) to numbered
+ * images, and the MP4 made of them. */
+static rbft_status read_trajectory(reader *r, const cJSON *o, rbft_desc *d)
+{
+    static const char *const keys[] = {"first", "last", "mp4", "fps", NULL};
+    uint64_t first = 0, last = UINT32_MAX, s = 0;
+    const char *mp4;
+    rbft_status st;
+    if (!cJSON_IsObject(o))
+        return bad_type(r, "", "trajectory", "an object");
+    if ((st = check_keys(r, o, "trajectory", keys)) != RBFT_OK ||
+        (st = get_u64(r, o, "trajectory", "first", 0, 4294967294u, &first, 1u, &s)) ||
+        (st = get_u64(r, o, "trajectory", "last", 0, 4294967294u, &last, 2u, &s)) ||
+        (st = get_int(r, o, "trajectory", "fps", 1, 240, &d->fps, 4u, &s)) ||
+        (st = get_str(r, o, "trajectory", "mp4", &mp4)) != RBFT_OK)
+        return st;
+    if (last < first)
+        return bad_type(r, "trajectory", "last", "a frame at or after 'first'");
+    d->all_frames = 1;
+    d->frame_first = (uint32_t)first;
+    d->frame_last = (uint32_t)last;
+    d->set |= RBFT_SET_TRAJECTORY;
+    if (mp4 && mp4[0] &&
+        (st = take_path(r, "trajectory.mp4", mp4, d->mp4, sizeof d->mp4)) != RBFT_OK)
+        return st;
+    if (mp4)
+        d->set |= RBFT_SET_MP4;
+    if (s & 4u)
+        d->set |= RBFT_SET_FPS;
+    return RBFT_OK;
+}
 
 /* classification: how the transfer functions were made (colour maps by name). */
 static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
@@ -974,7 +1037,7 @@ static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d
 {
     static const char *const keys[] = {"version", "scene",  "camera", "classification",
                                        "transfer_functions", "attribute", "render",  "output",
-                                       NULL};
+                                       "trajectory", NULL};
     reader r;
     cJSON *root;
     const cJSON *it;
@@ -1017,6 +1080,8 @@ static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d
     if ((it = member(root, "attribute")) && (st = read_attribute(&r, it, d)) != RBFT_OK)
         goto done;
     if ((it = member(root, "render")) && (st = read_render(&r, it, d)) != RBFT_OK)
+        goto done;
+    if ((it = member(root, "trajectory")) && (st = read_trajectory(&r, it, d)) != RBFT_OK)
         goto done;
     if ((it = member(root, "output")) != NULL) {
         if (!cJSON_IsString(it) || !it->valuestring) {
@@ -1137,11 +1202,14 @@ static int add_path(cJSON *obj, const char *key, const char *path, const char *b
     return cJSON_AddStringToObject(obj, key, path) != NULL;
 }
 
-static int add_read(cJSON *scene, const rbft_desc *d)
+static int add_read(cJSON *scene, const rbft_desc *d, const char *base_dir)
 {
     const rbf_read_options *r = &d->read;
     cJSON *o = cJSON_AddObjectToObject(scene, "read");
     return o && cJSON_AddStringToObject(o, "radius_mode", rbft_radius_mode_name(r->radius_mode)) &&
+           add_path(o, "npy_values", d->npy_values, base_dir) &&
+           add_path(o, "npy_radii", d->npy_radii, base_dir) &&
+           add_path(o, "npy_fields", d->npy_fields, base_dir) &&
            cJSON_AddNumberToObject(o, "radius", r->radius) &&
            cJSON_AddNumberToObject(o, "radius_scale", r->radius_scale) &&
            cJSON_AddStringToObject(o, "radius_column", d->radius_column) &&
@@ -1272,7 +1340,7 @@ static cJSON *build_json(const rbft_desc *d, const char *base_dir)
     } else if (ok) {
         ok = ok && add_path(o, "file", d->file, base_dir);
         ok = ok && cJSON_AddStringToObject(o, "format", d->format);
-        ok = ok && add_read(o, d);
+        ok = ok && add_read(o, d, base_dir);
     }
     if (ok && (d->set & RBFT_SET_BVH_QUALITY))
         ok = cJSON_AddStringToObject(o, "bvh_quality", rbft_bvh_quality_name(d->bvh_quality)) !=
@@ -1329,6 +1397,12 @@ static cJSON *build_json(const rbft_desc *d, const char *base_dir)
     ok = ok && add_render_features(o, d);
     ok = ok && add_attribute(root, d, base_dir);
     ok = ok && add_path(root, "output", d->output, base_dir);
+    if (ok && d->all_frames) { /* the frames rendered, and the movie made of them */
+        cJSON *t = cJSON_AddObjectToObject(root, "trajectory");
+        ok = t && cJSON_AddNumberToObject(t, "first", d->frame_first) &&
+             (d->frame_last == UINT32_MAX || cJSON_AddNumberToObject(t, "last", d->frame_last)) &&
+             add_path(t, "mp4", d->mp4, base_dir) && cJSON_AddNumberToObject(t, "fps", d->fps);
+    }
     if (!ok) {
         cJSON_Delete(root);
         return NULL;

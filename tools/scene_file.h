@@ -89,6 +89,9 @@ enum {
 #define RBFT_SET_COLOR_RANGE RBFT_SET_BIT(56) /* attribute.range (absent: min:max) */
 #define RBFT_SET_MODE RBFT_SET_BIT(57)        /* render.mode */
 #define RBFT_SET_PROJECTION_SCALE RBFT_SET_BIT(58) /* render.projection_scale */
+#define RBFT_SET_TRAJECTORY RBFT_SET_BIT(59) /* trajectory.first, last: every frame */
+#define RBFT_SET_MP4 RBFT_SET_BIT(60)        /* trajectory.mp4 */
+#define RBFT_SET_FPS RBFT_SET_BIT(63)        /* trajectory.fps */
 #define RBFT_SET_FIELD_RANGES RBFT_SET_BIT(61) /* classification.field_ranges */
 #define RBFT_SET_NPY RBFT_SET_BIT(62) /* scene.read.npy_values, npy_radii, npy_fields */
 #define RBFT_SET_READ_ALL                                                                   \
@@ -112,6 +115,7 @@ typedef struct rbft_desc {
      * (rbft_desc_read_options points them at the buffers below) */
     rbf_read_options read;
     char radius_column[256], value_column[256];
+    char npy_values[RBFT_PATH_LEN], npy_radii[RBFT_PATH_LEN], npy_fields[RBFT_PATH_LEN];
     /* view and classification */
     rbf_camera camera;
     rbft_tfns tfns;
@@ -134,6 +138,12 @@ typedef struct rbft_desc {
     char color_map[RBFT_PATH_LEN]; /* its colour map ("" = viridis) */
     float color_range[2];         /* with RBFT_SET_COLOR_RANGE; else the source's min:max */
     char output[RBFT_PATH_LEN];   /* "" = no image */
+    /* a trajectory (--all-frames): frames frame_first .. frame_last (UINT32_MAX: to the
+     * end) to numbered images, and the MP4 made of them ("" = none) at fps */
+    int all_frames;
+    uint32_t frame_first, frame_last;
+    char mp4[RBFT_PATH_LEN];
+    int fps;
 } rbft_desc;
 
 /* rbfvol_io options for reading d's file (pointers into d: valid while d is). */

@@ -25,6 +25,9 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
         {"frame", RBFT_SET_FRAME},
         {"part-type", RBFT_SET_PART_TYPE},
         {"unknown-element-ok", RBFT_SET_UNKNOWN_OK},
+        {"npy-values", RBFT_SET_NPY | RBFT_SET_VALUE_MODE},
+        {"npy-radii", RBFT_SET_NPY | RBFT_SET_RADIUS_MODE},
+        {"npy-fields", RBFT_SET_NPY | RBFT_SET_FIELD_MODE},
     };
     size_t k;
     rbft_status st = rbft_read_option_apply(&d->read, name, arg, err);
@@ -47,6 +50,19 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
                              d->read.value_column);
         strcpy(d->value_column, d->read.value_column);
         d->read.value_column = NULL;
+    }
+    { /* the .npy side files likewise */
+        const char **src[3] = {&d->read.npy_values, &d->read.npy_radii, &d->read.npy_fields};
+        char *const dst[3] = {d->npy_values, d->npy_radii, d->npy_fields};
+        int k;
+        for (k = 0; k < 3; ++k) {
+            if (!*src[k])
+                continue;
+            if (strlen(*src[k]) >= RBFT_PATH_LEN)
+                return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s '%s' is too long", name, *src[k]);
+            strcpy(dst[k], *src[k]);
+            *src[k] = NULL;
+        }
     }
     return RBFT_OK;
 }

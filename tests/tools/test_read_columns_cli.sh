@@ -67,6 +67,17 @@ expect_rc 0 "rbfload npy ids (uint8)" "$L" "$DATA/points16.npy" --npy-fields "$D
 has "fields    3: field 0 field 1 field 2" "rbfload names the fields"
 expect_rc 1 "npy ids of another length" "$L" "$DATA/points16.npy" --npy-fields "$DATA/attr_snap.hdf5"
 has "attr_snap.hdf5" "names the side file"
+# --save-scene records the side files relative to the scene file: moved together, the
+# replay is bit for bit.
+mkdir -p "$D/npy" && cp "$DATA/points16.npy" "$DATA/values16.npy" "$DATA/fields16_i4.npy" "$D/npy/"
+expect_rc 0 "npy side files saved" "$R" --file "$D/npy/points16.npy" --npy-values "$D/npy/values16.npy" \
+  --npy-fields "$D/npy/fields16_i4.npy" --radius 0.3 $TINY -o "$D/npy/a.pfm" --save-scene "$D/npy/s.json"
+grep -q '"npy_fields":[[:space:]]*"fields16_i4.npy"' "$D/npy/s.json" && pass "scene file names the ids file" ||
+  fail "scene file: npy_fields"
+mv "$D/npy" "$D/moved"
+expect_rc 0 "replay after moving" "$R" --scene-file "$D/moved/s.json" -o "$D/moved/b.pfm"
+has "fields 3" "the ids file is read again"
+cmp -s "$D/moved/a.pfm" "$D/moved/b.pfm" && pass "npy replay is bit for bit" || fail "npy replay differs"
 
 # Balls without a colour on a molecular file are CPK: one O atom seen head on
 # by an orthographic headlight, volume transparent: the ball's centre pixel is
