@@ -68,12 +68,16 @@ static inline int vm_count(vmask m) { return __builtin_popcount((unsigned)m); }
 static inline vfloat vf_select(vmask m, vfloat a, vfloat b) { return _mm512_mask_blend_ps(m, b, a); }
 static inline vfloat vf_compress(vmask m, vfloat a) { return _mm512_maskz_compress_ps(m, a); }
 static inline vfloat vf_mask_add(vmask m, vfloat acc, vfloat x) { return _mm512_mask_add_ps(acc, m, acc, x); }
-/* acc + a * (m ? b : 0), a finite: the same value as a merge-masked fma, but
- * the compiler cannot turn load-fma-store into a masked store, which the
- * next particle's load of the same row could not forward from. */
+/* m ? a * b + acc : acc by one merge-masked fma (a zero-masked move and an
+ * fma were two uops on the kernel's busiest ports). The empty asm hides that
+ * the masked-off lanes are acc: otherwise GCC turns load-fma-store into a
+ * masked store, which the next particle's load of the same row cannot
+ * forward from. */
 static inline vfloat vf_mask_fma(vmask m, vfloat a, vfloat b, vfloat acc)
 {
-    return _mm512_fmadd_ps(a, _mm512_maskz_mov_ps(m, b), acc);
+    vfloat r = _mm512_mask3_fmadd_ps(a, b, acc, m);
+    __asm__("" : "+v"(r));
+    return r;
 }
 static inline float vf_hmin(vfloat a) { return _mm512_reduce_min_ps(a); }
 static inline float vf_hmax(vfloat a) { return _mm512_reduce_max_ps(a); }

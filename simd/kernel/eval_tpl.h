@@ -54,10 +54,11 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
 
 /* Runs the kernel over jobs [0, nj): job j adds survivor job_of[j] to window
  * row job_row[j]. Within a lane-sample the particles still add in traversal
- * order, so images do not depend on how the work was batched. */
-RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
+ * order, so images do not depend on how the work was batched. count and
+ * smooth are constants where the caller passes them (run_jobs). */
+RBF_INLINE void RBF_FN(job_loop)(const rbf_frame *f, const RBF_FN(window) *win,
                                  RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
-                                 const rbf_variant v)
+                                 const rbf_variant v, const int count, const int smooth)
 {
     const float rc = f->p->radius_const;
     const float scale = f->table_scale;
@@ -74,9 +75,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const float *const a = sv->a, *const r2 = sv->r2, *const gw = sv->gw, *const wa = sv->wa;
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
-    const int count = f->count_work; /* the loop is unswitched on it */
     const vfloat off = vf_set1(f->kernel_offset);
-    const int smooth = f->kernel_offset != 0.0f; /* and on this */
     uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
@@ -95,6 +94,19 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     }
     cnt->evaluations += evaluations;
     cnt->rows_reached += rows_reached;
+}
+
+/* The job loop unswitched by hand on the common case (no counting, the
+ * Gaussian): GCC kept both tests, a float compare and two branches, in every
+ * job. */
+RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
+                                 RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
+                                 const rbf_variant v)
+{
+    if (!f->count_work && f->kernel_offset == 0.0f)
+        RBF_FN(job_loop)(f, win, sv, nj, cnt, v, 0, 0);
+    else
+        RBF_FN(job_loop)(f, win, sv, nj, cnt, v, f->count_work, f->kernel_offset != 0.0f);
 }
 
 /* Adds every survivor to the packet's window buffer and empties the list. */
