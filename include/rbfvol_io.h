@@ -71,7 +71,10 @@ typedef enum rbf_value_mode {
     RBF_VALUE_CONSTANT = 0, /* options.value for every particle */
     RBF_VALUE_COLUMN,       /* column/dataset options.value_column (npy: npy_values) */
     RBF_VALUE_MASS,         /* HDF5 Masses or Header/MassTable; text: column "mass" */
-    RBF_VALUE_DENSITY       /* HDF5 Density; text: column "density" */
+    RBF_VALUE_DENSITY,      /* HDF5 Density; text: column "density" */
+    RBF_VALUE_MASS_DENSITY  /* HDF5 only: Masses / ((2 pi)^(3/2) r^3), r the radius read, so
+                               that Phi (sum of k exp(-d^2 / 2r^2)) approximates the mass
+                               density whatever the resolution (docs/formats.md) */
 } rbf_value_mode;
 
 typedef enum rbf_field_mode {

@@ -284,7 +284,8 @@ static int parse_uint(const char *s, unsigned long hi, unsigned long *out)
 
 static const char *const radius_modes[] = {"auto",   "covalent", "vdw",
                                            "constant", "column", "smoothing"};
-static const char *const value_modes[] = {"constant", "column", "mass", "density"};
+static const char *const value_modes[] = {"constant", "column", "mass", "density",
+                                          "mass-density"};
 static const char *const field_modes[] = {"one", "element", "type"};
 
 const char *rbft_radius_mode_name(rbf_radius_mode m)
@@ -293,7 +294,7 @@ const char *rbft_radius_mode_name(rbf_radius_mode m)
 }
 const char *rbft_value_mode_name(rbf_value_mode m)
 {
-    return (unsigned)m < 4 ? value_modes[m] : "unknown";
+    return (unsigned)m < 5 ? value_modes[m] : "unknown";
 }
 const char *rbft_field_mode_name(rbf_field_mode m)
 {
@@ -308,7 +309,7 @@ int rbft_radius_mode_from_name(const char *s, rbf_radius_mode *out)
 }
 int rbft_value_mode_from_name(const char *s, rbf_value_mode *out)
 {
-    int k = s ? pick(s, value_modes, 4) : -1;
+    int k = s ? pick(s, value_modes, 5) : -1;
     if (k >= 0)
         *out = (rbf_value_mode)k;
     return k >= 0;
@@ -344,7 +345,7 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
         opt->radius_mode = RBF_RADIUS_COLUMN;
         break;
     case R_VALUE_MODE:
-        if ((m = pick(arg, value_modes, 4)) >= 0)
+        if ((m = pick(arg, value_modes, 5)) >= 0)
             opt->value_mode = (rbf_value_mode)m;
         break;
     case R_VALUE_COLUMN: /* implies --value-mode column */
@@ -392,7 +393,9 @@ const char *rbft_read_options_help(void)
            "  --radius R          constant radius, and that of unknown elements (1)\n"
            "  --radius-scale S    multiplies every radius (1)\n"
            "  --radius-column C   column or dataset of radii (implies --radius-mode column)\n"
-           "  --value-mode M      constant | column | mass | density\n"
+           "  --value-mode M      constant | column | mass | density | mass-density\n"
+           "                      (HDF5 default: density when the file has it;\n"
+           "                      mass-density: Phi ~ the mass density, docs/formats.md)\n"
            "  --value-column C    column or dataset of values (implies --value-mode column)\n"
            "  --field-mode M      one | element | type (one field per element or type)\n"
            "  --frame N           0-based PDB model, LAMMPS timestep or XYZ frame\n"

@@ -33,7 +33,7 @@ rbf_status io_check_options(const rbf_read_options *o, rbf_io_error *err)
         bad = "radius_scale (must be > 0)";
     else if (!(isfinite(o->smoothing_factor) && o->smoothing_factor >= 0.0f))
         bad = "smoothing_factor (must be >= 0)";
-    else if ((unsigned)o->value_mode > RBF_VALUE_DENSITY)
+    else if ((unsigned)o->value_mode > RBF_VALUE_MASS_DENSITY)
         bad = "value_mode";
     else if (!isfinite(o->value))
         bad = "value (must be finite)";

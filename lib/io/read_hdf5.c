@@ -182,7 +182,8 @@ static rbf_status read_masses(h5_ctx *c, int type, hsize_t n, float *dst)
 static rbf_status read_values(h5_ctx *c, const rbf_read_options *opt, hsize_t n, float *dst)
 {
     switch (opt->value_mode) {
-    case RBF_VALUE_MASS: return read_masses(c, opt->hdf5_part_type, n, dst);
+    case RBF_VALUE_MASS:
+    case RBF_VALUE_MASS_DENSITY: return read_masses(c, opt->hdf5_part_type, n, dst);
     case RBF_VALUE_DENSITY: return read_floats(c, "Density", 1, n, dst);
     default: return read_floats(c, opt->value_column, 1, n, dst);
     }
@@ -271,6 +272,13 @@ static rbf_status read_attribute(h5_ctx *c, const char *spec, hsize_t n, float *
         return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "cannot read %s/%s (truncated or "
                        "corrupt file?)", c->group_name, name);
     return RBF_OK;
+/* k = m / ((2 pi)^(3/2) r^3): the unit-integral Gaussian of width r times m, so
+ * that the sum of the kernels approximates the mass density (in double: r^3
+ * of small radii underflows float). */
+static float mass_density(float m, float r)
+{
+    const double two_pi_3_2 = 15.749609945722419; /* (2 pi)^(3/2) */
+    return (float)((double)m / (two_pi_3_2 * (double)r * (double)r * (double)r));
 }
 
 /* SWIFT writes /HydroScheme; GADGET and AREPO do not. */
@@ -344,6 +352,9 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
     for (i = 0; st == RBF_OK && i < n; i++) {
         if (b.per_radius)
             b.radius[i] *= factor * opt->radius_scale;
+        if (opt->value_mode == RBF_VALUE_MASS_DENSITY) /* m over the kernel's volume */
+            b.value[i] = mass_density(b.value[i], b.per_radius ? b.radius[i]
+                                                             : opt->radius * opt->radius_scale);
         st = io_check_particle(&b, (size_t)i, (unsigned long long)i + 1);
     }
     b.n = (size_t)n;

@@ -66,6 +66,10 @@ rbf_status io_pick_format(const char *name, const rbf_read_options *opt,
 rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
                          const rbf_read_options *opt, rbf_particle_data *out, rbf_io_error *err)
 {
+    if (opt->value_mode == RBF_VALUE_MASS_DENSITY) /* needs masses and smoothing radii */
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
+                       "value mode mass-density is for HDF5 snapshots (Masses and radii); "
+                       "this file is %s", rbf_format_name(f));
     switch (f) {
     case RBF_FORMAT_XYZ: return io_read_xyz(src, opt, out, err);
     case RBF_FORMAT_PDB: return io_read_pdb(src, opt, out, err);

@@ -9,7 +9,7 @@ from .elements import atomic_number, element_radius, element_symbol
 from .scene import Scene
 
 _RADIUS_MODES = {"auto": 0, "covalent": 1, "vdw": 2, "constant": 3, "column": 4, "smoothing": 5}
-_VALUE_MODES = {"constant": 0, "column": 1, "mass": 2, "density": 3}
+_VALUE_MODES = {"constant": 0, "column": 1, "mass": 2, "density": 3, "mass-density": 4}
 _FIELD_MODES = {"one": 0, "element": 1, "type": 2}
 _FORMATS = {"auto": 0, "xyz": 1, "pdb": 2, "lammps": 3, "hdf5": 4, "npy": 5}
 
