@@ -27,13 +27,16 @@ for bad in "--shininess 0" "--color-range 2:1" "--color-by mass" "--fields 1,x" 
   grep -q -- "${name#--}" "$tmp/err" || { echo "FAIL: message for $bad: $(cat "$tmp/err")"; exit 1; }
   echo "ok: $bad refused: $(cat "$tmp/err")"
 done
-# balls larger than the support: the library refuses them, naming sphere_scale
+# balls larger than the support: refused before loading, naming --spheres and --sigma
 if "$render" "${base[@]}" --spheres 3 -o "$tmp/t.pfm" 2> "$tmp/err"; then
   echo "FAIL: --spheres 3 (sigma 2) accepted"; exit 1
 fi
-grep -q sphere_scale "$tmp/err" && echo "ok: --spheres 3 refused: $(cat "$tmp/err")"
-# a field the scene lacks: the library refuses it, naming visible_fields
+grep -q -- "--spheres 3.*--sigma (2)" "$tmp/err" || { echo "FAIL: message: $(cat "$tmp/err")"; exit 1; }
+echo "ok: --spheres 3 refused: $(cat "$tmp/err")"
+# a field the scene lacks: refused after loading, naming --fields and the fields present
 if "$render" "${base[@]}" --fields 5 -o "$tmp/t.pfm" 2> "$tmp/err"; then
   echo "FAIL: --fields 5 accepted"; exit 1
 fi
-grep -q visible_fields "$tmp/err" && echo "ok: --fields 5 refused: $(cat "$tmp/err")"
+grep -q -- "--fields 5: the particles have 2 fields (0, 1)" "$tmp/err" ||
+  { echo "FAIL: message: $(cat "$tmp/err")"; exit 1; }
+echo "ok: --fields 5 refused: $(cat "$tmp/err")"

@@ -16,6 +16,7 @@ add_library(rbftools STATIC
   tfn_auto.c
   frame_sequence.c
   legend.c
+  option_checks.c
   scenes.c
   raw_particles.c
   particle_file.c

@@ -21,6 +21,7 @@
 #include "cli_parse.h"
 #include "frame_sequence.h"
 #include "legend.h"
+#include "option_checks.h"
 #include "rbfvol_image.h"
 #include "particle_file.h"
 #include "paths.h"
@@ -111,7 +112,8 @@ static void usage(FILE *f)
         "  --exp M             accurate | fast\n"
         "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
         "  --target-error E    choose sigma, dt, alpha-ext and exp for this max abs\n"
-        "                      image error (1e-6 .. 1; docs/accuracy.md)\n"
+        "                      image error (1e-6 .. 1; docs/accuracy.md); pilot renders\n"
+        "                      make each frame many times slower than the default\n"
         "  --mode M            volume (default) | projection: column density, exact\n"
         "                      (no dt), all fields summed, own colour map\n"
         "  --projection-scale S  log (default: 4 decades below the maximum) | linear\n"
@@ -125,7 +127,8 @@ static void usage(FILE *f)
         "  --mp4 PATH          with --all-frames and -o NAME.png: encode the frames\n"
         "                      with ffmpeg   --fps N  frames per second (24)\n"
         "  --reference         use rbf_render_reference (double precision, slow)\n"
-        "  -o, --output PATH   write the image: .png (8-bit sRGB) | .exr | .pfm\n"
+        "  -o, --output PATH   write the image: .png (8-bit sRGB) | .exr | .pfm | .raw\n"
+        "                      (float RGBA, no header)\n"
         "\n"
         "%s"
         "\n"
@@ -561,12 +564,34 @@ static int lib_error(const char *what, rbf_status st)
     return EXIT_LIB;
 }
 
+/* An HDF5 snapshot read without --value-mode: its Density when it has one (a
+ * constant value shows no contrast), recorded in d for --save-scene; 1 if so. */
+static int hdf5_density(rbft_desc *d, rbft_particles *p)
+{
+    rbf_read_options ro;
+    rbft_error e;
+    if (d->source != RBFT_SOURCE_FILE || (d->set & RBFT_SET_VALUE_MODE) ||
+        !(strcmp(d->format, "hdf5") == 0 ||
+          (strcmp(d->format, "auto") == 0 && rbf_format_from_path(d->file) == RBF_FORMAT_HDF5)))
+        return 0;
+    ro = rbft_desc_read_options(d);
+    ro.value_mode = RBF_VALUE_DENSITY;
+    if (rbft_load_particles(d->file, d->format, &ro, p, &e) != RBFT_OK)
+        return 0; /* no Density (or another error, which the plain read reports) */
+    d->read.value_mode = RBF_VALUE_DENSITY;
+    d->set |= RBFT_SET_VALUE_MODE;
+    say("values      the snapshot's Density (--value-mode mass-density: Phi ~ mass density; "
+        "constant: the old default)\n");
+    return 1;
+}
+
 /* Generates or reads the particles. Returns 0, EXIT_USAGE or EXIT_LIB. */
-static int load_particles(const rbft_desc *d, rbft_particles *p)
+static int load_particles(rbft_desc *d, rbft_particles *p)
 {
     rbft_error e;
     rbf_read_options ro = rbft_desc_read_options(d);
-    rbft_status st = d->source == RBFT_SOURCE_GENERATOR
+    rbft_status st = hdf5_density(d, p) ? RBFT_OK
+                     : d->source == RBFT_SOURCE_GENERATOR
                          ? rbft_scene_generate(d->generator, d->n, d->seed, p, &e)
                          : rbft_load_particles(d->file, d->format, &ro, p, &e);
     if (st != RBFT_OK) {
@@ -640,6 +665,19 @@ static int check_trajectory_options(const options *o, const rbft_desc *d)
     return 0;
 }
 
+/* Render values, mode-ignored options and (after loading, p != NULL) field
+ * ids, refused in option terms (option_checks.h). Returns 0 or EXIT_USAGE. */
+static int check_render_options(const options *o, const rbft_desc *d, const rbft_particles *p)
+{
+    const rbft_cli_analysis an = {o->analysis_name, o->analysis_arg, o->num_analysis};
+    rbft_error e;
+    if ((p ? rbft_check_field_ids(&an, p, &e)
+           : rbft_check_render_options(&o->d, d, &an, &e)) == RBFT_OK)
+        return 0;
+    fprintf(stderr, "rbfrender: %s\nTry 'rbfrender --help'.\n", e.message);
+    return EXIT_USAGE;
+}
+
 /* Camera coordinates beyond RBFT_MAX_COORD make eye - look_at overflow (the
  * library would then say "eye equals look_at"): say what is wrong instead. */
 #define RBFT_MAX_COORD RBF_COORD_MAX
@@ -673,6 +711,13 @@ static void print_scene(const rbft_desc *d, const rbft_particles *p, const rbf_s
     say("particles   %zu, fields %u, radius %s, value %s\n", info->num_particles,
            info->num_fields, p->radii ? "per particle" : "constant",
            p->values ? "per particle" : "constant");
+    if (p->num_fields > 1 || p->field_names[0][0]) { /* the ids --fields takes */
+        uint32_t f;
+        say("field ids  ");
+        for (f = 0; f < p->num_fields; ++f)
+            say(" %u %s%s", f, p->field_names[f][0] ? p->field_names[f] : "-",
+                f + 1 < p->num_fields ? "," : "\n");
+    }
     say("bvh         %.2f ms build, %zu nodes, %zu leaves, depth %zu, %.1f MB (%.1f B/particle)\n",
            info->build_ms, info->bvh_nodes, info->bvh_leaves, info->bvh_depth,
            (double)info->bytes / 1e6,
@@ -682,12 +727,15 @@ static void print_scene(const rbft_desc *d, const rbft_particles *p, const rbf_s
 static void print_params(const rbft_desc *d)
 {
     const rbf_render_params *p = &d->params;
-    say("render      %dx%d, dt %g, sigma %g, kappa %g, opacity %g, alpha_ext %g, "
-           "K %d, tile %d, exp %s, kernel %s%s\n",
-           p->width, p->height, (double)p->dt, (double)p->sigma, (double)p->kappa,
-           (double)p->opacity_scale, (double)p->alpha_ext, p->buffer_len, p->tile_size,
-           rbft_exp_mode_name(p->exp_mode), rbf_kernel_name(p->kernel),
-           d->reference ? ", reference" : "");
+    char chosen[128]; /* --target-error chooses sigma, dt, alpha_ext and exp: not shown here */
+    if (p->target_error > 0.0f)
+        snprintf(chosen, sizeof chosen, "sigma, dt, alpha_ext, exp chosen (below)");
+    else
+        snprintf(chosen, sizeof chosen, "dt %g, sigma %g, alpha_ext %g, exp %s", (double)p->dt,
+                 (double)p->sigma, (double)p->alpha_ext, rbft_exp_mode_name(p->exp_mode));
+    say("render      %dx%d, %s, kappa %g, opacity %g, K %d, tile %d, kernel %s%s\n", p->width,
+        p->height, chosen, (double)p->kappa, (double)p->opacity_scale, p->buffer_len,
+        p->tile_size, rbf_kernel_name(p->kernel), d->reference ? ", reference" : "");
     if (p->target_error > 0.0f)
         say("target      max abs error %g: sigma, dt, alpha_ext and exp are chosen per frame\n",
             (double)p->target_error);
@@ -789,6 +837,8 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
                  any_signed && !d->log_scale ? "diverging"
                  : d->source == RBFT_SOURCE_FILE && d->read.field_mode == RBF_FIELD_ELEMENT
                      ? "cpk"
+                 : d->source == RBFT_SOURCE_FILE && d->read.field_mode == RBF_FIELD_TYPE
+                     ? "category" /* a distinct colour per type */
                      : "viridis");
     if (rbft_classify_fields(list, l, (const float (*)[2])ranges, a_max, d->log_scale, &d->tfns,
                              &e) != RBFT_OK) {
@@ -1050,6 +1100,8 @@ int main(int argc, char **argv)
     rc = check_outputs(&o, &d);
     if (!rc)
         rc = check_trajectory_options(&o, &d);
+    if (!rc)
+        rc = check_render_options(&o, &d, NULL);
     if (rc)
         return rc;
     /* --color-by COLUMN (or the scene file's attribute.source): the reader keeps
@@ -1068,6 +1120,11 @@ int main(int argc, char **argv)
         fprintf(stderr, "rbfrender: %s\n", e.message);
         rbft_particles_free(&l);
         return EXIT_LIB;
+    }
+    rc = check_render_options(&o, &d, &l);
+    if (rc) {
+        rbft_particles_free(&l);
+        return rc;
     }
 
     /* Preset < scene file < command line (scene_layers.h, as in rbfview). */
@@ -1212,6 +1269,13 @@ int main(int argc, char **argv)
             if (st == RBF_OK && i == 0)
                 say("projection  column density, exact (no dt), %s colour map over [%.4g, %.4g]\n",
                     d.projection_linear ? "linear" : "log", lo, hi);
+            if (st == RBF_OK && d.legend) { /* the legend shows this map, not the fields' */
+                rbft_projection_legend(lo, hi, !d.projection_linear, &d.tfns);
+                d.range[0] = (float)lo;
+                d.range[1] = (float)hi;
+                d.log_scale = !d.projection_linear;
+                d.num_field_ranges = 0; /* one map, not the fields' ranges */
+            }
         } else if (d.reference) {
             double t0 = now_ms();
             st = rbf_render_reference(scene, &d.camera, views, num_tfns, &d.params, fb);

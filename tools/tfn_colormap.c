@@ -31,7 +31,8 @@ static const ramp tool_ramps[] = {
 
 const char *rbft_tfn_ramp_names(void)
 {
-    return "viridis inferno heat grey cool rainbow diverging, cpk (per-element colours)";
+    return "viridis inferno heat grey cool rainbow diverging, cpk (per-element colours), "
+           "category (a distinct colour per field)";
 }
 
 /* The colours over [x0, x1] (after a transparent black point if from_black),
@@ -263,15 +264,48 @@ void rbft_tfn_eval(const rbf_tfn_point *pts, int n, float x, float rgba[4])
         rgba[c] = pts[i - 1].rgba[c] + t * (pts[i].rgba[c] - pts[i - 1].rgba[c]);
 }
 
-/* One entry over the unit range: a name, FILE.json[:MAP], or "cpk" (the solid
- * colour of field f's element). */
-static rbft_status unit_entry(const char *spec, const char *element, float a_max,
+/* Distinct colours for fields without a colour of their own (field-mode type):
+ * Tableau 10, in order, repeating after 10 fields. */
+static const unsigned category[10] = {0x4E79A7, 0xF28E2B, 0xE15759, 0x76B7B2, 0x59A14F,
+                                      0xEDC948, 0xB07AA1, 0xFF9DA7, 0x9C755F, 0xBAB0AC};
+
+void rbft_category_rgb(int field, float rgb[3])
+{
+    const unsigned v = category[(field < 0 ? 0 : field) % 10];
+    for (int c = 0; c < 3; ++c)
+        rgb[c] = (float)((v >> (16 - 8 * c)) & 0xFFu) / 255.0f;
+}
+
+static int is_cpk(const char *spec) { return strcmp(spec, "cpk") == 0 || strcmp(spec, "element") == 0; }
+
+static int is_solid(const char *spec) { return is_cpk(spec) || strcmp(spec, "category") == 0; }
+
+/* cpk colours elements: a field that is not one ("all", "type 2", a built-in
+ * scene's "") has none; any other name is a symbol (an unknown one is pink). */
+static rbft_status check_cpk_field(const rbft_particles *p, int f, rbft_error *err)
+{
+    const char *name = p->field_names[f];
+    if (name[0] && strcmp(name, "all") != 0 && strncmp(name, "type ", 5) != 0)
+        return RBFT_OK;
+    return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                     "colour map 'cpk' colours fields by element, but field %d is '%s', not an "
+                     "element: read element fields with --field-mode element (or use "
+                     "'category' for distinct colours per field)",
+                     f, name);
+}
+
+/* One entry over the unit range: a name, FILE.json[:MAP], "cpk" (the solid
+ * colour of field f's element) or "category" (field f's distinct colour). */
+static rbft_status unit_entry(const char *spec, const char *element, int field, float a_max,
                               rbf_tfn_point *pts, int *n, rbft_error *err)
 {
-    if (strcmp(spec, "cpk") == 0 || strcmp(spec, "element") == 0) {
+    if (is_solid(spec)) {
         int k, c;
         float rgb[3];
-        rbft_element_rgb(element, rgb);
+        if (is_cpk(spec))
+            rbft_element_rgb(element, rgb);
+        else
+            rbft_category_rgb(field, rgb);
         for (k = 0; k < 2; ++k) {
             pts[k].x = (float)k;
             for (c = 0; c < 3; ++c)
@@ -372,11 +406,13 @@ rbft_status rbft_classify_fields(const char *list, const rbft_particles *p,
             entry[len] = '\0';
             q = comma ? comma + 1 : NULL;
         }
+        if (is_cpk(entry) && (st = check_cpk_field(p, f, err)) != RBFT_OK)
+            return st;
         if (!is_signed && !log_scale) {
-            if (strcmp(entry, "cpk") == 0 || strcmp(entry, "element") == 0) {
+            if (is_solid(entry)) {
                 rbf_tfn_point u[2];
                 int nu, k;
-                st = unit_entry(entry, p->field_names[f], a_max, u, &nu, err);
+                st = unit_entry(entry, p->field_names[f], f, a_max, u, &nu, err);
                 for (k = 0; k < nu; ++k)
                     u[k].x = k ? hi : lo;
                 memcpy(out->points[f], u, sizeof u);
@@ -388,7 +424,7 @@ rbft_status rbft_classify_fields(const char *list, const rbft_particles *p,
         } else {
             rbf_tfn_point u[RBFT_MAX_TFN_POINTS];
             int nu;
-            st = unit_entry(entry, p->field_names[f], a_max, u, &nu, err);
+            st = unit_entry(entry, p->field_names[f], f, a_max, u, &nu, err);
             if (st == RBFT_OK)
                 place(u, nu, lo, hi, a_max, log_scale, out->points[f], &out->num_points[f]);
         }

@@ -40,9 +40,14 @@ void rbft_tfn_eval(const rbf_tfn_point *pts, int n, float x, float rgba[4]);
  * ones, then returns 0). */
 int rbft_element_rgb(const char *symbol, float rgb[3]);
 
+/* Field f's colour of the "category" entry: Tableau 10, repeating after 10. */
+void rbft_category_rgb(int field, float rgb[3]);
+
 /* Transfer functions for every field of p from a colour-map list (entries as
  * above, plus "cpk": the solid colour of the field's element, from
- * p->field_names), over the value range [lo, hi] with peak extinction a_max:
+ * p->field_names (RBFT_ERR_ARGUMENT for a field that is not an element, such
+ * as "all" or "type 2"), and "category": a distinct solid colour per field),
+ * over the value range [lo, hi] with peak extinction a_max:
  *   linear (default): as rbft_colormap_list, opacity rising from 0 at lo;
  *   log_scale (lo > 0): 64 points at geometric x, colour and opacity linear in
  *     log(Phi);

@@ -82,3 +82,29 @@ if(TARGET rbfrender AND TARGET rbfbench AND TARGET rbfload)
             $<TARGET_FILE:rbfbench> $<TARGET_FILE:rbfload> ${PROJECT_SOURCE_DIR}/tests/io/data
             ${CMAKE_CURRENT_BINARY_DIR}/read_columns_cli)
 endif()
+
+# rbfrender's option checks, the category/cpk colour maps and the projection legend.
+add_executable(test_tools_option_checks test_option_checks.c
+  ${PROJECT_SOURCE_DIR}/tools/projection_image.c)
+target_include_directories(test_tools_option_checks PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_tools_option_checks PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
+add_test(NAME tools_option_checks COMMAND test_tools_option_checks)
+
+# Value mode mass-density: equal density at two resolutions gives equal columns (writes HDF5).
+find_package(HDF5 REQUIRED COMPONENTS C)
+add_executable(test_tools_mass_density test_mass_density.c)
+target_include_directories(test_tools_mass_density PRIVATE ${CMOCKA_INCLUDE_DIR}
+  ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(test_tools_mass_density PRIVATE ${HDF5_C_DEFINITIONS})
+target_link_libraries(test_tools_mass_density PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES}
+  ${HDF5_C_LIBRARIES} m)
+add_test(NAME tools_mass_density COMMAND test_tools_mass_density)
+
+# rbfrender: bad values and ignored options refused before loading (exit 2), type colours,
+# field ids, the projection legend, --target-error's render line, HDF5 density default.
+if(TARGET rbfrender)
+  add_test(NAME tools_render_checks
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_render_checks.sh $<TARGET_FILE:rbfrender>
+            ${PROJECT_SOURCE_DIR}/tests/io/data
+            ${CMAKE_CURRENT_BINARY_DIR}/render_checks)
+endif()

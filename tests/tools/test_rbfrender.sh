@@ -22,8 +22,8 @@ expect_rc 2 "unknown tf" "$R" $SMALL --tf plasma
 echo '{"render": {"dtt": 1}}' >"$D/bad.json"
 expect_rc 2 "bad scene file" "$R" --scene-file "$D/bad.json"
 grep -q "render.dtt" "$D/out.txt" || fail "scene-file error names the key"
-expect_rc 1 "library error (dt < 0)" "$R" $SMALL --dt -1
-grep -qi "dt" "$D/out.txt" || fail "library error message names dt"
+expect_rc 2 "bad --dt (dt < 0), refused when parsed" "$R" $SMALL --dt -1
+grep -q -- "--dt -1" "$D/out.txt" || fail "--dt message names the option"
 
 for ext in png exr pfm; do
   expect_rc 0 "render .$ext" "$R" $SMALL -o "$D/a.$ext"

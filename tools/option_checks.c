@@ -1,0 +1,137 @@
+/* Render values refused when the options are read, in the options' own terms,
+ * instead of by rbf_render after the file is loaded (with API wording and
+ * exit 1). The ranges are the library's (lib/frame.c rbf_check_render_args). */
+#include "option_checks.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "analysis_options.h"
+
+static int find(const rbft_cli_analysis *an, const char *name)
+{
+    for (int i = 0; an && i < an->count; ++i)
+        if (strcmp(an->name[i], name) == 0)
+            return i;
+    return -1;
+}
+
+static rbft_status check_values(const rbft_desc *cli, rbft_error *err)
+{
+    const rbf_render_params *p = &cli->params;
+    const uint64_t s = cli->set;
+    if ((s & RBFT_SET_DT) && !(p->dt > 0.0f))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--dt %g: the sample spacing must be > 0 (world units)", (double)p->dt);
+    if ((s & RBFT_SET_SIGMA) && !(p->sigma > 0.0f && p->sigma <= 1000.0f))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--sigma %g: the support (in radii) must be in (0, 1000]",
+                         (double)p->sigma);
+    if ((s & RBFT_SET_KAPPA) && !(p->kappa > 0.0f))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--kappa %g: must be > 0", (double)p->kappa);
+    if ((s & RBFT_SET_OPACITY) && !(p->opacity_scale >= 0.0f))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--opacity %g: must be >= 0",
+                         (double)p->opacity_scale);
+    if ((s & RBFT_SET_ALPHA_EXT) && !(p->alpha_ext > 0.0f && p->alpha_ext <= 1.0f))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--alpha-ext %g: the early-termination opacity must be in (0, 1]",
+                         (double)p->alpha_ext);
+    if ((s & RBFT_SET_BUFFER_LEN) && p->buffer_len > 4096)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--buffer-len %d: must be in [1, 4096]",
+                         p->buffer_len);
+    if ((s & RBFT_SET_TILE) && p->tile_size > 4096)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--tile %d: must be in [1, 4096]",
+                         p->tile_size);
+    if ((s & RBFT_SET_THREADS) && p->threads > 1024)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--threads %d: must be in [0, 1024]",
+                         p->threads);
+    return RBFT_OK;
+}
+
+/* Options whose effect --mode projection does not have: it sums the column
+ * density of all fields and maps it with its own colour map. */
+static rbft_status check_projection(const rbft_desc *cli, const rbft_cli_analysis *an,
+                                    rbft_error *err)
+{
+    static const struct {
+        uint64_t bit;
+        const char *name;
+    } bits[] = {{RBFT_SET_COLORMAP, "--colormap"}, {RBFT_SET_RANGE, "--range"},
+                {RBFT_SET_LOG, "--log"},           {RBFT_SET_DT, "--dt"},
+                {RBFT_SET_OPACITY, "--opacity"},   {RBFT_SET_ALPHA_EXT, "--alpha-ext"},
+                {RBFT_SET_TARGET_ERROR, "--target-error"}, {RBFT_SET_REFERENCE, "--reference"}};
+    static const char why[] = "has no effect with --mode projection (column density of all "
+                              "fields, its own colour map: see --projection-scale)";
+    for (size_t k = 0; k < sizeof bits / sizeof bits[0]; ++k)
+        if (cli->set & bits[k].bit)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s %s", bits[k].name, why);
+    if (an && an->count > 0) /* every analysis option is a volume feature */
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s %s", an->name[0], why);
+    return RBFT_OK;
+}
+
+rbft_status rbft_check_render_options(const rbft_desc *cli, const rbft_desc *final,
+                                      const rbft_cli_analysis *an, rbft_error *err)
+{
+    rbft_status st = check_values(cli, err);
+    rbft_analysis scratch;
+    rbf_render_params p = final->params;
+    int by;
+    if (st != RBFT_OK)
+        return st;
+    memset(&scratch, 0, sizeof scratch);
+    p.sphere_scale = 0.0f;
+    for (int i = 0; an && i < an->count; ++i)
+        if ((st = rbft_analysis_option(&scratch, &p, an->name[i], an->arg[i], err)) != RBFT_OK)
+            return st;
+    if (final->projection_mode && (st = check_projection(cli, an, err)) != RBFT_OK)
+        return st;
+    if (p.sphere_scale > p.sigma && !(final->params.target_error > 0.0f))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--spheres %g: a ball must lie inside its particle's support: at most "
+                         "--sigma (%g)",
+                         (double)p.sphere_scale, (double)p.sigma);
+    by = find(an, "color-by") >= 0 || ((final->set & RBFT_SET_COLOR_BY) && final->color_by[0]);
+    if (!by && find(an, "color-map") >= 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--color-map colours the --color-by quantity and has no effect without "
+                         "--color-by (the fields' colour maps are --colormap)");
+    if (!by && find(an, "color-range") >= 0)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--color-range is the --color-by quantity's range and has no effect "
+                         "without --color-by (the fields' range is --range)");
+    return RBFT_OK;
+}
+
+rbft_status rbft_check_field_ids(const rbft_cli_analysis *an, const rbft_particles *p,
+                                 rbft_error *err)
+{
+    static const char *const opts[2] = {"fields", "sphere-fields"};
+    for (int k = 0; k < 2; ++k) {
+        const int i = find(an, opts[k]);
+        rbft_analysis scratch;
+        rbf_render_params q = rbf_render_params_default();
+        uint64_t mask;
+        char list[256];
+        size_t len = 0;
+        if (i < 0)
+            continue;
+        memset(&scratch, 0, sizeof scratch);
+        if (rbft_analysis_option(&scratch, &q, an->name[i], an->arg[i], err) != RBFT_OK)
+            return err ? err->status : RBFT_ERR_ARGUMENT;
+        mask = k == 0 ? q.visible_fields : q.sphere_fields;
+        if (p->num_fields >= 64 || (mask >> p->num_fields) == 0)
+            continue;
+        list[0] = '\0';
+        for (uint32_t f = 0; f < p->num_fields && len + 40 < sizeof list; ++f) {
+            int w = snprintf(list + len, sizeof list - len, "%s%u%s%s", f ? ", " : "", f,
+                             p->field_names[f][0] ? " " : "", p->field_names[f]);
+            len += w > 0 ? (size_t)w : 0;
+        }
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s %s: the particles have %u field%s (%s%s)",
+                         opts[k], an->arg[i], p->num_fields, p->num_fields == 1 ? "" : "s",
+                         list, len + 40 >= sizeof list ? ", ..." : "");
+    }
+    return RBFT_OK;
+}
