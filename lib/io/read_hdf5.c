@@ -272,6 +272,8 @@ static rbf_status read_attribute(h5_ctx *c, const char *spec, hsize_t n, float *
         return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "cannot read %s/%s (truncated or "
                        "corrupt file?)", c->group_name, name);
     return RBF_OK;
+}
+
 /* k = m / ((2 pi)^(3/2) r^3): the unit-integral Gaussian of width r times m, so
  * that the sum of the kernels approximates the mass density (in double: r^3
  * of small radii underflows float). */
