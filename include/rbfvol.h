@@ -275,6 +275,11 @@ typedef struct rbf_render_params {
     float target_error;     /* > 0: rbf_render chooses sigma, dt, alpha_ext and exp_mode for
                                this max abs error of the image (in [1e-6, 1]; see
                                rbf_plan_target_error); 0: off (default) */
+    /* Adaptive steps (off by default): > 1: a ray's step grows with the pixel footprint at
+     * its distance and as its transmittance falls, to at most this many times dt (rounded
+     * down to a power of 3: 3, 9, 27, ...; in [1, 10000]), samples staying on the grid
+     * (k + 1/2) dt (docs/accuracy.md "Adaptive steps"); 0 or 1: every sample (default) */
+    float adaptive_steps;
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);
@@ -317,6 +322,7 @@ typedef struct rbf_render_stats {
     float sigma, dt, alpha_ext;
     rbf_exp_mode exp_mode;
     double predicted_error;        /* with params.target_error: the plan's prediction, else 0 */
+    int adaptive_steps;            /* the largest step factor adaptive steps used (1: fixed dt) */
 } rbf_render_stats;
 
 /* Renders one frame. tfns has one transfer function per field (num_tfns must

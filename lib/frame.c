@@ -213,6 +213,9 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     if (!(p->target_error == 0.0f || (p->target_error >= 1e-6f && p->target_error <= 1.0f)))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "target_error = %g must be 0 (off) or in [1e-6, 1]",
                         (double)p->target_error);
+    if (!(p->adaptive_steps == 0.0f || (p->adaptive_steps >= 1.0f && p->adaptive_steps <= 1e4f)))
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "adaptive_steps = %g must be 0 (off) or in [1, 10000]",
+                        (double)p->adaptive_steps);
     if (p->count_work != 0 && p->count_work != 1)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "count_work = %d must be 0 or 1", p->count_work);
     for (int c = 0; c < 4; ++c)
@@ -372,6 +375,8 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->rgba = fb->rgba;
     /* per frame, not per ray: it was a tenth of the rays' set-up */
     f->sample_base = rbf_frame_sample_base(f);
+    rbf_steps_setup(&f->view, p->width, p->height, p->dt, p->adaptive_steps,
+                    p->kernel == RBF_KERNEL_SMOOTH ? 2 : 1, f->sample_base, &f->steps);
     return RBF_OK;
 }
 

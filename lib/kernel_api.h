@@ -10,6 +10,7 @@
 #include "bvh.h"
 #include "camera.h"
 #include "particles.h"
+#include "steps.h"
 #include "tfn.h"
 
 /* One ray, set up in double and rounded, identical for every backend. klo and
@@ -83,6 +84,7 @@ typedef struct rbf_frame {
     int count_work;              /* count evaluations, slots, particles (traced runs: always) */
     float *rgba;                 /* width * height * 4 */
     double sample_base;          /* rbf_frame_sample_base(), once per frame */
+    rbf_steps steps;             /* adaptive steps (levels 0: fixed dt) */
 } rbf_frame;
 
 typedef struct rbf_counters {

@@ -223,6 +223,9 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
         return st;
     const double sigma = params->sigma, dt = params->dt, grow = sigma * p->max_radius;
     const rbf_kernel_shape shape = rbf_kernel_shape_of(params->kernel, sigma);
+    rbf_steps steps;
+    rbf_steps_setup(&view, params->width, params->height, dt, params->adaptive_steps,
+                    params->kernel == RBF_KERNEL_SMOOTH ? 2 : 1, 0.0, &steps);
     grid g;
     if ((st = grid_build(p, grow, &g)))
         return st;
@@ -257,8 +260,14 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                 t_hit = sphere_first_hit(p, params, o, d, sc, &sR, &sm);
             if (rbf_ray_box(o, d, lo, hi, &te, &tx)) {
                 const double k0 = rbf_first_sample_at_or_after(te, dt);
-                const double k1 = rbf_first_sample_at_or_after(tx, dt);
-                for (double k = k0; k < k1; k += 1.0) {
+                double k1 = rbf_first_sample_at_or_after(tx, dt);
+                if (t_hit < INFINITY && steps.levels) /* the volume ends at the ball */
+                    k1 = fmin(k1, fmax(k0, rbf_first_sample_at_or_after(t_hit, dt)));
+                /* adaptive steps: sample k is the middle of [s, s + w) (lib/steps.h) */
+                double s = k0, w = steps.levels ? rbf_steps_width(&steps, k0, k1, 1.0) : 1.0;
+                for (double k = s + 0.5 * (w - 1.0); k < k1;
+                     s += w, w = steps.levels ? rbf_steps_width(&steps, s, k1, 1.0 - A) : 1.0,
+                     k = s + 0.5 * (w - 1.0)) {
                     const double t = (k + 0.5) * dt;
                     if (t >= t_hit) /* the volume ends at the ball */
                         break;
@@ -286,7 +295,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                     if (tau > 0.0)
                         for (int ch = 0; ch < 3; ++ch)
                             c[ch] /= tau;
-                    const double alpha = 1.0 - exp(-tau * dt);
+                    const double alpha = 1.0 - exp(-tau * dt * w);
                     const double w = (1.0 - A) * alpha;
                     for (int ch = 0; ch < 3; ++ch)
                         C[ch] += w * c[ch];

@@ -145,6 +145,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         total.passes += c->passes;
     }
     free(jb.slots);
+    const int step_factor = fs.frame.steps.max_width;
     rbf_frame_release(&fs);
     if (failed || jb.next_tile < jb.tiles_total)
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "a worker could not allocate its sample buffer");
@@ -165,6 +166,7 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         stats->alpha_ext = params->alpha_ext;
         stats->exp_mode = params->exp_mode;
         stats->predicted_error = plan.predicted;
+        stats->adaptive_steps = step_factor;
     }
     return rbf_ok();
 }

@@ -63,6 +63,7 @@
 #include "kernel/packet_tpl.h"
 #include "kernel/rays_tpl.h"
 #include "kernel/window_tpl.h"
+#include "kernel/steps_tpl.h"
 #include "kernel/lists_tpl.h"
 #include "kernel/eval_tpl.h"
 #include "kernel/filter_tpl.h"

@@ -39,11 +39,11 @@ typedef enum preset_id { PRESET_NONE = 0, PRESET_PEER, PRESET_CLUSTERED1M } pres
 
 typedef enum sweep_id {
     SWEEP_NONE = 0, SWEEP_DT, SWEEP_SIGMA, SWEEP_ALPHA_EXT, SWEEP_EXP, SWEEP_BUFFER_LEN,
-    SWEEP_LEAF_SIZE, SWEEP_KERNEL
+    SWEEP_LEAF_SIZE, SWEEP_KERNEL, SWEEP_ADAPTIVE_STEPS
 } sweep_id;
 
 static const char *const sweep_names[] = {"none", "dt", "sigma", "alpha-ext", "exp", "buffer-len",
-                                          "leaf-size", "kernel"};
+                                          "leaf-size", "kernel", "adaptive-steps"};
 
 typedef struct options {
     preset_id preset;
@@ -52,7 +52,7 @@ typedef struct options {
     const char *file, *format, *colormap;
     rbf_read_options read; /* --radius-mode etc. (particle_file.h) */
     int width, height, err_w, err_h, no_error;
-    double dt, sigma, kappa, alpha_ext, kernel_seconds;
+    double dt, sigma, kappa, alpha_ext, kernel_seconds, adaptive_steps;
     int buffer_len, tile, threads, frames, leaf_size, drop_staged, build_only;
     rbf_bvh_quality quality;
     rbf_exp_mode exp_mode;
@@ -103,6 +103,8 @@ static void usage(FILE *f)
         "  --threads N         worker threads (default 0 = one per core)\n"
         "  --exp MODE          accurate | fast\n"
         "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
+        "  --adaptive-steps F  steps grow with footprint and falling transmittance, up to\n"
+        "                      F dt (3, 9, 27, ...; docs/accuracy.md); 0: fixed dt\n"
         "  --target-error E    let the library choose sigma, dt, alpha-ext and exp for\n"
         "                      this max abs error; the error check then measures it\n"
         "                      against dt/8, sigma 6 (unless --converged is given)\n"
@@ -119,10 +121,10 @@ static void usage(FILE *f)
         "                      and aspect)      --no-error   skip the error check\n"
         "  --variants          time every kernel variant (lighting, attribute, exp,\n"
         "                      radius kind, fields) on the scene, widest backend\n"
-        "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size:\n"
-        "                      ms/frame and error for each value (speed/accuracy trade)\n"
+        "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size |\n"
+        "                      kernel | adaptive-steps: ms/frame and error for each value\n"
         "  --values LIST       sweep values (comma list; dt: world units)\n"
-        "                      (--sweep kernel: gaussian,smooth)\n"
+        "                      (--sweep kernel: gaussian,smooth; adaptive-steps: 1,3,9,27)\n"
         "  --converged DT[,SIGMA]  'conv' errors against a reference at this dt, no\n"
         "                      early termination, and each variant's own sigma and\n"
         "                      kernel, or the truncated Gaussian at SIGMA\n"
@@ -240,7 +242,8 @@ enum opt_id {
     O_SIGMA, O_KAPPA, O_ALPHA_EXT, O_BUFFER_LEN, O_TILE, O_THREADS, O_EXP, O_BACKENDS, O_FRAMES,
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
     O_NO_PROGRESS, O_QUIET, O_DROP_STAGED, O_BUILD_ONLY, O_HELP, O_FORMAT, O_COLORMAP, O_READ,
-    O_VARIANTS, O_KERNEL, O_CONVERGED, O_BASELINE, O_GRID_SPACING, O_TARGET_ERROR
+    O_VARIANTS, O_KERNEL, O_CONVERGED, O_BASELINE, O_GRID_SPACING, O_TARGET_ERROR,
+    O_ADAPTIVE_STEPS
 };
 
 typedef struct opt_def {
@@ -270,6 +273,7 @@ static const opt_def opt_defs[] = {
     {"kernel", O_KERNEL, 1},       {"converged", O_CONVERGED, 1},
     {"baseline", O_BASELINE, 1},   {"grid-spacing", O_GRID_SPACING, 1},
     {"target-error", O_TARGET_ERROR, 1},
+    {"adaptive-steps", O_ADAPTIVE_STEPS, 1},
 };
 
 static int apply_option(options *o, const opt_def *def, const char *arg)
@@ -414,6 +418,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_QUIET: o->quiet = 1; break;
     case O_DROP_STAGED: o->drop_staged = 1; break;
     case O_BUILD_ONLY: o->build_only = 1; break;
+    case O_ADAPTIVE_STEPS:
+        if (!rbft_parse_double(arg, &o->adaptive_steps) ||
+            !(o->adaptive_steps == 0.0 || (o->adaptive_steps >= 1.0 && o->adaptive_steps <= 1e4)))
+            return usage_error("--adaptive-steps needs 0 (off) or a factor in [1, 10000], got '%s'",
+                               arg);
+        break;
     case O_KERNEL:
         if (rbf_kernel_from_name(arg, &o->kernel) != RBF_OK)
             return usage_error("unknown --kernel '%s' (gaussian | smooth)", arg);
@@ -773,6 +783,7 @@ static int make_scene(options *o, bench_scene *s)
     s->params.threads = o->threads;
     s->params.exp_mode = o->exp_mode;
     s->params.kernel = o->kernel;
+    s->params.adaptive_steps = (float)o->adaptive_steps;
     if (!o->set_err) {
         o->err_w = o->err_h = 128;
     }
@@ -1030,7 +1041,7 @@ static int measure_kernel_rates(variant *v, int nv, double seconds)
 
 /* References at the error resolution, cached by the parameters they depend on. */
 typedef struct ref_entry {
-    float dt, sigma, kappa, alpha_ext;
+    float dt, sigma, kappa, alpha_ext, adaptive_steps;
     rbf_kernel kernel;
     rbf_framebuffer *fb;
     double ms;
@@ -1052,7 +1063,8 @@ static int get_reference(ref_cache *c, const bench_scene *s, const rbf_scene *sc
     for (i = 0; i < c->count; ++i) {
         r = &c->e[i];
         if (r->dt == p->dt && r->sigma == p->sigma && r->kappa == p->kappa &&
-            r->alpha_ext == p->alpha_ext && r->kernel == p->kernel) {
+            r->alpha_ext == p->alpha_ext && r->kernel == p->kernel &&
+            r->adaptive_steps == p->adaptive_steps) {
             *out = r;
             return 0;
         }
@@ -1063,6 +1075,7 @@ static int get_reference(ref_cache *c, const bench_scene *s, const rbf_scene *sc
     memset(r, 0, sizeof *r);
     r->dt = p->dt, r->sigma = p->sigma, r->kappa = p->kappa, r->alpha_ext = p->alpha_ext;
     r->kernel = p->kernel;
+    r->adaptive_steps = p->adaptive_steps;
     rp.width = w, rp.height = h;
     if (rbf_framebuffer_create(w, h, &r->fb) != RBF_OK)
         return lib_error("rbf_framebuffer_create");
@@ -1094,6 +1107,7 @@ static rbf_render_params converged_params(const options *o, const rbf_render_par
 {
     rbf_render_params c = *p;
     int i;
+    c.adaptive_steps = 0.0f; /* converged: every sample of the fixed grid */
     if (o->set_conv) {
         /* DT alone: the variant's own sigma and kernel at a finer step */
         c.dt = (float)o->conv_dt;
@@ -1124,7 +1138,7 @@ static rbf_render_params converged_params(const options *o, const rbf_render_par
 static int has_conv(const options *o)
 {
     return o->set_conv || o->sweep == SWEEP_DT || o->sweep == SWEEP_SIGMA ||
-           o->sweep == SWEEP_ALPHA_EXT;
+           o->sweep == SWEEP_ALPHA_EXT || o->sweep == SWEEP_ADAPTIVE_STEPS;
 }
 
 static int measure_errors(variant *v, int nv, const options *o, const bench_scene *s,
@@ -1819,6 +1833,11 @@ static void default_values(options *o, const rbf_render_params *p)
         return;
     case SWEEP_BUFFER_LEN: src = buf, n = 6; break;
     case SWEEP_LEAF_SIZE: src = leaf, n = 5; break;
+    case SWEEP_ADAPTIVE_STEPS:
+        for (i = 0; i < 4; ++i)
+            o->values[i] = pow(3.0, i);
+        o->num_values = 4;
+        return;
     case SWEEP_KERNEL:
         o->values[0] = RBF_KERNEL_GAUSSIAN;
         o->values[1] = RBF_KERNEL_SMOOTH;
@@ -1844,6 +1863,7 @@ static int check_values(const options *o)
         case SWEEP_ALPHA_EXT: ok = x > 0.0 && x <= 1.0; break;
         case SWEEP_BUFFER_LEN: ok = x >= 1 && x <= 4096 && x == floor(x); break;
         case SWEEP_LEAF_SIZE: ok = x >= 1 && x <= 32 && x == floor(x); break;
+        case SWEEP_ADAPTIVE_STEPS: ok = x == 0.0 || (x >= 1.0 && x <= 1e4); break;
         default: break;
         }
         if (!ok)
@@ -1862,6 +1882,7 @@ static void apply_value(sweep_id sw, double x, rbf_render_params *p)
     case SWEEP_EXP: p->exp_mode = (rbf_exp_mode)(int)x; break;
     case SWEEP_BUFFER_LEN: p->buffer_len = (int)x; break;
     case SWEEP_KERNEL: p->kernel = (rbf_kernel)(int)x; break;
+    case SWEEP_ADAPTIVE_STEPS: p->adaptive_steps = (float)x; break;
     default: break;
     }
 }

@@ -135,7 +135,7 @@ RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t 
  * sample's exp(-tau dt): the same sums as DESIGN.md's C += (1 - A) alpha c,
  * A += (1 - A) alpha, but T stays accurate relative to itself as the ray
  * turns opaque, where 1 - A would cancel. */
-RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
+RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, RBF_FN(packet) *pk,
                                    const RBF_FN(window) *win, int row_lo, int row_hi,
                                    const float *buf, vmask alive, vfloat C[3], vfloat *T,
                                    rbf_counters *cnt, const rbf_variant v)
@@ -160,9 +160,14 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
     const size_t stride = (size_t)f->K * L, field_stride = stride * (size_t)f->channels;
     for (int row = row_lo; row <= row_hi; ++row) {
         const vfloat kf = vf_set1((float)(win->kw + row));
-        const vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
+        vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));
         if (!vm_any(act))
             continue;
+        if (f->steps.levels) { /* adaptive: the lanes whose sample this row is */
+            act = RBF_FN(steps_catch_up)(f, pk, kf, act, *T, cnt);
+            if (!vm_any(act))
+                continue;
+        }
         if (f->transparent_at_zero) {
             /* a row where every field holds 0 on every active lane changes
              * nothing (A(0) = 0: weight 0, C and T kept bit for bit); such rows
@@ -176,6 +181,8 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
             }
             if (!vm_any(nonzero)) {
                 cnt->samples += (uint64_t)vm_count(act);
+                if (f->steps.levels)
+                    RBF_FN(steps_advance)(f, pk, act, *T);
                 continue;
             }
         }
@@ -200,12 +207,15 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
             for (int ch = 0; ch < 3; ++ch)
                 c[ch] = vf_mul(c[ch], inv);
         }
-        const vfloat weight = vf_mul(*T, RBF_FN(opacity)(vf_mul(tau, dt), neg_log2e)); /* (1 - A) alpha */
+        const vfloat step = f->steps.levels ? vf_mul(dt, vf_load(pk->st_w)) : dt;
+        const vfloat weight = vf_mul(*T, RBF_FN(opacity)(vf_mul(tau, step), neg_log2e)); /* (1 - A) alpha */
         const vfloat T_next = vf_sub(*T, weight);
         for (int ch = 0; ch < 3; ++ch)
             C[ch] = vf_mask_fma(act, weight, c[ch], C[ch]);
         *T = vf_select(act, T_next, *T);
         cnt->samples += (uint64_t)vm_count(act);
+        if (f->steps.levels)
+            RBF_FN(steps_advance)(f, pk, act, *T);
         alive = vm_andnot(alive, vm_and(act, vf_le(*T, t_ext)));
         if (!vm_any(alive))
             break;

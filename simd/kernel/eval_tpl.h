@@ -123,12 +123,16 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
             RBF_FN(run_jobs)(f, win, sv, nj, cnt, v);
             nj = 0;
         }
-        /* whole chunks (one vector store each) instead of exactly c entries */
-        for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
-            *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
-            *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
+        if (f->steps.levels) { /* adaptive: only rows some lane samples */
+            nj += RBF_FN(steps_jobs)(win, sv->job_row + nj, sv->job_of + nj, s, k0, k1);
+        } else {
+            /* whole chunks (one vector store each) instead of exactly c entries */
+            for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
+                *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
+                *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
+            }
+            nj += c;
         }
-        nj += c;
         sv->touched[s] = 0;
         slots += (uint64_t)c * L;
     }

@@ -25,6 +25,8 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
         if (f->spheres)
             RBF_FN(clip_at_spheres)(f, pk);
         alive[q] = vf_lt(vf_load(pk->klo), vf_load(pk->khi));
+        if (f->steps.levels)
+            RBF_FN(steps_start)(f, pk);
         C[q][0] = C[q][1] = C[q][2] = vf_set1(0.0f);
         T[q] = vf_set1(1.0f);
         grp.win[q].buf = at;
@@ -40,12 +42,14 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
         }
     }
     const vfloat dt = vf_set1(f->dt), half = vf_set1(0.5f);
-    for (int kw = kstart; kw < kend; kw += f->K) {
+    for (int kw = kstart, kn = f->K; kw < kend; kw += kn) {
         int any = 0;
+        if (f->steps.levels) /* adaptive: shorter passes while the steps are short */
+            kn = RBF_FN(steps_pass_rows)(f, grp.pk, alive);
         for (int q = 0; q < RBF_GROUP; ++q) {
             RBF_FN(packet) *pk = &grp.pk[q];
             const vfloat plo = vf_max(vf_load(pk->klo), vf_set1((float)kw));
-            const vfloat phi = vf_min(vf_load(pk->khi), vf_set1((float)(kw + f->K)));
+            const vfloat phi = vf_min(vf_load(pk->khi), vf_set1((float)(kw + kn)));
             const vmask in_pass = vm_and(alive[q], vf_lt(plo, phi));
             grp.in_pass[q] = in_pass;
             grp.any[q] = vm_any(in_pass);
@@ -66,6 +70,8 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
             win->hi = (int)vf_hmax(vf_select(in_pass, phi, vf_set1(-RBF_BIG))) - 1 - kw;
             win->filled_lo = f->K;
             win->filled_hi = -1;
+            if (f->steps.levels)
+                RBF_FN(steps_window)(f, pk, win, in_pass, T[q], kn, cnt);
         }
         if (!any)
             continue;
@@ -79,7 +85,7 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                     active[q * L + l] = (int)(bits >> l & 1u);
                 }
             }
-            trace->pass(trace->user, kw, f->K, RBF_GROUP * L, rays, active);
+            trace->pass(trace->user, kw, kn, RBF_GROUP * L, rays, active);
         }
         RBF_FN(bound_pass)(grp.pk, grp.in_pass, RBF_GROUP, &grp.cyl);
         RBF_FN(traverse)(f, &grp, cnt, trace, v);
@@ -94,12 +100,14 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                  * only the filled rows, count the others as taken */
                 if (win->filled_lo > win->filled_hi)
                     win->filled_lo = win->hi + 1, win->filled_hi = win->hi;
-                cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->lo,
-                                                  kw + win->filled_lo);
+                if (!f->steps.levels) /* adaptive steps count their own */
+                    cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->lo,
+                                                      kw + win->filled_lo);
                 alive[q] = RBF_FN(integrate)(f, pk, win, win->filled_lo, win->filled_hi, win->buf,
                                              alive[q], C[q], &T[q], cnt, v);
-                cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->filled_hi + 1,
-                                                  kw + win->hi + 1);
+                if (!f->steps.levels)
+                    cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->filled_hi + 1,
+                                                      kw + win->hi + 1);
             } else {
                 /* rows no particle came to hold zeros */
                 if (win->table_lo > win->table_hi) {

@@ -22,6 +22,7 @@ typedef struct RBF_FN(packet) {
     /* the first sphere hit (sphere_tpl.h): t (RBF_BIG: none), centre, radius, colour */
     float sph_t[L], sph_x[L], sph_y[L], sph_z[L], sph_r[L], sph_c[3][L];
     float out[5][L];
+    float st_s[L], st_w[L], st_n[L]; /* adaptive steps: interval start, width, sample row */
     rbf_ray rays[L];
     int active[L];
     rbf_cylinder cyl; /* last, so every array above stays vector-aligned */

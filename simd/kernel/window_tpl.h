@@ -15,6 +15,7 @@ typedef struct RBF_FN(window) {
     int kw;                 /* first sample index of the window */
     int lo, hi;             /* rows [lo, hi] hold some active lane-sample */
     int filled_lo, filled_hi; /* rows some particle added to (filled_lo > filled_hi: none) */
+    uint64_t need[64];      /* adaptive steps: rows some lane may sample (K <= 4096) */
 } RBF_FN(window);
 
 #define RBF_FAR 1.0e18f
