@@ -280,6 +280,11 @@ typedef struct rbf_render_params {
      * down to a power of 3: 3, 9, 27, ...; in [1, 10000]), samples staying on the grid
      * (k + 1/2) dt (docs/accuracy.md "Adaptive steps"); 0 or 1: every sample (default) */
     float adaptive_steps;
+    /* Amplitude-aware truncation (off by default): in (0, 1): particle i's support ends
+     * where kappa |k_i| times its kernel falls below this times its field's transfer-
+     * function range (x_last - x_first), at most at sigma r_i; fainter particles reach
+     * less far or, below it at their peak, nowhere (docs/accuracy.md); 0: off */
+    float amplitude_tolerance;
 } rbf_render_params;
 
 rbf_render_params rbf_render_params_default(void);

@@ -10,6 +10,7 @@
 #include "framebuffer.h"
 #include "kernel_shape.h"
 #include "rays.h"
+#include "truncation.h"
 #include "scene.h"
 
 rbf_render_params rbf_render_params_default(void)
@@ -216,6 +217,9 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     if (!(p->adaptive_steps == 0.0f || (p->adaptive_steps >= 1.0f && p->adaptive_steps <= 1e4f)))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "adaptive_steps = %g must be 0 (off) or in [1, 10000]",
                         (double)p->adaptive_steps);
+    if (!(p->amplitude_tolerance >= 0.0f && p->amplitude_tolerance < 1.0f))
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "amplitude_tolerance = %g must be 0 (off) or in (0, 1)",
+                        (double)p->amplitude_tolerance);
     if (p->count_work != 0 && p->count_work != 1)
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "count_work = %d must be 0 or 1", p->count_work);
     for (int c = 0; c < 4; ++c)
@@ -377,6 +381,14 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->sample_base = rbf_frame_sample_base(f);
     rbf_steps_setup(&f->view, p->width, p->height, p->dt, p->adaptive_steps,
                     p->kernel == RBF_KERNEL_SMOOTH ? 2 : 1, f->sample_base, &f->steps);
+    if (p->amplitude_tolerance > 0.0f) {
+        out->support_s2 = rbf_support_table(q, tfns, p, f->sigma2_eff);
+        if (!out->support_s2) {
+            rbf_frame_release(out);
+            return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the particles' supports");
+        }
+        f->support_s2 = out->support_s2;
+    }
     return RBF_OK;
 }
 
@@ -384,6 +396,7 @@ void rbf_frame_release(rbf_frame_storage *s)
 {
     if (s->has_attribute_table)
         rbf_tfn_table_free(&s->attribute_table);
+    free(s->support_s2);
     for (int m = 0; m < s->num_tables; ++m)
         rbf_tfn_table_free(&s->tables[m]);
     free(s->tables);

@@ -11,6 +11,7 @@ typedef struct rbf_frame_storage {
     int num_tables;
     rbf_tfn_table attribute_table;
     int has_attribute_table;
+    float *support_s2;           /* amplitude-aware truncation (lib/truncation.h) */
 } rbf_frame_storage;
 
 /* Shading: unlit where |grad Phi| <= RBF_UNLIT_RATIO |Phi| / (largest radius). */

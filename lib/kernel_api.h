@@ -85,6 +85,8 @@ typedef struct rbf_frame {
     float *rgba;                 /* width * height * 4 */
     double sample_base;          /* rbf_frame_sample_base(), once per frame */
     rbf_steps steps;             /* adaptive steps (levels 0: fixed dt) */
+    const float *support_s2;     /* amplitude-aware truncation: per particle s_i^2 (support
+                                    s_i r_i, 0: none), capped at sigma2_eff; NULL: sigma */
 } rbf_frame;
 
 typedef struct rbf_counters {
@@ -141,10 +143,10 @@ static inline size_t rbf_kernel_scratch_floats(int K, int num_slots, int lanes)
 {
     /* per packet of the group: the sample buffer (K rows per field and
      * channel) and the window's x, y, z positions; then 13 survivor arrays, 2
-     * job arrays and 9 candidate arrays (simd/kernel/lists_tpl.h, lists_init) */
+     * job arrays and 10 candidate arrays (simd/kernel/lists_tpl.h, lists_init) */
     return RBF_GROUP * ((size_t)K * (size_t)num_slots * (size_t)lanes + 3 * (size_t)K * (size_t)lanes) +
            13 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
-           9 * (RBF_CANDIDATES_MAX + 64) + 64;
+           10 * (RBF_CANDIDATES_MAX + 64) + 64;
 }
 
 /* Shared, ISA-independent ray set-up (lib/rays.c). */

@@ -14,6 +14,7 @@
 #include "rays.h"
 #include "render_internal.h"
 #include "scene.h"
+#include "truncation.h"
 
 typedef struct grid {
     double lo[3], cell;
@@ -84,8 +85,8 @@ static rbf_status grid_build(const rbf_particles *p, double support, grid *g)
  * gradient, with asum (one per field) the sum of k_i g_i a_i (kappa
  * included: asum / phi is the kernel-weighted attribute). */
 static void evaluate(const rbf_particles *p, const grid *g, const rbf_kernel_shape *shape,
-                     double sigma, double kappa, const double x[3], double *phi, double *grad,
-                     double *asum)
+                     double sigma, const double *support_s2, double kappa, const double x[3],
+                     double *phi, double *grad, double *asum)
 {
     memset(phi, 0, p->num_fields * sizeof *phi);
     if (grad)
@@ -109,7 +110,9 @@ static void evaluate(const rbf_particles *p, const grid *g, const rbf_kernel_sha
                     double ez = x[2] - (p->center[2] + p->z[i]);
                     double d2 = ex * ex + ey * ey + ez * ez;
                     double r = p->radius ? p->radius[i] : p->radius_const;
-                    if (d2 > sigma * sigma * r * r)
+                    /* amplitude-aware truncation: the particle's own support */
+                    const double s2 = support_s2 ? support_s2[i] : sigma * sigma;
+                    if (d2 > s2 * r * r || s2 == 0.0)
                         continue;
                     double k_i = p->value ? p->value[i] : p->value_const;
                     const uint32_t m = p->field ? p->field[i] : 0;
@@ -138,7 +141,7 @@ rbf_status rbf_reference_field_at(const rbf_scene *scene, float sigma, float kap
     if (st)
         return st;
     const rbf_kernel_shape shape = rbf_kernel_shape_of(RBF_KERNEL_GAUSSIAN, sigma);
-    evaluate(p, &g, &shape, sigma, kappa, x, phi, grad, NULL);
+    evaluate(p, &g, &shape, sigma, NULL, kappa, x, phi, grad, NULL);
     free(g.start);
     free(g.items);
     return RBF_OK;
@@ -236,7 +239,11 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
     double light[3];
     rbf_light_direction(params, camera, light);
     const double unlit_ratio = RBF_UNLIT_RATIO / p->max_radius;
-    if (!phi) {
+    double *support_s2 = params->amplitude_tolerance > 0.0f ? rbf_support_table_d(p, tfns, params)
+                                                            : NULL;
+    if (!phi || (params->amplitude_tolerance > 0.0f && !support_s2)) {
+        free(phi);
+        free(support_s2);
         free(g.start);
         free(g.items);
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "reference: cannot allocate field values");
@@ -272,7 +279,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                     if (t >= t_hit) /* the volume ends at the ball */
                         break;
                     const double x[3] = {o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
-                    evaluate(p, &g, &shape, sigma, params->kappa, x, phi, grad, asum);
+                    evaluate(p, &g, &shape, sigma, support_s2, params->kappa, x, phi, grad, asum);
                     double tau = 0.0, c[3] = {0, 0, 0};
                     for (int m = 0; m < num_tfns; ++m) {
                         if (!rbf_field_shown(params, (uint32_t)m))
@@ -319,6 +326,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
             dst[3] = (float)A;
         }
     free(phi);
+    free(support_s2);
     free(g.start);
     free(g.items);
     return rbf_ok();

@@ -49,8 +49,10 @@ endif()
 rbf_add_test(scene_memory ONCE)
 rbf_add_test(grid ONCE)
 rbf_add_test(target_error ONCE)
+rbf_add_test(target_error_extremes ONCE)
 rbf_add_test(smooth_kernel PER_BACKEND)
 rbf_add_test(adaptive_steps PER_BACKEND)
+rbf_add_test(truncation PER_BACKEND)
 
 # Not a test: lists the entry points a suite run logged (tools/check_variant_coverage.sh).
 add_executable(variant_coverage variant_coverage.c)

@@ -39,11 +39,12 @@ typedef enum preset_id { PRESET_NONE = 0, PRESET_PEER, PRESET_CLUSTERED1M } pres
 
 typedef enum sweep_id {
     SWEEP_NONE = 0, SWEEP_DT, SWEEP_SIGMA, SWEEP_ALPHA_EXT, SWEEP_EXP, SWEEP_BUFFER_LEN,
-    SWEEP_LEAF_SIZE, SWEEP_KERNEL, SWEEP_ADAPTIVE_STEPS
+    SWEEP_LEAF_SIZE, SWEEP_KERNEL, SWEEP_ADAPTIVE_STEPS, SWEEP_AMPLITUDE_TOLERANCE
 } sweep_id;
 
 static const char *const sweep_names[] = {"none", "dt", "sigma", "alpha-ext", "exp", "buffer-len",
-                                          "leaf-size", "kernel", "adaptive-steps"};
+                                          "leaf-size", "kernel", "adaptive-steps",
+                                          "amplitude-tolerance"};
 
 typedef struct options {
     preset_id preset;
@@ -52,7 +53,8 @@ typedef struct options {
     const char *file, *format, *colormap;
     rbf_read_options read; /* --radius-mode etc. (particle_file.h) */
     int width, height, err_w, err_h, no_error;
-    double dt, sigma, kappa, alpha_ext, kernel_seconds, adaptive_steps;
+    double dt, sigma, kappa, alpha_ext, kernel_seconds, adaptive_steps,
+        amplitude_tolerance;
     int buffer_len, tile, threads, frames, leaf_size, drop_staged, build_only;
     rbf_bvh_quality quality;
     rbf_exp_mode exp_mode;
@@ -105,6 +107,8 @@ static void usage(FILE *f)
         "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
         "  --adaptive-steps F  steps grow with footprint and falling transmittance, up to\n"
         "                      F dt (3, 9, 27, ...; docs/accuracy.md); 0: fixed dt\n"
+        "  --amplitude-tolerance E  supports end where a particle's term falls below E\n"
+        "                      times the transfer function's range (docs/accuracy.md)\n"
         "  --target-error E    let the library choose sigma, dt, alpha-ext and exp for\n"
         "                      this max abs error; the error check then measures it\n"
         "                      against dt/8, sigma 6 (unless --converged is given)\n"
@@ -122,7 +126,8 @@ static void usage(FILE *f)
         "  --variants          time every kernel variant (lighting, attribute, exp,\n"
         "                      radius kind, fields) on the scene, widest backend\n"
         "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size |\n"
-        "                      kernel | adaptive-steps: ms/frame and error for each value\n"
+        "                      kernel | adaptive-steps | amplitude-tolerance: ms/frame\n"
+        "                      and error for each value\n"
         "  --values LIST       sweep values (comma list; dt: world units)\n"
         "                      (--sweep kernel: gaussian,smooth; adaptive-steps: 1,3,9,27)\n"
         "  --converged DT[,SIGMA]  'conv' errors against a reference at this dt, no\n"
@@ -243,7 +248,7 @@ enum opt_id {
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
     O_NO_PROGRESS, O_QUIET, O_DROP_STAGED, O_BUILD_ONLY, O_HELP, O_FORMAT, O_COLORMAP, O_READ,
     O_VARIANTS, O_KERNEL, O_CONVERGED, O_BASELINE, O_GRID_SPACING, O_TARGET_ERROR,
-    O_ADAPTIVE_STEPS
+    O_ADAPTIVE_STEPS, O_AMPLITUDE_TOLERANCE
 };
 
 typedef struct opt_def {
@@ -274,6 +279,7 @@ static const opt_def opt_defs[] = {
     {"baseline", O_BASELINE, 1},   {"grid-spacing", O_GRID_SPACING, 1},
     {"target-error", O_TARGET_ERROR, 1},
     {"adaptive-steps", O_ADAPTIVE_STEPS, 1},
+    {"amplitude-tolerance", O_AMPLITUDE_TOLERANCE, 1},
 };
 
 static int apply_option(options *o, const opt_def *def, const char *arg)
@@ -422,6 +428,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         if (!rbft_parse_double(arg, &o->adaptive_steps) ||
             !(o->adaptive_steps == 0.0 || (o->adaptive_steps >= 1.0 && o->adaptive_steps <= 1e4)))
             return usage_error("--adaptive-steps needs 0 (off) or a factor in [1, 10000], got '%s'",
+                               arg);
+        break;
+    case O_AMPLITUDE_TOLERANCE:
+        if (!rbft_parse_double(arg, &o->amplitude_tolerance) ||
+            !(o->amplitude_tolerance >= 0.0 && o->amplitude_tolerance < 1.0))
+            return usage_error("--amplitude-tolerance needs 0 (off) or a value in (0, 1), got '%s'",
                                arg);
         break;
     case O_KERNEL:
@@ -784,6 +796,7 @@ static int make_scene(options *o, bench_scene *s)
     s->params.exp_mode = o->exp_mode;
     s->params.kernel = o->kernel;
     s->params.adaptive_steps = (float)o->adaptive_steps;
+    s->params.amplitude_tolerance = (float)o->amplitude_tolerance;
     if (!o->set_err) {
         o->err_w = o->err_h = 128;
     }
@@ -1041,7 +1054,7 @@ static int measure_kernel_rates(variant *v, int nv, double seconds)
 
 /* References at the error resolution, cached by the parameters they depend on. */
 typedef struct ref_entry {
-    float dt, sigma, kappa, alpha_ext, adaptive_steps;
+    float dt, sigma, kappa, alpha_ext, adaptive_steps, amplitude_tolerance;
     rbf_kernel kernel;
     rbf_framebuffer *fb;
     double ms;
@@ -1064,7 +1077,8 @@ static int get_reference(ref_cache *c, const bench_scene *s, const rbf_scene *sc
         r = &c->e[i];
         if (r->dt == p->dt && r->sigma == p->sigma && r->kappa == p->kappa &&
             r->alpha_ext == p->alpha_ext && r->kernel == p->kernel &&
-            r->adaptive_steps == p->adaptive_steps) {
+            r->adaptive_steps == p->adaptive_steps &&
+            r->amplitude_tolerance == p->amplitude_tolerance) {
             *out = r;
             return 0;
         }
@@ -1076,6 +1090,7 @@ static int get_reference(ref_cache *c, const bench_scene *s, const rbf_scene *sc
     r->dt = p->dt, r->sigma = p->sigma, r->kappa = p->kappa, r->alpha_ext = p->alpha_ext;
     r->kernel = p->kernel;
     r->adaptive_steps = p->adaptive_steps;
+    r->amplitude_tolerance = p->amplitude_tolerance;
     rp.width = w, rp.height = h;
     if (rbf_framebuffer_create(w, h, &r->fb) != RBF_OK)
         return lib_error("rbf_framebuffer_create");
@@ -1108,6 +1123,7 @@ static rbf_render_params converged_params(const options *o, const rbf_render_par
     rbf_render_params c = *p;
     int i;
     c.adaptive_steps = 0.0f; /* converged: every sample of the fixed grid */
+    c.amplitude_tolerance = 0.0f; /* and every particle's whole support */
     if (o->set_conv) {
         /* DT alone: the variant's own sigma and kernel at a finer step */
         c.dt = (float)o->conv_dt;
@@ -1138,7 +1154,8 @@ static rbf_render_params converged_params(const options *o, const rbf_render_par
 static int has_conv(const options *o)
 {
     return o->set_conv || o->sweep == SWEEP_DT || o->sweep == SWEEP_SIGMA ||
-           o->sweep == SWEEP_ALPHA_EXT || o->sweep == SWEEP_ADAPTIVE_STEPS;
+           o->sweep == SWEEP_ALPHA_EXT || o->sweep == SWEEP_ADAPTIVE_STEPS ||
+           o->sweep == SWEEP_AMPLITUDE_TOLERANCE;
 }
 
 static int measure_errors(variant *v, int nv, const options *o, const bench_scene *s,
@@ -1838,6 +1855,11 @@ static void default_values(options *o, const rbf_render_params *p)
             o->values[i] = pow(3.0, i);
         o->num_values = 4;
         return;
+    case SWEEP_AMPLITUDE_TOLERANCE:
+        for (i = 0; i < 4; ++i)
+            o->values[i] = i == 0 ? 0.0 : pow(10.0, -5 + i); /* 0, 1e-4, 1e-3, 1e-2 */
+        o->num_values = 4;
+        return;
     case SWEEP_KERNEL:
         o->values[0] = RBF_KERNEL_GAUSSIAN;
         o->values[1] = RBF_KERNEL_SMOOTH;
@@ -1864,6 +1886,7 @@ static int check_values(const options *o)
         case SWEEP_BUFFER_LEN: ok = x >= 1 && x <= 4096 && x == floor(x); break;
         case SWEEP_LEAF_SIZE: ok = x >= 1 && x <= 32 && x == floor(x); break;
         case SWEEP_ADAPTIVE_STEPS: ok = x == 0.0 || (x >= 1.0 && x <= 1e4); break;
+        case SWEEP_AMPLITUDE_TOLERANCE: ok = x >= 0.0 && x < 1.0; break;
         default: break;
         }
         if (!ok)
@@ -1883,6 +1906,7 @@ static void apply_value(sweep_id sw, double x, rbf_render_params *p)
     case SWEEP_BUFFER_LEN: p->buffer_len = (int)x; break;
     case SWEEP_KERNEL: p->kernel = (rbf_kernel)(int)x; break;
     case SWEEP_ADAPTIVE_STEPS: p->adaptive_steps = (float)x; break;
+    case SWEEP_AMPLITUDE_TOLERANCE: p->amplitude_tolerance = (float)x; break;
     default: break;
     }
 }

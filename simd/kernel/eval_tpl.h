@@ -77,13 +77,15 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const int count = f->count_work; /* the loop is unswitched on it */
     const vfloat off = vf_set1(f->kernel_offset);
     const int smooth = f->kernel_offset != 0.0f; /* and on this */
+    const int truncated = f->support_s2 != NULL; /* amplitude-aware: per-particle bounds */
     uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
         float *b = buf + (RBF_MULTI_FIELD(v) ? field[s] * field_stride : 0) + (size_t)k * L;
         const unsigned t = RBF_FN(add_row)(
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
-            RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const, RBF_PER_RADIUS(v) ? vf_set1(r2[s]) : r2_const,
+            RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const,
+            RBF_PER_RADIUS(v) || truncated ? vf_set1(r2[s]) : r2_const,
             vf_set1(wt[s]), RBF_PER_RADIUS(v) && RBF_LIT(v) ? vf_set1(gw[s]) : vf_set1(wt[s]),
             RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, off, smooth, RBF_EXP_MODE(v),
             !RBF_PER_RADIUS(v), RBF_LIT(v), RBF_ATTRIBUTE(v));

@@ -68,6 +68,7 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
     RBF_FN(survivors) *sv = &grp->sv;
     const int n = cd->n;
     const vfloat sigma_v = vf_set1(f->sigma * 1.0001f), rc = vf_set1(f->p->radius_const);
+    const float rc_f = f->p->radius_const;
     const vfloat scale = vf_set1(f->table_scale); /* add_row's positions */
     for (int q = 0; q < RBF_GROUP; ++q) {
         if (!grp->any[q])
@@ -78,7 +79,9 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
             const vfloat x = vf_loadu(cd->x + base), y = vf_loadu(cd->y + base);
             const vfloat z = vf_loadu(cd->z + base);
             const vfloat r = RBF_PER_RADIUS(v) ? vf_loadu(cd->r + base) : rc;
-            const vfloat R = vf_mul(sigma_v, r);
+            const vfloat s2 = f->support_s2 ? vf_loadu(cd->s2 + base) : vf_set1(f->sigma2_eff);
+            const vfloat R = f->support_s2 ? vf_mul(vf_mul(vf_sqrt(s2), vf_set1(1.0001f)), r)
+                                           : vf_mul(sigma_v, r);
             vfloat tc, h2, k0, k1;
             vmask keep = vm_and(vf_lt(vf_lane_index(), vf_set1((float)(n - base))),
                                 RBF_FN(cylinder_test)(&cyl, x, y, z, R, &tc, &h2));
@@ -102,12 +105,14 @@ RBF_INLINE void RBF_FN(process_candidates)(const rbf_frame *f, RBF_FN(group) *gr
                 /* the same expressions as run_jobs' constants for one radius */
                 const vfloat a = vf_div(vf_set1(-RBF_LOG2E), vf_mul(vf_mul(vf_set1(2.0f), r), r));
                 vf_storeu(sv->a + i, vf_compress(keep, a));
-                vf_storeu(sv->r2 + i,
-                          vf_compress(keep, vf_mul(vf_mul(vf_set1(f->sigma2_eff), r), r)));
+                vf_storeu(sv->r2 + i, vf_compress(keep, vf_mul(vf_mul(s2, r), r)));
                 if (RBF_LIT(v)) /* the gradient's weight w / r^2 */
                     vf_storeu(sv->gw + i, vf_compress(keep, vf_div(vf_loadu(cd->w + base),
                                                                    vf_mul(r, r))));
             }
+            else if (f->support_s2) /* one radius: run_jobs' scaled bound, per particle */
+                vf_storeu(sv->r2 + i, vf_compress(keep, vf_mul(vf_set1(-(f->table_scale * f->table_scale) *
+                                                                       rc_f * rc_f), s2)));
             if (RBF_ATTRIBUTE(v))
                 vf_storeu(sv->wa + i, vf_compress(keep, vf_loadu(cd->wa + base)));
             if (RBF_MULTI_FIELD(v)) {
@@ -169,10 +174,16 @@ RBF_INLINE void RBF_FN(collect_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
     for (uint32_t base = leaf->index; base < end; base += L) {
         const vfloat x = vf_loadu(p->x + base), y = vf_loadu(p->y + base), z = vf_loadu(p->z + base);
         const vfloat r = RBF_PER_RADIUS(v) ? vf_loadu(p->radius + base) : rc;
-        vfloat tc, h2;
+        vfloat tc, h2, s2 = vf_set1(0.0f), sg = sigma_v;
+        if (f->support_s2) { /* amplitude-aware truncation: the particle's own support */
+            s2 = vf_loadu(f->support_s2 + base);
+            sg = vf_mul(vf_sqrt(s2), vf_set1(1.0001f));
+        }
         /* most particles of a leaf miss the cylinder */
         vmask m = vm_and(vf_lt(vf_lane_index(), vf_set1((float)(end - base))),
-                         RBF_FN(cylinder_test)(&cyl, x, y, z, vf_mul(sigma_v, r), &tc, &h2));
+                         RBF_FN(cylinder_test)(&cyl, x, y, z, vf_mul(sg, r), &tc, &h2));
+        if (f->support_s2)
+            m = vm_and(m, vf_gt(s2, vf_set1(0.0f))); /* no support: no term */
         if (!vm_any(m))
             continue;
         const vfloat w = vf_mul(kappa, p->value ? vf_loadu(p->value + base) : value_c);
@@ -199,6 +210,8 @@ RBF_INLINE void RBF_FN(collect_leaf)(const rbf_frame *f, const rbf_bvh_node *lea
         vf_storeu(cd->w + i, vf_compress(m, w));
         if (RBF_PER_RADIUS(v))
             vf_storeu(cd->r + i, vf_compress(m, r));
+        if (f->support_s2)
+            vf_storeu(cd->s2 + i, vf_compress(m, s2));
         if (RBF_ATTRIBUTE(v))
             vf_storeu(cd->wa + i, vf_compress(m, vf_mul(w, vf_loadu(p->attribute + base))));
         if (RBF_MULTI_FIELD(v) || trace) {

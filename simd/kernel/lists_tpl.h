@@ -27,6 +27,7 @@ typedef struct RBF_FN(survivors) {
  * traversal order: each packet filters these instead of the leaves. */
 typedef struct RBF_FN(candidates) {
     float *x, *y, *z, *w, *r;           /* r: per-particle radii only */
+    float *s2;                /* amplitude-aware truncation: the support factors s_i^2 */
     float *wa;                /* attribute: w a */
     uint32_t *field, *index;  /* multi-field or traced runs only */
     uint32_t *reached;        /* some packet's sample got the particle */
@@ -54,8 +55,8 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
     sv->job_of = (int *)(void *)(at + nj);
     at += 2 * nj;
     sv->n = 0;
-    float **fc[6] = {&cd->x, &cd->y, &cd->z, &cd->w, &cd->r, &cd->wa};
-    for (int i = 0; i < 6; ++i, at += nc)
+    float **fc[7] = {&cd->x, &cd->y, &cd->z, &cd->w, &cd->r, &cd->wa, &cd->s2};
+    for (int i = 0; i < 7; ++i, at += nc)
         *fc[i] = at;
     uint32_t **uc[3] = {&cd->field, &cd->index, &cd->reached};
     for (int i = 0; i < 3; ++i, at += nc)
