@@ -1484,6 +1484,8 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
                         sweep_names[o->sweep],
                         o->sweep == SWEEP_DT    ? ri->conv.dt
                         : o->sweep == SWEEP_SIGMA ? ri->conv.sigma
+                        : o->sweep == SWEEP_ADAPTIVE_STEPS ? ri->conv.adaptive_steps
+                        : o->sweep == SWEEP_AMPLITUDE_TOLERANCE ? ri->conv.amplitude_tolerance
                                                   : ri->conv.alpha_ext);
             fprintf(f, "; %d reference(s), %.1f s\n", ri->ref_count, ri->ref_ms * 1e-3);
         }
