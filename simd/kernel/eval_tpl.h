@@ -76,13 +76,15 @@ RBF_INLINE void RBF_FN(job_loop)(const rbf_frame *f, const RBF_FN(window) *win,
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
     const vfloat off = vf_set1(f->kernel_offset);
+    const int truncated = f->support_s2 != NULL; /* amplitude-aware: per-particle bounds */
     uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
         float *b = buf + (RBF_MULTI_FIELD(v) ? field[s] * field_stride : 0) + (size_t)k * L;
         const unsigned t = RBF_FN(add_row)(
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
-            RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const, RBF_PER_RADIUS(v) ? vf_set1(r2[s]) : r2_const,
+            RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const,
+            RBF_PER_RADIUS(v) || truncated ? vf_set1(r2[s]) : r2_const,
             vf_set1(wt[s]), RBF_PER_RADIUS(v) && RBF_LIT(v) ? vf_set1(gw[s]) : vf_set1(wt[s]),
             RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, off, smooth, RBF_EXP_MODE(v),
             !RBF_PER_RADIUS(v), RBF_LIT(v), RBF_ATTRIBUTE(v));
@@ -135,12 +137,16 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
             RBF_FN(run_jobs)(f, win, sv, nj, cnt, v);
             nj = 0;
         }
-        /* whole chunks (one vector store each) instead of exactly c entries */
-        for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
-            *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
-            *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
+        if (f->steps.levels) { /* adaptive: only rows some lane samples */
+            nj += RBF_FN(steps_jobs)(win, sv->job_row + nj, sv->job_of + nj, s, k0, k1);
+        } else {
+            /* whole chunks (one vector store each) instead of exactly c entries */
+            for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
+                *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
+                *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
+            }
+            nj += c;
         }
-        nj += c;
         sv->touched[s] = 0;
         slots += (uint64_t)c * L;
     }
