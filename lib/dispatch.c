@@ -86,8 +86,6 @@ void rbf_isa_packet_shape(rbf_isa isa, int *lanes, int *width, int *height)
 rbf_variant rbf_frame_variant(const rbf_frame *f)
 {
     rbf_variant v = 0;
-    if (f->exp_mode == RBF_EXP_FAST)
-        v |= RBF_VARIANT_EXP_FAST;
     if (f->p->num_fields > 1) /* hidden fields are dropped by the multi-field filter */
         v |= RBF_VARIANT_MULTI_FIELD;
     if (f->p->radius != NULL)
@@ -99,8 +97,7 @@ rbf_variant rbf_frame_variant(const rbf_frame *f)
     return v;
 }
 
-static const char *const feature_names[] = {"exp_fast", "multi_field", "per_radius", "lit",
-                                            "attribute"};
+static const char *const feature_names[] = {"multi_field", "per_radius", "lit", "attribute"};
 
 const char *rbf_variant_name(rbf_variant v, char *buf, size_t size)
 {

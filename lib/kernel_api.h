@@ -31,15 +31,15 @@ typedef struct rbf_ray {
  * new feature takes the next bit: here, in rbf_frame_variant and
  * rbf_variant_name, and where simd/kernel/ tests it. */
 typedef unsigned rbf_variant;
-#define RBF_VARIANT_EXP_FAST 1u    /* exp2 by the degree-3 polynomial */
-#define RBF_VARIANT_MULTI_FIELD 2u /* more than one field */
-#define RBF_VARIANT_PER_RADIUS 4u  /* one radius per particle (else one for all) */
-#define RBF_VARIANT_LIT 8u         /* shading: gradient sums, Blinn-Phong */
-#define RBF_VARIANT_ATTRIBUTE 16u  /* colour by the kernel-weighted attribute */
-#define RBF_VARIANT_COUNT 32
+#define RBF_VARIANT_MULTI_FIELD 1u /* more than one field */
+#define RBF_VARIANT_PER_RADIUS 2u  /* one radius per particle (else one for all) */
+#define RBF_VARIANT_LIT 4u         /* shading: gradient sums, Blinn-Phong */
+#define RBF_VARIANT_ATTRIBUTE 8u   /* colour by the kernel-weighted attribute */
+#define RBF_VARIANT_COUNT 16
 #define RBF_VARIANTS(X) X(0) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10) X(11) \
-    X(12) X(13) X(14) X(15) X(16) X(17) X(18) X(19) X(20) X(21) X(22) X(23) X(24) X(25) \
-    X(26) X(27) X(28) X(29) X(30) X(31)
+    X(12) X(13) X(14) X(15)
+/* The exp mode (rbf_frame.exp_mode) is not a variant: the kernel branches on
+ * it once per batch of jobs (simd/kernel/eval_tpl.h). */
 
 /* Scene fields beyond which the field table of a frame does not go (the
  * scene's own limit, rbf_scene_set_fields). */

@@ -35,6 +35,7 @@ static inline vfloat vf_div(vfloat a, vfloat b) { return _mm256_div_ps(a, b); }
 static inline vfloat vf_min(vfloat a, vfloat b) { return _mm256_min_ps(a, b); }
 static inline vfloat vf_max(vfloat a, vfloat b) { return _mm256_max_ps(a, b); }
 static inline vfloat vf_sqrt(vfloat a) { return _mm256_sqrt_ps(a); }
+static inline vfloat vf_rsqrt_est(vfloat a) { return _mm256_rsqrt_ps(a); } /* 1.5 2^-12 */
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm256_fmadd_ps(a, b, c); }
 static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return _mm256_fnmadd_ps(a, b, c); }
 static inline vfloat vf_floor(vfloat a) { return _mm256_floor_ps(a); }

@@ -39,6 +39,7 @@ static inline vfloat vf_div(vfloat a, vfloat b) { return _mm512_div_ps(a, b); }
 static inline vfloat vf_min(vfloat a, vfloat b) { return _mm512_min_ps(a, b); }
 static inline vfloat vf_max(vfloat a, vfloat b) { return _mm512_max_ps(a, b); }
 static inline vfloat vf_sqrt(vfloat a) { return _mm512_sqrt_ps(a); }
+static inline vfloat vf_rsqrt_est(vfloat a) { return _mm512_rsqrt14_ps(a); } /* 2^-14 */
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm512_fmadd_ps(a, b, c); }
 static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return _mm512_fnmadd_ps(a, b, c); }
 static inline vfloat vf_floor(vfloat a) { return _mm512_floor_ps(a); }

@@ -35,6 +35,7 @@ static inline vfloat vf_div(vfloat a, vfloat b) { return a / b; }
 static inline vfloat vf_min(vfloat a, vfloat b) { return a < b ? a : b; }
 static inline vfloat vf_max(vfloat a, vfloat b) { return a > b ? a : b; }
 static inline vfloat vf_sqrt(vfloat a) { return sqrtf(a); }
+static inline vfloat vf_rsqrt_est(vfloat a) { return 1.0f / sqrtf(a); }
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return a * b + c; }
 static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return c - a * b; }
 static inline vfloat vf_floor(vfloat a) { return floorf(a); }

@@ -36,6 +36,7 @@ static inline vfloat vf_div(vfloat a, vfloat b) { return _mm_div_ps(a, b); }
 static inline vfloat vf_min(vfloat a, vfloat b) { return _mm_min_ps(a, b); }
 static inline vfloat vf_max(vfloat a, vfloat b) { return _mm_max_ps(a, b); }
 static inline vfloat vf_sqrt(vfloat a) { return _mm_sqrt_ps(a); }
+static inline vfloat vf_rsqrt_est(vfloat a) { return _mm_rsqrt_ps(a); } /* 1.5 2^-12 */
 static inline vfloat vf_fma(vfloat a, vfloat b, vfloat c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
 static inline vfloat vf_fnma(vfloat a, vfloat b, vfloat c) { return _mm_sub_ps(c, _mm_mul_ps(a, b)); }
 static inline vfloat vf_floor(vfloat a) { return _mm_floor_ps(a); }

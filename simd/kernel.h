@@ -35,8 +35,9 @@
  *
  * Specialised at compile time by one variant descriptor (rbf_variant in
  * kernel_api.h, a constant in every entry point): per-particle radius or one
- * radius; one field or many; how exp is computed; shading (gradient sums)
- * or not; colour by attribute (attribute sums) or not. */
+ * radius; one field or many; shading (gradient sums) or not; colour by
+ * attribute (attribute sums) or not. How exp is computed is a runtime
+ * branch per flush of the kernel's jobs (eval_tpl.h). */
 #include <math.h>
 #include <string.h>
 
@@ -55,7 +56,6 @@
 /* The features of a variant, as constants where v is one. */
 #define RBF_PER_RADIUS(v) (((v) & RBF_VARIANT_PER_RADIUS) != 0)
 #define RBF_MULTI_FIELD(v) (((v) & RBF_VARIANT_MULTI_FIELD) != 0)
-#define RBF_EXP_MODE(v) (((v) & RBF_VARIANT_EXP_FAST) ? RBF_EXP_FAST : RBF_EXP_ACCURATE)
 #define RBF_LIT(v) (((v) & RBF_VARIANT_LIT) != 0)
 #define RBF_ATTRIBUTE(v) (((v) & RBF_VARIANT_ATTRIBUTE) != 0)
 

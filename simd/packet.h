@@ -14,6 +14,8 @@
  *   vf_storeu(p, a)      unaligned store
  *   vf_lane_index()      0, 1, ..., RBF_LANES - 1
  *   vf_add vf_sub vf_mul vf_div vf_min vf_max vf_sqrt
+ *   vf_rsqrt_est(a)      about 1/sqrt(a), a > 0 finite (relative error <= 2^-11;
+ *                        vf_rsqrt refines it)
  *   vf_fma(a, b, c)      a*b + c (fused where the ISA has FMA)
  *   vf_fnma(a, b, c)     c - a*b (likewise)
  *   vf_floor vf_ceil
@@ -80,6 +82,16 @@ static inline vfloat vf_exp2_fast(vfloat x)
     p = vf_fma(p, f, vf_set1(6.962579489e-01f));
     p = vf_fma(p, f, vf_set1(9.998987317e-01f));
     return vf_ldexp_floor(p, x);
+}
+
+/* 1/sqrt(a) for a > 0 finite: the ISA's estimate and one Newton step
+ * y (3 - a y^2) / 2 (relative error about 1e-7 from AVX-512's 2^-14
+ * estimate, 6e-7 from SSE's and AVX2's 1.5 2^-12; exact in scalar) instead
+ * of a square root and a division, whose latency the shading waited on. */
+static inline vfloat vf_rsqrt(vfloat a)
+{
+    const vfloat y = vf_rsqrt_est(a);
+    return vf_mul(vf_mul(vf_set1(0.5f), y), vf_fnma(vf_mul(a, y), y, vf_set1(3.0f)));
 }
 
 /* As above, but arguments below the clamp give exactly 0 (true underflow). */

@@ -1,5 +1,6 @@
 /* The variant table: every compiled (backend x variant) entry point renders a
- * scene that needs it (dispatch must pick exactly that entry point) and is
+ * scene that needs it (dispatch must pick exactly that entry point), once
+ * with each exp mode (a runtime branch inside every entry point), and is
  * compared with the double-precision reference, within the core bounds
  * (RMSE <= 1e-5, max <= 2e-3 at alpha_ext = 1; fast exp within 20x, as in
  * test_render). A backend the CPU lacks is skipped, saying so. Which entry
@@ -17,6 +18,7 @@
 typedef struct entry {
     rbf_isa isa;
     rbf_variant v;
+    int fast_exp;
     char name[96];
 } entry;
 
@@ -31,7 +33,9 @@ static void render_entry(void **state)
     const int per_radius = (e->v & RBF_VARIANT_PER_RADIUS) != 0;
     const uint32_t fields = (e->v & RBF_VARIANT_MULTI_FIELD) ? 3 : 1;
     /* the scene needs exactly the variant's features */
-    tu_cloud cloud = tu_cloud_random(1500, 11 + e->v, 1.0, NULL, per_radius ? 0.04f : 0.07f,
+    /* the seed each (variant, exp) pair had when exp was a variant bit */
+    const uint64_t seed = 11 + (e->v << 1 | (unsigned)e->fast_exp);
+    tu_cloud cloud = tu_cloud_random(1500, seed, 1.0, NULL, per_radius ? 0.04f : 0.07f,
                                      per_radius ? 0.1f : 0.07f, 0.5f, 1.5f, fields);
     rbf_scene *s = tu_scene(&cloud);
     const int by_attribute = (e->v & RBF_VARIANT_ATTRIBUTE) != 0;
@@ -64,7 +68,7 @@ static void render_entry(void **state)
                        boundaries alone exceed the RMSE bound (see test_render) */
     p.alpha_ext = 1.0f;
     p.isa = e->isa;
-    p.exp_mode = (e->v & RBF_VARIANT_EXP_FAST) ? RBF_EXP_FAST : RBF_EXP_ACCURATE;
+    p.exp_mode = e->fast_exp ? RBF_EXP_FAST : RBF_EXP_ACCURATE;
     p.lighting = (e->v & RBF_VARIANT_LIT) != 0;
     p.light_dir[0] = 0.3f, p.light_dir[1] = 0.8f, p.light_dir[2] = 0.6f; /* not the headlight */
     if (by_attribute)
@@ -74,7 +78,7 @@ static void render_entry(void **state)
     rbf_framebuffer *fb = tu_render(s, &cam, tf, (int)fields, &p, NULL);
     assert_true(rbf_variant_runs(e->isa, e->v) == before + 1); /* this entry point ran */
     tu_diff d = tu_compare(fb, ref);
-    const double scale = (e->v & RBF_VARIANT_EXP_FAST) ? 20.0 : 1.0;
+    const double scale = e->fast_exp ? 20.0 : 1.0;
     printf("  %-40s vs reference: rmse %.2e max %.2e (mean %.4f)\n", e->name, d.rmse, d.max_abs,
            d.mean_b);
     assert_true(d.mean_b > 0.01); /* not an empty image */
@@ -88,19 +92,22 @@ static void render_entry(void **state)
 
 int main(void)
 {
-    /* 4 backends x RBF_VARIANT_COUNT */
-    static entry entries[(RBF_ISA_COUNT - 1) * RBF_VARIANT_COUNT];
-    static struct CMUnitTest tests[(RBF_ISA_COUNT - 1) * RBF_VARIANT_COUNT];
+    /* 4 backends x RBF_VARIANT_COUNT x 2 exp modes */
+    static entry entries[(RBF_ISA_COUNT - 1) * RBF_VARIANT_COUNT * 2];
+    static struct CMUnitTest tests[(RBF_ISA_COUNT - 1) * RBF_VARIANT_COUNT * 2];
     int n = 0;
     for (int isa = RBF_ISA_SCALAR; isa < RBF_ISA_COUNT; ++isa)
-        for (unsigned v = 0; v < RBF_VARIANT_COUNT; ++v, ++n) {
-            entry *e = &entries[n];
-            char vname[64];
-            e->isa = (rbf_isa)isa;
-            e->v = v;
-            snprintf(e->name, sizeof e->name, "%s variant %u (%s)", rbf_isa_name(e->isa), v,
-                     rbf_variant_name(v, vname, sizeof vname));
-            tests[n] = (struct CMUnitTest){e->name, render_entry, NULL, NULL, e};
-        }
+        for (unsigned v = 0; v < RBF_VARIANT_COUNT; ++v)
+            for (int fast = 0; fast <= 1; ++fast, ++n) {
+                entry *e = &entries[n];
+                char vname[64];
+                e->isa = (rbf_isa)isa;
+                e->v = v;
+                e->fast_exp = fast;
+                snprintf(e->name, sizeof e->name, "%s variant %u (%s), %s exp",
+                         rbf_isa_name(e->isa), v, rbf_variant_name(v, vname, sizeof vname),
+                         fast ? "fast" : "accurate");
+                tests[n] = (struct CMUnitTest){e->name, render_entry, NULL, NULL, e};
+            }
     return _cmocka_run_group_tests("variants", tests, (size_t)n, NULL, NULL);
 }

@@ -80,27 +80,36 @@ RBF_INLINE vfloat RBF_FN(pow_int)(vfloat x, int n)
     return r;
 }
 
-/* Blinn-Phong of a field's colour q[0..2] at value phi with gradient sums
- * (sx, sy, sz) (grad Phi = -grad_scale s, so n = s / |s|): lit colour
- * c (ambient + diffuse max(0, n.l)) + specular max(0, n.h)^shininess; lanes
- * where |grad Phi| <= unlit_ratio |Phi| keep c. */
-RBF_INLINE void RBF_FN(shade)(const rbf_frame *f, vfloat q[4], vfloat phi, vfloat sx, vfloat sy,
-                              vfloat sz, vfloat hx, vfloat hy, vfloat hz)
+/* Blinn-Phong of a field's colour q[0..2] (q[3]: its tau) at value phi with
+ * gradient sums (sx, sy, sz) (grad Phi = -grad_scale s, so n = s / |s|): lit
+ * colour c (ambient + diffuse max(0, n.l)) + specular max(0, n.h)^shininess;
+ * lanes where |grad Phi| <= unlit_ratio |Phi| keep c. Only the lanes that can
+ * show it are shaded: an inactive lane, or one where the field's tau is 0,
+ * adds exactly nothing whatever its colour (weight 0 alone, or tau_m c_m = 0
+ * in the mix of fields), so a vector of such lanes costs one test. */
+RBF_INLINE void RBF_FN(shade)(const rbf_frame *f, vfloat q[4], vmask act, vfloat phi, vfloat sx,
+                              vfloat sy, vfloat sz, vfloat hx, vfloat hy, vfloat hz)
 {
     const vfloat zero = vf_set1(0.0f);
+    const vmask shows = vm_and(act, vf_gt(q[3], zero));
+    if (!vm_any(shows))
+        return;
     const vfloat s2 = vf_fma(sx, sx, vf_fma(sy, sy, vf_mul(sz, sz)));
     /* |grad| > ratio |phi|  <=>  s2 > (ratio / grad_scale)^2 phi^2 */
     const vfloat lim = vf_mul(vf_set1(f->unlit_ratio / f->grad_scale), phi);
-    const vmask lit = vm_and(vf_gt(s2, vf_mul(lim, lim)), vf_gt(s2, zero));
+    const vmask lit = vm_and(shows, vm_and(vf_gt(s2, vf_mul(lim, lim)), vf_gt(s2, zero)));
     if (!vm_any(lit))
         return;
-    const vfloat inv = vf_select(lit, vf_div(vf_set1(1.0f), vf_sqrt(s2)), zero);
+    const vfloat inv = vf_rsqrt(vf_select(lit, s2, vf_set1(1.0f)));
     const vfloat nx = vf_mul(sx, inv), ny = vf_mul(sy, inv), nz = vf_mul(sz, inv);
     const vfloat ndl = vf_fma(nx, vf_set1(f->light[0]),
                               vf_fma(ny, vf_set1(f->light[1]), vf_mul(nz, vf_set1(f->light[2]))));
-    const vfloat ndh = vf_fma(nx, hx, vf_fma(ny, hy, vf_mul(nz, hz)));
     const vfloat k = vf_fma(vf_set1(f->diffuse), vf_max(ndl, zero), vf_set1(f->ambient));
-    const vfloat spec = vf_mul(vf_set1(f->specular), RBF_FN(pow_int)(vf_max(ndh, zero), f->shininess));
+    vfloat spec = zero;
+    if (f->specular > 0.0f) {
+        const vfloat ndh = vf_fma(nx, hx, vf_fma(ny, hy, vf_mul(nz, hz)));
+        spec = vf_mul(vf_set1(f->specular), RBF_FN(pow_int)(vf_max(ndh, zero), f->shininess));
+    }
     for (int ch = 0; ch < 3; ++ch)
         q[ch] = vf_select(lit, vf_fma(q[ch], k, spec), q[ch]);
 }
@@ -110,7 +119,7 @@ RBF_INLINE void RBF_FN(shade)(const rbf_frame *f, vfloat q[4], vfloat phi, vfloa
  * transfer function; colour from it, or from the attribute map at
  * attribute sum / Phi (0 where Phi = 0); then shaded. */
 RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t stride, int m,
-                                     vfloat hx, vfloat hy, vfloat hz, vfloat q[4],
+                                     vmask act, vfloat hx, vfloat hy, vfloat hz, vfloat q[4],
                                      const rbf_variant v)
 {
     const vfloat phi = vf_load(b);
@@ -126,7 +135,7 @@ RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t 
             q[ch] = vf_select(some, a[ch], zero);
     }
     if (RBF_LIT(v))
-        RBF_FN(shade)(f, q, phi, vf_load(b + stride), vf_load(b + 2 * stride),
+        RBF_FN(shade)(f, q, act, phi, vf_load(b + stride), vf_load(b + 2 * stride),
                       vf_load(b + 3 * stride), hx, hy, hz);
 }
 
@@ -149,8 +158,9 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
         hz = vf_sub(vf_set1(f->light[2]), vf_load(pk->dz));
         const vfloat n2 = vf_fma(hx, hx, vf_fma(hy, hy, vf_mul(hz, hz)));
         /* l = d (light from behind the eye's view): no half vector, no highlight */
-        const vfloat inv = vf_select(vf_gt(n2, vf_set1(0.0f)),
-                                     vf_div(vf_set1(1.0f), vf_sqrt(n2)), vf_set1(0.0f));
+        const vmask some = vf_gt(n2, vf_set1(0.0f));
+        const vfloat inv = vf_select(some, vf_rsqrt(vf_select(some, n2, vf_set1(1.0f))),
+                                     vf_set1(0.0f));
         hx = vf_mul(hx, inv), hy = vf_mul(hy, inv), hz = vf_mul(hz, inv);
     }
     const vfloat plo = vf_load(pk->plo), phi = vf_load(pk->phi);
@@ -182,15 +192,15 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, const RBF_FN(packet) *pk,
         vfloat c[3], tau;
         if (!multi_field) {
             vfloat q[4];
-            RBF_FN(field_colour)(f, buf + (size_t)row * L, stride, 0, hx, hy, hz, q, v);
+            RBF_FN(field_colour)(f, buf + (size_t)row * L, stride, 0, act, hx, hy, hz, q, v);
             c[0] = q[0], c[1] = q[1], c[2] = q[2], tau = q[3];
         } else {
             /* tau = sum tau_m, c = sum tau_m c_m / tau: independent of field order */
             tau = c[0] = c[1] = c[2] = vf_set1(0.0f);
             for (int m = 0; m < f->num_fields; ++m) {
                 vfloat q[4];
-                RBF_FN(field_colour)(f, buf + m * field_stride + (size_t)row * L, stride, m, hx,
-                                     hy, hz, q, v);
+                RBF_FN(field_colour)(f, buf + m * field_stride + (size_t)row * L, stride, m, act,
+                                     hx, hy, hz, q, v);
                 tau = vf_add(tau, q[3]);
                 for (int ch = 0; ch < 3; ++ch)
                     c[ch] = vf_fma(q[3], q[ch], c[ch]);

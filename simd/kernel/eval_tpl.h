@@ -54,10 +54,12 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
 
 /* Runs the kernel over jobs [0, nj): job j adds survivor job_of[j] to window
  * row job_row[j]. Within a lane-sample the particles still add in traversal
- * order, so images do not depend on how the work was batched. */
-RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
-                                 RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
-                                 const rbf_variant v)
+ * order, so images do not depend on how the work was batched. exp_mode and
+ * plain (no smooth-kernel offset, no work counting) are constants in each of
+ * run_jobs' calls. */
+RBF_INLINE void RBF_FN(run_jobs_loop)(const rbf_frame *f, const RBF_FN(window) *win,
+                                      RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
+                                      const rbf_variant v, const int exp_mode, const int plain)
 {
     const float rc = f->p->radius_const;
     const float scale = f->table_scale;
@@ -74,9 +76,9 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     const float *const a = sv->a, *const r2 = sv->r2, *const gw = sv->gw, *const wa = sv->wa;
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
-    const int count = f->count_work; /* the loop is unswitched on it */
+    const int count = !plain && f->count_work;
     const vfloat off = vf_set1(f->kernel_offset);
-    const int smooth = f->kernel_offset != 0.0f; /* and on this */
+    const int smooth = !plain && f->kernel_offset != 0.0f;
     uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
         const int k = job_row[j], s = job_of[j];
@@ -85,7 +87,7 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
             &w, b, k, vf_set1(x[s]), vf_set1(y[s]), vf_set1(z[s]),
             RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const, RBF_PER_RADIUS(v) ? vf_set1(r2[s]) : r2_const,
             vf_set1(wt[s]), RBF_PER_RADIUS(v) && RBF_LIT(v) ? vf_set1(gw[s]) : vf_set1(wt[s]),
-            RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, off, smooth, RBF_EXP_MODE(v),
+            RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, off, smooth, exp_mode,
             !RBF_PER_RADIUS(v), RBF_LIT(v), RBF_ATTRIBUTE(v));
         if (count) {
             touched[s] += t;
@@ -95,6 +97,28 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     }
     cnt->evaluations += evaluations;
     cnt->rows_reached += rows_reached;
+}
+
+/* The exp mode is a per-frame choice, not a variant: branching on it once
+ * per flush (a few hundred jobs) measured the same as compiling it into the
+ * entry points (docs/analysis.md), and only this loop is duplicated. The
+ * common frame (Gaussian, no counting) gets a loop without those tests: the
+ * compiler left them in the loop (a compare and two branches per job). */
+RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
+                                 RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
+                                 const rbf_variant v)
+{
+    const int fast = f->exp_mode == RBF_EXP_FAST;
+    if (f->kernel_offset == 0.0f && !f->count_work) {
+        if (fast)
+            RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_FAST, 1);
+        else
+            RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_ACCURATE, 1);
+    } else if (fast) {
+        RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_FAST, 0);
+    } else {
+        RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_ACCURATE, 0);
+    }
 }
 
 /* Adds every survivor to the packet's window buffer and empties the list. */
