@@ -54,11 +54,12 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
 
 /* Runs the kernel over jobs [0, nj): job j adds survivor job_of[j] to window
  * row job_row[j]. Within a lane-sample the particles still add in traversal
- * order, so images do not depend on how the work was batched. count and
- * smooth are constants where the caller passes them (run_jobs). */
-RBF_INLINE void RBF_FN(job_loop)(const rbf_frame *f, const RBF_FN(window) *win,
-                                 RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
-                                 const rbf_variant v, const int count, const int smooth)
+ * order, so images do not depend on how the work was batched. exp_mode and
+ * plain (no smooth-kernel offset, no work counting) are constants in each of
+ * run_jobs' calls. */
+RBF_INLINE void RBF_FN(run_jobs_loop)(const rbf_frame *f, const RBF_FN(window) *win,
+                                      RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
+                                      const rbf_variant v, const int exp_mode, const int plain)
 {
     const float rc = f->p->radius_const;
     const float scale = f->table_scale;
@@ -75,7 +76,9 @@ RBF_INLINE void RBF_FN(job_loop)(const rbf_frame *f, const RBF_FN(window) *win,
     const float *const a = sv->a, *const r2 = sv->r2, *const gw = sv->gw, *const wa = sv->wa;
     const uint32_t *const field = sv->field;
     uint32_t *const touched = sv->touched;
+    const int count = !plain && f->count_work;
     const vfloat off = vf_set1(f->kernel_offset);
+    const int smooth = !plain && f->kernel_offset != 0.0f;
     const int truncated = f->support_s2 != NULL; /* amplitude-aware: per-particle bounds */
     uint64_t evaluations = 0, rows_reached = 0;
     for (int j = 0; j < nj; ++j) {
@@ -86,7 +89,7 @@ RBF_INLINE void RBF_FN(job_loop)(const rbf_frame *f, const RBF_FN(window) *win,
             RBF_PER_RADIUS(v) ? vf_set1(a[s]) : a_const,
             RBF_PER_RADIUS(v) || truncated ? vf_set1(r2[s]) : r2_const,
             vf_set1(wt[s]), RBF_PER_RADIUS(v) && RBF_LIT(v) ? vf_set1(gw[s]) : vf_set1(wt[s]),
-            RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, off, smooth, RBF_EXP_MODE(v),
+            RBF_ATTRIBUTE(v) ? vf_set1(wa[s]) : vf_set1(0.0f), stride, off, smooth, exp_mode,
             !RBF_PER_RADIUS(v), RBF_LIT(v), RBF_ATTRIBUTE(v));
         if (count) {
             touched[s] += t;
@@ -98,17 +101,26 @@ RBF_INLINE void RBF_FN(job_loop)(const rbf_frame *f, const RBF_FN(window) *win,
     cnt->rows_reached += rows_reached;
 }
 
-/* The job loop unswitched by hand on the common case (no counting, the
- * Gaussian): GCC kept both tests, a float compare and two branches, in every
- * job. */
+/* The exp mode is a per-frame choice, not a variant: branching on it once
+ * per flush (a few hundred jobs) measured the same as compiling it into the
+ * entry points (docs/analysis.md), and only this loop is duplicated. The
+ * common frame (Gaussian, no counting) gets a loop without those tests: the
+ * compiler left them in the loop (a compare and two branches per job). */
 RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
                                  RBF_FN(survivors) *sv, int nj, rbf_counters *cnt,
                                  const rbf_variant v)
 {
-    if (!f->count_work && f->kernel_offset == 0.0f)
-        RBF_FN(job_loop)(f, win, sv, nj, cnt, v, 0, 0);
-    else
-        RBF_FN(job_loop)(f, win, sv, nj, cnt, v, f->count_work, f->kernel_offset != 0.0f);
+    const int fast = f->exp_mode == RBF_EXP_FAST;
+    if (f->kernel_offset == 0.0f && !f->count_work) {
+        if (fast)
+            RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_FAST, 1);
+        else
+            RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_ACCURATE, 1);
+    } else if (fast) {
+        RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_FAST, 0);
+    } else {
+        RBF_FN(run_jobs_loop)(f, win, sv, nj, cnt, v, RBF_EXP_ACCURATE, 0);
+    }
 }
 
 /* Adds every survivor to the packet's window buffer and empties the list. */
