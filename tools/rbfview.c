@@ -468,7 +468,7 @@ static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
     snprintf(out, cap,
              "%.1f FPS  %.1f MS/FRAME  %.3f G EVAL/S\n%s\n"
              "SIGMA %g  KAPPA %g  DT %.4g\nALPHA_EXT %g  OPACITY %g\n"
-             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS  LIGHT %s  SPHERES %s  COLOUR BY %s\n%zu PARTICLES  FRAME %u/%zu%s%s%s",
+             "TF %s [%.3g, %.3g]  FIELDS %s\n%s  %d THREADS  LIGHT %s  SPHERES %s  COLOUR BY %.16s\n%zu PARTICLES  FRAME %u/%zu%s%s%s",
              rate, f->stats.ms, sec > 0 ? (double)f->stats.evaluations / sec * 1e-9 : 0.0, res,
              (double)p->sigma, (double)p->kappa, (double)p->dt, (double)p->alpha_ext,
              (double)p->opacity_scale, rbfv_colormap_name(v->colormap), (double)v->range_x0,
@@ -519,7 +519,7 @@ static void draw(rbfv_viewer *v)
     if (v->tex && v->have_shown)
         SDL_RenderCopy(v->ren, v->tex, NULL, NULL);
     if (v->show_overlay && v->have_shown) {
-        char text[1024];
+        char text[2048];
         int scale = v->desc.params.width >= 900 ? 2 : 1, w, h, i;
         overlay_text(v, text, sizeof text);
         rbfv_text_size(text, scale, &w, &h);
