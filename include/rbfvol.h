@@ -95,9 +95,9 @@ void rbf_isa_packet_shape(rbf_isa isa, int *lanes, int *width, int *height);
 typedef struct rbf_scene rbf_scene;
 
 typedef enum rbf_bvh_quality {
-    RBF_BVH_LOW = 0,    /* Morton-code build: fastest */
-    RBF_BVH_MEDIUM,     /* binned SAH (default) */
-    RBF_BVH_HIGH        /* SAH with more effort; never spatial splits */
+    RBF_BVH_LOW = 0,    /* Embree Morton-code build over the particles */
+    RBF_BVH_MEDIUM,     /* Morton cells of <= leaf particles, SAH above them (default; fastest) */
+    RBF_BVH_HIGH        /* binned SAH over the particles; never spatial splits */
 } rbf_bvh_quality;
 
 rbf_status rbf_scene_create(rbf_scene **out);
