@@ -22,6 +22,12 @@ for f in include/rbfvol.h include/rbfvol_io.h include/rbfvol_image.h include/rbf
          lib/pkgconfig/rbfvol.pc lib/pkgconfig/rbfvol-io.pc lib/pkgconfig/rbfvol-image.pc; do
   [ -e "$PREFIX/$f" ] || { echo "FAIL: not installed: $f"; exit 1; }
 done
+# Every tool this build made is installed (rbfview only where SDL2 was found).
+for tool in rbfrender rbfbench rbfload rbfview; do
+  if [ -x "$BUILD/tools/$tool" ] && [ ! -x "$PREFIX/bin/$tool" ]; then
+    echo "FAIL: $tool was built but not installed"; exit 1
+  fi
+done
 
 for kind in shared static; do
   static=OFF
