@@ -378,10 +378,10 @@ static void reference_row(void *user, int j, int worker)
                     for (int ch = 0; ch < 3; ++ch)
                         c[ch] /= tau;
                 const double alpha = 1.0 - exp(-tau * dt * w);
-                const double w = (1.0 - A) * alpha;
+                const double gain = (1.0 - A) * alpha; /* not w: that is the step width */
                 for (int ch = 0; ch < 3; ++ch)
-                    C[ch] += w * c[ch];
-                A += w;
+                    C[ch] += gain * c[ch];
+                A += gain;
                 if (params->alpha_ext < 1.0f && A >= params->alpha_ext)
                     break;
             }
