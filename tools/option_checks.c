@@ -20,30 +20,36 @@ static int find(const rbft_cli_analysis *an, const char *name)
 static rbft_status check_values(const rbft_desc *cli, rbft_error *err)
 {
     const rbf_render_params *p = &cli->params;
-    const uint64_t s = cli->set;
-    if ((s & RBFT_SET_DT) && !(p->dt > 0.0f))
+    const rbft_set s = cli->set;
+    if (rbft_set_has(s, RBFT_SET_DT) && !(p->dt > 0.0f))
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "--dt %g: the sample spacing must be > 0 (world units)", (double)p->dt);
-    if ((s & RBFT_SET_SIGMA) && !(p->sigma > 0.0f && p->sigma <= 1000.0f))
+    if (rbft_set_has(s, RBFT_SET_SIGMA) && !(p->sigma > 0.0f && p->sigma <= 1000.0f))
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "--sigma %g: the support (in radii) must be in (0, 1000]",
                          (double)p->sigma);
-    if ((s & RBFT_SET_KAPPA) && !(p->kappa > 0.0f))
+    if (rbft_set_has(s, RBFT_SET_KAPPA) && !(p->kappa > 0.0f))
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--kappa %g: must be > 0", (double)p->kappa);
-    if ((s & RBFT_SET_OPACITY) && !(p->opacity_scale >= 0.0f))
+    if (rbft_set_has(s, RBFT_SET_OPACITY) && !(p->opacity_scale >= 0.0f))
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--opacity %g: must be >= 0",
                          (double)p->opacity_scale);
-    if ((s & RBFT_SET_ALPHA_EXT) && !(p->alpha_ext > 0.0f && p->alpha_ext <= 1.0f))
+    if (rbft_set_has(s, RBFT_SET_ALPHA_EXT) && !(p->alpha_ext > 0.0f && p->alpha_ext <= 1.0f))
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "--alpha-ext %g: the early-termination opacity must be in (0, 1]",
                          (double)p->alpha_ext);
-    if ((s & RBFT_SET_BUFFER_LEN) && p->buffer_len > 4096)
+    if (rbft_set_has(s, RBFT_SET_BUFFER_LEN) && p->buffer_len > 4096)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--buffer-len %d: must be in [1, 4096]",
                          p->buffer_len);
-    if ((s & RBFT_SET_TILE) && p->tile_size > 4096)
+    if (rbft_set_has(s, RBFT_SET_TILE) && p->tile_size > 4096)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--tile %d: must be in [1, 4096]",
                          p->tile_size);
-    if ((s & RBFT_SET_THREADS) && p->threads > 1024)
+    if (rbft_set_has(s, RBFT_SET_ADAPTIVE_STEPS) && p->adaptive_steps > 1.0f &&
+        p->adaptive_steps < 3.0f)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--adaptive-steps %g has no effect: the step widths are powers of 3 "
+                         "(use 3, 9, 27, ..., or 0 for every step)",
+                         (double)p->adaptive_steps);
+    if (rbft_set_has(s, RBFT_SET_THREADS) && p->threads > 1024)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--threads %d: must be in [0, 1024]",
                          p->threads);
     return RBFT_OK;
@@ -55,16 +61,18 @@ static rbft_status check_projection(const rbft_desc *cli, const rbft_cli_analysi
                                     rbft_error *err)
 {
     static const struct {
-        uint64_t bit;
+        int bit;
         const char *name;
     } bits[] = {{RBFT_SET_COLORMAP, "--colormap"}, {RBFT_SET_RANGE, "--range"},
                 {RBFT_SET_LOG, "--log"},           {RBFT_SET_DT, "--dt"},
                 {RBFT_SET_OPACITY, "--opacity"},   {RBFT_SET_ALPHA_EXT, "--alpha-ext"},
-                {RBFT_SET_TARGET_ERROR, "--target-error"}, {RBFT_SET_REFERENCE, "--reference"}};
+                {RBFT_SET_TARGET_ERROR, "--target-error"}, {RBFT_SET_REFERENCE, "--reference"},
+                {RBFT_SET_ADAPTIVE_STEPS, "--adaptive-steps"},
+                {RBFT_SET_AMPLITUDE_TOLERANCE, "--amplitude-tolerance"}};
     static const char why[] = "has no effect with --mode projection (column density of all "
                               "fields, its own colour map: see --projection-scale)";
     for (size_t k = 0; k < sizeof bits / sizeof bits[0]; ++k)
-        if (cli->set & bits[k].bit)
+        if (rbft_set_has(cli->set, bits[k].bit))
             return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s %s", bits[k].name, why);
     if (an && an->count > 0) /* every analysis option is a volume feature */
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s %s", an->name[0], why);
@@ -92,7 +100,8 @@ rbft_status rbft_check_render_options(const rbft_desc *cli, const rbft_desc *fin
                          "--spheres %g: a ball must lie inside its particle's support: at most "
                          "--sigma (%g)",
                          (double)p.sphere_scale, (double)p.sigma);
-    by = find(an, "color-by") >= 0 || ((final->set & RBFT_SET_COLOR_BY) && final->color_by[0]);
+    by = find(an, "color-by") >= 0 ||
+         (rbft_set_has(final->set, RBFT_SET_COLOR_BY) && final->color_by[0]);
     if (!by && find(an, "color-map") >= 0)
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "--color-map colours the --color-by quantity and has no effect without "

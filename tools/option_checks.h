@@ -21,8 +21,10 @@ typedef struct rbft_cli_analysis {
  *   --dt, --sigma, --kappa, --opacity, --alpha-ext, --buffer-len, --tile,
  *   --threads against the renderer's ranges;
  *   every analysis value (as rbft_analysis_option would), --spheres <= sigma;
+ *   --adaptive-steps strictly between 1 and 3 (widths are powers of 3: no effect);
  *   options --mode projection ignores (colour maps, range, log, dt, opacity,
- *   lighting, balls, colour by, shown fields, target error, reference);
+ *   lighting, balls, colour by, shown fields, target error, reference, adaptive
+ *   steps, amplitude tolerance);
  *   --color-map / --color-range without a --color-by (here or in the scene file). */
 rbft_status rbft_check_render_options(const rbft_desc *cli, const rbft_desc *final,
                                       const rbft_cli_analysis *an, rbft_error *err);

@@ -114,6 +114,12 @@ static void usage(FILE *f)
         "  --target-error E    choose sigma, dt, alpha-ext and exp for this max abs\n"
         "                      image error (1e-6 .. 1; docs/accuracy.md); pilot renders\n"
         "                      make each frame many times slower than the default\n"
+        "  --adaptive-steps F  the step grows with the pixel footprint and as the ray's\n"
+        "                      transmittance falls, up to F dt (3, 9, 27, ...; 1 .. 10000;\n"
+        "                      0: every step, the default; docs/accuracy.md)\n"
+        "  --amplitude-tolerance E  a particle's support ends where its term falls\n"
+        "                      below E times its transfer function's range (0 .. 1;\n"
+        "                      0: off, the default; docs/accuracy.md)\n"
         "  --mode M            volume (default) | projection: column density, exact\n"
         "                      (no dt), all fields summed, own colour map\n"
         "  --projection-scale S  log (default: 4 decades below the maximum) | linear\n"
@@ -165,7 +171,8 @@ enum opt_id {
     O_ISA, O_EXP, O_WIDTH, O_HEIGHT, O_BACKGROUND, O_FRAMES, O_REFERENCE, O_OUTPUT, O_DEMO,
     O_QUIET, O_HELP, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG, O_ALL_FRAMES, O_MP4, O_FPS, O_LEGEND,
     O_FRAME_RANGE,
-    O_KERNEL, O_TARGET_ERROR, O_MODE, O_PROJECTION_SCALE,
+    O_KERNEL, O_TARGET_ERROR, O_MODE, O_PROJECTION_SCALE, O_ADAPTIVE_STEPS,
+    O_AMPLITUDE_TOLERANCE,
     O_READ /* a read option of particle_file.h */
 };
 
@@ -192,6 +199,7 @@ static const opt_def opt_defs[] = {
     {"exp", O_EXP, 1},               {"width", O_WIDTH, 1},
     {"kernel", O_KERNEL, 1},         {"target-error", O_TARGET_ERROR, 1},
     {"mode", O_MODE, 1},             {"projection-scale", O_PROJECTION_SCALE, 1},
+    {"adaptive-steps", O_ADAPTIVE_STEPS, 1}, {"amplitude-tolerance", O_AMPLITUDE_TOLERANCE, 1},
     {"height", O_HEIGHT, 1},         {"background", O_BACKGROUND, 1},
     {"frames", O_FRAMES, 1},         {"reference", O_REFERENCE, 0},
     {"output", O_OUTPUT, 1},         {"demo", O_DEMO, 0},
@@ -231,30 +239,30 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         if (rbft_scene_from_name(arg, &d->generator, &e) != RBFT_OK)
             return usage_error("%s%s", e.message, "");
         d->source = RBFT_SOURCE_GENERATOR;
-        d->set |= RBFT_SET_SOURCE;
+        rbft_set_add(&d->set, RBFT_SET_SOURCE);
         break;
     case O_N:
         if (!rbft_parse_count(arg, &d->n))
             return BAD();
-        d->set |= RBFT_SET_N;
+        rbft_set_add(&d->set, RBFT_SET_N);
         break;
     case O_SEED:
         if (!rbft_parse_count(arg, &d->seed))
             return BAD();
-        d->set |= RBFT_SET_SEED;
+        rbft_set_add(&d->set, RBFT_SET_SEED);
         break;
     case O_FILE:
         if (!copy_path(d->file, sizeof d->file, arg))
             return BAD();
         d->source = RBFT_SOURCE_FILE;
-        d->set |= RBFT_SET_SOURCE;
+        rbft_set_add(&d->set, RBFT_SET_SOURCE);
         break;
     case O_FORMAT:
         if (rbft_format_check(arg, &e) != RBFT_OK)
             return usage_error("%s%s", e.message, "");
         if (!copy_path(d->format, sizeof d->format, arg))
             return BAD();
-        d->set |= RBFT_SET_FORMAT;
+        rbft_set_add(&d->set, RBFT_SET_FORMAT);
         break;
     case O_SCENE_FILE: o->scene_file = arg; break;
     case O_SAVE_SCENE: o->save_scene = arg; break;
@@ -262,17 +270,17 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_BVH_QUALITY:
         if (rbft_bvh_quality_from_name(arg, &d->bvh_quality, &e) != RBFT_OK)
             return usage_error("%s%s", e.message, "");
-        d->set |= RBFT_SET_BVH_QUALITY;
+        rbft_set_add(&d->set, RBFT_SET_BVH_QUALITY);
         break;
     case O_LEAF_SIZE:
         if (!rbft_parse_int(arg, 1, 1024, &d->leaf_size))
             return BAD();
-        d->set |= RBFT_SET_LEAF_SIZE;
+        rbft_set_add(&d->set, RBFT_SET_LEAF_SIZE);
         break;
     case O_PROJECTION:
         if (rbft_projection_from_name(arg, &d->camera.projection, &e) != RBFT_OK)
             return usage_error("%s%s", e.message, "");
-        d->set |= RBFT_SET_PROJECTION;
+        rbft_set_add(&d->set, RBFT_SET_PROJECTION);
         break;
     case O_EYE:
     case O_LOOK_AT:
@@ -283,24 +291,24 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
             return usage_error("--%s needs X,Y,Z, got '%s'", def->name, arg);
         for (a = 0; a < 3; ++a)
             dst[a] = v[a];
-        d->set |= def->id == O_EYE ? RBFT_SET_EYE
-                  : def->id == O_LOOK_AT ? RBFT_SET_LOOK_AT : RBFT_SET_UP;
+        rbft_set_add(&d->set, def->id == O_EYE ? RBFT_SET_EYE
+                  : def->id == O_LOOK_AT ? RBFT_SET_LOOK_AT : RBFT_SET_UP);
         break;
     }
     case O_FOVY:
         if (!rbft_parse_double(arg, &d->camera.fovy_degrees))
             return BAD();
-        d->set |= RBFT_SET_FOVY;
+        rbft_set_add(&d->set, RBFT_SET_FOVY);
         break;
     case O_ORTHO_HEIGHT:
         if (!rbft_parse_double(arg, &d->camera.height))
             return BAD();
-        d->set |= RBFT_SET_ORTHO_HEIGHT;
+        rbft_set_add(&d->set, RBFT_SET_ORTHO_HEIGHT);
         break;
     case O_TF:
         if (!copy_path(d->colormap, sizeof d->colormap, arg))
             return BAD();
-        d->set |= RBFT_SET_COLORMAP;
+        rbft_set_add(&d->set, RBFT_SET_COLORMAP);
         break;
     case O_READ:
         if (rbft_desc_read_option(d, def->name, arg, &e) != RBFT_OK) /* scene_layers.h */
@@ -310,7 +318,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case ID:                                      \
         if (!rbft_parse_float(arg, &d->params.FIELD))  \
             return BAD();                         \
-        d->set |= BIT;                            \
+        rbft_set_add(&d->set, BIT);               \
         break;
     FLOAT_OPT(O_DT, dt, RBFT_SET_DT)
     FLOAT_OPT(O_SIGMA, sigma, RBFT_SET_SIGMA)
@@ -322,7 +330,7 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case ID:                                              \
         if (!rbft_parse_int(arg, LO, HI, &d->params.FIELD))    \
             return BAD();                                 \
-        d->set |= BIT;                                    \
+        rbft_set_add(&d->set, BIT);                       \
         break;
     INT_OPT(O_BUFFER_LEN, buffer_len, 1, 1 << 20, RBFT_SET_BUFFER_LEN)
     INT_OPT(O_TILE, tile_size, 1, 65536, RBFT_SET_TILE)
@@ -334,43 +342,58 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         if (rbf_isa_from_name(arg, &d->params.isa) != RBF_OK)
             return usage_error("unknown --isa '%s'%s (expected scalar, sse, avx2, avx512, auto)",
                                arg, "");
-        d->set |= RBFT_SET_ISA;
+        rbft_set_add(&d->set, RBFT_SET_ISA);
         break;
     case O_EXP:
         if (rbft_exp_mode_from_name(arg, &d->params.exp_mode, &e) != RBFT_OK)
             return usage_error("%s%s", e.message, "");
-        d->set |= RBFT_SET_EXP;
+        rbft_set_add(&d->set, RBFT_SET_EXP);
         break;
     case O_KERNEL:
         if (rbf_kernel_from_name(arg, &d->params.kernel) != RBF_OK)
             return usage_error("unknown --kernel '%s'%s (expected gaussian or smooth)", arg, "");
-        d->set |= RBFT_SET_KERNEL;
+        rbft_set_add(&d->set, RBFT_SET_KERNEL);
         break;
     case O_TARGET_ERROR:
         if (!rbft_parse_float(arg, &d->params.target_error) ||
             !(d->params.target_error >= 1e-6f && d->params.target_error <= 1.0f))
             return usage_error("--target-error needs a value in [1e-6, 1], got '%s'%s", arg, "");
-        d->set |= RBFT_SET_TARGET_ERROR;
+        rbft_set_add(&d->set, RBFT_SET_TARGET_ERROR);
+        break;
+    case O_ADAPTIVE_STEPS: /* the library's range (rbfvol.h), as rbfbench takes it */
+        if (!rbft_parse_float(arg, &d->params.adaptive_steps) ||
+            !(d->params.adaptive_steps == 0.0f ||
+              (d->params.adaptive_steps >= 1.0f && d->params.adaptive_steps <= 1e4f)))
+            return usage_error("--adaptive-steps needs 0 (off) or a factor in [1, 10000], got "
+                               "'%s'%s", arg, "");
+        rbft_set_add(&d->set, RBFT_SET_ADAPTIVE_STEPS);
+        break;
+    case O_AMPLITUDE_TOLERANCE:
+        if (!rbft_parse_float(arg, &d->params.amplitude_tolerance) ||
+            !(d->params.amplitude_tolerance >= 0.0f && d->params.amplitude_tolerance < 1.0f))
+            return usage_error("--amplitude-tolerance needs 0 (off) or a value in (0, 1), got "
+                               "'%s'%s", arg, "");
+        rbft_set_add(&d->set, RBFT_SET_AMPLITUDE_TOLERANCE);
         break;
     case O_MODE:
         if (strcmp(arg, "volume") != 0 && strcmp(arg, "projection") != 0)
             return usage_error("unknown --mode '%s'%s (expected volume or projection)", arg, "");
         d->projection_mode = strcmp(arg, "projection") == 0;
-        d->set |= RBFT_SET_MODE;
+        rbft_set_add(&d->set, RBFT_SET_MODE);
         break;
     case O_PROJECTION_SCALE:
         if (strcmp(arg, "log") != 0 && strcmp(arg, "linear") != 0)
             return usage_error("unknown --projection-scale '%s'%s (expected log or linear)", arg,
                                "");
         d->projection_linear = strcmp(arg, "linear") == 0;
-        d->set |= RBFT_SET_PROJECTION_SCALE;
+        rbft_set_add(&d->set, RBFT_SET_PROJECTION_SCALE);
         break;
     case O_BACKGROUND:
         if (!rbft_parse_vec(arg, 4, v))
             return usage_error("--%s needs R,G,B,A, got '%s'", def->name, arg);
         for (a = 0; a < 4; ++a)
             d->params.background[a] = (float)v[a];
-        d->set |= RBFT_SET_BACKGROUND;
+        rbft_set_add(&d->set, RBFT_SET_BACKGROUND);
         break;
     case O_FRAMES:
         if (!rbft_parse_int(arg, 1, MAX_FRAMES, &o->frames))
@@ -378,12 +401,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         break;
     case O_REFERENCE:
         d->reference = 1;
-        d->set |= RBFT_SET_REFERENCE;
+        rbft_set_add(&d->set, RBFT_SET_REFERENCE);
         break;
     case O_OUTPUT:
         if (!copy_path(d->output, sizeof d->output, arg))
             return BAD();
-        d->set |= RBFT_SET_OUTPUT;
+        rbft_set_add(&d->set, RBFT_SET_OUTPUT);
         break;
     case O_AZIMUTH:
     case O_ELEVATION:
@@ -401,18 +424,18 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
     case O_RANGE:
         if (strcmp(arg, "auto") == 0) {
             o->range_auto = 1;
-            d->set &= ~RBFT_SET_RANGE;
+            rbft_set_remove(&d->set, RBFT_SET_RANGE);
             break;
         }
         if (!parse_range(arg, d->range))
             return usage_error("--range needs LO:HI (finite, LO < HI) or auto, got '%s'%s", arg,
                                "");
         o->range_auto = 0;
-        d->set |= RBFT_SET_RANGE;
+        rbft_set_add(&d->set, RBFT_SET_RANGE);
         break;
     case O_ALL_FRAMES: /* recorded by --save-scene (trajectory) */
         o->all_frames = d->all_frames = 1;
-        d->set |= RBFT_SET_TRAJECTORY;
+        rbft_set_add(&d->set, RBFT_SET_TRAJECTORY);
         break;
     case O_FRAME_RANGE: { /* A:B or A: (to the end), 0-based; implies --all-frames */
         char *end = NULL;
@@ -425,28 +448,28 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         d->frame_first = (uint32_t)a0;
         d->frame_last = (uint32_t)b0;
         o->all_frames = d->all_frames = 1;
-        d->set |= RBFT_SET_TRAJECTORY;
+        rbft_set_add(&d->set, RBFT_SET_TRAJECTORY);
         break;
     }
     case O_LEGEND:
         d->legend = 1;
-        d->set |= RBFT_SET_LEGEND;
+        rbft_set_add(&d->set, RBFT_SET_LEGEND);
         break;
     case O_MP4:
         o->mp4 = arg;
         if (!copy_path(d->mp4, sizeof d->mp4, arg))
             return BAD();
-        d->set |= RBFT_SET_MP4;
+        rbft_set_add(&d->set, RBFT_SET_MP4);
         break;
     case O_FPS:
         if (!rbft_parse_int(arg, 1, 240, &o->fps))
             return BAD();
         d->fps = o->fps;
-        d->set |= RBFT_SET_FPS;
+        rbft_set_add(&d->set, RBFT_SET_FPS);
         break;
     case O_LOG:
         d->log_scale = 1;
-        d->set |= RBFT_SET_LOG;
+        rbft_set_add(&d->set, RBFT_SET_LOG);
         break;
     case O_DEMO: o->demo = 1; break;
     case O_QUIET: o->quiet = 1; break;
@@ -570,7 +593,7 @@ static int hdf5_density(rbft_desc *d, rbft_particles *p)
 {
     rbf_read_options ro;
     rbft_error e;
-    if (d->source != RBFT_SOURCE_FILE || (d->set & RBFT_SET_VALUE_MODE) ||
+    if (d->source != RBFT_SOURCE_FILE || rbft_set_has(d->set, RBFT_SET_VALUE_MODE) ||
         !(strcmp(d->format, "hdf5") == 0 ||
           (strcmp(d->format, "auto") == 0 && rbf_format_from_path(d->file) == RBF_FORMAT_HDF5)))
         return 0;
@@ -579,7 +602,7 @@ static int hdf5_density(rbft_desc *d, rbft_particles *p)
     if (rbft_load_particles(d->file, d->format, &ro, p, &e) != RBFT_OK)
         return 0; /* no Density (or another error, which the plain read reports) */
     d->read.value_mode = RBF_VALUE_DENSITY;
-    d->set |= RBFT_SET_VALUE_MODE;
+    rbft_set_add(&d->set, RBFT_SET_VALUE_MODE);
     say("values      the snapshot's Density (--value-mode mass-density: Phi ~ mass density; "
         "constant: the old default)\n");
     return 1;
@@ -613,7 +636,7 @@ static int cpk_fields(const options *o, rbft_desc *d, rbft_particles *p)
     const char *fmt = strcmp(d->format, "auto") == 0 ? rbf_format_name(rbf_format_from_path(d->file))
                                                      : d->format;
     int colored, k, known = 0;
-    if (d->source != RBFT_SOURCE_FILE || (d->set & RBFT_SET_FIELD_MODE) ||
+    if (d->source != RBFT_SOURCE_FILE || rbft_set_has(d->set, RBFT_SET_FIELD_MODE) ||
         !rbft_analysis_wants_balls(o->analysis_name, o->analysis_arg, o->num_analysis, &colored) ||
         colored)
         return -1;
@@ -626,7 +649,7 @@ static int cpk_fields(const options *o, rbft_desc *d, rbft_particles *p)
     if (rbft_load_particles(d->file, d->format, &ro, p, &e) != RBFT_OK)
         return -1; /* e.g. a LAMMPS dump without an element column */
     d->read.field_mode = RBF_FIELD_ELEMENT;
-    d->set |= RBFT_SET_FIELD_MODE;
+    rbft_set_add(&d->set, RBFT_SET_FIELD_MODE);
     say("fields      one per element, for CPK ball colours (--field-mode one keeps one "
         "field, --sphere-color sets the colour)\n");
     return 0;
@@ -739,6 +762,9 @@ static void print_params(const rbft_desc *d)
     if (p->target_error > 0.0f)
         say("target      max abs error %g: sigma, dt, alpha_ext and exp are chosen per frame\n",
             (double)p->target_error);
+    if (p->adaptive_steps > 1.0f || p->amplitude_tolerance > 0.0f)
+        say("trade       adaptive steps %g, amplitude tolerance %g\n",
+            (double)p->adaptive_steps, (double)p->amplitude_tolerance);
 }
 
 /* The transfer functions: from the command line's classification options, or
@@ -751,10 +777,11 @@ static void print_params(const rbft_desc *d)
 static int classify(const options *o, const rbft_desc *file_d, const rbft_preset *preset,
                     const rbft_particles *l, rbft_desc *d)
 {
-    const int from_cli = (o->d.set & (RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_LOG)) ||
+    const int from_cli =
+        rbft_set_any(o->d.set, RBFT_SET_OF(RBFT_SET_COLORMAP, RBFT_SET_RANGE, RBFT_SET_LOG)) ||
                          o->range_auto;
     const int from_data = d->source == RBFT_SOURCE_FILE &&
-                          !((file_d->set | o->d.set) & RBFT_SET_TFNS);
+                          !rbft_set_has(rbft_set_union(file_d->set, o->d.set), RBFT_SET_TFNS);
     const int nf = (int)l->num_fields;
     float range[2], ranges[RBFT_MAX_FIELDS][2], a_max = preset->tf_amax;
     int is_signed = 0, want_auto, f, per_field = 0, any_signed;
@@ -762,7 +789,7 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
     rbft_error e;
     char list[RBFT_PATH_LEN];
     if (!from_cli && !from_data) {
-        if (!(d->set & RBFT_SET_RANGE)) { /* record the range the colour maps span */
+        if (!rbft_set_has(d->set, RBFT_SET_RANGE)) { /* record the range the colour maps span */
             d->range[0] = preset->tf_x0;
             d->range[1] = preset->tf_x1;
         }
@@ -770,13 +797,15 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
     }
     range[0] = preset->tf_x0;
     range[1] = preset->tf_x1;
-    if (d->set & RBFT_SET_RANGE)
+    if (rbft_set_has(d->set, RBFT_SET_RANGE))
         memcpy(range, d->range, sizeof range);
-    want_auto = o->range_auto || (d->source == RBFT_SOURCE_FILE && !(d->set & RBFT_SET_RANGE));
+    want_auto = o->range_auto ||
+                (d->source == RBFT_SOURCE_FILE && !rbft_set_has(d->set, RBFT_SET_RANGE));
     for (f = 0; f < RBFT_MAX_FIELDS; ++f)
         memcpy(ranges[f], range, sizeof range);
     /* a scene file's own per-field ranges, unless the command line gives a range */
-    if (!want_auto && !(o->d.set & RBFT_SET_RANGE) && (d->set & RBFT_SET_FIELD_RANGES) &&
+    if (!want_auto && !rbft_set_has(o->d.set, RBFT_SET_RANGE) &&
+        rbft_set_has(d->set, RBFT_SET_FIELD_RANGES) &&
         d->num_field_ranges == nf) {
         memcpy(ranges, d->field_ranges, sizeof ranges);
         per_field = 1;
@@ -849,7 +878,8 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_preset
     memcpy(d->range, range, sizeof range);
     d->num_field_ranges = per_field ? nf : 0;
     memcpy(d->field_ranges, ranges, sizeof d->field_ranges);
-    d->set |= RBFT_SET_TFNS | RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_FIELD_RANGES;
+    d->set = rbft_set_union(d->set, RBFT_SET_OF(RBFT_SET_TFNS, RBFT_SET_COLORMAP, RBFT_SET_RANGE,
+                                                RBFT_SET_FIELD_RANGES));
     return 0;
 }
 
@@ -906,7 +936,8 @@ static int render_trajectory(const options *o, const rbft_desc *d, rbft_analysis
     size_t frames = 0, f;
     double *bvh_ms = NULL, *render_ms = NULL, t0 = now_ms();
     int digits, num_tfns, rc = 0, bar = !quiet && isatty(2);
-    rbf_bvh_quality quality = (d->set & RBFT_SET_BVH_QUALITY) ? d->bvh_quality : RBF_BVH_LOW;
+    rbf_bvh_quality quality =
+        rbft_set_has(d->set, RBFT_SET_BVH_QUALITY) ? d->bvh_quality : RBF_BVH_LOW;
     rbf_status st;
     if (rbft_trajectory_open(d->file, d->format, &ro, &t, &frames, &e) != RBFT_OK) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
@@ -1078,8 +1109,8 @@ int main(int argc, char **argv)
         demo.seed = 1;
         demo.params.width = demo.params.height = DEMO_SIZE;
         strcpy(demo.output, DEMO_OUTPUT);
-        demo.set = RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_WIDTH |
-                   RBFT_SET_HEIGHT | RBFT_SET_OUTPUT;
+        demo.set = RBFT_SET_OF(RBFT_SET_SOURCE, RBFT_SET_N, RBFT_SET_SEED, RBFT_SET_WIDTH,
+                               RBFT_SET_HEIGHT, RBFT_SET_OUTPUT);
         rbft_desc_merge(&demo, &o.d); /* the command line still wins */
         o.d = demo;
         if (!o.frames)
@@ -1091,10 +1122,10 @@ int main(int argc, char **argv)
     o.all_frames = d.all_frames;
     o.mp4 = d.mp4[0] ? d.mp4 : NULL;
     o.fps = d.fps;
-    if ((o.d.set & RBFT_SET_FRAME) && !(o.d.set & RBFT_SET_TRAJECTORY))
+    if (rbft_set_has(o.d.set, RBFT_SET_FRAME) && !rbft_set_has(o.d.set, RBFT_SET_TRAJECTORY))
         o.all_frames = d.all_frames = 0; /* --frame N: that frame alone, even from a
                                            trajectory's scene file */
-    if (d.all_frames && !(d.set & RBFT_SET_FRAME))
+    if (d.all_frames && !rbft_set_has(d.set, RBFT_SET_FRAME))
         d.read.frame = d.frame_first;
 
     rc = check_outputs(&o, &d);
@@ -1213,7 +1244,7 @@ int main(int argc, char **argv)
         analysis.range_set = 1;
         rbft_desc_record_analysis(&analysis, &d.params, l.num_fields, &d);
     }
-    if (st == RBF_OK && (d.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
+    if (st == RBF_OK && rbft_set_any(d.set, RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE)))
         st = rbf_scene_set_bvh_options(scene, d.bvh_quality, d.leaf_size);
     if (st == RBF_OK)
         st = rbf_scene_commit(scene);

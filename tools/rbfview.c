@@ -104,7 +104,7 @@ static int set_color_by(rbfv_viewer *v, const char *source)
         return 1;
     memcpy(old, v->desc.color_by, sizeof old);
     snprintf(v->desc.color_by, sizeof v->desc.color_by, "%s", source);
-    v->desc.set &= ~RBFT_SET_COLOR_RANGE; /* the new quantity's own min:max */
+    rbft_set_remove(&v->desc.set, RBFT_SET_COLOR_RANGE); /* the new quantity's own min:max */
     if (rbfv_load(v, v->has_source ? &v->source : NULL, 1) != 0) {
         memcpy(v->desc.color_by, old, sizeof old);
         return 1;
@@ -319,7 +319,7 @@ static void on_event(rbfv_viewer *v, const SDL_Event *ev)
         if (ev->drop.file && strlen(ev->drop.file) < sizeof src.file) {
             strcpy(src.file, ev->drop.file);
             src.source = RBFT_SOURCE_FILE;
-            src.set = RBFT_SET_SOURCE;
+            src.set = RBFT_SET_OF(RBFT_SET_SOURCE);
             v->frame = 0;
             if (rbfv_load(v, &src, 0) != 0)
                 snprintf(v->status, sizeof v->status, "cannot load the dropped file");

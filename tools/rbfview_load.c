@@ -63,7 +63,7 @@ static int apply_option(rbfv_options *o, const char *name, const char *arg)
     static const struct {
         const char *name;
         size_t offset;
-        uint32_t bit;
+        int bit;
     } floats[] = {
         {"dt", offsetof(rbf_render_params, dt), RBFT_SET_DT},
         {"sigma", offsetof(rbf_render_params, sigma), RBFT_SET_SIGMA},
@@ -76,28 +76,28 @@ static int apply_option(rbfv_options *o, const char *name, const char *arg)
         if (strcmp(name, floats[k].name) == 0) {
             if (!rbft_parse_float(arg, (float *)((char *)&d->params + floats[k].offset)))
                 return usage_error("bad number", arg);
-            d->set |= floats[k].bit;
+            rbft_set_add(&d->set, floats[k].bit);
             return 0;
         }
     if (strcmp(name, "scene") == 0) {
         if (rbft_scene_from_name(arg, &d->generator, &e) != RBFT_OK)
             return usage_error(e.message, arg);
         d->source = RBFT_SOURCE_GENERATOR;
-        d->set |= RBFT_SET_SOURCE;
+        rbft_set_add(&d->set, RBFT_SET_SOURCE);
     } else if (strcmp(name, "n") == 0 || strcmp(name, "seed") == 0) {
         int is_n = name[0] == 'n';
         if (!rbft_parse_count(arg, is_n ? &d->n : &d->seed))
             return usage_error("bad count", arg);
-        d->set |= is_n ? RBFT_SET_N : RBFT_SET_SEED;
+        rbft_set_add(&d->set, is_n ? RBFT_SET_N : RBFT_SET_SEED);
     } else if (strcmp(name, "file") == 0) {
         if (!copy_path(d->file, sizeof d->file, arg))
             return usage_error("path too long", arg);
         d->source = RBFT_SOURCE_FILE;
-        d->set |= RBFT_SET_SOURCE;
+        rbft_set_add(&d->set, RBFT_SET_SOURCE);
     } else if (strcmp(name, "format") == 0) {
         if (rbft_format_check(arg, &e) != RBFT_OK || !copy_path(d->format, sizeof d->format, arg))
             return usage_error("bad format", arg);
-        d->set |= RBFT_SET_FORMAT;
+        rbft_set_add(&d->set, RBFT_SET_FORMAT);
     } else if (strcmp(name, "scene-file") == 0) {
         if (rbft_desc_read(arg, &o->file, &e) != RBFT_OK) {
             fprintf(stderr, "rbfview: %s\n", e.message);
@@ -110,16 +110,16 @@ static int apply_option(rbfv_options *o, const char *name, const char *arg)
     } else if (strcmp(name, "isa") == 0) {
         if (rbf_isa_from_name(arg, &d->params.isa) != RBF_OK)
             return usage_error("unknown --isa", arg);
-        d->set |= RBFT_SET_ISA;
+        rbft_set_add(&d->set, RBFT_SET_ISA);
     } else if (strcmp(name, "threads") == 0) {
         if (!rbft_parse_int(arg, 0, 4096, &d->params.threads))
             return usage_error("bad --threads", arg);
-        d->set |= RBFT_SET_THREADS;
+        rbft_set_add(&d->set, RBFT_SET_THREADS);
     } else if (strcmp(name, "width") == 0 || strcmp(name, "height") == 0) {
         int is_w = name[0] == 'w';
         if (!rbft_parse_int(arg, 16, 16384, is_w ? &d->params.width : &d->params.height))
             return usage_error("bad window size", arg);
-        d->set |= is_w ? RBFT_SET_WIDTH : RBFT_SET_HEIGHT;
+        rbft_set_add(&d->set, is_w ? RBFT_SET_WIDTH : RBFT_SET_HEIGHT);
     } else if (rbft_desc_read_option(d, name, arg, &e) != RBFT_OK) {
         return usage_error(e.message, arg ? arg : "");
     }
@@ -292,7 +292,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     /* preset < scene file < options (< the source switched to), as in rbfrender */
     rbft_desc_on_preset(&d, &preset, DEFAULT_SIZE, DEFAULT_SIZE, layers, 3, &base);
     base.read = read;
-    base.set |= d.source == RBFT_SOURCE_FILE ? RBFT_SET_READ_ALL : 0;
+    if (d.source == RBFT_SOURCE_FILE)
+        base.set = rbft_set_union(base.set, RBFT_SET_READ_ALL);
     copy_column(base.radius_column, sizeof base.radius_column, read.radius_column);
     copy_column(base.value_column, sizeof base.value_column, read.value_column);
     base.read.radius_column = base.read.value_column = NULL; /* d's buffers: not kept */
@@ -333,7 +334,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         drop(v, scene, &p, traj, analysis);
         return RBFV_EXIT_LIB;
     }
-    if (st == RBF_OK && (base.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE)))
+    if (st == RBF_OK &&
+        rbft_set_any(base.set, RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE)))
         st = rbf_scene_set_bvh_options(scene, base.bvh_quality, base.leaf_size);
     if (st == RBF_OK)
         st = rbf_scene_commit(scene);
@@ -377,7 +379,9 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         memcpy(v->desc.color_range, kept.color_range, sizeof kept.color_range);
         memcpy(v->desc.sphere_colors, kept.sphere_colors, sizeof kept.sphere_colors);
         v->desc.num_sphere_colors = kept.num_sphere_colors;
-        v->desc.set = (v->desc.set & ~(RBFT_SET_COLOR_RANGE)) | (kept.set & RBFT_SET_COLOR_RANGE);
+        rbft_set_remove(&v->desc.set, RBFT_SET_COLOR_RANGE);
+        if (rbft_set_has(kept.set, RBFT_SET_COLOR_RANGE))
+            rbft_set_add(&v->desc.set, RBFT_SET_COLOR_RANGE);
     } else {
         if (v->desc.params.width > 0 && v->window) /* keep the window's size */
             base.params.width = v->desc.params.width, base.params.height = v->desc.params.height;

@@ -293,7 +293,7 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
                 return fail(s, "path too long");
             strcpy(src.file, a);
             src.source = RBFT_SOURCE_FILE;
-            src.set = RBFT_SET_SOURCE;
+            src.set = RBFT_SET_OF(RBFT_SET_SOURCE);
             v->frame = 0;
             rc = rbfv_load(v, &src, 0);
             if (rc)
@@ -307,7 +307,7 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
                 !rbft_parse_count(b, &src.n))
                 return fail(s, "bad scene");
             src.source = RBFT_SOURCE_GENERATOR;
-            src.set = RBFT_SET_SOURCE | RBFT_SET_N;
+            src.set = RBFT_SET_OF(RBFT_SET_SOURCE, RBFT_SET_N);
             v->frame = 0;
             rc = rbfv_load(v, &src, 0);
             if (rc)

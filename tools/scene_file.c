@@ -102,98 +102,104 @@ rbf_read_options rbft_desc_read_options(const rbft_desc *d)
 
 void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
 {
-    uint64_t s = src->set;
+    const rbft_set s = src->set;
     int a;
-    if (s & RBFT_SET_SOURCE) {
+#define HAS(item) rbft_set_has(s, item)
+    if (HAS(RBFT_SET_SOURCE)) {
         dst->source = src->source;
         dst->generator = src->generator;
         memcpy(dst->file, src->file, sizeof dst->file);
     }
-    if (s & RBFT_SET_N) dst->n = src->n;
-    if (s & RBFT_SET_SEED) dst->seed = src->seed;
-    if (s & RBFT_SET_FORMAT) memcpy(dst->format, src->format, sizeof dst->format);
-    if (s & RBFT_SET_BVH_QUALITY) dst->bvh_quality = src->bvh_quality;
-    if (s & RBFT_SET_LEAF_SIZE) dst->leaf_size = src->leaf_size;
-    if (s & RBFT_SET_PROJECTION) dst->camera.projection = src->camera.projection;
+    if (HAS(RBFT_SET_N)) dst->n = src->n;
+    if (HAS(RBFT_SET_SEED)) dst->seed = src->seed;
+    if (HAS(RBFT_SET_FORMAT)) memcpy(dst->format, src->format, sizeof dst->format);
+    if (HAS(RBFT_SET_BVH_QUALITY)) dst->bvh_quality = src->bvh_quality;
+    if (HAS(RBFT_SET_LEAF_SIZE)) dst->leaf_size = src->leaf_size;
+    if (HAS(RBFT_SET_PROJECTION)) dst->camera.projection = src->camera.projection;
     for (a = 0; a < 3; ++a) {
-        if (s & RBFT_SET_EYE) dst->camera.eye[a] = src->camera.eye[a];
-        if (s & RBFT_SET_LOOK_AT) dst->camera.look_at[a] = src->camera.look_at[a];
-        if (s & RBFT_SET_UP) dst->camera.up[a] = src->camera.up[a];
+        if (HAS(RBFT_SET_EYE)) dst->camera.eye[a] = src->camera.eye[a];
+        if (HAS(RBFT_SET_LOOK_AT)) dst->camera.look_at[a] = src->camera.look_at[a];
+        if (HAS(RBFT_SET_UP)) dst->camera.up[a] = src->camera.up[a];
     }
-    if (s & RBFT_SET_FOVY) dst->camera.fovy_degrees = src->camera.fovy_degrees;
-    if (s & RBFT_SET_ORTHO_HEIGHT) dst->camera.height = src->camera.height;
-    if (s & RBFT_SET_TFNS) dst->tfns = src->tfns;
-    if (s & RBFT_SET_DT) dst->params.dt = src->params.dt;
-    if (s & RBFT_SET_SIGMA) dst->params.sigma = src->params.sigma;
-    if (s & RBFT_SET_KAPPA) dst->params.kappa = src->params.kappa;
-    if (s & RBFT_SET_OPACITY) dst->params.opacity_scale = src->params.opacity_scale;
-    if (s & RBFT_SET_ALPHA_EXT) dst->params.alpha_ext = src->params.alpha_ext;
-    if (s & RBFT_SET_BUFFER_LEN) dst->params.buffer_len = src->params.buffer_len;
-    if (s & RBFT_SET_TILE) dst->params.tile_size = src->params.tile_size;
-    if (s & RBFT_SET_THREADS) dst->params.threads = src->params.threads;
-    if (s & RBFT_SET_ISA) dst->params.isa = src->params.isa;
-    if (s & RBFT_SET_EXP) dst->params.exp_mode = src->params.exp_mode;
-    if (s & RBFT_SET_KERNEL) dst->params.kernel = src->params.kernel;
-    if (s & RBFT_SET_TARGET_ERROR) dst->params.target_error = src->params.target_error;
-    if (s & RBFT_SET_WIDTH) dst->params.width = src->params.width;
-    if (s & RBFT_SET_HEIGHT) dst->params.height = src->params.height;
-    if (s & RBFT_SET_BACKGROUND)
+    if (HAS(RBFT_SET_FOVY)) dst->camera.fovy_degrees = src->camera.fovy_degrees;
+    if (HAS(RBFT_SET_ORTHO_HEIGHT)) dst->camera.height = src->camera.height;
+    if (HAS(RBFT_SET_TFNS)) dst->tfns = src->tfns;
+    if (HAS(RBFT_SET_DT)) dst->params.dt = src->params.dt;
+    if (HAS(RBFT_SET_SIGMA)) dst->params.sigma = src->params.sigma;
+    if (HAS(RBFT_SET_KAPPA)) dst->params.kappa = src->params.kappa;
+    if (HAS(RBFT_SET_OPACITY)) dst->params.opacity_scale = src->params.opacity_scale;
+    if (HAS(RBFT_SET_ALPHA_EXT)) dst->params.alpha_ext = src->params.alpha_ext;
+    if (HAS(RBFT_SET_BUFFER_LEN)) dst->params.buffer_len = src->params.buffer_len;
+    if (HAS(RBFT_SET_TILE)) dst->params.tile_size = src->params.tile_size;
+    if (HAS(RBFT_SET_THREADS)) dst->params.threads = src->params.threads;
+    if (HAS(RBFT_SET_ISA)) dst->params.isa = src->params.isa;
+    if (HAS(RBFT_SET_EXP)) dst->params.exp_mode = src->params.exp_mode;
+    if (HAS(RBFT_SET_KERNEL)) dst->params.kernel = src->params.kernel;
+    if (HAS(RBFT_SET_TARGET_ERROR)) dst->params.target_error = src->params.target_error;
+    if (HAS(RBFT_SET_ADAPTIVE_STEPS))
+        dst->params.adaptive_steps = src->params.adaptive_steps;
+    if (HAS(RBFT_SET_AMPLITUDE_TOLERANCE))
+        dst->params.amplitude_tolerance = src->params.amplitude_tolerance;
+    if (HAS(RBFT_SET_WIDTH)) dst->params.width = src->params.width;
+    if (HAS(RBFT_SET_HEIGHT)) dst->params.height = src->params.height;
+    if (HAS(RBFT_SET_BACKGROUND))
         memcpy(dst->params.background, src->params.background, sizeof dst->params.background);
-    if (s & RBFT_SET_REFERENCE) dst->reference = src->reference;
-    if (s & RBFT_SET_OUTPUT) memcpy(dst->output, src->output, sizeof dst->output);
-    if (s & RBFT_SET_RADIUS_MODE) dst->read.radius_mode = src->read.radius_mode;
-    if (s & RBFT_SET_RADIUS) dst->read.radius = src->read.radius;
-    if (s & RBFT_SET_RADIUS_SCALE) dst->read.radius_scale = src->read.radius_scale;
-    if (s & RBFT_SET_RADIUS_COLUMN)
+    if (HAS(RBFT_SET_REFERENCE)) dst->reference = src->reference;
+    if (HAS(RBFT_SET_OUTPUT)) memcpy(dst->output, src->output, sizeof dst->output);
+    if (HAS(RBFT_SET_RADIUS_MODE)) dst->read.radius_mode = src->read.radius_mode;
+    if (HAS(RBFT_SET_RADIUS)) dst->read.radius = src->read.radius;
+    if (HAS(RBFT_SET_RADIUS_SCALE)) dst->read.radius_scale = src->read.radius_scale;
+    if (HAS(RBFT_SET_RADIUS_COLUMN))
         memcpy(dst->radius_column, src->radius_column, sizeof dst->radius_column);
-    if (s & RBFT_SET_VALUE_MODE) dst->read.value_mode = src->read.value_mode;
-    if (s & RBFT_SET_VALUE_COLUMN)
+    if (HAS(RBFT_SET_VALUE_MODE)) dst->read.value_mode = src->read.value_mode;
+    if (HAS(RBFT_SET_VALUE_COLUMN))
         memcpy(dst->value_column, src->value_column, sizeof dst->value_column);
-    if (s & RBFT_SET_FIELD_MODE) dst->read.field_mode = src->read.field_mode;
-    if (s & RBFT_SET_FRAME) dst->read.frame = src->read.frame;
-    if (s & RBFT_SET_PART_TYPE) dst->read.hdf5_part_type = src->read.hdf5_part_type;
-    if (s & RBFT_SET_UNKNOWN_OK) dst->read.unknown_element_ok = src->read.unknown_element_ok;
-    if (s & RBFT_SET_NPY) { /* .npy side files beside .npy positions */
+    if (HAS(RBFT_SET_FIELD_MODE)) dst->read.field_mode = src->read.field_mode;
+    if (HAS(RBFT_SET_FRAME)) dst->read.frame = src->read.frame;
+    if (HAS(RBFT_SET_PART_TYPE)) dst->read.hdf5_part_type = src->read.hdf5_part_type;
+    if (HAS(RBFT_SET_UNKNOWN_OK)) dst->read.unknown_element_ok = src->read.unknown_element_ok;
+    if (HAS(RBFT_SET_NPY)) { /* .npy side files beside .npy positions */
         memcpy(dst->npy_values, src->npy_values, sizeof dst->npy_values);
         memcpy(dst->npy_radii, src->npy_radii, sizeof dst->npy_radii);
         memcpy(dst->npy_fields, src->npy_fields, sizeof dst->npy_fields);
     }
-    if (s & RBFT_SET_TRAJECTORY) {
+    if (HAS(RBFT_SET_TRAJECTORY)) {
         dst->all_frames = src->all_frames;
         dst->frame_first = src->frame_first;
         dst->frame_last = src->frame_last;
     }
-    if (s & RBFT_SET_MP4) memcpy(dst->mp4, src->mp4, sizeof dst->mp4);
-    if (s & RBFT_SET_FPS) dst->fps = src->fps;
-    if (s & RBFT_SET_COLORMAP) memcpy(dst->colormap, src->colormap, sizeof dst->colormap);
-    if (s & RBFT_SET_RANGE) memcpy(dst->range, src->range, sizeof dst->range);
-    if (s & RBFT_SET_FIELD_RANGES) {
+    if (HAS(RBFT_SET_MP4)) memcpy(dst->mp4, src->mp4, sizeof dst->mp4);
+    if (HAS(RBFT_SET_FPS)) dst->fps = src->fps;
+    if (HAS(RBFT_SET_COLORMAP)) memcpy(dst->colormap, src->colormap, sizeof dst->colormap);
+    if (HAS(RBFT_SET_RANGE)) memcpy(dst->range, src->range, sizeof dst->range);
+    if (HAS(RBFT_SET_FIELD_RANGES)) {
         memcpy(dst->field_ranges, src->field_ranges, sizeof dst->field_ranges);
         dst->num_field_ranges = src->num_field_ranges;
     }
-    if (s & RBFT_SET_LOG) dst->log_scale = src->log_scale;
-    if (s & RBFT_SET_LEGEND) dst->legend = src->legend;
-    if (s & RBFT_SET_LIGHTING) dst->params.lighting = src->params.lighting;
-    if (s & RBFT_SET_LIGHT_DIR)
+    if (HAS(RBFT_SET_LOG)) dst->log_scale = src->log_scale;
+    if (HAS(RBFT_SET_LEGEND)) dst->legend = src->legend;
+    if (HAS(RBFT_SET_LIGHTING)) dst->params.lighting = src->params.lighting;
+    if (HAS(RBFT_SET_LIGHT_DIR))
         memcpy(dst->params.light_dir, src->params.light_dir, sizeof dst->params.light_dir);
-    if (s & RBFT_SET_AMBIENT) dst->params.ambient = src->params.ambient;
-    if (s & RBFT_SET_DIFFUSE) dst->params.diffuse = src->params.diffuse;
-    if (s & RBFT_SET_SPECULAR) dst->params.specular = src->params.specular;
-    if (s & RBFT_SET_SHININESS) dst->params.shininess = src->params.shininess;
-    if (s & RBFT_SET_VISIBLE_FIELDS) dst->params.visible_fields = src->params.visible_fields;
-    if (s & RBFT_SET_SPHERE_SCALE) dst->params.sphere_scale = src->params.sphere_scale;
-    if (s & RBFT_SET_SPHERE_FIELDS) dst->params.sphere_fields = src->params.sphere_fields;
-    if (s & RBFT_SET_SPHERE_COLORS) {
+    if (HAS(RBFT_SET_AMBIENT)) dst->params.ambient = src->params.ambient;
+    if (HAS(RBFT_SET_DIFFUSE)) dst->params.diffuse = src->params.diffuse;
+    if (HAS(RBFT_SET_SPECULAR)) dst->params.specular = src->params.specular;
+    if (HAS(RBFT_SET_SHININESS)) dst->params.shininess = src->params.shininess;
+    if (HAS(RBFT_SET_VISIBLE_FIELDS)) dst->params.visible_fields = src->params.visible_fields;
+    if (HAS(RBFT_SET_SPHERE_SCALE)) dst->params.sphere_scale = src->params.sphere_scale;
+    if (HAS(RBFT_SET_SPHERE_FIELDS)) dst->params.sphere_fields = src->params.sphere_fields;
+    if (HAS(RBFT_SET_SPHERE_COLORS)) {
         memcpy(dst->sphere_colors, src->sphere_colors, sizeof dst->sphere_colors);
         dst->num_sphere_colors = src->num_sphere_colors;
     }
-    if (s & RBFT_SET_COLOR_BY) memcpy(dst->color_by, src->color_by, sizeof dst->color_by);
-    if (s & RBFT_SET_COLOR_MAP) memcpy(dst->color_map, src->color_map, sizeof dst->color_map);
-    if (s & RBFT_SET_COLOR_RANGE)
+    if (HAS(RBFT_SET_COLOR_BY)) memcpy(dst->color_by, src->color_by, sizeof dst->color_by);
+    if (HAS(RBFT_SET_COLOR_MAP)) memcpy(dst->color_map, src->color_map, sizeof dst->color_map);
+    if (HAS(RBFT_SET_COLOR_RANGE))
         memcpy(dst->color_range, src->color_range, sizeof dst->color_range);
-    if (s & RBFT_SET_MODE) dst->projection_mode = src->projection_mode;
-    if (s & RBFT_SET_PROJECTION_SCALE) dst->projection_linear = src->projection_linear;
-    dst->set |= s;
+    if (HAS(RBFT_SET_MODE)) dst->projection_mode = src->projection_mode;
+    if (HAS(RBFT_SET_PROJECTION_SCALE)) dst->projection_linear = src->projection_linear;
+#undef HAS
+    dst->set = rbft_set_union(dst->set, s);
 }
 
 /* ---------------------------------------------------------------- reading */
@@ -309,20 +315,20 @@ static rbft_status get_num(reader *r, const cJSON *obj, const char *sec, const c
 }
 
 static rbft_status get_float(reader *r, const cJSON *obj, const char *sec, const char *key,
-                             float *out, uint64_t bit, uint64_t *set)
+                             float *out, int bit, rbft_set *set)
 {
     double v = 0.0;
     int present;
     rbft_status st = get_num(r, obj, sec, key, &v, &present);
     if (st == RBFT_OK && present) {
         *out = (float)v;
-        *set |= bit;
+        rbft_set_add(set, bit);
     }
     return st;
 }
 
 static rbft_status get_int(reader *r, const cJSON *obj, const char *sec, const char *key,
-                           double lo, double hi, int *out, uint64_t bit, uint64_t *set)
+                           double lo, double hi, int *out, int bit, rbft_set *set)
 {
     double v = 0.0;
     int present;
@@ -335,7 +341,7 @@ static rbft_status get_int(reader *r, const cJSON *obj, const char *sec, const c
         return bad_type(r, sec, key, what);
     }
     *out = (int)v;
-    *set |= bit;
+    rbft_set_add(set, bit);
     return RBFT_OK;
 }
 
@@ -385,8 +391,7 @@ static rbft_status get_vec(reader *r, const cJSON *obj, const char *sec, const c
 
 /* An integer >= 0 up to 2^53 as a number, or any uint64 as a decimal string. */
 static rbft_status get_u64(reader *r, const cJSON *obj, const char *sec, const char *key,
-                           uint64_t lo, uint64_t hi, uint64_t *out, uint64_t bit,
-                           uint64_t *set)
+                           uint64_t lo, uint64_t hi, uint64_t *out, int bit, rbft_set *set)
 {
     const cJSON *it = member(obj, key);
     char what[128];
@@ -417,7 +422,7 @@ static rbft_status get_u64(reader *r, const cJSON *obj, const char *sec, const c
     if (v < lo || v > hi)
         return bad_type(r, sec, key, what);
     *out = v;
-    *set |= bit;
+    rbft_set_add(set, bit);
     return RBFT_OK;
 }
 
@@ -430,7 +435,7 @@ static rbft_status get_u64(reader *r, const cJSON *obj, const char *sec, const c
         if (v_) {                                                                            \
             if (!FROM_NAME(v_, &d->read.FIELD))                                              \
                 return bad_type(r, "scene.read", KEY, EXPECTED);                             \
-            d->set |= BIT;                                                                   \
+            rbft_set_add(&d->set, BIT);                                                      \
         }                                                                                    \
     } while (0)
 
@@ -445,7 +450,7 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
     const char *col;
     const cJSON *flag;
     uint64_t frame = 0;
-    uint64_t set = 0;
+    rbft_set set = rbft_set_none();
     rbft_status st;
     if (!cJSON_IsObject(o))
         return bad_type(r, "scene", "read", "an object");
@@ -457,30 +462,23 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
              "one of constant, column, mass, density");
     GET_MODE("field_mode", rbft_field_mode_from_name, field_mode, RBFT_SET_FIELD_MODE,
              "one of one, element, type");
-    {
-        uint64_t s32 = 0;
-        if ((st = get_float(r, o, "scene.read", "radius", &d->read.radius, 1u, &s32)) ||
-            (st = get_float(r, o, "scene.read", "radius_scale", &d->read.radius_scale, 2u,
-                            &s32)) ||
-            (st = get_u64(r, o, "scene.read", "frame", 0, 4294967295u, &frame, 4u, &s32)) ||
-            (st = get_int(r, o, "scene.read", "part_type", 0, 99, &d->read.hdf5_part_type, 8u,
-                          &s32)))
-            return st;
-        if (s32 & 1u) set |= RBFT_SET_RADIUS;
-        if (s32 & 2u) set |= RBFT_SET_RADIUS_SCALE;
-        if (s32 & 4u) {
-            set |= RBFT_SET_FRAME;
-            d->read.frame = (unsigned)frame;
-        }
-        if (s32 & 8u) set |= RBFT_SET_PART_TYPE;
-    }
+    if ((st = get_float(r, o, "scene.read", "radius", &d->read.radius, RBFT_SET_RADIUS, &set)) ||
+        (st = get_float(r, o, "scene.read", "radius_scale", &d->read.radius_scale,
+                        RBFT_SET_RADIUS_SCALE, &set)) ||
+        (st = get_u64(r, o, "scene.read", "frame", 0, 4294967295u, &frame, RBFT_SET_FRAME,
+                      &set)) ||
+        (st = get_int(r, o, "scene.read", "part_type", 0, 99, &d->read.hdf5_part_type,
+                      RBFT_SET_PART_TYPE, &set)))
+        return st;
+    if (rbft_set_has(set, RBFT_SET_FRAME))
+        d->read.frame = (unsigned)frame;
     if ((st = get_str(r, o, "scene.read", "radius_column", &col)) != RBFT_OK)
         return st;
     if (col) {
         if ((st = copy_str(r, "scene.read", "radius_column", col, d->radius_column,
                            sizeof d->radius_column)) != RBFT_OK)
             return st;
-        set |= RBFT_SET_RADIUS_COLUMN;
+        rbft_set_add(&set, RBFT_SET_RADIUS_COLUMN);
     }
     if ((st = get_str(r, o, "scene.read", "value_column", &col)) != RBFT_OK)
         return st;
@@ -488,7 +486,7 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
         if ((st = copy_str(r, "scene.read", "value_column", col, d->value_column,
                            sizeof d->value_column)) != RBFT_OK)
             return st;
-        set |= RBFT_SET_VALUE_COLUMN;
+        rbft_set_add(&set, RBFT_SET_VALUE_COLUMN);
     }
     { /* .npy side files: paths relative to the scene file */
         static const char *const npy_keys[3] = {"npy_values", "npy_radii", "npy_fields"};
@@ -505,7 +503,7 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
                 return st;
             if (!col[0])
                 dst[k][0] = '\0';
-            set |= RBFT_SET_NPY;
+            rbft_set_add(&set, RBFT_SET_NPY);
         }
     }
     flag = member(o, "unknown_element_ok");
@@ -513,9 +511,9 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
         if (!cJSON_IsBool(flag))
             return bad_type(r, "scene.read", "unknown_element_ok", "true or false");
         d->read.unknown_element_ok = cJSON_IsTrue(flag) ? 1 : 0;
-        set |= RBFT_SET_UNKNOWN_OK;
+        rbft_set_add(&set, RBFT_SET_UNKNOWN_OK);
     }
-    d->set |= set;
+    d->set = rbft_set_union(d->set, set);
     return RBFT_OK;
 }
 #undef GET_MODE
@@ -525,15 +523,18 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
 static rbft_status read_trajectory(reader *r, const cJSON *o, rbft_desc *d)
 {
     static const char *const keys[] = {"first", "last", "mp4", "fps", NULL};
-    uint64_t first = 0, last = UINT32_MAX, s = 0;
+    uint64_t first = 0, last = UINT32_MAX;
+    rbft_set s = rbft_set_none(); /* fps is kept; first and last are the trajectory item */
     const char *mp4;
     rbft_status st;
     if (!cJSON_IsObject(o))
         return bad_type(r, "", "trajectory", "an object");
     if ((st = check_keys(r, o, "trajectory", keys)) != RBFT_OK ||
-        (st = get_u64(r, o, "trajectory", "first", 0, 4294967294u, &first, 1u, &s)) ||
-        (st = get_u64(r, o, "trajectory", "last", 0, 4294967294u, &last, 2u, &s)) ||
-        (st = get_int(r, o, "trajectory", "fps", 1, 240, &d->fps, 4u, &s)) ||
+        (st = get_u64(r, o, "trajectory", "first", 0, 4294967294u, &first, RBFT_SET_TRAJECTORY,
+                      &s)) ||
+        (st = get_u64(r, o, "trajectory", "last", 0, 4294967294u, &last, RBFT_SET_TRAJECTORY,
+                      &s)) ||
+        (st = get_int(r, o, "trajectory", "fps", 1, 240, &d->fps, RBFT_SET_FPS, &s)) ||
         (st = get_str(r, o, "trajectory", "mp4", &mp4)) != RBFT_OK)
         return st;
     if (last < first)
@@ -541,14 +542,14 @@ static rbft_status read_trajectory(reader *r, const cJSON *o, rbft_desc *d)
     d->all_frames = 1;
     d->frame_first = (uint32_t)first;
     d->frame_last = (uint32_t)last;
-    d->set |= RBFT_SET_TRAJECTORY;
+    rbft_set_add(&d->set, RBFT_SET_TRAJECTORY);
     if (mp4 && mp4[0] &&
         (st = take_path(r, "trajectory.mp4", mp4, d->mp4, sizeof d->mp4)) != RBFT_OK)
         return st;
     if (mp4)
-        d->set |= RBFT_SET_MP4;
-    if (s & 4u)
-        d->set |= RBFT_SET_FPS;
+        rbft_set_add(&d->set, RBFT_SET_MP4);
+    if (rbft_set_has(s, RBFT_SET_FPS))
+        rbft_set_add(&d->set, RBFT_SET_FPS);
     return RBFT_OK;
 }
 
@@ -571,14 +572,14 @@ static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
         if ((st = take_colormap(r, "classification.colormap", cm, d->colormap,
                                 sizeof d->colormap)))
             return st;
-        d->set |= RBFT_SET_COLORMAP;
+        rbft_set_add(&d->set, RBFT_SET_COLORMAP);
     }
     if ((st = get_vec(r, o, "classification", "range", 2, v, &present)) != RBFT_OK)
         return st;
     if (present) {
         d->range[0] = (float)v[0];
         d->range[1] = (float)v[1];
-        d->set |= RBFT_SET_RANGE;
+        rbft_set_add(&d->set, RBFT_SET_RANGE);
     }
     if ((fr = member(o, "field_ranges")) != NULL) { /* [[lo, hi], ...], one per field */
         const cJSON *e;
@@ -596,7 +597,7 @@ static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
             d->field_ranges[n][1] = (float)lo->next->valuedouble;
         }
         d->num_field_ranges = n;
-        d->set |= RBFT_SET_FIELD_RANGES;
+        rbft_set_add(&d->set, RBFT_SET_FIELD_RANGES);
     }
     for (k = 0; k < 2; ++k) {
         const char *key = k ? "legend" : "log";
@@ -607,10 +608,10 @@ static rbft_status read_classification(reader *r, const cJSON *o, rbft_desc *d)
             return bad_type(r, "classification", key, "true or false");
         if (k) {
             d->legend = cJSON_IsTrue(flag) ? 1 : 0;
-            d->set |= RBFT_SET_LEGEND;
+            rbft_set_add(&d->set, RBFT_SET_LEGEND);
         } else {
             d->log_scale = cJSON_IsTrue(flag) ? 1 : 0;
-            d->set |= RBFT_SET_LOG;
+            rbft_set_add(&d->set, RBFT_SET_LOG);
         }
     }
     return RBFT_OK;
@@ -639,25 +640,25 @@ static rbft_status read_scene(reader *r, const cJSON *o, rbft_desc *d)
             return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'scene.generator': %s",
                              e.message);
         d->source = RBFT_SOURCE_GENERATOR;
-        d->set |= RBFT_SET_SOURCE;
+        rbft_set_add(&d->set, RBFT_SET_SOURCE);
     }
     if (file) {
         if ((st = take_path(r, "scene.file", file, d->file, sizeof d->file)) != RBFT_OK)
             return st;
         d->source = RBFT_SOURCE_FILE;
-        d->set |= RBFT_SET_SOURCE;
+        rbft_set_add(&d->set, RBFT_SET_SOURCE);
     }
     if (fmt) {
         if ((st = copy_str(r, "scene", "format", fmt, d->format, sizeof d->format)) != RBFT_OK)
             return st;
-        d->set |= RBFT_SET_FORMAT;
+        rbft_set_add(&d->set, RBFT_SET_FORMAT);
     }
     if (q) {
         rbft_error e;
         if (rbft_bvh_quality_from_name(q, &d->bvh_quality, &e) != RBFT_OK)
             return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'scene.bvh_quality': %s",
                              e.message);
-        d->set |= RBFT_SET_BVH_QUALITY;
+        rbft_set_add(&d->set, RBFT_SET_BVH_QUALITY);
     }
     if ((st = get_u64(r, o, "scene", "n", 1, RBFT_MAX_PARTICLES, &d->n, RBFT_SET_N, &d->set)) !=
             RBFT_OK ||
@@ -689,40 +690,40 @@ static rbft_status read_camera(reader *r, const cJSON *o, rbft_desc *d)
         if (rbft_projection_from_name(proj, &d->camera.projection, &e) != RBFT_OK)
             return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'camera.projection': %s",
                              e.message);
-        d->set |= RBFT_SET_PROJECTION;
+        rbft_set_add(&d->set, RBFT_SET_PROJECTION);
     }
     if ((st = get_vec(r, o, "camera", "eye", 3, v, &present)) != RBFT_OK)
         return st;
     if (present) {
         for (a = 0; a < 3; ++a)
             d->camera.eye[a] = v[a];
-        d->set |= RBFT_SET_EYE;
+        rbft_set_add(&d->set, RBFT_SET_EYE);
     }
     if ((st = get_vec(r, o, "camera", "look_at", 3, v, &present)) != RBFT_OK)
         return st;
     if (present) {
         for (a = 0; a < 3; ++a)
             d->camera.look_at[a] = v[a];
-        d->set |= RBFT_SET_LOOK_AT;
+        rbft_set_add(&d->set, RBFT_SET_LOOK_AT);
     }
     if ((st = get_vec(r, o, "camera", "up", 3, v, &present)) != RBFT_OK)
         return st;
     if (present) {
         for (a = 0; a < 3; ++a)
             d->camera.up[a] = v[a];
-        d->set |= RBFT_SET_UP;
+        rbft_set_add(&d->set, RBFT_SET_UP);
     }
     if ((st = get_num(r, o, "camera", "fovy", &x, &present)) != RBFT_OK)
         return st;
     if (present) {
         d->camera.fovy_degrees = x;
-        d->set |= RBFT_SET_FOVY;
+        rbft_set_add(&d->set, RBFT_SET_FOVY);
     }
     if ((st = get_num(r, o, "camera", "height", &x, &present)) != RBFT_OK)
         return st;
     if (present) {
         d->camera.height = x;
-        d->set |= RBFT_SET_ORTHO_HEIGHT;
+        rbft_set_add(&d->set, RBFT_SET_ORTHO_HEIGHT);
     }
     return RBFT_OK;
 }
@@ -782,13 +783,40 @@ static rbft_status read_tfns(reader *r, const cJSON *arr, rbft_desc *d)
     }
     set.count = f;
     d->tfns = set;
-    d->set |= RBFT_SET_TFNS;
+    rbft_set_add(&d->set, RBFT_SET_TFNS);
     return RBFT_OK;
+}
+
+/* A number that valid() accepts (what: the accepted values, for the message). */
+static rbft_status get_valid_float(reader *r, const cJSON *obj, const char *sec,
+                                   const char *key, float *out, int bit, rbft_set *set,
+                                   int (*valid)(float), const char *what)
+{
+    float v = 0.0f;
+    rbft_set s = rbft_set_none();
+    rbft_status st = get_float(r, obj, sec, key, &v, bit, &s);
+    if (st != RBFT_OK || rbft_set_empty(s))
+        return st;
+    if (!valid(v))
+        return bad_type(r, sec, key, what);
+    *out = v;
+    rbft_set_add(set, bit);
+    return RBFT_OK;
+}
+
+/* The library's ranges (rbf_render_params in rbfvol.h). */
+static int valid_adaptive_steps(float v)
+{
+    return v == 0.0f || (v >= 1.0f && v <= 1e4f);
+}
+static int valid_amplitude_tolerance(float v)
+{
+    return v >= 0.0f && v < 1.0f;
 }
 
 /* true / false into *out (0/1), with bit in d->set when present. */
 static rbft_status get_bool(reader *r, const cJSON *obj, const char *sec, const char *key,
-                            int *out, uint64_t bit, uint64_t *set)
+                            int *out, int bit, rbft_set *set)
 {
     const cJSON *it = member(obj, key);
     if (!it)
@@ -796,13 +824,13 @@ static rbft_status get_bool(reader *r, const cJSON *obj, const char *sec, const 
     if (!cJSON_IsBool(it))
         return bad_type(r, sec, key, "true or false");
     *out = cJSON_IsTrue(it) ? 1 : 0;
-    *set |= bit;
+    rbft_set_add(set, bit);
     return RBFT_OK;
 }
 
 /* An array of field ids (integers 0..63) as a bit mask; [] = 0 (every field). */
 static rbft_status get_fields(reader *r, const cJSON *obj, const char *sec, const char *key,
-                              uint64_t *mask, uint64_t bit, uint64_t *set)
+                              uint64_t *mask, int bit, rbft_set *set)
 {
     const cJSON *it = member(obj, key), *e;
     uint64_t m = 0;
@@ -817,23 +845,23 @@ static rbft_status get_fields(reader *r, const cJSON *obj, const char *sec, cons
         m |= (uint64_t)1 << (int)e->valuedouble;
     }
     *mask = m;
-    *set |= bit;
+    rbft_set_add(set, bit);
     return RBFT_OK;
 }
 
 /* A number >= 0 (shading coefficients, the ball scale). */
 static rbft_status get_nonneg(reader *r, const cJSON *obj, const char *sec, const char *key,
-                              float *out, uint64_t bit, uint64_t *set)
+                              float *out, int bit, rbft_set *set)
 {
     float v = 0.0f;
-    uint64_t s = 0;
+    rbft_set s = rbft_set_none();
     rbft_status st = get_float(r, obj, sec, key, &v, bit, &s);
-    if (st != RBFT_OK || !s)
+    if (st != RBFT_OK || rbft_set_empty(s))
         return st;
     if (!(v >= 0.0f))
         return bad_type(r, sec, key, "a number >= 0");
     *out = v;
-    *set |= bit;
+    rbft_set_add(set, bit);
     return RBFT_OK;
 }
 
@@ -866,18 +894,18 @@ static rbft_status read_render_features(reader *r, const cJSON *o, rbft_desc *d)
         if (strcmp(mode, "volume") != 0 && strcmp(mode, "projection") != 0)
             return bad_type(r, "render", "mode", "\"volume\" or \"projection\"");
         d->projection_mode = mode[0] == 'p';
-        d->set |= RBFT_SET_MODE;
+        rbft_set_add(&d->set, RBFT_SET_MODE);
     }
     if (scale) {
         if (strcmp(scale, "log") != 0 && strcmp(scale, "linear") != 0)
             return bad_type(r, "render", "projection_scale", "\"log\" or \"linear\"");
         d->projection_linear = scale[1] == 'i';
-        d->set |= RBFT_SET_PROJECTION_SCALE;
+        rbft_set_add(&d->set, RBFT_SET_PROJECTION_SCALE);
     }
     if (present) {
         for (k = 0; k < 3; ++k)
             p->light_dir[k] = (float)v[k];
-        d->set |= RBFT_SET_LIGHT_DIR;
+        rbft_set_add(&d->set, RBFT_SET_LIGHT_DIR);
     }
     /* null (each field's transfer-function colour) or one [r, g, b] per field */
     cols = member(o, "sphere_colors");
@@ -905,7 +933,7 @@ static rbft_status read_render_features(reader *r, const cJSON *o, rbft_desc *d)
             }
             d->num_sphere_colors = n;
         }
-        d->set |= RBFT_SET_SPHERE_COLORS;
+        rbft_set_add(&d->set, RBFT_SET_SPHERE_COLORS);
     }
     return RBFT_OK;
 }
@@ -928,19 +956,19 @@ static rbft_status read_attribute(reader *r, const cJSON *o, rbft_desc *d)
     if (src) {
         if ((st = copy_str(r, "attribute", "source", src, d->color_by, sizeof d->color_by)))
             return st;
-        d->set |= RBFT_SET_COLOR_BY;
+        rbft_set_add(&d->set, RBFT_SET_COLOR_BY);
     }
     if (cm) {
         if ((st = take_colormap(r, "attribute.colormap", cm, d->color_map, sizeof d->color_map)))
             return st;
-        d->set |= RBFT_SET_COLOR_MAP;
+        rbft_set_add(&d->set, RBFT_SET_COLOR_MAP);
     }
     if (present) {
         if (!((float)v[0] < (float)v[1]))
             return bad_type(r, "attribute", "range", "[lo, hi] with lo < hi");
         d->color_range[0] = (float)v[0];
         d->color_range[1] = (float)v[1];
-        d->set |= RBFT_SET_COLOR_RANGE;
+        rbft_set_add(&d->set, RBFT_SET_COLOR_RANGE);
     }
     return RBFT_OK;
 }
@@ -954,7 +982,8 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
                                        "mode", "projection_scale", "lighting", "light_dir",
                                        "ambient", "diffuse", "specular", "shininess",
                                        "visible_fields", "sphere_scale", "sphere_fields",
-                                       "sphere_colors", NULL};
+                                       "sphere_colors", "adaptive_steps", "amplitude_tolerance",
+                                       NULL};
     rbf_render_params *p = &d->params;
     const char *isa, *ex, *kn;
     const cJSON *ref;
@@ -984,14 +1013,20 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
         (st = get_str(r, o, "render", "exp", &ex)) ||
         (st = get_str(r, o, "render", "kernel", &kn)) ||
         (st = get_float(r, o, "render", "target_error", &p->target_error, RBFT_SET_TARGET_ERROR,
-                        &d->set)))
+                        &d->set)) ||
+        (st = get_valid_float(r, o, "render", "adaptive_steps", &p->adaptive_steps,
+                              RBFT_SET_ADAPTIVE_STEPS, &d->set, valid_adaptive_steps,
+                              "0 (off) or a step factor in [1, 10000]")) ||
+        (st = get_valid_float(r, o, "render", "amplitude_tolerance", &p->amplitude_tolerance,
+                              RBFT_SET_AMPLITUDE_TOLERANCE, &d->set, valid_amplitude_tolerance,
+                              "0 (off) or a tolerance in (0, 1)")))
         return st;
     if (kn) {
         if (rbf_kernel_from_name(kn, &p->kernel) != RBF_OK)
             return rbft_fail(r->err, RBFT_ERR_FORMAT,
                              "scene file: 'render.kernel': unknown kernel '%s' (expected gaussian "
                              "or smooth)", kn);
-        d->set |= RBFT_SET_KERNEL;
+        rbft_set_add(&d->set, RBFT_SET_KERNEL);
     }
     if (isa) {
         if (rbf_isa_from_name(isa, &p->isa) != RBF_OK)
@@ -999,27 +1034,27 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
                              "scene file: 'render.isa': unknown backend '%s' (expected scalar, "
                              "sse, avx2, avx512 or auto)",
                              isa);
-        d->set |= RBFT_SET_ISA;
+        rbft_set_add(&d->set, RBFT_SET_ISA);
     }
     if (ex) {
         rbft_error e;
         if (rbft_exp_mode_from_name(ex, &p->exp_mode, &e) != RBFT_OK)
             return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: 'render.exp': %s", e.message);
-        d->set |= RBFT_SET_EXP;
+        rbft_set_add(&d->set, RBFT_SET_EXP);
     }
     if ((st = get_vec(r, o, "render", "background", 4, bg, &present)) != RBFT_OK)
         return st;
     if (present) {
         for (c = 0; c < 4; ++c)
             p->background[c] = (float)bg[c];
-        d->set |= RBFT_SET_BACKGROUND;
+        rbft_set_add(&d->set, RBFT_SET_BACKGROUND);
     }
     ref = member(o, "reference");
     if (ref) {
         if (!cJSON_IsBool(ref))
             return bad_type(r, "render", "reference", "true or false");
         d->reference = cJSON_IsTrue(ref) ? 1 : 0;
-        d->set |= RBFT_SET_REFERENCE;
+        rbft_set_add(&d->set, RBFT_SET_REFERENCE);
     }
     return read_render_features(r, o, d);
 }
@@ -1091,7 +1126,7 @@ static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d
         if ((st = take_path(&r, "output", it->valuestring, d->output, sizeof d->output)) !=
             RBFT_OK)
             goto done;
-        d->set |= RBFT_SET_OUTPUT;
+        rbft_set_add(&d->set, RBFT_SET_OUTPUT);
     }
 done:
     cJSON_Delete(root);
@@ -1321,7 +1356,7 @@ static int add_attribute(cJSON *root, const rbft_desc *d, const char *base_dir)
     range[1] = d->color_range[1];
     return o && cJSON_AddStringToObject(o, "source", d->color_by) &&
            cJSON_AddStringToObject(o, "colormap", cm) &&
-           (!(d->set & RBFT_SET_COLOR_RANGE) || add_vec(o, "range", range, 2));
+           (!rbft_set_has(d->set, RBFT_SET_COLOR_RANGE) || add_vec(o, "range", range, 2));
 }
 
 static cJSON *build_json(const rbft_desc *d, const char *base_dir)
@@ -1342,10 +1377,10 @@ static cJSON *build_json(const rbft_desc *d, const char *base_dir)
         ok = ok && cJSON_AddStringToObject(o, "format", d->format);
         ok = ok && add_read(o, d, base_dir);
     }
-    if (ok && (d->set & RBFT_SET_BVH_QUALITY))
+    if (ok && rbft_set_has(d->set, RBFT_SET_BVH_QUALITY))
         ok = cJSON_AddStringToObject(o, "bvh_quality", rbft_bvh_quality_name(d->bvh_quality)) !=
              NULL;
-    if (ok && (d->set & RBFT_SET_LEAF_SIZE))
+    if (ok && rbft_set_has(d->set, RBFT_SET_LEAF_SIZE))
         ok = cJSON_AddNumberToObject(o, "leaf_size", d->leaf_size) != NULL;
 
     ok = ok && (o = cJSON_AddObjectToObject(root, "camera")) != NULL;
@@ -1392,6 +1427,8 @@ static cJSON *build_json(const rbft_desc *d, const char *base_dir)
          cJSON_AddStringToObject(o, "exp", rbft_exp_mode_name(p->exp_mode)) &&
          cJSON_AddStringToObject(o, "kernel", rbf_kernel_name(p->kernel)) &&
          cJSON_AddNumberToObject(o, "target_error", p->target_error) &&
+         cJSON_AddNumberToObject(o, "adaptive_steps", p->adaptive_steps) &&
+         cJSON_AddNumberToObject(o, "amplitude_tolerance", p->amplitude_tolerance) &&
          add_fvec(o, "background", p->background, 4) &&
          cJSON_AddBoolToObject(o, "reference", d->reference != 0);
     ok = ok && add_render_features(o, d);

@@ -13,6 +13,7 @@
 
 #include "rbfvol.h"
 #include "rbfvol_io.h"
+#include "desc_set.h"
 #include "rbft_error.h"
 #include "scenes.h"
 
@@ -23,86 +24,91 @@ extern "C" {
 #define RBFT_PATH_LEN 4096
 #define RBFT_SCENE_FILE_VERSION 1
 
-/* Set bits, one per item. */
-enum {
-    RBFT_SET_SOURCE = 1u << 0,      /* generator or file (whichever `source` says) */
-    RBFT_SET_N = 1u << 1,
-    RBFT_SET_SEED = 1u << 2,
-    RBFT_SET_FORMAT = 1u << 3,
-    RBFT_SET_BVH_QUALITY = 1u << 4,
-    RBFT_SET_LEAF_SIZE = 1u << 5,
-    RBFT_SET_PROJECTION = 1u << 6,
-    RBFT_SET_EYE = 1u << 7,
-    RBFT_SET_LOOK_AT = 1u << 8,
-    RBFT_SET_UP = 1u << 9,
-    RBFT_SET_FOVY = 1u << 10,
-    RBFT_SET_ORTHO_HEIGHT = 1u << 11,
-    RBFT_SET_TFNS = 1u << 12,
-    RBFT_SET_DT = 1u << 13,
-    RBFT_SET_SIGMA = 1u << 14,
-    RBFT_SET_KAPPA = 1u << 15,
-    RBFT_SET_OPACITY = 1u << 16,
-    RBFT_SET_ALPHA_EXT = 1u << 17,
-    RBFT_SET_BUFFER_LEN = 1u << 18,
-    RBFT_SET_TILE = 1u << 19,
-    RBFT_SET_THREADS = 1u << 20,
-    RBFT_SET_ISA = 1u << 21,
-    RBFT_SET_EXP = 1u << 22,
-    RBFT_SET_WIDTH = 1u << 23,
-    RBFT_SET_HEIGHT = 1u << 24,
-    RBFT_SET_BACKGROUND = 1u << 25,
-    RBFT_SET_REFERENCE = 1u << 26,
-    RBFT_SET_OUTPUT = 1u << 27
+/* Set items, one per item of the description (the set: desc_set.h). The
+ * numbers are internal (never written to a file): add new items before
+ * RBFT_SET_COUNT. */
+enum rbft_set_item {
+    RBFT_SET_SOURCE = 0, /* generator or file (whichever `source` says) */
+    RBFT_SET_N = 1,
+    RBFT_SET_SEED = 2,
+    RBFT_SET_FORMAT = 3,
+    RBFT_SET_BVH_QUALITY = 4,
+    RBFT_SET_LEAF_SIZE = 5,
+    RBFT_SET_PROJECTION = 6,
+    RBFT_SET_EYE = 7,
+    RBFT_SET_LOOK_AT = 8,
+    RBFT_SET_UP = 9,
+    RBFT_SET_FOVY = 10,
+    RBFT_SET_ORTHO_HEIGHT = 11,
+    RBFT_SET_TFNS = 12,
+    RBFT_SET_DT = 13,
+    RBFT_SET_SIGMA = 14,
+    RBFT_SET_KAPPA = 15,
+    RBFT_SET_OPACITY = 16,
+    RBFT_SET_ALPHA_EXT = 17,
+    RBFT_SET_BUFFER_LEN = 18,
+    RBFT_SET_TILE = 19,
+    RBFT_SET_THREADS = 20,
+    RBFT_SET_ISA = 21,
+    RBFT_SET_EXP = 22,
+    RBFT_SET_WIDTH = 23,
+    RBFT_SET_HEIGHT = 24,
+    RBFT_SET_BACKGROUND = 25,
+    RBFT_SET_REFERENCE = 26,
+    RBFT_SET_OUTPUT = 27,
+    RBFT_SET_RADIUS_MODE = 28,
+    RBFT_SET_RADIUS = 29,
+    RBFT_SET_RADIUS_SCALE = 30,
+    RBFT_SET_RADIUS_COLUMN = 31,
+    RBFT_SET_VALUE_MODE = 32,
+    RBFT_SET_VALUE_COLUMN = 33,
+    RBFT_SET_FIELD_MODE = 34,
+    RBFT_SET_FRAME = 35,
+    RBFT_SET_PART_TYPE = 36,
+    RBFT_SET_UNKNOWN_OK = 37,
+    RBFT_SET_COLORMAP = 38,
+    RBFT_SET_RANGE = 39,
+    RBFT_SET_LOG = 40,
+    RBFT_SET_LEGEND = 41,
+    RBFT_SET_KERNEL = 42, /* render.kernel */
+    RBFT_SET_TARGET_ERROR = 43, /* render.target_error */
+    RBFT_SET_LIGHTING = 44,
+    RBFT_SET_LIGHT_DIR = 45,
+    RBFT_SET_AMBIENT = 46,
+    RBFT_SET_DIFFUSE = 47,
+    RBFT_SET_SPECULAR = 48,
+    RBFT_SET_SHININESS = 49,
+    RBFT_SET_VISIBLE_FIELDS = 50,
+    RBFT_SET_SPHERE_SCALE = 51,
+    RBFT_SET_SPHERE_FIELDS = 52,
+    RBFT_SET_SPHERE_COLORS = 53,
+    RBFT_SET_COLOR_BY = 54, /* attribute.source */
+    RBFT_SET_COLOR_MAP = 55, /* attribute.colormap */
+    RBFT_SET_COLOR_RANGE = 56, /* attribute.range (absent: min:max) */
+    RBFT_SET_MODE = 57, /* render.mode */
+    RBFT_SET_PROJECTION_SCALE = 58, /* render.projection_scale */
+    RBFT_SET_TRAJECTORY = 59, /* trajectory.first, last: every frame */
+    RBFT_SET_MP4 = 60, /* trajectory.mp4 */
+    RBFT_SET_FIELD_RANGES = 61, /* classification.field_ranges */
+    RBFT_SET_NPY = 62, /* scene.read.npy_values, npy_radii, npy_fields */
+    RBFT_SET_FPS = 63, /* trajectory.fps */
+    /* render.adaptive_steps, render.amplitude_tolerance */
+    RBFT_SET_ADAPTIVE_STEPS = 64,
+    RBFT_SET_AMPLITUDE_TOLERANCE = 65,
+    RBFT_SET_COUNT
 };
-/* Read options (scene.read) and classification inputs, beyond 32 bits. */
-#define RBFT_SET_BIT(k) ((uint64_t)1 << (k))
-#define RBFT_SET_RADIUS_MODE RBFT_SET_BIT(28)
-#define RBFT_SET_RADIUS RBFT_SET_BIT(29)
-#define RBFT_SET_RADIUS_SCALE RBFT_SET_BIT(30)
-#define RBFT_SET_RADIUS_COLUMN RBFT_SET_BIT(31)
-#define RBFT_SET_VALUE_MODE RBFT_SET_BIT(32)
-#define RBFT_SET_VALUE_COLUMN RBFT_SET_BIT(33)
-#define RBFT_SET_FIELD_MODE RBFT_SET_BIT(34)
-#define RBFT_SET_FRAME RBFT_SET_BIT(35)
-#define RBFT_SET_PART_TYPE RBFT_SET_BIT(36)
-#define RBFT_SET_UNKNOWN_OK RBFT_SET_BIT(37)
-#define RBFT_SET_COLORMAP RBFT_SET_BIT(38)
-#define RBFT_SET_RANGE RBFT_SET_BIT(39)
-#define RBFT_SET_LOG RBFT_SET_BIT(40)
-#define RBFT_SET_LEGEND RBFT_SET_BIT(41)
-#define RBFT_SET_KERNEL RBFT_SET_BIT(42)       /* render.kernel */
-#define RBFT_SET_TARGET_ERROR RBFT_SET_BIT(43) /* render.target_error */
-/* Analysis features (docs/analysis.md): render.lighting ... render.sphere_colors,
- * the attribute section, and how the image is made (render.mode). */
-#define RBFT_SET_LIGHTING RBFT_SET_BIT(44)
-#define RBFT_SET_LIGHT_DIR RBFT_SET_BIT(45)
-#define RBFT_SET_AMBIENT RBFT_SET_BIT(46)
-#define RBFT_SET_DIFFUSE RBFT_SET_BIT(47)
-#define RBFT_SET_SPECULAR RBFT_SET_BIT(48)
-#define RBFT_SET_SHININESS RBFT_SET_BIT(49)
-#define RBFT_SET_VISIBLE_FIELDS RBFT_SET_BIT(50)
-#define RBFT_SET_SPHERE_SCALE RBFT_SET_BIT(51)
-#define RBFT_SET_SPHERE_FIELDS RBFT_SET_BIT(52)
-#define RBFT_SET_SPHERE_COLORS RBFT_SET_BIT(53)
-#define RBFT_SET_COLOR_BY RBFT_SET_BIT(54)    /* attribute.source */
-#define RBFT_SET_COLOR_MAP RBFT_SET_BIT(55)   /* attribute.colormap */
-#define RBFT_SET_COLOR_RANGE RBFT_SET_BIT(56) /* attribute.range (absent: min:max) */
-#define RBFT_SET_MODE RBFT_SET_BIT(57)        /* render.mode */
-#define RBFT_SET_PROJECTION_SCALE RBFT_SET_BIT(58) /* render.projection_scale */
-#define RBFT_SET_TRAJECTORY RBFT_SET_BIT(59) /* trajectory.first, last: every frame */
-#define RBFT_SET_MP4 RBFT_SET_BIT(60)        /* trajectory.mp4 */
-#define RBFT_SET_FPS RBFT_SET_BIT(63)        /* trajectory.fps */
-#define RBFT_SET_FIELD_RANGES RBFT_SET_BIT(61) /* classification.field_ranges */
-#define RBFT_SET_NPY RBFT_SET_BIT(62) /* scene.read.npy_values, npy_radii, npy_fields */
-#define RBFT_SET_READ_ALL                                                                   \
-    (RBFT_SET_RADIUS_MODE | RBFT_SET_RADIUS | RBFT_SET_RADIUS_SCALE | RBFT_SET_RADIUS_COLUMN | \
-     RBFT_SET_VALUE_MODE | RBFT_SET_VALUE_COLUMN | RBFT_SET_FIELD_MODE | RBFT_SET_FRAME |     \
-     RBFT_SET_PART_TYPE | RBFT_SET_UNKNOWN_OK)
+/* the set must hold every item (a negative array size stops the build otherwise) */
+typedef char rbft_set_holds_every_item[RBFT_SET_COUNT <= 64 * RBFT_SET_WORDS ? 1 : -1];
+/* The read options (scene.read) and classification inputs of a file source. */
+#define RBFT_SET_READ_ALL                                                               \
+    RBFT_SET_OF(RBFT_SET_RADIUS_MODE, RBFT_SET_RADIUS, RBFT_SET_RADIUS_SCALE,               \
+                RBFT_SET_RADIUS_COLUMN, RBFT_SET_VALUE_MODE, RBFT_SET_VALUE_COLUMN,         \
+                RBFT_SET_FIELD_MODE, RBFT_SET_FRAME, RBFT_SET_PART_TYPE, RBFT_SET_UNKNOWN_OK)
 
 typedef enum rbft_source { RBFT_SOURCE_GENERATOR = 0, RBFT_SOURCE_FILE } rbft_source;
 
 typedef struct rbft_desc {
-    uint64_t set;                 /* RBFT_SET_* bits of the items given */
+    rbft_set set;                 /* the RBFT_SET_* items given (desc_set.h) */
     /* scene source */
     rbft_source source;
     rbft_scene_kind generator;    /* source = generator */

@@ -13,21 +13,21 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
 {
     static const struct {
         const char *name;
-        uint64_t bits;
+        int items[3]; /* ending in RBFT_SET_END */
     } bits[] = {
-        {"radius-mode", RBFT_SET_RADIUS_MODE},
-        {"radius", RBFT_SET_RADIUS},
-        {"radius-scale", RBFT_SET_RADIUS_SCALE},
-        {"radius-column", RBFT_SET_RADIUS_COLUMN | RBFT_SET_RADIUS_MODE},
-        {"value-mode", RBFT_SET_VALUE_MODE},
-        {"value-column", RBFT_SET_VALUE_COLUMN | RBFT_SET_VALUE_MODE},
-        {"field-mode", RBFT_SET_FIELD_MODE},
-        {"frame", RBFT_SET_FRAME},
-        {"part-type", RBFT_SET_PART_TYPE},
-        {"unknown-element-ok", RBFT_SET_UNKNOWN_OK},
-        {"npy-values", RBFT_SET_NPY | RBFT_SET_VALUE_MODE},
-        {"npy-radii", RBFT_SET_NPY | RBFT_SET_RADIUS_MODE},
-        {"npy-fields", RBFT_SET_NPY | RBFT_SET_FIELD_MODE},
+        {"radius-mode", {RBFT_SET_RADIUS_MODE, RBFT_SET_END}},
+        {"radius", {RBFT_SET_RADIUS, RBFT_SET_END}},
+        {"radius-scale", {RBFT_SET_RADIUS_SCALE, RBFT_SET_END}},
+        {"radius-column", {RBFT_SET_RADIUS_COLUMN, RBFT_SET_RADIUS_MODE, RBFT_SET_END}},
+        {"value-mode", {RBFT_SET_VALUE_MODE, RBFT_SET_END}},
+        {"value-column", {RBFT_SET_VALUE_COLUMN, RBFT_SET_VALUE_MODE, RBFT_SET_END}},
+        {"field-mode", {RBFT_SET_FIELD_MODE, RBFT_SET_END}},
+        {"frame", {RBFT_SET_FRAME, RBFT_SET_END}},
+        {"part-type", {RBFT_SET_PART_TYPE, RBFT_SET_END}},
+        {"unknown-element-ok", {RBFT_SET_UNKNOWN_OK, RBFT_SET_END}},
+        {"npy-values", {RBFT_SET_NPY, RBFT_SET_VALUE_MODE, RBFT_SET_END}},
+        {"npy-radii", {RBFT_SET_NPY, RBFT_SET_RADIUS_MODE, RBFT_SET_END}},
+        {"npy-fields", {RBFT_SET_NPY, RBFT_SET_FIELD_MODE, RBFT_SET_END}},
     };
     size_t k;
     rbft_status st = rbft_read_option_apply(&d->read, name, arg, err);
@@ -35,7 +35,7 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
         return st;
     for (k = 0; k < sizeof bits / sizeof bits[0]; ++k)
         if (strcmp(bits[k].name, name) == 0)
-            d->set |= bits[k].bits;
+            d->set = rbft_set_union(d->set, rbft_set_of_list(bits[k].items));
     /* the option points at arg: keep a copy in d (rbft_desc_read_options points back) */
     if (d->read.radius_column) {
         if (strlen(d->read.radius_column) >= sizeof d->radius_column)
@@ -101,8 +101,10 @@ void rbft_desc_on_preset(const rbft_desc *d, const rbft_preset *preset, int widt
     memcpy(base.params.background, preset->background, sizeof preset->background);
     base.params.width = width;
     base.params.height = height;
-    base.set = d->set & (RBFT_SET_SOURCE | RBFT_SET_N | RBFT_SET_SEED | RBFT_SET_FORMAT |
-                         RBFT_SET_READ_ALL);
+    base.set = rbft_set_intersect(
+        d->set, rbft_set_union(RBFT_SET_OF(RBFT_SET_SOURCE, RBFT_SET_N, RBFT_SET_SEED,
+                                           RBFT_SET_FORMAT),
+                               RBFT_SET_READ_ALL));
     for (i = 0; i < n; ++i)
         if (layers[i])
             rbft_desc_merge(&base, layers[i]);
@@ -156,7 +158,7 @@ rbft_status rbft_desc_analysis(const rbft_desc *d, uint32_t num_fields, rbft_ana
         if ((st = rbft_colormap_entry(d->color_map, 0.0f, 1.0f, 1.0f, pts, &np, &e)))
             return rbft_fail(err, e.status, "scene file: 'attribute.colormap': %s", e.message);
     }
-    if (d->set & RBFT_SET_COLOR_RANGE) {
+    if (rbft_set_has(d->set, RBFT_SET_COLOR_RANGE)) {
         char range[64]; /* %.9g reads back the same float */
         snprintf(range, sizeof range, "%.9g:%.9g", (double)d->color_range[0],
                  (double)d->color_range[1]);
@@ -184,16 +186,16 @@ void rbft_desc_record_analysis(const rbft_analysis *a, const rbf_render_params *
     int k;
     snprintf(d->color_by, sizeof d->color_by, "%s", a->color_by);
     snprintf(d->color_map, sizeof d->color_map, "%s", a->color_map);
-    d->set |= RBFT_SET_COLOR_BY | RBFT_SET_COLOR_MAP;
+    d->set = rbft_set_union(d->set, RBFT_SET_OF(RBFT_SET_COLOR_BY, RBFT_SET_COLOR_MAP));
     if (a->range_set) {
         memcpy(d->color_range, a->range, sizeof d->color_range);
-        d->set |= RBFT_SET_COLOR_RANGE;
+        rbft_set_add(&d->set, RBFT_SET_COLOR_RANGE);
     } else {
-        d->set &= ~RBFT_SET_COLOR_RANGE;
+        rbft_set_remove(&d->set, RBFT_SET_COLOR_RANGE);
     }
     d->num_sphere_colors = params->sphere_colors ? (int)n : 0;
     for (f = 0; params->sphere_colors && f < n; ++f)
         for (k = 0; k < 3; ++k)
             d->sphere_colors[f][k] = params->sphere_colors[3 * f + k];
-    d->set |= RBFT_SET_SPHERE_COLORS;
+    rbft_set_add(&d->set, RBFT_SET_SPHERE_COLORS);
 }

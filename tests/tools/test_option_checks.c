@@ -36,28 +36,37 @@ static void bad_render_values(void **state)
     (void)state;
     rbft_desc_init(&cli);
     rbft_desc_init(&fin);
-    cli.set = RBFT_SET_DT;
+    cli.set = RBFT_SET_OF(RBFT_SET_DT);
     cli.params.dt = 0.0f;
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
     has(&e, "--dt 0: ");
     cli.params.dt = 0.1f;
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_OK);
-    cli.set = RBFT_SET_SIGMA;
+    cli.set = RBFT_SET_OF(RBFT_SET_SIGMA);
     cli.params.sigma = -1.0f;
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
     has(&e, "--sigma -1: ");
     cli.params.sigma = 2000.0f;
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
-    cli.set = RBFT_SET_ALPHA_EXT;
+    cli.set = RBFT_SET_OF(RBFT_SET_ALPHA_EXT);
     cli.params.alpha_ext = 1.5f;
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
     has(&e, "--alpha-ext 1.5");
-    cli.set = RBFT_SET_TILE;
+    cli.set = RBFT_SET_OF(RBFT_SET_TILE);
     cli.params.tile_size = 5000;
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
     has(&e, "--tile 5000");
+    /* adaptive widths are powers of 3: a factor in (1, 3) changes nothing */
+    cli.set = RBFT_SET_OF(RBFT_SET_ADAPTIVE_STEPS);
+    cli.params.adaptive_steps = 2.0f;
+    assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
+    has(&e, "--adaptive-steps 2 has no effect");
+    cli.params.adaptive_steps = 3.0f;
+    assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_OK);
+    cli.params.adaptive_steps = 1.0f; /* every step, as documented */
+    assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_OK);
     /* a value not given on the command line is not checked here */
-    cli.set = 0;
+    cli.set = rbft_set_none();
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_OK);
 }
 
@@ -96,10 +105,16 @@ static void ignored_options(void **state)
     rbft_desc_init(&cli);
     rbft_desc_init(&fin);
     fin.projection_mode = 1;
-    cli.set = RBFT_SET_COLORMAP;
+    cli.set = RBFT_SET_OF(RBFT_SET_COLORMAP);
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
     has(&e, "--colormap has no effect with --mode projection");
-    cli.set = 0;
+    cli.set = RBFT_SET_OF(RBFT_SET_ADAPTIVE_STEPS); /* projection has no steps */
+    assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
+    has(&e, "--adaptive-steps has no effect with --mode projection");
+    cli.set = RBFT_SET_OF(RBFT_SET_AMPLITUDE_TOLERANCE); /* item beyond the first 64 */
+    assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_ERR_ARGUMENT);
+    has(&e, "--amplitude-tolerance has no effect with --mode projection");
+    cli.set = rbft_set_none();
     assert_int_equal(check(&cli, &fin, light, none, 1, &e), RBFT_ERR_ARGUMENT);
     has(&e, "--light has no effect with --mode projection");
     assert_int_equal(check(&cli, &fin, NULL, NULL, 0, &e), RBFT_OK);
@@ -111,7 +126,7 @@ static void ignored_options(void **state)
     has(&e, "--colormap");
     assert_int_equal(check(&cli, &fin, by_map, x_inf, 2, &e), RBFT_OK);
     /* ... or with the scene file's colour-by */
-    fin.set |= RBFT_SET_COLOR_BY;
+    rbft_set_add(&fin.set, RBFT_SET_COLOR_BY);
     strcpy(fin.color_by, "z");
     assert_int_equal(check(&cli, &fin, cmap, inferno, 1, &e), RBFT_OK);
 }

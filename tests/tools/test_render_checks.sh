@@ -30,6 +30,11 @@ refused "--shininess 0" "--shininess" --shininess 0
 refused "--colormap in projection" "--colormap has no effect with --mode projection" --mode projection --colormap grey
 refused "--light in projection" "--light has no effect with --mode projection" --mode projection --light
 refused "--spheres in projection" "--spheres has no effect with --mode projection" --mode projection --spheres 0.5
+refused "--adaptive-steps 0.5" "--adaptive-steps needs 0 (off) or a factor in \\[1, 10000\\]" --adaptive-steps 0.5
+refused "--adaptive-steps 2" "--adaptive-steps 2 has no effect: the step widths are powers of 3" --adaptive-steps 2
+refused "--amplitude-tolerance 1" "--amplitude-tolerance needs 0 (off) or a value in (0, 1)" --amplitude-tolerance 1
+refused "--adaptive-steps in projection" "--adaptive-steps has no effect with --mode projection" --mode projection --adaptive-steps 9
+refused "--amplitude-tolerance in projection" "--amplitude-tolerance has no effect with --mode projection" --mode projection --amplitude-tolerance 0.01
 refused "--color-map without --color-by" "--color-map colours the --color-by quantity" --color-map inferno
 expect_rc 0 "--spheres 5 with --sigma 6" "$R" $SMALL --spheres 5 --sigma 6
 expect_rc 0 "--color-map with --color-by" "$R" $SMALL --color-by x --color-map inferno

@@ -46,6 +46,8 @@ case_opt "mode projection" ""      --mode projection
 case_opt "projection_scale" "--mode projection" --projection-scale linear
 case_opt "kernel"        ""        --kernel smooth
 case_opt "target_error"  ""        --target-error 1e-3
+case_opt "adaptive_steps" ""       --adaptive-steps 9
+case_opt "amplitude_tolerance" ""  --amplitude-tolerance 0.3
 case_opt "all features"  ""        --light --light-dir 0,1,1 --shininess 8 --fields 0 \
   --spheres 0.4 --sphere-fields 1 --sphere-color 0.9,0.9,0.2 --color-by z --color-map inferno
 
@@ -67,6 +69,19 @@ else fail "an option over the scene file = the options at once"; fi
 if cmp -s "$D/over.pfm" "$D/c$n/a.pfm"; then fail "the option over the scene file is used"
 else pass "the option over the scene file is used"; fi
 
+# A scene file written by hand with the keys renders the image of the options.
+printf '{"render": {"adaptive_steps": 27, "amplitude_tolerance": 0.3}}\n' >"$D/trade.json"
+expect_rc 0 "trade keys: scene file" "$R" $SCENE --scene-file "$D/trade.json" -o "$D/trade_file.pfm"
+expect_rc 0 "trade keys: options" "$R" $SCENE --adaptive-steps 27 --amplitude-tolerance 0.3 \
+  -o "$D/trade_opts.pfm"
+if cmp -s "$D/trade_file.pfm" "$D/trade_opts.pfm"; then pass "trade keys = the options"
+else fail "trade keys = the options"; fi
+expect_rc 0 "trade keys: option over the file" "$R" $SCENE --scene-file "$D/trade.json" \
+  --adaptive-steps 0 --amplitude-tolerance 0 -o "$D/trade_off.pfm"
+expect_rc 0 "trade keys: neither" "$R" $SCENE -o "$D/trade_none.pfm"
+if cmp -s "$D/trade_off.pfm" "$D/trade_none.pfm"; then pass "options override the trade keys"
+else fail "options override the trade keys"; fi
+
 # Bad keys and values: exit 2, the message names the key.
 bad() { # name json-fragment-section json expected-text
   printf '%s\n' "$2" >"$D/bad.json"
@@ -82,6 +97,9 @@ bad "field ids"         '{"render": {"visible_fields": [0, 64]}}' "'render.visib
 bad "field beyond the scene" '{"render": {"sphere_fields": [2]}}' "'render.sphere_fields' names field 2, the scene has 2"
 bad "sphere colour count" '{"render": {"sphere_colors": [[1, 0, 0]]}}' "'render.sphere_colors' has 1 colour(s) for a scene of 2"
 bad "sphere colour value" '{"render": {"sphere_colors": [[1, 0, -1], [0, 0, 0]]}}' "'render.sphere_colors' must be null or"
+bad "adaptive_steps range" '{"render": {"adaptive_steps": 0.5}}' "'render.adaptive_steps' must be 0 (off) or a step factor in \[1, 10000\]"
+bad "adaptive_steps type" '{"render": {"adaptive_steps": "9"}}' "'render.adaptive_steps' must be a number"
+bad "amplitude_tolerance range" '{"render": {"amplitude_tolerance": 1}}' "'render.amplitude_tolerance' must be 0 (off) or a tolerance in (0, 1)"
 bad "mode name"         '{"render": {"mode": "surface"}}' "'render.mode' must be \"volume\" or \"projection\""
 bad "unknown attribute key" '{"attribute": {"column": "x"}}' "unknown key 'attribute.column'"
 bad "attribute source"  '{"attribute": {"source": "colour"}}' "--color-by 'colour': the particles carry no such column" # any file column is a source

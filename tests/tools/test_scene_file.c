@@ -63,6 +63,8 @@ static void make_full(rbft_desc *d)
     d->params.exp_mode = RBF_EXP_FAST;
     d->params.kernel = RBF_KERNEL_SMOOTH;
     d->params.target_error = 1e-3f;
+    d->params.adaptive_steps = 27.5f;
+    d->params.amplitude_tolerance = 1.0f / 3000.0f;
     d->params.background[0] = 0.1f;
     d->params.background[1] = 0.2f;
     d->params.background[2] = 1.0f / 3.0f;
@@ -107,7 +109,7 @@ static void make_full(rbft_desc *d)
     strcpy(d->color_map, "inferno");
     d->color_range[0] = -2.0f / 3.0f;
     d->color_range[1] = 1e-3f;
-    d->set = RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE | RBFT_SET_COLOR_RANGE;
+    d->set = RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE, RBFT_SET_COLOR_RANGE);
 }
 
 /* The read options and classification of two descriptions agree. */
@@ -123,7 +125,7 @@ static void check_same_read(const rbft_desc *a, const rbft_desc *b)
     assert_int_equal(a->read.frame, b->read.frame);
     assert_int_equal(a->read.hdf5_part_type, b->read.hdf5_part_type);
     assert_int_equal(a->read.unknown_element_ok, b->read.unknown_element_ok);
-    assert_true((b->set & RBFT_SET_READ_ALL) == RBFT_SET_READ_ALL);
+    assert_true(rbft_set_equal(rbft_set_intersect(b->set, RBFT_SET_READ_ALL), RBFT_SET_READ_ALL));
 }
 
 /* Field by field: rbf_camera has padding after `projection`. */
@@ -175,7 +177,7 @@ static void check_same(const rbft_desc *a, const rbft_desc *b)
             assert_true(a->sphere_colors[f][c] == b->sphere_colors[f][c]);
     assert_string_equal(a->color_by, b->color_by);
     assert_string_equal(a->color_map, b->color_map);
-    if (a->set & RBFT_SET_COLOR_RANGE) {
+    if (rbft_set_has(a->set, RBFT_SET_COLOR_RANGE)) {
         assert_true(a->color_range[0] == b->color_range[0]);
         assert_true(a->color_range[1] == b->color_range[1]);
     }
@@ -194,12 +196,21 @@ static void test_round_trip_text(void **state)
         fail_msg("parse: %s\n%s", err.message, json);
     free(json);
     check_same(&a, &b);
-    /* Every item was written, so every set bit is on after reading (a
-     * generator source has no file format). */
-    assert_true(b.set == (((((uint64_t)RBFT_SET_OUTPUT << 1) - 1u) & ~(uint64_t)RBFT_SET_FORMAT) |
-                          RBFT_SET_COLORMAP | RBFT_SET_RANGE | RBFT_SET_LOG | RBFT_SET_LEGEND |
-                          RBFT_SET_KERNEL | RBFT_SET_TARGET_ERROR |
-                          (((RBFT_SET_PROJECTION_SCALE << 1) - 1u) & ~((RBFT_SET_LIGHTING) - 1u))));
+    /* Every item was written, so every item is set after reading, except what
+     * a generator source without a trajectory or field ranges does not write
+     * (the file format and read options, the trajectory, field ranges). */
+    {
+        rbft_set want = rbft_set_none();
+        int k;
+        for (k = 0; k < RBFT_SET_COUNT; ++k)
+            rbft_set_add(&want, k);
+        want = rbft_set_minus(want, RBFT_SET_READ_ALL);
+        want = rbft_set_minus(want, RBFT_SET_OF(RBFT_SET_FORMAT, RBFT_SET_NPY,
+                                                RBFT_SET_TRAJECTORY, RBFT_SET_MP4, RBFT_SET_FPS,
+                                                RBFT_SET_FIELD_RANGES));
+        assert_true(rbft_set_has(want, RBFT_SET_ADAPTIVE_STEPS)); /* beyond 64 items */
+        assert_true(rbft_set_equal(b.set, want));
+    }
 }
 
 static void test_round_trip_file_source(void **state)
@@ -214,12 +225,12 @@ static void test_round_trip_file_source(void **state)
     a.source = RBFT_SOURCE_FILE;
     strcpy(a.file, "/data/atoms \"quoted\".rbfp");
     strcpy(a.format, "raw");
-    a.set = 0; /* bvh options not written */
+    a.set = rbft_set_none(); /* bvh options not written */
     a.params.isa = RBF_ISA_AUTO;
     assert_int_equal(rbft_desc_write(path, &a, &err), RBFT_OK);
     rbft_desc_init(&b);
     assert_int_equal(rbft_desc_read(path, &b, &err), RBFT_OK);
-    assert_false(b.set & (RBFT_SET_BVH_QUALITY | RBFT_SET_LEAF_SIZE));
+    assert_false(rbft_set_any(b.set, RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE)));
     b.bvh_quality = a.bvh_quality;
     b.leaf_size = a.leaf_size;
     /* an output in a directory that does not exist (yet) is stored absolute,
@@ -253,12 +264,12 @@ static void test_partial_file_sets_only_its_keys(void **state)
     assert_int_equal(rbft_desc_parse("{\"render\": {\"dt\": 0.5}, \"camera\": {\"fovy\": 20}}",
                                      &d, &err),
                      RBFT_OK);
-    assert_true(d.set == (RBFT_SET_DT | RBFT_SET_FOVY));
+    assert_true(rbft_set_equal(d.set, RBFT_SET_OF(RBFT_SET_DT, RBFT_SET_FOVY)));
     assert_true(d.params.dt == 0.5f);
     assert_true(d.camera.fovy_degrees == 20.0);
     d.params.dt = before.params.dt;
     d.camera.fovy_degrees = before.camera.fovy_degrees;
-    d.set = 0;
+    d.set = rbft_set_none();
     assert_memory_equal(&d.params, &before.params, sizeof d.params);
     check_camera(&d.camera, &before.camera);
     assert_int_equal(rbft_desc_parse("{}", &d, &err), RBFT_OK);
@@ -277,12 +288,12 @@ static void test_merge_layers(void **state)
                      RBFT_OK);
     rbft_desc_init(&cli);
     cli.params.sigma = 4.0f;
-    cli.set = RBFT_SET_SIGMA;
+    cli.set = RBFT_SET_OF(RBFT_SET_SIGMA);
     rbft_desc_merge(&base, &file);
     rbft_desc_merge(&base, &cli);
     assert_true(base.params.dt == 0.25f);  /* file over base */
     assert_true(base.params.sigma == 4.0f); /* command line over file */
-    assert_true(base.set == (RBFT_SET_DT | RBFT_SET_SIGMA));
+    assert_true(rbft_set_equal(base.set, RBFT_SET_OF(RBFT_SET_DT, RBFT_SET_SIGMA)));
 }
 
 typedef struct bad_case {
@@ -307,6 +318,12 @@ static void test_rejects_bad_keys_and_types(void **state)
         {"{\"render\": {\"reference\": 1}}", "'render.reference' must be true or false"},
         {"{\"render\": {\"isa\": \"neon\"}}", "'render.isa'"},
         {"{\"render\": {\"exp\": 3}}", "'render.exp' must be a string"},
+        {"{\"render\": {\"adaptive_steps\": 0.5}}", "'render.adaptive_steps' must be 0"},
+        {"{\"render\": {\"adaptive_steps\": 20000}}", "'render.adaptive_steps' must be 0"},
+        {"{\"render\": {\"adaptive_steps\": \"9\"}}", "'render.adaptive_steps' must be"},
+        {"{\"render\": {\"amplitude_tolerance\": 1}}", "'render.amplitude_tolerance' must be 0"},
+        {"{\"render\": {\"amplitude_tolerance\": -1e-3}}",
+         "'render.amplitude_tolerance' must be 0"},
         {"{\"render\": {\"background\": [0, 0, 0]}}", "'render.background' must be an array of 4"},
         {"{\"render\": []}", "'render' must be an object"},
         {"{\"camera\": {\"eye\": [0, 0]}}", "'camera.eye' must be an array of 3"},

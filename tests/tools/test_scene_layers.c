@@ -64,7 +64,7 @@ static void test_on_preset(void **state)
                      RBFT_OK);
     rbft_desc_init(&cli_d);
     cli_d.params.ambient = 0.75f;
-    cli_d.set |= RBFT_SET_AMBIENT;
+    rbft_set_add(&cli_d.set, RBFT_SET_AMBIENT);
     rbft_desc_on_preset(&file_d, &preset, 64, 32, layers, 2, &out_d);
     assert_true(out_d.camera.eye[0] == 7.0);
     assert_true(out_d.params.background[2] == 0.5f);
@@ -100,7 +100,7 @@ static void test_analysis_from_the_scene_file(void **state)
     rbft_desc_init(&out_d);
     rbft_desc_record_analysis(&a, &p, 2, &out_d);
     assert_string_equal(out_d.color_by, "y");
-    assert_true((out_d.set & RBFT_SET_COLOR_RANGE) && out_d.color_range[1] == 0.7f);
+    assert_true(rbft_set_has(out_d.set, RBFT_SET_COLOR_RANGE) && out_d.color_range[1] == 0.7f);
     assert_int_equal(out_d.num_sphere_colors, 2);
     assert_true(out_d.sphere_colors[1][2] == 1.0f);
     rbft_analysis_free(&a);
