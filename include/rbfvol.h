@@ -357,6 +357,8 @@ typedef struct rbf_error_plan {
     float dt, sigma, alpha_ext;
     rbf_exp_mode exp_mode;
     int pilot_renders, pilot_width, pilot_height;
+    double min_radius;  /* the smallest radius on screen (of a particle some ray of the
+                           image passes within sigma radii of): the first dt is half of it */
 } rbf_error_plan;
 
 /* Chooses alpha_ext, exp_mode, sigma and dt for params->target_error (the

@@ -1380,11 +1380,11 @@ static void print_header(FILE *f, const run_info *ri)
     if (o->target_error > 0.0)
         fprintf(f, "target    max abs error %g: chose sigma %g, dt %g, alpha-ext %g, exp %s; "
                    "predicted %.3g (truncation %.2g + step %.2g + termination %.2g; %d pilot "
-                   "renders at %dx%d)\n",
+                   "renders at %dx%d; first dt from the smallest radius on screen, %.3g)\n",
                 o->target_error, o->plan.sigma, o->plan.dt, o->plan.alpha_ext,
                 exp_name(o->plan.exp_mode), o->plan.predicted, o->plan.truncation, o->plan.step,
                 o->plan.termination, o->plan.pilot_renders, o->plan.pilot_width,
-                o->plan.pilot_height);
+                o->plan.pilot_height, o->plan.min_radius);
     fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
                "round-robin; kernel rate: median of %d x %.2g s\n",
             o->frames, KERNEL_REPS, o->kernel_seconds);
