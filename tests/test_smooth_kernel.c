@@ -12,30 +12,18 @@
 
 static void check(float rmin, float rmax, uint32_t fields, float sigma, int ortho)
 {
-    const rbf_isa isa = tu_backend_or_skip();
+    rbf_render_params p = tu_params_close(rmin); /* first: it skips when the CPU lacks the backend */
     const double offset[3] = {10, -4, 2};
     tu_cloud cloud = tu_cloud_random(400, 3 + fields, 1.0, offset, rmin, rmax, 0.2f, 1.0f, fields);
     rbf_scene *s = tu_scene(&cloud);
-    rbf_camera cam = rbf_camera_default();
-    cam.projection = ortho ? RBF_ORTHOGRAPHIC : RBF_PERSPECTIVE;
-    for (int a = 0; a < 3; ++a)
-        cam.look_at[a] = cam.eye[a] = offset[a];
-    cam.eye[0] += 0.6; cam.eye[1] += 0.9; cam.eye[2] += 3.3;
-    cam.fovy_degrees = 40.0;
-    cam.height = 2.6;
+    rbf_camera cam = tu_camera_close(offset, ortho);
     rbf_tfn_point pts[3][4];
     rbf_tfn tf[3];
     for (uint32_t m = 0; m < fields; ++m) {
         tf[m] = tu_tfn_ramp(pts[m], 1.5f, 5.0f);
         pts[m][1].rgba[m % 3] = 0.2f;
     }
-    rbf_render_params p = rbf_render_params_default();
-    p.width = 48;
-    p.height = 40;
-    p.dt = 0.5f * rmin;
     p.sigma = sigma;
-    p.alpha_ext = 1.0f;
-    p.isa = isa;
     p.kernel = RBF_KERNEL_SMOOTH;
     rbf_render_stats st;
     rbf_framebuffer *fast = tu_render(s, &cam, tf, (int)fields, &p, &st);

@@ -22,27 +22,17 @@ typedef struct setup {
 
 static void make(setup *u, float rmin, float rmax, uint32_t fields)
 {
+    u->p = tu_params_close(rmin); /* first: it skips when the CPU lacks the backend */
     const double offset[3] = {10, -4, 2};
     u->cloud = tu_cloud_random(600, 5 + fields, 1.0, offset, rmin, rmax, 0.0f, 1.0f, fields);
     for (size_t i = 0; i < u->cloud.n; ++i) /* values 1e-4 .. 1, log-uniform */
         u->cloud.values[i] = powf(10.0f, -4.0f * u->cloud.values[i]);
     u->s = tu_scene(&u->cloud);
-    u->cam = rbf_camera_default();
-    for (int a = 0; a < 3; ++a)
-        u->cam.look_at[a] = u->cam.eye[a] = offset[a];
-    u->cam.eye[0] += 0.6; u->cam.eye[1] += 0.9; u->cam.eye[2] += 3.3;
-    u->cam.fovy_degrees = 40.0;
+    u->cam = tu_camera_close(offset, 0);
     for (uint32_t m = 0; m < fields; ++m) {
         u->tf[m] = tu_tfn_ramp(u->pts[m], 0.5f, 8.0f);
         u->pts[m][1].rgba[m % 3] = 0.2f;
     }
-    u->p = rbf_render_params_default();
-    u->p.width = 48;
-    u->p.height = 40;
-    u->p.dt = 0.5f * rmin;
-    u->p.alpha_ext = 1.0f;
-    u->p.isa = tu_backend_or_skip();
-    u->p.count_work = 1;
 }
 
 static void release(setup *u)

@@ -126,6 +126,32 @@ rbf_isa tu_backend_or_skip(void)
     return isa;
 }
 
+rbf_camera tu_camera_close(const double centre[3], int ortho)
+{
+    rbf_camera cam = rbf_camera_default();
+    cam.projection = ortho ? RBF_ORTHOGRAPHIC : RBF_PERSPECTIVE;
+    for (int a = 0; a < 3; ++a)
+        cam.look_at[a] = cam.eye[a] = centre[a];
+    cam.eye[0] += 0.6;
+    cam.eye[1] += 0.9;
+    cam.eye[2] += 3.3;
+    cam.fovy_degrees = 40.0;
+    cam.height = 2.6;
+    return cam;
+}
+
+rbf_render_params tu_params_close(float rmin)
+{
+    rbf_render_params p = rbf_render_params_default();
+    p.width = 48;
+    p.height = 40;
+    p.dt = 0.5f * rmin;
+    p.alpha_ext = 1.0f;
+    p.isa = tu_backend_or_skip();
+    p.count_work = 1;
+    return p;
+}
+
 rbf_framebuffer *tu_render(const rbf_scene *s, const rbf_camera *cam, const rbf_tfn *tfns,
                            int num_tfns, const rbf_render_params *p, rbf_render_stats *stats)
 {

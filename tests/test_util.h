@@ -44,6 +44,13 @@ tu_diff tu_compare(const rbf_framebuffer *a, const rbf_framebuffer *b);
  * cmocka's skip() with a visible message when the CPU lacks it. */
 rbf_isa tu_backend_or_skip(void);
 
+/* The close-up view of a unit cloud centred at `centre`: from centre + (0.6, 0.9, 3.3),
+ * 40 degrees (orthographic: 2.6 high). */
+rbf_camera tu_camera_close(const double centre[3], int ortho);
+/* A small frame (48 x 40) on the backend under test (skips when the CPU lacks it),
+ * dt half the smallest radius, no early termination, work counted. */
+rbf_render_params tu_params_close(float rmin);
+
 /* Renders with params (asserts success) into a new framebuffer. */
 rbf_framebuffer *tu_render(const rbf_scene *s, const rbf_camera *cam, const rbf_tfn *tfns,
                            int num_tfns, const rbf_render_params *p, rbf_render_stats *stats);
