@@ -193,6 +193,29 @@ static int push(rbft_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_
     return 1;
 }
 
+/* 1 if cam gives rays: finite, a view direction, up not along it, a field of view. */
+static int camera_usable(const rbf_camera *cam)
+{
+    double f[3], c[3], ff = 0.0, cc;
+    int a;
+    for (a = 0; a < 3; ++a) {
+        if (!isfinite(cam->eye[a]) || !isfinite(cam->look_at[a]) || !isfinite(cam->up[a]))
+            return 0;
+        f[a] = cam->look_at[a] - cam->eye[a];
+        ff += f[a] * f[a];
+    }
+    c[0] = f[1] * cam->up[2] - f[2] * cam->up[1];
+    c[1] = f[2] * cam->up[0] - f[0] * cam->up[2];
+    c[2] = f[0] * cam->up[1] - f[1] * cam->up[0];
+    cc = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    if (!(ff > 0.0) || !(cc > 1e-24 * ff) || !isfinite(ff))
+        return 0;
+    return cam->projection == RBF_ORTHOGRAPHIC
+               ? isfinite(cam->height) && cam->height > 0.0
+               : isfinite(cam->fovy_degrees) && cam->fovy_degrees > 0.0 &&
+                     cam->fovy_degrees < 180.0;
+}
+
 rbft_status rbft_phi_sample(const rbft_particles *p, const rbf_camera *cam, int width,
                             int height, float sigma, float kappa, int res, int max_steps,
                             rbft_phi_samples *out, rbft_error *err)
@@ -204,6 +227,10 @@ rbft_status rbft_phi_sample(const rbft_particles *p, const rbf_camera *cam, int 
     if (!p || !cam || !out || p->n == 0 || res < 1 || res > 1024 || max_steps < 1 ||
         width < 1 || height < 1)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "field sample: bad argument");
+    if (!camera_usable(cam))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "field sample: the camera gives no rays (eye at look_at, up along "
+                         "the view, a field of view or height not > 0, or not finite)");
     memset(out, 0, sizeof *out);
     memset(&g, 0, sizeof g);
     rbft_support_box(p, sigma, lo, hi);

@@ -5,7 +5,12 @@ so rbfvol never keeps a reference to yours. Before that copy the binding convert
 only when it must: a C-contiguous (N, 3) float32 or float64 positions array (and
 float32 C-contiguous (N,) radii/values, uint32 C-contiguous fields) is handed to
 the C setter as it is; any other layout (Fortran order, a strided view) or dtype
-is first converted into one temporary C-contiguous array, freed on return. The rendered image is the C framebuffer itself, wrapped without a copy."""
+is first converted into one temporary C-contiguous array. The rendered image is the C framebuffer itself, wrapped without a copy.
+
+The Scene keeps a reference to the arrays it handed to the C setters (yours when
+no conversion was needed) until the next update(): colour maps given by name
+take their value range and opacity from a quick look at the field through the
+camera, as rbfrender does for a file (Scene.auto_range)."""
 import numpy as np
 
 from . import _core
@@ -52,6 +57,8 @@ class Scene:
         self._median_radius = 1.0
         self._max_abs_value = 1.0
         self._attribute_range = None
+        self._arrays = {"radii": 1.0, "values": 1.0, "fields": None}  # for auto_range
+        self._auto_cache = None
         if bvh_quality not in _QUALITY:
             raise ValueError(f"bvh_quality must be one of {list(_QUALITY)}, got {bvh_quality!r}")
         self._core.set_bvh_options(_QUALITY[bvh_quality], int(leaf_size))
@@ -71,22 +78,27 @@ class Scene:
                                np.float32 if f32 else np.float64)
             (self._core.set_positions if f32 else self._core.set_positions_d)(pos)
             self.num_particles = pos.shape[0]
+            self._arrays["positions"] = pos
         n = self.num_particles
         if radii is not None:
             r = _per_particle(radii, n, "radii")
             if isinstance(r, float):
                 self._core.set_radius(r)
                 self._median_radius = r
+                self._arrays["radii"] = r
             else:
                 self._core.set_radii(r)
+                self._arrays["radii"] = r
                 self._median_radius = float(np.median(r)) if len(r) else 1.0
         if values is not None:
             v = _per_particle(values, n, "values")
             if isinstance(v, float):
                 self._core.set_value(v)
+                self._arrays["values"] = v
                 self._max_abs_value = abs(v)
             else:
                 self._core.set_values(v)
+                self._arrays["values"] = v
                 self._max_abs_value = float(np.max(np.abs(v))) if len(v) else 1.0
         if fields is not None:
             ids = np.asarray(fields)
@@ -95,7 +107,9 @@ class Scene:
             if ids.size and ids.min() < 0:
                 raise ValueError(f"fields must be >= 0, got {ids.min()}")
             m = int(num_fields) if num_fields is not None else (int(ids.max()) + 1 if ids.size else 1)
-            self._core.set_fields(np.ascontiguousarray(ids, dtype=np.uint32), m)
+            ids32 = np.ascontiguousarray(ids, dtype=np.uint32)
+            self._core.set_fields(ids32, m)
+            self._arrays["fields"] = ids32
         elif num_fields is not None and int(num_fields) != 1:
             raise ValueError("num_fields > 1 needs fields (the field id of every particle)")
         if attribute is not None:
@@ -106,6 +120,7 @@ class Scene:
             self._core.set_attribute(a)
             self._attribute_range = (float(a.min()), float(a.max())) if len(a) else (0.0, 1.0)
         self._core.commit()
+        self._auto_cache = None
         self._info = self._core.info()
         self.num_fields = self._info["num_fields"]
         if field_names is not None:
@@ -128,6 +143,40 @@ class Scene:
         to 1 / median radius. A starting point; pass a TransferFunction to choose."""
         return (0.0, self._max_abs_value, 0.0, 1.0 / self._median_radius)
 
+    def auto_range(self, camera=None, width=512, height=512, sigma=2.0, kappa=1.0):
+        """Per field, the (v0, v1, a0, a1) that colour maps given by name span:
+        what rbfrender chooses for a file (docs/tools.md, "Colours from the
+        data"), from Phi sampled on 64 x 64 rays through the camera: values from
+        0 to the 99.5th percentile of the nonzero Phi of that field, and the peak
+        extinction a1 at which the median ray that meets a support reaches opacity
+        0.78. Falls back to default_range() for every field when nothing is in
+        view, the field takes both signs, or there are more than 16 fields."""
+        if not (width > 0 and height > 0):  # render() then says what is wrong
+            return [self.default_range()] * self.num_fields
+        camera = self._camera_for(camera, width, height, {"sigma": sigma})
+        key = (camera._as_tuple(), round(width / height, 6), float(sigma), float(kappa))
+        if self._auto_cache is not None and self._auto_cache[0] == key:
+            return list(self._auto_cache[1])
+        ranges = [self.default_range()] * self.num_fields
+        if self.num_fields <= 16:
+            pos = self._arrays["positions"]
+            # centred in double, then float32: data far from the origin keeps its detail
+            centre = pos.mean(axis=0, dtype=np.float64)
+            xyz = np.ascontiguousarray(pos - centre, dtype=np.float32)
+            r, v = self._arrays["radii"], self._arrays["values"]
+            t = camera._as_tuple()
+            got = _core.auto_classify(
+                xyz, None if isinstance(r, float) else r, r if isinstance(r, float) else 1.0,
+                None if isinstance(v, float) else v, v if isinstance(v, float) else 1.0,
+                self._arrays["fields"], self.num_fields,
+                [float(e) for e in np.subtract(t[1], centre)],
+                [float(e) for e in np.subtract(t[2], centre)], list(t[3]), t[0], t[4], t[5],
+                int(width), int(height), float(sigma), float(kappa), False)
+            if got is not None and not got["signed"]:
+                ranges = [(lo, hi, 0.0, got["a_max"]) for lo, hi in got["field_ranges"]]
+        self._auto_cache = (key, ranges)
+        return list(ranges)
+
     def render(self, camera=None, transfer_functions=None, width=512, height=512, *, dt=None,
                return_stats=False, **params):
         """Renders one frame with rbf_render; returns an (height, width, 4) float32
@@ -138,6 +187,7 @@ class Scene:
         camera: a Camera (default: Camera.fit of the scene for this aspect).
         transfer_functions: one per field, or one for all (TransferFunction, a
         colour-map name, a matplotlib Colormap, an (M, 5) array); default viridis.
+        Names and Colormaps span auto_range() for this camera (from the data).
         dt: sample spacing (default half the median radius). Other keywords are
         rbf_render_params fields: sigma, kappa, opacity_scale, alpha_ext,
         buffer_len, threads, tile_size, isa ("auto", "scalar", "sse", "avx2",
@@ -217,7 +267,10 @@ class Scene:
         params = dict(params, width=int(width), height=int(height),
                       dt=float(dt) if dt is not None else 0.5 * self._median_radius)
         self._resolve_feature_params(params)
-        tfns = transfer.resolve(tfs, self.num_fields, self.default_range())
+        ranges = (self.auto_range(camera, width, height, params.get("sigma", 2.0),
+                                  params.get("kappa", 1.0))
+                  if transfer.needs_range(tfs) else self.default_range())
+        tfns = transfer.resolve(tfs, self.num_fields, ranges)
         image, stats = self._core.render(camera._as_tuple(), tfns, params, reference)
         return (image, stats) if return_stats else image
 

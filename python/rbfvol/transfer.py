@@ -61,11 +61,27 @@ def constant_color(rgb, v0=0.0, v1=1.0, a0=0.0, a1=1.0):
     return TransferFunction([[v0, r, g, b, a0], [v1, r, g, b, a1]])
 
 
+def _named(t):
+    return t is None or isinstance(t, str) or (hasattr(t, "N") and callable(t))
+
+
+def needs_range(tfs):
+    """True if resolve() will span a range over some of tfs (names, Colormaps, None)."""
+    return any(_named(t) for t in tfs) if isinstance(tfs, (list, tuple)) else _named(tfs)
+
+
 def resolve(tfs, num_fields, default_range):
     """The list of (M, 5) float32 arrays the core takes, one per field. tfs is a
     TransferFunction, a colour-map name, a matplotlib Colormap, an (M, 5) array,
     or a list of those (one per field; a single one is used for every field).
-    Names and colormaps use default_range = (v0, v1, a0, a1)."""
+    Names and colormaps span default_range = (v0, v1, a0, a1), or a list of
+    num_fields such tuples (field m spans the m-th)."""
+    if isinstance(default_range, list):
+        if len(default_range) != num_fields:
+            raise ValueError(f"{len(default_range)} ranges for a scene with {num_fields} fields")
+        per_field = default_range
+    else:
+        per_field = [default_range] * num_fields
     if tfs is None:
         tfs = "viridis"
     if not isinstance(tfs, (list, tuple)):
@@ -73,11 +89,11 @@ def resolve(tfs, num_fields, default_range):
     if len(tfs) != num_fields:
         raise ValueError(f"{len(tfs)} transfer functions for a scene with {num_fields} fields")
     out = []
-    for t in tfs:
+    for t, span in zip(tfs, per_field):
         if isinstance(t, str):
-            t = colormap(t, *default_range)
+            t = colormap(t, *span)
         elif hasattr(t, "N") and callable(t):  # a matplotlib Colormap
-            t = from_matplotlib(t, *default_range)
+            t = from_matplotlib(t, *span)
         elif not isinstance(t, TransferFunction):
             t = TransferFunction(t)
         out.append(t.points)

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "classify.h"
 #include "rbfvol.h"
 #include "rbfvol_io.h"
 
@@ -602,6 +603,7 @@ NB_MODULE(_core, m)
     m.def("projection_colorize", &projection_colorize, "values"_a.noconvert(), "field"_a,
           "colormap"_a.noconvert(), "log_scale"_a);
 
+    rbfvol_bind_classify(m);
     m.def("read_particles", &read_particles, "path"_a, "options"_a);
     m.def("colormap_builtin", [](const std::string &name, float v0, float v1, float a0, float a1) {
         rbf_colormap map;

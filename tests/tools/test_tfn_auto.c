@@ -62,6 +62,44 @@ static void test_samples_of_one_particle(void **state)
     rbft_particles_free(&p);
 }
 
+/* A camera that gives no rays is refused, not sampled with NaN directions (Python's
+ * auto_range reaches this with whatever camera the user passed to render). */
+static void test_degenerate_cameras_refused(void **state)
+{
+    rbft_particles p;
+    rbft_phi_samples s;
+    rbft_error e;
+    rbf_camera good, cam;
+    int k;
+    (void)state;
+    two_particles(&p, 1.0f, 1.0f);
+    good = rbft_camera_fit(&p, 2.0f, NULL);
+    for (k = 0; k < 5; ++k) {
+        cam = good;
+        if (k == 0) /* eye at the look-at point */
+            memcpy(cam.eye, cam.look_at, sizeof cam.eye);
+        else if (k == 1) /* up along the view direction */
+            for (int a = 0; a < 3; ++a)
+                cam.up[a] = cam.look_at[a] - cam.eye[a];
+        else if (k == 2)
+            cam.eye[1] = NAN;
+        else if (k == 3)
+            cam.fovy_degrees = 0.0;
+        else {
+            cam.projection = RBF_ORTHOGRAPHIC;
+            cam.height = -1.0;
+        }
+        memset(&s, 0, sizeof s);
+        assert_int_equal(rbft_phi_sample(&p, &cam, 16, 16, 2.0f, 1.0f, 8, 16, &s, &e),
+                         RBFT_ERR_ARGUMENT);
+        assert_non_null(strstr(e.message, "camera"));
+        assert_int_equal(s.count, 0);
+    }
+    assert_int_equal(rbft_phi_sample(&p, &good, 16, 16, 2.0f, 1.0f, 8, 16, &s, &e), RBFT_OK);
+    rbft_phi_samples_free(&s);
+    rbft_particles_free(&p);
+}
+
 /* Values of both signs: a signed range, symmetric about 0. */
 static void test_auto_range_signed(void **state)
 {
@@ -348,6 +386,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_samples_of_one_particle),
+        cmocka_unit_test(test_degenerate_cameras_refused),
         cmocka_unit_test(test_auto_range_signed),
         cmocka_unit_test(test_range_and_peak_from_samples),
         cmocka_unit_test(test_range_per_field),

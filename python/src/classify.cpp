@@ -1,0 +1,137 @@
+// rbfvol._core.auto_classify: the transfer-function ranges rbfrender chooses
+// for a file (tools/tfn_auto.h over tools/field_sample.h: a quick 64 x 64-ray
+// look at Phi through the camera), so that a colour map given by name renders
+// a dense crystal as readably in Python as on the command line. Arrays come in
+// the C layout (float32 / uint32, C-contiguous); rbfvol/scene.py converts.
+#include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/vector.h>
+
+#include <cstring>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "classify.h"
+#include "field_sample.h"
+#include "tfn_auto.h"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace {
+
+// What rbfrender samples (tools/rbfrender.c AUTO_RES, AUTO_STEPS).
+constexpr int kRays = 64;
+constexpr int kSteps = 192;
+
+using xyz_in = nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
+using f32_in = nb::ndarray<const float, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using u32_in = nb::ndarray<const uint32_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+// Frees the samples on every way out.
+struct samples_guard {
+    rbft_phi_samples s;
+    samples_guard() { std::memset(&s, 0, sizeof s); }
+    ~samples_guard() { rbft_phi_samples_free(&s); }
+};
+
+// Returns {"range": (lo, hi), "field_ranges": [(lo, hi), ...], "a_max": a, "signed": b}
+// or None when Phi is zero on every sampled ray (nothing in view to measure).
+nb::object auto_classify(xyz_in xyz, std::optional<f32_in> radii, float radius,
+                         std::optional<f32_in> values, float value,
+                         std::optional<u32_in> fields, uint32_t num_fields,
+                         std::vector<double> eye, std::vector<double> look_at,
+                         std::vector<double> up, int projection, double fovy, double height,
+                         int width_px, int height_px, float sigma, float kappa, bool log_scale)
+{
+    if (num_fields < 1 || num_fields > RBFT_MAX_FIELDS)
+        throw nb::value_error(("auto_classify: num_fields must be in [1, " +
+                               std::to_string(RBFT_MAX_FIELDS) + "]").c_str());
+    if (eye.size() != 3 || look_at.size() != 3 || up.size() != 3)
+        throw nb::value_error("auto_classify: eye, look_at and up need 3 numbers");
+    const size_t n = xyz.shape(0);
+    rbft_particles p;
+    std::memset(&p, 0, sizeof p);
+    p.n = n;
+    p.xyz = const_cast<float *>(xyz.data());
+    p.radius = radius;
+    p.value = value;
+    p.num_fields = num_fields;
+    if (radii) {
+        if (radii->shape(0) != n)
+            throw nb::value_error("auto_classify: radii length differs from positions");
+        p.radii = const_cast<float *>(radii->data());
+    }
+    if (values) {
+        if (values->shape(0) != n)
+            throw nb::value_error("auto_classify: values length differs from positions");
+        p.values = const_cast<float *>(values->data());
+    }
+    if (fields) {
+        if (fields->shape(0) != n)
+            throw nb::value_error("auto_classify: fields length differs from positions");
+        p.fields = const_cast<uint32_t *>(fields->data());
+    }
+    rbf_camera cam = rbf_camera_default();
+    cam.projection = (rbf_projection)projection;
+    std::memcpy(cam.eye, eye.data(), sizeof cam.eye);
+    std::memcpy(cam.look_at, look_at.data(), sizeof cam.look_at);
+    std::memcpy(cam.up, up.data(), sizeof cam.up);
+    cam.fovy_degrees = fovy;
+    cam.height = height;
+
+    samples_guard smp;
+    rbft_error e;
+    bool ok = true;
+    const int values_signed = rbft_values_signed(&p);
+    {
+        nb::gil_scoped_release unlocked;
+        if (rbft_phi_sample(&p, &cam, width_px, height_px, sigma, kappa, kRays, kSteps, &smp.s,
+                            &e) != RBFT_OK)
+            ok = false;
+    }
+    if (!ok) // a camera or size the render will refuse with the library's own message
+        return nb::none();
+    float range[2];
+    int is_signed = 0;
+    if (rbft_auto_range(&smp.s, values_signed, log_scale ? 1 : 0, range, &is_signed, &e) !=
+            RBFT_OK ||
+        !(range[1] > range[0]) || (log_scale && !(range[0] > 0.0f)))
+        return nb::none(); // nothing in view to measure: the caller keeps its default
+    // as rbfrender: each field over its own samples; one the camera does not see
+    // keeps the range of all
+    float ranges[RBFT_MAX_FIELDS][2];
+    nb::list field_ranges;
+    for (uint32_t m = 0; m < num_fields; ++m) {
+        std::memcpy(ranges[m], range, sizeof range);
+        int sgn = 0;
+        float rm[2];
+        if (num_fields > 1 && rbft_auto_range_field(&smp.s, (int)m, values_signed,
+                                                    log_scale ? 1 : 0, rm, &sgn, &e) == RBFT_OK)
+            std::memcpy(ranges[m], rm, sizeof rm);
+        field_ranges.append(nb::make_tuple(ranges[m][0], ranges[m][1]));
+    }
+    const float a_max =
+        rbft_auto_peak_fields(&smp.s, (const float(*)[2])ranges, (int)num_fields, log_scale ? 1 : 0);
+    nb::dict out;
+    out["range"] = nb::make_tuple(range[0], range[1]);
+    out["field_ranges"] = field_ranges;
+    out["a_max"] = a_max;
+    out["signed"] = is_signed != 0;
+    return out;
+}
+
+} // namespace
+
+void rbfvol_bind_classify(nb::module_ &m)
+{
+    m.def("auto_classify", &auto_classify, "xyz"_a.noconvert(), "radii"_a.none(), "radius"_a,
+          "values"_a.none(), "value"_a, "fields"_a.none(), "num_fields"_a, "eye"_a, "look_at"_a,
+          "up"_a, "projection"_a, "fovy"_a, "height"_a, "width_px"_a, "height_px"_a, "sigma"_a,
+          "kappa"_a, "log_scale"_a,
+          "Value ranges per field and a peak extinction from a quick look at Phi through "
+          "the camera (rbfrender's choice for files); None if nothing is in view.");
+}
