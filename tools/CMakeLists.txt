@@ -14,6 +14,7 @@ add_library(rbftools STATIC
   camera_fit.c
   field_sample.c
   tfn_auto.c
+  tfn_from_data.c
   frame_sequence.c
   legend.c
   option_checks.c

@@ -20,6 +20,11 @@
 extern "C" {
 #endif
 
+/* The look the tools take to choose transfer functions (tfn_from_data.h, and
+ * the Python package's Scene.auto_range). */
+#define RBFT_CLASSIFY_RAYS 64   /* rays per side */
+#define RBFT_CLASSIFY_STEPS 192 /* samples per ray across the supports */
+
 typedef struct rbft_phi_samples {
     size_t count;    /* nonzero (sample, field) values */
     float *phi;      /* count values of Phi_m */

@@ -31,14 +31,13 @@
 #include "scene_layers.h"
 #include "scenes.h"
 #include "tfn_auto.h"
+#include "tfn_from_data.h"
 #include "tfn_colormap.h"
 #include "projection_image.h"
 
 #define EXIT_LIB 1
 #define EXIT_USAGE 2
 #define MAX_FRAMES 10000
-#define AUTO_RES 64    /* rays per side of the quick look at Phi (tfn_auto.h) */
-#define AUTO_STEPS 192 /* samples per ray across the supports */
 
 /* The demo: a scene that looks good and renders 1 MP in well under a second. */
 #define DEMO_SCENE RBFT_SCENE_CLUSTERED
@@ -767,119 +766,33 @@ static void print_params(const rbft_desc *d)
             (double)p->adaptive_steps, (double)p->amplitude_tolerance);
 }
 
-/* The transfer functions: from the command line's classification options, or
- * for a file without transfer functions in its scene file, chosen from the
- * data (tfn_auto.h); otherwise the preset's or the scene file's points.
- * An automatic range is found per field (each field over its own data), so a
- * sparse species is as visible as a dense one; --range LO:HI applies to all.
- * Records what was used in d (colormap, range, field ranges, log).
- * Returns 0 or an exit code. */
-static int classify(const options *o, const rbft_desc *file_d, const rbft_preset *preset,
-                    const rbft_particles *l, rbft_desc *d)
+/* The transfer functions (tfn_from_data.h: the same rules as rbfview), with a
+ * log of what was chosen. Returns 0 or an exit code. */
+static int classify(const options *o, const rbft_desc *file_d, const rbft_particles *l,
+                    const rbft_preset *preset, rbft_desc *d)
 {
-    const int from_cli =
-        rbft_set_any(o->d.set, RBFT_SET_OF(RBFT_SET_COLORMAP, RBFT_SET_RANGE, RBFT_SET_LOG)) ||
-                         o->range_auto;
-    const int from_data = d->source == RBFT_SOURCE_FILE &&
-                          !rbft_set_has(rbft_set_union(file_d->set, o->d.set), RBFT_SET_TFNS);
-    const int nf = (int)l->num_fields;
-    float range[2], ranges[RBFT_MAX_FIELDS][2], a_max = preset->tf_amax;
-    int is_signed = 0, want_auto, f, per_field = 0, any_signed;
-    rbft_phi_samples smp;
+    rbft_classify_request req;
+    rbft_classify_report rep;
     rbft_error e;
-    char list[RBFT_PATH_LEN];
-    if (!from_cli && !from_data) {
-        if (!rbft_set_has(d->set, RBFT_SET_RANGE)) { /* record the range the colour maps span */
-            d->range[0] = preset->tf_x0;
-            d->range[1] = preset->tf_x1;
-        }
-        return 0;
-    }
-    range[0] = preset->tf_x0;
-    range[1] = preset->tf_x1;
-    if (rbft_set_has(d->set, RBFT_SET_RANGE))
-        memcpy(range, d->range, sizeof range);
-    want_auto = o->range_auto ||
-                (d->source == RBFT_SOURCE_FILE && !rbft_set_has(d->set, RBFT_SET_RANGE));
-    for (f = 0; f < RBFT_MAX_FIELDS; ++f)
-        memcpy(ranges[f], range, sizeof range);
-    /* a scene file's own per-field ranges, unless the command line gives a range */
-    if (!want_auto && !rbft_set_has(o->d.set, RBFT_SET_RANGE) &&
-        rbft_set_has(d->set, RBFT_SET_FIELD_RANGES) &&
-        d->num_field_ranges == nf) {
-        memcpy(ranges, d->field_ranges, sizeof ranges);
-        per_field = 1;
-    }
-    memset(&smp, 0, sizeof smp);
-    if (want_auto || d->source == RBFT_SOURCE_FILE) {
-        double t0 = now_ms();
-        const int values_signed = rbft_values_signed(l);
-        if (rbft_phi_sample(l, &d->camera, d->params.width, d->params.height, d->params.sigma,
-                            d->params.kappa, AUTO_RES, AUTO_STEPS, &smp, &e) != RBFT_OK) {
-            fprintf(stderr, "rbfrender: %s\n", e.message);
-            return EXIT_LIB;
-        }
-        if (want_auto &&
-            rbft_auto_range(&smp, values_signed, d->log_scale, range, &is_signed, &e) !=
-                RBFT_OK) {
-            rbft_phi_samples_free(&smp);
-            fprintf(stderr, "rbfrender: %s\n", e.message);
-            return EXIT_USAGE;
-        }
-        for (f = 0; f < RBFT_MAX_FIELDS && want_auto; ++f)
-            memcpy(ranges[f], range, sizeof range);
-        /* each field over its own samples; one that the camera does not see keeps the
-         * range of all */
-        for (f = 0; want_auto && nf > 1 && f < nf; ++f) {
-            int sgn = 0;
-            float r[2];
-            if (rbft_auto_range_field(&smp, f, values_signed, d->log_scale, r, &sgn, &e) ==
-                RBFT_OK)
-                memcpy(ranges[f], r, sizeof r);
-            per_field = 1;
-        }
-        if (!(range[1] > range[0]) || (d->log_scale && !(range[0] > 0.0f))) {
-            rbft_phi_samples_free(&smp);
-            fprintf(stderr, "rbfrender: --range %g:%g%s\n", (double)range[0], (double)range[1],
-                    d->log_scale ? ": --log needs 0 < LO < HI" : ": need LO < HI");
-            return EXIT_USAGE;
-        }
-        a_max = rbft_auto_peak_fields(&smp, (const float (*)[2])ranges, nf, d->log_scale);
-        say("classify    range %g:%g%s%s, peak extinction %g (from %zu samples of %d x %d "
-            "rays, %.1f ms)\n",
-            (double)range[0], (double)range[1], d->log_scale ? " log" : "",
-            is_signed ? " signed" : "", (double)a_max, smp.count, AUTO_RES, AUTO_RES,
-            now_ms() - t0);
-        for (f = 0; per_field && f < nf; ++f)
-            say("            field %d (%s): range %g:%g\n", f,
-                l->field_names[f][0] ? l->field_names[f] : "-", (double)ranges[f][0],
-                (double)ranges[f][1]);
-        rbft_phi_samples_free(&smp);
-    }
-    any_signed = 0;
-    for (f = 0; f < nf; ++f)
-        any_signed |= ranges[f][0] < 0.0f && ranges[f][1] > 0.0f;
-    if (d->colormap[0])
-        snprintf(list, sizeof list, "%s", d->colormap);
-    else
-        snprintf(list, sizeof list, "%s",
-                 any_signed && !d->log_scale ? "diverging"
-                 : d->source == RBFT_SOURCE_FILE && d->read.field_mode == RBF_FIELD_ELEMENT
-                     ? "cpk"
-                 : d->source == RBFT_SOURCE_FILE && d->read.field_mode == RBF_FIELD_TYPE
-                     ? "category" /* a distinct colour per type */
-                     : "viridis");
-    if (rbft_classify_fields(list, l, (const float (*)[2])ranges, a_max, d->log_scale, &d->tfns,
-                             &e) != RBFT_OK) {
+    const double t0 = now_ms();
+    int f;
+    req.given = o->d.set;
+    req.range_auto = o->range_auto;
+    if (rbft_classify_from_data(&req, file_d->set, preset, l, d, &rep, &e) != RBFT_OK) {
         fprintf(stderr, "rbfrender: %s\n", e.message);
         return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
     }
-    snprintf(d->colormap, sizeof d->colormap, "%s", list);
-    memcpy(d->range, range, sizeof range);
-    d->num_field_ranges = per_field ? nf : 0;
-    memcpy(d->field_ranges, ranges, sizeof d->field_ranges);
-    d->set = rbft_set_union(d->set, RBFT_SET_OF(RBFT_SET_TFNS, RBFT_SET_COLORMAP, RBFT_SET_RANGE,
-                                                RBFT_SET_FIELD_RANGES));
+    if (!rep.sampled)
+        return 0;
+    say("classify    range %g:%g%s%s, peak extinction %g (from %zu samples of %d x %d "
+        "rays, %.1f ms)\n",
+        (double)rep.range[0], (double)rep.range[1], d->log_scale ? " log" : "",
+        rep.is_signed ? " signed" : "", (double)rep.a_max, rep.samples, RBFT_CLASSIFY_RAYS,
+        RBFT_CLASSIFY_RAYS, now_ms() - t0);
+    for (f = 0; rep.per_field && f < (int)l->num_fields; ++f)
+        say("            field %d (%s): range %g:%g\n", f,
+            l->field_names[f][0] ? l->field_names[f] : "-", (double)d->field_ranges[f][0],
+            (double)d->field_ranges[f][1]);
     return 0;
 }
 
@@ -1181,7 +1094,7 @@ int main(int argc, char **argv)
         rbft_particles_free(&l);
         return rc;
     }
-    rc = classify(&o, &file_d, &preset, &l, &d);
+    rc = classify(&o, &file_d, &l, &preset, &d);
     if (rc) {
         rbft_particles_free(&l);
         return rc;

@@ -53,7 +53,7 @@ typedef struct rbfv_viewer {
     /* strings the open trajectory points at; two slots, so that opening the
      * next file cannot overwrite those of the one still installed */
     char traj_path[2][RBFT_PATH_LEN], traj_format[2][32];
-    char traj_radius_column[2][256], traj_value_column[2][256];
+    char traj_radius_column[2][256], traj_value_column[2][256], traj_attribute_column[2][256];
     int traj_slot, traj_new_slot; /* of the installed / the newly opened one */
     size_t num_frames;
     int playing, last_frame_reached;

@@ -6,12 +6,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis_options.h"
 #include "cli_parse.h"
 #include "rbfvol_image.h"
 #include "particle_file.h"
 #include "rbfview.h"
 #include "scene_layers.h"
 #include "tfn_colormap.h"
+#include "tfn_from_data.h"
 
 #define DEFAULT_SIZE 800
 
@@ -201,7 +203,9 @@ static rbft_status open_frames(rbfv_viewer *v, const rbft_desc *d, const rbf_rea
                                int keep_view, rbft_trajectory **traj, size_t *frames,
                                rbft_error *e)
 {
-    if (keep_view && v->traj && strcmp(v->traj_file, d->file) == 0) {
+    const char *attr = read->attribute_column ? read->attribute_column : "";
+    if (keep_view && v->traj && strcmp(v->traj_file, d->file) == 0 &&
+        strcmp(v->traj_attribute_column[v->traj_slot], attr) == 0) {
         *traj = v->traj;
         *frames = v->num_frames;
         return RBFT_OK;
@@ -221,7 +225,9 @@ static rbft_status open_frames(rbfv_viewer *v, const rbft_desc *d, const rbf_rea
         copy_column(v->traj_value_column[slot], sizeof v->traj_value_column[slot],
                     read->value_column);
         keep.radius_column = read->radius_column ? v->traj_radius_column[slot] : NULL;
+        copy_column(v->traj_attribute_column[slot], sizeof v->traj_attribute_column[slot], attr);
         keep.value_column = read->value_column ? v->traj_value_column[slot] : NULL;
+        keep.attribute_column = read->attribute_column ? v->traj_attribute_column[slot] : NULL;
         return rbft_trajectory_open(v->traj_path[slot], v->traj_format[slot], &keep, traj,
                                     frames, e);
     }
@@ -265,6 +271,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     rbft_desc_stack(&d, layers, 3);
     read = rbft_desc_read_options(&d); /* defaults < scene file < options */
     read.frame = v->frame;
+    /* colour by a file column: the reader keeps it as the attribute (as rbfrender) */
+    read.attribute_column = rbft_analysis_column(d.color_by);
     if (d.source == RBFT_SOURCE_GENERATOR) {
         ts = rbft_scene_generate(d.generator, d.n, d.seed, &p, &e);
         if (ts == RBFT_OK && v->frame > 0)
@@ -297,9 +305,34 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     copy_column(base.radius_column, sizeof base.radius_column, read.radius_column);
     copy_column(base.value_column, sizeof base.value_column, read.value_column);
     base.read.radius_column = base.read.value_column = NULL; /* d's buffers: not kept */
-    if (o->colormap &&
-        rbft_colormap_list(o->colormap, (int)p.num_fields, preset.tf_x0, preset.tf_x1,
-                           preset.tf_amax, &base.tfns, &e) != RBFT_OK) {
+    base.read.attribute_column = NULL;
+    /* a file's first view: transfer functions from its data, as rbfrender chooses them
+     * (tfn_from_data.h; --colormap names the maps); a trajectory's next frame, or a
+     * colour-by change, keeps the colours it has */
+    if (d.source == RBFT_SOURCE_FILE &&
+        !(keep_view && p.num_fields == (uint32_t)v->base_tfns.count)) {
+        rbft_classify_request req;
+        rbft_classify_report rep;
+        req.given = rbft_set_none();
+        req.range_auto = 0;
+        if (o->colormap) {
+            copy_column(base.colormap, sizeof base.colormap, o->colormap);
+            rbft_set_add(&req.given, RBFT_SET_COLORMAP);
+        }
+        if (rbft_classify_from_data(&req, o->file.set, &preset, &p, &base, &rep, &e) !=
+            RBFT_OK) {
+            print_error(&e);
+            drop(v, NULL, &p, traj, NULL);
+            return e.status == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
+        }
+        if (rep.sampled) { /* the keys stretch the colour maps from the range found */
+            preset.tf_x0 = rep.range[0];
+            preset.tf_x1 = rep.range[1];
+            preset.tf_amax = rep.a_max;
+        }
+    } else if (o->colormap &&
+               rbft_colormap_list(o->colormap, (int)p.num_fields, preset.tf_x0, preset.tf_x1,
+                                  preset.tf_amax, &base.tfns, &e) != RBFT_OK) {
         print_error(&e);
         drop(v, NULL, &p, traj, NULL);
         return e.status == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;

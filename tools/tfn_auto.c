@@ -156,3 +156,30 @@ float rbft_auto_peak_fields(const rbft_phi_samples *s, const float (*ranges)[2],
     free(tau);
     return med > 0.0f ? RBFT_AUTO_TAU / med : fallback;
 }
+
+rbft_status rbft_auto_ranges(const rbft_phi_samples *s, int num_fields, int values_signed,
+                             int log_scale, float range[2], float (*ranges)[2], int *is_signed,
+                             rbft_error *err)
+{
+    int f;
+    rbft_status st;
+    if (num_fields < 1 || num_fields > RBFT_MAX_FIELDS)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "auto ranges: %d fields (1 .. %d)", num_fields,
+                         RBFT_MAX_FIELDS);
+    st = rbft_auto_range(s, values_signed, log_scale, range, is_signed, err);
+    if (st != RBFT_OK)
+        return st;
+    for (f = 0; f < num_fields; ++f) {
+        int sgn = 0;
+        float r[2] = {range[0], range[1]};
+        rbft_error ignored;
+        ranges[f][0] = range[0];
+        ranges[f][1] = range[1];
+        if (num_fields > 1 &&
+            rbft_auto_range_field(s, f, values_signed, log_scale, r, &sgn, &ignored) == RBFT_OK) {
+            ranges[f][0] = r[0];
+            ranges[f][1] = r[1];
+        }
+    }
+    return RBFT_OK;
+}

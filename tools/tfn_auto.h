@@ -36,6 +36,14 @@ rbft_status rbft_auto_range_field(const rbft_phi_samples *s, int field, int valu
                                   int log_scale, float range[2], int *is_signed,
                                   rbft_error *err);
 
+/* The range of all fields (rbft_auto_range) and each field's own over its own
+ * samples, into ranges[0 .. num_fields) (num_fields <= RBFT_MAX_FIELDS; a
+ * field the camera does not see keeps the range of all; with one field
+ * ranges[0] is the range of all). RBFT_ERR_ARGUMENT if nothing to measure. */
+rbft_status rbft_auto_ranges(const rbft_phi_samples *s, int num_fields, int values_signed,
+                             int log_scale, float range[2], float (*ranges)[2], int *is_signed,
+                             rbft_error *err);
+
 /* The opacity ramp's shape over [lo, hi] at peak 1, at value v: linear
  * (v - lo) / (hi - lo), log in log(v / lo) / log(hi / lo), or |v| / max(|lo|, |hi|)
  * when lo < 0 < hi; clamped to [0, 1]. */

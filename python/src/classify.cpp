@@ -23,10 +23,6 @@ using namespace nb::literals;
 
 namespace {
 
-// What rbfrender samples (tools/rbfrender.c AUTO_RES, AUTO_STEPS).
-constexpr int kRays = 64;
-constexpr int kSteps = 192;
-
 using xyz_in = nb::ndarray<const float, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
 using f32_in = nb::ndarray<const float, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
 using u32_in = nb::ndarray<const uint32_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
@@ -89,31 +85,21 @@ nb::object auto_classify(xyz_in xyz, std::optional<f32_in> radii, float radius,
     const int values_signed = rbft_values_signed(&p);
     {
         nb::gil_scoped_release unlocked;
-        if (rbft_phi_sample(&p, &cam, width_px, height_px, sigma, kappa, kRays, kSteps, &smp.s,
-                            &e) != RBFT_OK)
+        if (rbft_phi_sample(&p, &cam, width_px, height_px, sigma, kappa, RBFT_CLASSIFY_RAYS,
+                            RBFT_CLASSIFY_STEPS, &smp.s, &e) != RBFT_OK)
             ok = false;
     }
     if (!ok) // a camera or size the render will refuse with the library's own message
         return nb::none();
-    float range[2];
+    float range[2], ranges[RBFT_MAX_FIELDS][2];
     int is_signed = 0;
-    if (rbft_auto_range(&smp.s, values_signed, log_scale ? 1 : 0, range, &is_signed, &e) !=
-            RBFT_OK ||
+    if (rbft_auto_ranges(&smp.s, (int)num_fields, values_signed, log_scale ? 1 : 0, range, ranges,
+                         &is_signed, &e) != RBFT_OK ||
         !(range[1] > range[0]) || (log_scale && !(range[0] > 0.0f)))
         return nb::none(); // nothing in view to measure: the caller keeps its default
-    // as rbfrender: each field over its own samples; one the camera does not see
-    // keeps the range of all
-    float ranges[RBFT_MAX_FIELDS][2];
     nb::list field_ranges;
-    for (uint32_t m = 0; m < num_fields; ++m) {
-        std::memcpy(ranges[m], range, sizeof range);
-        int sgn = 0;
-        float rm[2];
-        if (num_fields > 1 && rbft_auto_range_field(&smp.s, (int)m, values_signed,
-                                                    log_scale ? 1 : 0, rm, &sgn, &e) == RBFT_OK)
-            std::memcpy(ranges[m], rm, sizeof rm);
+    for (uint32_t m = 0; m < num_fields; ++m)
         field_ranges.append(nb::make_tuple(ranges[m][0], ranges[m][1]));
-    }
     const float a_max =
         rbft_auto_peak_fields(&smp.s, (const float(*)[2])ranges, (int)num_fields, log_scale ? 1 : 0);
     nb::dict out;

@@ -3,7 +3,8 @@
 # the colour map, takes a screenshot and saves the scene; rbfrender renders the
 # saved scene offline and its PNG must be the same file, byte for byte (and
 # differ from the unchanged preset view, so the script really moved things).
-# Likewise with lighting, balls, colour by attribute and hidden fields on.
+# Likewise with lighting, balls, colour by attribute and hidden fields on; a
+# file's first view and colour by a file column against rbfrender's render.
 # A second session exercises every key, resizing, a trajectory, switching
 # files and scenes, and quitting while a frame renders; a bad script is exit 2.
 # usage: test_rbfview.sh RBFVIEW RBFRENDER DATADIR WORKDIR
@@ -109,6 +110,25 @@ printf 'wait\nscreenshot %s/reopen_features.png\nquit\n' "$D" >"$D/reopen_featur
 expect_rc 0 "rbfview --scene-file of the features scene" run_view --scene-file "$D/features.json" \
   --script "$D/reopen_features.txt"
 same "$D/reopen_features.png" "$D/features_ref.png" "rbfview of the saved features scene = rbfrender of it"
+
+# A file's first view is rbfrender's default render of it: transfer functions
+# from the data (per-field ranges, CPK colours of the elements), the same code.
+printf 'wait\nscreenshot %s/first.png\nquit\n' "$D" >"$D/first.txt"
+expect_rc 0 "first view of a PDB file" run_view --file "$DATA/charmm_adk.pdb" --width 96 --height 64 \
+  --threads 2 --script "$D/first.txt"
+expect_rc 0 "rbfrender's default render of it" "$R" --file "$DATA/charmm_adk.pdb" --width 96 \
+  --height 64 --threads 2 -o "$D/first_ref.png"
+same "$D/first.png" "$D/first_ref.png" "first view of a file = rbfrender's default render of it"
+
+# Colour by a file column (a LAMMPS dump's charges q) through a scene file.
+expect_rc 0 "rbfrender --color-by q" "$R" --file "$DATA/mass_q_elem.lammpstrj" --color-by q \
+  --width 96 --height 64 --threads 2 --save-scene "$D/q.json" -o "$D/q_ref.png"
+expect_rc 0 "rbfrender --color-by mass" "$R" --file "$DATA/mass_q_elem.lammpstrj" --color-by mass \
+  --width 96 --height 64 --threads 2 -o "$D/mass_ref.png"
+differ "$D/q_ref.png" "$D/mass_ref.png" "the column coloured by changes the image"
+printf 'wait\nscreenshot %s/q.png\nquit\n' "$D" >"$D/q.txt"
+expect_rc 0 "rbfview of a scene colouring by column q" run_view --scene-file "$D/q.json" --script "$D/q.txt"
+same "$D/q.png" "$D/q_ref.png" "rbfview colours by the file's column q as rbfrender does"
 
 cat >"$D/stress.txt" <<S
 key s
