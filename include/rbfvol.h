@@ -145,6 +145,10 @@ rbf_status rbf_scene_set_attribute(rbf_scene *scene, const float *attribute, siz
  * a small tree; rbfbench --sweep leaf-size measures it). */
 rbf_status rbf_scene_set_bvh_options(rbf_scene *scene, rbf_bvh_quality quality,
                                      int max_leaf_size);
+/* Threads rbf_scene_commit uses (0, the default: one per core), Embree's
+ * builder included. The tree and the particles' order are the same for any
+ * thread count. */
+rbf_status rbf_scene_set_build_threads(rbf_scene *scene, int threads);
 /* keep = 1 (default): the setters' copies stay after commit, so one attribute
  * can be replaced and the scene re-committed. keep = 0: each successful commit
  * frees them (rbf_scene_info.staged_bytes becomes 0; 12 B/particle for float

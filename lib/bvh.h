@@ -23,12 +23,14 @@ typedef struct rbf_bvh {
     size_t num_nodes, num_leaves, depth;
 } rbf_bvh;
 
-/* Builds the BVH over n particle centres with radii (radius NULL: radius_const).
- * On success *order holds, for each leaf slot, the index of the particle placed
- * there (the caller permutes its arrays with it). */
+/* Builds the BVH over n particle centres with radii (radius NULL: radius_const)
+ * on `threads` threads (0 = one per core; Embree's builder included). On
+ * success *order holds, for each leaf slot, the index of the particle placed
+ * there (the caller permutes its arrays with it). The nodes and the order are
+ * the same whatever the thread count. */
 rbf_status rbf_bvh_build(const float *x, const float *y, const float *z,
                          const float *radius, float radius_const, size_t n,
-                         rbf_bvh_quality quality, int max_leaf_size,
+                         rbf_bvh_quality quality, int max_leaf_size, int threads,
                          rbf_bvh *out, uint32_t **order);
 void rbf_bvh_free(rbf_bvh *bvh);
 

@@ -65,6 +65,12 @@ int rbf_parallel_rows(int rows, int threads, void (*fn)(void *user, int row, int
     return started;
 }
 
+size_t rbf_parallel_chunks(size_t n, size_t grain)
+{
+    const size_t k = grain ? n / grain : n;
+    return k < 1 ? 1 : (k > 256 ? 256 : k);
+}
+
 double rbf_now_ms(void)
 {
     struct timespec ts;

@@ -6,9 +6,9 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "error.h"
+#include "parallel.h"
 
 /* Refuses sizes whose byte count would overflow size_t. */
 static void *alloc_array(size_t n, size_t elem)
@@ -303,6 +303,17 @@ rbf_status rbf_scene_set_bvh_options(rbf_scene *s, rbf_bvh_quality quality, int 
     return rbf_ok();
 }
 
+rbf_status rbf_scene_set_build_threads(rbf_scene *s, int threads)
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (threads < 0 || threads > 1024)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "threads = %d must be in [0, 1024] (0: one per core)",
+                        threads);
+    s->build_threads = threads;
+    return rbf_ok();
+}
+
 rbf_status rbf_scene_set_keep_staged(rbf_scene *s, int keep)
 {
     if (!s)
@@ -332,24 +343,98 @@ static void drop_staged(rbf_scene *s)
     s->radii_n = s->values_n = s->fields_n = 0;
 }
 
-static double now_ms(void)
+/* The commit's loops over the particles, on a fixed split into chunks
+ * (rbf_parallel_chunks): what each chunk finds is combined in chunk order, so
+ * the result is the same on any thread count. */
+enum { COMMIT_GRAIN = 16384 };
+typedef struct commit_job {
+    const rbf_scene *s;
+    size_t n, chunks;
+    double (*box)[6];         /* per chunk: lo, hi of the staged centres */
+    size_t (*where)[6];       /* their first particles */
+    const double *center;
+    float *rel[3];
+    const uint32_t *order;    /* leaf slot -> particle */
+    rbf_particles *p;
+    float *max_radius;        /* per chunk */
+    double *abs_sum;          /* per chunk */
+} commit_job;
+
+static void box_chunk(void *user, int c, int worker)
 {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+    (void)worker;
+    commit_job *j = user;
+    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
+                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    size_t ilo[3] = {a, a, a}, ihi[3] = {a, a, a};
+    for (size_t i = a; i < b; ++i)
+        for (int d = 0; d < 3; ++d) {
+            const double v = staged(j->s, 3 * i + d);
+            if (v < lo[d])
+                lo[d] = v, ilo[d] = i;
+            if (v > hi[d])
+                hi[d] = v, ihi[d] = i;
+        }
+    for (int d = 0; d < 3; ++d) {
+        j->box[c][d] = lo[d], j->box[c][3 + d] = hi[d];
+        j->where[c][d] = ilo[d], j->where[c][3 + d] = ihi[d];
+    }
 }
 
-/* Gathers src[order[i]] into a new array (leaf order), zero-padded by
- * RBF_PARTICLE_PAD elements so the kernels may load whole vectors at a leaf's
- * end. */
-static void *permute(const void *src, const uint32_t *order, size_t n, size_t elem)
+static void rel_chunk(void *user, int c, int worker)
 {
-    char *dst = n > SIZE_MAX / elem - RBF_PARTICLE_PAD ? NULL : calloc(n + RBF_PARTICLE_PAD, elem);
-    if (!dst)
-        return NULL;
-    for (size_t i = 0; i < n; ++i)
-        memcpy(dst + i * elem, (const char *)src + (size_t)order[i] * elem, elem);
-    return dst;
+    (void)worker;
+    commit_job *j = user;
+    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
+                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
+    for (size_t i = a; i < b; ++i)
+        for (int d = 0; d < 3; ++d)
+            j->rel[d][i] = (float)(staged(j->s, 3 * i + d) - j->center[d]);
+}
+
+/* Gathers every per-particle array into leaf order (the kernels' arrays are
+ * zero-padded by RBF_PARTICLE_PAD elements, allocated by the caller). */
+static void permute_chunk(void *user, int c, int worker)
+{
+    (void)worker;
+    commit_job *j = user;
+    const rbf_scene *s = j->s;
+    rbf_particles *p = j->p;
+    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
+                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
+    const uint32_t *o = j->order;
+    for (size_t i = a; i < b; ++i) {
+        p->x[i] = j->rel[0][o[i]];
+        p->y[i] = j->rel[1][o[i]];
+        p->z[i] = j->rel[2][o[i]];
+    }
+    float max_radius = 0.0f;
+    if (p->radius)
+        for (size_t i = a; i < b; ++i) {
+            p->radius[i] = s->radii[o[i]];
+            max_radius = p->radius[i] > max_radius ? p->radius[i] : max_radius;
+        }
+    double abs_sum = 0.0;
+    if (p->value)
+        for (size_t i = a; i < b; ++i) {
+            p->value[i] = s->values[o[i]];
+            abs_sum += fabs(p->value[i]);
+        }
+    if (p->field)
+        for (size_t i = a; i < b; ++i)
+            p->field[i] = s->fields[o[i]];
+    if (p->attribute)
+        for (size_t i = a; i < b; ++i)
+            p->attribute[i] = s->attribute[o[i]];
+    j->max_radius[c] = max_radius;
+    j->abs_sum[c] = abs_sum;
+}
+
+/* A zeroed array of n + RBF_PARTICLE_PAD elements. */
+static void *padded(size_t n, size_t elem)
+{
+    return n > SIZE_MAX / elem - RBF_PARTICLE_PAD ? NULL : calloc(n + RBF_PARTICLE_PAD, elem);
 }
 
 rbf_status rbf_scene_commit(rbf_scene *s)
@@ -379,47 +464,64 @@ rbf_status rbf_scene_commit(rbf_scene *s)
 
     /* Centre = middle of the box of centres, in double; relative positions are
      * then exact to float rounding of small numbers. */
+    const int threads = s->build_threads;
+    commit_job j;
+    memset(&j, 0, sizeof j);
+    j.s = s;
+    j.n = n;
+    j.chunks = rbf_parallel_chunks(n, COMMIT_GRAIN);
+    j.box = malloc(j.chunks * sizeof *j.box);
+    j.where = malloc(j.chunks * sizeof *j.where);
+    j.max_radius = malloc(j.chunks * sizeof *j.max_radius);
+    j.abs_sum = malloc(j.chunks * sizeof *j.abs_sum);
+    rbf_status st = RBF_OK;
+    float **rel = j.rel;
+    if (!j.box || !j.where || !j.max_radius || !j.abs_sum) {
+        st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the commit's %zu chunks", j.chunks);
+        goto fail_rel;
+    }
+    const int rows = (int)j.chunks;
+    rbf_parallel_rows(rows, threads, box_chunk, &j);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     size_t ilo[3] = {0, 0, 0}, ihi[3] = {0, 0, 0};
-    for (size_t i = 0; i < n; ++i)
+    for (size_t c = 0; c < j.chunks; ++c) /* in order: the first particle at the extreme */
         for (int a = 0; a < 3; ++a) {
-            double v = staged(s, 3 * i + a);
-            if (v < lo[a])
-                lo[a] = v, ilo[a] = i;
-            if (v > hi[a])
-                hi[a] = v, ihi[a] = i;
+            if (j.box[c][a] < lo[a])
+                lo[a] = j.box[c][a], ilo[a] = j.where[c][a];
+            if (j.box[c][3 + a] > hi[a])
+                hi[a] = j.box[c][3 + a], ihi[a] = j.where[c][3 + a];
         }
     /* Relative positions are floats and get squared: a larger extent would
      * overflow the kernels' arithmetic (and Embree's binning, beyond 1.7e38). */
     for (int a = 0; a < 3; ++a)
-        if (hi[a] - lo[a] > RBF_EXTENT_MAX)
-            return rbf_fail(RBF_ERR_BAD_PARAMETER,
-                            "particles %zu (%c = %g) and %zu (%c = %g) are %g apart: the scene's "
-                            "extent must stay within the representable range <= %g",
-                            ilo[a], "xyz"[a], lo[a], ihi[a], "xyz"[a], hi[a], hi[a] - lo[a],
-                            RBF_EXTENT_MAX);
+        if (hi[a] - lo[a] > RBF_EXTENT_MAX) {
+            st = rbf_fail(RBF_ERR_BAD_PARAMETER,
+                          "particles %zu (%c = %g) and %zu (%c = %g) are %g apart: the scene's "
+                          "extent must stay within the representable range <= %g",
+                          ilo[a], "xyz"[a], lo[a], ihi[a], "xyz"[a], hi[a], hi[a] - lo[a],
+                          RBF_EXTENT_MAX);
+            goto fail_rel;
+        }
     rbf_particles p;
     memset(&p, 0, sizeof p);
     for (int a = 0; a < 3; ++a)
         p.center[a] = 0.5 * (lo[a] + hi[a]);
+    j.center = p.center;
 
-    float *rel[3] = {alloc_array(n, sizeof(float)), alloc_array(n, sizeof(float)),
-                     alloc_array(n, sizeof(float))};
-    rbf_status st = RBF_OK;
+    for (int a = 0; a < 3; ++a)
+        rel[a] = alloc_array(n, sizeof(float));
     if (!rel[0] || !rel[1] || !rel[2]) {
         st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %zu relative positions", n);
         goto fail_rel;
     }
-    for (size_t i = 0; i < n; ++i)
-        for (int a = 0; a < 3; ++a)
-            rel[a][i] = (float)(staged(s, 3 * i + a) - p.center[a]);
+    rbf_parallel_rows(rows, threads, rel_chunk, &j);
 
     rbf_bvh bvh;
     uint32_t *order = NULL;
-    double t0 = now_ms();
+    double t0 = rbf_now_ms();
     st = rbf_bvh_build(rel[0], rel[1], rel[2], s->radii, s->radius_const, n, s->quality,
-                       s->max_leaf_size, &bvh, &order);
-    double t1 = now_ms();
+                       s->max_leaf_size, threads, &bvh, &order);
+    double t1 = rbf_now_ms();
     if (st)
         goto fail_rel;
 
@@ -427,39 +529,46 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     p.num_fields = s->num_fields;
     p.radius_const = s->radius_const;
     p.value_const = s->value_const;
-    p.x = permute(rel[0], order, n, sizeof(float));
-    p.y = permute(rel[1], order, n, sizeof(float));
-    p.z = permute(rel[2], order, n, sizeof(float));
+    p.x = padded(n, sizeof(float));
+    p.y = padded(n, sizeof(float));
+    p.z = padded(n, sizeof(float));
     int ok = p.x && p.y && p.z;
     if (s->radii)
-        ok = ok && (p.radius = permute(s->radii, order, n, sizeof(float)));
+        ok = ok && (p.radius = padded(n, sizeof(float)));
     if (s->values)
-        ok = ok && (p.value = permute(s->values, order, n, sizeof(float)));
+        ok = ok && (p.value = padded(n, sizeof(float)));
     if (s->fields)
-        ok = ok && (p.field = permute(s->fields, order, n, sizeof(uint32_t)));
+        ok = ok && (p.field = padded(n, sizeof(uint32_t)));
     if (s->attribute)
-        ok = ok && (p.attribute = permute(s->attribute, order, n, sizeof(float)));
-    free(order);
+        ok = ok && (p.attribute = padded(n, sizeof(float)));
     if (!ok) {
+        free(order);
         free(p.x); free(p.y); free(p.z); free(p.radius); free(p.value); free(p.field);
         free(p.attribute);
         rbf_bvh_free(&bvh);
         st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the committed particle arrays");
         goto fail_rel;
     }
+    j.order = order;
+    j.p = &p;
+    rbf_parallel_rows(rows, threads, permute_chunk, &j);
+    free(order);
     p.max_radius = s->radius_const;
     if (p.radius) {
         p.max_radius = 0.0f;
-        for (size_t i = 0; i < n; ++i)
-            p.max_radius = p.radius[i] > p.max_radius ? p.radius[i] : p.max_radius;
+        for (size_t c = 0; c < j.chunks; ++c)
+            p.max_radius = j.max_radius[c] > p.max_radius ? j.max_radius[c] : p.max_radius;
     }
     for (int a = 0; a < 3; ++a) {
         p.lo[a] = bvh.nodes[0].lo[a];
         p.hi[a] = bvh.nodes[0].hi[a];
     }
     double abs_sum = 0.0;
-    for (size_t i = 0; i < n; ++i)
-        abs_sum += fabs(p.value ? p.value[i] : p.value_const);
+    if (p.value)
+        for (size_t c = 0; c < j.chunks; ++c) /* in chunk order: any thread count */
+            abs_sum += j.abs_sum[c];
+    else
+        abs_sum = (double)n * fabs(p.value_const);
 
     free_committed(s);
     s->p = p;
@@ -474,6 +583,10 @@ fail_rel:
     free(rel[0]);
     free(rel[1]);
     free(rel[2]);
+    free(j.box);
+    free(j.where);
+    free(j.max_radius);
+    free(j.abs_sum);
     return st ? st : rbf_ok();
 }
 

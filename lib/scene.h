@@ -20,6 +20,7 @@ struct rbf_scene {
     uint32_t num_fields;
     rbf_bvh_quality quality;
     int max_leaf_size;
+    int build_threads;       /* commit's threads, 0 = one per core */
     int keep_staged;         /* 0: commit frees the staged copies */
     unsigned dropped;        /* DROPPED_* bits: staged arrays freed by a commit and
                                 not set again since (commit refuses until they are) */

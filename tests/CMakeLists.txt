@@ -48,6 +48,7 @@ if(RBFVOL_BUILD_TOOLS) # rbfrender's analysis options
                                      $<TARGET_FILE:rbfrender>)
 endif()
 rbf_add_test(scene_memory ONCE)
+rbf_add_test(bvh ONCE)
 rbf_add_test(grid ONCE)
 rbf_add_test(target_error ONCE)
 rbf_add_test(target_error_extremes ONCE)

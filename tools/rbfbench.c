@@ -102,7 +102,7 @@ static void usage(FILE *f)
         "  --width W --height H   image size (default 1024 x 1024)\n"
         "  --dt DT --sigma S --kappa K --alpha-ext A\n"
         "  --buffer-len K --tile T\n"
-        "  --threads N         worker threads (default 0 = one per core)\n"
+        "  --threads N         worker threads, rendering and BVH build (default 0 = one per core)\n"
         "  --exp MODE          accurate | fast\n"
         "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
         "  --adaptive-steps F  steps grow with footprint and falling transmittance, up to\n"
@@ -840,6 +840,10 @@ static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
         rbf_scene_release(sc);
         return lib_error("rbf_scene_set_keep_staged");
     }
+    if (rbf_scene_set_build_threads(sc, s->params.threads) != RBF_OK) {
+        rbf_scene_release(sc);
+        return lib_error("rbf_scene_set_build_threads");
+    }
     if (rbf_scene_commit(sc) != RBF_OK) {
         rbf_scene_release(sc);
         return lib_error("rbf_scene_commit");
@@ -879,6 +883,7 @@ static int build_table(const options *o, const bench_scene *s)
                 return lib_error("rbf_scene_create");
             if (rbft_particles_apply(&s->parts, sc) != RBF_OK ||
                 rbf_scene_set_bvh_options(sc, (rbf_bvh_quality)q, o->leaf_size) != RBF_OK ||
+                rbf_scene_set_build_threads(sc, o->threads) != RBF_OK ||
                 (s->drop_staged && rbf_scene_set_keep_staged(sc, 0) != RBF_OK)) {
                 rbf_scene_release(sc);
                 return lib_error("setting up the scene");
@@ -897,9 +902,9 @@ static int build_table(const options *o, const bench_scene *s)
             rbf_scene_release(sc);
         }
     progress_done();
-    printf("build-only: %zu particles, leaf <= %d, %d commits per quality (medians), Embree "
-           "builds on all %d logical CPUs\n",
-           s->parts.n, o->leaf_size, reps, online_cpus());
+    printf("build-only: %zu particles, leaf <= %d, %d commits per quality (medians), on %d "
+           "threads of %d logical CPUs\n",
+           s->parts.n, o->leaf_size, reps, o->threads ? o->threads : online_cpus(), online_cpus());
     printf("%-12s %10s %10s %11s %11s %9s %9s %9s %7s %8s\n", "quality", "build ms", "min ms",
            "commit ms", "CPU ms", "M/s wall", "M/CPU-s", "nodes", "depth", "B/part");
     for (int q = q0; q <= q1; ++q) {
