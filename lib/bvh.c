@@ -285,6 +285,8 @@ static int morton_clusters(const float *x, const float *y, const float *z, const
             j.keys = j.tmp;
             j.tmp = t;
         }
+        free(j.tmp); /* before the gather's arrays are touched: a lower peak */
+        j.tmp = NULL;
         rbf_parallel_rows(rows, threads, gather_chunk, &j);
         cut(j.keys, 0, n, 29, cl);
         cl->start[cl->count] = (uint32_t)n;

@@ -821,7 +821,9 @@ static int lib_error(const char *what)
     return EXIT_LIB;
 }
 
-static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
+/* release: free s->parts once the scene has its copies (one commit only: at
+ * 82M particles the generator's arrays are 1 GB the commit's peak need not hold). */
+static int commit_scene(bench_scene *s, rbf_bvh_quality quality, int leaf, int release,
                         rbf_scene **out)
 {
     rbf_scene *sc = NULL;
@@ -832,6 +834,8 @@ static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
         rbf_scene_release(sc);
         return lib_error("setting particles");
     }
+    if (release)
+        rbft_particles_free(&s->parts);
     if (rbf_scene_set_bvh_options(sc, quality, leaf) != RBF_OK) {
         rbf_scene_release(sc);
         return lib_error("rbf_scene_set_bvh_options");
@@ -2005,7 +2009,7 @@ int main(int argc, char **argv)
         for (i = 0; i < o.num_values && rc == 0; ++i) {
             progress("building BVH %d/%d (leaf size %d)", i + 1, o.num_values,
                      (int)o.values[i]);
-            rc = commit_scene(&s, o.quality, (int)o.values[i], &scenes[num_scenes]);
+            rc = commit_scene(&s, o.quality, (int)o.values[i], 0, &scenes[num_scenes]);
             if (rc == 0)
                 ++num_scenes;
         }
@@ -2014,7 +2018,7 @@ int main(int argc, char **argv)
         goto done;
     } else {
         progress("building BVH (N = %zu)", s.parts.n);
-        rc = commit_scene(&s, o.quality, o.leaf_size, &scenes[0]);
+        rc = commit_scene(&s, o.quality, o.leaf_size, 1, &scenes[0]);
         if (rc == 0)
             num_scenes = 1;
     }

@@ -8,6 +8,11 @@ where the build is paid every frame).
     tools/bench/scaling.py --rbfbench build/tools/rbfbench \
         --sizes 10k,100k,1M,4M --out scaling        # scaling.md, .csv, .png
 
+Sizes above --all-qualities-up-to (default 10M: an 82M frame takes minutes on a
+busy 2-core machine) are run with --big-qualities only (default medium).
+With --time-v each rbfbench runs under /usr/bin/time -v and the row records
+its wall time and maximum resident set size as time reports them.
+
 Each size is one rbfbench process (--drop-staged, so bytes/particle is all the
 scene keeps). Build and frame times are wall clock: on a shared machine
 compare rows of one run and quote the load average the table records.
@@ -38,12 +43,23 @@ def run_one(args, n, quality):
         cmd += ["--backends", args.backend]
     if args.threads:
         cmd += ["--threads", str(args.threads)]
-    proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    run = ["/usr/bin/time", "-v"] + cmd if args.time_v else cmd
+    proc = subprocess.run(run, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if proc.returncode != 0:
         return {"n": n, "quality": quality, "failed": proc.stderr.strip().splitlines()[-1:]}
     d = json.loads(proc.stdout)
     s, r = d["scene"], d["results"][0]
-    return {
+    timed = {}
+    for line in proc.stderr.splitlines() if args.time_v else []:
+        key, _, value = line.strip().partition(": ")
+        if key == "Maximum resident set size (kbytes)":
+            timed["time_v_max_rss_mb"] = int(value) / 1024.0
+        elif key.startswith("Elapsed (wall clock) time"):
+            secs = 0.0
+            for part in value.split(":"):
+                secs = secs * 60 + float(part)
+            timed["time_v_wall_s"] = secs
+    return dict(timed, **{
         "n": n, "quality": quality, "backend": r["backend"], "threads": d["threads"],
         "build_ms": s["bvh_build_ms"], "frame_median_ms": r["median_ms"], "frame_min_ms": r["min_ms"],
         "particles_per_s": n / (s["bvh_build_ms"] * 1e-3),
@@ -51,15 +67,15 @@ def run_one(args, n, quality):
         "peak_rss_mb": d.get("peak_rss_kb", 0) / 1024.0,
         "load": d["cpu"]["load_average_start"], "cpu": d["cpu"]["model"],
         "command": " ".join(cmd),
-    }
+    })
 
 
 def fmt_row(r):
     if "failed" in r:
-        return "| %d | %s | failed: %s | | | | |" % (r["n"], r["quality"], " ".join(r["failed"]))
-    return "| %d | %s | %.1f | %.2f M/s | %.1f (min %.1f) | %.2f | %.0f |" % (
+        return "| %d | %s | failed: %s | | | | | |" % (r["n"], r["quality"], " ".join(r["failed"]))
+    return "| %d | %s | %.1f | %.2f M/s | %.1f (min %.1f) | %.2f | %.0f | %.1f |" % (
         r["n"], r["quality"], r["build_ms"], r["particles_per_s"] / 1e6, r["frame_median_ms"],
-        r["frame_min_ms"], r["bytes_per_particle"], r["peak_rss_mb"])
+        r["frame_min_ms"], r["bytes_per_particle"], r["peak_rss_mb"], r["load"])
 
 
 def main():
@@ -75,14 +91,20 @@ def main():
     ap.add_argument("--size", type=int, default=1024, help="image side (1024: 1 MP)")
     ap.add_argument("--backend", default="", help="rbfbench --backends (default: all it runs)")
     ap.add_argument("--threads", type=int, default=0)
+    ap.add_argument("--all-qualities-up-to", default="10M",
+                    help="larger sizes run only --big-qualities")
+    ap.add_argument("--big-qualities", default="medium")
+    ap.add_argument("--time-v", action="store_true",
+                    help="run each rbfbench under /usr/bin/time -v (peak RSS, wall time)")
     ap.add_argument("--out", default="scaling", help="output prefix (.md, .csv, .png)")
     args = ap.parse_args()
     if not os.access(args.rbfbench, os.X_OK):
         sys.exit("scaling.py: %s is not an executable rbfbench (--rbfbench PATH)" % args.rbfbench)
 
     rows = []
+    limit = parse_count(args.all_qualities_up_to)
     for n in [parse_count(x) for x in args.sizes.split(",")]:
-        for q in args.qualities.split(","):
+        for q in (args.qualities if n <= limit else args.big_qualities).split(","):
             r = run_one(args, n, q)
             rows.append(r)
             print(fmt_row(r), file=sys.stderr, flush=True)
@@ -96,14 +118,14 @@ def main():
                         args.scene, args.seed, min(r["load"] for r in ok),
                         max(r["load"] for r in ok)))
         f.write("| particles | BVH quality | build ms | build rate | frame ms (median) "
-                "| bytes/particle (scene + staged) | peak RSS MB |\n")
-        f.write("|---:|---|---:|---:|---:|---:|---:|\n")
+                "| bytes/particle (scene + staged) | peak RSS MB | load at start |\n")
+        f.write("|---:|---|---:|---:|---:|---:|---:|---:|\n")
         for r in rows:
             f.write(fmt_row(r) + "\n")
     with open(args.out + ".csv", "w", newline="") as f:
         keys = ["n", "quality", "backend", "threads", "build_ms", "particles_per_s",
                 "frame_median_ms", "frame_min_ms", "bytes_per_particle", "peak_rss_mb", "load",
-                "cpu", "command"]
+                "time_v_max_rss_mb", "time_v_wall_s", "cpu", "command"]
         w = csv.DictWriter(f, fieldnames=keys + ["failed"], extrasaction="ignore")
         w.writeheader()
         for r in rows:
