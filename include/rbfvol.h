@@ -373,8 +373,10 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
 /* Projection mode (docs/accuracy.md): per pixel and field, the line integral
  * P_m = integral over t >= 0 of Phi_m(o + t d) (column density), exact per
  * particle in closed form with erf (a support holding the ray's start is
- * integrated from t = 0), no dt. Reads params' width, height, sigma, kappa,
- * kernel and threads. out: width * height * num_fields floats, pixel-major
+ * integrated from t = 0), no dt, on the backend's ray packets (params.isa).
+ * Reads params' width, height, sigma, kappa, kernel, threads, tile_size and
+ * isa; every pixel is the same on any thread count and tile size. out:
+ * width * height * num_fields floats, pixel-major
  * (out[(j * width + i) * num_fields + m]). The stats report the evaluations
  * (particle-ray terms) and dt = 0. */
 rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camera,

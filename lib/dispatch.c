@@ -114,11 +114,13 @@ const char *rbf_variant_name(rbf_variant v, char *buf, size_t size)
 
 /* Entry points run by this process, counted for the tests; with
  * RBFVOL_VARIANT_LOG=PATH each one's first run also appends
- * "ISA VARIANT NAME" to PATH, so a check after the whole suite can name the
- * compiled entry points no test ran (tools/check_variant_coverage.sh). */
+ * "ISA VARIANT NAME" (a projection's: "ISA projection VARIANT NAME") to PATH,
+ * so a check after the whole suite can name the compiled entry points no test
+ * ran (tools/check_variant_coverage.sh). */
 static uint64_t runs[RBF_ISA_COUNT][RBF_VARIANT_COUNT];
+static uint64_t projection_runs[RBF_ISA_COUNT][RBF_PROJECTION_VARIANT_COUNT];
 
-static void log_first_run(rbf_isa isa, rbf_variant v)
+static void log_first_run(rbf_isa isa, rbf_variant v, int projection)
 {
     const char *path = getenv("RBFVOL_VARIANT_LOG");
     if (!path || !*path)
@@ -127,8 +129,8 @@ static void log_first_run(rbf_isa isa, rbf_variant v)
     if (fd < 0)
         return; /* a diagnostic: never fails a render */
     char name[96], line[128];
-    const int n = snprintf(line, sizeof line, "%s %u %s\n", rbf_isa_name(isa), v,
-                           rbf_variant_name(v, name, sizeof name));
+    const int n = snprintf(line, sizeof line, "%s %s%u %s\n", rbf_isa_name(isa),
+                           projection ? "projection " : "", v, rbf_variant_name(v, name, sizeof name));
     if (n > 0 && write(fd, line, (size_t)n) != n) { /* one short append: nothing to retry */
     }
     close(fd);
@@ -138,8 +140,29 @@ rbf_tile_fn rbf_tile_for(const rbf_backend *b, const rbf_frame *f)
 {
     const rbf_variant v = rbf_frame_variant(f);
     if (__atomic_fetch_add(&runs[b->isa][v], 1, __ATOMIC_RELAXED) == 0)
-        log_first_run((rbf_isa)b->isa, v);
+        log_first_run((rbf_isa)b->isa, v, 0);
     return b->tiles[v];
+}
+
+unsigned rbf_projection_variant(const rbf_particles *p)
+{
+    return (p->num_fields > 1 ? RBF_VARIANT_MULTI_FIELD : 0u) |
+           (p->radius != NULL ? RBF_VARIANT_PER_RADIUS : 0u);
+}
+
+rbf_projection_fn rbf_projection_for(const rbf_backend *b, const rbf_particles *p)
+{
+    const unsigned v = rbf_projection_variant(p);
+    if (__atomic_fetch_add(&projection_runs[b->isa][v], 1, __ATOMIC_RELAXED) == 0)
+        log_first_run((rbf_isa)b->isa, v, 1);
+    return b->projection[v];
+}
+
+uint64_t rbf_projection_runs(rbf_isa isa, unsigned v)
+{
+    if ((int)isa <= RBF_ISA_AUTO || isa >= RBF_ISA_COUNT || v >= RBF_PROJECTION_VARIANT_COUNT)
+        return 0;
+    return __atomic_load_n(&projection_runs[isa][v], __ATOMIC_RELAXED);
 }
 
 uint64_t rbf_variant_runs(rbf_isa isa, rbf_variant v)

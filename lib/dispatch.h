@@ -24,4 +24,13 @@ const char *rbf_variant_name(rbf_variant v, char *buf, size_t size);
 /* How many frames this process rendered with entry point (isa, v). */
 uint64_t rbf_variant_runs(rbf_isa isa, rbf_variant v);
 
+/* The projection variant particles p need (RBF_VARIANT_MULTI_FIELD |
+ * RBF_VARIANT_PER_RADIUS bits), and backend b's entry point for it (counted
+ * and logged like the tiles, see rbf_projection_runs). */
+unsigned rbf_projection_variant(const rbf_particles *p);
+rbf_projection_fn rbf_projection_for(const rbf_backend *b, const rbf_particles *p);
+
+/* How many projections this process ran with entry point (isa, v). */
+uint64_t rbf_projection_runs(rbf_isa isa, unsigned v);
+
 #endif

@@ -93,6 +93,36 @@ typedef struct rbf_counters {
     uint64_t samples, evaluations, slots, rows_reached, particles, nodes, passes;
 } rbf_counters;
 
+/* Projection mode (lib/projection.c): what the core hands a backend's
+ * projection entry point. Pixel (i, j)'s ray is rbf_view_ray's, its float
+ * origin moved `shift` along it (the sigma-grown box's near distance, so
+ * float stays accurate with a far camera): the camera ray's t >= 0 is t >=
+ * tmin = -shift from there. */
+typedef struct rbf_proj_frame {
+    const rbf_particles *p;
+    const rbf_bvh_node *nodes;
+    int width, height;
+    rbf_view view;               /* camera, scene-relative */
+    double shift;
+    float tmin;
+    float sigma;
+    float scale;                 /* kappa times the kernel's peak scale */
+    float offset;                /* the smooth kernel's e^(-sigma^2/2), else 0 */
+    int num_fields;              /* sums per pixel (every scene field) */
+    float *out;                  /* width * height * num_fields, pixel-major */
+} rbf_proj_frame;
+
+/* The projection variants: the rbf_variant bits that matter to it. */
+#define RBF_PROJECTION_VARIANT_COUNT 4 /* RBF_VARIANT_MULTI_FIELD | RBF_VARIANT_PER_RADIUS */
+#define RBF_PROJECTION_VARIANTS(X) X(0) X(1) X(2) X(3)
+
+/* Projects pixels [x0, x1) x [y0, y1) into f->out; stack: traversal stack of
+ * 2 * (BVH depth + 2) entries. Returns the (particle, ray) terms inside a
+ * support. Every pixel's value depends only on its own ray (not on the
+ * packet, tile or thread). */
+typedef uint64_t (*rbf_projection_fn)(const rbf_proj_frame *f, int x0, int y0, int x1, int y1,
+                                      uint32_t *stack);
+
 /* Optional observer of one packet's traversal, for the tests. */
 typedef struct rbf_trace {
     void *user;
@@ -126,6 +156,10 @@ typedef struct rbf_backend {
      * (lanes in packet order; pixels at or beyond (x1, y1) get klo = khi = 0);
      * for tests, which hold them against rbf_ray_setup bit for bit. */
     void (*packet_rays)(const rbf_frame *f, int gx, int gy, int x1, int y1, rbf_ray *rays);
+    /* out[i] = erf(in[i]) with this backend's erf (the projection's,
+     * simd/kernel/projection_tpl.h); for tests */
+    void (*erf_array)(const float *in, float *out, size_t n);
+    rbf_projection_fn projection[RBF_PROJECTION_VARIANT_COUNT]; /* by projection variant */
 } rbf_backend;
 
 /* Packets per group (2 x 2) that share one traversal and leaf filter;

@@ -1,21 +1,26 @@
-/* Projection mode, fast path: per ray, the scene's BVH (node boxes of the
- * centres grown by sigma times the node's largest radius) finds the particles
- * whose support the ray crosses, and each adds its closed-form line integral
- * (lib/projection.h) in double. Rows are spread over threads (lib/parallel.h);
- * every pixel is computed by the same code whichever thread takes it. */
+/* Projection mode, fast path: the frame for the backend's packet kernel
+ * (simd/kernel/projection_tpl.h: ray packets through the scene's BVH, the
+ * closed-form line integral per particle and lane, compensated float sums),
+ * tiles spread over threads (lib/parallel.h); every pixel is computed from
+ * its own ray alone, whichever packet, tile or thread takes it. Also the
+ * argument checks shared with the reference, and the colour mapping. */
 #include "projection.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <xmmintrin.h>
+
 #include "bvh.h"
+#include "dispatch.h"
 #include "error.h"
 #include "frame.h"
 #include "framebuffer.h"
 #include "parallel.h"
 #include "scene.h"
 #include "tfn.h"
+#include "workers.h"
 
 rbf_status rbf_check_projection_args(const rbf_scene *scene, const rbf_camera *camera,
                                      const rbf_render_params *p, const void *out)
@@ -53,80 +58,27 @@ rbf_status rbf_scene_relative_view(const rbf_scene *scene, const rbf_camera *cam
     return rbf_view_setup(&rel, width, height, view);
 }
 
-/* Does the ray o + t d, t >= 0, meet the node's box grown by g? */
-static int ray_meets(const rbf_bvh_node *nd, double g, const double o[3], const double inv[3])
-{
-    double tn = 0.0, tf = INFINITY;
-    for (int a = 0; a < 3; ++a) {
-        double t0 = (nd->lo[a] - g - o[a]) * inv[a], t1 = (nd->hi[a] + g - o[a]) * inv[a];
-        if (t0 > t1) {
-            double s = t0;
-            t0 = t1;
-            t1 = s;
-        }
-        tn = t0 > tn ? t0 : tn;
-        tf = t1 < tf ? t1 : tf;
-    }
-    return tn <= tf;
-}
-
 typedef struct proj_job {
-    const rbf_scene *scene;
-    const rbf_render_params *params;
-    rbf_view view;
-    rbf_kernel_shape shape;
-    float *out;
+    rbf_proj_frame frame;
+    rbf_projection_fn fn;
+    int tile, tiles_x, tiles;
     uint32_t *stacks; /* per worker, stack_len each */
     size_t stack_len;
     uint64_t terms[256]; /* per worker */
 } proj_job;
 
-/* Projects pixel (i, j); returns the particle terms that were non-zero. */
-static uint64_t project_ray(const proj_job *jb, int i, int j, uint32_t *stack, double *sum)
-{
-    const rbf_particles *p = &jb->scene->p;
-    const rbf_bvh_node *nodes = jb->scene->bvh.nodes;
-    const double sigma = jb->params->sigma, kappa = jb->params->kappa;
-    const size_t M = p->num_fields;
-    double o[3], d[3], inv[3];
-    memset(sum, 0, M * sizeof *sum);
-    rbf_view_ray(&jb->view, i, j, o, d);
-    for (int a = 0; a < 3; ++a)
-        inv[a] = d[a] == 0.0 ? (signbit(d[a]) ? -1e300 : 1e300) : 1.0 / d[a];
-    uint64_t terms = 0;
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        const uint32_t n = stack[--top];
-        const rbf_bvh_node *nd = &nodes[n];
-        if (!ray_meets(nd, sigma * nd->max_radius, o, inv))
-            continue;
-        if (nd->count == 0) {
-            stack[top++] = nd->index;
-            stack[top++] = n + 1;
-            continue;
-        }
-        for (uint32_t q = nd->index; q < nd->index + nd->count; ++q) {
-            const double t = rbf_projection_term(p, q, &jb->shape, sigma, kappa, o, d);
-            terms += t != 0.0;
-            sum[p->field ? p->field[q] : 0] += t;
-        }
-    }
-    float *px = jb->out + ((size_t)j * jb->params->width + i) * M;
-    for (size_t m = 0; m < M; ++m)
-        px[m] = (float)sum[m];
-    return terms;
-}
-
-static void project_row(void *user, int j, int worker)
+/* One tile, on the backend's packets, with the workers' MXCSR (round to
+ * nearest whatever the caller set, FTZ/DAZ) and the caller's restored. */
+static void project_tile(void *user, int t, int worker)
 {
     proj_job *jb = user;
-    uint32_t *stack = jb->stacks + (size_t)worker * jb->stack_len;
-    double *sum = (double *)(stack + jb->stack_len - 2 * jb->scene->p.num_fields);
-    uint64_t terms = 0;
-    for (int i = 0; i < jb->params->width; ++i)
-        terms += project_ray(jb, i, j, stack, sum);
-    jb->terms[worker] += terms;
+    const int x0 = (t % jb->tiles_x) * jb->tile, y0 = (t / jb->tiles_x) * jb->tile;
+    const int x1 = x0 + jb->tile < jb->frame.width ? x0 + jb->tile : jb->frame.width;
+    const int y1 = y0 + jb->tile < jb->frame.height ? y0 + jb->tile : jb->frame.height;
+    const unsigned saved = _mm_getcsr();
+    _mm_setcsr(RBF_WORKER_MXCSR);
+    jb->terms[worker] += jb->fn(&jb->frame, x0, y0, x1, y1, jb->stacks + (size_t)worker * jb->stack_len);
+    _mm_setcsr(saved);
 }
 
 rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camera,
@@ -137,33 +89,58 @@ rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camer
     rbf_status st = rbf_check_projection_args(scene, camera, params, out);
     if (st)
         return st;
+    if (params->tile_size < 1 || params->tile_size > 4096)
+        return rbf_fail(RBF_ERR_BAD_PARAMETER, "tile_size = %d must be in [1, 4096]", params->tile_size);
+    rbf_isa isa;
+    if ((st = rbf_isa_resolve(params->isa, &isa)))
+        return st;
     proj_job *jb = calloc(1, sizeof *jb);
     if (!jb)
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "projection: cannot allocate its job");
-    if ((st = rbf_scene_relative_view(scene, camera, params->width, params->height, &jb->view))) {
+    rbf_proj_frame *f = &jb->frame;
+    if ((st = rbf_scene_relative_view(scene, camera, params->width, params->height, &f->view))) {
         free(jb);
         return st;
     }
+    const rbf_particles *p = &scene->p;
+    const rbf_kernel_shape shape = rbf_kernel_shape_of(params->kernel, params->sigma);
+    f->p = p;
+    f->nodes = scene->bvh.nodes;
+    f->width = params->width;
+    f->height = params->height;
+    f->sigma = params->sigma;
+    f->scale = (float)(params->kappa * shape.scale);
+    f->offset = (float)shape.offset;
+    f->num_fields = (int)p->num_fields;
+    f->out = out;
+    /* the float origins moved to the sigma-grown box's near distance (the
+     * same for every ray: pixels stay independent of packets and tiles) */
+    double lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = (double)p->lo[a] - (double)params->sigma * p->max_radius;
+        hi[a] = (double)p->hi[a] + (double)params->sigma * p->max_radius;
+    }
+    f->shift = rbf_view_near(&f->view, lo, hi);
+    f->tmin = (float)-f->shift;
+    const rbf_backend *b = rbf_backend_for(isa);
+    jb->fn = rbf_projection_for(b, p);
+    jb->tile = params->tile_size;
+    jb->tiles_x = (params->width + jb->tile - 1) / jb->tile;
+    jb->tiles = jb->tiles_x * ((params->height + jb->tile - 1) / jb->tile);
     const int threads = rbf_parallel_threads(params->threads > 256 ? 256 : params->threads);
-    /* per worker: the traversal stack (depth + 2 pairs), then the field sums
-     * (2 uint32 per double, 8-byte aligned since stack_len is even) */
-    jb->stack_len = 2 * (scene->bvh.depth + 2) + 2 * (size_t)scene->p.num_fields;
+    jb->stack_len = 2 * ((size_t)scene->bvh.depth + 2);
     jb->stacks = malloc((size_t)threads * jb->stack_len * sizeof *jb->stacks);
     if (!jb->stacks) {
         free(jb);
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "projection: cannot allocate traversal stacks");
     }
-    jb->scene = scene;
-    jb->params = params;
-    jb->shape = rbf_kernel_shape_of(params->kernel, params->sigma);
-    jb->out = out;
-    const int ran = rbf_parallel_rows(params->height, threads, project_row, jb);
+    const int ran = rbf_parallel_rows(jb->tiles, threads, project_tile, jb);
     if (stats) {
         memset(stats, 0, sizeof *stats);
         for (int w = 0; w < 256; ++w)
             stats->evaluations += jb->terms[w];
         stats->ms = rbf_now_ms() - t0;
-        stats->isa = RBF_ISA_SCALAR;
+        stats->isa = isa;
         stats->threads = ran;
         stats->kernel = params->kernel;
         stats->sigma = params->sigma;

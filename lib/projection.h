@@ -1,5 +1,5 @@
-/* Projection mode (docs/accuracy.md "Projection"): shared argument checks and
- * the per-particle line integral used by the fast path and the reference. */
+/* Projection mode (docs/accuracy.md "Projection mode"): shared argument checks and
+ * the per-particle line integral in double (the reference). */
 #ifndef RBF_PROJECTION_H
 #define RBF_PROJECTION_H
 #include "camera.h"

@@ -31,6 +31,7 @@
  *   traverse_tpl.h  BVH traversal by the group
  *   blend_tpl.h     classification, opacity, front-to-back compositing
  *   sphere_tpl.h    opaque spheres: first hits through the BVH, clip, composite
+ *   projection_tpl.h  projection mode: erf, packets through the BVH, closed-form sums
  *   group_tpl.h     one group from set-up to pixels; the tile entry points
  *   backend_tpl.h   the exported rbf_backend record and its test helpers
  *
@@ -70,6 +71,7 @@
 #include "kernel/traverse_tpl.h"
 #include "kernel/blend_tpl.h"
 #include "kernel/sphere_tpl.h"
+#include "kernel/projection_tpl.h"
 #include "kernel/group_tpl.h"
 #include "kernel/backend_tpl.h"
 

@@ -59,9 +59,11 @@ static void RBF_FN(packet_rays)(const rbf_frame *f, int gx, int gy, int x1, int 
 }
 
 #define RBF_TILE_NAME(v) RBF_FN(tile_##v),
+#define RBF_PROJECTION_NAME(v) RBF_FN(project_##v),
 const rbf_backend RBF_CAT(rbf_backend, RBF_ISA_SUFFIX) = {
     RBF_ISA_ENUM, RBF_LANES, RBF_PACKET_W, RBF_PACKET_H, {RBF_VARIANTS(RBF_TILE_NAME)},
     RBF_FN(exp2_array), RBF_FN(kernel_block), RBF_FN(sphere_hits), RBF_FN(packet_rays),
+    RBF_FN(erf_array), {RBF_PROJECTION_VARIANTS(RBF_PROJECTION_NAME)},
 };
 
 #endif
