@@ -66,6 +66,7 @@ typedef struct options {
     int progress; /* -1 auto (stderr is a terminal), 0 off, 1 on */
     int quiet;
     int variants; /* --variants: every kernel variant on the scene (bench_variants.c) */
+    unsigned variant_cases; /* --variant-cases: the variants --variants runs (0 = all) */
     /* which of the above were given (presets and scene defaults fill the rest) */
     rbf_kernel kernel;
     double target_error;          /* --target-error: plan the settings (0 = off) */
@@ -125,6 +126,10 @@ static void usage(FILE *f)
         "                      and aspect)      --no-error   skip the error check\n"
         "  --variants          time every kernel variant (lighting, attribute, exp,\n"
         "                      radius kind, fields) on the scene, widest backend\n"
+        "                      (or each of --backends); wall and CPU ms per frame\n"
+        "  --variant-cases LIST  only these variants (implies --variants): lean,\n"
+        "                      lighting, attribute, lighting+attribute, exp-fast,\n"
+        "                      other-radius, other-radius+lighting, two-fields, all\n"
         "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size |\n"
         "                      kernel | adaptive-steps | amplitude-tolerance: ms/frame\n"
         "                      and error for each value\n"
@@ -248,7 +253,7 @@ enum opt_id {
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
     O_NO_PROGRESS, O_QUIET, O_DROP_STAGED, O_BUILD_ONLY, O_HELP, O_FORMAT, O_COLORMAP, O_READ,
     O_VARIANTS, O_KERNEL, O_CONVERGED, O_BASELINE, O_GRID_SPACING, O_TARGET_ERROR,
-    O_ADAPTIVE_STEPS, O_AMPLITUDE_TOLERANCE
+    O_ADAPTIVE_STEPS, O_AMPLITUDE_TOLERANCE, O_VARIANT_CASES
 };
 
 typedef struct opt_def {
@@ -274,7 +279,7 @@ static const opt_def opt_defs[] = {
     {"quiet", O_QUIET, 0},         {"help", O_HELP, 0},
     {"drop-staged", O_DROP_STAGED, 0}, {"build-only", O_BUILD_ONLY, 0},
     {"format", O_FORMAT, 1},       {"colormap", O_COLORMAP, 1},
-    {"variants", O_VARIANTS, 0},
+    {"variants", O_VARIANTS, 0},   {"variant-cases", O_VARIANT_CASES, 1},
     {"kernel", O_KERNEL, 1},       {"converged", O_CONVERGED, 1},
     {"baseline", O_BASELINE, 1},   {"grid-spacing", O_GRID_SPACING, 1},
     {"target-error", O_TARGET_ERROR, 1},
@@ -406,6 +411,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         break;
     case O_NO_ERROR: o->no_error = 1; break;
     case O_VARIANTS: o->variants = 1; break;
+    case O_VARIANT_CASES:
+        if ((o->variant_cases = rbft_variant_cases_parse(arg)) == 0)
+            return usage_error("bad value '%s' for --%s (comma list of: %s)", arg, def->name,
+                               rbft_variant_case_keys());
+        o->variants = 1;
+        break;
     case O_SWEEP:
         for (i = 1; i < (int)(sizeof sweep_names / sizeof *sweep_names); ++i)
             if (strcmp(arg, sweep_names[i]) == 0)
@@ -1975,7 +1986,14 @@ int main(int argc, char **argv)
         printf("rbfbench  --variants: %s, N = %zu, %dx%d, dt %g, sigma %g; load average %.2f\n",
                s.name, s.parts.n, s.params.width, s.params.height, (double)s.params.dt,
                (double)s.params.sigma, load_average());
-        rc = rbft_bench_variants(&s.parts, &s.camera, &s.views[0], &s.params, o.frames, stdout);
+        rbf_isa widest = RBF_ISA_AUTO;
+        if (!o.set_backends) { /* the library's own choice */
+            if (rbf_isa_resolve(RBF_ISA_AUTO, &widest) != RBF_OK)
+                return lib_error("rbf_isa_resolve");
+            isas[0] = widest, num_isas = 1;
+        }
+        rc = rbft_bench_variants(&s.parts, &s.camera, &s.views[0], &s.params, isas, num_isas,
+                                 o.variant_cases, o.frames, stdout);
         rbft_particles_free(&s.parts);
         return rc ? EXIT_LIB : 0;
     }
