@@ -279,12 +279,20 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
     /* dt: start at half the smallest radius the image's own rays reach at
      * the chosen sigma (a particle no ray passes through is in neither this
      * image nor the converged one: its size does not matter), then halve
-     * until twice the dt - dt/2 pilot difference is <= target / 3 */
+     * until the step error estimated from the dt - dt/2 pilot difference d
+     * is <= target / 3: d rho / (rho - 1), rho the ratio of consecutive
+     * differences (the observed order, 2^p), clamped to [2, 4], 2 (first
+     * order, the safe assumption) until there are two. When d grows as dt
+     * halves, float32 rounding over the longer sum of samples has overtaken
+     * the step error (the floor): halving more only errs more, so dt goes
+     * back to the previous one (the smallest difference), and early
+     * termination, if its share is needed, is turned off. */
     rmin = min_radius_on_screen(scene, camera, in, W, H, p.sigma);
     if (!(rmin < INFINITY))
         rmin = min_radius(&scene->p);
     plan->min_radius = rmin;
-    double dt = fmin(0.5 * rmin, tau_dt);
+    double dt = fmin(0.5 * rmin, tau_dt), d_prev = INFINITY, step_prev = INFINITY;
+    int at_floor = 0;
     p.dt = (float)dt;
     rbf_render_params q = p;
     q.alpha_ext = 1.0f;
@@ -294,14 +302,26 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
         q.dt = (float)(0.5 * dt);
         if ((st = pilot_render(&pl, &q, pl.b)))
             goto done;
-        plan->step = 2.0 * max_abs_diff(pl.a, pl.b);
+        const double d = max_abs_diff(pl.a, pl.b);
+        if (h > 0 && d >= d_prev) { /* the floor: the previous dt was the best */
+            dt *= 2.0;
+            plan->step = step_prev;
+            at_floor = 1;
+            break;
+        }
+        const double rho = h > 0 ? fmin(4.0, fmax(2.0, d_prev / d)) : 2.0;
+        plan->step = d * rho / (rho - 1.0);
         if (plan->step <= target / 3.0)
             break;
+        d_prev = d;
+        step_prev = plan->step;
         dt *= 0.5;
         rbf_framebuffer *t = pl.a;
         pl.a = pl.b;
         pl.b = t;
     }
+    if (at_floor && plan->truncation + plan->step + (1.0 - p.alpha_ext) > target)
+        p.alpha_ext = 1.0f; /* exact: termination's share goes to the step */
     p.dt = (float)dt;
     plan->termination = 1.0 - p.alpha_ext;
     plan->predicted = plan->truncation + plan->step + plan->termination;
