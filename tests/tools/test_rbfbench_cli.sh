@@ -3,7 +3,7 @@
 # asserts on speed). Usage: test_rbfbench_cli.sh PATH/TO/rbfbench
 # Checks: --help exits 0; bad options exit 2 with a usage message; a tiny run
 # of every supported backend exits 0 and writes a table, JSON and CSV; a tiny
-# sweep runs.
+# sweep runs; --variant-cases times the variants it names on each backend.
 set -u
 BENCH=${1:?usage: test_rbfbench_cli.sh PATH/TO/rbfbench}
 TMP=$(mktemp -d)
@@ -15,7 +15,8 @@ grep -q '^usage: rbfbench' "$TMP/help" || fail "--help text"
 
 for bad in "--bogus" "--n" "--n 0" "--frames 0" "--backends foo" "--sweep nope" \
            "--values 1" "--dt -1" "--alpha-ext 2" "--preset nope" "--exp slow" "stray" \
-           "--kernel nope" "--baseline grid" "--grid-spacing 0.1" "--converged 0,2"; do
+           "--kernel nope" "--baseline grid" "--grid-spacing 0.1" "--converged 0,2" \
+           "--variant-cases nope" "--variant-cases lean,,lighting"; do
     # shellcheck disable=SC2086
     "$BENCH" $bad > /dev/null 2> "$TMP/err"
     rc=$?
@@ -53,4 +54,11 @@ if command -v python3 > /dev/null; then
 assert len(g) == 2 and g[0]["error"]["rmse"] > 0 and "error_converged" in d["results"][0]' \
         "$TMP/g.json" || fail "grid baseline JSON"
 fi
+# shellcheck disable=SC2086
+"$BENCH" $SMALL --variant-cases lean,lighting --backends scalar,sse > "$TMP/v" \
+    || fail "--variant-cases exit status"
+for row in '^scalar +lean ' '^scalar +lighting ' '^sse +lean ' '^sse +lighting '; do
+    grep -Eq "$row" "$TMP/v" || fail "--variant-cases: no row matching '$row'"
+done
+! grep -q 'attribute' "$TMP/v" || fail "--variant-cases ran a variant not asked for"
 echo "rbfbench CLI smoke test passed"
