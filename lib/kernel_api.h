@@ -138,28 +138,13 @@ typedef struct rbf_backend {
 #define RBF_JOBS_MAX 4096
 #define RBF_JOB_CHUNK 16
 
-/* Floats from one slab of a packet's window (K rows x lanes: one channel of
- * one field's sample buffer, or one coordinate of the sample positions) to
- * the next. K rows of 16 or 8 lanes are 8 or 4 KiB, so unpadded, the same row
- * of every channel had the same address modulo 4 KiB, and a row's gradient
- * sums, loaded right after the previous channel's store, can be taken as
- * depending on it (4K aliasing: a load is checked against earlier stores by
- * its low 12 address bits first). Padded, slab s of row k starts at s * 512
- * + k * row bytes modulo 4 KiB. */
-static inline size_t rbf_kernel_slab_floats(int K, int lanes)
-{
-    const size_t n = ((size_t)K * (size_t)lanes + 15u) & ~(size_t)15u; /* whole cache lines */
-    const size_t r = n * sizeof(float) % 4096u;
-    return n + (4096u + 512u - r) % 4096u / sizeof(float);
-}
-
 /* num_slots: shown fields x channels per field */
 static inline size_t rbf_kernel_scratch_floats(int K, int num_slots, int lanes)
 {
-    /* per packet of the group: the sample buffer (one slab per field and
+    /* per packet of the group: the sample buffer (K rows per field and
      * channel) and the window's x, y, z positions; then 13 survivor arrays, 2
      * job arrays and 10 candidate arrays (simd/kernel/lists_tpl.h, lists_init) */
-    return RBF_GROUP * ((size_t)num_slots + 3) * rbf_kernel_slab_floats(K, lanes) +
+    return RBF_GROUP * ((size_t)K * (size_t)num_slots * (size_t)lanes + 3 * (size_t)K * (size_t)lanes) +
            13 * (RBF_SURVIVORS_MAX + 64) + 2 * (RBF_JOBS_MAX + RBF_JOB_CHUNK + 64) +
            10 * (RBF_CANDIDATES_MAX + 64) + 64;
 }

@@ -167,7 +167,7 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, RBF_FN(packet) *pk,
     const vfloat dt = vf_set1(f->dt), neg_log2e = vf_set1(-RBF_LOG2E), one = vf_set1(1.0f);
     /* A >= alpha_ext  <=>  T <= 1 - alpha_ext (alpha_ext = 1: never, T > 0) */
     const vfloat t_ext = vf_set1(1.0f - f->alpha_ext);
-    const size_t stride = rbf_kernel_slab_floats(f->K, L), field_stride = stride * (size_t)f->channels;
+    const size_t stride = (size_t)f->K * L, field_stride = stride * (size_t)f->channels;
     for (int row = row_lo; row <= row_hi; ++row) {
         const vfloat kf = vf_set1((float)(win->kw + row));
         vmask act = vm_and(alive, vm_and(vf_ge(kf, plo), vf_lt(kf, phi)));

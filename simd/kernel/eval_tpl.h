@@ -66,7 +66,7 @@ RBF_INLINE void RBF_FN(run_jobs_loop)(const rbf_frame *f, const RBF_FN(window) *
     const vfloat a_const = vf_set1(-RBF_LOG2E / (2.0f * rc * rc));
     /* one radius: the bound of the scaled exponent (add_row) */
     const vfloat r2_const = vf_set1(-(scale * scale) * (f->sigma2_eff * rc * rc));
-    const size_t stride = rbf_kernel_slab_floats(f->K, L), field_stride = stride * (size_t)f->channels;
+    const size_t stride = (size_t)f->K * L, field_stride = stride * (size_t)f->channels;
     /* local copies: the stores below could alias the structs' fields as far
      * as the compiler knows, which reloaded every pointer on every job */
     const RBF_FN(window) w = *win;

@@ -16,7 +16,7 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
     grp.cd = *cd;
     vmask alive[RBF_GROUP];
     vfloat C[RBF_GROUP][3], T[RBF_GROUP];
-    const size_t KL = rbf_kernel_slab_floats(f->K, L);
+    const size_t KL = (size_t)f->K * L;
     float *at = scratch;
     int kstart = INT32_MAX, kend = INT32_MIN;
     for (int q = 0; q < RBF_GROUP; ++q) {

@@ -68,8 +68,7 @@ static void RBF_FN(lists_init)(RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, fl
 /* Floats of scratch the group's windows take before the lists. */
 static inline size_t RBF_FN(windows_floats)(const rbf_frame *f)
 {
-    return RBF_GROUP * rbf_kernel_slab_floats(f->K, L) *
-           ((size_t)f->num_fields * (size_t)f->channels + 3);
+    return RBF_GROUP * (size_t)f->K * L * ((size_t)f->num_fields * (size_t)f->channels + 3);
 }
 
 /* A group of RBF_GROUP packets (2 x 2) that traverse the BVH and filter the

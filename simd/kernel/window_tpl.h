@@ -21,15 +21,13 @@ typedef struct RBF_FN(window) {
 #define RBF_FAR 1.0e18f
 
 /* Zeroes rows [a, b] of the window's sample buffer, every field and
- * channel (slabs = fields x channels, K rows each, rbf_kernel_slab_floats
- * apart). */
+ * channel (slabs = fields x channels, K rows each). */
 static void RBF_FN(clear_rows)(const RBF_FN(window) *win, int K, int slabs, int a, int b)
 {
     if (a > b)
         return;
     for (int m = 0; m < slabs; ++m)
-        memset(win->buf + (size_t)m * rbf_kernel_slab_floats(K, L) + (size_t)a * L, 0,
-               (size_t)(b - a + 1) * L * sizeof(float));
+        memset(win->buf + ((size_t)m * K + (size_t)a) * L, 0, (size_t)(b - a + 1) * L * sizeof(float));
 }
 
 /* Tabulates the sample positions of rows [a, b] (exact to about one float
