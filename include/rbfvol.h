@@ -145,6 +145,10 @@ rbf_status rbf_scene_set_attribute(rbf_scene *scene, const float *attribute, siz
  * a small tree; rbfbench --sweep leaf-size measures it). */
 rbf_status rbf_scene_set_bvh_options(rbf_scene *scene, rbf_bvh_quality quality,
                                      int max_leaf_size);
+/* Threads rbf_scene_commit uses (0, the default: one per core), Embree's
+ * builder included. The tree and the particles' order are the same for any
+ * thread count. */
+rbf_status rbf_scene_set_build_threads(rbf_scene *scene, int threads);
 /* keep = 1 (default): the setters' copies stay after commit, so one attribute
  * can be replaced and the scene re-committed. keep = 0: each successful commit
  * frees them (rbf_scene_info.staged_bytes becomes 0; 12 B/particle for float
@@ -357,6 +361,8 @@ typedef struct rbf_error_plan {
     float dt, sigma, alpha_ext;
     rbf_exp_mode exp_mode;
     int pilot_renders, pilot_width, pilot_height;
+    double min_radius;  /* the smallest radius on screen (of a particle some ray of the
+                           image passes within sigma radii of): the first dt is half of it */
 } rbf_error_plan;
 
 /* Chooses alpha_ext, exp_mode, sigma and dt for params->target_error (the
@@ -373,8 +379,10 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
 /* Projection mode (docs/accuracy.md): per pixel and field, the line integral
  * P_m = integral over t >= 0 of Phi_m(o + t d) (column density), exact per
  * particle in closed form with erf (a support holding the ray's start is
- * integrated from t = 0), no dt. Reads params' width, height, sigma, kappa,
- * kernel and threads. out: width * height * num_fields floats, pixel-major
+ * integrated from t = 0), no dt, on the backend's ray packets (params.isa).
+ * Reads params' width, height, sigma, kappa, kernel, threads, tile_size and
+ * isa; every pixel is the same on any thread count and tile size. out:
+ * width * height * num_fields floats, pixel-major
  * (out[(j * width + i) * num_fields + m]). The stats report the evaluations
  * (particle-ray terms) and dt = 0. */
 rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camera,

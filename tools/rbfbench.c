@@ -103,7 +103,7 @@ static void usage(FILE *f)
         "  --width W --height H   image size (default 1024 x 1024)\n"
         "  --dt DT --sigma S --kappa K --alpha-ext A\n"
         "  --buffer-len K --tile T\n"
-        "  --threads N         worker threads (default 0 = one per core)\n"
+        "  --threads N         worker threads, rendering and BVH build (default 0 = one per core)\n"
         "  --exp MODE          accurate | fast\n"
         "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
         "  --adaptive-steps F  steps grow with footprint and falling transmittance, up to\n"
@@ -832,7 +832,9 @@ static int lib_error(const char *what)
     return EXIT_LIB;
 }
 
-static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
+/* release: free s->parts once the scene has its copies (one commit only: at
+ * 82M particles the generator's arrays are 1 GB the commit's peak need not hold). */
+static int commit_scene(bench_scene *s, rbf_bvh_quality quality, int leaf, int release,
                         rbf_scene **out)
 {
     rbf_scene *sc = NULL;
@@ -843,6 +845,8 @@ static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
         rbf_scene_release(sc);
         return lib_error("setting particles");
     }
+    if (release)
+        rbft_particles_free(&s->parts);
     if (rbf_scene_set_bvh_options(sc, quality, leaf) != RBF_OK) {
         rbf_scene_release(sc);
         return lib_error("rbf_scene_set_bvh_options");
@@ -850,6 +854,10 @@ static int commit_scene(const bench_scene *s, rbf_bvh_quality quality, int leaf,
     if (s->drop_staged && rbf_scene_set_keep_staged(sc, 0) != RBF_OK) {
         rbf_scene_release(sc);
         return lib_error("rbf_scene_set_keep_staged");
+    }
+    if (rbf_scene_set_build_threads(sc, s->params.threads) != RBF_OK) {
+        rbf_scene_release(sc);
+        return lib_error("rbf_scene_set_build_threads");
     }
     if (rbf_scene_commit(sc) != RBF_OK) {
         rbf_scene_release(sc);
@@ -890,6 +898,7 @@ static int build_table(const options *o, const bench_scene *s)
                 return lib_error("rbf_scene_create");
             if (rbft_particles_apply(&s->parts, sc) != RBF_OK ||
                 rbf_scene_set_bvh_options(sc, (rbf_bvh_quality)q, o->leaf_size) != RBF_OK ||
+                rbf_scene_set_build_threads(sc, o->threads) != RBF_OK ||
                 (s->drop_staged && rbf_scene_set_keep_staged(sc, 0) != RBF_OK)) {
                 rbf_scene_release(sc);
                 return lib_error("setting up the scene");
@@ -908,9 +917,9 @@ static int build_table(const options *o, const bench_scene *s)
             rbf_scene_release(sc);
         }
     progress_done();
-    printf("build-only: %zu particles, leaf <= %d, %d commits per quality (medians), Embree "
-           "builds on all %d logical CPUs\n",
-           s->parts.n, o->leaf_size, reps, online_cpus());
+    printf("build-only: %zu particles, leaf <= %d, %d commits per quality (medians), on %d "
+           "threads of %d logical CPUs\n",
+           s->parts.n, o->leaf_size, reps, o->threads ? o->threads : online_cpus(), online_cpus());
     printf("%-12s %10s %10s %11s %11s %9s %9s %9s %7s %8s\n", "quality", "build ms", "min ms",
            "commit ms", "CPU ms", "M/s wall", "M/CPU-s", "nodes", "depth", "B/part");
     for (int q = q0; q <= q1; ++q) {
@@ -1391,11 +1400,11 @@ static void print_header(FILE *f, const run_info *ri)
     if (o->target_error > 0.0)
         fprintf(f, "target    max abs error %g: chose sigma %g, dt %g, alpha-ext %g, exp %s; "
                    "predicted %.3g (truncation %.2g + step %.2g + termination %.2g; %d pilot "
-                   "renders at %dx%d)\n",
+                   "renders at %dx%d; first dt from the smallest radius on screen, %.3g)\n",
                 o->target_error, o->plan.sigma, o->plan.dt, o->plan.alpha_ext,
                 exp_name(o->plan.exp_mode), o->plan.predicted, o->plan.truncation, o->plan.step,
                 o->plan.termination, o->plan.pilot_renders, o->plan.pilot_width,
-                o->plan.pilot_height);
+                o->plan.pilot_height, o->plan.min_radius);
     fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
                "round-robin; kernel rate: median of %d x %.2g s\n",
             o->frames, KERNEL_REPS, o->kernel_seconds);
@@ -2018,7 +2027,7 @@ int main(int argc, char **argv)
         for (i = 0; i < o.num_values && rc == 0; ++i) {
             progress("building BVH %d/%d (leaf size %d)", i + 1, o.num_values,
                      (int)o.values[i]);
-            rc = commit_scene(&s, o.quality, (int)o.values[i], &scenes[num_scenes]);
+            rc = commit_scene(&s, o.quality, (int)o.values[i], 0, &scenes[num_scenes]);
             if (rc == 0)
                 ++num_scenes;
         }
@@ -2027,7 +2036,7 @@ int main(int argc, char **argv)
         goto done;
     } else {
         progress("building BVH (N = %zu)", s.parts.n);
-        rc = commit_scene(&s, o.quality, o.leaf_size, &scenes[0]);
+        rc = commit_scene(&s, o.quality, o.leaf_size, 1, &scenes[0]);
         if (rc == 0)
             num_scenes = 1;
     }
