@@ -1,10 +1,11 @@
 /* Projection mode on packets (lib/projection.c hands out the tiles): per
  * pixel and field the line integral of the field along the ray, t >= 0, in
  * closed form per particle (docs/accuracy.md "Projection mode"). A packet's
- * rays traverse the BVH together; in a leaf each particle's impact parameter
- * b^2 is computed for every lane, and the lanes whose ray crosses its support
- * add their term to a compensated float sum (below). Written once against
- * packet.h, so every backend has it. */
+ * rays traverse the BVH together; in a leaf the particles are filtered L at a
+ * time against the packet's bound (proj_filter), each survivor's impact
+ * parameter b^2 is computed for every lane, and the lanes whose ray crosses
+ * its support add their term to a compensated float sum (proj_add). Written
+ * once against packet.h, so every backend has it. */
 #ifndef RBF_KERNEL_PROJECTION_TPL_H
 #define RBF_KERNEL_PROJECTION_TPL_H
 
@@ -72,6 +73,9 @@ static void RBF_FN(erf_array)(const float *in, float *out, size_t n)
 typedef struct RBF_FN(proj_rays) {
     float ox[L], oy[L], oz[L], dx[L], dy[L], dz[L], ix[L], iy[L], iz[L];
     float reach[L]; /* max |origin component|: the slab test's rounding scale */
+    /* the bound of the packet: every lane's ray l satisfies |o_l - co| <= r0
+     * and |d_l - cd| <= r1 (cd unit; rounding margins included) */
+    float co[3], cd[3], r0, r1, scale;
 } __attribute__((aligned(64))) RBF_FN(proj_rays);
 
 static inline float RBF_FN(proj_inverse)(float d)
@@ -100,6 +104,57 @@ RBF_INLINE void RBF_FN(proj_setup)(const rbf_proj_frame *f, int gx, int gy, int 
             r->reach[l] = fabsf(ro[a][l]) > r->reach[l] ? fabsf(ro[a][l]) : r->reach[l];
         }
     }
+    double co[3] = {0, 0, 0}, cd[3] = {0, 0, 0}, r0 = 0.0, r1 = 0.0;
+    const float *ro[3] = {r->ox, r->oy, r->oz}, *rd[3] = {r->dx, r->dy, r->dz};
+    for (int l = 0; l < L; ++l)
+        for (int a = 0; a < 3; ++a) {
+            co[a] += ro[a][l] / (double)L;
+            cd[a] += rd[a][l];
+        }
+    const double len = sqrt(cd[0] * cd[0] + cd[1] * cd[1] + cd[2] * cd[2]);
+    for (int a = 0; a < 3; ++a) {
+        r->co[a] = (float)co[a];
+        r->cd[a] = (float)(cd[a] / len);
+    }
+    for (int l = 0; l < L; ++l) {
+        double o2 = 0.0, d2 = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            const double eo = ro[a][l] - (double)r->co[a], ed = rd[a][l] - (double)r->cd[a];
+            o2 += eo * eo;
+            d2 += ed * ed;
+        }
+        r0 = o2 > r0 ? o2 : r0;
+        r1 = d2 > r1 ? d2 : r1;
+    }
+    r->scale = fabsf(r->co[0]) + fabsf(r->co[1]) + fabsf(r->co[2]);
+    r->r0 = (float)(sqrt(r0) * 1.0001 + 1e-6 * r->scale);
+    r->r1 = (float)(sqrt(r1) * 1.0001 + 1e-6);
+}
+
+/* Which of the L particles from q0 on (those before `end`) may reach some
+ * lane: lane l's closest point to x is at t* with |t*| <= |x - o_l| <= |e| +
+ * r0 (e = x - co), and the central ray's point at t* is within r0 + |t*| r1
+ * of it, so the central ray passes x within b_l + r0 + (|e| + r0) r1. A
+ * particle whose central distance exceeds sigma r plus that (and a margin for
+ * float rounding, relative to |e| and the packet's distance from the origin)
+ * reaches no lane. Returns a bit per particle. */
+RBF_INLINE unsigned RBF_FN(proj_filter)(const rbf_particles *p, const RBF_FN(proj_rays) *r,
+                                        uint32_t q0, uint32_t end, float sigma, const rbf_variant v)
+{
+    const vfloat ex = vf_sub(vf_loadu(p->x + q0), vf_set1(r->co[0]));
+    const vfloat ey = vf_sub(vf_loadu(p->y + q0), vf_set1(r->co[1]));
+    const vfloat ez = vf_sub(vf_loadu(p->z + q0), vf_set1(r->co[2]));
+    const vfloat cdx = vf_set1(r->cd[0]), cdy = vf_set1(r->cd[1]), cdz = vf_set1(r->cd[2]);
+    const vfloat tc = vf_fma(ex, cdx, vf_fma(ey, cdy, vf_mul(ez, cdz)));
+    const vfloat cx = vf_fnma(tc, cdx, ex), cy = vf_fnma(tc, cdy, ey), cz = vf_fnma(tc, cdz, ez);
+    const vfloat bc = vf_sqrt(vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz))));
+    const vfloat el = vf_sqrt(vf_fma(ex, ex, vf_fma(ey, ey, vf_mul(ez, ez))));
+    const vfloat rad = RBF_PER_RADIUS(v) ? vf_loadu(p->radius + q0) : vf_set1(p->radius_const);
+    const vfloat r0 = vf_set1(r->r0), r1 = vf_set1(r->r1);
+    vfloat lim = vf_fma(vf_add(el, r0), r1, vf_fma(rad, vf_set1(sigma * 1.0001f), r0));
+    lim = vf_fma(vf_add(el, vf_set1(r->scale)), vf_set1(4e-6f), lim);
+    const vmask in = vm_and(vf_le(bc, lim), vf_lt(vf_lane_index(), vf_set1((float)(end - q0))));
+    return vm_bits(in);
 }
 
 /* The sums of one field: s - c is the compensated (Kahan) sum of the terms
@@ -172,58 +227,66 @@ RBF_INLINE uint64_t RBF_FN(proj_packet)(const rbf_proj_frame *f, int gx, int gy,
             stack[top++] = ni + 1;
             continue;
         }
-        for (uint32_t q = nd->index; q < nd->index + nd->count; ++q) {
-            const float rad = RBF_PER_RADIUS(v) ? p->radius[q] : p->radius_const;
-            const vfloat ex = vf_sub(vf_set1(p->x[q]), ox), ey = vf_sub(vf_set1(p->y[q]), oy);
-            const vfloat ez = vf_sub(vf_set1(p->z[q]), oz);
-            const vfloat tc = vf_fma(ex, dx, vf_fma(ey, dy, vf_mul(ez, dz)));
-            const vfloat cx = vf_fnma(tc, dx, ex), cy = vf_fnma(tc, dy, ey);
-            const vfloat cz = vf_fnma(tc, dz, ez);
-            const vfloat b2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
-            const vfloat h2 = vf_sub(vf_set1(sigma2 * rad * rad), b2);
-            vmask in = vf_gt(h2, zero);
-            if (!vm_any(in))
-                continue;
-            const vfloat h = vf_sqrt(vf_max(h2, zero));
-            const vfloat lo = vf_min(vf_sub(tc, tmin), h);
-            const vfloat len = vf_add(h, lo);
-            in = vm_and(in, vf_gt(len, zero));
-            if (!vm_any(in))
-                continue;
-            terms += (uint64_t)vm_count(in);
-            const float k = p->value ? p->value[q] : p->value_const;
-            const float kr = 0.70710678118654752f / rad; /* 1 / (sqrt2 r) */
-            const vfloat eu = RBF_FN(vf_erf)(vf_mul(h, vf_set1(kr)));
-            /* the chord is whole (lo = h) unless the ray starts inside */
-            const vfloat el = vm_any(vf_lt(lo, h)) ? RBF_FN(vf_erf)(vf_mul(lo, vf_set1(kr))) : eu;
-            const vfloat gauss =
-                vf_exp2_accurate(vf_mul(b2, vf_set1(-RBF_LOG2E * 0.5f / (rad * rad))));
-            const float amp = f->scale * k;
-            const vfloat term =
-                vf_fnma(vf_set1(amp * f->offset), len,
-                        vf_mul(vf_set1(amp * rad * 1.2533141373155003f /* sqrt(pi/2) */),
-                               vf_mul(gauss, vf_add(eu, el))));
-            if (RBF_MULTI_FIELD(v)) {
-                float *row = rows + (size_t)2 * L * (p->field ? p->field[q] : 0);
-                vfloat s = vf_load(row), c = vf_load(row + L);
-                RBF_FN(proj_add)(in, term, &s, &c);
-                vf_store(row, s);
-                vf_store(row + L, c);
-            } else {
-                RBF_FN(proj_add)(in, term, &s0, &c0);
+        const uint32_t end = nd->index + nd->count;
+        for (uint32_t q0 = nd->index; q0 < end; q0 += L) {
+            unsigned bits = RBF_FN(proj_filter)(p, &r, q0, end, sigma, v);
+            for (; bits; bits &= bits - 1) {
+                const uint32_t q = q0 + (uint32_t)__builtin_ctz(bits);
+                const float rad = RBF_PER_RADIUS(v) ? p->radius[q] : p->radius_const;
+                const vfloat ex = vf_sub(vf_set1(p->x[q]), ox), ey = vf_sub(vf_set1(p->y[q]), oy);
+                const vfloat ez = vf_sub(vf_set1(p->z[q]), oz);
+                const vfloat tc = vf_fma(ex, dx, vf_fma(ey, dy, vf_mul(ez, dz)));
+                const vfloat cx = vf_fnma(tc, dx, ex), cy = vf_fnma(tc, dy, ey);
+                const vfloat cz = vf_fnma(tc, dz, ez);
+                const vfloat b2 = vf_fma(cx, cx, vf_fma(cy, cy, vf_mul(cz, cz)));
+                const vfloat h2 = vf_sub(vf_set1(sigma2 * rad * rad), b2);
+                vmask in = vf_gt(h2, zero);
+                if (!vm_any(in))
+                    continue;
+                const vfloat h = vf_sqrt(vf_max(h2, zero));
+                const vfloat lo = vf_min(vf_sub(tc, tmin), h);
+                const vfloat len = vf_add(h, lo);
+                in = vm_and(in, vf_gt(len, zero));
+                if (!vm_any(in))
+                    continue;
+                terms += (uint64_t)vm_count(in);
+                const float k = p->value ? p->value[q] : p->value_const;
+                const float kr = 0.70710678118654752f / rad; /* 1 / (sqrt2 r) */
+                const vfloat eu = RBF_FN(vf_erf)(vf_mul(h, vf_set1(kr)));
+                /* the chord is whole (lo = h) unless the ray starts inside */
+                const vfloat el =
+                    vm_any(vf_lt(lo, h)) ? RBF_FN(vf_erf)(vf_mul(lo, vf_set1(kr))) : eu;
+                const vfloat gauss =
+                    vf_exp2_accurate(vf_mul(b2, vf_set1(-RBF_LOG2E * 0.5f / (rad * rad))));
+                const float amp = f->scale * k;
+                const vfloat term =
+                    vf_fnma(vf_set1(amp * f->offset), len,
+                            vf_mul(vf_set1(amp * rad * 1.2533141373155003f /* sqrt(pi/2) */),
+                                   vf_mul(gauss, vf_add(eu, el))));
+                if (RBF_MULTI_FIELD(v)) {
+                    float *row = rows + (size_t)2 * L * (p->field ? p->field[q] : 0);
+                    vfloat s = vf_load(row), c = vf_load(row + L);
+                    RBF_FN(proj_add)(in, term, &s, &c);
+                    vf_store(row, s);
+                    vf_store(row + L, c);
+                } else {
+                    RBF_FN(proj_add)(in, term, &s0, &c0);
+                }
             }
         }
     }
     float sum[L] __attribute__((aligned(64)));
     for (int m = 0; m < M; ++m) {
+        const float *row = rows + (size_t)2 * L * (size_t)m;
         if (RBF_MULTI_FIELD(v))
-            vf_store(sum, vf_sub(vf_load(rows + (size_t)2 * L * m), vf_load(rows + (size_t)2 * L * m + L)));
+            vf_store(sum, vf_sub(vf_load(row), vf_load(row + L)));
         else
             vf_store(sum, vf_sub(s0, c0));
         for (int l = 0; l < L; ++l) {
             const int i = gx + l % RBF_PACKET_W, j = gy + l / RBF_PACKET_W;
+            const size_t px = (size_t)j * (size_t)f->width + (size_t)i;
             if (i < x1 && j < y1)
-                f->out[((size_t)j * (size_t)f->width + (size_t)i) * (size_t)f->num_fields + m] = sum[l];
+                f->out[px * (size_t)f->num_fields + (size_t)m] = sum[l];
         }
     }
     return terms;
