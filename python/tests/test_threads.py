@@ -15,6 +15,9 @@ def test_two_renders_in_two_threads_overlap():
     rng = np.random.default_rng(5)
     scene = rbfvol.Scene(rng.random((60000, 3)), radii=0.01)
     cam = scene.camera()
+    # the colour range from the data (Scene.auto_range) is sampled once and cached
+    # before the threads start, so both threads go straight to their renders
+    scene.auto_range(cam, 256, 256)
     barrier = threading.Barrier(2)
     stats = [None, None]
     images = [None, None]
