@@ -1,6 +1,6 @@
 # CMocka tests, registered with CTest. Backend-dependent tests run once per
 # backend (RBFVOL_ISA=scalar|sse|avx2|avx512); a backend the CPU lacks makes the
-# test print "SKIPPED" and report skip rather than pass.
+# whole run print "SKIPPED" and report skip (exit 77) rather than pass.
 find_package(cmocka REQUIRED)
 
 add_library(rbf_test_util STATIC test_util.c)
@@ -18,9 +18,11 @@ function(rbf_add_test name mode)
   if(mode STREQUAL "PER_BACKEND")
     foreach(isa ${RBFVOL_TEST_ISAS})
       add_test(NAME ${name}.${isa} COMMAND test_${name})
-      # cmocka prints "[  SKIPPED ]" for skip(); CTest shows it as skipped.
+      # A backend the CPU lacks: the process exits 77 before any test runs
+      # (test_util.c), which CTest shows as skipped. Not a "[  SKIPPED ]" regex:
+      # CTest calls a run skipped when it matches, even if other tests failed.
       set_tests_properties(${name}.${isa} PROPERTIES ENVIRONMENT "RBFVOL_ISA=${isa}"
-                           SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+                           SKIP_RETURN_CODE 77)
     endforeach()
   else()
     add_test(NAME ${name} COMMAND test_${name})

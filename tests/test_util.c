@@ -112,6 +112,25 @@ tu_diff tu_compare(const rbf_framebuffer *a, const rbf_framebuffer *b)
     return d;
 }
 
+/* A per-backend run (RBFVOL_ISA set by tests/CMakeLists.txt) of a backend this
+ * CPU lacks tests nothing: the whole process reports skip before any test runs
+ * (exit 77, CTest's SKIP_RETURN_CODE). Skipping test by test, with CTest told
+ * to call a run skipped when any "[  SKIPPED ]" line appeared, hid the
+ * failures of tests that render without asking tu_backend_or_skip. */
+__attribute__((constructor)) static void skip_unsupported_backend(void)
+{
+    const char *env = getenv("RBFVOL_ISA");
+    rbf_isa isa = RBF_ISA_AUTO;
+    if (!env || !env[0])
+        return;
+    if (rbf_isa_resolve(RBF_ISA_AUTO, &isa) == RBF_ERR_ISA_UNSUPPORTED) {
+        printf("[  SKIPPED ] backend %s is not supported by this CPU/OS: %s\n", env,
+               rbf_last_error());
+        fflush(stdout);
+        exit(77);
+    }
+}
+
 rbf_isa tu_backend_or_skip(void)
 {
     rbf_isa isa = RBF_ISA_AUTO;
