@@ -38,7 +38,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-viewer.cmake)
 
 # ---- rbfbench (owned by another engineer: edit this block freely) ----------
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rbfbench.c)
-  add_executable(rbfbench rbfbench.c bench_variants.c)
+  add_executable(rbfbench rbfbench.c bench_variants.c bench_subset.c)
   target_link_libraries(rbfbench PRIVATE rbftools rbfvol Threads::Threads m)
 endif()
 # ---- end rbfbench -----------------------------------------------------------

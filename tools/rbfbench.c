@@ -21,6 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "bench_subset.h"
 #include "bench_variants.h"
 #include "cli_parse.h"
 #include "particle_file.h"
@@ -50,6 +51,7 @@ typedef struct options {
     preset_id preset;
     rbft_scene_kind kind;
     uint64_t n, seed;
+    uint64_t subset; /* --subset: keep this many particles (0 = all) */
     const char *file, *format, *colormap;
     rbf_read_options read; /* --radius-mode etc. (particle_file.h) */
     int width, height, err_w, err_h, no_error;
@@ -96,6 +98,9 @@ static void usage(FILE *f)
         "  --seed S            generator seed\n"
         "  --file PATH         particle file instead of a built-in scene (any format:\n"
         "                      raw .rbfp, XYZ, PDB, LAMMPS, HDF5, .npy)\n"
+        "  --subset N          keep N particles of the scene or file, a random subset\n"
+        "                      seeded by --seed and nested across N (k/M suffixes); the\n"
+        "                      camera, transfer function and dt stay the full set's\n"
         "%s"
         "  --bvh-quality Q     low | medium | high      --leaf-size N (1..32)\n"
         "\n"
@@ -253,7 +258,7 @@ enum opt_id {
     O_KERNEL_SECONDS, O_ERROR_SIZE, O_NO_ERROR, O_SWEEP, O_VALUES, O_JSON, O_CSV, O_PROGRESS,
     O_NO_PROGRESS, O_QUIET, O_DROP_STAGED, O_BUILD_ONLY, O_HELP, O_FORMAT, O_COLORMAP, O_READ,
     O_VARIANTS, O_KERNEL, O_CONVERGED, O_BASELINE, O_GRID_SPACING, O_TARGET_ERROR,
-    O_ADAPTIVE_STEPS, O_AMPLITUDE_TOLERANCE, O_VARIANT_CASES
+    O_ADAPTIVE_STEPS, O_AMPLITUDE_TOLERANCE, O_VARIANT_CASES, O_SUBSET
 };
 
 typedef struct opt_def {
@@ -285,6 +290,7 @@ static const opt_def opt_defs[] = {
     {"target-error", O_TARGET_ERROR, 1},
     {"adaptive-steps", O_ADAPTIVE_STEPS, 1},
     {"amplitude-tolerance", O_AMPLITUDE_TOLERANCE, 1},
+    {"subset", O_SUBSET, 1},
 };
 
 static int apply_option(options *o, const opt_def *def, const char *arg)
@@ -316,6 +322,12 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
             return BAD();
         break;
     case O_FILE: o->file = arg; break;
+    case O_SUBSET:
+        if (!rbft_parse_count(arg, &o->subset) || o->subset < 1 ||
+            o->subset > RBFT_MAX_PARTICLES)
+            return usage_error("--subset needs a particle count in [1, %llu], got '%s'",
+                               (unsigned long long)RBFT_MAX_PARTICLES, arg);
+        break;
     case O_FORMAT:
         if (rbft_format_check(arg, &e) != RBFT_OK)
             return usage_error("%s", e.message);
@@ -671,6 +683,7 @@ typedef struct bench_scene {
     rbf_render_params params; /* base parameters (isa set per variant) */
     double mean_radius;
     int drop_staged;  /* --drop-staged */
+    size_t full_n;    /* --subset: the particles of the whole scene (0: no subset) */
     char name[64];    /* scene kind or file name */
     char dt_note[160]; /* where dt came from */
     char tf_note[96];
@@ -705,6 +718,31 @@ static double mean_radius(const rbft_particles *p)
     for (i = 0; i < p->n; ++i)
         s += p->radii[i];
     return s / (double)p->n;
+}
+
+/* --subset: after the camera, transfer functions and dt were set from the
+ * whole scene, keep o->subset of its particles (bench_subset.h). On error the
+ * particles are freed. Returns 0, EXIT_USAGE or EXIT_LIB. */
+static int take_subset(const options *o, bench_scene *s)
+{
+    rbft_error e;
+    const size_t full = s->parts.n;
+    if (o->subset > (uint64_t)full) {
+        progress_done();
+        fprintf(stderr, "rbfbench: --subset %llu is more than the %zu particles of %s\n",
+                (unsigned long long)o->subset, full, s->name);
+        rbft_particles_free(&s->parts);
+        return EXIT_USAGE;
+    }
+    progress("keeping %llu of %zu particles (--subset)", (unsigned long long)o->subset, full);
+    if (rbft_particles_subset(&s->parts, (size_t)o->subset, o->seed, &e) != RBFT_OK) {
+        progress_done();
+        fprintf(stderr, "rbfbench: --subset: %s\n", e.message);
+        rbft_particles_free(&s->parts);
+        return e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB;
+    }
+    s->full_n = full;
+    return 0;
 }
 
 /* Builds the particles, camera, transfer functions and base parameters:
@@ -796,6 +834,11 @@ static int make_scene(options *o, bench_scene *s)
         snprintf(s->tf_note, sizeof s->tf_note, "--colormap %.80s", o->colormap);
     }
     s->num_tfns = rbft_tfns_view(&s->tfns, s->views);
+    if (o->subset) {
+        const int rc = take_subset(o, s);
+        if (rc)
+            return rc;
+    }
     s->params.width = o->width;
     s->params.height = o->height;
     s->params.sigma = (float)o->sigma;
@@ -1382,6 +1425,10 @@ static void print_header(FILE *f, const run_info *ri)
             s->name, ri->info.num_particles, (unsigned long long)o->seed, ri->info.num_fields,
             ri->info.per_particle_radius ? "per-particle" : "one", s->mean_radius,
             ri->info.max_radius);
+    if (s->full_n)
+        fprintf(f, "subset    %zu of the %zu particles (--subset, seed %llu); camera, transfer "
+                   "function, dt and mean radius are the full set's\n",
+                ri->info.num_particles, s->full_n, (unsigned long long)o->seed);
     fprintf(f, "bvh       %.1f ms build, %zu nodes, %zu leaves, depth %zu, leaf <= %d; "
                "scene+BVH %.1f MB = %.1f B/particle (+ %.1f MB of the setters' copies)\n",
             ri->info.build_ms, ri->info.bvh_nodes, ri->info.bvh_leaves, ri->info.bvh_depth,
@@ -1650,6 +1697,8 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
             ri->info.bytes);
     json_num(f, (double)ri->info.bytes / (double)ri->info.num_particles);
     fprintf(f, ", \"staged_bytes\": %zu", ri->info.staged_bytes);
+    if (s->full_n)
+        fprintf(f, ", \"subset_of\": %zu", s->full_n);
     fprintf(f, "},\n  \"camera\": {\"projection\": \"%s\", \"eye\": [%g, %g, %g], \"look_at\": "
                "[%g, %g, %g], \"up\": [%g, %g, %g], \"fovy_degrees\": %g},\n",
             c->projection == RBF_PERSPECTIVE ? "perspective" : "orthographic", c->eye[0],

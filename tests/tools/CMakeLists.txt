@@ -108,3 +108,10 @@ if(TARGET rbfrender)
             ${PROJECT_SOURCE_DIR}/tests/io/data
             ${CMAKE_CURRENT_BINARY_DIR}/render_checks)
 endif()
+
+# rbfbench --subset: nested seeded subsets, every per-particle array kept (tools/bench_subset.c).
+add_executable(test_tools_bench_subset test_bench_subset.c
+  ${PROJECT_SOURCE_DIR}/tools/bench_subset.c)
+target_include_directories(test_tools_bench_subset PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_tools_bench_subset PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
+add_test(NAME tools_bench_subset COMMAND test_tools_bench_subset)

@@ -61,6 +61,11 @@ expect_rc 0 "rbfbench pdb + colormaps" "$B" --file "$DATA/water.pdb" --field-mod
   --colormap heat,"$D/pv.json" $BT
 expect_rc 2 "rbfbench bad colormap" "$B" --file "$D/a.xyz" --colormap plasma $BT
 expect_rc 1 "rbfbench missing file" "$B" --file "$D/none.xyz" $BT
+expect_rc 0 "rbfbench --subset of a file" "$B" --file "$DATA/water.pdb" --field-mode element \
+  --subset 2 $BT
+has "subset    2 of the 3 particles" "rbfbench --subset keeps 2 of the file's 3"
+expect_rc 2 "rbfbench --subset larger than the file" "$B" --file "$D/a.xyz" --subset 5 $BT
+has "--subset 5 is more than the 4 particles of a.xyz" "the message names --subset"
 
 if [ "$fails" -eq 0 ]; then echo "file formats cli: all passed"; exit 0; fi
 echo "file formats cli: $fails failed"

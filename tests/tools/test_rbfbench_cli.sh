@@ -3,7 +3,8 @@
 # asserts on speed). Usage: test_rbfbench_cli.sh PATH/TO/rbfbench
 # Checks: --help exits 0; bad options exit 2 with a usage message; a tiny run
 # of every supported backend exits 0 and writes a table, JSON and CSV; a tiny
-# sweep runs; --variant-cases times the variants it names on each backend.
+# sweep runs; --variant-cases times the variants it names on each backend;
+# --subset refuses N outside [1, n] and keeps N particles.
 set -u
 BENCH=${1:?usage: test_rbfbench_cli.sh PATH/TO/rbfbench}
 TMP=$(mktemp -d)
@@ -16,7 +17,8 @@ grep -q '^usage: rbfbench' "$TMP/help" || fail "--help text"
 for bad in "--bogus" "--n" "--n 0" "--frames 0" "--backends foo" "--sweep nope" \
            "--values 1" "--dt -1" "--alpha-ext 2" "--preset nope" "--exp slow" "stray" \
            "--kernel nope" "--baseline grid" "--grid-spacing 0.1" "--converged 0,2" \
-           "--variant-cases nope" "--variant-cases lean,,lighting"; do
+           "--variant-cases nope" "--variant-cases lean,,lighting" "--subset 0" \
+           "--subset many"; do
     # shellcheck disable=SC2086
     "$BENCH" $bad > /dev/null 2> "$TMP/err"
     rc=$?
@@ -61,4 +63,16 @@ for row in '^scalar +lean ' '^scalar +lighting ' '^sse +lean ' '^sse +lighting '
     grep -Eq "$row" "$TMP/v" || fail "--variant-cases: no row matching '$row'"
 done
 ! grep -q 'attribute' "$TMP/v" || fail "--variant-cases ran a variant not asked for"
+# --subset: more than the scene has is refused naming the option; a subset runs
+# and the JSON says of how many.
+"$BENCH" --scene clustered --n 2000 --subset 2001 --no-progress > /dev/null 2> "$TMP/err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "--subset 2001 of 2000 exited $rc, not 2"
+grep -q -- '--subset 2001 is more than the 2000 particles' "$TMP/err" \
+    || fail "--subset 2001 of 2000: message does not name --subset"
+# shellcheck disable=SC2086
+"$BENCH" $SMALL --subset 500 --backends scalar --no-error --quiet --json - > "$TMP/sub.json" \
+    2> /dev/null || fail "--subset 500 exit status"
+grep -q '"n": 500,' "$TMP/sub.json" || fail "--subset 500: scene n is not 500"
+grep -q '"subset_of": 2000' "$TMP/sub.json" || fail "--subset 500: no subset_of 2000"
 echo "rbfbench CLI smoke test passed"
