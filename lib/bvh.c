@@ -523,9 +523,44 @@ static int flatten_parallel(flatten_ctx *c, const build_node *root, size_t n, in
     return ok;
 }
 
+void rbf_bvh_device_release(rbf_bvh_device *dev)
+{
+    if (dev->device)
+        rtcReleaseDevice((RTCDevice)dev->device);
+    memset(dev, 0, sizeof *dev);
+}
+
+/* dev's device for `threads` (made when dev has none or one for another
+ * count), or a new one the caller releases (dev NULL); NULL: Embree failed. */
+static RTCDevice device_for(rbf_bvh_device *dev, int threads)
+{
+    if (dev && dev->device && dev->threads == threads)
+        return (RTCDevice)dev->device;
+    if (dev)
+        rbf_bvh_device_release(dev);
+    /* Embree on as many threads as the rest (0: its default, every core) */
+    char config[32];
+    snprintf(config, sizeof config, "threads=%d", threads);
+    RTCDevice device = rtcNewDevice(threads > 0 ? config : NULL);
+    if (dev && device) {
+        dev->device = device;
+        dev->threads = threads;
+    }
+    return device;
+}
+
 rbf_status rbf_bvh_build(const float *x, const float *y, const float *z, const float *radius,
                          float radius_const, size_t n, rbf_bvh_quality quality,
                          int max_leaf_size, int threads, rbf_bvh *out, uint32_t **order_out)
+{
+    return rbf_bvh_build_on(NULL, x, y, z, radius, radius_const, n, quality, max_leaf_size,
+                            threads, out, order_out);
+}
+
+rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
+                            const float *z, const float *radius, float radius_const, size_t n,
+                            rbf_bvh_quality quality, int max_leaf_size, int threads,
+                            rbf_bvh *out, uint32_t **order_out)
 {
     memset(out, 0, sizeof *out);
     *order_out = NULL;
@@ -556,10 +591,7 @@ rbf_status rbf_bvh_build(const float *x, const float *y, const float *z, const f
     rbf_parallel_rows((int)pj.chunks, threads, prim_chunk, &pj);
 
     rbf_status st = RBF_OK;
-    /* Embree on as many threads as the rest (0: its default, every core) */
-    char config[32];
-    snprintf(config, sizeof config, "threads=%d", threads);
-    RTCDevice device = rtcNewDevice(threads > 0 ? config : NULL);
+    RTCDevice device = device_for(dev, threads);
     RTCBVH bvh = device ? rtcNewBVH(device) : NULL;
     if (!bvh) {
         st = rbf_fail(RBF_ERR_BVH_BUILD, "Embree device/BVH creation failed (error %d)",
@@ -630,8 +662,10 @@ done:
     free_clusters(&cl);
     if (bvh)
         rtcReleaseBVH(bvh);
-    if (device)
+    if (device && !dev)
         rtcReleaseDevice(device);
+    else if (dev && st)
+        rbf_bvh_device_release(dev); /* the next commit starts from a fresh device */
     free(prims);
     free(order);
     free(nodes);

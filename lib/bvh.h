@@ -32,6 +32,26 @@ rbf_status rbf_bvh_build(const float *x, const float *y, const float *z,
                          const float *radius, float radius_const, size_t n,
                          rbf_bvh_quality quality, int max_leaf_size, int threads,
                          rbf_bvh *out, uint32_t **order);
+/* An Embree device kept from one build to the next (a scene keeps one from
+ * its first commit to its release: lib/scene.c), so that a commit does not
+ * create a device and set up its tasking each time. Zeroed: no device yet.
+ * A device belongs to one scene, and a scene is committed by one thread at a
+ * time, so no lock is needed. */
+typedef struct rbf_bvh_device {
+    void *device; /* RTCDevice, NULL: none */
+    int threads;  /* the thread count it was created for */
+} rbf_bvh_device;
+
+/* rbf_bvh_build on dev's device, made (or remade, for another thread count)
+ * when it lacks one; dev NULL: a device for this build alone. */
+rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
+                            const float *z, const float *radius, float radius_const, size_t n,
+                            rbf_bvh_quality quality, int max_leaf_size, int threads,
+                            rbf_bvh *out, uint32_t **order);
+
+/* Releases dev's device (if any) and zeroes dev. */
+void rbf_bvh_device_release(rbf_bvh_device *dev);
+
 void rbf_bvh_free(rbf_bvh *bvh);
 
 #endif

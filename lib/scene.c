@@ -54,6 +54,7 @@ void rbf_scene_release(rbf_scene *s)
     if (!s)
         return;
     free_committed(s);
+    rbf_bvh_device_release(&s->device);
     free(s->xyz);
     free(s->xyz_d);
     free(s->radii);
@@ -519,8 +520,8 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     rbf_bvh bvh;
     uint32_t *order = NULL;
     double t0 = rbf_now_ms();
-    st = rbf_bvh_build(rel[0], rel[1], rel[2], s->radii, s->radius_const, n, s->quality,
-                       s->max_leaf_size, threads, &bvh, &order);
+    st = rbf_bvh_build_on(&s->device, rel[0], rel[1], rel[2], s->radii, s->radius_const, n,
+                          s->quality, s->max_leaf_size, threads, &bvh, &order);
     double t1 = rbf_now_ms();
     if (st)
         goto fail_rel;

@@ -28,6 +28,7 @@ struct rbf_scene {
     int committed;           /* 1 while nothing changed since the last commit */
     rbf_particles p;
     rbf_bvh bvh;
+    rbf_bvh_device device;   /* Embree's, from the first commit to rbf_scene_release */
     double abs_value_sum;    /* sum_i |k_i| of the committed particles */
     double build_ms;
     unsigned builds;
