@@ -52,6 +52,8 @@ static inline vfloat vf_frac(vfloat a)
 /* scalef computes p * 2^floor(x) for any x, underflowing to 0 (FTZ) and
  * overflowing to inf correctly: no clamp and no separate floor needed. */
 static inline vfloat vf_exp2_clamp(vfloat x) { return x; }
+/* the clamp where the kernel rows discard the lanes outside it (packet.h) */
+static inline vfloat vf_exp2_clamp_kept(vfloat x) { return x; }
 static inline vfloat vf_ldexp_floor(vfloat p, vfloat x) { return _mm512_scalef_ps(p, x); }
 static inline vfloat vf_gather(const float *t, vfloat i)
 {

@@ -52,6 +52,8 @@ static inline vfloat vf_exp2_clamp(vfloat x)
 {
     return x < RBF_EXP2_MIN_ARG ? RBF_EXP2_MIN_ARG : (x > RBF_EXP2_MAX_ARG ? RBF_EXP2_MAX_ARG : x);
 }
+/* the clamp where the kernel rows discard the lanes outside it (packet.h) */
+static inline vfloat vf_exp2_clamp_kept(vfloat x) { return vf_exp2_clamp(x); }
 static inline vfloat vf_ldexp_floor(vfloat p, vfloat x) { return p * vf_pow2i(floorf(x)); }
 static inline vfloat vf_gather(const float *t, vfloat i) { return t[(int)i]; }
 static inline vmask vf_lt(vfloat a, vfloat b) { return a < b; }

@@ -46,6 +46,8 @@ static inline vfloat vf_exp2_clamp(vfloat x)
 {
     return _mm_min_ps(_mm_max_ps(x, _mm_set1_ps(RBF_EXP2_MIN_ARG)), _mm_set1_ps(RBF_EXP2_MAX_ARG));
 }
+/* the clamp where the kernel rows discard the lanes outside it (packet.h) */
+static inline vfloat vf_exp2_clamp_kept(vfloat x) { return x; }
 /* floor(x) added to p's exponent field (p in [1, 2), floor(x) >= -125: the
  * result stays normal) */
 static inline vfloat vf_ldexp_floor(vfloat p, vfloat x)

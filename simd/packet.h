@@ -59,9 +59,8 @@
  * (vreduceps) and lets scalef take x itself.
  * Accurate: degree 6, max relative error 6.3e-8 in float arithmetic (<= 2 ulp).
  * Fast: degree 3, max relative error 1.02e-4. */
-static inline vfloat vf_exp2_accurate(vfloat x)
+static inline vfloat vf_exp2_accurate_unclamped(vfloat x)
 {
-    x = vf_exp2_clamp(x);
     const vfloat f = vf_frac(x);
     vfloat p = vf_set1(2.107534528e-04f);
     p = vf_fma(p, f, vf_set1(1.261312515e-03f));
@@ -73,15 +72,36 @@ static inline vfloat vf_exp2_accurate(vfloat x)
     return vf_ldexp_floor(p, x);
 }
 
-static inline vfloat vf_exp2_fast(vfloat x)
+static inline vfloat vf_exp2_fast_unclamped(vfloat x)
 {
-    x = vf_exp2_clamp(x);
     const vfloat f = vf_frac(x);
     vfloat p = vf_set1(7.779455930e-02f);
     p = vf_fma(p, f, vf_set1(2.258462161e-01f));
     p = vf_fma(p, f, vf_set1(6.962579489e-01f));
     p = vf_fma(p, f, vf_set1(9.998987317e-01f));
     return vf_ldexp_floor(p, x);
+}
+
+static inline vfloat vf_exp2_accurate(vfloat x)
+{
+    return vf_exp2_accurate_unclamped(vf_exp2_clamp(x));
+}
+static inline vfloat vf_exp2_fast(vfloat x) { return vf_exp2_fast_unclamped(vf_exp2_clamp(x)); }
+
+/* For a caller that keeps only the lanes with x in [RBF_EXP2_MIN_ARG, 0] and
+ * discards the others by its mask (the kernel rows: a support ends before
+ * exp2 would fall below 2^-125, lib/frame.c, and the exponent is never
+ * positive): the same values in the kept lanes, without the two clamp uops
+ * where the ISA's float-to-int conversion is defined for any input (the
+ * other lanes get an unspecified value, NaN included); the scalar build
+ * keeps the clamp (an out-of-range conversion is undefined in C). */
+static inline vfloat vf_exp2_accurate_kept(vfloat x)
+{
+    return vf_exp2_accurate_unclamped(vf_exp2_clamp_kept(x));
+}
+static inline vfloat vf_exp2_fast_kept(vfloat x)
+{
+    return vf_exp2_fast_unclamped(vf_exp2_clamp_kept(x));
 }
 
 /* 1/sqrt(a) for a > 0 finite: the ISA's estimate and one Newton step

@@ -32,7 +32,8 @@ RBF_INLINE unsigned RBF_FN(add_row)(const RBF_FN(window) *win, float *b, int k, 
         m = vf_le(d2, R2);
         e = vf_mul(va, d2);
     }
-    const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast(e) : vf_exp2_accurate(e);
+    /* m keeps only lanes with e in [-125, 0]: the others' values are discarded */
+    const vfloat g = exp_mode == RBF_EXP_FAST ? vf_exp2_fast_kept(e) : vf_exp2_accurate_kept(e);
     /* smooth: minus the kernel's edge value off (the caller's loop is
      * unswitched on it, so the Gaussian pays nothing); the gradient of the
      * smooth kernel is the Gaussian's (the offset is a constant) */
