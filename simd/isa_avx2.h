@@ -59,6 +59,21 @@ static inline vfloat vf_gather(const float *t, vfloat i)
 {
     return _mm256_i32gather_ps(t, _mm256_cvttps_epi32(i), 4);
 }
+/* t[i] for integer-valued 0 <= i < 32 (t: 32 readable floats): four
+ * in-register permutes and three blends instead of a gather, which costs
+ * several times more here (transfer function tables, simd/kernel/blend_tpl.h) */
+#define RBF_HAVE_TABLE32 1
+static inline vfloat vf_table32(const float *t, vfloat i)
+{
+    const __m256i k = _mm256_cvttps_epi32(i);
+    const __m256 a = _mm256_permutevar8x32_ps(_mm256_loadu_ps(t), k);
+    const __m256 b = _mm256_permutevar8x32_ps(_mm256_loadu_ps(t + 8), k);
+    const __m256 c = _mm256_permutevar8x32_ps(_mm256_loadu_ps(t + 16), k);
+    const __m256 d = _mm256_permutevar8x32_ps(_mm256_loadu_ps(t + 24), k);
+    const __m256 bit3 = _mm256_castsi256_ps(_mm256_slli_epi32(k, 28)); /* to the sign bit */
+    const __m256 bit4 = _mm256_castsi256_ps(_mm256_slli_epi32(k, 27));
+    return _mm256_blendv_ps(_mm256_blendv_ps(a, b, bit3), _mm256_blendv_ps(c, d, bit3), bit4);
+}
 static inline vmask vf_lt(vfloat a, vfloat b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
 static inline vmask vf_le(vfloat a, vfloat b) { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
 static inline vmask vf_gt(vfloat a, vfloat b) { return _mm256_cmp_ps(a, b, _CMP_GT_OQ); }

@@ -3,13 +3,28 @@
 #ifndef RBF_KERNEL_BLEND_TPL_H
 #define RBF_KERNEL_BLEND_TPL_H
 
-/* Exact piecewise-linear classification of v by one table (lib/tfn.h).
+#ifndef RBF_TRY_BROADCAST
+#define RBF_TRY_BROADCAST 1
+#endif
+/* Segment sg's colour c_sg + s (c_{sg+1} - c_sg) on the lanes m of rgba
+ * (segment values broadcast: on those lanes the same operands as gathered). */
+RBF_INLINE void RBF_FN(classify_segment)(const rbf_tfn_table *t, vfloat v, int sg, vmask m,
+                                         vfloat rgba[4])
+{
+    const vfloat s = vf_min(vf_max(vf_mul(vf_sub(v, vf_set1(t->x[sg])), vf_set1(t->inv_w[sg])),
+                                   vf_set1(0.0f)), vf_set1(1.0f));
+    for (int ch = 0; ch < 4; ++ch)
+        rgba[ch] = vf_select(m, vf_fma(s, vf_set1(t->dc[ch][sg]), vf_set1(t->c[ch][sg])), rgba[ch]);
+}
+
+/* Exact piecewise-linear classification of v by one table (lib/tfn.h) on
+ * the lanes act (other lanes: unspecified).
  * Small tables (the common case): c_0 + sum_j s_j (c_{j+1} - c_j), s_j = (v -
  * x_j) / (x_{j+1} - x_j) clamped to [0, 1]: every term is bounded by its
  * segment's rise, so steep segments neither cancel (as unclamped ramps did)
- * nor overflow. Others: the segment holding v by a cell search and gathers,
- * then c_j + s_j (c_{j+1} - c_j). tau is kept >= 0 against rounding. */
-RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4])
+ * nor overflow. Others: the segment holding v by a cell search, then c_j +
+ * s_j (c_{j+1} - c_j). tau is kept >= 0 against rounding. */
+RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vmask act, vfloat rgba[4])
 {
     const vfloat zero = vf_set1(0.0f), one = vf_set1(1.0f);
     if (t->num_points <= RBF_TFN_SELECT_MAX) {
@@ -28,6 +43,59 @@ RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4
     const vfloat vc = vf_min(vf_max(v, x0), vf_set1(t->x_last));
     const vfloat cell = vf_min(vf_floor(vf_mul(vf_sub(vc, x0), vf_set1(t->inv_cell))),
                                vf_set1(t->last_cell));
+    const vmask above = vf_gt(v, vf_set1(t->x_last)); /* a step at the top ends in c_last */
+    /* Neighbouring rays at one sample mostly fall in one or two cells: those
+     * take each cell's segments as broadcasts (ten gathers cost more than
+     * the whole rest of a sample), stepping to the segment holding vc as
+     * below; more cells, the gathers. */
+    float cl[L] __attribute__((aligned(64)));
+    vf_store(cl, cell);
+    unsigned left = vm_bits(act);
+    vmask in_cell[2];
+    int cells = 0;
+    for (; cells < 2 && left; ++cells) {
+        const vfloat c = vf_set1(cl[__builtin_ctz(left)]);
+        in_cell[cells] = vm_and(vf_le(cell, c), vf_ge(cell, c));
+        left &= ~vm_bits(in_cell[cells]);
+    }
+    if (RBF_TRY_BROADCAST && !left) {
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[ch] = zero;
+        for (int i = 0; i < cells; ++i) {
+            vmask m = in_cell[i];
+            int sg = (int)t->cell_segment[(int)cl[__builtin_ctz(vm_bits(m))]];
+            for (;;) { /* a cell may hold several kinks */
+                const vmask advance = vm_and(m, vf_gt(vc, vf_set1(t->x[sg + 1])));
+                RBF_FN(classify_segment)(t, v, sg, vm_andnot(m, advance), rgba);
+                if (!vm_any(advance))
+                    break;
+                m = advance;
+                ++sg;
+            }
+        }
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[ch] = vf_select(above, vf_set1(t->c_last[ch]), rgba[ch]);
+        return;
+    }
+#ifdef RBF_HAVE_TABLE32
+    if (t->num_points <= 33 && t->last_cell < 32.0f) {
+        /* every index below 32 (segments <= num_points - 2, x[seg + 1] from x + 1; the
+         * tables hold num_points + 1 floats, the cells sit first in one block) */
+        vfloat seg = vf_table32(t->cell_segment, cell);
+        for (;;) {
+            const vmask advance = vf_gt(vc, vf_table32(t->x + 1, seg));
+            if (!vm_any(advance))
+                break;
+            seg = vf_mask_add(advance, seg, one);
+        }
+        const vfloat s = vf_min(vf_max(vf_mul(vf_sub(v, vf_table32(t->x, seg)),
+                                              vf_table32(t->inv_w, seg)), zero), one);
+        for (int ch = 0; ch < 4; ++ch)
+            rgba[ch] = vf_select(above, vf_set1(t->c_last[ch]),
+                                 vf_fma(s, vf_table32(t->dc[ch], seg), vf_table32(t->c[ch], seg)));
+        return;
+    }
+#endif
     vfloat seg = vf_gather(t->cell_segment, cell);
     for (;;) { /* a cell may hold several kinks: step to the segment holding vc */
         const vmask advance = vf_gt(vc, vf_gather(t->x, vf_add(seg, one)));
@@ -37,7 +105,6 @@ RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4
     }
     const vfloat s = vf_min(vf_max(vf_mul(vf_sub(v, vf_gather(t->x, seg)), vf_gather(t->inv_w, seg)),
                                    zero), one);
-    const vmask above = vf_gt(v, vf_set1(t->x_last)); /* a step at the top ends in c_last */
     for (int ch = 0; ch < 4; ++ch)
         rgba[ch] = vf_select(above, vf_set1(t->c_last[ch]),
                              vf_fma(s, vf_gather(t->dc[ch], seg), vf_gather(t->c[ch], seg)));
@@ -123,14 +190,14 @@ RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t 
                                      const rbf_variant v)
 {
     const vfloat phi = vf_load(b);
-    RBF_FN(classify)(&f->tfn[m], phi, q);
+    RBF_FN(classify)(&f->tfn[m], phi, act, q);
     if (RBF_ATTRIBUTE(v)) {
         const vfloat zero = vf_set1(0.0f);
         const vfloat sum = vf_load(b + (RBF_LIT(v) ? 4 : 1) * stride);
         const vmask some = vm_or(vf_lt(phi, zero), vf_gt(phi, zero));
         const vfloat abar = vf_select(some, vf_div(sum, vf_select(some, phi, vf_set1(1.0f))), zero);
         vfloat a[4];
-        RBF_FN(classify)(f->attribute_map, abar, a);
+        RBF_FN(classify)(f->attribute_map, abar, act, a);
         for (int ch = 0; ch < 3; ++ch)
             q[ch] = vf_select(some, a[ch], zero);
     }
@@ -139,7 +206,24 @@ RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t 
                       vf_load(b + 3 * stride), hx, hy, hz);
 }
 
+/* The fields whose classification of 0 has tau exactly 0 (bit m: field m),
+ * as classify computes it: once per tile. */
+static uint64_t RBF_FN(clear_fields)(const rbf_frame *f)
+{
+    const vfloat zero = vf_set1(0.0f);
+    const vmask all = vf_le(zero, zero);
+    uint64_t clear = 0;
+    for (int m = 0; m < f->num_fields; ++m) {
+        vfloat q[4];
+        RBF_FN(classify)(&f->tfn[m], zero, all, q);
+        clear |= (uint64_t)(vm_bits(vm_and(vf_le(q[3], zero), vf_ge(q[3], zero))) == vm_bits(all)) << m;
+    }
+    return clear;
+}
+
 /* Integrates the window front to back; returns the lanes still alive.
+ * clear_at_zero: the fields whose classification of 0 has tau 0
+ * (clear_fields).
  * Blending keeps the transmittance T = 1 - A and multiplies it by each
  * sample's exp(-tau dt): the same sums as DESIGN.md's C += (1 - A) alpha c,
  * A += (1 - A) alpha, but T stays accurate relative to itself as the ray
@@ -147,7 +231,7 @@ RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t 
 RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, RBF_FN(packet) *pk,
                                    const RBF_FN(window) *win, int row_lo, int row_hi,
                                    const float *buf, vmask alive, vfloat C[3], vfloat *T,
-                                   rbf_counters *cnt, const rbf_variant v)
+                                   uint64_t clear_at_zero, rbf_counters *cnt, const rbf_variant v)
 {
     const int multi_field = RBF_MULTI_FIELD(v);
     /* shading: per lane, h = normalize(l - d) (towards the light and the eye) */
@@ -178,18 +262,22 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, RBF_FN(packet) *pk,
             if (!vm_any(act))
                 continue;
         }
-        if (f->transparent_at_zero) {
+        uint64_t some_field = ~(uint64_t)0; /* multi-field: the fields not 0 on every active lane */
+        if (f->transparent_at_zero || (multi_field && clear_at_zero)) {
             /* a row where every field holds 0 on every active lane changes
              * nothing (A(0) = 0: weight 0, C and T kept bit for bit); such rows
              * lie between the ones particles filled (a fifth of the blended
              * rows on clustered1m) */
             const vfloat zero = vf_set1(0.0f);
             vmask nonzero = vf_lt(zero, zero);
+            some_field = 0;
             for (int m = 0; m < (multi_field ? f->num_fields : 1); ++m) {
                 const vfloat v = vf_load(buf + m * field_stride + (size_t)row * L);
-                nonzero = vm_or(nonzero, vm_andnot(act, vm_and(vf_le(v, zero), vf_ge(v, zero))));
+                const vmask nz = vm_andnot(act, vm_and(vf_le(v, zero), vf_ge(v, zero)));
+                some_field |= (uint64_t)(vm_bits(nz) != 0) << m;
+                nonzero = vm_or(nonzero, nz);
             }
-            if (!vm_any(nonzero)) {
+            if (f->transparent_at_zero && !vm_any(nonzero)) {
                 cnt->samples += (uint64_t)vm_count(act);
                 if (f->steps.levels)
                     RBF_FN(steps_advance)(f, pk, act, *T);
@@ -205,6 +293,11 @@ RBF_INLINE vmask RBF_FN(integrate)(const rbf_frame *f, RBF_FN(packet) *pk,
             /* tau = sum tau_m, c = sum tau_m c_m / tau: independent of field order */
             tau = c[0] = c[1] = c[2] = vf_set1(0.0f);
             for (int m = 0; m < f->num_fields; ++m) {
+                /* a field 0 on every active lane whose colour at 0 has tau 0
+                 * adds exactly nothing (tau + 0, c + 0 c_m): most rows of a
+                 * molecule hold one or two of its elements */
+                if (!(some_field >> m & 1u) && (clear_at_zero >> m & 1u))
+                    continue;
                 vfloat q[4];
                 RBF_FN(field_colour)(f, buf + m * field_stride + (size_t)row * L, stride, m, act,
                                      hx, hy, hz, q, v);

@@ -8,8 +8,9 @@
  * lists_init laid them out after them. */
 RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1, int y1,
                                      float *scratch, const RBF_FN(survivors) *sv,
-                                     const RBF_FN(candidates) *cd, rbf_counters *cnt,
-                                     const rbf_trace *trace, const rbf_variant v)
+                                     const RBF_FN(candidates) *cd, uint64_t clear_at_zero,
+                                     rbf_counters *cnt, const rbf_trace *trace,
+                                     const rbf_variant v)
 {
     RBF_FN(group) grp;
     grp.sv = *sv;
@@ -104,7 +105,7 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                     cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->lo,
                                                       kw + win->filled_lo);
                 alive[q] = RBF_FN(integrate)(f, pk, win, win->filled_lo, win->filled_hi, win->buf,
-                                             alive[q], C[q], &T[q], cnt, v);
+                                             alive[q], C[q], &T[q], clear_at_zero, cnt, v);
                 if (!f->steps.levels)
                     cnt->samples += RBF_FN(lane_rows)(alive[q], plo, phi, kw + win->filled_hi + 1,
                                                       kw + win->hi + 1);
@@ -117,7 +118,7 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
                     RBF_FN(clear_rows)(win, f->K, f->num_fields * f->channels, win->table_hi + 1, win->hi);
                 }
                 alive[q] = RBF_FN(integrate)(f, pk, win, win->lo, win->hi, win->buf, alive[q],
-                                             C[q], &T[q], cnt, v);
+                                             C[q], &T[q], clear_at_zero, cnt, v);
             }
         }
         int left = 0; /* packets without lanes in this pass may still live */
@@ -153,9 +154,10 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
         RBF_FN(survivors) sv;                                                                     \
         RBF_FN(candidates) cd;                                                                    \
         RBF_FN(lists_init)(&sv, &cd, buf + RBF_FN(windows_floats)(f));                            \
+        const uint64_t clear = RBF_MULTI_FIELD(v) ? RBF_FN(clear_fields)(f) : 0;                  \
         for (int py = y0; py < y1; py += 2 * RBF_PACKET_H)                                        \
             for (int px = x0; px < x1; px += 2 * RBF_PACKET_W)                                    \
-                RBF_FN(render_group)(f, px, py, x1, y1, buf, &sv, &cd, cnt, trace, v);            \
+                RBF_FN(render_group)(f, px, py, x1, y1, buf, &sv, &cd, clear, cnt, trace, v);     \
     }
 RBF_VARIANTS(RBF_TILE_VARIANT)
 

@@ -15,7 +15,7 @@
 
 Deterministic from --seed. Needs numpy, ase and h5py.
 
-    tools/bench/make_real_data.py --out /tmp/realdata
+    tools/bench/make_real_data.py --out /tmp/realdata [--only silica]
 """
 import argparse
 import os
@@ -100,12 +100,16 @@ def main():
     ap.add_argument("--atoms", type=int, default=650000)
     ap.add_argument("--particles", type=int, default=2100000)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--only", choices=["silica", "cosmo"],
+                    help="write only that file (default: both)")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    n, r = silica_sphere(a.atoms, os.path.join(a.out, "silica_sphere.xyz"))
-    print("silica_sphere.xyz: %d atoms, sphere radius %.1f A" % (n, r))
-    n, h = cosmo_box(a.particles, a.seed, os.path.join(a.out, "cosmo_box.hdf5"))
-    print("cosmo_box.hdf5: %d particles, median smoothing length %.3f" % (n, h))
+    if a.only != "cosmo":
+        n, r = silica_sphere(a.atoms, os.path.join(a.out, "silica_sphere.xyz"))
+        print("silica_sphere.xyz: %d atoms, sphere radius %.1f A" % (n, r))
+    if a.only != "silica":
+        n, h = cosmo_box(a.particles, a.seed, os.path.join(a.out, "cosmo_box.hdf5"))
+        print("cosmo_box.hdf5: %d particles, median smoothing length %.3f" % (n, h))
 
 
 if __name__ == "__main__":
