@@ -140,6 +140,60 @@ static rbf_camera unit_camera(void)
     return camera_for(&c);
 }
 
+/* Maps of many points (the built-in colour maps have 33: classified through
+ * tables, not compares) in four fields, most samples holding few of them:
+ * every backend against the reference and the scalar backend; with A(0) = 0,
+ * and with a fourth field of A(0) > 0 that blends every sample. */
+static void many_point_maps(void **state)
+{
+    (void)state;
+    const rbf_isa isa = tu_backend_or_skip();
+    tu_cloud cloud = tu_cloud_random(3000, 11, 1.0, NULL, 0.02f, 0.08f, 0.5f, 1.5f, 4);
+    rbf_scene *s = tu_scene(&cloud);
+    const rbf_camera cam = unit_camera();
+    static const int points[4] = {33, 31, 12, 33};
+    for (int fog = 0; fog < 2; ++fog) {
+        rbf_tfn_point pts[4][33];
+        rbf_tfn tf[4];
+        for (int m = 0; m < 4; ++m) {
+            const int n = points[m];
+            for (int i = 0; i < n; ++i) {
+                const float u = (float)i / (float)(n - 1);
+                pts[m][i].x = 2.0f * u;
+                pts[m][i].rgba[0] = u;
+                pts[m][i].rgba[1] = (float)((i * 7 + m) % 5) / 4.0f; /* a kink at every point */
+                pts[m][i].rgba[2] = 1.0f - u;
+                pts[m][i].rgba[3] = 5.0f * u * u + (m == 3 && fog ? 0.3f : 0.0f);
+            }
+            tf[m] = (rbf_tfn){pts[m], n};
+        }
+        rbf_render_params p = rbf_render_params_default();
+        p.width = p.height = 40;
+        p.dt = 0.01f;
+        p.alpha_ext = 1.0f;
+        p.isa = isa;
+        rbf_framebuffer *ref = tu_reference(s, &cam, tf, 4, &p);
+        rbf_framebuffer *fast = tu_render(s, &cam, tf, 4, &p, NULL);
+        p.isa = RBF_ISA_SCALAR;
+        rbf_framebuffer *scalar = tu_render(s, &cam, tf, 4, &p, NULL);
+        const tu_diff dr = tu_compare(fast, ref), ds = tu_compare(fast, scalar);
+        printf("  many-point maps%s %-6s vs reference: rmse %.2e max %.2e (mean A-ish %.4f); "
+               "vs scalar: rmse %.2e max %.2e\n",
+               fog ? ", fog" : "", rbf_isa_name(isa), dr.rmse, dr.max_abs, dr.mean_b, ds.rmse,
+               ds.max_abs);
+        assert_true(dr.mean_b > 0.01);
+        assert_true(dr.rmse <= RMSE_BOUND);
+        assert_true(dr.max_abs <= MAX_BOUND);
+        assert_true(ds.rmse <= RMSE_BOUND);
+        assert_true(ds.max_abs <= MAX_BOUND);
+        rbf_framebuffer_release(ref);
+        rbf_framebuffer_release(fast);
+        rbf_framebuffer_release(scalar);
+    }
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
 /* The same cloud at the origin and at 2^20 renders the same image (floats
  * near 2^20 are spaced 1/8 apart, so the cloud is built on that grid and both
  * copies hold exactly the same relative positions). */
@@ -415,6 +469,7 @@ int main(void)
         cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[5]),
         cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[6]),
         cmocka_unit_test_prestate(against_reference, (void *)&reference_cases[7]),
+        cmocka_unit_test(many_point_maps),
         cmocka_unit_test(offset_invariance),
         cmocka_unit_test(sigma_kappa_without_rebuild),
         cmocka_unit_test(threads_and_tiles),

@@ -3,28 +3,13 @@
 #ifndef RBF_KERNEL_BLEND_TPL_H
 #define RBF_KERNEL_BLEND_TPL_H
 
-#ifndef RBF_TRY_BROADCAST
-#define RBF_TRY_BROADCAST 1
-#endif
-/* Segment sg's colour c_sg + s (c_{sg+1} - c_sg) on the lanes m of rgba
- * (segment values broadcast: on those lanes the same operands as gathered). */
-RBF_INLINE void RBF_FN(classify_segment)(const rbf_tfn_table *t, vfloat v, int sg, vmask m,
-                                         vfloat rgba[4])
-{
-    const vfloat s = vf_min(vf_max(vf_mul(vf_sub(v, vf_set1(t->x[sg])), vf_set1(t->inv_w[sg])),
-                                   vf_set1(0.0f)), vf_set1(1.0f));
-    for (int ch = 0; ch < 4; ++ch)
-        rgba[ch] = vf_select(m, vf_fma(s, vf_set1(t->dc[ch][sg]), vf_set1(t->c[ch][sg])), rgba[ch]);
-}
-
-/* Exact piecewise-linear classification of v by one table (lib/tfn.h) on
- * the lanes act (other lanes: unspecified).
+/* Exact piecewise-linear classification of v by one table (lib/tfn.h).
  * Small tables (the common case): c_0 + sum_j s_j (c_{j+1} - c_j), s_j = (v -
  * x_j) / (x_{j+1} - x_j) clamped to [0, 1]: every term is bounded by its
  * segment's rise, so steep segments neither cancel (as unclamped ramps did)
  * nor overflow. Others: the segment holding v by a cell search, then c_j +
  * s_j (c_{j+1} - c_j). tau is kept >= 0 against rounding. */
-RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vmask act, vfloat rgba[4])
+RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vfloat rgba[4])
 {
     const vfloat zero = vf_set1(0.0f), one = vf_set1(1.0f);
     if (t->num_points <= RBF_TFN_SELECT_MAX) {
@@ -44,44 +29,13 @@ RBF_INLINE void RBF_FN(classify)(const rbf_tfn_table *t, vfloat v, vmask act, vf
     const vfloat cell = vf_min(vf_floor(vf_mul(vf_sub(vc, x0), vf_set1(t->inv_cell))),
                                vf_set1(t->last_cell));
     const vmask above = vf_gt(v, vf_set1(t->x_last)); /* a step at the top ends in c_last */
-    /* Neighbouring rays at one sample mostly fall in one or two cells: those
-     * take each cell's segments as broadcasts (ten gathers cost more than
-     * the whole rest of a sample), stepping to the segment holding vc as
-     * below; more cells, the gathers. */
-    float cl[L] __attribute__((aligned(64)));
-    vf_store(cl, cell);
-    unsigned left = vm_bits(act);
-    vmask in_cell[2];
-    int cells = 0;
-    for (; cells < 2 && left; ++cells) {
-        const vfloat c = vf_set1(cl[__builtin_ctz(left)]);
-        in_cell[cells] = vm_and(vf_le(cell, c), vf_ge(cell, c));
-        left &= ~vm_bits(in_cell[cells]);
-    }
-    if (RBF_TRY_BROADCAST && !left) {
-        for (int ch = 0; ch < 4; ++ch)
-            rgba[ch] = zero;
-        for (int i = 0; i < cells; ++i) {
-            vmask m = in_cell[i];
-            int sg = (int)t->cell_segment[(int)cl[__builtin_ctz(vm_bits(m))]];
-            for (;;) { /* a cell may hold several kinks */
-                const vmask advance = vm_and(m, vf_gt(vc, vf_set1(t->x[sg + 1])));
-                RBF_FN(classify_segment)(t, v, sg, vm_andnot(m, advance), rgba);
-                if (!vm_any(advance))
-                    break;
-                m = advance;
-                ++sg;
-            }
-        }
-        for (int ch = 0; ch < 4; ++ch)
-            rgba[ch] = vf_select(above, vf_set1(t->c_last[ch]), rgba[ch]);
-        return;
-    }
 #ifdef RBF_HAVE_TABLE32
-    if (t->num_points <= 33 && t->last_cell < 32.0f) {
-        /* every index below 32 (segments <= num_points - 2, x[seg + 1] from x + 1; the
-         * tables hold num_points + 1 floats, the cells sit first in one block) */
-        vfloat seg = vf_table32(t->cell_segment, cell);
+    if (t->num_points >= 31 && t->num_points <= 33) {
+        /* the built-in 33-point maps: tables of 32 readable floats (num_points + 1
+         * each, one block) looked up in registers (segments <= 31; x[seg + 1] from
+         * x + 1), the cells too when there are at most 32 */
+        vfloat seg = t->last_cell < 32.0f ? vf_table32(t->cell_segment, cell)
+                                          : vf_gather(t->cell_segment, cell);
         for (;;) {
             const vmask advance = vf_gt(vc, vf_table32(t->x + 1, seg));
             if (!vm_any(advance))
@@ -190,14 +144,14 @@ RBF_INLINE void RBF_FN(field_colour)(const rbf_frame *f, const float *b, size_t 
                                      const rbf_variant v)
 {
     const vfloat phi = vf_load(b);
-    RBF_FN(classify)(&f->tfn[m], phi, act, q);
+    RBF_FN(classify)(&f->tfn[m], phi, q);
     if (RBF_ATTRIBUTE(v)) {
         const vfloat zero = vf_set1(0.0f);
         const vfloat sum = vf_load(b + (RBF_LIT(v) ? 4 : 1) * stride);
         const vmask some = vm_or(vf_lt(phi, zero), vf_gt(phi, zero));
         const vfloat abar = vf_select(some, vf_div(sum, vf_select(some, phi, vf_set1(1.0f))), zero);
         vfloat a[4];
-        RBF_FN(classify)(f->attribute_map, abar, act, a);
+        RBF_FN(classify)(f->attribute_map, abar, a);
         for (int ch = 0; ch < 3; ++ch)
             q[ch] = vf_select(some, a[ch], zero);
     }
@@ -215,7 +169,7 @@ static uint64_t RBF_FN(clear_fields)(const rbf_frame *f)
     uint64_t clear = 0;
     for (int m = 0; m < f->num_fields; ++m) {
         vfloat q[4];
-        RBF_FN(classify)(&f->tfn[m], zero, all, q);
+        RBF_FN(classify)(&f->tfn[m], zero, q);
         clear |= (uint64_t)(vm_bits(vm_and(vf_le(q[3], zero), vf_ge(q[3], zero))) == vm_bits(all)) << m;
     }
     return clear;
