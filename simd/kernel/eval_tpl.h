@@ -124,6 +124,9 @@ RBF_INLINE void RBF_FN(run_jobs)(const rbf_frame *f, const RBF_FN(window) *win,
     }
 }
 
+/* L job entries, stored as one (unaligned) register. */
+typedef int RBF_FN(vint) __attribute__((vector_size(L * sizeof(int)), aligned(4)));
+
 /* Adds every survivor to the packet's window buffer and empties the list. */
 RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_FN(window) *win,
                               RBF_FN(survivors) *sv, RBF_FN(candidates) *cd, rbf_counters *cnt,
@@ -139,8 +142,8 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
         hi = k1 > hi ? k1 : hi;
     }
     RBF_FN(ready_rows)(f, pk, win, lo, hi);
-    rbf_job_chunk ramp;
-    for (int i = 0; i < RBF_JOB_CHUNK; ++i)
+    RBF_FN(vint) ramp;
+    for (int i = 0; i < L; ++i)
         ramp[i] = i;
     int nj = 0;
     uint64_t slots = 0;
@@ -153,11 +156,16 @@ RBF_INLINE void RBF_FN(flush)(const rbf_frame *f, const RBF_FN(packet) *pk, RBF_
         if (f->steps.levels) { /* adaptive: only rows some lane samples */
             nj += RBF_FN(steps_jobs)(win, sv->job_row + nj, sv->job_of + nj, s, k0, k1);
         } else {
-            /* whole chunks (one vector store each) instead of exactly c entries */
-            for (int q = 0; q < c; q += RBF_JOB_CHUNK) {
-                *(rbf_job_chunk *)(void *)(sv->job_row + nj + q) = ramp + (k0 + q);
-                *(rbf_job_chunk *)(void *)(sv->job_of + nj + q) = (rbf_job_chunk){0} + s;
-            }
+            /* whole chunks instead of exactly c entries (one pass for most
+             * particles), stored a register of L ints at a time: a chunk-wide
+             * vector, wider than an SSE or AVX2 register, went through the
+             * stack and stalled on every chunk */
+            const RBF_FN(vint) row0 = ramp + k0, of = (RBF_FN(vint)){0} + s;
+            for (int q = 0; q < c; q += RBF_JOB_CHUNK)
+                for (int i = q; i < q + RBF_JOB_CHUNK; i += L) {
+                    *(RBF_FN(vint) *)(void *)(sv->job_row + nj + i) = row0 + i;
+                    *(RBF_FN(vint) *)(void *)(sv->job_of + nj + i) = of;
+                }
             nj += c;
         }
         sv->touched[s] = 0;
