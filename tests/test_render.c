@@ -44,6 +44,27 @@ static rbf_camera camera_for(const scene_case *c)
     return cam;
 }
 
+/* A backend's image against the double reference and the scalar backend, at
+ * the core bounds (and not empty, so the comparison means something); releases
+ * the three images. */
+static void assert_near_reference_and_scalar(const char *label, rbf_isa isa,
+                                             rbf_framebuffer *fast, rbf_framebuffer *ref,
+                                             rbf_framebuffer *scalar)
+{
+    const tu_diff dr = tu_compare(fast, ref), ds = tu_compare(fast, scalar);
+    printf("  %-28s %-6s vs reference: rmse %.2e max %.2e (mean A-ish %.4f); vs scalar: rmse %.2e "
+           "max %.2e\n",
+           label, rbf_isa_name(isa), dr.rmse, dr.max_abs, dr.mean_b, ds.rmse, ds.max_abs);
+    assert_true(dr.mean_b > 0.01);
+    assert_true(dr.rmse <= RMSE_BOUND);
+    assert_true(dr.max_abs <= MAX_BOUND);
+    assert_true(ds.rmse <= RMSE_BOUND);
+    assert_true(ds.max_abs <= MAX_BOUND);
+    rbf_framebuffer_release(ref);
+    rbf_framebuffer_release(fast);
+    rbf_framebuffer_release(scalar);
+}
+
 static void check_case(const scene_case *c)
 {
     const rbf_isa isa = tu_backend_or_skip();
@@ -85,20 +106,10 @@ static void check_case(const scene_case *c)
     rbf_framebuffer_release(plain);
     p.isa = RBF_ISA_SCALAR;
     rbf_framebuffer *scalar = tu_render(s, &cam, tf, (int)c->fields, &p, NULL);
-    tu_diff dr = tu_compare(fast, ref), ds = tu_compare(fast, scalar);
-    printf("  %-28s %-6s vs reference: rmse %.2e max %.2e (mean A-ish %.4f); vs scalar: rmse %.2e "
-           "max %.2e; %llu evaluations\n",
-           c->name, rbf_isa_name(isa), dr.rmse, dr.max_abs, dr.mean_b, ds.rmse, ds.max_abs,
+    printf("  %-28s %-6s %llu evaluations\n", c->name, rbf_isa_name(isa),
            (unsigned long long)stats.evaluations);
-    assert_true(dr.mean_b > 0.01); /* the image is not empty: the comparison means something */
     assert_true(stats.evaluations > 0);
-    assert_true(dr.rmse <= RMSE_BOUND);
-    assert_true(dr.max_abs <= MAX_BOUND);
-    assert_true(ds.rmse <= RMSE_BOUND);
-    assert_true(ds.max_abs <= MAX_BOUND);
-    rbf_framebuffer_release(ref);
-    rbf_framebuffer_release(fast);
-    rbf_framebuffer_release(scalar);
+    assert_near_reference_and_scalar(c->name, isa, fast, ref, scalar);
     rbf_scene_release(s);
     tu_cloud_free(&cloud);
 }
@@ -176,19 +187,8 @@ static void many_point_maps(void **state)
         rbf_framebuffer *fast = tu_render(s, &cam, tf, 4, &p, NULL);
         p.isa = RBF_ISA_SCALAR;
         rbf_framebuffer *scalar = tu_render(s, &cam, tf, 4, &p, NULL);
-        const tu_diff dr = tu_compare(fast, ref), ds = tu_compare(fast, scalar);
-        printf("  many-point maps%s %-6s vs reference: rmse %.2e max %.2e (mean A-ish %.4f); "
-               "vs scalar: rmse %.2e max %.2e\n",
-               fog ? ", fog" : "", rbf_isa_name(isa), dr.rmse, dr.max_abs, dr.mean_b, ds.rmse,
-               ds.max_abs);
-        assert_true(dr.mean_b > 0.01);
-        assert_true(dr.rmse <= RMSE_BOUND);
-        assert_true(dr.max_abs <= MAX_BOUND);
-        assert_true(ds.rmse <= RMSE_BOUND);
-        assert_true(ds.max_abs <= MAX_BOUND);
-        rbf_framebuffer_release(ref);
-        rbf_framebuffer_release(fast);
-        rbf_framebuffer_release(scalar);
+        assert_near_reference_and_scalar(fog ? "many-point maps, fog" : "many-point maps", isa,
+                                         fast, ref, scalar);
     }
     rbf_scene_release(s);
     tu_cloud_free(&cloud);
