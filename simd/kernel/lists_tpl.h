@@ -34,9 +34,6 @@ typedef struct RBF_FN(candidates) {
     int n;
 } RBF_FN(candidates);
 
-/* RBF_JOB_CHUNK job entries, stored as one (unaligned) vector. */
-typedef int rbf_job_chunk __attribute__((vector_size(RBF_JOB_CHUNK * sizeof(int)), aligned(4)));
-
 /* Lays out the survivor, job and candidate lists in scratch memory from `at`
  * (rbf_kernel_scratch_floats counts them), once per tile: the candidates'
  * `reached` flags start at 0 and every processing leaves them so. */
