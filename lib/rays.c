@@ -103,8 +103,58 @@ static double det3(const double a[3], const double b[3], const double c[3])
            c[0] * (a[1] * b[2] - a[2] * b[1]);
 }
 
-int rbf_view_box_pixels(const rbf_view *v, const double lo[3], const double hi[3],
-                        double rect[4])
+static double dot3(const double a[3], const double b[3])
+{
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* Whether no ray of a perspective view's width x height image meets the box
+ * [lo, hi] because the box lies behind the eye's plane. With n the unit
+ * normal of the image plane towards the image (du x dv, du and dv spanning
+ * it), a ray point o + t d has (x - o) . n = t (d . n), and d . n > 0 for
+ * every ray, so no point at t >= 0 has (x - o) . n < 0; a box whose every
+ * corner has it is missed. The margins are for rounding, with room to spare:
+ * - each image corner's ray has D . n >= 1e-4 (|d00| + width |du| + height
+ *   |dv|), so that every pixel's rounded direction (double, and the kernel's
+ *   float) still has d . n > 0 (within about 89.994 degrees of n);
+ * - the box's corners have (x - o) . n < -1e-4 S, S = sum over the axes of
+ *   the largest |corner - o|: rbf_ray_box's slab divides (relative 2^-52),
+ *   the float origins, directions and sphere tests (relative ~1e-7 of the
+ *   coordinates, all within a few S of the eye) move a computed hit off the
+ *   exact ray by far less than that. */
+static int box_behind_eye(const rbf_view *v, int width, int height, const double lo[3],
+                          const double hi[3])
+{
+    const double *du = v->du, *dv = v->dv, *o = v->o00;
+    double n[3] = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
+                   du[0] * dv[1] - du[1] * dv[0]};
+    const double len = sqrt(dot3(n, n));
+    if (!(len > 0.0) || !isfinite(len) || width < 1 || height < 1)
+        return 0;
+    const double orient = dot3(v->d00, n) > 0.0 ? 1.0 : -1.0;
+    for (int a = 0; a < 3; ++a)
+        n[a] *= orient / len;
+    const double extent = sqrt(dot3(v->d00, v->d00)) + width * sqrt(dot3(du, du)) +
+                          height * sqrt(dot3(dv, dv));
+    for (int c = 0; c < 4; ++c) {
+        const double si = c & 1 ? width : 0.0, sj = c & 2 ? height : 0.0;
+        double dir[3];
+        for (int a = 0; a < 3; ++a)
+            dir[a] = v->d00[a] + si * du[a] + sj * dv[a];
+        if (!(dot3(dir, n) >= 1e-4 * extent))
+            return 0;
+    }
+    double front = 0.0, size = 0.0; /* the box's corner furthest forward; S */
+    for (int a = 0; a < 3; ++a) {
+        const double ql = lo[a] - o[a], qh = hi[a] - o[a];
+        front += fmax(ql * n[a], qh * n[a]);
+        size += fmax(fabs(ql), fabs(qh));
+    }
+    return isfinite(size) && front < -1e-4 * size;
+}
+
+rbf_box_view rbf_view_box_pixels(const rbf_view *v, int width, int height, const double lo[3],
+                                 const double hi[3], double rect[4])
 {
     const int ortho = v->du[0] == 0.0 && v->du[1] == 0.0 && v->du[2] == 0.0 &&
                       v->dv[0] == 0.0 && v->dv[1] == 0.0 && v->dv[2] == 0.0;
@@ -112,11 +162,13 @@ int rbf_view_box_pixels(const rbf_view *v, const double lo[3], const double hi[3
      * dv, on the ray of pixel centre (c0, c1) / c2 when c2 > 0; orthographic a
      * = ou, b = ov, on the ray of pixel centre (c0, c1) */
     const double *a = ortho ? v->ou : v->du, *b = ortho ? v->ov : v->dv, *d = v->d00;
-    const double det = det3(a, b, d);
-    if (!(fabs(det) > 0.0) || !isfinite(det))
-        return 0;
     rect[0] = rect[2] = INFINITY;
     rect[1] = rect[3] = -INFINITY;
+    if (!ortho && box_behind_eye(v, width, height, lo, hi))
+        return RBF_BOX_UNSEEN;
+    const double det = det3(a, b, d);
+    if (!(fabs(det) > 0.0) || !isfinite(det))
+        return RBF_BOX_UNBOUNDED;
     for (int corner = 0; corner < 8; ++corner) {
         double q[3];
         for (int k = 0; k < 3; ++k)
@@ -124,18 +176,19 @@ int rbf_view_box_pixels(const rbf_view *v, const double lo[3], const double hi[3
         double c0 = det3(q, b, d) / det, c1 = det3(a, q, d) / det;
         if (!ortho) {
             const double c2 = det3(a, b, q) / det;
-            /* a corner at or behind the eye's plane: no finite bound */
+            /* a corner at or behind the eye's plane (and another in front
+             * of it, or too near it): no finite bound */
             if (!(c2 > 0.0))
-                return 0;
+                return RBF_BOX_UNBOUNDED;
             c0 /= c2;
             c1 /= c2;
         }
         if (!isfinite(c0) || !isfinite(c1))
-            return 0;
+            return RBF_BOX_UNBOUNDED;
         rect[0] = c0 < rect[0] ? c0 : rect[0];
         rect[1] = c0 > rect[1] ? c0 : rect[1];
         rect[2] = c1 < rect[2] ? c1 : rect[2];
         rect[3] = c1 > rect[3] ? c1 : rect[3];
     }
-    return 1;
+    return RBF_BOX_IN_RECT;
 }

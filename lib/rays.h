@@ -12,12 +12,26 @@ int rbf_ray_box(const double o[3], const double d[3], const double lo[3], const 
 double rbf_first_sample_at_or_after(double t, double dt);
 
 struct rbf_view;
-/* The box's projection: every ray of the view that meets the box [lo, hi]
- * has its pixel centre (i + 1/2, j + 1/2) in [rect[0], rect[1]] x [rect[2],
- * rect[3]] (exact arithmetic; add a margin for rounding). Returns 0 when there
- * is no finite bound (part of the box at or behind a perspective eye). */
-int rbf_view_box_pixels(const struct rbf_view *view, const double lo[3], const double hi[3],
-                        double rect[4]);
+/* What rbf_view_box_pixels knows of the box's pixels. */
+typedef enum rbf_box_view {
+    RBF_BOX_UNBOUNDED = 0, /* no finite bound: any pixel's ray may meet the box */
+    RBF_BOX_IN_RECT = 1,   /* only pixels with centres in rect meet it */
+    RBF_BOX_UNSEEN = 2     /* no ray of the image meets it (rect is empty) */
+} rbf_box_view;
+/* Which pixels of the width x height image of view may see the box [lo, hi]:
+ * - RBF_BOX_IN_RECT: every ray that meets the box has its pixel centre
+ *   (i + 1/2, j + 1/2) in [rect[0], rect[1]] x [rect[2], rect[3]] (exact
+ *   arithmetic; add a margin for rounding). The box is in front of a
+ *   perspective eye, or the camera is orthographic.
+ * - RBF_BOX_UNSEEN: the box lies wholly behind a perspective eye's plane, by a
+ *   margin (1e-4 of the box's size seen from the eye) that covers the rays'
+ *   rounding, double and float; no ray (t >= 0) meets it, nor any sphere in
+ *   it. rect = {+inf, -inf, +inf, -inf}, which holds no pixel.
+ * - RBF_BOX_UNBOUNDED: neither could be shown (the box reaches the eye's
+ *   plane, the eye is in it, a field of view within 0.006 degrees of 180, a
+ *   degenerate view); rect is unspecified. */
+rbf_box_view rbf_view_box_pixels(const struct rbf_view *view, int width, int height,
+                                 const double lo[3], const double hi[3], double rect[4]);
 
 struct rbf_frame;
 /* Sample index the rays' float origins are moved to (rays.c): sample k' of a

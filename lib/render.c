@@ -31,10 +31,11 @@ typedef struct job {
     size_t scratch_floats;
     struct slot *slots;       /* one per worker */
     int cull;                 /* tiles outside `pixels` see no volume */
-    double pixels[4];         /* the box's pixel-centre bound, with a margin */
+    double pixels[4];         /* the box's pixel-centre bound, with a margin (empty: +inf..-inf) */
 } job;
 
-/* A tile whose pixel centres all lie outside the volume box's projection: no
+/* A tile whose pixel centres all lie outside the volume box's projection (or
+ * any tile, when the box lies behind the eye and the bound is empty): no
  * ray meets the box (so none meets a sphere in it either), and the kernel
  * would write what this writes, transparent black, to every pixel. Half the
  * tiles of a centred object are such; they cost the per-ray set-up alone. */
@@ -118,9 +119,12 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         fs.frame.count_work = 1;  /* traced particles are the counted ones */
     }
     jb.tile_fn = rbf_tile_for(backend, &fs.frame);
-    /* a margin of 2 pixels: the bound is computed in double, the rays too */
-    jb.cull = !trace && rbf_view_box_pixels(&fs.frame.view, fs.frame.box_lo, fs.frame.box_hi,
-                                            jb.pixels);
+    /* a margin of 2 pixels: the bound is computed in double, the rays too. A
+     * box no ray can see (behind the eye) has an empty rect: every tile is
+     * outside it. */
+    jb.cull = !trace && rbf_view_box_pixels(&fs.frame.view, fs.frame.width, fs.frame.height,
+                                            fs.frame.box_lo, fs.frame.box_hi,
+                                            jb.pixels) != RBF_BOX_UNBOUNDED;
     jb.pixels[0] -= 2.0, jb.pixels[1] += 2.0, jb.pixels[2] -= 2.0, jb.pixels[3] += 2.0;
     if (nthreads > jb.tiles_total)
         nthreads = jb.tiles_total;

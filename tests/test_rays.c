@@ -6,7 +6,9 @@
  * axis-parallel rays, and an image whose edge and tile cut packets.
  * The box's pixel bound (rbf_view_box_pixels) against every ray's own box
  * test, and frames with the tiles outside it skipped (lib/render.c) against
- * frames that render every tile (a traced render culls none), bit for bit. */
+ * frames that render every tile (a traced render culls none), bit for bit;
+ * the same for a box behind the eye (every tile skipped), and frames with no
+ * bound (the eye in the box, the box across the eye's plane). */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -97,6 +99,16 @@ static void packet_rays_match_scalar_setup(void **state)
     tu_cloud_free(&cloud);
 }
 
+/* The sigma-grown box of the scene, in world coordinates, as the frame has it. */
+static void grown_box(const rbf_scene *s, double lo[3], double hi[3])
+{
+    const rbf_particles *q = &s->p;
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = q->center[a] + q->lo[a] - 2.0 * q->max_radius;
+        hi[a] = q->center[a] + q->hi[a] + 2.0 * q->max_radius;
+    }
+}
+
 /* Every pixel whose ray meets the box has its centre inside the bound; the
  * bound is not the whole image (so tiles do get skipped below). */
 static void check_bound(const rbf_scene *s, const rbf_camera *cam, int width, int height,
@@ -104,13 +116,9 @@ static void check_bound(const rbf_scene *s, const rbf_camera *cam, int width, in
 {
     rbf_view view;
     TU_EXPECT(rbf_view_setup(cam, width, height, &view), RBF_OK);
-    const rbf_particles *q = &s->p;
     double lo[3], hi[3], rect[4];
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = q->center[a] + q->lo[a] - 2.0 * q->max_radius;
-        hi[a] = q->center[a] + q->hi[a] + 2.0 * q->max_radius;
-    }
-    assert_int_equal(rbf_view_box_pixels(&view, lo, hi, rect), 1);
+    grown_box(s, lo, hi);
+    assert_int_equal(rbf_view_box_pixels(&view, width, height, lo, hi, rect), RBF_BOX_IN_RECT);
     long hits = 0;
     double worst = 0.0;
     for (int j = 0; j < height; ++j)
@@ -130,6 +138,33 @@ static void check_bound(const rbf_scene *s, const rbf_camera *cam, int width, in
     assert_true(rect[1] - rect[0] < 0.8 * width || rect[3] - rect[2] < 0.8 * height);
 }
 
+/* The answer for a box the view cannot bound (expect RBF_BOX_UNBOUNDED) or
+ * cannot see (RBF_BOX_UNSEEN: then no ray meets the box, by its own test, and
+ * the rect holds no pixel). Returns the rays that meet the box. */
+static long check_unbounded_or_unseen(const rbf_scene *s, const rbf_camera *cam, int width,
+                                      int height, rbf_box_view expect, const char *what)
+{
+    rbf_view view;
+    TU_EXPECT(rbf_view_setup(cam, width, height, &view), RBF_OK);
+    double lo[3], hi[3], rect[4];
+    grown_box(s, lo, hi);
+    assert_int_equal(rbf_view_box_pixels(&view, width, height, lo, hi, rect), expect);
+    long hits = 0;
+    for (int j = 0; j < height; ++j)
+        for (int i = 0; i < width; ++i) {
+            double o[3], d[3], te, tx;
+            rbf_view_ray(&view, i, j, o, d);
+            hits += rbf_ray_box(o, d, lo, hi, &te, &tx);
+        }
+    printf("  %-34s %s, %ld rays meet the box\n", what,
+           expect == RBF_BOX_UNSEEN ? "unseen" : "no bound", hits);
+    if (expect == RBF_BOX_UNSEEN) {
+        assert_int_equal(hits, 0);
+        assert_true(rect[0] > rect[1] && rect[2] > rect[3]);
+    }
+    return hits;
+}
+
 /* An observer that records nothing: a traced frame renders every tile. */
 static void observe_pass(void *user, int kw, int K, int lanes, const rbf_ray *rays,
                          const int *active)
@@ -137,8 +172,12 @@ static void observe_pass(void *user, int kw, int K, int lanes, const rbf_ray *ra
     (void)user, (void)kw, (void)K, (void)lanes, (void)rays, (void)active;
 }
 
+/* Renders with the cull and traced (no tile skipped), with opaque spheres of
+ * sphere_scale radii (0: none); asserts the images bit-identical and
+ * min_covered <= covered pixels <= max_covered. */
 static void check_culled_frame(const rbf_scene *s, const rbf_camera *cam, int width, int height,
-                               int tile, const char *what)
+                               int tile, float sphere_scale, long min_covered, long max_covered,
+                               const char *what)
 {
     const rbf_isa isa = tu_backend_or_skip();
     rbf_tfn_point pts[4];
@@ -149,6 +188,7 @@ static void check_culled_frame(const rbf_scene *s, const rbf_camera *cam, int wi
     p.tile_size = tile;
     p.dt = 0.03f;
     p.isa = isa;
+    p.sphere_scale = sphere_scale;
     rbf_framebuffer *culled = NULL, *full = NULL;
     TU_EXPECT(rbf_framebuffer_create(width, height, &culled), RBF_OK);
     TU_EXPECT(rbf_framebuffer_create(width, height, &full), RBF_OK);
@@ -160,7 +200,7 @@ static void check_culled_frame(const rbf_scene *s, const rbf_camera *cam, int wi
     for (long k = 0; k < 4L * width * height; k += 4)
         covered += b[k + 3] > 0.0f;
     printf("  %-34s %ld of %d pixels covered: identical\n", what, covered, width * height);
-    assert_true(covered > 0 && covered < (long)width * height / 2);
+    assert_true(covered >= min_covered && covered <= max_covered);
     assert_memory_equal(a, b, 4 * sizeof(float) * (size_t)width * (size_t)height);
     rbf_framebuffer_release(culled);
     rbf_framebuffer_release(full);
@@ -175,14 +215,76 @@ static void tiles_outside_the_box_are_skipped_exactly(void **state)
     rbf_camera cam = rbf_camera_default();
     cam.eye[0] = 0.2, cam.eye[1] = 0.1, cam.eye[2] = 4.0;
     cam.fovy_degrees = 60.0;
+    const long half = 97 * 80 / 2;
     check_bound(s, &cam, 97, 80, "perspective, bound");
-    check_culled_frame(s, &cam, 97, 80, 8, "perspective, tiles of 8");
-    check_culled_frame(s, &cam, 97, 80, 13, "perspective, tiles of 13");
+    check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 1, half, "perspective, tiles of 8");
+    check_culled_frame(s, &cam, 97, 80, 13, 0.0f, 1, half, "perspective, tiles of 13");
     cam.projection = RBF_ORTHOGRAPHIC;
     cam.height = 4.0;
     cam.eye[0] = -2.0, cam.eye[1] = 3.0, cam.eye[2] = 2.5;
     check_bound(s, &cam, 70, 90, "orthographic, bound");
-    check_culled_frame(s, &cam, 70, 90, 8, "orthographic, tiles of 8");
+    check_culled_frame(s, &cam, 70, 90, 8, 0.0f, 1, 70 * 90 / 2, "orthographic, tiles of 8");
+    rbf_scene_release(s);
+    tu_cloud_free(&cloud);
+}
+
+static void set_camera(rbf_camera *cam, double ex, double ey, double ez, double lx, double ly,
+                       double lz, double fovy)
+{
+    *cam = rbf_camera_default();
+    cam->eye[0] = ex, cam->eye[1] = ey, cam->eye[2] = ez;
+    cam->look_at[0] = lx, cam->look_at[1] = ly, cam->look_at[2] = lz;
+    cam->fovy_degrees = fovy;
+}
+
+/* A box behind the eye: no ray sees it and every tile is skipped; the frames
+ * are the traced (unskipped) ones bit for bit, with and without spheres. A box
+ * the view cannot bound (the eye inside it, the box across the eye's plane,
+ * its face on that plane) skips nothing. */
+static void tiles_of_a_box_behind_the_eye_are_skipped_exactly(void **state)
+{
+    (void)state;
+    const double off[3] = {0.9, -0.6, 0.2};
+    tu_cloud cloud = tu_cloud_random(300, 5, 0.4, off, 0.03f, 0.09f, 0.5f, 1.5f, 1);
+    rbf_scene *s = tu_scene(&cloud);
+    double lo[3], hi[3];
+    grown_box(s, lo, hi);
+    const long all = 97L * 80;
+    rbf_camera cam;
+
+    /* the box wholly behind the eye, the camera looking away from it */
+    set_camera(&cam, 0.9, -0.6, 2.0, 0.9, -0.6, 5.0, 60.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "behind, looking away (+z)");
+    check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 0, 0, "behind, frame");
+    check_culled_frame(s, &cam, 97, 80, 13, 1.0f, 0, 0, "behind, frame with spheres");
+    set_camera(&cam, 3.0, 2.0, 1.0, 5.1, 4.6, 1.8, 90.0); /* away from the box, obliquely */
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "behind, oblique");
+    check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 0, 0, "behind, oblique, frame");
+    /* just behind: the eye 0.01 in front of the box's face, a 150-degree view
+     * whose edge rays pass the face at a few degrees */
+    set_camera(&cam, 0.9, -0.6, hi[2] + 0.01, 0.9, -0.6, 5.0, 150.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "just behind, wide");
+    check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "just behind, wide, spheres");
+    /* far behind: rays' origins moved far from the eye (rbf_frame_sample_base) */
+    set_camera(&cam, 0.9, -0.6, 3e3, 0.9, -0.6, 5e3, 60.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "far behind");
+    check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "far behind, spheres");
+
+    /* no bound: the box's face on the eye's plane (rays at t = 0 touch it) */
+    set_camera(&cam, 0.9, -0.6, hi[2], 0.9, -0.6, 5.0, 150.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "face on the eye's plane");
+    check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "face on the eye's plane, frame");
+    /* the eye inside the box */
+    set_camera(&cam, 0.9, -0.6, 0.2, 2.0, -0.3, 0.1, 70.0);
+    assert_true(check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "eye inside") ==
+                all);
+    check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 1, all, "eye inside, frame");
+    check_culled_frame(s, &cam, 97, 80, 13, 1.0f, 1, all, "eye inside, frame with spheres");
+    /* the box across the eye's plane, the eye outside it, looking along it */
+    set_camera(&cam, 0.9, 0.5, 0.2, 2.0, 0.3, 0.2, 90.0);
+    assert_true(check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "across") > 0);
+    check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 1, all, "across the eye's plane, frame");
+    check_culled_frame(s, &cam, 97, 80, 13, 1.0f, 1, all, "across, frame with spheres");
     rbf_scene_release(s);
     tu_cloud_free(&cloud);
 }
@@ -192,6 +294,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(packet_rays_match_scalar_setup),
         cmocka_unit_test(tiles_outside_the_box_are_skipped_exactly),
+        cmocka_unit_test(tiles_of_a_box_behind_the_eye_are_skipped_exactly),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
