@@ -23,8 +23,11 @@ static void RBF_FN(exp2_array)(const float *in, float *out, size_t n, int fast)
 static uint64_t RBF_FN(kernel_block)(float *block, int rows, int particles, int exp_mode)
 {
     enum { MAX_ROWS = 64 };
-    static __thread float wx[MAX_ROWS * L] __attribute__((aligned(64))),
-        wy[MAX_ROWS * L] __attribute__((aligned(64))), wz[MAX_ROWS * L] __attribute__((aligned(64)));
+    /* on the stack (12 KB at 16 lanes): thread-local tables made the PIC
+     * library call __tls_get_addr, with a vzeroupper, on every row, which
+     * the renderer's rows never pay (the ceiling came out 15-20% low) */
+    float wx[MAX_ROWS * L] __attribute__((aligned(64))), wy[MAX_ROWS * L] __attribute__((aligned(64))),
+        wz[MAX_ROWS * L] __attribute__((aligned(64)));
     const float dt = 0.5f;
     rows = rows > MAX_ROWS ? MAX_ROWS : rows;
     for (int l = 0; l < L; ++l)
