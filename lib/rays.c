@@ -117,11 +117,15 @@ static double dot3(const double a[3], const double b[3])
  * - each image corner's ray has D . n >= 1e-4 (|d00| + width |du| + height
  *   |dv|), so that every pixel's rounded direction (double, and the kernel's
  *   float) still has d . n > 0 (within about 89.994 degrees of n);
- * - the box's corners have (x - o) . n < -1e-4 S, S = sum over the axes of
- *   the largest |corner - o|: rbf_ray_box's slab divides (relative 2^-52),
- *   the float origins, directions and sphere tests (relative ~1e-7 of the
- *   coordinates, all within a few S of the eye) move a computed hit off the
- *   exact ray by far less than that. */
+ * - the box's corners have (x - o) . n < -1e-2 S, S = sum over the axes of
+ *   the largest |corner - o|. Each ball lies in the box, so S >= 3 R for its
+ *   radius R, and |q| (ball centre - the ray's moved origin) <= 3 S. The double
+ *   box test (rbf_ray_box: relative 2^-52 per slab) and the float rays
+ *   (origins and directions, relative 2^-24) move a hit off the exact ray by
+ *   ~1e-6 S. The float sphere test's far root b + sqrt(R^2 - h^2) can be off
+ *   by sqrt(|error of h^2|) <= sqrt(10 eps |q| R), eps = 2^-24, |q| <= 3 S,
+ *   R <= S / 3: 8e-4 S. A ball wholly behind the plane by 1e-2 S has both
+ *   roots at t <= -1e-2 S (d . n <= 1), so neither is taken. */
 static int box_behind_eye(const rbf_view *v, int width, int height, const double lo[3],
                           const double hi[3])
 {
@@ -150,7 +154,7 @@ static int box_behind_eye(const rbf_view *v, int width, int height, const double
         front += fmax(ql * n[a], qh * n[a]);
         size += fmax(fabs(ql), fabs(qh));
     }
-    return isfinite(size) && front < -1e-4 * size;
+    return isfinite(size) && front < -1e-2 * size;
 }
 
 rbf_box_view rbf_view_box_pixels(const rbf_view *v, int width, int height, const double lo[3],

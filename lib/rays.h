@@ -24,9 +24,10 @@ typedef enum rbf_box_view {
  *   arithmetic; add a margin for rounding). The box is in front of a
  *   perspective eye, or the camera is orthographic.
  * - RBF_BOX_UNSEEN: the box lies wholly behind a perspective eye's plane, by a
- *   margin (1e-4 of the box's size seen from the eye) that covers the rays'
- *   rounding, double and float; no ray (t >= 0) meets it, nor any sphere in
- *   it. rect = {+inf, -inf, +inf, -inf}, which holds no pixel.
+ *   margin (1e-2 of the box's size seen from the eye) that covers the
+ *   rounding of the rays (double and float) and of the float sphere test; no
+ *   ray (t >= 0) meets it, nor any sphere in it. rect = {+inf, -inf, +inf,
+ *   -inf}, which holds no pixel.
  * - RBF_BOX_UNBOUNDED: neither could be shown (the box reaches the eye's
  *   plane, the eye is in it, a field of view within 0.006 degrees of 180, a
  *   degenerate view); rect is unspecified. */

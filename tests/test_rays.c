@@ -260,11 +260,16 @@ static void tiles_of_a_box_behind_the_eye_are_skipped_exactly(void **state)
     set_camera(&cam, 3.0, 2.0, 1.0, 5.1, 4.6, 1.8, 90.0); /* away from the box, obliquely */
     check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "behind, oblique");
     check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 0, 0, "behind, oblique, frame");
-    /* just behind: the eye 0.01 in front of the box's face, a 150-degree view
-     * whose edge rays pass the face at a few degrees */
-    set_camera(&cam, 0.9, -0.6, hi[2] + 0.01, 0.9, -0.6, 5.0, 150.0);
+    /* just behind: the eye 0.05 (2% of the box's size seen from it) in front of
+     * the box's face, a 150-degree view whose edge rays pass the face at 10
+     * degrees; the largest spheres (sphere_scale = sigma) reach the face */
+    set_camera(&cam, 0.9, -0.6, hi[2] + 0.05, 0.9, -0.6, 5.0, 150.0);
     check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "just behind, wide");
-    check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "just behind, wide, spheres");
+    check_culled_frame(s, &cam, 97, 80, 8, 2.0f, 0, 0, "just behind, wide, spheres");
+    /* within the margin (0.2%): no bound */
+    set_camera(&cam, 0.9, -0.6, hi[2] + 0.005, 0.9, -0.6, 5.0, 150.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "within the margin");
+    check_culled_frame(s, &cam, 97, 80, 8, 2.0f, 0, 0, "within the margin, spheres");
     /* far behind: rays' origins moved far from the eye (rbf_frame_sample_base) */
     set_camera(&cam, 0.9, -0.6, 3e3, 0.9, -0.6, 5e3, 60.0);
     check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "far behind");
