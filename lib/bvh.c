@@ -19,6 +19,30 @@
 #include "error.h"
 #include "parallel.h"
 
+/* ThreadSanitizer cannot see the synchronisation inside Embree's threads
+ * (its TBB is not instrumented), so it took every node a build callback wrote
+ * on one of them and the flattening read after rtcBuildBVH returned for a
+ * race. Embree orders them: a node's children are complete before its
+ * setNodeChildren runs, and every callback before rtcBuildBVH returns. The
+ * annotations state exactly that, a release after each callback's writes and
+ * an acquire where they are read, on the build's own context, so that TSan's
+ * remaining reports are real. They compile to nothing without TSan. */
+#if defined(__SANITIZE_THREAD__)
+#define RBF_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define RBF_TSAN 1
+#endif
+#endif
+#ifdef RBF_TSAN
+#include <sanitizer/tsan_interface.h>
+#define BUILD_WROTE(ctx) __tsan_release((void *)(ctx))
+#define BUILD_READS(ctx) __tsan_acquire((void *)(ctx))
+#else
+#define BUILD_WROTE(ctx) ((void)(ctx))
+#define BUILD_READS(ctx) ((void)(ctx))
+#endif
+
 typedef struct build_node {
     unsigned count;                 /* 0: inner; leaf: primitives */
     uint32_t nodes, parts;          /* of the subtree: our nodes and particles (set
@@ -40,16 +64,22 @@ typedef struct clusters {
     size_t count, size; /* clusters, and the most particles one holds */
 } clusters;
 
+/* What the build callbacks share: the clusters (medium quality, else NULL). */
+typedef struct build_ctx {
+    const clusters *cl;
+} build_ctx;
+
 static void *create_node(RTCThreadLocalAllocator alloc, unsigned child_count, void *user)
 {
     (void)child_count;
-    (void)user;
+    BUILD_READS(user);
     build_node *node = rtcThreadLocalAlloc(alloc, sizeof(build_node), 16);
     if (node) {
         node->count = 0;
         node->nodes = node->parts = 0;
         node->child[0] = node->child[1] = NULL;
     }
+    BUILD_WROTE(user);
     return node;
 }
 
@@ -57,7 +87,7 @@ static void *create_node(RTCThreadLocalAllocator alloc, unsigned child_count, vo
  * node's children on the way back up), so their sizes are known. */
 static void set_children(void *node_ptr, void **children, unsigned child_count, void *user)
 {
-    (void)user;
+    BUILD_READS(user);
     build_node *node = node_ptr;
     node->nodes = 1;
     node->parts = 0;
@@ -66,6 +96,7 @@ static void set_children(void *node_ptr, void **children, unsigned child_count, 
         node->nodes += node->child[i]->nodes;
         node->parts += node->child[i]->parts;
     }
+    BUILD_WROTE(user);
 }
 
 static void set_bounds(void *node_ptr, const struct RTCBounds **bounds, unsigned child_count,
@@ -78,7 +109,8 @@ static void set_bounds(void *node_ptr, const struct RTCBounds **bounds, unsigned
 static void *create_leaf(RTCThreadLocalAllocator alloc, const struct RTCBuildPrimitive *prims,
                          size_t count, void *user)
 {
-    const clusters *cl = user; /* medium: primitives are clusters */
+    BUILD_READS(user);
+    const clusters *cl = ((const build_ctx *)user)->cl; /* medium: primitives are clusters */
     build_node *node = rtcThreadLocalAlloc(alloc, sizeof(build_node) + count * sizeof(unsigned), 16);
     if (!node)
         return NULL;
@@ -96,6 +128,7 @@ static void *create_leaf(RTCThreadLocalAllocator alloc, const struct RTCBuildPri
         node->prim[j] = id;
         node->parts += cl ? cl->start[id + 1] - cl->start[id] : 1u;
     }
+    BUILD_WROTE(user);
     return node;
 }
 
@@ -619,8 +652,10 @@ rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
     args.setNodeBounds = set_bounds;
     args.createLeaf = create_leaf;
     args.splitPrimitive = NULL;
-    args.userPtr = clustered ? &cl : NULL;
+    build_ctx ctx = {clustered ? &cl : NULL};
+    args.userPtr = &ctx;
     const build_node *root = rtcBuildBVH(&args);
+    BUILD_READS(&ctx);
     if (!root) {
         st = rbf_fail(RBF_ERR_BVH_BUILD, "rtcBuildBVH failed (Embree error %d)",
                       (int)rtcGetDeviceError(device));
