@@ -108,53 +108,92 @@ static double dot3(const double a[3], const double b[3])
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-/* Whether no ray of a perspective view's width x height image meets the box
- * [lo, hi] because the box lies behind the eye's plane. With n the unit
- * normal of the image plane towards the image (du x dv, du and dv spanning
- * it), a ray point o + t d has (x - o) . n = t (d . n), and d . n > 0 for
- * every ray, so no point at t >= 0 has (x - o) . n < 0; a box whose every
- * corner has it is missed. The margins are for rounding, with room to spare:
- * - each image corner's ray has D . n >= 1e-4 (|d00| + width |du| + height
- *   |dv|), so that every pixel's rounded direction (double, and the kernel's
- *   float) still has d . n > 0 (within about 89.994 degrees of n);
- * - the box's corners have (x - o) . n < -1e-2 S, S = sum over the axes of
- *   the largest |corner - o|. Each ball lies in the box, so S >= 3 R for its
- *   radius R, and |q| (ball centre - the ray's moved origin) <= 3 S. The double
- *   box test (rbf_ray_box: relative 2^-52 per slab) and the float rays
- *   (origins and directions, relative 2^-24) move a hit off the exact ray by
- *   ~1e-6 S. The float sphere test's far root b + sqrt(R^2 - h^2) can be off
- *   by sqrt(|error of h^2|) <= sqrt(10 eps |q| R), eps = 2^-24, |q| <= 3 S,
- *   R <= S / 3: 8e-4 S. A ball wholly behind the plane by 1e-2 S has both
- *   roots at t <= -1e-2 S (d . n <= 1), so neither is taken. */
-static int box_behind_eye(const rbf_view *v, int width, int height, const double lo[3],
-                          const double hi[3])
+static void cross3(const double a[3], const double b[3], double out[3])
 {
-    const double *du = v->du, *dv = v->dv, *o = v->o00;
-    double n[3] = {du[1] * dv[2] - du[2] * dv[1], du[2] * dv[0] - du[0] * dv[2],
-                   du[0] * dv[1] - du[1] * dv[0]};
-    const double len = sqrt(dot3(n, n));
-    if (!(len > 0.0) || !isfinite(len) || width < 1 || height < 1)
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Whether no ray of a perspective view's width x height image meets the box
+ * [lo, hi] because the box lies outside a plane through the eye that every
+ * ray leaves forwards: with m the plane's unit normal, a ray point o + t d
+ * has (x - o) . m = t (d . m) >= 0 when d . m > 0, so a box whose every
+ * corner has (x - o) . m < 0 is missed. The planes are the eye's (the image
+ * plane's normal du x dv) and the view's four sides, each moved outwards by
+ * 1% of the image (or 1e-3 radians, if more). The margins are for rounding,
+ * with room to spare:
+ * - a plane is used only if each image corner's ray D has D . m >= 1e-4
+ *   (|d00| + width |du| + height |dv|), so that every pixel's rounded
+ *   direction (double, and the kernel's float) has d . m > 0 (for the eye's
+ *   plane: the image corners within about 89.994 degrees of its normal);
+ * - the box's corners have (x - o) . m < -1e-2 S, S = sum over the axes of
+ *   the largest |corner - o|. Each ball lies in the box, so S >= 3 R for its
+ *   radius R, and |q| (ball centre - the ray's moved origin) <= 3 S. The
+ *   double box test (rbf_ray_box: relative 2^-52 per slab) and the float rays
+ *   (origins and directions, relative 2^-24) move a hit off the exact ray by
+ *   ~1e-6 S. The float sphere test takes a root b -+ sqrt(R^2 - h^2) at or
+ *   after the eye; the rounding of h^2 puts that point within sqrt(10 eps |q|
+ *   R) <= 8e-4 S (eps = 2^-24) of the ball, so at (x - o) . m < -9e-3 S,
+ *   where no point at or after the eye is. */
+static int box_outside_plane(const rbf_view *v, int width, int height, double extent,
+                             double m[3], const double lo[3], const double hi[3])
+{
+    const double len = sqrt(dot3(m, m));
+    if (!(len > 0.0) || !isfinite(len))
         return 0;
-    const double orient = dot3(v->d00, n) > 0.0 ? 1.0 : -1.0;
+    double centre[3]; /* the image centre's ray: m towards it */
     for (int a = 0; a < 3; ++a)
-        n[a] *= orient / len;
-    const double extent = sqrt(dot3(v->d00, v->d00)) + width * sqrt(dot3(du, du)) +
-                          height * sqrt(dot3(dv, dv));
+        centre[a] = v->d00[a] + 0.5 * width * v->du[a] + 0.5 * height * v->dv[a];
+    const double orient = dot3(centre, m) > 0.0 ? 1.0 : -1.0;
+    for (int a = 0; a < 3; ++a)
+        m[a] *= orient / len;
     for (int c = 0; c < 4; ++c) {
         const double si = c & 1 ? width : 0.0, sj = c & 2 ? height : 0.0;
         double dir[3];
         for (int a = 0; a < 3; ++a)
-            dir[a] = v->d00[a] + si * du[a] + sj * dv[a];
-        if (!(dot3(dir, n) >= 1e-4 * extent))
+            dir[a] = v->d00[a] + si * v->du[a] + sj * v->dv[a];
+        if (!(dot3(dir, m) >= 1e-4 * extent))
             return 0;
     }
-    double front = 0.0, size = 0.0; /* the box's corner furthest forward; S */
+    double front = 0.0, size = 0.0; /* the box's corner furthest inside; S */
     for (int a = 0; a < 3; ++a) {
-        const double ql = lo[a] - o[a], qh = hi[a] - o[a];
-        front += fmax(ql * n[a], qh * n[a]);
+        const double ql = lo[a] - v->o00[a], qh = hi[a] - v->o00[a];
+        front += fmax(ql * m[a], qh * m[a]);
         size += fmax(fabs(ql), fabs(qh));
     }
     return isfinite(size) && front < -1e-2 * size;
+}
+
+static int box_outside_view(const rbf_view *v, int width, int height, const double lo[3],
+                            const double hi[3])
+{
+    if (width < 1 || height < 1)
+        return 0;
+    const double *du = v->du, *dv = v->dv;
+    const double d00 = sqrt(dot3(v->d00, v->d00)), ui = sqrt(dot3(du, du)),
+                 uj = sqrt(dot3(dv, dv));
+    const double extent = d00 + width * ui + height * uj;
+    double m[3];
+    cross3(du, dv, m); /* the eye's plane */
+    if (box_outside_plane(v, width, height, extent, m, lo, hi))
+        return 1;
+    if (!(ui > 0.0) || !(uj > 0.0))
+        return 0;
+    /* the sides: through the eye and the image's edges moved out by g pixels */
+    const double gi = fmax(0.01 * width, 1e-3 * d00 / ui), gj = fmax(0.01 * height, 1e-3 * d00 / uj);
+    for (int side = 0; side < 4; ++side) {
+        const int along_i = side < 2; /* the left/right edges: moved along du */
+        const double s = side & 1 ? (along_i ? width + gi : height + gj) : -(along_i ? gi : gj);
+        const double *step = along_i ? du : dv, *edge = along_i ? dv : du;
+        double e[3];
+        for (int a = 0; a < 3; ++a)
+            e[a] = v->d00[a] + s * step[a];
+        cross3(e, edge, m);
+        if (box_outside_plane(v, width, height, extent, m, lo, hi))
+            return 1;
+    }
+    return 0;
 }
 
 rbf_box_view rbf_view_box_pixels(const rbf_view *v, int width, int height, const double lo[3],
@@ -168,7 +207,7 @@ rbf_box_view rbf_view_box_pixels(const rbf_view *v, int width, int height, const
     const double *a = ortho ? v->ou : v->du, *b = ortho ? v->ov : v->dv, *d = v->d00;
     rect[0] = rect[2] = INFINITY;
     rect[1] = rect[3] = -INFINITY;
-    if (!ortho && box_behind_eye(v, width, height, lo, hi))
+    if (!ortho && box_outside_view(v, width, height, lo, hi))
         return RBF_BOX_UNSEEN;
     const double det = det3(a, b, d);
     if (!(fabs(det) > 0.0) || !isfinite(det))

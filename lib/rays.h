@@ -23,14 +23,15 @@ typedef enum rbf_box_view {
  *   (i + 1/2, j + 1/2) in [rect[0], rect[1]] x [rect[2], rect[3]] (exact
  *   arithmetic; add a margin for rounding). The box is in front of a
  *   perspective eye, or the camera is orthographic.
- * - RBF_BOX_UNSEEN: the box lies wholly behind a perspective eye's plane, by a
- *   margin (1e-2 of the box's size seen from the eye) that covers the
- *   rounding of the rays (double and float) and of the float sphere test; no
- *   ray (t >= 0) meets it, nor any sphere in it. rect = {+inf, -inf, +inf,
- *   -inf}, which holds no pixel.
- * - RBF_BOX_UNBOUNDED: neither could be shown (the box reaches the eye's
- *   plane, the eye is in it, a field of view within 0.006 degrees of 180, a
- *   degenerate view); rect is unspecified. */
+ * - RBF_BOX_UNSEEN: the box lies wholly behind a perspective eye's plane, or
+ *   beyond one side of the view (moved out by 1% of the image), by a margin
+ *   (1e-2 of the box's size seen from the eye) that covers the rounding of
+ *   the rays (double and float) and of the float sphere test; no ray
+ *   (t >= 0) meets it, nor any sphere in it. rect = {+inf, -inf, +inf, -inf},
+ *   which holds no pixel.
+ * - RBF_BOX_UNBOUNDED: neither could be shown (the box reaches across the
+ *   eye's plane into the view, the eye is in it, a field of view within 0.006
+ *   degrees of 180, a degenerate view); rect is unspecified. */
 rbf_box_view rbf_view_box_pixels(const struct rbf_view *view, int width, int height,
                                  const double lo[3], const double hi[3], double rect[4]);
 

@@ -237,10 +237,10 @@ static void set_camera(rbf_camera *cam, double ex, double ey, double ez, double 
     cam->fovy_degrees = fovy;
 }
 
-/* A box behind the eye: no ray sees it and every tile is skipped; the frames
- * are the traced (unskipped) ones bit for bit, with and without spheres. A box
- * the view cannot bound (the eye inside it, the box across the eye's plane,
- * its face on that plane) skips nothing. */
+/* A box behind the eye or beside the view: no ray sees it and every tile is
+ * skipped; the frames are the traced (unskipped) ones bit for bit, with and
+ * without spheres. A box the view cannot bound (the eye inside it, the box
+ * across the eye's plane and in view, its face on that plane) skips nothing. */
 static void tiles_of_a_box_behind_the_eye_are_skipped_exactly(void **state)
 {
     (void)state;
@@ -275,6 +275,23 @@ static void tiles_of_a_box_behind_the_eye_are_skipped_exactly(void **state)
     check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "far behind");
     check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "far behind, spheres");
 
+    /* beside the view, across the eye's plane: outside the view's bottom side
+     * (at 55 degrees below the axis; a 40- and a 100-degree view), its left
+     * side (75 degrees off the axis) */
+    set_camera(&cam, 0.9, 0.8, 0.2, 2.0, 0.8, 0.2, 40.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, below the view");
+    check_culled_frame(s, &cam, 97, 80, 8, 2.0f, 0, 0, "beside, below, spheres");
+    cam.fovy_degrees = 100.0;
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, just below the view");
+    check_culled_frame(s, &cam, 97, 80, 13, 2.0f, 0, 0, "beside, just below, spheres");
+    set_camera(&cam, 0.9, -0.6, 3.0, 3.0, -0.6, 3.0, 60.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, left of the view");
+    check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 0, 0, "beside, left, frame");
+    /* a box in front of the eye and off the image: unseen too */
+    set_camera(&cam, 0.9, -0.6, 4.0, 0.9, 3.0, 3.0, 30.0);
+    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "in front, off the image");
+    check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "in front, off the image, spheres");
+
     /* no bound: the box's face on the eye's plane (rays at t = 0 touch it) */
     set_camera(&cam, 0.9, -0.6, hi[2], 0.9, -0.6, 5.0, 150.0);
     check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "face on the eye's plane");
@@ -294,12 +311,55 @@ static void tiles_of_a_box_behind_the_eye_are_skipped_exactly(void **state)
     tu_cloud_free(&cloud);
 }
 
+/* Random cameras around the box (eyes within 3 of it, any direction, 10 to
+ * 170 degrees): whenever the answer is RBF_BOX_UNSEEN, no ray meets the box;
+ * whenever it is RBF_BOX_IN_RECT, every ray that meets it is in the rect. */
+static void random_views_agree_with_every_ray(void **state)
+{
+    (void)state;
+    const double lo[3] = {0.32, -1.18, -0.38}, hi[3] = {1.48, -0.02, 0.78};
+    uint64_t seed = 11;
+    int unseen = 0, in_rect = 0, unbounded = 0;
+    for (int k = 0; k < 400; ++k) {
+        rbf_camera cam = rbf_camera_default();
+        for (int a = 0; a < 3; ++a) {
+            cam.eye[a] = lo[a] - 3.0 + (hi[a] - lo[a] + 6.0) * tu_rand(&seed);
+            cam.look_at[a] = cam.eye[a] + 2.0 * tu_rand(&seed) - 1.0;
+        }
+        cam.fovy_degrees = 10.0 + 160.0 * tu_rand(&seed);
+        const int width = 31 + (int)(40.0 * tu_rand(&seed)), height = 23 + (k % 17);
+        rbf_view view;
+        if (rbf_view_setup(&cam, width, height, &view) != RBF_OK)
+            continue;
+        double rect[4];
+        const rbf_box_view bv = rbf_view_box_pixels(&view, width, height, lo, hi, rect);
+        unseen += bv == RBF_BOX_UNSEEN, in_rect += bv == RBF_BOX_IN_RECT;
+        unbounded += bv == RBF_BOX_UNBOUNDED;
+        for (int j = 0; j < height; ++j)
+            for (int i = 0; i < width; ++i) {
+                double o[3], d[3], te, tx;
+                rbf_view_ray(&view, i, j, o, d);
+                if (!rbf_ray_box(o, d, lo, hi, &te, &tx) || bv == RBF_BOX_UNBOUNDED)
+                    continue;
+                const double x = i + 0.5, y = j + 0.5;
+                if (bv == RBF_BOX_UNSEEN || x < rect[0] - 1e-6 || x > rect[1] + 1e-6 ||
+                    y < rect[2] - 1e-6 || y > rect[3] + 1e-6)
+                    fail_msg("camera %d, pixel (%d, %d): its ray meets the box, answer %d", k, i,
+                             j, (int)bv);
+            }
+    }
+    printf("  400 random views: %d unseen, %d in a rect, %d unbounded; every ray agrees\n",
+           unseen, in_rect, unbounded);
+    assert_true(unseen > 50 && in_rect > 20 && unbounded > 20);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(packet_rays_match_scalar_setup),
         cmocka_unit_test(tiles_outside_the_box_are_skipped_exactly),
         cmocka_unit_test(tiles_of_a_box_behind_the_eye_are_skipped_exactly),
+        cmocka_unit_test(random_views_agree_with_every_ray),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
