@@ -3,23 +3,12 @@
 #include <math.h>
 
 #include "error.h"
+#include "vec3.h"
 
 rbf_camera rbf_camera_default(void)
 {
     rbf_camera c = {RBF_PERSPECTIVE, {0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 45.0, 2.0};
     return c;
-}
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }

@@ -4,6 +4,7 @@
 
 #include "kernel_api.h"
 #include "camera.h"
+#include "vec3.h"
 
 int rbf_ray_box(const double o[3], const double d[3], const double lo[3], const double hi[3],
                 double *t_enter, double *t_exit)
@@ -101,18 +102,6 @@ static double det3(const double a[3], const double b[3], const double c[3])
 {
     return a[0] * (b[1] * c[2] - b[2] * c[1]) - b[0] * (a[1] * c[2] - a[2] * c[1]) +
            c[0] * (a[1] * b[2] - a[2] * b[1]);
-}
-
-static double dot3(const double a[3], const double b[3])
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static void cross3(const double a[3], const double b[3], double out[3])
-{
-    out[0] = a[1] * b[2] - a[2] * b[1];
-    out[1] = a[2] * b[0] - a[0] * b[2];
-    out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
 /* Whether no ray of a perspective view's width x height image meets the box
