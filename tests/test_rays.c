@@ -109,40 +109,15 @@ static void grown_box(const rbf_scene *s, double lo[3], double hi[3])
     }
 }
 
-/* Every pixel whose ray meets the box has its centre inside the bound; the
- * bound is not the whole image (so tiles do get skipped below). */
-static void check_bound(const rbf_scene *s, const rbf_camera *cam, int width, int height,
-                        const char *what)
-{
-    rbf_view view;
-    TU_EXPECT(rbf_view_setup(cam, width, height, &view), RBF_OK);
-    double lo[3], hi[3], rect[4];
-    grown_box(s, lo, hi);
-    assert_int_equal(rbf_view_box_pixels(&view, width, height, lo, hi, rect), RBF_BOX_IN_RECT);
-    long hits = 0;
-    double worst = 0.0;
-    for (int j = 0; j < height; ++j)
-        for (int i = 0; i < width; ++i) {
-            double o[3], d[3], te, tx;
-            rbf_view_ray(&view, i, j, o, d);
-            if (!rbf_ray_box(o, d, lo, hi, &te, &tx))
-                continue;
-            ++hits;
-            const double x = i + 0.5, y = j + 0.5;
-            const double out = fmax(fmax(rect[0] - x, x - rect[1]), fmax(rect[2] - y, y - rect[3]));
-            worst = out > worst ? out : worst;
-        }
-    printf("  %-34s bound [%.1f, %.1f] x [%.1f, %.1f], %ld rays meet the box, worst %.2e px out\n",
-           what, rect[0], rect[1], rect[2], rect[3], hits, worst);
-    assert_true(hits > 0 && worst < 1e-6);
-    assert_true(rect[1] - rect[0] < 0.8 * width || rect[3] - rect[2] < 0.8 * height);
-}
-
-/* The answer for a box the view cannot bound (expect RBF_BOX_UNBOUNDED) or
- * cannot see (RBF_BOX_UNSEEN: then no ray meets the box, by its own test, and
- * the rect holds no pixel). Returns the rays that meet the box. */
-static long check_unbounded_or_unseen(const rbf_scene *s, const rbf_camera *cam, int width,
-                                      int height, rbf_box_view expect, const char *what)
+/* rbf_view_box_pixels' answer for the scene's box must be `expect`, and is
+ * checked against every ray's own box test:
+ * - RBF_BOX_IN_RECT: every pixel whose ray meets the box has its centre inside
+ *   the bound, and the bound is not the whole image (so tiles do get skipped);
+ * - RBF_BOX_UNSEEN: no ray meets the box, and the rect holds no pixel;
+ * - RBF_BOX_UNBOUNDED: the answer alone.
+ * Returns the rays that meet the box. */
+static long check_box_view(const rbf_scene *s, const rbf_camera *cam, int width, int height,
+                           rbf_box_view expect, const char *what)
 {
     rbf_view view;
     TU_EXPECT(rbf_view_setup(cam, width, height, &view), RBF_OK);
@@ -150,14 +125,29 @@ static long check_unbounded_or_unseen(const rbf_scene *s, const rbf_camera *cam,
     grown_box(s, lo, hi);
     assert_int_equal(rbf_view_box_pixels(&view, width, height, lo, hi, rect), expect);
     long hits = 0;
+    double worst = 0.0; /* pixels outside the bound, of rays that meet the box */
     for (int j = 0; j < height; ++j)
         for (int i = 0; i < width; ++i) {
             double o[3], d[3], te, tx;
             rbf_view_ray(&view, i, j, o, d);
-            hits += rbf_ray_box(o, d, lo, hi, &te, &tx);
+            if (!rbf_ray_box(o, d, lo, hi, &te, &tx))
+                continue;
+            ++hits;
+            if (expect != RBF_BOX_IN_RECT)
+                continue;
+            const double x = i + 0.5, y = j + 0.5;
+            const double out = fmax(fmax(rect[0] - x, x - rect[1]), fmax(rect[2] - y, y - rect[3]));
+            worst = out > worst ? out : worst;
         }
-    printf("  %-34s %s, %ld rays meet the box\n", what,
-           expect == RBF_BOX_UNSEEN ? "unseen" : "no bound", hits);
+    if (expect == RBF_BOX_IN_RECT) {
+        printf("  %-34s bound [%.1f, %.1f] x [%.1f, %.1f], %ld rays meet the box, worst %.2e px out\n",
+               what, rect[0], rect[1], rect[2], rect[3], hits, worst);
+        assert_true(hits > 0 && worst < 1e-6);
+        assert_true(rect[1] - rect[0] < 0.8 * width || rect[3] - rect[2] < 0.8 * height);
+    } else {
+        printf("  %-34s %s, %ld rays meet the box\n", what,
+               expect == RBF_BOX_UNSEEN ? "unseen" : "no bound", hits);
+    }
     if (expect == RBF_BOX_UNSEEN) {
         assert_int_equal(hits, 0);
         assert_true(rect[0] > rect[1] && rect[2] > rect[3]);
@@ -216,13 +206,13 @@ static void tiles_outside_the_box_are_skipped_exactly(void **state)
     cam.eye[0] = 0.2, cam.eye[1] = 0.1, cam.eye[2] = 4.0;
     cam.fovy_degrees = 60.0;
     const long half = 97 * 80 / 2;
-    check_bound(s, &cam, 97, 80, "perspective, bound");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_IN_RECT, "perspective, bound");
     check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 1, half, "perspective, tiles of 8");
     check_culled_frame(s, &cam, 97, 80, 13, 0.0f, 1, half, "perspective, tiles of 13");
     cam.projection = RBF_ORTHOGRAPHIC;
     cam.height = 4.0;
     cam.eye[0] = -2.0, cam.eye[1] = 3.0, cam.eye[2] = 2.5;
-    check_bound(s, &cam, 70, 90, "orthographic, bound");
+    check_box_view(s, &cam, 70, 90, RBF_BOX_IN_RECT, "orthographic, bound");
     check_culled_frame(s, &cam, 70, 90, 8, 0.0f, 1, 70 * 90 / 2, "orthographic, tiles of 8");
     rbf_scene_release(s);
     tu_cloud_free(&cloud);
@@ -254,57 +244,57 @@ static void tiles_of_a_box_behind_the_eye_are_skipped_exactly(void **state)
 
     /* the box wholly behind the eye, the camera looking away from it */
     set_camera(&cam, 0.9, -0.6, 2.0, 0.9, -0.6, 5.0, 60.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "behind, looking away (+z)");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "behind, looking away (+z)");
     check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 0, 0, "behind, frame");
     check_culled_frame(s, &cam, 97, 80, 13, 1.0f, 0, 0, "behind, frame with spheres");
     set_camera(&cam, 3.0, 2.0, 1.0, 5.1, 4.6, 1.8, 90.0); /* away from the box, obliquely */
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "behind, oblique");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "behind, oblique");
     check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 0, 0, "behind, oblique, frame");
     /* just behind: the eye 0.05 (2% of the box's size seen from it) in front of
      * the box's face, a 150-degree view whose edge rays pass the face at 10
      * degrees; the largest spheres (sphere_scale = sigma) reach the face */
     set_camera(&cam, 0.9, -0.6, hi[2] + 0.05, 0.9, -0.6, 5.0, 150.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "just behind, wide");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "just behind, wide");
     check_culled_frame(s, &cam, 97, 80, 8, 2.0f, 0, 0, "just behind, wide, spheres");
     /* within the margin (0.2%): no bound */
     set_camera(&cam, 0.9, -0.6, hi[2] + 0.005, 0.9, -0.6, 5.0, 150.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "within the margin");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "within the margin");
     check_culled_frame(s, &cam, 97, 80, 8, 2.0f, 0, 0, "within the margin, spheres");
     /* far behind: rays' origins moved far from the eye (rbf_frame_sample_base) */
     set_camera(&cam, 0.9, -0.6, 3e3, 0.9, -0.6, 5e3, 60.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "far behind");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "far behind");
     check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "far behind, spheres");
 
     /* beside the view, across the eye's plane: outside the view's bottom side
      * (at 55 degrees below the axis; a 40- and a 100-degree view), its left
      * side (75 degrees off the axis) */
     set_camera(&cam, 0.9, 0.8, 0.2, 2.0, 0.8, 0.2, 40.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, below the view");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, below the view");
     check_culled_frame(s, &cam, 97, 80, 8, 2.0f, 0, 0, "beside, below, spheres");
     cam.fovy_degrees = 100.0;
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, just below the view");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, just below the view");
     check_culled_frame(s, &cam, 97, 80, 13, 2.0f, 0, 0, "beside, just below, spheres");
     set_camera(&cam, 0.9, -0.6, 3.0, 3.0, -0.6, 3.0, 60.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, left of the view");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "beside, left of the view");
     check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 0, 0, "beside, left, frame");
     /* a box in front of the eye and off the image: unseen too */
     set_camera(&cam, 0.9, -0.6, 4.0, 0.9, 3.0, 3.0, 30.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNSEEN, "in front, off the image");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNSEEN, "in front, off the image");
     check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "in front, off the image, spheres");
 
     /* no bound: the box's face on the eye's plane (rays at t = 0 touch it) */
     set_camera(&cam, 0.9, -0.6, hi[2], 0.9, -0.6, 5.0, 150.0);
-    check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "face on the eye's plane");
+    check_box_view(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "face on the eye's plane");
     check_culled_frame(s, &cam, 97, 80, 8, 1.0f, 0, 0, "face on the eye's plane, frame");
     /* the eye inside the box */
     set_camera(&cam, 0.9, -0.6, 0.2, 2.0, -0.3, 0.1, 70.0);
-    assert_true(check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "eye inside") ==
+    assert_true(check_box_view(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "eye inside") ==
                 all);
     check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 1, all, "eye inside, frame");
     check_culled_frame(s, &cam, 97, 80, 13, 1.0f, 1, all, "eye inside, frame with spheres");
     /* the box across the eye's plane, the eye outside it, looking along it */
     set_camera(&cam, 0.9, 0.5, 0.2, 2.0, 0.3, 0.2, 90.0);
-    assert_true(check_unbounded_or_unseen(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "across") > 0);
+    assert_true(check_box_view(s, &cam, 97, 80, RBF_BOX_UNBOUNDED, "across") > 0);
     check_culled_frame(s, &cam, 97, 80, 8, 0.0f, 1, all, "across the eye's plane, frame");
     check_culled_frame(s, &cam, 97, 80, 13, 1.0f, 1, all, "across, frame with spheres");
     rbf_scene_release(s);
