@@ -117,6 +117,27 @@ static rbf_status need_line(io_lines *lr, rbf_io_error *err, const char *what)
     return r < 0 ? st : RBF_OK;
 }
 
+/* The box line holds 3 or 9 numbers (GROMACS reads them free-format), or none
+ * (ASE writes an empty line for a system without a cell); 1 or 2 on the file's
+ * last line is a cut file, else a malformed one. */
+static rbf_status check_box_line(const io_lines *lr, rbf_io_error *err)
+{
+    io_tokens t;
+    double v;
+    size_t k;
+    io_tokenize(lr->line, &t);
+    for (k = 0; k < t.count; k++)
+        if (io_parse_double(t.tok[k], &v))
+            return io_fail(err, RBF_IO_ERR_PARSE, lr->lineno,
+                           "box line: '%s' is not a number (GRO format)", t.tok[k]);
+    if (t.count == 0 || t.count == 3 || t.count == 9)
+        return RBF_OK;
+    return io_fail(err, t.count < 3 && io_lines_bytes_left(lr) == 0 ? RBF_IO_ERR_TRUNCATED
+                                                                     : RBF_IO_ERR_PARSE,
+                   lr->lineno, "box line has %zu numbers, not 3 or 9 (or none) (GRO format)",
+                   (size_t)t.count);
+}
+
 rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err)
 {
@@ -175,8 +196,11 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
         }
         if (st == RBF_OK)
             st = need_line(&lr, err, "the box line that ends a GRO frame");
+        if (st == RBF_OK)
+            st = check_box_line(&lr, err);
         if (st != RBF_OK)
             break;
+        io_frame_complete(src); /* a trajectory cut after here keeps this frame */
         if (f < opt->frame)
             continue;
         if (b.n == 0)

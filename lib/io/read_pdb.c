@@ -133,15 +133,17 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     rbf_radius_mode rm;
     rbf_status st;
     int rcol, vcol, acol, r;
-    unsigned models = 0;
+    unsigned models = 0, ended = 0; /* MODEL and ENDMDL records seen */
     int in_target = opt->frame == 0; /* atoms before any MODEL belong to model 0 */
     if ((st = pdb_modes(opt, &rm, &rcol, &vcol, &acol, err)) != RBF_OK)
         return st;
     io_lines_init(&lr, src);
     io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT,
                     opt->field_mode == RBF_FIELD_ONE ? IO_KEY_NONE : IO_KEY_ELEMENT);
+    int cut_tail = 0; /* the last line ends the file unterminated, too short for a record */
     while ((r = io_lines_next(&lr, err, &st)) > 0) {
         const char *l = lr.line;
+        cut_tail = lr.at_eof && lr.len < 6 && strcmp(l, "END") != 0;
         if (strncmp(l, "MODEL ", 6) == 0 || strcmp(l, "MODEL") == 0) {
             /* Frame 0 starts at the file's start: atoms before the first MODEL
              * belong to it, as when reading frame 0 directly. */
@@ -152,6 +154,8 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
             in_target = models == opt->frame;
             models++;
         } else if (strncmp(l, "ENDMDL", 6) == 0) {
+            ended++;
+            io_frame_complete(src); /* a trajectory cut after here keeps this model */
             if (in_target && b.n > 0)
                 break;
             in_target = 0;
@@ -163,6 +167,18 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
                 break;
         }
     }
+    /* A multi-model file that ends inside a model (every earlier one closed by
+     * ENDMDL, this one not) was cut, e.g. by a killed simulation: that model's
+     * atoms are incomplete, so it is not a frame (trajectories keep the
+     * complete ones, with a warning). */
+    if (r == 0 && st == RBF_OK && models >= 2 && ended == models - 1 &&
+        (in_target || opt->frame >= models))
+        st = io_fail(err, RBF_IO_ERR_TRUNCATED, lr.lineno,
+                     "the file ends inside model %u (no ENDMDL record)", models - 1);
+    else if (r == 0 && st == RBF_OK && models >= 2 && ended == models && cut_tail &&
+             opt->frame >= models)
+        st = io_fail(err, RBF_IO_ERR_TRUNCATED, lr.lineno,
+                     "the file ends inside a record after model %u", models - 1);
     if (r >= 0 && st == RBF_OK) {
         if (b.n == 0 && opt->frame > 0 && opt->frame >= (models ? models : 1))
             st = io_fail_frame(err, opt->frame, models ? models : 1, "model");

@@ -129,10 +129,11 @@ static size_t last_at(const char *text, const char *needle)
     return (size_t)(last - text);
 }
 
-/* The ASE-written 4-frame file cut at byte `at`, inside its last frame, opens
- * with the 3 complete frames (each still the water rule) and says so. */
-static void expect_cut(const char *name, const char *text, size_t at, double tol)
+/* A written trajectory cut at byte `at`, inside its last frame, opens with the
+ * `keep` complete frames before it (each still the water rule) and says so. */
+static void expect_cut(const char *name, const char *text, size_t at, size_t keep, double tol)
 {
+    char said[64];
     const char *p = write_tmp(name, text, at);
     rbf_trajectory *t;
     rbf_particle_data d;
@@ -141,11 +142,13 @@ static void expect_cut(const char *name, const char *text, size_t at, double tol
     size_t k;
     if (rbf_trajectory_open(p, NULL, &t, &e) != RBF_OK)
         fail_msg("%s cut at %zu: %s", name, at, rbf_io_error_format(&e, msg, sizeof msg));
-    if (rbf_trajectory_frames(t) != 3)
+    if (rbf_trajectory_frames(t) != keep)
         fail_msg("%s cut at %zu: %zu frames", name, at, rbf_trajectory_frames(t));
-    assert_non_null(rbf_trajectory_warning(t));
-    assert_non_null(strstr(rbf_trajectory_warning(t), "kept the 3 complete frames"));
-    for (k = 0; k < 3; k++) {
+    snprintf(said, sizeof said, "kept the %zu complete frames", keep);
+    if (!rbf_trajectory_warning(t) || !strstr(rbf_trajectory_warning(t), said))
+        fail_msg("%s cut at %zu: warning '%s'", name, at,
+                 rbf_trajectory_warning(t) ? rbf_trajectory_warning(t) : "(none)");
+    for (k = 0; k < keep; k++) {
         assert_int_equal(rbf_trajectory_read(t, k, &d, &e), RBF_OK);
         assert_water_frame(&d, k, tol);
         rbf_particle_data_free(&d);
@@ -154,27 +157,48 @@ static void expect_cut(const char *name, const char *text, size_t at, double tol
     remove(p);
 }
 
+/* Byte offset just after the k-th newline at or after `from` (a cut at a line
+ * boundary, which a row count cannot see as a cut). */
+static size_t after_lines(const char *text, size_t from, int k)
+{
+    const char *p = text + from;
+    while (k-- > 0 && (p = strchr(p, '\n')) != NULL)
+        p++;
+    assert_non_null(p);
+    return (size_t)(p - text);
+}
+
 /* A trajectory cut inside its last frame (a killed simulation) keeps the frames
- * before it: cuts in the frame's first line, its header, a row and its last
- * number's column; an intact file has no warning. */
+ * before it: cuts in the frame's first line, its header, a row (inside it and
+ * at its end) and its last number's column; an intact file has no warning.
+ * PDB: a model without its ENDMDL is cut; GRO: a frame without its box line. */
 static void cut_last_frame(void **state)
 {
-    static const char *const names[2] = {"traj.extxyz", "traj.lammpstrj"};
-    static const char *const heads[2] = {"\n3\nProperties", "ITEM: TIMESTEP"};
+    static const char *const names[4] = {"traj.extxyz", "traj.lammpstrj", "traj.pdb",
+                                         "traj.gro"};
+    static const char *const heads[4] = {"\n3\nProperties", "ITEM: TIMESTEP", "MODEL",
+                                         "Written by"};
+    /* printed precision: xyz/lammps 6+ decimals, PDB 3 (angstrom), GRO 3 (nm) */
+    static const double tols[4] = {1e-6, 1e-6, 5e-4, 5e-3};
+    static const size_t frames[4] = {4, 4, 4, 3}; /* make_trajectories.py, make_gro_lammps_data.py */
     (void)state;
-    for (int f = 0; f < 2; f++) {
+    for (int f = 0; f < 4; f++) {
         size_t n, head;
         char *text = (char *)slurp(names[f], &n);
-        char out[32];
+        char out[32], intact[512];
         rbf_trajectory *t;
         rbf_io_error e;
         head = last_at(text, heads[f]) + (f == 0 ? 1 : 0);
-        snprintf(out, sizeof out, "cut.%s", f == 0 ? "extxyz" : "lammpstrj");
-        expect_cut(out, text, head + 1, 1e-6);
-        expect_cut(out, text, head + 40, 1e-6);
-        expect_cut(out, text, (head + n) / 2, 1e-6);
-        expect_cut(out, text, n - 12, 1e-6); /* the last row without its z column */
-        assert_int_equal(rbf_trajectory_open(IO_TEST_DATA "/traj.extxyz", NULL, &t, &e), RBF_OK);
+        snprintf(out, sizeof out, "cut.%s", strchr(names[f], '.') + 1);
+        expect_cut(out, text, head + 1, frames[f] - 1, tols[f]);
+        expect_cut(out, text, head + 40, frames[f] - 1, tols[f]);
+        expect_cut(out, text, (head + n) / 2, frames[f] - 1, tols[f]);
+        expect_cut(out, text, n - 12, frames[f] - 1, tols[f]); /* the last row without its z column */
+        expect_cut(out, text, after_lines(text, head, 2), frames[f] - 1, tols[f]); /* at a line's end */
+        expect_cut(out, text, after_lines(text, head, 3), frames[f] - 1, tols[f]);
+        snprintf(intact, sizeof intact, "%s/%s", IO_TEST_DATA, names[f]);
+        assert_int_equal(rbf_trajectory_open(intact, NULL, &t, &e), RBF_OK);
+        assert_int_equal(rbf_trajectory_frames(t), frames[f]);
         assert_null(rbf_trajectory_warning(t));
         rbf_trajectory_close(t);
         free(text);

@@ -194,5 +194,26 @@ if command -v ffmpeg >/dev/null 2>&1; then
   head -c 8 "$D/movie" | tail -c 4 | grep -q ftyp && pass "movie is an MP4" || fail "movie is an MP4"
 fi
 
+# A FIFO destination is written in place: its reader gets exactly the bytes a
+# regular file gets (the write waits for a reader, as any writer of a FIFO does;
+# the format comes from the FIFO's name).
+for k in png pfm; do
+  rm -f "$D/pipe.$k"
+  if ! mkfifo "$D/pipe.$k" 2>/dev/null; then echo "skipped FIFO output: mkfifo failed here"; break; fi
+  cat "$D/pipe.$k" >"$D/from_pipe.$k" &
+  reader=$!
+  # shellcheck disable=SC2046
+  timeout 60 "$R" $(args "$k" "$D/pipe.$k" 1) >"$D/err.txt" 2>&1
+  rc=$?
+  [ $rc -eq 0 ] || kill $reader 2>/dev/null
+  wait $reader
+  # shellcheck disable=SC2046
+  "$R" $(args "$k" "$D/plain.$k" 1) >/dev/null 2>&1
+  [ $rc -eq 0 ] && [ -p "$D/pipe.$k" ] && cmp -s "$D/from_pipe.$k" "$D/plain.$k" &&
+    pass "$k through a FIFO: the bytes of a regular file, the FIFO kept" ||
+    { cat "$D/err.txt"; fail "$k through a FIFO (exit $rc)"; }
+  rm -f "$D/pipe.$k"
+done
+
 [ "$fails" -eq 0 ] && echo "all passed" || echo "$fails failed"
 [ "$fails" -eq 0 ]
