@@ -132,7 +132,7 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     io_builder b;
     rbf_radius_mode rm;
     rbf_status st;
-    int rcol, vcol, acol, r;
+    int rcol = 0, vcol = 0, acol = 0, r; /* pdb_modes sets them */
     unsigned models = 0;
     int in_target = opt->frame == 0; /* atoms before any MODEL belong to model 0 */
     if ((st = pdb_modes(opt, &rm, &rcol, &vcol, &acol, err)) != RBF_OK)
