@@ -74,6 +74,7 @@ typedef struct options {
     rbf_kernel kernel;
     double target_error;          /* --target-error: plan the settings (0 = off) */
     rbf_error_plan plan;          /* what the plan chose */
+    double plan_ms, plan_cpu_ms;  /* what planning took (wall, process CPU), once */
     int set_conv;                 /* --converged DT,SIGMA given */
     double conv_dt, conv_sigma;
     int baseline_grid;            /* --baseline grid */
@@ -1476,6 +1477,10 @@ static void print_header(FILE *f, const run_info *ri)
                 exp_name(o->plan.exp_mode), o->plan.predicted, o->plan.truncation, o->plan.step,
                 o->plan.termination, o->plan.pilot_renders, o->plan.pilot_width,
                 o->plan.pilot_height, o->plan.min_radius);
+    if (o->target_error > 0.0)
+        fprintf(f, "planning  %.1f ms wall, %.1f ms CPU, once (the frames below render the "
+                   "chosen settings; rbf_render with target_error plans at every call)\n",
+                o->plan_ms, o->plan_cpu_ms);
     fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
                "round-robin; kernel rate: median of %d x %.2g s\n",
             o->frames, KERNEL_REPS, o->kernel_seconds);
@@ -1507,6 +1512,9 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
                     v[i].build_ms, v[i].bytes / 1048576.0,
                     (double)v[i].bytes / (double)ri->info.num_particles);
         }
+        if (o->target_error > 0.0) /* issue 25's planner target: <= 0.2 of a frame */
+            fprintf(f, "\nplanning / median frame (%s): %.3f wall\n",
+                    rbf_isa_name(v[nv - 1].params.isa), o->plan_ms / v[nv - 1].median);
         fprintf(f, "\nper frame: %llu samples, %llu evaluations (%.2f per sample), %llu "
                    "particles added, %llu nodes visited, %llu passes (%s)\n",
                 (unsigned long long)v[nv - 1].stats.samples,
@@ -1752,7 +1760,11 @@ static void write_json(FILE *f, const run_info *ri, const variant *v, int nv)
         json_num(f, o->plan.step);
         fprintf(f, ", \"termination\": ");
         json_num(f, o->plan.termination);
-        fprintf(f, ", \"pilot_renders\": %d}", o->plan.pilot_renders);
+        fprintf(f, ", \"pilot_renders\": %d, \"plan_ms\": ", o->plan.pilot_renders);
+        json_num(f, o->plan_ms);
+        fprintf(f, ", \"plan_cpu_ms\": ");
+        json_num(f, o->plan_cpu_ms);
+        fprintf(f, "}");
     } else {
         fprintf(f, "null");
     }
@@ -2119,11 +2131,14 @@ int main(int argc, char **argv)
         rbf_render_params want = s.params, chosen;
         want.target_error = (float)o.target_error;
         progress("planning settings for max abs error %g", o.target_error);
+        const double c0 = cpu_ms(), t0 = now_ms();
         if (rbf_plan_target_error(scenes[0], &s.camera, s.views, s.num_tfns, &want, &chosen,
                                   &o.plan) != RBF_OK) {
             rc = lib_error("rbf_plan_target_error");
             goto done;
         }
+        o.plan_ms = now_ms() - t0;
+        o.plan_cpu_ms = cpu_ms() - c0;
         s.params = chosen;
         snprintf(s.dt_note, sizeof s.dt_note, "--target-error %g", o.target_error);
         if (!o.set_conv) { /* the converged image the target is defined against */
