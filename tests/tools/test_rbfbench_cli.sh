@@ -75,4 +75,15 @@ grep -q -- '--subset 2001 is more than the 2000 particles' "$TMP/err" \
     2> /dev/null || fail "--subset 500 exit status"
 grep -q '"n": 500,' "$TMP/sub.json" || fail "--subset 500: scene n is not 500"
 grep -q '"subset_of": 2000' "$TMP/sub.json" || fail "--subset 500: no subset_of 2000"
+# --target-error: the plan, its pilots and what planning took (positive times,
+# the CPU time within what two threads can spend in the wall time).
+# shellcheck disable=SC2086
+"$BENCH" $SMALL --target-error 0.05 --backends scalar --no-error --quiet --json - \
+    > "$TMP/t.json" 2> /dev/null || fail "--target-error exit status"
+if command -v python3 > /dev/null 2>&1; then
+    python3 -c 'import json,sys; t=json.load(open(sys.argv[1]))["target"]
+assert t["pilot_renders"] >= 2 and t["plan_ms"] > 0 and t["plan_cpu_ms"] >= 0, t
+assert t["plan_cpu_ms"] <= 2 * t["plan_ms"] + 20, t' "$TMP/t.json" \
+        || fail "--target-error JSON: target has no plan timing"
+fi
 echo "rbfbench CLI smoke test passed"
