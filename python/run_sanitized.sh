@@ -16,7 +16,11 @@ py="$("$py" -c 'import sys; print(sys.executable)')"
 build="$repo/build-py-$kind"
 flags="-fsanitize=$kind"
 [ "$kind" = address ] && flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-cmake -S "$repo/python" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# ASan at -O2 takes ~10 CPU minutes per SIMD kernel to compile; at -O0 (Debug) seconds,
+# and the tests' images are tiny
+type=RelWithDebInfo
+[ "$kind" = address ] && type=Debug
+cmake -S "$repo/python" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=$type \
   -DPython_EXECUTABLE="$py" -Dnanobind_DIR="$("$py" -m nanobind --cmake_dir)" \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" >/dev/null
 cmake --build "$build" --target _core
