@@ -37,6 +37,8 @@ else
   export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 fi
 runtime="$(readlink -f "$runtime")"
+# ASan intercepts C++ throws only if libstdc++ is loaded with it (the interpreter is C)
+[ "$kind" = address ] && runtime="$runtime $(readlink -f "$(gcc -print-file-name=libstdc++.so)")"
 cd "$repo/python/tests"
 # the child interpreters of test_concurrency.py inherit the preload and the path
 PYTHONPATH="$pkg" LD_PRELOAD="$runtime" "$py" -c 'import rbfvol, sys; sys.exit(0 if rbfvol.__file__.startswith(sys.argv[1]) else 1)' "$pkg" ||
