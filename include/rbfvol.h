@@ -479,6 +479,68 @@ rbf_status rbf_render_projection_reference(const rbf_scene *scene, const rbf_cam
 rbf_status rbf_projection_colorize(const float *values, int num_fields, int field,
                                    const rbf_tfn *colormap, int log_scale, rbf_framebuffer *fb);
 
+/* ------------------------------------------------------------------ bricks */
+/* Data-parallel rendering (docs/distributed.md): space is cut into convex
+ * bricks (the leaves of a k-d tree); each brick renders its share of every
+ * ray from its own particles plus ghosts, and the shares composited front to
+ * back with rbf_composite_over equal rbf_render of the whole scene (to float
+ * rounding; within 1 - alpha_ext with early termination). Nothing here uses
+ * MPI: rbfvol_mpi.h builds on it. */
+typedef struct rbf_box {
+    double lo[3], hi[3]; /* world coordinates; a brick holds lo <= x < hi */
+} rbf_box;
+
+/* The box every ray of `scene` is clipped to for params->sigma: the box of
+ * the particle centres grown by sigma * max radius (docs/conventions.md "Ray
+ * extent"). A distributed render uses the union of all bricks' extents. */
+rbf_status rbf_scene_extent(const rbf_scene *scene, float sigma, rbf_box *out);
+
+/* Renders the brick's share of each ray: the samples t_k = (k + 1/2) dt of
+ * rbf_render that lie in the ray's interval of `extent` AND in its half-open
+ * interval of `brick` [t_in, t_out), so that adjacent bricks take every sample
+ * exactly once. scene holds the brick's particles and its ghosts (every
+ * particle whose support reaches the brick, rbf_brick_reaches); extent is the
+ * global ray extent (the union of rbf_scene_extent over all bricks). Opaque
+ * balls count only where their hit lies in the brick's interval. Early
+ * termination is local to the brick. fb gets premultiplied RGBA (0 where no
+ * sample was taken); stats as rbf_render. target_error is refused (plan once
+ * with rbf_plan_target_error on the whole scene and pass its result). */
+rbf_status rbf_render_brick(const rbf_scene *scene, const rbf_box *brick, const rbf_box *extent,
+                            const rbf_camera *camera, const rbf_tfn *tfns, int num_tfns,
+                            const rbf_render_params *params, rbf_framebuffer *fb,
+                            rbf_render_stats *stats);
+
+/* 1 if a particle at xyz (world) with support radius `support` (sigma * r)
+ * reaches the brick: its distance to the box is below `support`. */
+int rbf_brick_reaches(const rbf_box *brick, const double xyz[3], double support);
+
+/* back = front over back, premultiplied RGBA floats, `pixels` pixels:
+ * back = front + (1 - front.a) * back. Associative, not commutative. */
+void rbf_composite_over(const float *front, float *back, size_t pixels);
+
+/* A k-d partition of a box into bricks (leaves), numbered 0..n-1. */
+typedef struct rbf_kdtree rbf_kdtree;
+/* Weighted recursive bisection (ORB) of `bounds` into num_bricks bricks
+ * (any count >= 1, not only powers of two): each cut splits a node's weight
+ * in proportion to the bricks on either side, across the node's longest axis.
+ * weights may be NULL (all 1). Deterministic. */
+rbf_status rbf_kdtree_build(const double *xyz, const double *weights, size_t n, int num_bricks,
+                            const rbf_box *bounds, rbf_kdtree **out);
+/* The tree whose leaves are exactly these boxes, or RBF_ERR_BAD_PARAMETER
+ * with a message saying why they are not a k-d partition (overlap, gap, no
+ * axis-aligned cut separating them). */
+rbf_status rbf_kdtree_from_boxes(const rbf_box *boxes, int num_bricks, rbf_kdtree **out);
+void rbf_kdtree_release(rbf_kdtree *tree); /* NULL is a no-op */
+int rbf_kdtree_num_bricks(const rbf_kdtree *tree);
+rbf_status rbf_kdtree_brick(const rbf_kdtree *tree, int brick, rbf_box *out);
+/* The brick holding point xyz (half-open: lo <= x < hi; points on the outer
+ * faces or outside go to the nearest brick). */
+int rbf_kdtree_locate(const rbf_kdtree *tree, const double xyz[3]);
+/* order[0..n-1]: the bricks front to back for this camera (a valid order for
+ * every ray; the same on every machine for the same inputs). */
+rbf_status rbf_kdtree_visibility_order(const rbf_kdtree *tree, const rbf_camera *camera,
+                                       int *order);
+
 /* ----------------------------------------------------------- grid baseline */
 /* The structured-grid baseline (docs/accuracy.md): the scene's fields
  * resampled onto a regular grid of spacing h (world units) over the
