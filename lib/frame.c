@@ -134,15 +134,22 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     rbf_view view;
     if ((st = rbf_view_setup(camera, p->width, p->height, &view)))
         return st;
-    /* Sample indices are carried in float lanes, counted from the frame's
-     * first sample (lib/rays.c): exact below 2^24; and that first index must
-     * itself be exact in double. */
     const rbf_particles *q = &scene->p;
-    double grow = (double)p->sigma * q->max_radius, far = 0.0, lo[3], hi[3];
+    double grow = (double)p->sigma * q->max_radius, lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
         lo[a] = q->center[a] + (q->lo[a] - grow);
         hi[a] = q->center[a] + (q->hi[a] + grow);
     }
+    return rbf_check_sample_range(&view, camera, lo, hi, p->dt);
+}
+
+rbf_status rbf_check_sample_range(const rbf_view *view, const rbf_camera *camera,
+                                  const double lo[3], const double hi[3], float dt)
+{
+    /* Sample indices are carried in float lanes, counted from the frame's
+     * first sample (lib/rays.c): exact below 2^24; and that first index must
+     * itself be exact in double. */
+    double far = 0.0;
     for (int corner = 0; corner < 8; ++corner) {
         double d2 = 0.0;
         for (int a = 0; a < 3; ++a) {
@@ -151,17 +158,17 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
         }
         far = d2 > far ? d2 : far;
     }
-    const double near = rbf_view_near(&view, lo, hi);
-    if (near / p->dt > 1e15)
+    const double near = rbf_view_near(view, lo, hi);
+    if (near / dt > 1e15)
         return rbf_fail(RBF_ERR_BAD_DT,
                         "the camera is %g sample spacings (dt = %g) from the data: more than the "
                         "1e15 whose positions double precision resolves",
-                        near / p->dt, (double)p->dt);
-    if ((sqrt(far) - near) / p->dt > 16000000.0)
+                        near / dt, (double)dt);
+    if ((sqrt(far) - near) / dt > 16000000.0)
         return rbf_fail(RBF_ERR_BAD_DT,
                         "dt = %g is too small: rays would take more than 1.6e7 samples through "
                         "the volume (the range of the sample counters)",
-                        (double)p->dt);
+                        (double)dt);
     return RBF_OK;
 }
 
@@ -286,6 +293,36 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
         }
         f->support_s2 = out->support_s2;
     }
+    return RBF_OK;
+}
+
+rbf_status rbf_frame_clip_to_brick(rbf_frame *f, const rbf_brick_clip *clip,
+                                   const rbf_camera *camera, const double center[3])
+{
+    /* the frame's box becomes the brick's part of the extent: it bounds
+     * every sample the brick takes (for the first sample index, the sample
+     * range and the culled tiles); each ray's share is rbf_ray_brick_range's */
+    double lo[3], hi[3];
+    int empty = 0;
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = clip->lo[a] > clip->ext_lo[a] ? clip->lo[a] : clip->ext_lo[a];
+        hi[a] = clip->hi[a] < clip->ext_hi[a] ? clip->hi[a] : clip->ext_hi[a];
+        empty |= !(lo[a] <= hi[a]);
+    }
+    for (int a = 0; a < 3 && empty; ++a) { /* no sample: any box will do */
+        lo[a] = clip->lo[a];
+        hi[a] = clip->hi[a];
+    }
+    rbf_status st = rbf_check_sample_range(&clip->view, camera, lo, hi, f->dt);
+    if (st)
+        return st;
+    for (int a = 0; a < 3; ++a) {
+        f->box_lo[a] = lo[a] - center[a];
+        f->box_hi[a] = hi[a] - center[a];
+    }
+    f->brick = clip;
+    f->sample_base = rbf_frame_sample_base(f);
+    f->sphere_tmin = (float)(-f->sample_base * (double)f->dt);
     return RBF_OK;
 }
 

@@ -39,5 +39,13 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
                              const rbf_tfn *tfns, int num_tfns, const rbf_render_params *params,
                              rbf_framebuffer *fb, rbf_frame_storage *out);
 void rbf_frame_release(rbf_frame_storage *s);
+/* The sample counters' range over the box [lo, hi] (world) seen by view from
+ * camera: RBF_ERR_BAD_DT, saying why, when float indices would not hold it. */
+rbf_status rbf_check_sample_range(const rbf_view *view, const rbf_camera *camera,
+                                  const double lo[3], const double hi[3], float dt);
+/* rbf_render_brick: narrows a prepared frame (without adaptive steps) to the
+ * brick's share of each ray; center is the scene's. */
+rbf_status rbf_frame_clip_to_brick(rbf_frame *f, const rbf_brick_clip *clip,
+                                   const rbf_camera *camera, const double center[3]);
 
 #endif

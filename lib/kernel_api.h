@@ -47,6 +47,16 @@ typedef unsigned rbf_variant;
 #define RBF_FIELDS_MAX 64
 #define RBF_FIELD_HIDDEN 0xFFFFFFFFu
 
+/* rbf_render_brick's clip (lib/brick_render.c): every ray keeps only its
+ * share of the brick, from the world-space ray of `view` so that the bricks
+ * of a partition agree bit for bit on each shared plane (lib/rays.c,
+ * rbf_ray_brick_range). */
+typedef struct rbf_brick_clip {
+    rbf_view view;               /* the caller's camera, world coordinates */
+    double lo[3], hi[3];         /* the brick, world */
+    double ext_lo[3], ext_hi[3]; /* the global ray extent, world */
+} rbf_brick_clip;
+
 typedef struct rbf_frame {
     const rbf_particles *p;
     const rbf_bvh_node *nodes;
@@ -87,6 +97,7 @@ typedef struct rbf_frame {
     rbf_steps steps;             /* adaptive steps (levels 0: fixed dt) */
     const float *support_s2;     /* amplitude-aware truncation: per particle s_i^2 (support
                                     s_i r_i, 0: none), capped at sigma2_eff; NULL: sigma */
+    const rbf_brick_clip *brick; /* rbf_render_brick; NULL (rbf_render): whole rays */
 } rbf_frame;
 
 typedef struct rbf_counters {
@@ -185,6 +196,10 @@ static inline size_t rbf_kernel_scratch_floats(int K, int num_slots, int lanes)
 
 /* Shared, ISA-independent ray set-up (lib/rays.c). */
 void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray);
+/* With f->brick: pixel (i, j)'s share of the brick as frame sample indices
+ * [klo, khi) and t from the ray's moved origin [tin, tout) (all 0: none). */
+void rbf_ray_brick_range(const rbf_frame *f, int i, int j, float *klo, float *khi, float *tin,
+                         float *tout);
 
 extern const rbf_backend rbf_backend_scalar;
 extern const rbf_backend rbf_backend_sse;

@@ -97,6 +97,41 @@ void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray)
     ray->khi = (float)(khi - kbase);
 }
 
+/* A brick's share of a ray: t in the global extent's [t_enter, t_exit) and
+ * in each of the brick's slabs [t(lo), t(hi)) (reversed where d < 0; lo <=
+ * o < hi where d = 0). Every brick takes its world ray from the same view
+ * and a shared plane's t from the same expression (p - o) / d, monotone in
+ * p, so the intervals of a k-d partition's bricks partition the extent's:
+ * each sample is taken by exactly one brick. */
+void rbf_ray_brick_range(const rbf_frame *f, int i, int j, float *klo, float *khi, float *tin,
+                         float *tout)
+{
+    const rbf_brick_clip *c = f->brick;
+    *klo = *khi = *tin = *tout = 0.0f;
+    double o[3], d[3], te, tx;
+    rbf_view_ray(&c->view, i, j, o, d);
+    if (!rbf_ray_box(o, d, c->ext_lo, c->ext_hi, &te, &tx))
+        return;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0.0) {
+            if (!(o[a] >= c->lo[a] && o[a] < c->hi[a]))
+                return;
+            continue;
+        }
+        const double t_lo = (c->lo[a] - o[a]) / d[a], t_hi = (c->hi[a] - o[a]) / d[a];
+        const double t0 = d[a] > 0.0 ? t_lo : t_hi, t1 = d[a] > 0.0 ? t_hi : t_lo;
+        te = t0 > te ? t0 : te;
+        tx = t1 < tx ? t1 : tx;
+    }
+    if (!(te < tx))
+        return;
+    const double kbase = f->sample_base, shift = kbase * f->dt;
+    *klo = (float)(rbf_first_sample_at_or_after(te, f->dt) - kbase);
+    *khi = (float)(rbf_first_sample_at_or_after(tx, f->dt) - kbase);
+    *tin = (float)(te - shift);
+    *tout = (float)(tx - shift);
+}
+
 /* 3 x 3 determinant of the columns a, b, c */
 static double det3(const double a[3], const double b[3], const double c[3])
 {

@@ -80,9 +80,10 @@ static double now_ms(void)
     return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
-rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
-                             int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
-                             rbf_render_stats *stats, const rbf_trace *trace)
+rbf_status rbf_render_frame(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
+                            int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
+                            rbf_render_stats *stats, const rbf_trace *trace,
+                            const rbf_brick_clip *brick)
 {
     const double t0 = now_ms();
     rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb);
@@ -102,6 +103,10 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
     rbf_frame_storage fs;
     if ((st = rbf_frame_prepare(scene, camera, tfns, num_tfns, params, fb, &fs)))
         return st;
+    if (brick && (st = rbf_frame_clip_to_brick(&fs.frame, brick, camera, scene->p.center))) {
+        rbf_frame_release(&fs);
+        return st;
+    }
 
     job jb;
     memset(&jb, 0, sizeof jb);
@@ -173,6 +178,13 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
         stats->adaptive_steps = step_factor;
     }
     return rbf_ok();
+}
+
+rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
+                             int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
+                             rbf_render_stats *stats, const rbf_trace *trace)
+{
+    return rbf_render_frame(scene, camera, tfns, num_tfns, params, fb, stats, trace, NULL);
 }
 
 rbf_status rbf_render(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,

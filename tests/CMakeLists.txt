@@ -61,6 +61,8 @@ rbf_add_test(target_error_radii ONCE)
 rbf_add_test(smooth_kernel PER_BACKEND)
 rbf_add_test(adaptive_steps PER_BACKEND)
 rbf_add_test(truncation PER_BACKEND)
+rbf_add_test(bricks PER_BACKEND)
+rbf_add_test(kdtree ONCE)
 
 # Not a test: lists the entry points a suite run logged (tools/check_variant_coverage.sh).
 add_executable(variant_coverage variant_coverage.c)

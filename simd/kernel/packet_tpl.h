@@ -21,6 +21,8 @@ typedef struct RBF_FN(packet) {
     float plo[L], phi[L], tlo[L], thi[L];
     /* the first sphere hit (sphere_tpl.h): t (RBF_BIG: none), centre, radius, colour */
     float sph_t[L], sph_x[L], sph_y[L], sph_z[L], sph_r[L], sph_c[3][L];
+    /* rbf_render_brick: the lane's t interval in the brick (rays_tpl.h, clip_to_brick) */
+    float brick_tin[L], brick_tout[L];
     float out[5][L];
     float st_s[L], st_w[L], st_n[L]; /* adaptive steps: interval start, width, sample row */
     rbf_ray rays[L];

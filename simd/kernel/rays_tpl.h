@@ -168,6 +168,24 @@ static void RBF_FN(record_rays)(RBF_FN(packet) *pk)
     }
 }
 
+/* rbf_render_brick: each lane keeps its share of the brick (lib/rays.c,
+ * rbf_ray_brick_range, in place of the range against the frame's box), so
+ * that adjacent bricks split every ray at the same sample. Once per lane at
+ * set-up, outside the window loop; rbf_render never comes here. */
+static void RBF_FN(clip_to_brick)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
+                                  int x1, int y1)
+{
+    for (int l = 0; l < L; ++l) {
+        const int i = RBF_GROUP_PX(gx, q, l), j = RBF_GROUP_PY(gy, q, l);
+        pk->klo[l] = pk->khi[l] = pk->brick_tin[l] = pk->brick_tout[l] = 0.0f;
+        if (i < x1 && j < y1 && i < f->width && j < f->height)
+            rbf_ray_brick_range(f, i, j, &pk->klo[l], &pk->khi[l], &pk->brick_tin[l],
+                                &pk->brick_tout[l]);
+        pk->rays[l].klo = pk->klo[l];
+        pk->rays[l].khi = pk->khi[l];
+    }
+}
+
 /* Sets up packet q's rays (live lanes: klo < khi): the SoA fields, and the
  * rays' records when the frame is counted (traced frames always are). */
 static void RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx, int gy, int q,
@@ -178,6 +196,8 @@ static void RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx,
         RBF_FN(setup_lanes)(f, pk, gx, gy, q, x1, y1, c);
     if (f->count_work)
         RBF_FN(record_rays)(pk);
+    if (f->brick)
+        RBF_FN(clip_to_brick)(f, pk, gx, gy, q, x1, y1);
 #else
     for (int l = 0; l < L; ++l) {
         const int i = RBF_GROUP_PX(gx, q, l), j = RBF_GROUP_PY(gy, q, l);
@@ -194,6 +214,8 @@ static void RBF_FN(setup_packet)(const rbf_frame *f, RBF_FN(packet) *pk, int gx,
             pk->pos[2][c][l] = r->step_hi[c], pk->pos[3][c][l] = r->step_lo[c];
         }
     }
+    if (f->brick)
+        RBF_FN(clip_to_brick)(f, pk, gx, gy, q, x1, y1);
 #endif
 }
 

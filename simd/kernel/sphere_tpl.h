@@ -138,6 +138,11 @@ static void RBF_FN(sphere_search)(const rbf_frame *f, RBF_FN(packet) *pk)
 static void RBF_FN(clip_at_spheres)(const rbf_frame *f, RBF_FN(packet) *pk)
 {
     RBF_FN(sphere_search)(f, pk);
+    if (f->brick) { /* a brick draws only the balls it holds the hit of */
+        const vfloat th = vf_load(pk->sph_t);
+        const vmask in = vm_and(vf_ge(th, vf_load(pk->brick_tin)), vf_lt(th, vf_load(pk->brick_tout)));
+        vf_store(pk->sph_t, vf_select(in, th, vf_set1(RBF_BIG)));
+    }
     const vfloat t = vf_load(pk->sph_t);
     const vmask hit = vf_lt(t, vf_set1(0.5f * RBF_BIG));
     const vfloat kc = vf_ceil(vf_sub(vf_mul(t, vf_set1(f->inv_dt)), vf_set1(0.5f)));
