@@ -526,7 +526,7 @@ static void refusals(void **state)
               RBF_ERR_BAD_PARAMETER);
     assert_non_null(strstr(rbf_last_error(), "adaptive_steps"));
     TU_EXPECT(rbf_scene_extent(whole, 0.0f, &e), RBF_ERR_BAD_PARAMETER);
-    /* one brick holding the whole extent is rbf_render, bit for bit but for the extent's rounding */
+    /* one brick holding the whole extent renders what rbf_render does */
     TU_EXPECT(rbf_scene_extent(whole, fx.p.sigma, &e), RBF_OK);
     rbf_framebuffer *ref = tu_render(whole, &fx.cam, fx.tfns, 1, &fx.p, NULL);
     TU_EXPECT(rbf_render_brick(whole, &e, &e, &fx.cam, fx.tfns, 1, &fx.p, fb, NULL), RBF_OK);
