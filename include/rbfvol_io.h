@@ -35,7 +35,9 @@ extern "C" {
 #define RBF_IO_ERR_UNKNOWN_ELEMENT ((rbf_status)69) /* element symbol (or its radius) not in the tables */
 #define RBF_IO_ERR_MISSING ((rbf_status)70)  /* a requested column, dataset, model or frame is absent */
 #define RBF_IO_ERR_TOO_LARGE ((rbf_status)71) /* a count exceeds the file's size or max_particles */
-#define RBF_IO_STATUS_END 72
+#define RBF_IO_ERR_SELECTION ((rbf_status)72) /* a selection string is malformed, names data
+                                                  the file lacks, or selects nothing */
+#define RBF_IO_STATUS_END 73
 
 /* Where and why reading failed. line: 1-based text line, or for binary files the
  * 1-based record (particle row); 0 when the problem is not tied to one. */
@@ -148,11 +150,32 @@ typedef struct rbf_read_options {
                                   < 65536, any integer or float dtype with integral
                                   values; needs RBF_FIELD_TYPE): field k is id k, so
                                   num_fields = the largest id + 1 */
+    const char *select;        /* NULL (default): every particle; else a selection
+                                  (docs/selections.md, e.g. "protein and not name H*")
+                                  applied to every frame read: only the particles it
+                                  selects are kept. Checked when the options are. */
+    int keep_labels;           /* 1: fill out->labels (atom names, residues, ...) where
+                                  the format has them; also on whenever select is set */
 } rbf_read_options;
 
 rbf_read_options rbf_read_options_default(void);
 
 /* -------------------------------------------------------------- container */
+/* What a molecular file says about one atom, for selections (docs/selections.md).
+ * Strings are trimmed and NUL-terminated, "" when the file has none. */
+typedef struct rbf_atom_label {
+    uint32_t index;   /* 0-based number of the atom in its frame of the file, counting
+                         every atom record (PDB alternate locations that are skipped too),
+                         so it stays the file's index after a selection */
+    int32_t resid;    /* residue number (PDB 23-26, GRO 1-5); 0 when none */
+    uint32_t type;    /* LAMMPS type; 0 when none */
+    uint16_t z;       /* atomic number; 0 unknown */
+    char name[6];     /* atom name (PDB 13-16, GRO 11-15) */
+    char resname[6];  /* residue name (PDB 18-21, GRO 6-10) */
+    char chain[2];    /* PDB chain identifier (column 22) */
+    char segid[6];    /* PDB segment id (73-76); the chain when no atom has one */
+} rbf_atom_label;
+
 typedef struct rbf_particle_data {
     size_t n;
     float *xyz;             /* 3n, interleaved (NULL when read with positions_double) */
@@ -169,6 +192,9 @@ typedef struct rbf_particle_data {
                                POSCAR, XDATCAR, TRR and XTC with a box) */
     double cell[3][3];      /* its edge vectors a, b, c as rows, in the positions' unit
                                (angstrom); all 0 when has_cell is 0 */
+    rbf_atom_label *labels; /* n, or NULL: only with options.keep_labels or select, from
+                               the formats that have them (PDB, GRO, XYZ, POSCAR, LAMMPS
+                               dump and data; docs/selections.md says which fields) */
 } rbf_particle_data;
 
 /* Reads a particle file. opt may be NULL (defaults). */
@@ -180,6 +206,26 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
                                   const rbf_read_options *opt, rbf_particle_data *out,
                                   rbf_io_error *err);
 void rbf_particle_data_free(rbf_particle_data *data); /* NULL ok; leaves it empty */
+
+/* Selections (docs/selections.md): compile once, apply to any number of frames. */
+typedef struct rbf_selection rbf_selection;
+/* Compiles text. A malformed one is RBF_IO_ERR_SELECTION with a message naming the
+ * character position (1-based) and the token, e.g. "selection 'name CA and (resid 3':
+ * at character 18, end of text: ')' expected to close the '(' at character 13". */
+rbf_status rbf_selection_compile(const char *text, rbf_selection **out, rbf_io_error *err);
+void rbf_selection_free(rbf_selection *sel); /* NULL ok */
+/* Keeps the particles of data that sel selects, in their order, with every
+ * per-particle array (positions, radii, values, fields, attributes, labels)
+ * compacted alike; num_fields and field_names stay (ids keep their meaning).
+ * Selecting nothing is RBF_IO_ERR_SELECTION and leaves data as it was; so is a
+ * keyword that needs labels data lacks (e.g. name on a DCD). */
+rbf_status rbf_selection_apply(const rbf_selection *sel, rbf_particle_data *data,
+                               rbf_io_error *err);
+/* Writes 1 into mask[i] for every selected particle, 0 else (mask: data->n bytes);
+ * *count gets the number selected (may be 0 here). Same errors as apply otherwise. */
+rbf_status rbf_selection_match(const rbf_selection *sel, const rbf_particle_data *data,
+                               unsigned char *mask, size_t *count, rbf_io_error *err);
+
 /* Sets positions (double ones through rbf_scene_set_positions_d), radii, values and
  * fields on the scene (not committed). */
 rbf_status rbf_particle_data_apply(const rbf_particle_data *data, rbf_scene *scene);

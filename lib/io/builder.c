@@ -21,6 +21,24 @@ void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *e
     b->key_kind = key_kind;
 }
 
+void io_builder_keep_labels(io_builder *b, int types)
+{
+    b->per_labels = b->opt->keep_labels || b->opt->select != NULL;
+    b->label_types = types;
+}
+
+void io_label_copy(char *dst, size_t size, const char *s, size_t len)
+{
+    size_t n;
+    while (len > 0 && (*s == ' ' || *s == '\t'))
+        s++, len--;
+    while (len > 0 && (s[len - 1] == ' ' || s[len - 1] == '\t'))
+        len--;
+    n = len < size - 1 ? len : size - 1;
+    memcpy(dst, s, n);
+    dst[n] = '\0';
+}
+
 rbf_status io_fail_attribute(rbf_io_error *err, unsigned long long line, const char *name,
                              const char *have)
 {
@@ -56,8 +74,10 @@ void io_builder_free(io_builder *b)
     free(b->value);
     free(b->attribute);
     free(b->key);
+    free(b->labels);
     b->xyz = b->radius = b->value = b->attribute = NULL;
     b->key = NULL;
+    b->labels = NULL;
     b->n = b->cap = 0;
 }
 
@@ -77,7 +97,8 @@ static rbf_status resize(io_builder *b, size_t cap)
         (b->per_radius && grow((void **)&b->radius, cap, sizeof(float))) ||
         (b->per_value && grow((void **)&b->value, cap, sizeof(float))) ||
         (b->per_attribute && grow((void **)&b->attribute, cap, sizeof(float))) ||
-        (b->key_kind != IO_KEY_NONE && grow((void **)&b->key, cap, sizeof(uint32_t))))
+        (b->key_kind != IO_KEY_NONE && grow((void **)&b->key, cap, sizeof(uint32_t))) ||
+        (b->per_labels && grow((void **)&b->labels, cap, sizeof(rbf_atom_label))))
         return io_fail(b->err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory for %zu particles",
                        cap);
     b->cap = cap;
@@ -178,6 +199,17 @@ rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long li
         b->key[i] = (uint32_t)a->z;
     else if (b->key_kind == IO_KEY_TYPE || b->key_kind == IO_KEY_INDEX)
         b->key[i] = a->type;
+    if (b->per_labels) {
+        rbf_atom_label *l = &b->labels[i];
+        if (a->label) {
+            *l = *a->label;
+        } else {
+            memset(l, 0, sizeof *l);
+            l->index = (uint32_t)i;
+        }
+        l->z = (uint16_t)(a->z > 0 && a->z < 65536 ? a->z : 0);
+        l->type = b->label_types ? a->type : 0;
+    }
     if ((st = io_check_particle(b, i, line)) != RBF_OK)
         return st;
     b->n = i + 1;

@@ -107,6 +107,7 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     shrink((void **)&b->value, b->n * sizeof(float));
     shrink((void **)&b->attribute, b->n * sizeof(float));
     shrink((void **)&b->key, b->n * sizeof(uint32_t));
+    shrink((void **)&b->labels, b->n * sizeof(rbf_atom_label));
     if (b->key_kind == IO_KEY_INDEX) { /* ids as given: fields 0 .. the largest */
         for (i = 0; i < b->n; i++)
             count = b->key[i] >= count ? (size_t)b->key[i] + 1 : count;
@@ -136,12 +137,14 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     out->value = b->value;
     out->attribute = b->attribute;
     out->field = b->key;
+    out->labels = b->labels;
     out->const_radius = b->opt->radius * b->opt->radius_scale;
     out->const_value = b->opt->value;
     out->format = format;
     b->xyz = b->radius = b->value = b->attribute = NULL;
     b->xyz64 = NULL;
     b->key = NULL;
+    b->labels = NULL;
     b->n = b->cap = 0;
     return RBF_OK;
 }

@@ -130,6 +130,9 @@ typedef struct io_builder {
     float *attribute;
     double *xyz64;
     uint32_t *key;                /* atomic number or type; becomes the field id */
+    int per_labels;               /* labels asked (keep_labels or select) and the reader has them */
+    int label_types;              /* the format's types are LAMMPS types (into label.type) */
+    rbf_atom_label *labels;
 } io_builder;
 
 /* One particle as a reader sees it. Radius/value are used per the resolved modes. */
@@ -140,10 +143,18 @@ typedef struct io_atom {
     double radius;    /* raw column or smoothing length (before scale and factor) */
     double value;
     double attribute; /* options.attribute_column, when asked */
+    const rbf_atom_label *label; /* names and residue, or NULL (index = order of arrival);
+                                    z and type are filled from this atom */
 } io_atom;
 
 void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *err,
                      rbf_radius_mode radius_mode, int per_value, io_key_kind key_kind);
+/* Called by a reader whose format has labels, right after io_builder_init: keeps
+ * them when the options ask (keep_labels or select). types: the format's types are
+ * LAMMPS types. */
+void io_builder_keep_labels(io_builder *b, int types);
+/* Copies at most size - 1 characters of s (len of them), trimmed of blanks, into dst. */
+void io_label_copy(char *dst, size_t size, const char *s, size_t len);
 /* Grows capacity to at least n (exact when n is a known count). */
 rbf_status io_builder_reserve(io_builder *b, size_t n);
 rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long line);
@@ -183,6 +194,12 @@ rbf_status io_fail_attribute(rbf_io_error *err, unsigned long long line, const c
 /* "name[k]" -> base name length and component k (0 and strlen without brackets);
  * returns 0 if the brackets are malformed. */
 int io_column_component(const char *name, size_t *base_len, unsigned *k);
+
+/* rbf_selection_compile without resetting err (keeps the file being read). */
+rbf_status io_selection_compile(const char *text, rbf_selection **out, rbf_io_error *err);
+/* Applies options.select to a frame just read (no-op without one). */
+rbf_status io_apply_select(const rbf_read_options *opt, rbf_particle_data *out,
+                           rbf_io_error *err);
 
 /* ------------------------------------------------------------------ binary */
 /* Bytes left in a file of known size; ~0 when the size is unknown (compressed). */

@@ -51,6 +51,12 @@ rbf_status io_check_options(const rbf_read_options *o, rbf_io_error *err)
         bad = "npy_fields (needs field_mode RBF_FIELD_TYPE: the ids are the types)";
     if (bad)
         return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "bad read option: %s", bad);
+    if (o->select) { /* a malformed selection is reported before the file is read */
+        rbf_selection *sel;
+        rbf_status st = io_selection_compile(o->select, &sel, err);
+        rbf_selection_free(sel);
+        return st;
+    }
     return RBF_OK;
 }
 
@@ -70,6 +76,7 @@ void rbf_particle_data_free(rbf_particle_data *d)
     free(d->value);
     free(d->field);
     free(d->attribute);
+    free(d->labels);
     if (d->field_names)
         for (f = 0; f < d->num_fields; f++)
             free(d->field_names[f]);

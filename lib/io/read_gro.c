@@ -7,6 +7,7 @@
  * so the angstrom radius tables fit. Frames follow each other. */
 #include "io_internal.h"
 
+#include <math.h>
 #include <string.h>
 
 #define GRO_NM_TO_ANGSTROM 10.0
@@ -49,12 +50,13 @@ static rbf_status velocity(io_builder *b, const io_lines *lr, size_t width, int 
     return RBF_OK;
 }
 
-static rbf_status parse_atom(io_builder *b, const io_lines *lr, size_t width)
+static rbf_status parse_atom(io_builder *b, const io_lines *lr, size_t width, uint32_t index)
 {
     rbf_status st;
     static const char *const axis[3] = {"x", "y", "z"};
     char res[8], name[8], name4[5], f[24], sym[3];
     io_atom a;
+    rbf_atom_label label;
     size_t k, n;
     if (lr->len < 20 + 3 * width)
         return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
@@ -85,6 +87,19 @@ static rbf_status parse_atom(io_builder *b, const io_lines *lr, size_t width)
                        "unknown element for atom '%s' in residue '%s'" IO_UNKNOWN_HINT, name,
                        res);
     a.type = (uint32_t)a.z;
+    if (b->per_labels) {
+        double v;
+        memset(&label, 0, sizeof label);
+        label.index = index;
+        io_label_copy(label.name, sizeof label.name, name, strlen(name));
+        io_label_copy(label.resname, sizeof label.resname, res, strlen(res));
+        io_fixed_field(lr->line, lr->len, 1, 5, f, sizeof f);
+        if (io_parse_double(f, &v) || !(v >= -1e9 && v <= 1e9) || v != floor(v))
+            return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                           "residue number in columns 1-5 is '%s', not an integer", f);
+        label.resid = (int32_t)v;
+        a.label = &label;
+    }
     if (b->per_attribute &&
         (st = velocity(b, lr, width, velocity_component(b->opt->attribute_column),
                        &a.attribute)) != RBF_OK)
@@ -130,6 +145,7 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
     io_lines_init(&lr, src);
     io_builder_init(&b, opt, err, rm, 0,
                     opt->field_mode == RBF_FIELD_ONE ? IO_KEY_NONE : IO_KEY_ELEMENT);
+    io_builder_keep_labels(&b, 0);
     for (f = 0;; f++) {
         unsigned long long count, i;
         io_tokens t;
@@ -171,7 +187,7 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
                 continue;
             if (i == 0)
                 width = field_width(lr.line, lr.len);
-            st = parse_atom(&b, &lr, width);
+            st = parse_atom(&b, &lr, width, (uint32_t)i);
         }
         if (st == RBF_OK)
             st = need_line(&lr, err, "the box line that ends a GRO frame");

@@ -192,6 +192,7 @@ static rbf_status start_frame(io_builder *b, const rbf_read_options *opt, const 
     else if (opt->field_mode == RBF_FIELD_TYPE)
         key = IO_KEY_TYPE;
     io_builder_init(b, opt, b->err, rm, c->value >= 0, key);
+    io_builder_keep_labels(b, 1);
     return RBF_OK;
 }
 

@@ -353,6 +353,7 @@ rbf_status io_read_lammps_data(io_source *src, const rbf_read_options *opt,
                             opt->field_mode == RBF_FIELD_ONE     ? IO_KEY_NONE
                             : opt->field_mode == RBF_FIELD_TYPE ? IO_KEY_TYPE
                                                                  : IO_KEY_ELEMENT);
+            io_builder_keep_labels(&b, 1);
             if ((st = io_builder_reserve(&b, io_plausible_count(src, d.natoms))) != RBF_OK)
                 break;
             started = 1;

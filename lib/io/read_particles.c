@@ -158,8 +158,9 @@ rbf_status io_pick_format(const char *name, const rbf_read_options *opt,
     return RBF_OK;
 }
 
-rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
-                         const rbf_read_options *opt, rbf_particle_data *out, rbf_io_error *err)
+static rbf_status run_format(io_source *src, const char *path, rbf_format f,
+                             const rbf_read_options *opt, rbf_particle_data *out,
+                             rbf_io_error *err)
 {
     if (opt->value_mode == RBF_VALUE_MASS_DENSITY) /* needs masses and smoothing radii */
         return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
@@ -179,6 +180,13 @@ rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
     case RBF_FORMAT_XTC: return io_read_xtc(src, opt, out, err);
     default: return io_fail(err, RBF_IO_ERR_FORMAT, 0, "format cannot be read from here");
     }
+}
+
+rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
+                         const rbf_read_options *opt, rbf_particle_data *out, rbf_io_error *err)
+{
+    rbf_status st = run_format(src, path, f, opt, out, err);
+    return st == RBF_OK ? io_apply_select(opt, out, err) : st;
 }
 
 rbf_status io_start(const char *name, const rbf_read_options **opt,
@@ -212,9 +220,10 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
         (st = io_check_regular(path, err)) != RBF_OK ||
         (st = io_pick_format(path, opt, &f, err)) != RBF_OK)
         return st;
-    if (f == RBF_FORMAT_HDF5)
-        st = io_read_hdf5(path, opt, out, err);
-    else if ((st = io_source_open(&src, path, err)) == RBF_OK) {
+    if (f == RBF_FORMAT_HDF5) {
+        if ((st = io_read_hdf5(path, opt, out, err)) == RBF_OK)
+            st = io_apply_select(opt, out, err);
+    } else if ((st = io_source_open(&src, path, err)) == RBF_OK) {
         st = io_run_reader(&src, path, f, opt, out, err);
         io_source_close(&src);
     }

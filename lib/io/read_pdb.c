@@ -5,6 +5,7 @@
 #include "io_internal.h"
 
 #include <ctype.h>
+#include <math.h>
 #include <string.h>
 
 /* Element from columns 77-78, else from the atom name (13-16) and residue name
@@ -70,13 +71,54 @@ static rbf_status number(io_builder *b, const io_lines *lr, size_t from, const c
     return RBF_OK;
 }
 
-static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int vcol, int acol)
+/* Name, residue, chain and segment of a record, as MDAnalysis reads them; index
+ * counts every record of the model, skipped alternate locations too. */
+static rbf_status fill_label(rbf_atom_label *l, const io_lines *lr, uint32_t index,
+                             io_builder *b)
+{
+    const char *s = lr->line;
+    size_t len = lr->len;
+    char f[8];
+    double v;
+    memset(l, 0, sizeof *l);
+    l->index = index;
+    io_label_copy(l->name, sizeof l->name, s + 12, len >= 16 ? 4 : len - 12);
+    io_label_copy(l->resname, sizeof l->resname, len > 17 ? s + 17 : s,
+                  len >= 21 ? 4 : len > 17 ? len - 17 : 0);
+    io_label_copy(l->chain, sizeof l->chain, len > 21 ? s + 21 : s, len > 21 ? 1 : 0);
+    io_label_copy(l->segid, sizeof l->segid, len > 72 ? s + 72 : s,
+                  len >= 76 ? 4 : len > 72 ? len - 72 : 0);
+    io_fixed_field(s, len, 23, 26, f, sizeof f);
+    if (f[0] && (io_parse_double(f, &v) || !(v >= -1e9 && v <= 1e9) || v != floor(v)))
+        return io_fail(b->err, RBF_IO_ERR_PARSE, lr->lineno,
+                       "residue number in columns 23-26 is '%s', not an integer", f);
+    l->resid = f[0] ? (int32_t)v : 0;
+    return RBF_OK;
+}
+
+/* MDAnalysis' rule: a file without segment ids takes its chains as segments. */
+static void segids_from_chains(rbf_particle_data *d)
+{
+    size_t i;
+    if (!d->labels)
+        return;
+    for (i = 0; i < d->n; i++)
+        if (d->labels[i].segid[0])
+            return;
+    for (i = 0; i < d->n; i++)
+        strcpy(d->labels[i].segid, d->labels[i].chain);
+}
+
+static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int vcol, int acol,
+                              uint32_t *records)
 {
     static const char *const axis[3] = {"x", "y", "z"};
     io_atom a;
+    rbf_atom_label label;
     char sym[3];
     int k;
     rbf_status st;
+    uint32_t index = (*records)++;
     if (lr->len > 16 && lr->line[16] != ' ' && lr->line[16] != 'A' && lr->line[16] != '1')
         return RBF_OK; /* alternate location */
     if (lr->len < 54)
@@ -103,6 +145,11 @@ static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int v
                        "unknown element '%s' (from columns 77-78, or the atom name "
                        "13-16 and residue 18-21)" IO_UNKNOWN_HINT, sym);
     a.type = (uint32_t)a.z;
+    if (b->per_labels) {
+        if ((st = fill_label(&label, lr, index, b)) != RBF_OK)
+            return st;
+        a.label = &label;
+    }
     return io_builder_add(b, &a, lr->lineno);
 }
 
@@ -134,12 +181,14 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     rbf_status st;
     int rcol, vcol, acol, r;
     unsigned models = 0;
+    uint32_t records = 0;
     int in_target = opt->frame == 0; /* atoms before any MODEL belong to model 0 */
     if ((st = pdb_modes(opt, &rm, &rcol, &vcol, &acol, err)) != RBF_OK)
         return st;
     io_lines_init(&lr, src);
     io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT,
                     opt->field_mode == RBF_FIELD_ONE ? IO_KEY_NONE : IO_KEY_ELEMENT);
+    io_builder_keep_labels(&b, 0);
     while ((r = io_lines_next(&lr, err, &st)) > 0) {
         const char *l = lr.line;
         if (strncmp(l, "MODEL ", 6) == 0 || strcmp(l, "MODEL") == 0) {
@@ -159,7 +208,7 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
             break;
         } else if (in_target && (strncmp(l, "ATOM  ", 6) == 0 ||
                                  strncmp(l, "HETATM", 6) == 0)) {
-            if ((st = atom_record(&b, &lr, rcol, vcol, acol)) != RBF_OK)
+            if ((st = atom_record(&b, &lr, rcol, vcol, acol, &records)) != RBF_OK)
                 break;
         }
     }
@@ -169,8 +218,8 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
         else if (b.n == 0)
             st = io_fail(err, RBF_ERR_NO_PARTICLES, 0, "no ATOM or HETATM records%s",
                          models ? " in the requested model" : "");
-        else
-            st = io_builder_finish(&b, RBF_FORMAT_PDB, out);
+        else if ((st = io_builder_finish(&b, RBF_FORMAT_PDB, out)) == RBF_OK)
+            segids_from_chains(out);
     }
     io_builder_free(&b);
     io_lines_free(&lr);

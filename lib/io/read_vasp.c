@@ -182,6 +182,7 @@ static rbf_status read_atoms(io_lines *lr, const vasp_header *h, int cartesian,
         return st;
     io_builder_init(&b, opt, err, rm, 0,
                     opt->field_mode == RBF_FIELD_ONE ? IO_KEY_NONE : IO_KEY_ELEMENT);
+    io_builder_keep_labels(&b, 0);
     st = io_builder_reserve(&b, io_plausible_count(lr->src, h->natoms));
     for (s = 0; st == RBF_OK && s < h->nspecies; s++)
         for (i = 0; st == RBF_OK && i < h->count[s]; i++) {

@@ -268,6 +268,7 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
             break;
         io_builder_init(&b, opt, err, rm, value_col != NULL,
                         opt->field_mode == RBF_FIELD_ONE ? IO_KEY_NONE : IO_KEY_ELEMENT);
+        io_builder_keep_labels(&b, 0);
         if ((st = io_builder_reserve(&b, io_plausible_count(src, count))) != RBF_OK)
             break;
         memset(&a, 0, sizeof a);
