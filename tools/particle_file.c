@@ -312,13 +312,13 @@ void rbft_trajectory_close(rbft_trajectory *t)
 typedef enum read_opt {
     R_RADIUS_MODE, R_RADIUS, R_RADIUS_SCALE, R_RADIUS_COLUMN, R_VALUE_MODE, R_VALUE_COLUMN,
     R_FIELD_MODE, R_FRAME, R_PART_TYPE, R_UNKNOWN_ELEMENT_OK, R_NPY_VALUES, R_NPY_RADII,
-    R_NPY_FIELDS, R_COUNT
+    R_NPY_FIELDS, R_SELECT, R_COUNT
 } read_opt;
 
 static const char *const read_opt_names[R_COUNT] = {
     "radius-mode", "radius", "radius-scale", "radius-column", "value-mode", "value-column",
     "field-mode", "frame", "part-type", "unknown-element-ok", "npy-values", "npy-radii",
-    "npy-fields"};
+    "npy-fields", "select"};
 
 int rbft_read_option_arity(const char *name)
 {
@@ -436,6 +436,7 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
         opt->npy_fields = arg;
         opt->field_mode = RBF_FIELD_TYPE;
         break;
+    case R_SELECT: opt->select = arg; break; /* checked when the file is read */
     default: break;
     }
     if (m < 0)
@@ -459,7 +460,9 @@ static const char read_options_help_rest[] =
            "  --npy-values F.npy  N values beside .npy positions (implies --value-mode column)\n"
            "  --npy-radii F.npy   N radii beside .npy positions (implies --radius-mode column)\n"
            "  --npy-fields F.npy  N field ids (integers from 0) beside .npy positions\n"
-           "                      (implies --field-mode type)\n";
+           "                      (implies --field-mode type)\n"
+           "  --select \"S\"        keep only the atoms S selects, e.g. \"protein and not\n"
+           "                      name H*\" (docs/selections.md)\n";
 
 const char *rbft_read_options_help(void)
 {

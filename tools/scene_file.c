@@ -68,6 +68,7 @@ rbf_read_options rbft_desc_read_options(const rbft_desc *d)
     o.npy_values = d->npy_values[0] ? d->npy_values : NULL;
     o.npy_radii = d->npy_radii[0] ? d->npy_radii : NULL;
     o.npy_fields = d->npy_fields[0] ? d->npy_fields : NULL;
+    o.select = d->select[0] ? d->select : NULL;
     return o;
 }
 
@@ -129,6 +130,7 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (HAS(RBFT_SET_FRAME)) dst->read.frame = src->read.frame;
     if (HAS(RBFT_SET_PART_TYPE)) dst->read.hdf5_part_type = src->read.hdf5_part_type;
     if (HAS(RBFT_SET_UNKNOWN_OK)) dst->read.unknown_element_ok = src->read.unknown_element_ok;
+    if (HAS(RBFT_SET_SELECT)) memcpy(dst->select, src->select, sizeof dst->select);
     if (HAS(RBFT_SET_NPY)) { /* .npy side files beside .npy positions */
         memcpy(dst->npy_values, src->npy_values, sizeof dst->npy_values);
         memcpy(dst->npy_radii, src->npy_radii, sizeof dst->npy_radii);
@@ -419,7 +421,7 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
                                        "radius_column", "value_mode", "value_column",
                                        "field_mode",  "frame",      "part_type",
                                        "unknown_element_ok", "npy_values", "npy_radii",
-                                       "npy_fields", NULL};
+                                       "npy_fields", "select", NULL};
     const char *col;
     const cJSON *flag;
     uint64_t frame = 0;
@@ -452,6 +454,14 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
                            sizeof d->radius_column)) != RBFT_OK)
             return st;
         rbft_set_add(&set, RBFT_SET_RADIUS_COLUMN);
+    }
+    if ((st = get_str(r, o, "scene.read", "select", &col)) != RBFT_OK)
+        return st;
+    if (col) { /* "" selects every atom; the text is checked when the file is read */
+        if ((st = copy_str(r, "scene.read", "select", col, d->select, sizeof d->select)) !=
+            RBFT_OK)
+            return st;
+        rbft_set_add(&set, RBFT_SET_SELECT);
     }
     if ((st = get_str(r, o, "scene.read", "value_column", &col)) != RBFT_OK)
         return st;
@@ -1186,6 +1196,7 @@ static int add_read(cJSON *scene, const rbft_desc *d, const char *base_dir)
            cJSON_AddStringToObject(o, "radius_column", d->radius_column) &&
            cJSON_AddStringToObject(o, "value_mode", rbft_value_mode_name(r->value_mode)) &&
            cJSON_AddStringToObject(o, "value_column", d->value_column) &&
+           cJSON_AddStringToObject(o, "select", d->select) &&
            cJSON_AddStringToObject(o, "field_mode", rbft_field_mode_name(r->field_mode)) &&
            cJSON_AddNumberToObject(o, "frame", r->frame) &&
            cJSON_AddNumberToObject(o, "part_type", r->hdf5_part_type) &&

@@ -28,6 +28,7 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
         {"npy-values", {RBFT_SET_NPY, RBFT_SET_VALUE_MODE, RBFT_SET_END}},
         {"npy-radii", {RBFT_SET_NPY, RBFT_SET_RADIUS_MODE, RBFT_SET_END}},
         {"npy-fields", {RBFT_SET_NPY, RBFT_SET_FIELD_MODE, RBFT_SET_END}},
+        {"select", {RBFT_SET_SELECT, RBFT_SET_END}},
     };
     size_t k;
     rbft_status st = rbft_read_option_apply(&d->read, name, arg, err);
@@ -50,6 +51,13 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
                              d->read.value_column);
         strcpy(d->value_column, d->read.value_column);
         d->read.value_column = NULL;
+    }
+    if (d->read.select) { /* the selection likewise */
+        if (strlen(d->read.select) >= sizeof d->select)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "--select '%.60s...' is too long (%zu "
+                             "characters at most)", d->read.select, sizeof d->select - 1);
+        strcpy(d->select, d->read.select);
+        d->read.select = NULL;
     }
     { /* the .npy side files likewise */
         const char **src[3] = {&d->read.npy_values, &d->read.npy_radii, &d->read.npy_fields};

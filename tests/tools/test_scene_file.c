@@ -82,6 +82,7 @@ static void make_full(rbft_desc *d)
     d->read.frame = 4000000000u;
     d->read.hdf5_part_type = 5;
     d->read.unknown_element_ok = 1;
+    strcpy(d->select, "protein and name \"C*\" or sphere 1 2 3 4");
     strcpy(d->colormap, "heat,inferno");
     d->range[0] = -1.0f / 3.0f;
     d->range[1] = 7.25f;
@@ -125,6 +126,7 @@ static void check_same_read(const rbft_desc *a, const rbft_desc *b)
     assert_int_equal(a->read.frame, b->read.frame);
     assert_int_equal(a->read.hdf5_part_type, b->read.hdf5_part_type);
     assert_int_equal(a->read.unknown_element_ok, b->read.unknown_element_ok);
+    assert_string_equal(a->select, b->select);
     assert_true(rbft_set_equal(rbft_set_intersect(b->set, RBFT_SET_READ_ALL), RBFT_SET_READ_ALL));
 }
 
