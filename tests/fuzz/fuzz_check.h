@@ -37,12 +37,19 @@ static inline void fuzz_check_data(const rbf_particle_data *d)
     for (f = 0; f < d->num_fields; f++)
         if (!d->field_names[f])
             abort();
+    for (i = 0; d->labels && i < d->n; i++) { /* label strings end inside their arrays */
+        const rbf_atom_label *l = &d->labels[i];
+        if (l->name[sizeof l->name - 1] || l->resname[sizeof l->resname - 1] ||
+            l->chain[sizeof l->chain - 1] || l->segid[sizeof l->segid - 1] ||
+            (i > 0 && l->index <= d->labels[i - 1].index))
+            abort();
+    }
 }
 
 static inline void fuzz_check_failure(const rbf_particle_data *d, const rbf_io_error *e)
 {
     if (d->xyz || d->xyz64 || d->n || d->radius || d->value || d->field || d->field_names ||
-        d->attribute || !e->message[0])
+        d->attribute || d->labels || !e->message[0])
         abort();
 }
 
@@ -57,6 +64,7 @@ static inline rbf_read_options fuzz_options(unsigned char sel, rbf_format format
     o.frame = (sel >> 6) & 1;
     o.positions_double = (sel >> 4) & 1;
     o.max_particles = 1u << 20; /* keep allocations bounded like a real caller would */
+    o.keep_labels = (sel >> 3) & 1; /* the readers' atom names, residues, chains */
     if (sel & 0x80) {
         o.value_mode = RBF_VALUE_COLUMN;
         o.value_column = (sel & 1) ? "charge" : "q";

@@ -5,7 +5,7 @@
 # target crashes or breaks an invariant (the harnesses abort on a broken one).
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
 # Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview)
-# need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file.c)
+# and the selection language (select) need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file.c)
 # also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
 # default build/: run tools/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
@@ -18,7 +18,7 @@ ROOT=$(cd "$HERE/../.." && pwd)
 OUT=${FUZZ_OUT:-/tmp/rbfvol_fuzz}
 CC=${CC_FUZZ:-clang-14}
 BUILD=${RBFVOL_BUILD:-$ROOT/build}
-TARGETS=${*:-"xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview rbfp scene_file"}
+TARGETS=${*:-"xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview select rbfp scene_file"}
 mkdir -p "$OUT"
 
 # The readers without the two files that need the core library (apply.c,
