@@ -156,6 +156,13 @@ typedef struct rbf_read_options {
                                   selects are kept. Checked when the options are. */
     int keep_labels;           /* 1: fill out->labels (atom names, residues, ...) where
                                   the format has them; also on whenever select is set */
+    int keep_virtual_sites;    /* PDB and GRO: 0 (default) drops the massless virtual
+                                  sites of 4- and 5-site water models and lone pairs (an
+                                  atom of a water residue named other than O* or H*, e.g.
+                                  TIP4P's M, MW, OM, TIP5P's LP1, EP1; an LP* or EP* atom
+                                  with no element): they carry no electrons to draw. The
+                                  count is out->virtual_sites. 1 keeps them, as element X
+                                  with the constant radius */
 } rbf_read_options;
 
 rbf_read_options rbf_read_options_default(void);
@@ -192,6 +199,7 @@ typedef struct rbf_particle_data {
                                POSCAR, XDATCAR, TRR and XTC with a box) */
     double cell[3][3];      /* its edge vectors a, b, c as rows, in the positions' unit
                                (angstrom); all 0 when has_cell is 0 */
+    size_t virtual_sites;   /* virtual sites dropped (options.keep_virtual_sites) */
     rbf_atom_label *labels; /* n, or NULL: only with options.keep_labels or select, from
                                the formats that have them (PDB, GRO, XYZ, POSCAR, LAMMPS
                                dump and data; docs/selections.md says which fields) */

@@ -78,6 +78,12 @@ static rbft_status take_data(const char *path, rbf_particle_data *dp, rbft_parti
     out->fields = d.field;
     out->num_fields = d.num_fields;
     out->attribute = d.attribute;
+    free(d.labels); /* asked for by no tool; NULL unless a caller set keep_labels */
+    /* the one line the dropped sites are worth (docs/formats.md) */
+    if (d.virtual_sites)
+        fprintf(stderr, "%s: dropped %zu virtual sites (massless M, MW, LP, EP of 4- and "
+                "5-site water: no element); --keep-virtual-sites keeps them\n", path,
+                d.virtual_sites);
     for (f = 0; f < d.num_fields; ++f) {
         if (d.field_names && d.field_names[f])
             snprintf(out->field_names[f], sizeof out->field_names[f], "%s", d.field_names[f]);
@@ -292,6 +298,8 @@ rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particle
     if (rbf_trajectory_read(t->io, frame, &d, &ioe) != RBF_OK)
         return rbft_fail(err, status_from_io(ioe.status), "%s",
                          rbf_io_error_format(&ioe, buf, sizeof buf));
+    if (frame > 0)
+        d.virtual_sites = 0; /* said once, with frame 0 */
     return take_data(t->path, &d, out, err);
 }
 
@@ -312,18 +320,18 @@ void rbft_trajectory_close(rbft_trajectory *t)
 typedef enum read_opt {
     R_RADIUS_MODE, R_RADIUS, R_RADIUS_SCALE, R_RADIUS_COLUMN, R_VALUE_MODE, R_VALUE_COLUMN,
     R_FIELD_MODE, R_FRAME, R_PART_TYPE, R_UNKNOWN_ELEMENT_OK, R_NPY_VALUES, R_NPY_RADII,
-    R_NPY_FIELDS, R_SELECT, R_COUNT
+    R_NPY_FIELDS, R_SELECT, R_KEEP_VIRTUAL_SITES, R_COUNT
 } read_opt;
 
 static const char *const read_opt_names[R_COUNT] = {
     "radius-mode", "radius", "radius-scale", "radius-column", "value-mode", "value-column",
     "field-mode", "frame", "part-type", "unknown-element-ok", "npy-values", "npy-radii",
-    "npy-fields", "select"};
+    "npy-fields", "select", "keep-virtual-sites"};
 
 int rbft_read_option_arity(const char *name)
 {
     int k = name ? pick(name, read_opt_names, R_COUNT) : -1;
-    return k < 0 ? -1 : k != R_UNKNOWN_ELEMENT_OK;
+    return k < 0 ? -1 : k != R_UNKNOWN_ELEMENT_OK && k != R_KEEP_VIRTUAL_SITES;
 }
 
 static int parse_positive(const char *s, float *out)
@@ -388,9 +396,9 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
     unsigned long u = 0;
     if (!opt || k < 0)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "unknown read option '--%s'", name ? name : "");
-    if (k != R_UNKNOWN_ELEMENT_OK && !arg)
+    if (k != R_UNKNOWN_ELEMENT_OK && k != R_KEEP_VIRTUAL_SITES && !arg)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s needs a value", name);
-    if (k != R_UNKNOWN_ELEMENT_OK && !arg[0])
+    if (k != R_UNKNOWN_ELEMENT_OK && k != R_KEEP_VIRTUAL_SITES && !arg[0])
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s needs a non-empty value", name);
     switch ((read_opt)k) {
     case R_RADIUS_MODE:
@@ -437,6 +445,7 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
         opt->field_mode = RBF_FIELD_TYPE;
         break;
     case R_SELECT: opt->select = arg; break; /* checked when the file is read */
+    case R_KEEP_VIRTUAL_SITES: opt->keep_virtual_sites = 1; break;
     default: break;
     }
     if (m < 0)
@@ -462,7 +471,9 @@ static const char read_options_help_rest[] =
            "  --npy-fields F.npy  N field ids (integers from 0) beside .npy positions\n"
            "                      (implies --field-mode type)\n"
            "  --select \"S\"        keep only the atoms S selects, e.g. \"protein and not\n"
-           "                      name H*\" (docs/selections.md)\n";
+           "                      name H*\" (docs/selections.md)\n"
+           "  --keep-virtual-sites  keep the massless sites of TIP4P/TIP5P water (M, MW,\n"
+           "                      LP, EP) as element X with --radius (default: dropped)\n";
 
 const char *rbft_read_options_help(void)
 {

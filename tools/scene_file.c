@@ -131,6 +131,8 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (HAS(RBFT_SET_PART_TYPE)) dst->read.hdf5_part_type = src->read.hdf5_part_type;
     if (HAS(RBFT_SET_UNKNOWN_OK)) dst->read.unknown_element_ok = src->read.unknown_element_ok;
     if (HAS(RBFT_SET_SELECT)) memcpy(dst->select, src->select, sizeof dst->select);
+    if (HAS(RBFT_SET_KEEP_VIRTUAL))
+        dst->read.keep_virtual_sites = src->read.keep_virtual_sites;
     if (HAS(RBFT_SET_NPY)) { /* .npy side files beside .npy positions */
         memcpy(dst->npy_values, src->npy_values, sizeof dst->npy_values);
         memcpy(dst->npy_radii, src->npy_radii, sizeof dst->npy_radii);
@@ -421,7 +423,7 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
                                        "radius_column", "value_mode", "value_column",
                                        "field_mode",  "frame",      "part_type",
                                        "unknown_element_ok", "npy_values", "npy_radii",
-                                       "npy_fields", "select", NULL};
+                                       "npy_fields", "select", "keep_virtual_sites", NULL};
     const char *col;
     const cJSON *flag;
     uint64_t frame = 0;
@@ -495,6 +497,13 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
             return bad_type(r, "scene.read", "unknown_element_ok", "true or false");
         d->read.unknown_element_ok = cJSON_IsTrue(flag) ? 1 : 0;
         rbft_set_add(&set, RBFT_SET_UNKNOWN_OK);
+    }
+    flag = member(o, "keep_virtual_sites");
+    if (flag) {
+        if (!cJSON_IsBool(flag))
+            return bad_type(r, "scene.read", "keep_virtual_sites", "true or false");
+        d->read.keep_virtual_sites = cJSON_IsTrue(flag) ? 1 : 0;
+        rbft_set_add(&set, RBFT_SET_KEEP_VIRTUAL);
     }
     d->set = rbft_set_union(d->set, set);
     return RBFT_OK;
@@ -1200,7 +1209,8 @@ static int add_read(cJSON *scene, const rbft_desc *d, const char *base_dir)
            cJSON_AddStringToObject(o, "field_mode", rbft_field_mode_name(r->field_mode)) &&
            cJSON_AddNumberToObject(o, "frame", r->frame) &&
            cJSON_AddNumberToObject(o, "part_type", r->hdf5_part_type) &&
-           cJSON_AddBoolToObject(o, "unknown_element_ok", r->unknown_element_ok != 0);
+           cJSON_AddBoolToObject(o, "unknown_element_ok", r->unknown_element_ok != 0) &&
+           cJSON_AddBoolToObject(o, "keep_virtual_sites", r->keep_virtual_sites != 0);
 }
 
 static int add_classification(cJSON *root, const rbft_desc *d, const char *base_dir)

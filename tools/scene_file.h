@@ -96,6 +96,7 @@ enum rbft_set_item {
     RBFT_SET_ADAPTIVE_STEPS = 64,
     RBFT_SET_AMPLITUDE_TOLERANCE = 65,
     RBFT_SET_SELECT = 66, /* scene.read.select */
+    RBFT_SET_KEEP_VIRTUAL = 67, /* scene.read.keep_virtual_sites */
     RBFT_SET_COUNT
 };
 /* the set must hold every item (a negative array size stops the build otherwise) */
@@ -105,7 +106,7 @@ typedef char rbft_set_holds_every_item[RBFT_SET_COUNT <= 64 * RBFT_SET_WORDS ? 1
     RBFT_SET_OF(RBFT_SET_RADIUS_MODE, RBFT_SET_RADIUS, RBFT_SET_RADIUS_SCALE,               \
                 RBFT_SET_RADIUS_COLUMN, RBFT_SET_VALUE_MODE, RBFT_SET_VALUE_COLUMN,         \
                 RBFT_SET_FIELD_MODE, RBFT_SET_FRAME, RBFT_SET_PART_TYPE, RBFT_SET_UNKNOWN_OK,  \
-                RBFT_SET_SELECT)
+                RBFT_SET_SELECT, RBFT_SET_KEEP_VIRTUAL)
 
 typedef enum rbft_source { RBFT_SOURCE_GENERATOR = 0, RBFT_SOURCE_FILE } rbft_source;
 

@@ -29,6 +29,7 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
         {"npy-radii", {RBFT_SET_NPY, RBFT_SET_RADIUS_MODE, RBFT_SET_END}},
         {"npy-fields", {RBFT_SET_NPY, RBFT_SET_FIELD_MODE, RBFT_SET_END}},
         {"select", {RBFT_SET_SELECT, RBFT_SET_END}},
+        {"keep-virtual-sites", {RBFT_SET_KEEP_VIRTUAL, RBFT_SET_END}},
     };
     size_t k;
     rbft_status st = rbft_read_option_apply(&d->read, name, arg, err);

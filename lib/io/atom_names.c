@@ -56,6 +56,14 @@ static const char *const ligand_elements[] = {"CL", "BR", "FE", "ZN", "MG", "MN"
                                               "NI", "SE", "SI", "AL", "AS", "PT", "AU",
                                               "AG", "LI", NULL};
 
+/* "NA" and "NA+", "CL" and "CL-", "MG" and "MG2+": a residue named as its ion. */
+static int same_but_charge(const char *letters, const char *res)
+{
+    size_t n = strlen(letters);
+    return strncmp(letters, res, n) == 0 && res[n] && strspn(res + n, "0123456789+-") ==
+                                                          strlen(res + n);
+}
+
 /* Upper-cases s into dst (at most size-1 chars) without blanks. */
 static void upper_trim(const char *s, size_t len, char *dst, size_t size)
 {
@@ -64,6 +72,24 @@ static void upper_trim(const char *s, size_t len, char *dst, size_t size)
         if (s[i] != ' ' && n + 1 < size)
             dst[n++] = (char)toupper((unsigned char)s[i]);
     dst[n] = '\0';
+}
+
+static const char *const water_residues[] = {"HOH", "WAT", "SOL", "H2O", "DOD", "TIP",
+                                             "TIP3", "TIP4", "TIP5", "SPC", "T3P", "T4P",
+                                             "T5P", "SPCE", "OH2", "HHO", "OHH", "TIP2",
+                                             NULL};
+
+int io_is_virtual_site(const char *name4, const char *residue)
+{
+    char name[8], res[8];
+    const char *p;
+    upper_trim(name4, 4, name, sizeof name);
+    upper_trim(residue ? residue : "", residue ? strlen(residue) : 0, res, sizeof res);
+    for (p = name; *p && isdigit((unsigned char)*p); p++)
+        ;
+    if (in_list(res, water_residues)) /* a water holds only O and H, or sites */
+        return (*p && *p != 'O' && *p != 'H') || strcmp(p, "OM") == 0;
+    return strncmp(p, "LP", 2) == 0 || strncmp(p, "EP", 2) == 0;
 }
 
 int io_element_from_name(const char *name4, const char *residue, char sym[3])
@@ -93,7 +119,8 @@ int io_element_from_name(const char *name4, const char *residue, char sym[3])
             strcpy(sym, ion_names[i].element);
             return rbf_element_from_symbol(sym, strlen(sym));
         }
-    if (n <= 2 && res[0] && (strcmp(letters, res) == 0 || strcmp(name, res) == 0) &&
+    if (n <= 2 && res[0] &&
+        (strcmp(letters, res) == 0 || strcmp(name, res) == 0 || same_but_charge(letters, res)) &&
         (z = rbf_element_from_symbol(letters, n)) != 0) { /* one-atom ion residue */
         memcpy(sym, letters, n);
         return z;

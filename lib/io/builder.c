@@ -184,7 +184,9 @@ rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long li
             b->xyz[3 * i + k] = (float)a->xyz[k];
     }
     if (b->per_radius) {
-        if (b->radius_mode == RBF_RADIUS_COVALENT || b->radius_mode == RBF_RADIUS_VDW) {
+        if (a->virtual_site) {
+            b->radius[i] = b->opt->radius * b->opt->radius_scale;
+        } else if (b->radius_mode == RBF_RADIUS_COVALENT || b->radius_mode == RBF_RADIUS_VDW) {
             if ((st = io_element_radius(b, a->z, NULL, line, &b->radius[i])) != RBF_OK)
                 return st;
         } else {

@@ -138,6 +138,7 @@ rbf_status io_builder_finish(io_builder *b, rbf_format format, rbf_particle_data
     out->attribute = b->attribute;
     out->field = b->key;
     out->labels = b->labels;
+    out->virtual_sites = b->virtual_sites;
     out->const_radius = b->opt->radius * b->opt->radius_scale;
     out->const_value = b->opt->value;
     out->format = format;

@@ -133,6 +133,7 @@ typedef struct io_builder {
     int per_labels;               /* labels asked (keep_labels or select) and the reader has them */
     int label_types;              /* the format's types are LAMMPS types (into label.type) */
     rbf_atom_label *labels;
+    size_t virtual_sites;         /* dropped ones (keep_virtual_sites 0) */
 } io_builder;
 
 /* One particle as a reader sees it. Radius/value are used per the resolved modes. */
@@ -145,6 +146,7 @@ typedef struct io_atom {
     double attribute; /* options.attribute_column, when asked */
     const rbf_atom_label *label; /* names and residue, or NULL (index = order of arrival);
                                     z and type are filled from this atom */
+    int virtual_site; /* kept virtual site: element X with the constant radius */
 } io_atom;
 
 void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *err,
@@ -175,6 +177,9 @@ void io_builder_free(io_builder *b);
 /* Element of an atom named name4 (4 name columns, as in PDB 13-16) in residue
  * `residue`, for files without element columns; sym gets the symbol tried. */
 int io_element_from_name(const char *name4, const char *residue, char sym[3]);
+/* 1 if an atom named name4 in `residue` (with no element column) is a virtual site of a
+ * 4- or 5-site water model or a lone pair (rbf_read_options.keep_virtual_sites). */
+int io_is_virtual_site(const char *name4, const char *residue);
 /* Appended to unknown-element messages: the option that accepts such atoms. */
 #define IO_UNKNOWN_HINT " (unknown_element_ok, --unknown-element-ok in the tools, " \
                         "gives unknown elements the constant radius)"

@@ -80,7 +80,15 @@ static rbf_status parse_atom(io_builder *b, const io_lines *lr, size_t width, ui
     memcpy(name4, name, n);
     name4[4] = '\0';
     a.z = io_element_from_name(name4, res, sym);
-    if (a.z == 0 && !b->opt->unknown_element_ok &&
+    if (io_is_virtual_site(name4, res)) { /* by name: CHARMM's TIP4P OM would guess O */
+        if (!b->opt->keep_virtual_sites) {
+            b->virtual_sites++;
+            return RBF_OK;
+        }
+        a.virtual_site = 1;
+        a.z = 0; /* element X, whatever the name suggests */
+    }
+    if (a.z == 0 && !a.virtual_site && !b->opt->unknown_element_ok &&
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
          b->radius_mode == RBF_RADIUS_VDW))
         return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
@@ -196,8 +204,9 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
         if (f < opt->frame)
             continue;
         if (b.n == 0)
-            st = io_fail(err, RBF_ERR_NO_PARTICLES, lr.lineno, "frame %u has no atoms",
-                         f + src->frame_base);
+            st = io_fail(err, RBF_ERR_NO_PARTICLES, lr.lineno, "frame %u has no atoms%s",
+                         f + src->frame_base, b.virtual_sites ? " but virtual sites "
+                         "(keep_virtual_sites, --keep-virtual-sites in the tools, keeps them)" : "");
         else
             st = io_builder_finish(&b, RBF_FORMAT_GRO, out);
         break;

@@ -26,6 +26,22 @@ static int pdb_element(const char *line, size_t len, char sym[3])
     return io_element_from_name(name, res, sym);
 }
 
+/* A massless site of a 4- or 5-site water or a lone pair (options.keep_virtual_sites),
+ * by its name when columns 77-78 name no element (CHARMM's TIP4P OM would guess O). */
+static int pdb_virtual_site(const char *line, size_t len)
+{
+    char name[5], res[5], el[3];
+    io_fixed_field(line, len, 77, 78, el, sizeof el);
+    if (el[0] && !isdigit((unsigned char)el[0]) && rbf_element_from_symbol(el, strlen(el)))
+        return 0;
+    memset(name, ' ', 4);
+    name[4] = '\0';
+    if (len > 12)
+        memcpy(name, line + 12, len >= 16 ? 4 : len - 12);
+    io_fixed_field(line, len, 18, 21, res, sizeof res);
+    return io_is_virtual_site(name, res);
+}
+
 static int column_of(const char *name)
 {
     if (!name)
@@ -138,7 +154,15 @@ static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int v
         (st = number(b, lr, (size_t)acol, "attribute column", &a.attribute)) != RBF_OK)
         return st;
     a.z = pdb_element(lr->line, lr->len, sym);
-    if (a.z == 0 && !b->opt->unknown_element_ok &&
+    if (pdb_virtual_site(lr->line, lr->len)) {
+        if (!b->opt->keep_virtual_sites) {
+            b->virtual_sites++;
+            return RBF_OK;
+        }
+        a.virtual_site = 1;
+        a.z = 0; /* element X, whatever the name suggests */
+    }
+    if (a.z == 0 && !a.virtual_site && !b->opt->unknown_element_ok &&
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
          b->radius_mode == RBF_RADIUS_VDW))
         return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
@@ -216,8 +240,10 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
         if (b.n == 0 && opt->frame > 0 && opt->frame >= (models ? models : 1))
             st = io_fail_frame(err, opt->frame, models ? models : 1, "model");
         else if (b.n == 0)
-            st = io_fail(err, RBF_ERR_NO_PARTICLES, 0, "no ATOM or HETATM records%s",
-                         models ? " in the requested model" : "");
+            st = io_fail(err, RBF_ERR_NO_PARTICLES, 0, "no ATOM or HETATM records%s%s",
+                         models ? " in the requested model" : "",
+                         b.virtual_sites ? " but virtual sites (keep_virtual_sites, "
+                         "--keep-virtual-sites in the tools, keeps them)" : "");
         else if ((st = io_builder_finish(&b, RBF_FORMAT_PDB, out)) == RBF_OK)
             segids_from_chains(out);
     }

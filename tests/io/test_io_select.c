@@ -33,7 +33,7 @@ static rbf_read_options label_options(void)
 {
     rbf_read_options o = rbf_read_options_default();
     o.keep_labels = 1;
-    o.unknown_element_ok = 1; /* the TIP4P sample's virtual sites MW */
+    o.keep_virtual_sites = 1; /* the TIP4P sample's MW, which MDAnalysis keeps */
     o.field_mode = RBF_FIELD_ELEMENT;
     return o;
 }

@@ -83,6 +83,7 @@ static void make_full(rbft_desc *d)
     d->read.hdf5_part_type = 5;
     d->read.unknown_element_ok = 1;
     strcpy(d->select, "protein and name \"C*\" or sphere 1 2 3 4");
+    d->read.keep_virtual_sites = 1;
     strcpy(d->colormap, "heat,inferno");
     d->range[0] = -1.0f / 3.0f;
     d->range[1] = 7.25f;
@@ -127,6 +128,7 @@ static void check_same_read(const rbft_desc *a, const rbft_desc *b)
     assert_int_equal(a->read.hdf5_part_type, b->read.hdf5_part_type);
     assert_int_equal(a->read.unknown_element_ok, b->read.unknown_element_ok);
     assert_string_equal(a->select, b->select);
+    assert_int_equal(a->read.keep_virtual_sites, b->read.keep_virtual_sites);
     assert_true(rbft_set_equal(rbft_set_intersect(b->set, RBFT_SET_READ_ALL), RBFT_SET_READ_ALL));
 }
 
