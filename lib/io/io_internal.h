@@ -177,6 +177,9 @@ void io_builder_free(io_builder *b);
 /* Element of an atom named name4 (4 name columns, as in PDB 13-16) in residue
  * `residue`, for files without element columns; sym gets the symbol tried. */
 int io_element_from_name(const char *name4, const char *residue, char sym[3]);
+/* The element whose standard atomic weight a force-field mass is (lib/io/element_masses.c),
+ * 0 if none or two are within its tolerance. */
+int io_element_from_mass(double mass);
 /* 1 if an atom named name4 in `residue` (with no element column) is a virtual site of a
  * 4- or 5-site water model or a lone pair (rbf_read_options.keep_virtual_sites). */
 int io_is_virtual_site(const char *name4, const char *residue);

@@ -5,7 +5,8 @@
  * named after '#' on the Atoms line as write_data does; without it the style is
  * guessed from the column count (5 atomic, 7 full; 6 is ambiguous). Rows may end
  * with three image flags (ignored: positions are read as stored). "# Si" after a
- * Masses row, or an "Atom Type Labels" section, gives that type an element.
+ * Masses row, or an "Atom Type Labels" section, gives that type an element; an
+ * unlabelled type takes the element its mass is (io_element_from_mass).
  * Sections after Atoms are not read; Masses must come before Atoms, as
  * write_data writes them. */
 #include "io_internal.h"
@@ -189,8 +190,11 @@ static rbf_status resolve(lmp_data *d, const rbf_read_options *opt, unsigned lon
     const char *v = opt->value_column, *r = io_radius_column(opt);
     int labelled = d->ntypes > 0;
     unsigned long long t;
-    for (t = 1; t <= d->ntypes; t++)
+    for (t = 1; t <= d->ntypes; t++) {
+        if (d->z[t] == 0) /* no label: the element of its mass, if it is one */
+            d->z[t] = io_element_from_mass(d->mass[t]);
         labelled = labelled && d->z[t] != 0;
+    }
     d->value_col = d->radius_col = -1;
     d->rm = opt->radius_mode;
     if (d->rm == RBF_RADIUS_AUTO)
@@ -276,8 +280,8 @@ static rbf_status atom_row(lmp_data *d, io_builder *b, io_lines *lr)
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
          b->radius_mode == RBF_RADIUS_VDW))
         return io_fail(b->err, RBF_IO_ERR_UNKNOWN_ELEMENT, lr->lineno,
-                       "type %llu has no element (label Masses rows with '# Si')" IO_UNKNOWN_HINT,
-                       type);
+                       "type %llu has no element (its mass %g is no element's; label Masses "
+                       "rows with '# Si')" IO_UNKNOWN_HINT, type, d->mass ? d->mass[type] : 0.0);
     return io_builder_add(b, &a, lr->lineno);
 }
 
