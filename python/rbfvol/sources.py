@@ -111,8 +111,10 @@ def read_file(path, format="auto", radius_mode="auto", value_mode="constant", fi
     radius_column, smoothing_factor, value, value_column, unknown_element_ok,
     frame, hdf5_part_type, hdf5_coordinates, npy_values, npy_radii,
     max_particles, attribute_column (a per-particle column kept as the Scene's
-    attribute, for render(attribute_colormap=...)). Reader errors raise RbfError
-    with file and line."""
+    attribute, for render(attribute_colormap=...)), select (keep only the atoms a
+    selection such as "protein and not name H*" selects; docs/selections.md),
+    keep_virtual_sites (keep TIP4P/TIP5P M, MW, LP sites, dropped by default).
+    Reader errors raise RbfError with file and line."""
     opts = dict(options)
     for key, table, given in (("format", _FORMATS, format), ("radius_mode", _RADIUS_MODES, radius_mode),
                               ("value_mode", _VALUE_MODES, value_mode),

@@ -116,13 +116,19 @@ def test_read_file_and_reader_errors(tmp_path):
 def test_read_file_gro_matches_mdanalysis():
     """GROMACS .gro by rbfvol_io (format="gro"; nm converted to angstrom) against
     MDAnalysis' own GRO reader of the same file (MDAnalysisTests): positions,
-    atom count, and the velocity column kept as the attribute."""
+    atom count, and the velocity column kept as the attribute. The file is TIP4P
+    water: its virtual sites MW are dropped unless kept (docs/formats.md)."""
     MDAnalysis = pytest.importorskip("MDAnalysis")
     from MDAnalysisTests.datafiles import GRO, GRO_velocity
     u = MDAnalysis.Universe(GRO)
-    s = rbfvol.read_file(GRO, format="gro", radius=1.0, radius_mode="constant")
+    s = rbfvol.read_file(GRO, format="gro", radius=1.0, radius_mode="constant",
+                         keep_virtual_sites=True)
     assert s.num_particles == u.atoms.n_atoms == 47681
     assert np.allclose(s._state.inputs["positions"], u.atoms.positions, atol=1e-3)
+    real = u.select_atoms("not name MW")
+    s = rbfvol.read_file(GRO, format="gro", radius=1.0, radius_mode="constant")
+    assert s.num_particles == real.n_atoms == 47681 - 11084
+    assert np.allclose(s._state.inputs["positions"], real.positions, atol=1e-3)
     uv = MDAnalysis.Universe(GRO_velocity)
     sv = rbfvol.read_file(GRO_velocity, format="gro", radius=1.0, radius_mode="constant",
                           attribute_column="vx")
