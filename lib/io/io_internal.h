@@ -130,6 +130,10 @@ typedef struct io_builder {
     float *attribute;
     double *xyz64;
     uint32_t *key;                /* atomic number or type; becomes the field id */
+    int per_labels;               /* labels asked (keep_labels or select) and the reader has them */
+    int label_types;              /* the format's types are LAMMPS types (into label.type) */
+    rbf_atom_label *labels;
+    size_t virtual_sites;         /* dropped ones (keep_virtual_sites 0) */
 } io_builder;
 
 /* One particle as a reader sees it. Radius/value are used per the resolved modes. */
@@ -140,10 +144,19 @@ typedef struct io_atom {
     double radius;    /* raw column or smoothing length (before scale and factor) */
     double value;
     double attribute; /* options.attribute_column, when asked */
+    const rbf_atom_label *label; /* names and residue, or NULL (index = order of arrival);
+                                    z and type are filled from this atom */
+    int virtual_site; /* kept virtual site: element X with the constant radius */
 } io_atom;
 
 void io_builder_init(io_builder *b, const rbf_read_options *opt, rbf_io_error *err,
                      rbf_radius_mode radius_mode, int per_value, io_key_kind key_kind);
+/* Called by a reader whose format has labels, right after io_builder_init: keeps
+ * them when the options ask (keep_labels or select). types: the format's types are
+ * LAMMPS types. */
+void io_builder_keep_labels(io_builder *b, int types);
+/* Copies at most size - 1 characters of s (len of them), trimmed of blanks, into dst. */
+void io_label_copy(char *dst, size_t size, const char *s, size_t len);
 /* Grows capacity to at least n (exact when n is a known count). */
 rbf_status io_builder_reserve(io_builder *b, size_t n);
 rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long line);
@@ -164,6 +177,12 @@ void io_builder_free(io_builder *b);
 /* Element of an atom named name4 (4 name columns, as in PDB 13-16) in residue
  * `residue`, for files without element columns; sym gets the symbol tried. */
 int io_element_from_name(const char *name4, const char *residue, char sym[3]);
+/* The element whose standard atomic weight a force-field mass is (lib/io/element_masses.c),
+ * 0 if none or two are within its tolerance. */
+int io_element_from_mass(double mass);
+/* 1 if an atom named name4 in `residue` (with no element column) is a virtual site of a
+ * 4- or 5-site water model or a lone pair (rbf_read_options.keep_virtual_sites). */
+int io_is_virtual_site(const char *name4, const char *residue);
 /* Appended to unknown-element messages: the option that accepts such atoms. */
 #define IO_UNKNOWN_HINT " (unknown_element_ok, --unknown-element-ok in the tools, " \
                         "gives unknown elements the constant radius)"
@@ -183,6 +202,12 @@ rbf_status io_fail_attribute(rbf_io_error *err, unsigned long long line, const c
 /* "name[k]" -> base name length and component k (0 and strlen without brackets);
  * returns 0 if the brackets are malformed. */
 int io_column_component(const char *name, size_t *base_len, unsigned *k);
+
+/* rbf_selection_compile without resetting err (keeps the file being read). */
+rbf_status io_selection_compile(const char *text, rbf_selection **out, rbf_io_error *err);
+/* Applies options.select to a frame just read (no-op without one). */
+rbf_status io_apply_select(const rbf_read_options *opt, rbf_particle_data *out,
+                           rbf_io_error *err);
 
 /* ------------------------------------------------------------------ binary */
 /* Bytes left in a file of known size; ~0 when the size is unknown (compressed). */
