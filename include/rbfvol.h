@@ -196,8 +196,62 @@ typedef struct rbf_camera {
     double height;         /* orthographic: world height of the view, > 0 */
 } rbf_camera;
 
-/* A perspective camera (fov 45 degrees) looking from eye at look_at, up +y. */
+/* A perspective camera (fovy 45 degrees) at eye (0, 0, 5) looking at the
+ * origin, up +y, orthographic height 2. It frames the origin, not your data:
+ * a scene far from the origin renders an empty (background) image with
+ * RBF_OK. Use rbf_camera_fit_scene (or rbf_camera_fit) for a first view. */
 rbf_camera rbf_camera_default(void);
+
+/* ---------------------------------------------------------------- camera fit */
+/* What a fitted view looks like. The fit frames spheres (the particles'
+ * supports, centre c_i and radius sigma r_i): looking along -direction with
+ * up, it places look_at and the eye so that the spheres' extent on the image
+ * (their exact silhouettes, perspective included) fits the frame shrunk by
+ * fill, touching it on one axis: the covered pixels span fill of the image
+ * width or height, whichever limits, centred. fill 0.85 leaves a 7.5 % margin
+ * on each side of that axis. Far outliers are left out of the framing unless
+ * keep_outliers: a sphere is one when its centre is farther from the median
+ * centre than 4 times the 95th percentile of those distances (clouds with
+ * more than 5 % far points keep them all). */
+typedef struct rbf_camera_fit_spec {
+    rbf_projection projection;
+    double direction[3]; /* from the framed centre towards the eye, length > 0 */
+    double up[3];        /* image up, not parallel to direction */
+    double fovy_degrees; /* perspective: (0, 180) */
+    double fill;         /* (0, 1] */
+    double aspect;       /* image width / height, > 0 */
+    int keep_outliers;   /* 1: frame every sphere */
+} rbf_camera_fit_spec;
+
+/* The "iso" view (rbf_camera_fit_view), perspective fovy 40, fill 0.85,
+ * aspect 1, far outliers left out. */
+rbf_camera_fit_spec rbf_camera_fit_spec_default(void);
+
+/* Sets spec's direction, up and projection to a named view: "iso" (oblique,
+ * perspective, from (0.50, 0.38, 0.78) with up +y), or the axis views "x",
+ * "-x", "y", "-y", "z", "-z" (orthographic, the eye on that side of the data
+ * looking back: "z" shows x right, y up; "x" and "-x" have up +y; "y" has up
+ * -z and "-y" up +z, so x points right). up, if not NULL, replaces the view's
+ * up; "iso" then turns its direction with the rotation taking +y to up, so a
+ * z-up data set gets the same oblique look. RBF_ERR_BAD_PARAMETER for an
+ * unknown name, RBF_ERR_BAD_CAMERA for an up that is zero, non-finite or
+ * parallel to the view. */
+rbf_status rbf_camera_fit_view(const char *name, const double up[3], rbf_camera_fit_spec *spec);
+
+/* Fits *camera to n spheres: centres xyz (3n floats), radii sigma * radii[i]
+ * (radii NULL: sigma * radius for all). *outliers (may be NULL) receives the
+ * number left out. Arguments are checked (NULL pointers, n = 0, non-finite
+ * centres, negative or non-finite radii, sigma, and every spec field) with a
+ * message naming the one at fault. */
+rbf_status rbf_camera_fit(size_t n, const float *xyz, const float *radii, float radius,
+                          float sigma, const rbf_camera_fit_spec *spec, rbf_camera *camera,
+                          size_t *outliers);
+
+/* rbf_camera_fit on a committed scene's particles (RBF_ERR_NOT_COMMITTED
+ * before its first commit); sigma as in rbf_render_params. */
+rbf_status rbf_camera_fit_scene(const rbf_scene *scene, float sigma,
+                                const rbf_camera_fit_spec *spec, rbf_camera *camera,
+                                size_t *outliers);
 
 /* --------------------------------------------------------- transfer function */
 /* Piecewise-linear RGBA over control points with non-decreasing values x: a

@@ -3,7 +3,7 @@
 # picked at run time (lib/dispatch.c).
 set(RBFVOL_SIMD_DIR ${PROJECT_SOURCE_DIR}/simd)
 add_library(rbfvol STATIC
-  error.c cpu.c dispatch.c workers.c scene.c bvh.c camera.c rays.c tfn.c frame.c framebuffer.c
+  error.c cpu.c dispatch.c workers.c scene.c bvh.c camera.c camera_fit.c rays.c tfn.c frame.c framebuffer.c
   render.c reference.c kernel_rate.c
   enum_names.c params.c projection.c reference_projection.c parallel.c grid.c target_error.c steps.c truncation.c
   ${RBFVOL_SIMD_DIR}/kernel_scalar.c

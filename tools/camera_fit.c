@@ -70,34 +70,14 @@ size_t rbft_support_box(const rbft_particles *p, float sigma, double lo[3], doub
     return left;
 }
 
-rbf_camera rbft_camera_fit(const rbft_particles *p, float sigma, size_t *outliers)
+rbft_status rbft_camera_fit(const rbft_particles *p, float sigma, const rbf_camera_fit_spec *spec,
+                            rbf_camera *cam, size_t *outliers, rbft_error *err)
 {
-    static const double dir[3] = {0.50, 0.38, 0.78}; /* the presets' direction */
-    rbf_camera cam = rbf_camera_default();
-    double lo[3], hi[3], rad = 0.0, dist, len = 0.0;
-    size_t left = rbft_support_box(p, sigma, lo, hi);
-    int a;
-    if (outliers)
-        *outliers = left;
-    for (a = 0; a < 3; ++a) {
-        double e = 0.5 * (hi[a] - lo[a]);
-        rad += e * e;
-        len += dir[a] * dir[a];
-    }
-    rad = 1.05 * sqrt(rad);
-    if (!(rad > 0.0) || !isfinite(rad))
-        rad = 1.0;
-    len = sqrt(len);
-    cam.projection = RBF_PERSPECTIVE;
-    cam.fovy_degrees = 40.0;
-    cam.height = 2.0 * rad;
-    dist = rad / sin(0.5 * cam.fovy_degrees * PI_D / 180.0);
-    for (a = 0; a < 3; ++a) {
-        cam.look_at[a] = 0.5 * (lo[a] + hi[a]);
-        cam.eye[a] = cam.look_at[a] + dist * dir[a] / len;
-        cam.up[a] = a == 1 ? 1.0 : 0.0;
-    }
-    return cam;
+    rbf_camera_fit_spec def = rbf_camera_fit_spec_default();
+    if (rbf_camera_fit(p->n, p->xyz, p->radii, p->radius, sigma, spec ? spec : &def, cam,
+                       outliers) != RBF_OK)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());
+    return RBFT_OK;
 }
 
 static void cross(const double a[3], const double b[3], double out[3])

@@ -1,5 +1,5 @@
-/* rbftools: cameras for particle files: a fit that frames the supports
- * (centres grown by sigma * radius) and ignores a few far outliers, and an
+/* rbftools: cameras for particle files: the library's fit of the supports
+ * (centres grown by sigma * radius) on rbft_particles, the support box, and an
  * orbit (azimuth, elevation, roll, zoom) around the look-at point. */
 #ifndef RBFT_CAMERA_FIT_H
 #define RBFT_CAMERA_FIT_H
@@ -18,10 +18,12 @@ extern "C" {
  * far points keep them all). Returns the number of particles left out. */
 size_t rbft_support_box(const rbft_particles *p, float sigma, double lo[3], double hi[3]);
 
-/* A perspective camera (fovy 40 degrees, the presets' oblique direction, y up)
- * whose view holds the bounding sphere of rbft_support_box with 5% margin.
- * *outliers (may be NULL) receives the count left out. */
-rbf_camera rbft_camera_fit(const rbft_particles *p, float sigma, size_t *outliers);
+/* The library's fit (rbf_camera_fit) of the supports sigma r_i of p, its far
+ * outliers left out (counted in *outliers, may be NULL). The view is spec's,
+ * or rbf_camera_fit_spec_default() when spec is NULL. RBFT_ERR_ARGUMENT with
+ * the library's message on a bad spec. */
+rbft_status rbft_camera_fit(const rbft_particles *p, float sigma, const rbf_camera_fit_spec *spec,
+                            rbf_camera *cam, size_t *outliers, rbft_error *err);
 
 /* Orbits cam around its look-at: azimuth degrees about the up axis, then
  * elevation degrees about the right axis (up turns with it), then roll degrees

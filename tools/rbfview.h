@@ -26,6 +26,7 @@ typedef struct rbfv_options {
     rbft_desc file;         /* --scene-file, if any */
     const char *colormap;   /* --colormap */
     const char *script;     /* --script */
+    const char *view;       /* --view: the fitted view's direction (NULL: iso) */
 } rbfv_options;
 
 typedef struct rbfv_script rbfv_script;

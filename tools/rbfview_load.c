@@ -32,6 +32,8 @@ static void usage(FILE *f)
         "  --dt --sigma --kappa --opacity --alpha-ext   render parameters\n"
         "  --isa I --threads N           backend, worker threads (0 = one per core)\n"
         "  --width W --height H          window size (default %d x %d)\n"
+        "  --view V                      fitted view: iso | x | -x | y | -y | z | -z\n"
+        "                                (axis views orthographic; docs/tools.md)\n"
         "  --script FILE                 play actions from FILE (docs/viewer.md)\n"
         "  -h, --help                    this text\n"
         "\n"
@@ -100,6 +102,11 @@ static int apply_option(rbfv_options *o, const char *name, const char *arg)
         o->colormap = arg;
     } else if (strcmp(name, "script") == 0) {
         o->script = arg;
+    } else if (strcmp(name, "view") == 0) {
+        rbf_camera_fit_spec spec = rbf_camera_fit_spec_default();
+        if (rbf_camera_fit_view(arg, NULL, &spec) != RBF_OK)
+            return usage_error(rbf_last_error(), arg);
+        o->view = arg;
     } else if (strcmp(name, "isa") == 0) {
         if (rbf_isa_from_name(arg, &d->params.isa) != RBF_OK)
             return usage_error("unknown --isa", arg);
@@ -283,7 +290,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         print_error(&e);
         return ts == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
     }
-    if (rbft_desc_preset(&d, &p, &preset, NULL, &e) != RBFT_OK) {
+    if (rbft_desc_preset(&d, &p, o->view, rbft_desc_aspect(&d, DEFAULT_SIZE), &preset, NULL,
+                         &e) != RBFT_OK) {
         print_error(&e);
         drop(v, NULL, &p, traj, NULL);
         return RBFV_EXIT_LIB;

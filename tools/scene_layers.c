@@ -76,18 +76,38 @@ void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n)
             rbft_desc_merge(d, layers[i]);
 }
 
-rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, rbft_preset *out,
-                             size_t *outliers, rbft_error *err)
+rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const char *view,
+                             double aspect, rbft_preset *out, size_t *outliers, rbft_error *err)
 {
     size_t far = 0;
     rbft_status st = d->source == RBFT_SOURCE_GENERATOR
                          ? rbft_scene_preset(d->generator, p, out, err)
                          : rbft_particles_preset(p, out, err);
-    if (st == RBFT_OK && d->source == RBFT_SOURCE_FILE) /* the supports, not just the centres */
-        out->camera = rbft_camera_fit(p, d->params.sigma, &far);
+    /* a file's view is fitted to its supports (not just the centres); a
+     * generator's preset is kept unless a view or an up is asked for */
+    if (st == RBFT_OK &&
+        (d->source == RBFT_SOURCE_FILE || view || rbft_set_has(d->set, RBFT_SET_UP))) {
+        rbf_camera_fit_spec spec = rbf_camera_fit_spec_default();
+        const double *up = rbft_set_has(d->set, RBFT_SET_UP) ? d->camera.up : NULL;
+        if (rbf_camera_fit_view(view ? view : "iso", up, &spec) != RBF_OK)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());
+        if (rbft_set_has(d->set, RBFT_SET_PROJECTION))
+            spec.projection = d->camera.projection;
+        if (rbft_set_has(d->set, RBFT_SET_FOVY))
+            spec.fovy_degrees = d->camera.fovy_degrees;
+        spec.aspect = aspect;
+        st = rbft_camera_fit(p, d->params.sigma, &spec, &out->camera, &far, err);
+    }
     if (outliers)
         *outliers = far;
     return st;
+}
+
+double rbft_desc_aspect(const rbft_desc *d, int default_size)
+{
+    int w = rbft_set_has(d->set, RBFT_SET_WIDTH) ? d->params.width : default_size;
+    int h = rbft_set_has(d->set, RBFT_SET_HEIGHT) ? d->params.height : default_size;
+    return w > 0 && h > 0 ? (double)w / (double)h : 1.0;
 }
 
 void rbft_desc_on_preset(const rbft_desc *d, const rbft_preset *preset, int width, int height,

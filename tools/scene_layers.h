@@ -28,11 +28,17 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
 /* d = rbft_desc_init, then layers[0..n) merged in order (NULL entries skipped). */
 void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n);
 
-/* The preset of d's source for its particles p: the generator's; for a file the
- * particle preset with the camera fitted to the supports (sigma r around each
- * centre, d's sigma), far outliers left out (counted in *outliers, may be NULL). */
-rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, rbft_preset *out,
-                             size_t *outliers, rbft_error *err);
+/* The preset of d's source for its particles p: the generator's; for a file
+ * (or any source when view is not NULL or d gives an up) the camera is the
+ * library's fit (rbf_camera_fit) of the supports (sigma r around each centre,
+ * d's sigma) for an image of this aspect (width / height): the named view
+ * (rbf_camera_fit_view; NULL: "iso") with d's up, projection and fovy where d
+ * gives them, far outliers left out (counted in *outliers, may be NULL). */
+rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const char *view,
+                             double aspect, rbft_preset *out, size_t *outliers, rbft_error *err);
+
+/* d's width / height, default_size for a side d does not give. */
+double rbft_desc_aspect(const rbft_desc *d, int default_size);
 
 /* out = d's source and read items on the preset's camera, transfer functions, dt
  * and background at width x height, then layers[0..n) merged on top. */

@@ -1,7 +1,7 @@
 /* Camera fit to the supports and orbits (tools/camera_fit.h), checked against
- * the geometry: exact support boxes, every support corner inside the view
- * cone, far outliers left out, orbits that keep the distance and turn by the
- * angles asked. */
+ * the geometry: exact support boxes, every support inside the view frustum
+ * of the fit (the library's, through rbft_camera_fit), far outliers left out,
+ * orbits that keep the distance and turn by the angles asked. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -57,21 +57,36 @@ static void test_support_box_is_centres_grown_by_sigma_r(void **state)
     rbft_particles_free(&p);
 }
 
-/* Every corner of the support box lies inside the view cone of the fit. */
-static void check_frames_box(const rbf_camera *cam, const double lo[3], const double hi[3])
+static void cross(const double *a, const double *b, double *o)
 {
-    double fwd[3], len;
-    int c;
-    sub(cam->look_at, cam->eye, fwd);
-    len = sqrt(dot(fwd, fwd));
-    for (c = 0; c < 8; ++c) {
-        double corner[3], v[3], cosang;
-        corner[0] = c & 1 ? hi[0] : lo[0];
-        corner[1] = c & 2 ? hi[1] : lo[1];
-        corner[2] = c & 4 ? hi[2] : lo[2];
-        sub(corner, cam->eye, v);
-        cosang = dot(v, fwd) / (len * sqrt(dot(v, v)));
-        assert_true(acos(cosang) < 0.5 * cam->fovy_degrees * PI_D / 180.0);
+    o[0] = a[1] * b[2] - a[2] * b[1];
+    o[1] = a[2] * b[0] - a[0] * b[2];
+    o[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* Every support sphere (sigma r_i around its centre) lies inside the square
+ * view frustum of the fit: on the inner side of its four side planes. */
+static void check_frames_supports(const rbf_camera *cam, const rbft_particles *p, float sigma)
+{
+    double f[3], r[3], u[3], len, h = 0.5 * cam->fovy_degrees * PI_D / 180.0;
+    size_t i;
+    int a;
+    sub(cam->look_at, cam->eye, f);
+    len = sqrt(dot(f, f));
+    for (a = 0; a < 3; ++a)
+        f[a] /= len;
+    cross(f, cam->up, r);
+    len = sqrt(dot(r, r));
+    for (a = 0; a < 3; ++a)
+        r[a] /= len;
+    cross(r, f, u);
+    for (i = 0; i < p->n; ++i) {
+        double c[3], v[3], z;
+        c[0] = p->xyz[3 * i], c[1] = p->xyz[3 * i + 1], c[2] = p->xyz[3 * i + 2];
+        sub(c, cam->eye, v);
+        z = dot(v, f);
+        assert_true(fabs(dot(v, r)) * cos(h) - z * sin(h) + sigma * p->radii[i] < 0.0);
+        assert_true(fabs(dot(v, u)) * cos(h) - z * sin(h) + sigma * p->radii[i] < 0.0);
     }
 }
 
@@ -81,12 +96,13 @@ static void test_fit_frames_supports(void **state)
     double lo[3], hi[3];
     size_t left = 99;
     rbf_camera cam;
+    rbft_error e;
     (void)state;
     lattice(&p, 500, 0);
-    cam = rbft_camera_fit(&p, 2.0f, &left);
+    assert_int_equal(rbft_camera_fit(&p, 2.0f, NULL, &cam, &left, &e), RBFT_OK);
     assert_int_equal(left, 0);
     assert_int_equal(rbft_support_box(&p, 2.0f, lo, hi), 0);
-    check_frames_box(&cam, lo, hi);
+    check_frames_supports(&cam, &p, 2.0f);
     /* and the fit is tight: half the box would not be framed this far away */
     {
         double fwd[3], dist, rad = 0.0;
@@ -107,20 +123,21 @@ static void test_fit_ignores_far_outliers(void **state)
     double lo[3], hi[3];
     size_t left = 0, i;
     rbf_camera cam, ref;
+    rbft_error e;
     (void)state;
     lattice(&p, 300, 3);
     for (i = 300; i < 303; ++i)
         p.xyz[3 * i] = 1e4f * (float)(i - 298);
-    cam = rbft_camera_fit(&p, 2.0f, &left);
+    assert_int_equal(rbft_camera_fit(&p, 2.0f, NULL, &cam, &left, &e), RBFT_OK);
     assert_int_equal(left, 3);
     lattice(&q, 300, 0);
-    ref = rbft_camera_fit(&q, 2.0f, NULL);
+    assert_int_equal(rbft_camera_fit(&q, 2.0f, NULL, &ref, NULL, &e), RBFT_OK);
     for (i = 0; i < 3; ++i) {
         assert_float_equal(cam.look_at[i], ref.look_at[i], 1e-9);
         assert_float_equal(cam.eye[i], ref.eye[i], 1e-9);
     }
     assert_int_equal(rbft_support_box(&q, 2.0f, lo, hi), 0);
-    check_frames_box(&cam, lo, hi);
+    check_frames_supports(&cam, &q, 2.0f);
     rbft_particles_free(&p);
     rbft_particles_free(&q);
 }

@@ -48,7 +48,7 @@ static void test_samples_of_one_particle(void **state)
     (void)state;
     two_particles(&p, 3.0f, 3.0f);
     p.n = 1;
-    cam = rbft_camera_fit(&p, 2.0f, NULL);
+    assert_int_equal(rbft_camera_fit(&p, 2.0f, NULL, &cam, NULL, &e), RBFT_OK);
     assert_int_equal(rbft_phi_sample(&p, &cam, 32, 32, 2.0f, 0.5f, 64, 256, &s, &e), RBFT_OK);
     assert_true(s.count > 100);
     for (i = 0; i < s.count; ++i) {
@@ -73,7 +73,7 @@ static void test_degenerate_cameras_refused(void **state)
     int k;
     (void)state;
     two_particles(&p, 1.0f, 1.0f);
-    good = rbft_camera_fit(&p, 2.0f, NULL);
+    assert_int_equal(rbft_camera_fit(&p, 2.0f, NULL, &good, NULL, &e), RBFT_OK);
     for (k = 0; k < 5; ++k) {
         cam = good;
         if (k == 0) /* eye at the look-at point */
@@ -112,7 +112,7 @@ static void test_field_ids_out_of_range_refused(void **state)
     uint32_t ids[2] = {0, 17};
     (void)state;
     two_particles(&p, 1.0f, 1.0f);
-    cam = rbft_camera_fit(&p, 2.0f, NULL);
+    assert_int_equal(rbft_camera_fit(&p, 2.0f, NULL, &cam, NULL, &e), RBFT_OK);
     p.fields = ids;
     p.num_fields = 2;
     memset(&s, 0, sizeof s);
@@ -142,7 +142,7 @@ static void test_auto_range_signed(void **state)
     (void)state;
     two_particles(&p, 1.0f, -2.0f);
     assert_true(rbft_values_signed(&p));
-    cam = rbft_camera_fit(&p, 2.0f, NULL);
+    assert_int_equal(rbft_camera_fit(&p, 2.0f, NULL, &cam, NULL, &e), RBFT_OK);
     assert_int_equal(rbft_phi_sample(&p, &cam, 32, 32, 2.0f, 1.0f, 64, 256, &s, &e), RBFT_OK);
     assert_int_equal(rbft_auto_range(&s, 1, 0, range, &sgn, &e), RBFT_OK);
     assert_true(sgn);
@@ -380,7 +380,7 @@ static void check_first_image(const char *name, rbf_field_mode mode)
     prm.width = prm.height = 96;
     prm.threads = 2;
     prm.dt = 0.25f * (p.radii ? p.radii[0] : p.radius);
-    cam = rbft_camera_fit(&p, prm.sigma, NULL);
+    assert_int_equal(rbft_camera_fit(&p, prm.sigma, NULL, &cam, NULL, &e), RBFT_OK);
     assert_int_equal(rbft_phi_sample(&p, &cam, 96, 96, prm.sigma, prm.kappa, 64, 192, &s, &e),
                      RBFT_OK);
     assert_int_equal(rbft_auto_range(&s, rbft_values_signed(&p), 0, range, &sgn, &e), RBFT_OK);
