@@ -60,6 +60,9 @@ typedef struct options {
     int all_frames;         /* --all-frames: every frame of the file */
     const char *mp4;        /* --mp4 PATH */
     int fps;                /* --fps */
+    const char *view;       /* --view: the fitted view (NULL: iso) */
+    int no_light, no_spheres; /* --no-light, --no-spheres: no molecular defaults */
+    char default_spheres[32]; /* the default --spheres argument */
     /* analysis options (analysis_options.c), applied to the final parameters */
     const char *analysis_name[32], *analysis_arg[32];
     int num_analysis;
@@ -83,8 +86,8 @@ static void usage(FILE *f)
         "                      unless -o or --demo is given)\n"
         "  --bvh-quality Q     low | medium | high   --leaf-size N   (1..32)\n"
         "\n"
-        "Camera (default: the scene's preset; files: a fit to the supports, sigma r\n"
-        "around each centre, leaving out a few far outliers):\n"
+        "Camera (default: the scene's preset; files: the library's fit to the supports,\n"
+        "sigma r around each centre, leaving out a few far outliers):\n"
         "  --projection P      perspective | orthographic\n"
         "  --eye X,Y,Z  --look-at X,Y,Z  --up X,Y,Z\n"
         "  --fovy DEG          perspective vertical field of view\n"
@@ -92,6 +95,9 @@ static void usage(FILE *f)
         "  --azimuth DEG --elevation DEG --roll DEG   orbit the camera around its look-at\n"
         "                      (about up, then right, then the view direction)\n"
         "  --zoom Z            move Z times closer (orthographic: Z times smaller view)\n"
+        "  --view V            the fitted view: iso (default, perspective) | x | -x | y |\n"
+        "                      -y | z | -z (orthographic, from that side); the fit\n"
+        "                      fills 85%% of the frame and follows --up, --projection, --fovy\n"
         "\n"
         "Classification and rendering:\n"
         "  --colormap LIST     one colour map per field, comma-separated (the last\n"
@@ -176,7 +182,7 @@ enum opt_id {
     O_QUIET, O_HELP, O_LIST_PARAMS, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG, O_ALL_FRAMES, O_MP4, O_FPS, O_LEGEND,
     O_FRAME_RANGE,
     O_KERNEL, O_TARGET_ERROR, O_MODE, O_PROJECTION_SCALE, O_ADAPTIVE_STEPS,
-    O_AMPLITUDE_TOLERANCE,
+    O_AMPLITUDE_TOLERANCE, O_VIEW, O_NO_LIGHT, O_NO_SPHERES,
     O_READ /* a read option of particle_file.h */
 };
 
@@ -214,6 +220,8 @@ static const opt_def opt_defs[] = {
     {"all-frames", O_ALL_FRAMES, 0}, {"mp4", O_MP4, 1},
     {"fps", O_FPS, 1},               {"legend", O_LEGEND, 0},
     {"frame-range", O_FRAME_RANGE, 1},
+    {"view", O_VIEW, 1},             {"no-light", O_NO_LIGHT, 0},
+    {"no-spheres", O_NO_SPHERES, 0},
 };
 
 /* "LO:HI" with finite floats LO < HI. */
@@ -458,6 +466,15 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         rbft_set_add(&d->set, RBFT_SET_LOG);
         break;
     case O_DEMO: o->demo = 1; break;
+    case O_VIEW: {
+        rbf_camera_fit_spec spec = rbf_camera_fit_spec_default();
+        if (rbf_camera_fit_view(arg, NULL, &spec) != RBF_OK)
+            return usage_error("--view: %s%s", rbf_last_error(), "");
+        o->view = arg;
+        break;
+    }
+    case O_NO_LIGHT: o->no_light = 1; break;
+    case O_NO_SPHERES: o->no_spheres = 1; break;
     case O_QUIET: o->quiet = 1; break;
     case O_HELP: usage(stdout); exit(0);
     case O_LIST_PARAMS: rbft_param_table_markdown(stdout); exit(0);
@@ -630,21 +647,71 @@ static int load_particles(rbft_desc *d, rbft_particles *p)
  * colours need each atom's element, so the fields become one per element
  * (docs/tools.md). Loads into *p and returns 0 when that works; -1 to load as
  * asked (not molecular, a field mode given, or the file names no elements). */
-static int cpk_fields(const options *o, rbft_desc *d, rbft_particles *p)
+/* 1 if d's source is a file of atoms with elements (or LAMMPS types). */
+static int molecular_file(const rbft_desc *d)
 {
-    static const char *const molecular[] = {"xyz", "pdb", "gro", "lammps", "lammps-data"};
-    rbf_read_options ro;
-    rbft_error e;
+    static const char *const molecular[] = {"xyz", "pdb", "gro", "lammps", "lammps-data",
+                                            "poscar", "xdatcar"};
     const char *fmt = strcmp(d->format, "auto") == 0 ? rbf_format_name(rbf_format_from_path(d->file))
                                                      : d->format;
-    int colored, k, known = 0;
+    size_t k;
+    if (d->source != RBFT_SOURCE_FILE || !fmt)
+        return 0;
+    for (k = 0; k < sizeof molecular / sizeof molecular[0]; ++k)
+        if (strcmp(fmt, molecular[k]) == 0)
+            return 1;
+    return 0;
+}
+
+static int has_analysis(const options *o, const char *name)
+{
+    int i;
+    for (i = 0; i < o->num_analysis; ++i)
+        if (strcmp(o->analysis_name[i], name) == 0)
+            return 1;
+    return 0;
+}
+
+/* A molecule's first picture: balls (then CPK element colours, cpk_fields) and
+ * lighting unless the user, or the scene file, says otherwise (--no-spheres,
+ * --no-light, --spheres, --light, render.sphere_scale, render.lighting). */
+static void molecular_defaults(options *o, const rbft_desc *d)
+{
+    int balls = 0, light = 0;
+    if (!molecular_file(d) || d->projection_mode || o->num_analysis > 30)
+        return;
+    if (!o->no_spheres && !has_analysis(o, "spheres") &&
+        !rbft_set_has(d->set, RBFT_SET_SPHERE_SCALE)) {
+        /* half the radius: the balls sit inside the glow (0 < S <= sigma) */
+        float sigma = d->params.sigma;
+        snprintf(o->default_spheres, sizeof o->default_spheres, "%.9g",
+                 (double)(sigma < 0.5f ? sigma : 0.5f));
+        o->analysis_name[o->num_analysis] = "spheres";
+        o->analysis_arg[o->num_analysis++] = o->default_spheres;
+        balls = 1;
+    }
+    if (!o->no_light && !has_analysis(o, "light") && !has_analysis(o, "light-dir") &&
+        !rbft_set_has(d->set, RBFT_SET_LIGHTING)) {
+        o->analysis_name[o->num_analysis] = "light";
+        o->analysis_arg[o->num_analysis++] = NULL;
+        light = 1;
+    }
+    if (balls || light)
+        say("molecule    %s%s%s by default (%s%s%s to turn off)\n", balls ? "balls" : "",
+            balls && light ? " and " : "", light ? "lighting" : "", balls ? "--no-spheres" : "",
+            balls && light ? ", " : "", light ? "--no-light" : "");
+}
+
+static int cpk_fields(const options *o, rbft_desc *d, rbft_particles *p)
+{
+    rbf_read_options ro;
+    rbft_error e;
+    int colored;
     if (d->source != RBFT_SOURCE_FILE || rbft_set_has(d->set, RBFT_SET_FIELD_MODE) ||
         !rbft_analysis_wants_balls(o->analysis_name, o->analysis_arg, o->num_analysis, &colored) ||
         colored)
         return -1;
-    for (k = 0; k < 5; ++k)
-        known |= strcmp(fmt, molecular[k]) == 0;
-    if (!known)
+    if (!molecular_file(d))
         return -1;
     ro = rbft_desc_read_options(d);
     ro.field_mode = RBF_FIELD_ELEMENT;
@@ -1064,6 +1131,7 @@ int main(int argc, char **argv)
     for (i = 0; i < o.num_analysis; ++i)
         if (strcmp(o.analysis_name[i], "color-by") == 0)
             d.read.attribute_column = rbft_analysis_column(o.analysis_arg[i]);
+    molecular_defaults(&o, &d);
     rc = cpk_fields(&o, &d, &l);
     if (rc < 0)
         rc = load_particles(&d, &l);
@@ -1084,7 +1152,8 @@ int main(int argc, char **argv)
     /* Preset < scene file < command line (scene_layers.h, as in rbfview). */
     {
         size_t outliers = 0;
-        if (rbft_desc_preset(&d, &l, &preset, &outliers, &e) != RBFT_OK) {
+        if (rbft_desc_preset(&d, &l, o.view, rbft_desc_aspect(&d, DEMO_SIZE), &preset, &outliers,
+                             &e) != RBFT_OK) {
             fprintf(stderr, "rbfrender: %s\n", e.message);
             rbft_particles_free(&l);
             return EXIT_LIB;

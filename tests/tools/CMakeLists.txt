@@ -37,6 +37,21 @@ if(TARGET rbfvol_image)
   add_test(NAME tools_colour_truth COMMAND test_tools_colour_truth)
 endif()
 
+# The first picture of a protein with no options: 85 % fill, element colours,
+# balls and lighting on, --up honoured (issue 22 item 3), through the PNG.
+if(TARGET rbfvol_image AND TARGET rbfrender)
+  add_executable(test_tools_first_picture test_first_picture.c)
+  target_include_directories(test_tools_first_picture PRIVATE ${CMOCKA_INCLUDE_DIR}
+                             ${PROJECT_SOURCE_DIR}/lib/image)
+  target_compile_definitions(test_tools_first_picture PRIVATE
+    RBFRENDER="$<TARGET_FILE:rbfrender>" DATA_DIR="${PROJECT_SOURCE_DIR}/tests/io/data"
+    WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  target_link_libraries(test_tools_first_picture PRIVATE rbfvol_image rbfvol
+                        ${CMOCKA_LIBRARIES} m)
+  add_dependencies(test_tools_first_picture rbfrender)
+  add_test(NAME tools_first_picture COMMAND test_tools_first_picture)
+endif()
+
 if(TARGET rbfrender)
   add_test(NAME tools_rbfrender_cli
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfrender.sh $<TARGET_FILE:rbfrender>
