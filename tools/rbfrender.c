@@ -647,22 +647,6 @@ static int load_particles(rbft_desc *d, rbft_particles *p)
  * colours need each atom's element, so the fields become one per element
  * (docs/tools.md). Loads into *p and returns 0 when that works; -1 to load as
  * asked (not molecular, a field mode given, or the file names no elements). */
-/* 1 if d's source is a file of atoms with elements (or LAMMPS types). */
-static int molecular_file(const rbft_desc *d)
-{
-    static const char *const molecular[] = {"xyz", "pdb", "gro", "lammps", "lammps-data",
-                                            "poscar", "xdatcar"};
-    const char *fmt = strcmp(d->format, "auto") == 0 ? rbf_format_name(rbf_format_from_path(d->file))
-                                                     : d->format;
-    size_t k;
-    if (d->source != RBFT_SOURCE_FILE || !fmt)
-        return 0;
-    for (k = 0; k < sizeof molecular / sizeof molecular[0]; ++k)
-        if (strcmp(fmt, molecular[k]) == 0)
-            return 1;
-    return 0;
-}
-
 static int has_analysis(const options *o, const char *name)
 {
     int i;
@@ -678,7 +662,7 @@ static int has_analysis(const options *o, const char *name)
 static void molecular_defaults(options *o, const rbft_desc *d)
 {
     int balls = 0, light = 0;
-    if (!molecular_file(d) || d->projection_mode || o->num_analysis > 30)
+    if (!rbft_desc_molecular(d) || o->num_analysis > 30)
         return;
     if (!o->no_spheres && !has_analysis(o, "spheres") &&
         !rbft_set_has(d->set, RBFT_SET_SPHERE_SCALE)) {
@@ -711,7 +695,7 @@ static int cpk_fields(const options *o, rbft_desc *d, rbft_particles *p)
         !rbft_analysis_wants_balls(o->analysis_name, o->analysis_arg, o->num_analysis, &colored) ||
         colored)
         return -1;
-    if (!molecular_file(d))
+    if (!rbft_desc_wants_elements(d))
         return -1;
     ro = rbft_desc_read_options(d);
     ro.field_mode = RBF_FIELD_ELEMENT;

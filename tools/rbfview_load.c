@@ -277,14 +277,30 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
             ts = rbft_fail(&e, RBFT_ERR_ARGUMENT, "a built-in scene has one frame, not %u",
                            v->frame + 1);
     } else {
-        ts = open_frames(v, &d, &read, keep_view, &traj, &frames, &e);
-        if (ts == RBFT_OK && v->frame >= frames)
-            ts = rbft_fail(&e, RBFT_ERR_ARGUMENT, "%s: frame %u requested, the file has %zu",
-                           d.file, v->frame, frames);
-        if (ts == RBFT_OK)
-            ts = rbft_trajectory_read(traj, v->frame, &p, &e);
-        if (ts != RBFT_OK && traj != v->traj)
-            rbft_trajectory_close(traj);
+        /* a molecule's balls are CPK-coloured: one field per element, as in
+         * rbfrender (a file without elements, e.g. a LAMMPS dump of types
+         * only, loads as asked instead) */
+        rbf_field_mode asked = read.field_mode;
+        int elements = keep_view ? v->desc.read.field_mode == RBF_FIELD_ELEMENT /* as shown */
+                                 : rbft_desc_wants_elements(&d) && !o->colormap &&
+                                       !rbft_set_has(d.set, RBFT_SET_SPHERE_SCALE);
+        for (int attempt = elements ? 0 : 1; attempt < 2; ++attempt) {
+            read.field_mode = attempt == 0 ? RBF_FIELD_ELEMENT : asked;
+            traj = NULL;
+            ts = open_frames(v, &d, &read, keep_view, &traj, &frames, &e);
+            if (ts == RBFT_OK && v->frame >= frames)
+                ts = rbft_fail(&e, RBFT_ERR_ARGUMENT, "%s: frame %u requested, the file has %zu",
+                               d.file, v->frame, frames);
+            if (ts == RBFT_OK)
+                ts = rbft_trajectory_read(traj, v->frame, &p, &e);
+            if (ts != RBFT_OK && traj && traj != v->traj)
+                rbft_trajectory_close(traj);
+            if (ts == RBFT_OK) {
+                if (attempt == 0)
+                    rbft_set_add(&d.set, RBFT_SET_FIELD_MODE);
+                break;
+            }
+        }
     }
     if (ts != RBFT_OK) {
         print_error(&e);
@@ -301,6 +317,16 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
     base.read = read;
     if (d.source == RBFT_SOURCE_FILE)
         base.set = rbft_set_union(base.set, RBFT_SET_READ_ALL);
+    if (rbft_desc_molecular(&d) && !keep_view) { /* balls and lighting, as rbfrender */
+        if (!rbft_set_has(d.set, RBFT_SET_SPHERE_SCALE)) {
+            base.params.sphere_scale = base.params.sigma < 0.5f ? base.params.sigma : 0.5f;
+            rbft_set_add(&base.set, RBFT_SET_SPHERE_SCALE);
+        }
+        if (!rbft_set_has(d.set, RBFT_SET_LIGHTING)) {
+            base.params.lighting = 1;
+            rbft_set_add(&base.set, RBFT_SET_LIGHTING);
+        }
+    }
     copy_column(base.radius_column, sizeof base.radius_column, read.radius_column);
     copy_column(base.value_column, sizeof base.value_column, read.value_column);
     base.read.radius_column = base.read.value_column = NULL; /* d's buffers: not kept */
@@ -358,6 +384,8 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         drop(v, NULL, &p, traj, analysis);
         return analysis ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
     }
+    if (d.source == RBFT_SOURCE_FILE)
+        rbft_analysis_cpk_balls(analysis, &ap, &p); /* element fields: CPK balls */
     st = rbf_scene_create(&scene);
     if (st == RBF_OK)
         st = rbft_particles_apply(&p, scene);

@@ -103,6 +103,28 @@ rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const 
     return st;
 }
 
+int rbft_desc_molecular(const rbft_desc *d)
+{
+    static const char *const molecular[] = {"xyz", "pdb", "gro", "lammps", "lammps-data",
+                                            "poscar", "xdatcar"};
+    const char *fmt = strcmp(d->format, "auto") == 0 ? rbf_format_name(rbf_format_from_path(d->file))
+                                                     : d->format;
+    size_t k;
+    if (d->source != RBFT_SOURCE_FILE || d->projection_mode || !fmt)
+        return 0;
+    for (k = 0; k < sizeof molecular / sizeof molecular[0]; ++k)
+        if (strcmp(fmt, molecular[k]) == 0)
+            return 1;
+    return 0;
+}
+
+int rbft_desc_wants_elements(const rbft_desc *d)
+{
+    return rbft_desc_molecular(d) &&
+           !rbft_set_any(d->set, RBFT_SET_OF(RBFT_SET_FIELD_MODE, RBFT_SET_COLORMAP,
+                                             RBFT_SET_VALUE_COLUMN, RBFT_SET_SPHERE_COLORS));
+}
+
 double rbft_desc_aspect(const rbft_desc *d, int default_size)
 {
     int w = rbft_set_has(d->set, RBFT_SET_WIDTH) ? d->params.width : default_size;

@@ -37,6 +37,15 @@ void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n);
 rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const char *view,
                              double aspect, rbft_preset *out, size_t *outliers, rbft_error *err);
 
+/* 1 if d's source is a file of atoms with elements or types (xyz, pdb, gro,
+ * lammps, lammps-data, poscar, xdatcar) rendered as a volume: its first picture
+ * has balls and lighting unless d (or the command line) says otherwise. */
+int rbft_desc_molecular(const rbft_desc *d);
+
+/* rbft_desc_molecular, and d names no field mode, colour map, value column or
+ * ball colours: the balls are CPK-coloured by element fields. */
+int rbft_desc_wants_elements(const rbft_desc *d);
+
 /* d's width / height, default_size for a side d does not give. */
 double rbft_desc_aspect(const rbft_desc *d, int default_size);
 

@@ -41,7 +41,7 @@ expect_rc 0 "--color-map with --color-by" "$R" $SMALL --color-by x --color-map i
 
 # Field ids: checked after loading, before the BVH; rbfrender prints them.
 printf '2\n\nC 0 0 0\nO 1.2 0 0\n' >"$D/co.xyz"
-expect_rc 2 "--fields 9 on one field" "$R" --file "$D/co.xyz" --width 16 --height 16 --fields 9
+expect_rc 2 "--fields 9 on one field" "$R" --file "$D/co.xyz" --field-mode one --width 16 --height 16 --fields 9
 has "--fields 9: the particles have 1 field (0 all)" "--fields message lists the fields"
 grep -q "^bvh" "$D/out.txt" && fail "--fields checked before building"
 expect_rc 0 "element fields" "$R" --file "$D/co.xyz" --field-mode element --width 16 --height 16

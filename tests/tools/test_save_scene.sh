@@ -56,7 +56,7 @@ case_opt() {
   fi
 }
 
-case_opt "field-mode"   m.extxyz --field-mode element
+case_opt "field-mode"   m.extxyz --field-mode one
 case_opt "value-column" m.extxyz --value-column charge
 case_opt "value-mode"   m.extxyz --value-mode mass
 case_opt "radius-column" m.extxyz --radius-column rad
@@ -69,7 +69,7 @@ case_opt "part-type"    snap.hdf5 --part-type 1
 case_opt "colour maps by name" m.extxyz --field-mode element --colormap heat,grey
 
 # The scene file names what was read, by name.
-grep -Eq '"field_mode":[[:space:]]*"element"' "$D/w1.moved/s.json" && pass "records field_mode by name" ||
+grep -Eq '"field_mode":[[:space:]]*"one"' "$D/w1.moved/s.json" && pass "records field_mode by name" ||
   fail "records field_mode by name"
 grep -Eq '"file":[[:space:]]*"m.extxyz"' "$D/w1.moved/s.json" && pass "file path relative to the scene file" ||
   fail "file path relative to the scene file"
