@@ -35,16 +35,15 @@ int main(int argc, char **argv)
         rbf_scene_commit(scene) != RBF_OK || rbf_scene_get_info(scene, &info) != RBF_OK)
         goto fail;
 
-    /* Look at the centre of the particles from +z, far enough to see them all. */
-    rbf_camera cam = rbf_camera_default();
-    double extent = 2.0 * info.max_radius;
-    for (int c = 0; c < 3; ++c) {
-        cam.look_at[c] = 0.5 * ((double)info.bounds_lo[c] + (double)info.bounds_hi[c]);
-        double e = (double)info.bounds_hi[c] - (double)info.bounds_lo[c] + 2.0 * info.max_radius;
-        extent = e > extent ? e : extent;
-        cam.eye[c] = cam.look_at[c];
-    }
-    cam.eye[2] += 2.0 * extent;
+    /* Look at the particles from +z (perspective), their supports (sigma 2)
+     * filling 85 % of the frame: the library's fit. */
+    rbf_camera_fit_spec view = rbf_camera_fit_spec_default();
+    rbf_camera cam;
+    if (rbf_camera_fit_view("z", NULL, &view) != RBF_OK)
+        goto fail;
+    view.projection = RBF_PERSPECTIVE;
+    if (rbf_camera_fit_scene(scene, 2.0f, &view, &cam, NULL) != RBF_OK)
+        goto fail;
 
     /* One colour map for every field (the file's fields, e.g. one per element). */
     if (rbf_colormap_builtin("viridis", 0.0f, 1.0f, 0.0f, 2.0f / info.max_radius, &map, &err) != RBF_OK) {

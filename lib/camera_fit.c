@@ -98,22 +98,22 @@ static int unit3(const double v[3], double out[3])
 }
 
 /* The view's orthonormal basis: right, up and back (towards the eye). */
-static rbf_status view_basis(const double direction[3], const double up[3], double right[3],
-                             double u[3], double back[3])
+static rbf_status view_basis(const char *what, const double direction[3], const double up[3],
+                             double right[3], double u[3], double back[3])
 {
     double fwd[3], r[3], un[3];
     if (!finite3(direction) || !unit3(direction, back))
-        return rbf_fail(RBF_ERR_BAD_CAMERA, "camera fit: direction (%g, %g, %g) must be finite "
-                        "and non-zero", direction[0], direction[1], direction[2]);
+        return rbf_fail(RBF_ERR_BAD_CAMERA, "%s: direction (%g, %g, %g) must be finite and "
+                        "non-zero", what, direction[0], direction[1], direction[2]);
     if (!finite3(up) || !unit3(up, un))
-        return rbf_fail(RBF_ERR_BAD_CAMERA, "camera fit: up (%g, %g, %g) must be finite and "
-                        "non-zero", up[0], up[1], up[2]);
+        return rbf_fail(RBF_ERR_BAD_CAMERA, "%s: up (%g, %g, %g) must be finite and non-zero",
+                        what, up[0], up[1], up[2]);
     for (int a = 0; a < 3; ++a)
         fwd[a] = -back[a];
     cross3(fwd, un, r);
     if (!(sqrt(dot3(r, r)) > 1e-9) || !unit3(r, right))
-        return rbf_fail(RBF_ERR_BAD_CAMERA, "camera fit: up (%g, %g, %g) is parallel to the "
-                        "view direction (%g, %g, %g)", up[0], up[1], up[2], direction[0],
+        return rbf_fail(RBF_ERR_BAD_CAMERA, "%s: up (%g, %g, %g) is parallel to the view "
+                        "direction (%g, %g, %g)", what, up[0], up[1], up[2], direction[0],
                         direction[1], direction[2]);
     cross3(right, fwd, u);
     return RBF_OK;
@@ -162,7 +162,7 @@ static rbf_status fit(const spheres *s, const rbf_camera_fit_spec *spec, rbf_cam
     double floor_r = 0.0;
     size_t left = 0, i;
     rbf_status st;
-    if ((st = check_spec(spec)) || (st = view_basis(spec->direction, spec->up, right, up, back)))
+    if ((st = check_spec(spec)) || (st = view_basis("camera fit", spec->direction, spec->up, right, up, back)))
         return st;
     if (!spec->keep_outliers && (st = outlier_cut(s, med, &cut2)))
         return st;
@@ -302,12 +302,11 @@ rbf_status rbf_camera_fit_view(const char *name, const double up[3], rbf_camera_
             turn(views[0].up, un, dir);
         memcpy(vup, un, sizeof vup);
     }
-    rbf_status st = view_basis(dir, vup, r, u, b);
-    if (st) {
-        char why[256];
-        snprintf(why, sizeof why, "%s", rbf_last_error());
-        return rbf_fail(st, "view '%s': %s", name, why);
-    }
+    char what[64];
+    snprintf(what, sizeof what, "camera fit: view '%s'", views[k].name);
+    rbf_status st = view_basis(what, dir, vup, r, u, b);
+    if (st)
+        return st;
     memcpy(spec->direction, dir, sizeof dir);
     memcpy(spec->up, vup, sizeof vup);
     spec->projection = k == 0 ? RBF_PERSPECTIVE : RBF_ORTHOGRAPHIC;

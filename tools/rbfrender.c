@@ -1115,6 +1115,16 @@ int main(int argc, char **argv)
     for (i = 0; i < o.num_analysis; ++i)
         if (strcmp(o.analysis_name[i], "color-by") == 0)
             d.read.attribute_column = rbft_analysis_column(o.analysis_arg[i]);
+    if (o.view || (rbft_set_has(d.set, RBFT_SET_UP) && !(rbft_set_has(d.set, RBFT_SET_EYE) &&
+                                                         rbft_set_has(d.set, RBFT_SET_LOOK_AT)))) {
+        /* a view the fit cannot take (scene_layers.h: the fit's up) */
+        rbf_camera_fit_spec spec = rbf_camera_fit_spec_default();
+        int own_up = rbft_set_has(d.set, RBFT_SET_UP) &&
+                     !(rbft_set_has(d.set, RBFT_SET_EYE) && rbft_set_has(d.set, RBFT_SET_LOOK_AT));
+        if (rbf_camera_fit_view(o.view ? o.view : "iso", own_up ? d.camera.up : NULL, &spec) !=
+            RBF_OK)
+            return usage_error("%s%s", rbf_last_error(), "");
+    }
     molecular_defaults(&o, &d);
     rc = cpk_fields(&o, &d, &l);
     if (rc < 0)

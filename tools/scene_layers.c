@@ -85,10 +85,12 @@ rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const 
                          : rbft_particles_preset(p, out, err);
     /* a file's view is fitted to its supports (not just the centres); a
      * generator's preset is kept unless a view or an up is asked for */
-    if (st == RBFT_OK &&
-        (d->source == RBFT_SOURCE_FILE || view || rbft_set_has(d->set, RBFT_SET_UP))) {
+    /* an up given with both eye and look-at is theirs, not the fit's */
+    int own_up = rbft_set_has(d->set, RBFT_SET_UP) &&
+                 !(rbft_set_has(d->set, RBFT_SET_EYE) && rbft_set_has(d->set, RBFT_SET_LOOK_AT));
+    if (st == RBFT_OK && (d->source == RBFT_SOURCE_FILE || view || own_up)) {
         rbf_camera_fit_spec spec = rbf_camera_fit_spec_default();
-        const double *up = rbft_set_has(d->set, RBFT_SET_UP) ? d->camera.up : NULL;
+        const double *up = own_up ? d->camera.up : NULL;
         if (rbf_camera_fit_view(view ? view : "iso", up, &spec) != RBF_OK)
             return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());
         if (rbft_set_has(d->set, RBFT_SET_PROJECTION))

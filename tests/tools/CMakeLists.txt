@@ -45,7 +45,7 @@ if(TARGET rbfvol_image AND TARGET rbfrender)
                              ${PROJECT_SOURCE_DIR}/lib/image)
   target_compile_definitions(test_tools_first_picture PRIVATE
     RBFRENDER="$<TARGET_FILE:rbfrender>" DATA_DIR="${PROJECT_SOURCE_DIR}/tests/io/data"
-    WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+    WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}" _POSIX_C_SOURCE=200809L)
   target_link_libraries(test_tools_first_picture PRIVATE rbfvol_image rbfvol
                         ${CMOCKA_LIBRARIES} m)
   add_dependencies(test_tools_first_picture rbfrender)

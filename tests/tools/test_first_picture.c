@@ -8,7 +8,7 @@
  *     --no-spheres, --no-light and --field-mode one each change it (no red
  *     without element colours);
  *   - --up is honoured: the x view with up z is the x view with up y turned a
- *     quarter (pixel for pixel). */
+ *     quarter (pixel for pixel); a view the fit cannot take exits 2. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -17,6 +17,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include <sys/wait.h>
 
 #include <cmocka.h>
 
@@ -160,12 +162,30 @@ static void test_up_turns_the_view(void **state)
     free(b.px);
 }
 
+/* A view the fit cannot take is a usage error (exit 2) naming the view. */
+static void test_bad_views_refused(void **state)
+{
+    static const char *const bad[] = {"--view top", "--view z --up 0,0,1", "--up 0,0,0"};
+    (void)state;
+    for (size_t k = 0; k < sizeof bad / sizeof *bad; ++k) {
+        char cmd[2048];
+        snprintf(cmd, sizeof cmd,
+                 "'%s' --file '%s/charmm_adk.pdb' --width 16 --height 16 --quiet -o '%s/bad.png' "
+                 "%s 2>/dev/null",
+                 RBFRENDER, DATA_DIR, WORK_DIR, bad[k]);
+        int rc = system(cmd);
+        assert_true(WIFEXITED(rc));
+        assert_int_equal(WEXITSTATUS(rc), 2);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_fills_85_percent),
         cmocka_unit_test(test_element_colours_balls_light_by_default),
         cmocka_unit_test(test_up_turns_the_view),
+        cmocka_unit_test(test_bad_views_refused),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
