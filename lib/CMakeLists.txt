@@ -3,13 +3,15 @@
 # picked at run time (lib/dispatch.c).
 set(RBFVOL_SIMD_DIR ${PROJECT_SOURCE_DIR}/simd)
 add_library(rbfvol STATIC
-  error.c cpu.c dispatch.c workers.c scene.c bvh.c camera.c camera_fit.c rays.c tfn.c frame.c framebuffer.c
+  error.c cpu.c dispatch.c workers.c scene.c bvh.c camera.c rays.c tfn.c frame.c framebuffer.c
   render.c reference.c kernel_rate.c
   enum_names.c params.c projection.c reference_projection.c parallel.c grid.c target_error.c steps.c truncation.c
   ${RBFVOL_SIMD_DIR}/kernel_scalar.c
   ${RBFVOL_SIMD_DIR}/kernel_sse.c
   ${RBFVOL_SIMD_DIR}/kernel_avx2.c
   ${RBFVOL_SIMD_DIR}/kernel_avx512.c)
+# The camera fit and named views (rbf_camera_fit*).
+target_sources(rbfvol PRIVATE camera_fit.c)
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_sse.c PROPERTIES COMPILE_OPTIONS "-msse4.1")
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq")
