@@ -10,6 +10,8 @@ add_library(rbfvol STATIC
   ${RBFVOL_SIMD_DIR}/kernel_sse.c
   ${RBFVOL_SIMD_DIR}/kernel_avx2.c
   ${RBFVOL_SIMD_DIR}/kernel_avx512.c)
+# The camera fit and named views (rbf_camera_fit*).
+target_sources(rbfvol PRIVATE camera_fit.c)
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_sse.c PROPERTIES COMPILE_OPTIONS "-msse4.1")
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq")
