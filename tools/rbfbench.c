@@ -1512,7 +1512,7 @@ static void print_table(FILE *f, const run_info *ri, const variant *v, int nv)
                     v[i].build_ms, v[i].bytes / 1048576.0,
                     (double)v[i].bytes / (double)ri->info.num_particles);
         }
-        if (o->target_error > 0.0) /* issue 25's planner target: <= 0.2 of a frame */
+        if (o->target_error > 0.0) /* what a frame that plans costs more */
             fprintf(f, "\nplanning / median frame (%s): %.3f wall\n",
                     rbf_isa_name(v[nv - 1].params.isa), o->plan_ms / v[nv - 1].median);
         fprintf(f, "\nper frame: %llu samples, %llu evaluations (%.2f per sample), %llu "
