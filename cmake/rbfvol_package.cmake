@@ -2,7 +2,8 @@
 # shared libraries (built from the static libraries' objects, with every symbol
 # not declared in the public headers hidden), and what `cmake --install`
 # installs: headers, static and shared libraries, the CMake package
-# (find_package(rbfvol) -> rbfvol::rbfvol, rbfvol::io, rbfvol::image) and
+# (find_package(rbfvol) -> rbfvol::rbfvol, rbfvol::io, rbfvol::image and, when
+# MPI was found, rbfvol::mpi) and
 # pkg-config files.
 # Included from the top CMakeLists.txt after the library targets exist.
 include(GNUInstallDirs)
@@ -20,7 +21,7 @@ target_include_directories(rbfvol PUBLIC ${PROJECT_BINARY_DIR}/include)
 # (tests/package/check_exports.sh checks it).
 set(RBFVOL_SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 set(RBFVOL_LIBRARIES rbfvol)   # static targets that get a shared twin
-foreach(lib rbfvol_io rbfvol_image)
+foreach(lib rbfvol_io rbfvol_image rbfvol_mpi)
   if(TARGET ${lib})
     list(APPEND RBFVOL_LIBRARIES ${lib})
   endif()
@@ -50,6 +51,9 @@ if(TARGET rbfvol_image)
   pkg_check_modules(RBFVOL_PKG_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
   target_link_libraries(rbfvol_image_shared PRIVATE rbfvol_shared PkgConfig::RBFVOL_PKG_OIIO)
 endif()
+if(TARGET rbfvol_mpi)
+  target_link_libraries(rbfvol_mpi_shared PRIVATE rbfvol_shared MPI::MPI_C m)
+endif()
 if(NOT RBFVOL_SANITIZE) # the sanitizer runtimes resolve at load time
   foreach(lib ${RBFVOL_LIBRARIES})
     target_link_options(${lib}_shared PRIVATE -Wl,--no-undefined)
@@ -71,7 +75,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/include/rbfvol.h
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/LICENSE ${PROJECT_SOURCE_DIR}/docs/conventions.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
-foreach(part io image)
+foreach(part io image mpi)
   if(TARGET rbfvol_${part})
     install(FILES ${PROJECT_SOURCE_DIR}/include/rbfvol_${part}.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endif()
@@ -82,6 +86,11 @@ foreach(tool rbfrender rbfbench rbfload rbfview)
   endif()
 endforeach()
 
+if(TARGET rbfvol_mpi) # rbfvolConfig.cmake defines rbfvol::mpi only if built
+  set(RBFVOL_HAVE_MPI ON)
+else()
+  set(RBFVOL_HAVE_MPI OFF)
+endif()
 if(TARGET rbfvol_image) # rbfvolConfig.cmake defines rbfvol::image only if built
   set(RBFVOL_HAVE_IMAGE ON)
 else()
@@ -102,6 +111,9 @@ install(FILES ${PROJECT_BINARY_DIR}/cmake/rbfvolConfig.cmake
 # pkg-config: prefix found from the .pc file's own place (relocatable).
 file(RELATIVE_PATH RBFVOL_PC_TO_PREFIX /prefix/${RBFVOL_PKGCONFIG_DIR} /prefix)
 set(RBFVOL_PC_FILES rbfvol rbfvol-io)
+if(TARGET rbfvol_mpi)
+  list(APPEND RBFVOL_PC_FILES rbfvol-mpi)
+endif()
 if(TARGET rbfvol_image)
   list(APPEND RBFVOL_PC_FILES rbfvol-image)
 endif()
