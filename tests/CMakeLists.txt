@@ -67,7 +67,7 @@ add_executable(variant_coverage variant_coverage.c)
 target_link_libraries(variant_coverage PRIVATE rbfvol)
 target_include_directories(variant_coverage PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 
-foreach(sub io tools viewer)
+foreach(sub io tools viewer mpi)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -13,6 +13,7 @@ PACKAGES=(
   python3-matplotlib
   ffmpeg # --mp4, and the MP4 cases of tests/tools/test_output_faults.sh
   libcairo2-dev fonts-dejavu-core
+  openmpi-bin libopenmpi-dev # librbfvol_mpi and its mpirun tests (docs/distributed.md)
 )
 
 missing=()

@@ -1,0 +1,45 @@
+# Tests of librbfvol_mpi under mpirun, at 1, 2, 3 and 4 ranks (more ranks than
+# the machine has cores: --oversubscribe). Each has a timeout, so a collective
+# that hangs fails the run instead of stalling it. Without MPI one test says
+# so and is reported skipped.
+if(NOT TARGET rbfvol_mpi)
+  add_test(NAME mpi.skipped COMMAND sh -c
+    "echo 'SKIPPED: MPI was not found at configure time (install openmpi-bin libopenmpi-dev, or set RBFVOL_MPI=ON to require it); librbfvol_mpi and its tests are not built'; exit 77")
+  set_tests_properties(mpi.skipped PROPERTIES SKIP_RETURN_CODE 77)
+  return()
+endif()
+
+# Open MPI refuses to run as root, and more ranks than cores, unless told; in
+# containers its shared-memory single copy (CMA) fails, so it is switched off.
+# MPICH needs none of this and ignores these variables.
+set(RBFVOL_MPI_ENV
+  OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+  OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+  RBFVOL_ISA=scalar)
+set(RBFVOL_MPI_FLAGS ${MPIEXEC_PREFLAGS})
+if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
+  list(APPEND RBFVOL_MPI_FLAGS --oversubscribe)
+endif()
+set(RBFVOL_MPI_RANKS 1 2 3 4)
+
+# rbf_add_mpi_test(name [TWICE] [ARGS ...]): test_<name>.c, run at each rank
+# count; TWICE runs it twice and requires the same image digests.
+function(rbf_add_mpi_test name)
+  cmake_parse_arguments(T "TWICE" "" "ARGS" ${ARGN})
+  add_executable(test_${name} test_${name}.c)
+  target_link_libraries(test_${name} PRIVATE rbfvol_mpi m)
+  target_compile_definitions(test_${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  foreach(np ${RBFVOL_MPI_RANKS})
+    set(cmd ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${RBFVOL_MPI_FLAGS}
+            $<TARGET_FILE:test_${name}> ${MPIEXEC_POSTFLAGS} ${T_ARGS})
+    if(T_TWICE)
+      add_test(NAME ${name}.np${np} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_twice.sh ${cmd})
+    else()
+      add_test(NAME ${name}.np${np} COMMAND ${cmd})
+    endif()
+    set_tests_properties(${name}.np${np} PROPERTIES TIMEOUT 120 ENVIRONMENT "${RBFVOL_MPI_ENV}"
+                         PROCESSORS 2)
+  endforeach()
+endfunction()
+
+rbf_add_mpi_test(mpi_over_op)
