@@ -15,31 +15,44 @@ endif()
 set(RBFVOL_MPI_ENV
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
-  RBFVOL_ISA=scalar)
+  LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp)
 set(RBFVOL_MPI_FLAGS ${MPIEXEC_PREFLAGS})
 if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
   list(APPEND RBFVOL_MPI_FLAGS --oversubscribe)
 endif()
 set(RBFVOL_MPI_RANKS 1 2 3 4)
 
-# rbf_add_mpi_test(name [TWICE] [ARGS ...]): test_<name>.c, run at each rank
-# count; TWICE runs it twice and requires the same image digests.
+# rbf_add_mpi_test(name [TWICE] [SUFFIX s] [ENV vars...] [ARGS ...]):
+# test_<name>.c, run at each rank count as <name><s>.np<N>; TWICE runs it twice
+# and requires the same image digests; ENV adds environment variables.
 function(rbf_add_mpi_test name)
-  cmake_parse_arguments(T "TWICE" "" "ARGS" ${ARGN})
-  add_executable(test_${name} test_${name}.c)
-  target_link_libraries(test_${name} PRIVATE rbfvol_mpi m)
-  target_compile_definitions(test_${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  cmake_parse_arguments(T "TWICE" "SUFFIX" "ARGS;ENV" ${ARGN})
+  if(NOT TARGET test_${name})
+    add_executable(test_${name} test_${name}.c)
+    target_link_libraries(test_${name} PRIVATE rbfvol_mpi m)
+    target_compile_definitions(test_${name} PRIVATE _POSIX_C_SOURCE=200809L)
+  endif()
+  set(name ${name}${T_SUFFIX})
+  set(base test_${name})
+  string(REPLACE "${T_SUFFIX}" "" base "${base}")
   foreach(np ${RBFVOL_MPI_RANKS})
     set(cmd ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${RBFVOL_MPI_FLAGS}
-            $<TARGET_FILE:test_${name}> ${MPIEXEC_POSTFLAGS} ${T_ARGS})
+            $<TARGET_FILE:${base}> ${MPIEXEC_POSTFLAGS} ${T_ARGS})
     if(T_TWICE)
       add_test(NAME ${name}.np${np} COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/run_twice.sh ${cmd})
     else()
       add_test(NAME ${name}.np${np} COMMAND ${cmd})
     endif()
-    set_tests_properties(${name}.np${np} PROPERTIES TIMEOUT 120 ENVIRONMENT "${RBFVOL_MPI_ENV}"
+    set_tests_properties(${name}.np${np} PROPERTIES TIMEOUT 120 ENVIRONMENT "${RBFVOL_MPI_ENV};${T_ENV}"
                          PROCESSORS 2)
   endforeach()
 endfunction()
 
 rbf_add_mpi_test(mpi_over_op)
+# Open MPI runs basic_linear for a non-commutative MPI_Reduce_scatter_block
+# unless told otherwise; docs/distributed.md recommends forcing the butterfly,
+# so that is tested too (it keeps the rank order for any rank count).
+rbf_add_mpi_test(mpi_over_op SUFFIX _butterfly ENV OMPI_MCA_coll_tuned_use_dynamic_rules=1
+                 OMPI_MCA_coll_tuned_reduce_scatter_block_algorithm=4)
+#rbf_add_mpi_test(mpi_render TWICE)
+#rbf_add_mpi_test(mpi_failure)
