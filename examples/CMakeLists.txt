@@ -16,3 +16,10 @@ target_link_libraries(render_file PRIVATE rbfvol::rbfvol rbfvol::io rbfvol::imag
 foreach(example render_cloud render_file)
   target_compile_options(${example} PRIVATE -Wall -Wextra -Werror)
 endforeach()
+
+# Rendering over MPI, when rbfvol was built with it: mpirun -np 4 render_mpi out.png
+if(rbfvol_HAVE_MPI)
+  add_executable(render_mpi render_mpi.c)
+  target_link_libraries(render_mpi PRIVATE rbfvol::mpi rbfvol::image)
+  target_compile_options(render_mpi PRIVATE -Wall -Wextra -Werror)
+endif()

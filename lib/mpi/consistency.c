@@ -60,39 +60,54 @@ static int may_differ(const char *key)
     return 0;
 }
 
-u64 rbf_mpi_hash_params(const rbf_render_params *p, uint32_t num_fields)
+/* The parameters, one hash per part that must agree; names[i] says which.
+ * Returns the number of parts (at most RBF_MPI_PARAM_PARTS). */
+int rbf_mpi_hash_param_parts(const rbf_render_params *p, uint32_t num_fields, u64 *parts,
+                             const char **names)
 {
-    u64 h = SEED;
-    for (int i = 0; i < rbf_param_count(); i++) {
+    int k = 0;
+    for (int i = 0; i < rbf_param_count() && k < RBF_MPI_PARAM_PARTS - 5; i++) {
         const rbf_param_info *row = rbf_param_at(i);
         if ((row->modes & RBF_PARAM_SCENE) || may_differ(row->key))
             continue;
+        u64 h = SEED;
         for (int c = 0; c < (row->type == RBF_PARAM_FLOAT3 ? 3 : 1); c++) {
             double v = 0;
             rbf_params_get(p, row->key, c, &v);
-            h = fnv_double(fnv(h, row->key, strlen(row->key)), v);
+            h = fnv_double(h, v);
         }
+        names[k] = row->key;
+        parts[k++] = h;
     }
     /* what the table does not hold, or holds as a double */
-    h = fnv(h, &p->visible_fields, sizeof p->visible_fields);
-    h = fnv(h, &p->sphere_fields, sizeof p->sphere_fields);
+    names[k] = "visible_fields, sphere_fields";
+    parts[k] = fnv(fnv(SEED, &p->visible_fields, sizeof p->visible_fields), &p->sphere_fields,
+                   sizeof p->sphere_fields);
+    k++;
+    u64 h = SEED;
     for (int c = 0; c < 4; c++)
         h = fnv_double(h, p->background[c]);
-    h = fnv_double(h, p->attribute_colormap != NULL);
+    names[k] = "background";
+    parts[k++] = h;
+    h = fnv_double(SEED, p->attribute_colormap != NULL);
     if (p->attribute_colormap)
         h = hash_tfn(h, p->attribute_colormap);
-    h = fnv_double(h, p->sphere_colors != NULL);
+    names[k] = "attribute_colormap";
+    parts[k++] = h;
+    h = fnv_double(SEED, p->sphere_colors != NULL);
     for (uint32_t i = 0; p->sphere_colors && i < 3 * num_fields; i++)
         h = fnv_double(h, p->sphere_colors[i]);
-    return h;
+    names[k] = "sphere_colors";
+    parts[k++] = h;
+    return k;
 }
 
 int rbf_mpi_hashes_differ(MPI_Comm comm, const u64 *hashes, int count)
 {
-    u64 mine[16] = {0}, all[16]; /* max of h and of ~h: both ends in one allreduce */
-    if (count > 8)
-        count = 8;
-    for (int i = 0; i < count; i++) {
+    u64 mine[2 * RBF_MPI_PARAM_PARTS] = {0}, all[2 * RBF_MPI_PARAM_PARTS];
+    if (count > RBF_MPI_PARAM_PARTS)
+        count = RBF_MPI_PARAM_PARTS;
+    for (int i = 0; i < count; i++) { /* max of h and of ~h: both ends in one allreduce */
         mine[2 * i] = hashes[i];
         mine[2 * i + 1] = ~hashes[i];
     }

@@ -66,14 +66,18 @@ rbf_mpi_domain *rbf_mpi_domain_new(MPI_Comm comm, rbf_kdtree *tree);
  * *changed = 1 when it was rebuilt. Collective. */
 rbf_status rbf_mpi_ordered_comm(rbf_mpi_domain *d, const int *order, int *changed);
 
+#define RBF_MPI_PARAM_PARTS 64
 /* 0 when every rank's hashes are equal, else 1 + the index of the first one
- * that differs (at most 8 hashes). Collective. */
+ * that differs (at most RBF_MPI_PARAM_PARTS hashes). Collective. */
 int rbf_mpi_hashes_differ(MPI_Comm comm, const unsigned long long *hashes, int count);
 
-/* Hashes of what must agree on every rank. */
+/* Hashes of what must agree on every rank: the camera, the transfer functions,
+ * and the render parameters part by part (names[i] names part i; returns the
+ * number of parts). */
 unsigned long long rbf_mpi_hash_camera(const rbf_camera *camera);
 unsigned long long rbf_mpi_hash_tfns(const rbf_tfn *tfns, int num_tfns);
-unsigned long long rbf_mpi_hash_params(const rbf_render_params *params, uint32_t num_fields);
+int rbf_mpi_hash_param_parts(const rbf_render_params *params, uint32_t num_fields,
+                             unsigned long long *parts, const char **names);
 
 /* Composites this rank's image (pixels 4 floats each, `image` may be
  * overwritten) on the ordered communicator into `out` on its rank

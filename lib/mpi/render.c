@@ -108,15 +108,20 @@ rbf_status rbf_mpi_render(MPI_Comm comm, rbf_mpi_domain *d, const rbf_scene *sce
     if ((st = rbf_mpi_agree(d->comm, st)) != RBF_OK)
         return st;
 
-    unsigned long long hashes[3] = {rbf_mpi_hash_camera(camera), rbf_mpi_hash_tfns(tfns, num_tfns),
-                                    rbf_mpi_hash_params(p, (uint32_t)num_tfns) ^ (unsigned)how ^
-                                        ((unsigned long long)(unsigned)root << 32)};
-    static const char *const what[] = {"camera", "transfer functions",
-                                       "render parameters (or root, or compositor)"};
-    int differs = rbf_mpi_hashes_differ(d->comm, hashes, 3);
+    /* everything that must agree, in one allreduce: camera, tfns, root and
+     * compositor, then the parameters part by part so that the message names one */
+    unsigned long long hashes[RBF_MPI_PARAM_PARTS];
+    const char *names[RBF_MPI_PARAM_PARTS] = {"camera", "transfer functions",
+                                              "root or compositor"};
+    hashes[0] = rbf_mpi_hash_camera(camera);
+    hashes[1] = rbf_mpi_hash_tfns(tfns, num_tfns);
+    hashes[2] = (unsigned long long)(unsigned)how | ((unsigned long long)(unsigned)root << 32);
+    int parts = 3 + rbf_mpi_hash_param_parts(p, (uint32_t)num_tfns, hashes + 3, names + 3);
+    int differs = rbf_mpi_hashes_differ(d->comm, hashes, parts);
     if (differs)
-        return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_render: the %s differ between ranks: "
-                             "every rank must pass the same", what[differs - 1]);
+        return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_render: the ranks passed different "
+                             "%s%s; every rank must pass the same", names[differs - 1],
+                             differs > 3 ? " (a render parameter)" : "");
 
     rbf_box extent;
     int any;

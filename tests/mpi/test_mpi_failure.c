@@ -77,19 +77,19 @@ int main(int argc, char **argv)
         other.eye[0] += rank == last ? 1e-9 : 0;
         st = rbf_mpi_render(MPI_COMM_WORLD, domain, scene, &other, &tfn, 1, &p,
                             RBF_COMPOSITE_REDUCE, 0, fb, NULL);
-        expect_all(st, RBF_ERR_BAD_PARAMETER, "camera", "the camera differs on the last rank");
+        expect_all(st, RBF_ERR_BAD_PARAMETER, "different camera", "the camera differs on the last rank");
 
         rbf_tfn_point pts2[2] = {{0, {0, 0, 0, 0}}, {3, {1, 0.5f, 0.2f, 2.5f}}};
         rbf_tfn tfn2 = {rank == last ? pts2 : pts, 2};
         st = rbf_mpi_render(MPI_COMM_WORLD, domain, scene, &cam, &tfn2, 1, &p,
                             RBF_COMPOSITE_REDUCE, 0, fb, NULL);
-        expect_all(st, RBF_ERR_BAD_PARAMETER, "transfer functions", "a tfn differs on the last rank");
+        expect_all(st, RBF_ERR_BAD_PARAMETER, "different transfer functions", "a tfn differs on the last rank");
 
         rbf_render_params q = p;
         q.kappa = rank == last ? 2.0f : 1.0f;
         st = rbf_mpi_render(MPI_COMM_WORLD, domain, scene, &cam, &tfn, 1, &q,
                             RBF_COMPOSITE_REDUCE, 0, fb, NULL);
-        expect_all(st, RBF_ERR_BAD_PARAMETER, "render parameters", "kappa differs on the last rank");
+        expect_all(st, RBF_ERR_BAD_PARAMETER, "different kappa (a render parameter)", "kappa differs on the last rank");
 
         q = p;
         q.threads = rank + 1; /* allowed to differ: the image does not depend on it */
@@ -100,7 +100,7 @@ int main(int argc, char **argv)
         st = rbf_mpi_render(MPI_COMM_WORLD, domain, scene, &cam, &tfn, 1, &p,
                             rank == last ? RBF_COMPOSITE_REDUCE_SCATTER : RBF_COMPOSITE_REDUCE, 0,
                             fb, NULL);
-        expect_all(st, RBF_ERR_BAD_PARAMETER, "compositor", "the compositor differs on the last rank");
+        expect_all(st, RBF_ERR_BAD_PARAMETER, "different root or compositor", "the compositor differs on the last rank");
     }
     rbf_render_params bad = p;
     if (rank == last)

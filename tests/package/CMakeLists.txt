@@ -21,6 +21,11 @@ foreach(part io image)
               $<TARGET_FILE:rbfvol_${part}_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol_${part}.h)
   endif()
 endforeach()
+if(TARGET rbfvol_mpi_shared) # rbfvol_mpi.h includes mpi.h: preprocess it with the MPI wrapper
+  add_test(NAME package.exports.mpi
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh ${MPI_C_COMPILER} ${CMAKE_NM}
+            $<TARGET_FILE:rbfvol_mpi_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol_mpi.h)
+endif()
 
 # What users read (README, docs/, public headers, tools, examples) names no
 # notes outside the repository and no issue numbers.

@@ -48,6 +48,15 @@ for kind in shared static; do
     fi
   done
   "$WORK/build-$kind/render_cloud" "$WORK/cloud-$kind.png"
+  # rbfvol::mpi, when this build has librbfvol_mpi: the example on 2 ranks
+  if [ -e "$PREFIX/include/rbfvol_mpi.h" ]; then
+    [ -x "$WORK/build-$kind/render_mpi" ] || { echo "FAIL: rbfvol::mpi installed but render_mpi not built"; exit 1; }
+    OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 \
+      OMPI_MCA_btl_vader_single_copy_mechanism=none \
+      mpirun -np 2 "$WORK/build-$kind/render_mpi" "$WORK/mpi-$kind.png" > "$WORK/mpi-$kind.log" 2>&1 ||
+      { cat "$WORK/mpi-$kind.log"; echo "FAIL: render_mpi on 2 ranks"; exit 1; }
+    [ -s "$WORK/mpi-$kind.png" ] || { echo "FAIL: no mpi-$kind.png"; exit 1; }
+  fi
   [ -s "$WORK/cloud-$kind.png" ] || { echo "FAIL: no cloud-$kind.png"; exit 1; }
   "$WORK/build-$kind/render_file" "$DATA" "$WORK/file-$kind.exr"
   [ -s "$WORK/file-$kind.exr" ] || { echo "FAIL: no file-$kind.exr"; exit 1; }
