@@ -166,8 +166,19 @@ rbf_status rbf_mpi_render(MPI_Comm comm, rbf_mpi_domain *d, const rbf_scene *sce
     rbf_render_stats local;
     memset(&local, 0, sizeof local);
     double t0 = now_ms(CLOCK_MONOTONIC), c0 = now_ms(CLOCK_PROCESS_CPUTIME_ID);
+    /* The bricks partition the box of the particle centres; the rays reach
+     * sigma radii further (the extent). Faces on the outside of that box are
+     * pushed out to the extent, so that the bricks partition the extent and no
+     * sample near the surface is lost. */
+    rbf_box brick = d->box;
+    for (int a = 0; a < 3; a++) {
+        if (brick.lo[a] <= d->bounds.lo[a])
+            brick.lo[a] = fmin(brick.lo[a], extent.lo[a]);
+        if (brick.hi[a] >= d->bounds.hi[a])
+            brick.hi[a] = fmax(brick.hi[a], extent.hi[a]);
+    }
     if (st == RBF_OK && scene)
-        st = rbf_render_brick(scene, &d->box, &extent, camera, tfns, num_tfns, p, mine, &local);
+        st = rbf_render_brick(scene, &brick, &extent, camera, tfns, num_tfns, p, mine, &local);
     else if (st == RBF_OK)
         memset(px, 0, pixels * 4 * sizeof(float)); /* an empty brick: transparent */
     double render_ms = now_ms(CLOCK_MONOTONIC) - t0, cpu_ms = now_ms(CLOCK_PROCESS_CPUTIME_ID) - c0;
