@@ -316,12 +316,19 @@ rbf_status rbf_frame_clip_to_brick(rbf_frame *f, const rbf_brick_clip *clip,
     rbf_status st = rbf_check_sample_range(&clip->view, camera, lo, hi, f->dt);
     if (st)
         return st;
+    /* the first sample index from the global extent, the same for every brick
+     * (and rbf_render's for the same extent): the rays' float origins, moved
+     * there, then round alike in every brick */
+    for (int a = 0; a < 3; ++a) {
+        f->box_lo[a] = clip->ext_lo[a] - center[a];
+        f->box_hi[a] = clip->ext_hi[a] - center[a];
+    }
+    f->sample_base = rbf_frame_sample_base(f);
     for (int a = 0; a < 3; ++a) {
         f->box_lo[a] = lo[a] - center[a];
         f->box_hi[a] = hi[a] - center[a];
     }
     f->brick = clip;
-    f->sample_base = rbf_frame_sample_base(f);
     f->sphere_tmin = (float)(-f->sample_base * (double)f->dt);
     return RBF_OK;
 }
