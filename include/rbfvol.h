@@ -167,6 +167,12 @@ rbf_status rbf_scene_set_build_threads(rbf_scene *scene, int threads);
  * then rbf_scene_commit refuses with RBF_ERR_NO_PARTICLES naming the missing
  * array. The committed scene renders exactly as with keep = 1. */
 rbf_status rbf_scene_set_keep_staged(rbf_scene *scene, int keep);
+/* The point commit stores positions relative to (in double; they are then
+ * floats): by default the middle of the particles' box. Scenes that must
+ * render bit-compatibly with another scene of the same data (the bricks of a
+ * distributed render) pass that scene's centre, so that particles and samples
+ * round alike. NULL restores the default. Needs a commit. */
+rbf_status rbf_scene_set_center(rbf_scene *scene, const double center[3]);
 /* Validates that all arrays agree, centres the data, builds the BVH. */
 rbf_status rbf_scene_commit(rbf_scene *scene);
 

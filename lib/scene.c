@@ -316,6 +316,22 @@ rbf_status rbf_scene_set_build_threads(rbf_scene *s, int threads)
     return rbf_ok();
 }
 
+rbf_status rbf_scene_set_center(rbf_scene *s, const double center[3])
+{
+    if (!s)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
+    if (center)
+        for (int a = 0; a < 3; ++a)
+            if (!isfinite(center[a]) || fabs(center[a]) > RBF_COORD_MAX)
+                return rbf_fail(RBF_ERR_NONFINITE_POSITION, "center[%d] = %g must be finite and "
+                                "within %g", a, center[a], RBF_COORD_MAX);
+    s->fixed_center = center != NULL;
+    for (int a = 0; a < 3; ++a)
+        s->center[a] = center ? center[a] : 0.0;
+    s->committed = 0;
+    return rbf_ok();
+}
+
 rbf_status rbf_scene_set_keep_staged(rbf_scene *s, int keep)
 {
     if (!s)
@@ -514,7 +530,7 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     rbf_particles p;
     memset(&p, 0, sizeof p);
     for (int a = 0; a < 3; ++a)
-        p.center[a] = 0.5 * (lo[a] + hi[a]);
+        p.center[a] = s->fixed_center ? s->center[a] : 0.5 * (lo[a] + hi[a]);
     j.center = p.center;
 
     for (int a = 0; a < 3; ++a)

@@ -22,6 +22,8 @@ struct rbf_scene {
     int max_leaf_size;
     int build_threads;       /* commit's threads, 0 = one per core */
     int keep_staged;         /* 0: commit frees the staged copies */
+    int fixed_center;        /* 1: commit centres on `center` (rbf_scene_set_center) */
+    double center[3];
     unsigned dropped;        /* DROPPED_* bits: staged arrays freed by a commit and
                                 not set again since (commit refuses until they are) */
     /* made by commit */
