@@ -53,6 +53,13 @@ rbf_status rbf_mpi_local_scene(rbf_mpi_record *recv, size_t count, const rbf_mpi
         st = rbf_scene_set_fields(s, fields, count, g->num_fields);
     if (st == RBF_OK && attribute)
         st = rbf_scene_set_attribute(s, attribute, count);
+    /* the whole scene's centre on every rank: particles and samples round as in
+     * one process, so the bricks' images are rbf_render's to the summation order */
+    double centre[3];
+    for (int a = 0; a < 3; a++)
+        centre[a] = 0.5 * (g->bounds.lo[a] + g->bounds.hi[a]);
+    if (st == RBF_OK)
+        st = rbf_scene_set_center(s, centre);
     if (st == RBF_OK)
         st = rbf_scene_set_bvh_options(s, opt->bvh_quality, opt->max_leaf_size);
     if (st == RBF_OK)

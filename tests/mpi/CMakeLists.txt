@@ -54,5 +54,5 @@ rbf_add_mpi_test(mpi_over_op)
 # so that is tested too (it keeps the rank order for any rank count).
 rbf_add_mpi_test(mpi_over_op SUFFIX _butterfly ENV OMPI_MCA_coll_tuned_use_dynamic_rules=1
                  OMPI_MCA_coll_tuned_reduce_scatter_block_algorithm=4)
-#rbf_add_mpi_test(mpi_render TWICE)
-#rbf_add_mpi_test(mpi_failure)
+rbf_add_mpi_test(mpi_render TWICE)
+rbf_add_mpi_test(mpi_failure)
