@@ -78,7 +78,7 @@ int main(int argc, char **argv)
            info.box.hi[2], info.owned, info.ghosts);
 
     rbf_camera cam = rbf_camera_default(); /* the same camera, tfns and params on every rank */
-    cam.eye[0] = 0.4; cam.eye[1] = 0.5; cam.eye[2] = 1.6;
+    cam.eye[0] = 0.5; cam.eye[1] = 0.6; cam.eye[2] = 2.1;
     cam.look_at[0] = cam.look_at[1] = cam.look_at[2] = 0.0;
     rbf_tfn_point pts[2] = {{0.0f, {0, 0, 0, 0}}, {2.0f, {1, 0.8f, 0.3f, 30.0f}}};
     rbf_tfn tf = {pts, 2};

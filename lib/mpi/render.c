@@ -94,18 +94,20 @@ rbf_status rbf_mpi_render(MPI_Comm comm, rbf_mpi_domain *d, const rbf_scene *sce
                           const rbf_render_params *p, rbf_compositor how, int root,
                           rbf_framebuffer *fb, rbf_mpi_stats *stats)
 {
-    /* The domain's communicator carries the traffic; comm must be its group. */
-    if (!d) /* no domain: nothing to agree on; every rank passing NULL fails alike */
-        return rbf_set_error(RBF_ERR_NULL_ARGUMENT, "rbf_mpi_render: domain is NULL");
-    int same;
-    MPI_Comm_compare(comm, d->comm, &same);
-    if (same != MPI_CONGRUENT && same != MPI_IDENT)
-        return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_render: comm is not the communicator "
-                             "the domain was made on (not the same ranks in the same order)");
+    /* The first agreement is on the caller's comm: a rank whose domain is NULL
+     * or made on other ranks cannot reach the domain's communicator. */
+    rbf_status st = RBF_OK;
+    int same = MPI_UNEQUAL;
+    if (!d)
+        st = rbf_set_error(RBF_ERR_NULL_ARGUMENT, "rbf_mpi_render: domain is NULL");
+    else if (MPI_Comm_compare(comm, d->comm, &same), same != MPI_CONGRUENT && same != MPI_IDENT)
+        st = rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_render: comm is not the communicator "
+                           "the domain was made on (not the same ranks in the same order)");
     if (stats)
         memset(stats, 0, sizeof *stats);
-    rbf_status st = check_args(d, scene, camera, tfns, num_tfns, p, how, root, fb);
-    if ((st = rbf_mpi_agree(d->comm, st)) != RBF_OK)
+    if (st == RBF_OK)
+        st = check_args(d, scene, camera, tfns, num_tfns, p, how, root, fb);
+    if ((st = rbf_mpi_agree(comm, st)) != RBF_OK)
         return st;
 
     /* everything that must agree, in one allreduce: camera, tfns, root and

@@ -5,7 +5,8 @@
  *     everywhere, "rank P-1: ... particle ...";
  *   - the camera differs on the last rank (render): RBF_ERR_BAD_PARAMETER
  *     naming "camera"; the same for the transfer functions and the parameters;
- *   - dt = -1 on the last rank only: RBF_ERR_BAD_DT on every rank;
+ *   - dt = -1, NULL tfns or a NULL domain on the last rank only: its error on
+ *     every rank;
  *   - target_error and a sigma above the ghosts' are refused on every rank;
  *   - domain_from_boxes: a k-d partition is accepted, overlapping boxes are
  *     refused on every rank with the core's reason.
@@ -112,6 +113,10 @@ int main(int argc, char **argv)
     st = rbf_mpi_render(MPI_COMM_WORLD, domain, scene, &cam, rank == last ? NULL : &tfn, 1, &p,
                         RBF_COMPOSITE_REDUCE, 0, fb, NULL);
     expect_all(st, RBF_ERR_NULL_ARGUMENT, "tfns", "NULL tfns on the last rank");
+
+    st = rbf_mpi_render(MPI_COMM_WORLD, rank == last ? NULL : domain, scene, &cam, &tfn, 1, &p,
+                        RBF_COMPOSITE_REDUCE, 0, fb, NULL);
+    expect_all(st, RBF_ERR_NULL_ARGUMENT, "domain is NULL", "NULL domain on the last rank");
 
     rbf_render_params te = p;
     te.target_error = 1e-3f;
