@@ -99,8 +99,12 @@ rbf_status rbf_mpi_decompose(MPI_Comm comm, const rbf_mpi_particles *local,
 
 /* Collective. For an application that already holds a k-d decomposition: each
  * rank passes its own brick, and its local scene (for rbf_mpi_render) must hold
- * its brick's particles plus every particle whose support reaches the brick.
- * Boxes that are not a k-d partition (overlap, gap, no axis-aligned cut) are
+ * its brick's particles plus every particle whose support reaches the brick,
+ * and should be centred on one point common to all ranks (rbf_scene_set_center,
+ * e.g. the middle of rbf_mpi_domain_info.bounds) so that the ranks round as one
+ * process. The boxes must cover every particle centre; faces on the outside of
+ * their union are pushed out to the ray extent when rendering. Boxes that are
+ * not a k-d partition (overlap, gap, no axis-aligned cut) are
  * refused on every rank with the core's message (rbf_kdtree_from_boxes). */
 rbf_status rbf_mpi_domain_from_boxes(MPI_Comm comm, const rbf_box *my_brick,
                                      rbf_mpi_domain **domain);
