@@ -15,7 +15,11 @@ endif()
 set(RBFVOL_MPI_ENV
   OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
   OMPI_MCA_rmaps_base_oversubscribe=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
-  LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp)
+  # under CI's ASan run: Open MPI's components stay loaded to MPI_Finalize's end
+  # and stacks are unwound fully, so LeakSanitizer can tell MPI's own
+  # allocations (lsan.supp) from ours
+  OMPI_MCA_mca_base_component_disable_dlclose=1
+  LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:fast_unwind_on_malloc=0)
 set(RBFVOL_MPI_FLAGS ${MPIEXEC_PREFLAGS})
 if(MPI_C_LIBRARY_VERSION_STRING MATCHES "Open MPI")
   list(APPEND RBFVOL_MPI_FLAGS --oversubscribe)
