@@ -66,6 +66,8 @@ typedef struct rbf_mpi_decompose_options {
     int build_threads;    /* rbf_scene_set_build_threads of the local scene (0: all cores) */
     rbf_bvh_quality bvh_quality; /* rbf_scene_set_bvh_options (default RBF_BVH_MEDIUM) */
     int max_leaf_size;    /* 1..32 (default 32) */
+    int ghosts;           /* 1 (default): copy ghosts; 0: owned particles only, for
+                             rbf_mpi_render_projection (rbf_mpi_render refuses such a domain) */
 } rbf_mpi_decompose_options;
 
 rbf_mpi_decompose_options rbf_mpi_decompose_options_default(void);
@@ -146,6 +148,18 @@ rbf_status rbf_mpi_render(MPI_Comm comm, rbf_mpi_domain *domain, const rbf_scene
                           const rbf_camera *camera, const rbf_tfn *tfns, int num_tfns,
                           const rbf_render_params *params, rbf_compositor compositor, int root,
                           rbf_framebuffer *fb, rbf_mpi_stats *stats);
+
+/* Collective. Projection mode (rbf_render_projection) over the ranks: each rank
+ * projects its owned particles (a decomposition with options.ghosts = 0: a
+ * particle counted twice would add twice) and MPI_Reduce with MPI_SUM adds the
+ * column densities on `root` into out (width * height * num_fields floats, as
+ * rbf_render_projection; ignored elsewhere). Equal to rbf_render_projection of
+ * the whole scene to float rounding. camera, params, num_fields and root must
+ * agree on every rank (checked as in rbf_mpi_render). */
+rbf_status rbf_mpi_render_projection(MPI_Comm comm, rbf_mpi_domain *domain,
+                                     const rbf_scene *local_scene, const rbf_camera *camera,
+                                     uint32_t num_fields, const rbf_render_params *params,
+                                     int root, float *out);
 
 /* Collective: every rank returns the lowest failing rank's status, and its
  * message prefixed "rank R: " (RBF_OK on all if none failed). For callers'

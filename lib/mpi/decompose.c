@@ -28,6 +28,7 @@ rbf_mpi_decompose_options rbf_mpi_decompose_options_default(void)
     o.build_threads = 0;
     o.bvh_quality = RBF_BVH_MEDIUM;
     o.max_leaf_size = 32;
+    o.ghosts = 1;
     return o;
 }
 
@@ -44,6 +45,9 @@ static rbf_status check_options(const rbf_mpi_decompose_options *o)
     if (o->sample_size < 1 || o->sample_size > SAMPLE_MAX)
         return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_decompose: options.sample_size = %zu "
                              "must be in [1, %zu]", o->sample_size, SAMPLE_MAX);
+    if (o->ghosts != 0 && o->ghosts != 1)
+        return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_decompose: options.ghosts = %d must "
+                             "be 0 or 1", o->ghosts);
     if (o->build_threads < 0)
         return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_decompose: options.build_threads = %d "
                              "must be >= 0", o->build_threads);
@@ -89,7 +93,8 @@ static rbf_status check_particles(const rbf_mpi_particles *p)
 }
 
 /* max over ranks of v[2i] and of -v[2i+1]: both ends of each quantity in one allreduce */
-enum { G_FIELDS, G_ATTR, G_RADII, G_RADIUS, G_VALUES, G_VALUE, G_SIGMA, G_WEIGHT, G_SAMPLE, G_COUNT };
+enum { G_FIELDS, G_ATTR, G_RADII, G_RADIUS, G_VALUES, G_VALUE, G_SIGMA, G_WEIGHT, G_SAMPLE, G_GHOSTS,
+       G_COUNT };
 
 static rbf_status agree_global(MPI_Comm comm, const rbf_mpi_particles *p,
                                const rbf_mpi_decompose_options *o, rbf_mpi_global *g)
@@ -97,9 +102,11 @@ static rbf_status agree_global(MPI_Comm comm, const rbf_mpi_particles *p,
     double mine[2 * G_COUNT], all[2 * G_COUNT];
     const double none = -INFINITY; /* an empty rank has no say in the radius and the value */
     double q[G_COUNT] = {p->num_fields, p->attribute != NULL, p->radii != NULL, p->radius,
-                         p->values != NULL, p->value, o->sigma, o->weighting, (double)o->sample_size};
+                         p->values != NULL, p->value, o->sigma, o->weighting, (double)o->sample_size,
+                         o->ghosts};
     for (int i = 0; i < G_COUNT; i++) {
-        int neutral = p->n == 0 && i != G_FIELDS && i != G_SIGMA && i != G_WEIGHT && i != G_SAMPLE;
+        int neutral = p->n == 0 && i != G_FIELDS && i != G_SIGMA && i != G_WEIGHT && i != G_SAMPLE &&
+                      i != G_GHOSTS;
         mine[2 * i] = neutral ? none : q[i];
         mine[2 * i + 1] = neutral ? none : -q[i];
     }
@@ -107,7 +114,7 @@ static rbf_status agree_global(MPI_Comm comm, const rbf_mpi_particles *p,
 #define SAME(i) (all[2 * (i)] == -all[2 * (i) + 1])
     static const char *const names[] = {"num_fields", "attribute (given or not)", NULL, NULL, NULL,
                                         NULL, "options.sigma", "options.weighting",
-                                        "options.sample_size"};
+                                        "options.sample_size", "options.ghosts"};
     for (int i = 0; i < G_COUNT; i++)
         if (names[i] && !SAME(i))
             return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_decompose: %s differs between ranks",
@@ -171,7 +178,8 @@ rbf_status rbf_mpi_decompose(MPI_Comm comm, const rbf_mpi_particles *local,
         return st;
     rbf_mpi_record *recv = NULL;
     size_t count = 0;
-    if ((st = rbf_mpi_exchange(comm, local, &g, tree, o.sigma, &recv, &count)) != RBF_OK) {
+    if ((st = rbf_mpi_exchange(comm, local, &g, tree, o.ghosts ? o.sigma : 0.0f, &recv, &count)) !=
+        RBF_OK) {
         rbf_kdtree_release(tree);
         return st;
     }
@@ -194,7 +202,7 @@ rbf_status rbf_mpi_decompose(MPI_Comm comm, const rbf_mpi_particles *local,
     d->owned = owned;
     d->ghosts = count - owned;
     d->total = g.total;
-    d->sigma = o.sigma;
+    d->sigma = o.ghosts ? o.sigma : 0.0f; /* no ghosts: rbf_mpi_render refuses every sigma */
     d->bounds = g.bounds;
     *local_scene = scene;
     *domain = d;

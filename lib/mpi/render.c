@@ -40,6 +40,10 @@ static rbf_status check_args(const rbf_mpi_domain *d, const rbf_scene *scene, co
                              "different settings per rank; plan once with rbf_plan_target_error "
                              "on a representative scene and pass its sigma, dt, alpha_ext and "
                              "exp_mode with target_error = 0");
+    if (d->sigma == 0.0f)
+        return rbf_set_error(RBF_ERR_BAD_PARAMETER, "rbf_mpi_render: the domain has no ghosts "
+                             "(options.ghosts = 0 in rbf_mpi_decompose): it is for "
+                             "rbf_mpi_render_projection only");
     if (!(p->sigma <= d->sigma))
         return rbf_set_error(RBF_ERR_BAD_SIGMA, "rbf_mpi_render: sigma = %g is above the %g the "
                              "decomposition's ghosts were chosen for (options.sigma of "

@@ -60,3 +60,4 @@ rbf_add_mpi_test(mpi_over_op SUFFIX _butterfly ENV OMPI_MCA_coll_tuned_use_dynam
                  OMPI_MCA_coll_tuned_reduce_scatter_block_algorithm=4)
 rbf_add_mpi_test(mpi_render TWICE)
 rbf_add_mpi_test(mpi_failure)
+rbf_add_mpi_test(mpi_projection)
