@@ -29,6 +29,11 @@ set(RBFVOL_MPI_RANKS 1 2 3 4)
 # rbf_add_mpi_test(name [TWICE] [SUFFIX s] [ENV vars...] [ARGS ...]):
 # test_<name>.c, run at each rank count as <name><s>.np<N>; TWICE runs it twice
 # and requires the same image digests; ENV adds environment variables.
+if(RBFVOL_SANITIZE)
+  set(RBFVOL_MPI_TIMEOUT 300)
+else()
+  set(RBFVOL_MPI_TIMEOUT 120)
+endif()
 function(rbf_add_mpi_test name)
   cmake_parse_arguments(T "TWICE" "SUFFIX" "ARGS;ENV" ${ARGN})
   if(NOT TARGET test_${name})
@@ -47,8 +52,8 @@ function(rbf_add_mpi_test name)
     else()
       add_test(NAME ${name}.np${np} COMMAND ${cmd})
     endif()
-    set_tests_properties(${name}.np${np} PROPERTIES TIMEOUT 120 ENVIRONMENT "${RBFVOL_MPI_ENV};${T_ENV}"
-                         PROCESSORS 2)
+    set_tests_properties(${name}.np${np} PROPERTIES TIMEOUT ${RBFVOL_MPI_TIMEOUT}
+                         ENVIRONMENT "${RBFVOL_MPI_ENV};${T_ENV}" PROCESSORS 2)
   endforeach()
 endfunction()
 
@@ -58,6 +63,12 @@ rbf_add_mpi_test(mpi_over_op)
 # so that is tested too (it keeps the rank order for any rank count).
 rbf_add_mpi_test(mpi_over_op SUFFIX _butterfly ENV OMPI_MCA_coll_tuned_use_dynamic_rules=1
                  OMPI_MCA_coll_tuned_reduce_scatter_block_algorithm=4)
-rbf_add_mpi_test(mpi_render TWICE)
+# Under the sanitizers (several times slower) the render test takes a fifth of
+# the particles, and every MPI test a longer time limit: still a hang guard.
+if(RBFVOL_SANITIZE)
+  rbf_add_mpi_test(mpi_render TWICE ARGS 30000)
+else()
+  rbf_add_mpi_test(mpi_render TWICE)
+endif()
 rbf_add_mpi_test(mpi_failure)
 rbf_add_mpi_test(mpi_projection)
