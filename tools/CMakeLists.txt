@@ -47,6 +47,12 @@ endif()
 
 add_executable(rbfrender rbfrender.c projection_image.c)
 target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
+# rbfrender-mpi: rbfrender's single-frame render over MPI ranks
+# (docs/distributed.md), only where librbfvol_mpi is built.
+if(TARGET rbfvol_mpi)
+  add_executable(rbfrender-mpi rbfrender_mpi.c)
+  target_link_libraries(rbfrender-mpi PRIVATE rbftools rbfvol_mpi rbfvol m)
+endif()
 # rbfload (owned by the io engineer).
 include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-io.cmake)
 # rbfview (owned by the viewer engineer).

@@ -61,3 +61,16 @@ rbf_add_mpi_test(mpi_over_op SUFFIX _butterfly ENV OMPI_MCA_coll_tuned_use_dynam
 rbf_add_mpi_test(mpi_render TWICE)
 rbf_add_mpi_test(mpi_failure)
 rbf_add_mpi_test(mpi_projection)
+
+# The command line: rbfrender-mpi against rbfrender with the same options, and
+# refused options / a missing file failing on every rank (test_rbfrender_mpi.sh).
+if(TARGET rbfrender-mpi AND TARGET rbfrender)
+  foreach(np 1 2 3)
+    add_test(NAME rbfrender_mpi.np${np}
+             COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfrender_mpi.sh ${np}
+                     $<TARGET_FILE:rbfrender> $<TARGET_FILE:rbfrender-mpi>
+                     ${PROJECT_SOURCE_DIR}/tests/io/data ${MPIEXEC_EXECUTABLE} ${RBFVOL_MPI_FLAGS})
+    set_tests_properties(rbfrender_mpi.np${np} PROPERTIES TIMEOUT 180
+                         ENVIRONMENT "${RBFVOL_MPI_ENV}" PROCESSORS 2)
+  endforeach()
+endif()
