@@ -1,7 +1,8 @@
 #!/bin/sh
 # usage: test_rbfrender_mpi.sh NP RBFRENDER RBFRENDER_MPI DATA_DIR MPIEXEC [MPI FLAGS...]
 # rbfrender-mpi at NP ranks against rbfrender with the same options, on a raw
-# .rbfp file (written by rbfrender from a generated scene) and on a PDB file:
+# .rbfp file (written by rbfrender from a generated scene), a PDB file and an
+# HDF5 snapshot:
 # rank 0's PFM image equals rbfrender's to 1e-5 per float (alpha-ext 1, so no
 # early termination differs between bricks). Then the failures: a refused
 # option and a missing file make every rank exit non-zero, with the message.
@@ -58,6 +59,8 @@ case_ raw_ortho --file "$tmp/cloud.rbfp" --width 64 --height 64 --alpha-ext 1 --
   --colormap viridis --threads 1
 case_ pdb --file "$data/charmm_adk.pdb" --no-spheres --no-light --width 80 --height 72 \
   --alpha-ext 1 --threads 1
+# an HDF5 snapshot with a Density: both programs colour by it
+case_ hdf5 --file "$data/snap_gadget.hdf5" --width 48 --height 40 --alpha-ext 1 --threads 1
 
 # every_rank_fails CODE PATTERN OPTIONS...: each rank's exit status recorded
 every_rank_fails() {
