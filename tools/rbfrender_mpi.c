@@ -23,6 +23,7 @@
 
 #include <mpi.h>
 
+#include "analysis_options.h"
 #include "camera_fit.h"
 #include "cli_parse.h"
 #include "param_options.h"
@@ -283,6 +284,19 @@ static int parse_args(int argc, char **argv, options *o)
                             refused[k].why);
                 return EXIT_USAGE;
             }
+        { /* the rest of rbfrender's analysis options (--fields, --sphere-color, ...) */
+            int has_arg, n, j, numeric = 0;
+            const rbft_param_option *po = rbft_param_options(&n);
+            for (j = 0; j < n; ++j)
+                numeric |= strcmp(po[j].option + 2, name) == 0;
+            if (!numeric && rbft_analysis_is_option(name, &has_arg)) {
+                if (rank == 0)
+                    fprintf(stderr, "rbfrender-mpi: --%s is refused in parallel: rbfrender's "
+                                    "analysis options are not carried over to rbfrender-mpi\n",
+                            name);
+                return EXIT_USAGE;
+            }
+        }
         if (strcmp(name, "help") == 0) {
             if (rank == 0)
                 usage();

@@ -80,6 +80,7 @@ every_rank_fails() {
 }
 every_rank_fails 2 "--target-error" --file "$tmp/cloud.rbfp" --target-error 0.01 -o "$tmp/x.png"
 every_rank_fails 2 "--all-frames" --file "$tmp/cloud.rbfp" --all-frames -o "$tmp/x.png"
+every_rank_fails 2 "--fields" --file "$tmp/cloud.rbfp" --fields 0 -o "$tmp/x.png"
 every_rank_fails 1 "missing.rbfp" --file "$tmp/missing.rbfp" -o "$tmp/x.png"
 [ ! -e "$tmp/x.png" ] || fail "a failed run wrote an image"
 echo "PASS"
