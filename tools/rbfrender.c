@@ -658,14 +658,15 @@ static int has_analysis(const options *o, const char *name)
 
 /* A molecule's first picture: balls (then CPK element colours, cpk_fields) and
  * lighting unless the user, or the scene file, says otherwise (--no-spheres,
- * --no-light, --spheres, --light, render.sphere_scale, render.lighting). */
+ * --no-light, --spheres, --light, render.sphere_scale, render.lighting). With
+ * --color-by no default balls: CPK balls would hide the attribute's colours. */
 static void molecular_defaults(options *o, const rbft_desc *d)
 {
     int balls = 0, light = 0;
     if (!rbft_desc_molecular(d) || o->num_analysis > 30)
         return;
-    if (!o->no_spheres && !has_analysis(o, "spheres") &&
-        !rbft_set_has(d->set, RBFT_SET_SPHERE_SCALE)) {
+    if (!o->no_spheres && !has_analysis(o, "spheres") && !has_analysis(o, "color-by") &&
+        !d->color_by[0] && !rbft_set_has(d->set, RBFT_SET_SPHERE_SCALE)) {
         /* half the radius: the balls sit inside the glow (0 < S <= sigma) */
         float sigma = d->params.sigma;
         snprintf(o->default_spheres, sizeof o->default_spheres, "%.9g",

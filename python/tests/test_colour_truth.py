@@ -80,7 +80,7 @@ def test_rbfrender_png_equals_save_png_and_matplotlib(tmp_path, ours):
                         "--alpha-ext", "1", "--dt", "0.01", "--projection", "orthographic",
                         "--eye", "0,0,10", "--look-at", "0,0,0", "--up", "0,1,0",
                         "--ortho-height", "0.5", "--width", "5", "--height", "5",
-                        "--threads", "1", "--quiet", "-o", str(out)], check=True)
+                        "--threads", "1", "--no-light", "--quiet", "-o", str(out)], check=True)
         got, _ = png_centre(out)
         want = np.array(cm(a, bytes=True)[:3], dtype=int)
         assert np.abs(got - want).max() <= 1, ("rbfrender", ours, k, got, want)
