@@ -16,11 +16,9 @@ py="$("$py" -c 'import sys; print(sys.executable)')"
 build="$repo/build-py-$kind"
 flags="-fsanitize=$kind"
 [ "$kind" = address ] && flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-# ASan at -O2 takes ~10 CPU minutes per SIMD kernel to compile; at -O0 (Debug) seconds,
-# and the tests' images are tiny
-type=RelWithDebInfo
-[ "$kind" = address ] && type=Debug
-cmake -S "$repo/python" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=$type \
+# -O0 (Debug): a sanitizer at -O2 spends minutes of CPU on each SIMD kernel (ASan ~10),
+# at -O0 seconds, and the tests' images are tiny
+cmake -S "$repo/python" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Debug \
   -DPython_EXECUTABLE="$py" -Dnanobind_DIR="$("$py" -m nanobind --cmake_dir)" \
   -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" >/dev/null
 cmake --build "$build" --target _core
