@@ -92,6 +92,33 @@ static int bitmap_width(const char *s, int scale)
 }
 #endif
 
+void rbft_composite_argb32(float *rgba, int width, int height, int x0, int y0,
+                           const unsigned char *data, int stride, int sw, int sh)
+{
+    int i, j;
+    if (!rgba || !data)
+        return;
+    for (j = 0; j < sh; ++j)
+        for (i = 0; i < sw; ++i) {
+            const int px = x0 + i, py = y0 + j;
+            /* ARGB32: one native-endian 32-bit word, alpha in the top byte */
+            const uint32_t v =
+                *(const uint32_t *)(const void *)(data + (size_t)j * (size_t)stride + 4 * (size_t)i);
+            const unsigned a8 = v >> 24;
+            float a, *p;
+            int c;
+            if (!a8 || px < 0 || py < 0 || px >= width || py >= height)
+                continue;
+            a = (float)a8 / 255.0f;
+            p = rgba + 4 * ((size_t)py * (size_t)width + (size_t)px);
+            for (c = 0; c < 3; ++c) {
+                const unsigned ch = (v >> (16 - 8 * c)) & 0xFFu;
+                p[c] = rbf_srgb_to_linear((float)ch / (float)a8) * a + p[c] * (1.0f - a);
+            }
+            p[3] = a + p[3] * (1.0f - a);
+        }
+}
+
 #ifdef RBFT_HAVE_CAIRO
 /* Capitals 7 pixels per scale tall (9 at scale 1, where 7 would not read),
  * bold (thin strokes vanish under the outline at these sizes); the font's
@@ -132,8 +159,8 @@ static int cairo_width(const char *text, int scale)
 }
 
 /* Draws the label on its own ARGB32 surface (black stroke of half-width
- * `scale`, white fill) and composites it over the image: cairo's 8-bit
- * premultiplied sRGB, un-premultiplied, decoded to linear, mixed by coverage. */
+ * `scale`, white fill) and composites it over the image
+ * (rbft_composite_argb32). */
 static int cairo_label(float *rgba, int width, int height, int x, int y, int scale,
                        const char *text)
 {
@@ -141,8 +168,6 @@ static int cairo_label(float *rgba, int width, int height, int x, int y, int sca
     const int sw = tw + 2 * pad, shh = (int)ceil(font_px(scale) * 1.25) + 2 * pad;
     cairo_surface_t *s;
     cairo_t *cr;
-    unsigned char *data;
-    int stride, i, j;
     if (tw <= 0)
         return 0;
     s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, sw, shh);
@@ -162,27 +187,8 @@ static int cairo_label(float *rgba, int width, int height, int x, int y, int sca
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_fill(cr);
     cairo_surface_flush(s);
-    data = cairo_image_surface_get_data(s);
-    stride = cairo_image_surface_get_stride(s);
-    for (j = 0; j < shh; ++j)
-        for (i = 0; i < sw; ++i) {
-            const int px = x - pad + i, py = y - pad + j;
-            /* ARGB32: one native-endian 32-bit word, alpha in the top byte */
-            const uint32_t v =
-                *(const uint32_t *)(const void *)(data + (size_t)j * (size_t)stride + 4 * (size_t)i);
-            const unsigned a8 = v >> 24;
-            float a, *p;
-            int c;
-            if (!a8 || px < 0 || py < 0 || px >= width || py >= height)
-                continue;
-            a = (float)a8 / 255.0f;
-            p = rgba + 4 * ((size_t)py * (size_t)width + (size_t)px);
-            for (c = 0; c < 3; ++c) {
-                const unsigned ch = (v >> (16 - 8 * c)) & 0xFFu;
-                p[c] = rbf_srgb_to_linear((float)ch / (float)a8) * a + p[c] * (1.0f - a);
-            }
-            p[3] = a + p[3] * (1.0f - a);
-        }
+    rbft_composite_argb32(rgba, width, height, x - pad, y - pad, cairo_image_surface_get_data(s),
+                          cairo_image_surface_get_stride(s), sw, shh);
     cairo_destroy(cr);
     cairo_surface_destroy(s);
     return tw;

@@ -20,6 +20,13 @@ const char *rbft_label_backend(void);
 /* One opaque pixel of rgb at (x, y) of a w x h RGBA image; outside it, nothing. */
 void rbft_put_pixel(float *rgba, int w, int h, int x, int y, const float rgb[3]);
 
+/* Composites an sw x sh cairo ARGB32 surface's bytes (8-bit premultiplied
+ * sRGB, `stride` bytes a row) over rgba with its top-left at (x0, y0):
+ * un-premultiplied, decoded to linear, mixed by coverage; outside the image,
+ * nothing. The legend's labels and the overlays (overlay_*.h) draw this way. */
+void rbft_composite_argb32(float *rgba, int width, int height, int x0, int y0,
+                           const unsigned char *data, int stride, int sw, int sh);
+
 int rbft_label_height(int scale);
 int rbft_label_width(const char *text, int scale);
 
