@@ -19,6 +19,8 @@ add_library(rbftools STATIC
   mp4_check.c
   legend.c
   legend_text.c
+  overlay_scale.c
+  overlay_axes.c
   option_checks.c
   param_options.c
   scenes.c
@@ -32,7 +34,8 @@ target_link_libraries(rbftools
   PUBLIC rbfvol rbfvol_io rbfvol_image # rbfvol_image brings lib/commit (commit_file.h)
   PRIVATE PkgConfig::CJSON m)
 # Legend text through cairo (libcairo2-dev; the font from fonts-dejavu-core) when
-# found; otherwise the built-in 3x5 pixel font (tools/legend_text.h).
+# found; otherwise the built-in 3x5 pixel font (tools/legend_text.h). The scale
+# bar and axes triad (overlay_*.c) need cairo: without it rbfrender refuses them.
 option(RBFVOL_LEGEND_CAIRO "legend text with cairo when it is found" ON)
 if(RBFVOL_LEGEND_CAIRO)
   pkg_check_modules(CAIRO IMPORTED_TARGET cairo)

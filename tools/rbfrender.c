@@ -22,6 +22,8 @@
 #include "cli_parse.h"
 #include "frame_sequence.h"
 #include "legend.h"
+#include "overlay_axes.h"
+#include "overlay_scale.h"
 #include "option_checks.h"
 #include "param_options.h"
 #include "rbfvol_image.h"
@@ -110,6 +112,10 @@ static void usage(FILE *f)
         "                      centred at 0 whose opacity grows with |value|\n"
         "  --log               colour maps linear in log(value) (LO > 0)\n"
         "  --legend            draw a colour bar with the range into the image\n"
+        "  --scale-bar         draw a scale bar (bottom left) in the data's units (A for\n"
+        "                      molecular files): exact for orthographic views, true at\n"
+        "                      the look-at distance for perspective ones\n"
+        "  --axes              draw the world x, y, z axes as the camera sees them (top left)\n"
         "  --dt DT             sample spacing (default: the scene's preset)\n"
         "  --sigma S --kappa K --opacity SCALE --alpha-ext A\n"
         "  --buffer-len K      samples per ray per pass\n"
@@ -182,7 +188,7 @@ enum opt_id {
     O_QUIET, O_HELP, O_LIST_PARAMS, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG, O_ALL_FRAMES, O_MP4, O_FPS, O_LEGEND,
     O_FRAME_RANGE,
     O_KERNEL, O_TARGET_ERROR, O_MODE, O_PROJECTION_SCALE, O_ADAPTIVE_STEPS,
-    O_AMPLITUDE_TOLERANCE, O_VIEW, O_NO_LIGHT, O_NO_SPHERES,
+    O_AMPLITUDE_TOLERANCE, O_VIEW, O_NO_LIGHT, O_NO_SPHERES, O_SCALE_BAR, O_AXES,
     O_READ /* a read option of particle_file.h */
 };
 
@@ -222,6 +228,7 @@ static const opt_def opt_defs[] = {
     {"frame-range", O_FRAME_RANGE, 1},
     {"view", O_VIEW, 1},             {"no-light", O_NO_LIGHT, 0},
     {"no-spheres", O_NO_SPHERES, 0},
+    {"scale-bar", O_SCALE_BAR, 0},   {"axes", O_AXES, 0},
 };
 
 /* "LO:HI" with finite floats LO < HI. */
@@ -443,6 +450,17 @@ static int apply_option(options *o, const opt_def *def, const char *arg)
         rbft_set_add(&d->set, RBFT_SET_TRAJECTORY);
         break;
     }
+    case O_SCALE_BAR:
+    case O_AXES:
+        if (!rbft_overlays_available())
+            return usage_error("--%s needs cairo, and this rbfrender was built without it "
+                               "(libcairo2-dev, RBFVOL_LEGEND_CAIRO=ON)%s",
+                               def->id == O_AXES ? "axes" : "scale-bar", "");
+        if (def->id == O_AXES)
+            d->axes = 1;
+        else
+            d->scale_bar = 1;
+        break;
     case O_LEGEND:
         d->legend = 1;
         rbft_set_add(&d->set, RBFT_SET_LEGEND);
@@ -866,13 +884,24 @@ static rbft_status write_image(const rbft_desc *d, const rbft_particles *p,
     rbft_status st;
     rbf_image_options io = rbf_image_options_default();
     memcpy(io.background, d->params.background, sizeof io.background);
-    if (!d->legend)
+    if (!d->legend && !d->scale_bar && !d->axes)
         return image_status(rbf_image_write(path, px, w, h, &io), e);
     copy = (float *)malloc((size_t)w * (size_t)h * 4 * sizeof *copy);
     if (!copy)
-        return rbft_fail(e, RBFT_ERR_MEMORY, "image '%s': out of memory for the legend", path);
+        return rbft_fail(e, RBFT_ERR_MEMORY, "image '%s': out of memory for the overlays", path);
     memcpy(copy, px, (size_t)w * (size_t)h * 4 * sizeof *copy);
-    { /* what the image shows: the attribute's map and range, or the shown fields' */
+    if (d->scale_bar) { /* molecular files are in angstrom */
+        const char *unit = rbft_desc_molecular(d) ? "\xc3\x85" : "units";
+        rbft_scale_bar bar;
+        if (rbft_draw_scale_bar(copy, w, h, &d->camera, unit, &bar) == 0)
+            say("scale bar   %g %s = %d px%s\n", bar.length, unit, bar.length_px,
+                d->camera.projection == RBF_ORTHOGRAPHIC ? "" : " at the look-at distance");
+        else
+            say("scale bar   none: the image is too small for one\n");
+    }
+    if (d->axes)
+        rbft_draw_axes(copy, w, h, &d->camera, NULL);
+    if (d->legend) { /* what the image shows: the attribute's map and range, or the shown fields' */
         rbft_legend legend;
         rbft_legend_of_desc(d, (int)p->num_fields, (const char (*)[16])p->field_names, &legend);
         rbft_draw_legend_spec(copy, w, h, &legend);

@@ -135,6 +135,7 @@ typedef struct rbft_desc {
     int num_field_ranges;         /* 0: every field uses range */
     int log_scale;                /* 1: colour maps spaced logarithmically over range */
     int legend;                   /* 1: a colour bar with the range in the image */
+    int scale_bar, axes;          /* 1: a scale bar / axes triad (overlay_*.h; not saved) */
     /* rendering */
     rbf_render_params params;     /* width, height, dt, ..., background, isa, exp_mode */
     int reference;                /* 1: rbf_render_reference */
