@@ -52,6 +52,21 @@ if(TARGET rbfvol_image AND TARGET rbfrender)
   add_test(NAME tools_first_picture COMMAND test_tools_first_picture)
 endif()
 
+# The scale bar and axes triad through rbfrender's PNG (issue 22 item 2); they
+# need cairo (tools/overlay_scale.h), without it rbfrender refuses them.
+if(TARGET rbfvol_image AND TARGET rbfrender AND rbftools_defs MATCHES "RBFT_HAVE_CAIRO")
+  add_executable(test_tools_overlays test_overlays.c)
+  target_include_directories(test_tools_overlays PRIVATE ${CMOCKA_INCLUDE_DIR}
+                             ${PROJECT_SOURCE_DIR}/lib/image)
+  target_compile_definitions(test_tools_overlays PRIVATE
+    RBFRENDER="$<TARGET_FILE:rbfrender>" DATA_DIR="${PROJECT_SOURCE_DIR}/tests/io/data"
+    WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}" _POSIX_C_SOURCE=200809L)
+  target_link_libraries(test_tools_overlays PRIVATE rbftools rbfvol_image rbfvol
+                        ${CMOCKA_LIBRARIES} m)
+  add_dependencies(test_tools_overlays rbfrender)
+  add_test(NAME tools_overlays COMMAND test_tools_overlays)
+endif()
+
 if(TARGET rbfrender)
   add_test(NAME tools_rbfrender_cli
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfrender.sh $<TARGET_FILE:rbfrender>
