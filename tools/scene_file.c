@@ -153,6 +153,9 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     }
     if (HAS(RBFT_SET_LOG)) dst->log_scale = src->log_scale;
     if (HAS(RBFT_SET_LEGEND)) dst->legend = src->legend;
+    /* the overlays are on only when asked (never saved, so no set bit) */
+    dst->scale_bar |= src->scale_bar;
+    dst->axes |= src->axes;
     if (HAS(RBFT_SET_LIGHTING)) dst->params.lighting = src->params.lighting;
     if (HAS(RBFT_SET_LIGHT_DIR))
         memcpy(dst->params.light_dir, src->params.light_dir, sizeof dst->params.light_dir);
