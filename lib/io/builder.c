@@ -162,6 +162,17 @@ rbf_status io_check_particle(io_builder *b, size_t i, unsigned long long record)
     return RBF_OK;
 }
 
+int io_builder_virtual_site(io_builder *b, io_atom *a)
+{
+    if (!b->opt->keep_virtual_sites) {
+        b->virtual_sites++;
+        return 1;
+    }
+    a->virtual_site = 1;
+    a->z = 0; /* element X, whatever the name suggests */
+    return 0;
+}
+
 rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long line)
 {
     size_t i = b->n;

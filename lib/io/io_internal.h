@@ -160,6 +160,10 @@ void io_label_copy(char *dst, size_t size, const char *s, size_t len);
 /* Grows capacity to at least n (exact when n is a known count). */
 rbf_status io_builder_reserve(io_builder *b, size_t n);
 rbf_status io_builder_add(io_builder *b, const io_atom *a, unsigned long long line);
+/* A water virtual site (TIP4P/TIP5P M, MW, LP, ...) a reader found: unless the
+ * read options keep them, it is counted and dropped (returns 1: skip the atom);
+ * kept, it is marked and becomes element X (returns 0). */
+int io_builder_virtual_site(io_builder *b, io_atom *a);
 /* A header count to reserve: exact when the file size vouched for it, else (pipes)
  * at most 64Ki, growing as rows arrive, so a lying header cannot reserve gigabytes. */
 size_t io_plausible_count(const io_source *src, unsigned long long count);

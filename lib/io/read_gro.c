@@ -80,14 +80,9 @@ static rbf_status parse_atom(io_builder *b, const io_lines *lr, size_t width, ui
     memcpy(name4, name, n);
     name4[4] = '\0';
     a.z = io_element_from_name(name4, res, sym);
-    if (io_is_virtual_site(name4, res)) { /* by name: CHARMM's TIP4P OM would guess O */
-        if (!b->opt->keep_virtual_sites) {
-            b->virtual_sites++;
-            return RBF_OK;
-        }
-        a.virtual_site = 1;
-        a.z = 0; /* element X, whatever the name suggests */
-    }
+    /* by name: CHARMM's TIP4P OM would guess O */
+    if (io_is_virtual_site(name4, res) && io_builder_virtual_site(b, &a))
+        return RBF_OK;
     if (a.z == 0 && !a.virtual_site && !b->opt->unknown_element_ok &&
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
          b->radius_mode == RBF_RADIUS_VDW))

@@ -154,14 +154,8 @@ static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int v
         (st = number(b, lr, (size_t)acol, "attribute column", &a.attribute)) != RBF_OK)
         return st;
     a.z = pdb_element(lr->line, lr->len, sym);
-    if (pdb_virtual_site(lr->line, lr->len)) {
-        if (!b->opt->keep_virtual_sites) {
-            b->virtual_sites++;
-            return RBF_OK;
-        }
-        a.virtual_site = 1;
-        a.z = 0; /* element X, whatever the name suggests */
-    }
+    if (pdb_virtual_site(lr->line, lr->len) && io_builder_virtual_site(b, &a))
+        return RBF_OK;
     if (a.z == 0 && !a.virtual_site && !b->opt->unknown_element_ok &&
         (b->key_kind == IO_KEY_ELEMENT || b->radius_mode == RBF_RADIUS_COVALENT ||
          b->radius_mode == RBF_RADIUS_VDW))
