@@ -12,9 +12,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
-#include "cli_parse.h"
 #include "rbfvol_image.h"
 #include "rbfview_font.h"
 #include "rbfview_orbit.h"
@@ -31,13 +29,6 @@
 
 static Uint32 frame_event = (Uint32)-1;
 
-double rbfv_now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
-}
-
 /* Called by the render thread: wake the event loop. */
 static void notify_frame(void *user)
 {
@@ -48,249 +39,13 @@ static void notify_frame(void *user)
     SDL_PushEvent(&ev);
 }
 
-void rbfv_changed(rbfv_viewer *v)
-{
-    ++v->generation;
-    v->changed_ms = rbfv_now_ms();
-}
-
-int rbfv_is_refined(const rbfv_viewer *v)
-{
-    return v->have_shown && v->shown.generation == v->generation && v->shown.scale == 1 &&
-           v->shown.dt_factor == 1.0f && v->shown.status == RBF_OK;
-}
-
-void rbfv_resize(rbfv_viewer *v, int w, int h)
-{
-    SDL_SetWindowSize(v->window, w, h);
-    if (v->desc.params.width != w || v->desc.params.height != h) {
-        v->desc.params.width = w;
-        v->desc.params.height = h;
-        rbfv_changed(v);
-    }
-}
-
-int rbfv_step_frame(rbfv_viewer *v, int delta)
-{
-    unsigned old = v->frame;
-    if (v->desc.source != RBFT_SOURCE_FILE || (delta < 0 && (unsigned)-delta > old) ||
-        old + (unsigned)delta >= v->num_frames)
-        return 1;
-    if (delta == 0)
-        return 0;
-    v->frame = old + (unsigned)delta;
-    if (rbfv_load(v, v->has_source ? &v->source : NULL, 1) != 0) {
-        v->frame = old;
-        return 1;
-    }
-    snprintf(v->status, sizeof v->status, "frame %u", v->frame);
-    return 0;
-}
-
-/* ---------------------------------------------------------------- settings */
-/* Colour by attribute: what key v steps through ("" = off). */
-static const char *const color_sources[] = {"", "x", "y", "z", "value", "radius"};
-#define NUM_COLOR_SOURCES ((int)(sizeof color_sources / sizeof color_sources[0]))
-
-/* Colours the volume by a per-particle quantity ("" = off): the scene is
- * rebuilt with that attribute, view and settings kept. 0 ok, 1 refused. */
-static int set_color_by(rbfv_viewer *v, const char *source)
-{
-    char old[sizeof v->desc.color_by];
-    int k = 0;
-    while (k < NUM_COLOR_SOURCES && strcmp(source, color_sources[k]) != 0)
-        ++k;
-    if (k == NUM_COLOR_SOURCES)
-        return 1;
-    memcpy(old, v->desc.color_by, sizeof old);
-    snprintf(v->desc.color_by, sizeof v->desc.color_by, "%s", source);
-    rbft_set_remove(&v->desc.set, RBFT_SET_COLOR_RANGE); /* the new quantity's own min:max */
-    if (rbfv_load(v, v->has_source ? &v->source : NULL, 1) != 0) {
-        memcpy(v->desc.color_by, old, sizeof old);
-        return 1;
-    }
-    snprintf(v->status, sizeof v->status, "colour by %s", source[0] ? source : "off");
-    return 0;
-}
-
-static int next_color_source(const rbfv_viewer *v)
-{
-    int k = 0;
-    while (k < NUM_COLOR_SOURCES && strcmp(v->desc.color_by, color_sources[k]) != 0)
-        ++k;
-    return k + 1 < NUM_COLOR_SOURCES ? k + 1 : 0;
-}
-
-static int next_backend(rbf_isa cur, int step)
-{
-    int k, i = (int)cur;
-    if (cur == RBF_ISA_AUTO && rbf_isa_resolve(cur, &cur) == RBF_OK)
-        i = (int)cur;
-    for (k = 0; k < RBF_ISA_COUNT; ++k) {
-        i += step;
-        if (i < RBF_ISA_SCALAR)
-            i = RBF_ISA_COUNT - 1;
-        if (i >= RBF_ISA_COUNT)
-            i = RBF_ISA_SCALAR;
-        if (rbf_isa_supported((rbf_isa)i))
-            return i;
-    }
-    return (int)cur;
-}
-
-/* The library key a script's "set NAME" changes: "opacity" is opacity_scale,
- * any other render parameter of the library's table is its own key; the image
- * size belongs to the window (resize W H). NULL for a name of the viewer's own. */
-static const char *script_param_key(const char *name)
-{
-    if (strcmp(name, "opacity") == 0)
-        return "opacity_scale";
-    const rbf_param_info *info = rbf_param_find(name);
-    if (!info || !(info->modes & (RBF_PARAM_VOLUME | RBF_PARAM_PROJECTION)) ||
-        strcmp(name, "width") == 0 || strcmp(name, "height") == 0)
-        return NULL;
-    return name;
-}
-
-int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value)
-{
-    rbf_render_params *p = &v->desc.params;
-    float f = 0.0f;
-    int num = rbft_parse_float(value, &f);
-    if (strcmp(name, "colormap") == 0) {
-        int k;
-        for (k = 0; rbfv_colormap_name(k); ++k)
-            if (strcmp(rbfv_colormap_name(k), value) == 0)
-                break;
-        if (!rbfv_colormap_name(k))
-            return 1;
-        v->colormap = k;
-        if (rbfv_update_tfns(v))
-            return 1;
-    } else if (strcmp(name, "color_by") == 0) {
-        if (set_color_by(v, strcmp(value, "off") == 0 ? "" : value))
-            return 1;
-    } else if (strcmp(name, "isa") == 0) {
-        rbf_isa isa;
-        if (rbf_isa_from_name(value, &isa) != RBF_OK || !rbf_isa_supported(isa))
-            return 1;
-        p->isa = isa;
-    } else if (script_param_key(name)) {
-        /* the library's row parses and range-checks it (lib/params.c) */
-        if (rbf_params_set(p, script_param_key(name), value) != RBF_OK) {
-            fprintf(stderr, "rbfview: set %s %s: %s\n", name, value, rbf_last_error());
-            return 1;
-        }
-    } else if (!num) {
-        return 1;
-    } else if (strcmp(name, "tf_min") == 0 || strcmp(name, "tf_max") == 0) {
-        float lo = name[3] == 'i' ? f : v->range_x0, hi = name[3] == 'i' ? v->range_x1 : f;
-        if (!(hi > lo))
-            return 1;
-        v->range_x0 = lo;
-        v->range_x1 = hi;
-        rbfv_update_tfns(v);
-    } else {
-        return 1;
-    }
-    rbfv_changed(v);
-    return 0;
-}
-
-static float stepped(float x, int up, float factor)
-{
-    return up ? x * factor : x / factor;
-}
-
-static void on_key(rbfv_viewer *v, const SDL_KeyboardEvent *k)
-{
-    rbf_render_params *p = &v->desc.params;
-    int up = (k->keysym.mod & KMOD_SHIFT) != 0, changed = 1;
-    float span = v->range_x1 - v->range_x0;
-    SDL_Keycode key = k->keysym.sym;
-    if (key >= SDLK_F1 && key <= SDLK_F8) {
-        int f = (int)(key - SDLK_F1);
-        if ((uint32_t)f < v->num_fields) {
-            v->hidden ^= 1u << f;
-            rbfv_update_tfns(v);
-        }
-    } else {
-        switch (key) {
-        case SDLK_s: p->sigma = fmaxf(0.25f, p->sigma + (up ? 0.25f : -0.25f)); break;
-        case SDLK_k: p->kappa = stepped(p->kappa, up, 1.25f); break;
-        case SDLK_d: p->dt = stepped(p->dt, up, 1.25f); break;
-        case SDLK_o: p->opacity_scale = stepped(p->opacity_scale, up, 1.25f); break;
-        case SDLK_a: {
-            static const float levels[] = {0.5f, 0.9f, 0.95f, 0.99f, 0.999f, 1.0f};
-            int i = 0;
-            while (i < 5 && levels[i] < p->alpha_ext)
-                ++i;
-            i = up ? (i < 5 ? i + 1 : 5) : (i > 0 ? i - 1 : 0);
-            p->alpha_ext = levels[i];
-            break;
-        }
-        case SDLK_1: v->range_x0 -= 0.05f * span; break;
-        case SDLK_2:
-            if (v->range_x0 + 0.05f * span < v->range_x1)
-                v->range_x0 += 0.05f * span;
-            break;
-        case SDLK_3:
-            if (v->range_x1 - 0.05f * span > v->range_x0)
-                v->range_x1 -= 0.05f * span;
-            break;
-        case SDLK_4: v->range_x1 += 0.05f * span; break;
-        case SDLK_c:
-            v->colormap = rbfv_colormap_name(v->colormap + 1) ? v->colormap + 1 : 0;
-            break;
-        case SDLK_b: p->isa = (rbf_isa)next_backend(p->isa, up ? -1 : 1); break;
-        case SDLK_l: p->lighting = !p->lighting; break; /* headlight unless light_dir set */
-        case SDLK_g: /* opaque balls of half the radius (at most sigma radii) */
-            p->sphere_scale = p->sphere_scale > 0.0f ? 0.0f : fminf(0.5f, p->sigma);
-            break;
-        case SDLK_v: set_color_by(v, color_sources[next_color_source(v)]); break;
-        case SDLK_r: v->desc.camera = v->home; break;
-        case SDLK_p: {
-            static int shots;
-            snprintf(v->pending_shot, sizeof v->pending_shot, "rbfview-%03d.png", ++shots);
-            changed = 0;
-            break;
-        }
-        case SDLK_w: {
-            static int saves;
-            char path[64];
-            snprintf(path, sizeof path, "rbfview-%03d.json", ++saves);
-            rbfv_save_scene(v, path);
-            changed = 0;
-            break;
-        }
-        case SDLK_SPACE:
-            v->playing = !v->playing;
-            v->play_next_ms = 0.0;
-            changed = 0;
-            break;
-        case SDLK_RIGHT:
-        case SDLK_LEFT:
-            if (rbfv_step_frame(v, key == SDLK_RIGHT ? 1 : -1))
-                snprintf(v->status, sizeof v->status, "no frame %s", key == SDLK_RIGHT ? "after" : "before");
-            changed = 0;
-            break;
-        case SDLK_h: v->show_overlay = !v->show_overlay; changed = 0; break;
-        case SDLK_q:
-        case SDLK_ESCAPE: v->quit = 1; changed = 0; break;
-        default: changed = 0;
-        }
-        if (key == SDLK_1 || key == SDLK_2 || key == SDLK_3 || key == SDLK_4 || key == SDLK_c)
-            rbfv_update_tfns(v);
-    }
-    if (changed)
-        rbfv_changed(v);
-}
-
 static void on_event(rbfv_viewer *v, const SDL_Event *ev)
 {
     switch (ev->type) {
     case SDL_QUIT: v->quit = 1; break;
-    case SDL_KEYDOWN: on_key(v, &ev->key); break;
+    case SDL_KEYDOWN:
+        rbfv_key(v, ev->key.keysym.sym, (ev->key.keysym.mod & KMOD_SHIFT) != 0);
+        break;
     case SDL_MOUSEBUTTONDOWN:
         v->dragging = ev->button.button == SDL_BUTTON_LEFT &&
                               !(SDL_GetModState() & KMOD_SHIFT)
@@ -315,20 +70,11 @@ static void on_event(rbfv_viewer *v, const SDL_Event *ev)
             rbfv_changed(v);
         }
         break;
-    case SDL_DROPFILE: {
-        rbft_desc src;
-        rbft_desc_init(&src);
-        if (ev->drop.file && strlen(ev->drop.file) < sizeof src.file) {
-            strcpy(src.file, ev->drop.file);
-            src.source = RBFT_SOURCE_FILE;
-            src.set = RBFT_SET_OF(RBFT_SET_SOURCE);
-            v->frame = 0;
-            if (rbfv_load(v, &src, 0) != 0)
-                snprintf(v->status, sizeof v->status, "cannot load the dropped file");
-        }
+    case SDL_DROPFILE:
+        if (ev->drop.file && rbfv_open_file(v, ev->drop.file) > 0)
+            snprintf(v->status, sizeof v->status, "cannot load the dropped file");
         SDL_free(ev->drop.file);
         break;
-    }
     case SDL_WINDOWEVENT:
         if (ev->window.event == SDL_WINDOWEVENT_SIZE_CHANGED) {
             int w = 0, h = 0;

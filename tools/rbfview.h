@@ -1,11 +1,14 @@
-/* rbfview internals shared by its files: the viewer state.
- *   rbfview.c         options, window, event loop, keys and mouse, overlay
- *   rbfview_load.c    loading a scene the way rbfrender does (preset < scene file
- *                     < options), transfer-function edits, saving the scene
- *   rbfview_script.c  --script FILE: actions played through the same handlers
- *   rbfview_render.c  the render thread
- *   rbfview_orbit.c   camera orbit / pan / zoom
- *   rbfview_font.c    the overlay's bitmap font */
+/* rbfview internals shared by its files: the viewer state, and the functions
+ * of the files under the window. Who calls whom (no file calls a file above it):
+ *   rbfview.c          window, event loop, mouse, overlay, main: calls all below
+ *   rbfview_script.c   --script FILE: lines played as injected events and actions
+ *   rbfview_actions.c  what a key or a script line does: settings, frames,
+ *                      switching sources, saving; marks each change
+ *   rbfview_load.c     options; loading a scene the way rbfrender does (preset <
+ *                      scene file < options); transfer-function edits
+ *   rbfview_render.c   the render thread          (rbfview_render.h)
+ *   rbfview_orbit.c    camera orbit / pan / zoom  (rbfview_orbit.h)
+ *   rbfview_font.c     the overlay's bitmap font  (rbfview_font.h) */
 #ifndef RBFVIEW_H
 #define RBFVIEW_H
 
@@ -91,30 +94,36 @@ typedef struct rbfv_viewer {
     rbfv_script *script;
 } rbfv_viewer;
 
-double rbfv_now_ms(void);
-
-/* rbfview_load.c */
+/* rbfview_load.c: called by the actions, the script and the window; calls
+ * none of them. */
 int rbfv_parse_args(int argc, char **argv, rbfv_options *o); /* 0 or an exit code */
 /* Loads the source described by the options (with src's source items on top
  * when src is not NULL) into v; keep_view keeps camera and settings (a
  * trajectory frame). Returns 0, or an exit code with the message printed and
- * v unchanged. */
+ * v unchanged. The caller marks the change (rbfv_changed). */
 int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view);
 void rbfv_unload(rbfv_viewer *v);
 /* Recomputes desc.tfns from base_tfns, range, colour map and hidden fields. */
 int rbfv_update_tfns(rbfv_viewer *v);
 const char *rbfv_colormap_name(int index); /* NULL past the end */
-int rbfv_save_scene(rbfv_viewer *v, const char *path); /* 0 or RBFV_EXIT_LIB */
-int rbfv_write_screenshot(rbfv_viewer *v, const char *path); /* needs a full frame */
 
-/* rbfview.c: the handlers the script drives too */
-void rbfv_changed(rbfv_viewer *v);
-int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value); /* 0 ok */
+/* rbfview_actions.c: called by the window and the script; calls the loader. */
+double rbfv_now_ms(void);
+void rbfv_changed(rbfv_viewer *v); /* the view or a setting changed: render anew */
 int rbfv_is_refined(const rbfv_viewer *v); /* the full frame of the current state is shown */
 void rbfv_resize(rbfv_viewer *v, int w, int h);
 int rbfv_step_frame(rbfv_viewer *v, int delta); /* 0 ok, 1 no such frame */
+int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value); /* 0 ok */
+void rbfv_key(rbfv_viewer *v, SDL_Keycode key, int shift); /* a key pressed */
+/* Switches to src (its first frame, the view fitted anew): 0 or rbfv_load's
+ * exit code. rbfv_open_file: src is the particle file at path; -1 for a path
+ * too long. */
+int rbfv_open(rbfv_viewer *v, const rbft_desc *src);
+int rbfv_open_file(rbfv_viewer *v, const char *path);
+int rbfv_save_scene(rbfv_viewer *v, const char *path); /* 0 or RBFV_EXIT_LIB */
+int rbfv_write_screenshot(rbfv_viewer *v, const char *path); /* needs a full frame */
 
-/* rbfview_script.c */
+/* rbfview_script.c: called by the window. */
 rbfv_script *rbfv_script_load(const char *path); /* NULL: message printed */
 void rbfv_script_free(rbfv_script *s);
 /* Runs actions until one must wait; returns 0, or an exit code on error. */

@@ -1,5 +1,6 @@
 /* rbfview: options, loading a scene (the layering of rbfrender: the scene's
- * preset < --scene-file < options), transfer-function edits, saving. */
+ * preset < --scene-file < options), transfer-function edits. It calls no
+ * other file of rbfview but the render thread's: the callers mark the change. */
 #define _POSIX_C_SOURCE 200809L
 #include <stddef.h>
 #include <stdio.h>
@@ -9,7 +10,6 @@
 #include "analysis_options.h"
 #include "cli_parse.h"
 #include "param_options.h"
-#include "rbfvol_image.h"
 #include "particle_file.h"
 #include "rbfview.h"
 #include "scene_layers.h"
@@ -245,193 +245,181 @@ static void drop(rbfv_viewer *v, rbf_scene *scene, rbft_particles *p, rbft_traje
     }
 }
 
-int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
+/* What rbfv_load builds before it installs it. */
+typedef struct loaded {
+    rbft_particles p;
+    rbft_trajectory *traj; /* v->traj when stepping through it */
+    size_t frames;
+    rbft_preset preset;
+    rbft_desc base;          /* preset < scene file < options (< the source switched to) */
+    int keep;                /* keep the view and settings shown (a frame, a colour-by change) */
+    rbft_analysis *analysis; /* the analysis features of what is shown */
+    rbf_render_params ap;    /* the parameters pointing into analysis */
+    rbf_scene *scene;
+} loaded;
+
+/* The particles of d's source (frame v->frame) into b->p, and a file's frames.
+ * A molecule's balls are CPK-coloured: one field per element, as in rbfrender
+ * (a file without elements, e.g. a LAMMPS dump of types only, loads as asked
+ * instead; d then records the field mode that worked). */
+static rbft_status read_source(rbfv_viewer *v, rbft_desc *d, rbf_read_options *read,
+                               int keep_view, loaded *b, rbft_error *e)
+{
+    rbf_field_mode asked = read->field_mode;
+    rbft_status ts = RBFT_OK;
+    int elements;
+    if (d->source == RBFT_SOURCE_GENERATOR) {
+        ts = rbft_scene_generate(d->generator, d->n, d->seed, &b->p, e);
+        if (ts == RBFT_OK && v->frame > 0) {
+            rbft_particles_free(&b->p);
+            ts = rbft_fail(e, RBFT_ERR_ARGUMENT, "a built-in scene has one frame, not %u",
+                           v->frame + 1);
+        }
+        return ts;
+    }
+    elements = keep_view ? v->desc.read.field_mode == RBF_FIELD_ELEMENT /* as shown */
+                         : rbft_desc_wants_elements(d) && !v->opt.colormap &&
+                               !rbft_set_has(d->set, RBFT_SET_SPHERE_SCALE);
+    for (int attempt = elements ? 0 : 1; attempt < 2; ++attempt) {
+        read->field_mode = attempt == 0 ? RBF_FIELD_ELEMENT : asked;
+        b->traj = NULL;
+        ts = open_frames(v, d, read, keep_view, &b->traj, &b->frames, e);
+        if (ts == RBFT_OK && v->frame >= b->frames)
+            ts = rbft_fail(e, RBFT_ERR_ARGUMENT, "%s: frame %u requested, the file has %zu",
+                           d->file, v->frame, b->frames);
+        if (ts == RBFT_OK)
+            ts = rbft_trajectory_read(b->traj, v->frame, &b->p, e);
+        if (ts != RBFT_OK && b->traj && b->traj != v->traj)
+            rbft_trajectory_close(b->traj);
+        if (ts == RBFT_OK) {
+            if (attempt == 0)
+                rbft_set_add(&d->set, RBFT_SET_FIELD_MODE);
+            break;
+        }
+    }
+    if (ts != RBFT_OK)
+        b->traj = NULL;
+    return ts;
+}
+
+/* The transfer functions of b->base: a file's first view takes them from its
+ * data, as rbfrender chooses them (tfn_from_data.h; --colormap names the maps);
+ * a trajectory's next frame, or a colour-by change, keeps the colours it has.
+ * 0 or an exit code, the message printed. */
+static int choose_tfns(rbfv_viewer *v, const rbft_desc *d, int keep_view, loaded *b)
 {
     const rbfv_options *o = &v->opt;
-    const rbft_desc *layers[3];
-    rbft_desc d, base;
-    rbft_particles p;
-    rbft_preset preset;
     rbft_error e;
-    rbf_scene *scene = NULL;
-    rbf_read_options read;
-    rbft_trajectory *traj = NULL;
-    rbft_analysis *analysis = NULL;
-    rbf_render_params ap;
-    size_t frames = 1;
-    rbf_status st;
-    rbft_status ts;
-    int keep;
-
-    layers[0] = &o->file;
-    layers[1] = &o->cli;
-    layers[2] = src;
-    rbft_desc_stack(&d, layers, 3);
-    read = rbft_desc_read_options(&d); /* defaults < scene file < options */
-    read.frame = v->frame;
-    /* colour by a file column: the reader keeps it as the attribute (as rbfrender) */
-    read.attribute_column = rbft_analysis_column(d.color_by);
-    if (d.source == RBFT_SOURCE_GENERATOR) {
-        ts = rbft_scene_generate(d.generator, d.n, d.seed, &p, &e);
-        if (ts == RBFT_OK && v->frame > 0)
-            ts = rbft_fail(&e, RBFT_ERR_ARGUMENT, "a built-in scene has one frame, not %u",
-                           v->frame + 1);
-    } else {
-        /* a molecule's balls are CPK-coloured: one field per element, as in
-         * rbfrender (a file without elements, e.g. a LAMMPS dump of types
-         * only, loads as asked instead) */
-        rbf_field_mode asked = read.field_mode;
-        int elements = keep_view ? v->desc.read.field_mode == RBF_FIELD_ELEMENT /* as shown */
-                                 : rbft_desc_wants_elements(&d) && !o->colormap &&
-                                       !rbft_set_has(d.set, RBFT_SET_SPHERE_SCALE);
-        for (int attempt = elements ? 0 : 1; attempt < 2; ++attempt) {
-            read.field_mode = attempt == 0 ? RBF_FIELD_ELEMENT : asked;
-            traj = NULL;
-            ts = open_frames(v, &d, &read, keep_view, &traj, &frames, &e);
-            if (ts == RBFT_OK && v->frame >= frames)
-                ts = rbft_fail(&e, RBFT_ERR_ARGUMENT, "%s: frame %u requested, the file has %zu",
-                               d.file, v->frame, frames);
-            if (ts == RBFT_OK)
-                ts = rbft_trajectory_read(traj, v->frame, &p, &e);
-            if (ts != RBFT_OK && traj && traj != v->traj)
-                rbft_trajectory_close(traj);
-            if (ts == RBFT_OK) {
-                if (attempt == 0)
-                    rbft_set_add(&d.set, RBFT_SET_FIELD_MODE);
-                break;
-            }
-        }
-    }
-    if (ts != RBFT_OK) {
-        print_error(&e);
-        return ts == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
-    }
-    if (rbft_desc_preset(&d, &p, o->view, rbft_desc_aspect(&d, DEFAULT_SIZE), &preset, NULL,
-                         &e) != RBFT_OK) {
-        print_error(&e);
-        drop(v, NULL, &p, traj, NULL);
-        return RBFV_EXIT_LIB;
-    }
-    /* preset < scene file < options (< the source switched to), as in rbfrender */
-    rbft_desc_on_preset(&d, &preset, DEFAULT_SIZE, DEFAULT_SIZE, layers, 3, &base);
-    base.read = read;
-    if (d.source == RBFT_SOURCE_FILE)
-        base.set = rbft_set_union(base.set, RBFT_SET_READ_ALL);
-    if (rbft_desc_molecular(&d) && !keep_view) { /* balls and lighting, as rbfrender */
-        if (!rbft_set_has(d.set, RBFT_SET_SPHERE_SCALE)) {
-            base.params.sphere_scale = base.params.sigma < 0.5f ? base.params.sigma : 0.5f;
-            rbft_set_add(&base.set, RBFT_SET_SPHERE_SCALE);
-        }
-        if (!rbft_set_has(d.set, RBFT_SET_LIGHTING)) {
-            base.params.lighting = 1;
-            rbft_set_add(&base.set, RBFT_SET_LIGHTING);
-        }
-    }
-    copy_column(base.radius_column, sizeof base.radius_column, read.radius_column);
-    copy_column(base.value_column, sizeof base.value_column, read.value_column);
-    base.read.radius_column = base.read.value_column = NULL; /* d's buffers: not kept */
-    base.read.attribute_column = NULL;
-    /* a file's first view: transfer functions from its data, as rbfrender chooses them
-     * (tfn_from_data.h; --colormap names the maps); a trajectory's next frame, or a
-     * colour-by change, keeps the colours it has */
-    if (d.source == RBFT_SOURCE_FILE &&
-        !(keep_view && p.num_fields == (uint32_t)v->base_tfns.count)) {
+    if (d->source == RBFT_SOURCE_FILE &&
+        !(keep_view && b->p.num_fields == (uint32_t)v->base_tfns.count)) {
         rbft_classify_request req;
         rbft_classify_report rep;
         req.given = rbft_set_none();
         req.range_auto = 0;
         if (o->colormap) {
-            copy_column(base.colormap, sizeof base.colormap, o->colormap);
+            copy_column(b->base.colormap, sizeof b->base.colormap, o->colormap);
             rbft_set_add(&req.given, RBFT_SET_COLORMAP);
         }
-        if (rbft_classify_from_data(&req, o->file.set, &preset, &p, &base, &rep, &e) !=
+        if (rbft_classify_from_data(&req, o->file.set, &b->preset, &b->p, &b->base, &rep, &e) !=
             RBFT_OK) {
             print_error(&e);
-            drop(v, NULL, &p, traj, NULL);
             return e.status == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
         }
         if (rep.sampled) { /* the keys stretch the colour maps from the range found */
-            preset.tf_x0 = rep.range[0];
-            preset.tf_x1 = rep.range[1];
-            preset.tf_amax = rep.a_max;
+            b->preset.tf_x0 = rep.range[0];
+            b->preset.tf_x1 = rep.range[1];
+            b->preset.tf_amax = rep.a_max;
         }
     } else if (o->colormap &&
-               rbft_colormap_list(o->colormap, (int)p.num_fields, preset.tf_x0, preset.tf_x1,
-                                  preset.tf_amax, &base.tfns, &e) != RBFT_OK) {
+               rbft_colormap_list(o->colormap, (int)b->p.num_fields, b->preset.tf_x0,
+                                  b->preset.tf_x1, b->preset.tf_amax, &b->base.tfns, &e) !=
+                   RBFT_OK) {
         print_error(&e);
-        drop(v, NULL, &p, traj, NULL);
         return e.status == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
     }
-    if ((uint32_t)base.tfns.count != p.num_fields) {
+    if ((uint32_t)b->base.tfns.count != b->p.num_fields) {
         fprintf(stderr, "rbfview: %d transfer function(s) for a scene with %u field(s)\n",
-                base.tfns.count, p.num_fields);
-        drop(v, NULL, &p, traj, NULL);
+                b->base.tfns.count, b->p.num_fields);
         return RBFV_EXIT_USAGE;
     }
-    /* a trajectory frame (or a colour-by change) keeps the view and settings */
-    keep = keep_view && p.num_fields == (uint32_t)v->base_tfns.count;
+    return 0;
+}
 
-    /* the analysis features (colour by attribute, ball colours) of what is shown */
-    analysis = (rbft_analysis *)calloc(1, sizeof *analysis);
-    ap = keep ? v->desc.params : base.params;
-    if (!analysis ||
-        rbft_desc_analysis(keep ? &v->desc : &base, p.num_fields, analysis, &ap, &e) !=
-            RBFT_OK) {
-        if (analysis)
-            print_error(&e);
-        else
-            fprintf(stderr, "rbfview: out of memory\n");
-        drop(v, NULL, &p, traj, analysis);
-        return analysis ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
-    }
-    if (d.source == RBFT_SOURCE_FILE)
-        rbft_analysis_cpk_balls(analysis, &ap, &p); /* element fields: CPK balls */
-    st = rbf_scene_create(&scene);
-    if (st == RBF_OK)
-        st = rbft_particles_apply(&p, scene);
-    if (st == RBF_OK && rbft_analysis_apply(analysis, &p, scene, &ap, &e) != RBFT_OK) {
+/* b->base: d's source on its preset, under the layers (as in rbfrender), with
+ * a molecule's balls and lighting on a first view. 0 or an exit code. */
+static int describe(rbfv_viewer *v, const rbft_desc *d, const rbft_desc *const *layers,
+                    const rbf_read_options *read, int keep_view, loaded *b)
+{
+    rbft_desc *base = &b->base;
+    rbft_error e;
+    if (rbft_desc_preset(d, &b->p, v->opt.view, rbft_desc_aspect(d, DEFAULT_SIZE), &b->preset,
+                         NULL, &e) != RBFT_OK) {
         print_error(&e);
-        drop(v, scene, &p, traj, analysis);
+        return RBFV_EXIT_LIB;
+    }
+    rbft_desc_on_preset(d, &b->preset, DEFAULT_SIZE, DEFAULT_SIZE, layers, 3, base);
+    base->read = *read;
+    if (d->source == RBFT_SOURCE_FILE)
+        base->set = rbft_set_union(base->set, RBFT_SET_READ_ALL);
+    if (rbft_desc_molecular(d) && !keep_view) { /* balls and lighting, as rbfrender */
+        if (!rbft_set_has(d->set, RBFT_SET_SPHERE_SCALE)) {
+            base->params.sphere_scale = base->params.sigma < 0.5f ? base->params.sigma : 0.5f;
+            rbft_set_add(&base->set, RBFT_SET_SPHERE_SCALE);
+        }
+        if (!rbft_set_has(d->set, RBFT_SET_LIGHTING)) {
+            base->params.lighting = 1;
+            rbft_set_add(&base->set, RBFT_SET_LIGHTING);
+        }
+    }
+    copy_column(base->radius_column, sizeof base->radius_column, read->radius_column);
+    copy_column(base->value_column, sizeof base->value_column, read->value_column);
+    base->read.radius_column = base->read.value_column = NULL; /* d's buffers: not kept */
+    base->read.attribute_column = NULL;
+    return choose_tfns(v, d, keep_view, b);
+}
+
+/* b->analysis and b->scene: the particles with the analysis features (colour by
+ * attribute, ball colours) of what is shown. 0 or an exit code. */
+static int build_scene(rbfv_viewer *v, int source, loaded *b)
+{
+    rbft_error e;
+    rbf_status st;
+    b->analysis = (rbft_analysis *)calloc(1, sizeof *b->analysis);
+    b->ap = b->keep ? v->desc.params : b->base.params;
+    if (!b->analysis) {
+        fprintf(stderr, "rbfview: out of memory\n");
+        return RBFV_EXIT_LIB;
+    }
+    if (rbft_desc_analysis(b->keep ? &v->desc : &b->base, b->p.num_fields, b->analysis, &b->ap,
+                           &e) != RBFT_OK) {
+        print_error(&e);
+        return RBFV_EXIT_USAGE;
+    }
+    if (source == RBFT_SOURCE_FILE)
+        rbft_analysis_cpk_balls(b->analysis, &b->ap, &b->p); /* element fields: CPK balls */
+    st = rbf_scene_create(&b->scene);
+    if (st == RBF_OK)
+        st = rbft_particles_apply(&b->p, b->scene);
+    if (st == RBF_OK && rbft_analysis_apply(b->analysis, &b->p, b->scene, &b->ap, &e) != RBFT_OK) {
+        print_error(&e);
         return RBFV_EXIT_LIB;
     }
     if (st == RBF_OK &&
-        rbft_set_any(base.set, RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE)))
-        st = rbf_scene_set_bvh_options(scene, base.bvh_quality, base.leaf_size);
+        rbft_set_any(b->base.set, RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE)))
+        st = rbf_scene_set_bvh_options(b->scene, b->base.bvh_quality, b->base.leaf_size);
     if (st == RBF_OK)
-        st = rbf_scene_commit(scene);
-    if (st != RBF_OK) {
-        int rc = lib_error("scene set-up");
-        drop(v, scene, &p, traj, analysis);
-        return rc;
-    }
+        st = rbf_scene_commit(b->scene);
+    return st == RBF_OK ? 0 : lib_error("scene set-up");
+}
 
-    /* install: the render thread lets go of the old scene (and analysis) first */
-    rbfv_renderer_set_scene(v->rt, NULL);
-    rbf_scene_release(v->scene);
-    v->scene = scene;
-    if (v->analysis) {
-        rbft_analysis_free(v->analysis);
-        free(v->analysis);
-    }
-    v->analysis = analysis;
-    if (traj != v->traj) {
-        rbft_trajectory_close(v->traj);
-        v->traj = traj;
-        v->traj_slot = v->traj_new_slot;
-    }
-    v->num_frames = frames;
-    if (traj)
-        strcpy(v->traj_file, base.file);
-    v->num_particles = p.n;
-    v->num_fields = p.num_fields;
-    rbft_particles_free(&p); /* the scene holds its own copy */
-    if (src && src != &v->source) {
-        v->source = *src;
-        v->has_source = 1;
-    }
-    if (keep) {
+/* The description shown: b->base, or on a kept view the camera, settings and
+ * analysis items shown with b->base's source and read items. */
+static void install_desc(rbfv_viewer *v, loaded *b)
+{
+    rbft_desc *base = &b->base;
+    if (b->keep) {
         rbft_desc kept = v->desc;
-        v->desc = base;
+        v->desc = *base;
         v->desc.camera = kept.camera;
         v->desc.params = kept.params;
         memcpy(v->desc.color_by, kept.color_by, sizeof kept.color_by);
@@ -442,30 +430,96 @@ int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
         rbft_set_remove(&v->desc.set, RBFT_SET_COLOR_RANGE);
         if (rbft_set_has(kept.set, RBFT_SET_COLOR_RANGE))
             rbft_set_add(&v->desc.set, RBFT_SET_COLOR_RANGE);
-    } else {
-        if (v->desc.params.width > 0 && v->window) /* keep the window's size */
-            base.params.width = v->desc.params.width, base.params.height = v->desc.params.height;
-        v->desc = base;
-        v->home = base.camera;
-        v->base_tfns = base.tfns;
-        v->tf_x0 = v->range_x0 = preset.tf_x0;
-        v->tf_x1 = v->range_x1 = preset.tf_x1;
-        v->tf_amax = preset.tf_amax;
-        v->colormap = 0;
-        /* fields a scene file hides start hidden (F1 ... F8 show them) */
-        v->hidden = base.params.visible_fields
-                        ? (uint32_t)(~base.params.visible_fields &
-                                     (v->num_fields >= 32 ? 0xffffffffu
-                                                          : (1u << v->num_fields) - 1u))
-                        : 0;
+        return;
     }
+    if (v->desc.params.width > 0 && v->window) /* keep the window's size */
+        base->params.width = v->desc.params.width, base->params.height = v->desc.params.height;
+    v->desc = *base;
+    v->home = base->camera;
+    v->base_tfns = base->tfns;
+    v->tf_x0 = v->range_x0 = b->preset.tf_x0;
+    v->tf_x1 = v->range_x1 = b->preset.tf_x1;
+    v->tf_amax = b->preset.tf_amax;
+    v->colormap = 0;
+    /* fields a scene file hides start hidden (F1 ... F8 show them) */
+    v->hidden = base->params.visible_fields
+                    ? (uint32_t)(~base->params.visible_fields &
+                                 (v->num_fields >= 32 ? 0xffffffffu
+                                                      : (1u << v->num_fields) - 1u))
+                    : 0;
+}
+
+/* Installs what b holds: the render thread lets go of the old scene (and
+ * analysis) first. */
+static void install(rbfv_viewer *v, const rbft_desc *src, loaded *b)
+{
+    rbfv_renderer_set_scene(v->rt, NULL);
+    rbf_scene_release(v->scene);
+    v->scene = b->scene;
+    if (v->analysis) {
+        rbft_analysis_free(v->analysis);
+        free(v->analysis);
+    }
+    v->analysis = b->analysis;
+    if (b->traj != v->traj) {
+        rbft_trajectory_close(v->traj);
+        v->traj = b->traj;
+        v->traj_slot = v->traj_new_slot;
+    }
+    v->num_frames = b->frames;
+    if (b->traj)
+        strcpy(v->traj_file, b->base.file);
+    v->num_particles = b->p.n;
+    v->num_fields = b->p.num_fields;
+    rbft_particles_free(&b->p); /* the scene holds its own copy */
+    if (src && src != &v->source) {
+        v->source = *src;
+        v->has_source = 1;
+    }
+    install_desc(v, b);
     /* the pointers into the installed analysis */
-    v->desc.params.attribute_colormap = ap.attribute_colormap;
-    v->desc.params.sphere_colors = ap.sphere_colors;
+    v->desc.params.attribute_colormap = b->ap.attribute_colormap;
+    v->desc.params.sphere_colors = b->ap.sphere_colors;
     rbfv_update_tfns(v);
     v->moving_tuned = 0;
     rbfv_renderer_set_scene(v->rt, v->scene);
-    rbfv_changed(v);
+}
+
+int rbfv_load(rbfv_viewer *v, const rbft_desc *src, int keep_view)
+{
+    loaded b;
+    const rbft_desc *layers[3];
+    rbft_desc d;
+    rbf_read_options read;
+    rbft_error e;
+    rbft_status ts;
+    int rc;
+
+    memset(&b, 0, sizeof b);
+    b.frames = 1;
+    layers[0] = &v->opt.file;
+    layers[1] = &v->opt.cli;
+    layers[2] = src;
+    rbft_desc_stack(&d, layers, 3);
+    read = rbft_desc_read_options(&d); /* defaults < scene file < options */
+    read.frame = v->frame;
+    /* colour by a file column: the reader keeps it as the attribute (as rbfrender) */
+    read.attribute_column = rbft_analysis_column(d.color_by);
+    ts = read_source(v, &d, &read, keep_view, &b, &e);
+    if (ts != RBFT_OK) {
+        print_error(&e);
+        return ts == RBFT_ERR_ARGUMENT ? RBFV_EXIT_USAGE : RBFV_EXIT_LIB;
+    }
+    rc = describe(v, &d, layers, &read, keep_view, &b);
+    /* a trajectory frame (or a colour-by change) keeps the view and settings */
+    b.keep = keep_view && b.p.num_fields == (uint32_t)v->base_tfns.count;
+    if (!rc)
+        rc = build_scene(v, d.source, &b);
+    if (rc) {
+        drop(v, b.scene, &b.p, b.traj, b.analysis);
+        return rc;
+    }
+    install(v, src, &b);
     return 0;
 }
 
@@ -516,46 +570,5 @@ int rbfv_update_tfns(rbfv_viewer *v)
                 pt->rgba[3] = 0.0f;
         }
     v->desc.tfns = t;
-    return 0;
-}
-
-int rbfv_save_scene(rbfv_viewer *v, const char *path)
-{
-    rbft_desc rec = v->desc;
-    rbft_error e;
-    rbf_isa isa;
-    if (rbf_isa_resolve(rec.params.isa, &isa) == RBF_OK)
-        rec.params.isa = isa; /* the backend that runs, as rbfrender records it */
-    rec.reference = 0;
-    rec.output[0] = '\0';
-    if (rbft_desc_write(path, &rec, &e) != RBFT_OK) {
-        snprintf(v->status, sizeof v->status, "%s", e.message);
-        fprintf(stderr, "rbfview: %s\n", e.message);
-        return RBFV_EXIT_LIB;
-    }
-    snprintf(v->status, sizeof v->status, "saved %s", path);
-    printf("saved       %s\n", path);
-    return 0;
-}
-
-int rbfv_write_screenshot(rbfv_viewer *v, const char *path)
-{
-    int w = 0, h = 0;
-    const float *px;
-    rbf_image_options io = rbf_image_options_default();
-    rbfv_renderer_wait_idle(v->rt);
-    px = rbfv_renderer_full_pixels(v->rt, v->generation, &w, &h);
-    if (!px) {
-        fprintf(stderr, "rbfview: no full-quality frame of the current view to save\n");
-        return RBFV_EXIT_LIB;
-    }
-    memcpy(io.background, v->desc.params.background, sizeof io.background);
-    if (rbf_image_write(path, px, w, h, &io) != RBF_OK) {
-        snprintf(v->status, sizeof v->status, "%s", rbf_last_error());
-        fprintf(stderr, "rbfview: %s\n", rbf_last_error());
-        return RBFV_EXIT_LIB;
-    }
-    snprintf(v->status, sizeof v->status, "wrote %s", path);
-    printf("wrote       %s\n", path);
     return 0;
 }

@@ -287,16 +287,9 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
             if (rbfv_step_frame(v, cmd[0] == 'n' ? 1 : -1) != 0)
                 return fail(s, "no such frame");
         } else if (strcmp(cmd, "open") == 0 && n == 2) {
-            rbft_desc src;
-            int rc;
-            rbft_desc_init(&src);
-            if (strlen(a) >= sizeof src.file)
+            int rc = rbfv_open_file(v, a);
+            if (rc < 0)
                 return fail(s, "path too long");
-            strcpy(src.file, a);
-            src.source = RBFT_SOURCE_FILE;
-            src.set = RBFT_SET_OF(RBFT_SET_SOURCE);
-            v->frame = 0;
-            rc = rbfv_load(v, &src, 0);
             if (rc)
                 return rc;
         } else if (strcmp(cmd, "scene") == 0 && n == 3) {
@@ -309,8 +302,7 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
                 return fail(s, "bad scene");
             src.source = RBFT_SOURCE_GENERATOR;
             src.set = RBFT_SET_OF(RBFT_SET_SOURCE, RBFT_SET_N);
-            v->frame = 0;
-            rc = rbfv_load(v, &src, 0);
+            rc = rbfv_open(v, &src);
             if (rc)
                 return rc;
         } else if (strcmp(cmd, "quit") == 0 && n == 1) {
