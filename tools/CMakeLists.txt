@@ -53,7 +53,7 @@ target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 # rbfrender-mpi: rbfrender's single-frame render over MPI ranks
 # (docs/distributed.md), only where librbfvol_mpi is built.
 if(TARGET rbfvol_mpi)
-  add_executable(rbfrender-mpi rbfrender_mpi.c)
+  add_executable(rbfrender-mpi rbfrender_mpi.c rbfrender_mpi_options.c)
   target_link_libraries(rbfrender-mpi PRIVATE rbftools rbfvol_mpi rbfvol m)
 endif()
 # rbfload (owned by the io engineer).
