@@ -207,11 +207,107 @@ static int fail(const rbfv_script *s, const char *what)
     return RBFV_EXIT_USAGE;
 }
 
+/* What an action asks of rbfv_script_step besides an exit code (> 0). */
+enum {
+    NEXT = 0,       /* done: on to the next line */
+    YIELD = -1,     /* done: the event loop handles what it injected first */
+    HOLD = -2,      /* started (spin, sleep): the line ends later */
+    NOT_MINE = -3   /* not an action of this group */
+};
+
+/* The actions played as injected events: drag, pan, wheel, key, spin. */
+static int event_action(rbfv_script *s, rbfv_viewer *v, const char *cmd, const char *a, int n,
+                        int ia, int ib, double now)
+{
+    SDL_Event ev;
+    memset(&ev, 0, sizeof ev);
+    if ((strcmp(cmd, "drag") == 0 || strcmp(cmd, "pan") == 0) && n == 3) {
+        push_drag(cmd[0] == 'd' ? SDL_BUTTON_LEFT : SDL_BUTTON_RIGHT, ia, ib);
+    } else if (strcmp(cmd, "wheel") == 0 && n == 2) {
+        ev.type = SDL_MOUSEWHEEL;
+        ev.wheel.y = ia;
+        SDL_PushEvent(&ev);
+    } else if (strcmp(cmd, "key") == 0 && n == 2) {
+        if (!push_key(a))
+            return fail(s, "unknown key");
+    } else if (strcmp(cmd, "spin") == 0 && n == 2 && ia > 0) {
+        ev.type = SDL_MOUSEBUTTONDOWN;
+        ev.button.button = SDL_BUTTON_LEFT;
+        SDL_PushEvent(&ev);
+        v->num_moving = 0;
+        s->spin_start = now;
+        s->spin_cpu_start = cpu_ms();
+        s->spin_until = now + ia;
+        return HOLD;
+    } else {
+        return NOT_MINE;
+    }
+    return YIELD;
+}
+
+/* `scene NAME N`: a built-in scene of N particles. */
+static int open_scene(rbfv_script *s, rbfv_viewer *v, const char *name, const char *count)
+{
+    rbft_desc src;
+    rbft_error e;
+    rbft_desc_init(&src);
+    if (rbft_scene_from_name(name, &src.generator, &e) != RBFT_OK ||
+        !rbft_parse_count(count, &src.n))
+        return fail(s, "bad scene");
+    src.source = RBFT_SOURCE_GENERATOR;
+    src.set = RBFT_SET_OF(RBFT_SET_SOURCE, RBFT_SET_N);
+    return rbfv_open(v, &src);
+}
+
+/* The actions that change or save the viewer's state directly (rbfview_actions.c). */
+static int viewer_action(rbfv_script *s, rbfv_viewer *v, const char *cmd, const char *a,
+                         const char *b, int n, int ia, int ib, double now)
+{
+    int rc = 0;
+    if (strcmp(cmd, "set") == 0 && n == 3) {
+        if (rbfv_set_value(v, a, b) != 0)
+            return fail(s, "bad setting");
+    } else if (strcmp(cmd, "wait") == 0 && n == 1) {
+    } else if (strcmp(cmd, "screenshot") == 0 && n == 2) {
+        rc = rbfv_write_screenshot(v, a);
+    } else if (strcmp(cmd, "window-shot") == 0 && n == 2) {
+        if (strlen(a) >= sizeof v->window_shot)
+            return fail(s, "path too long");
+        strcpy(v->window_shot, a);
+        v->redraw = 1;
+    } else if (strcmp(cmd, "save-scene") == 0 && n == 2) {
+        rc = rbfv_save_scene(v, a);
+    } else if (strcmp(cmd, "resize") == 0 && n == 3 && ia >= 16 && ib >= 16) {
+        rbfv_resize(v, ia, ib);
+    } else if (strcmp(cmd, "sleep") == 0 && n == 2 && ia >= 0) {
+        s->sleep_until = now + ia;
+        return HOLD;
+    } else if (strcmp(cmd, "frame") == 0 && n == 2 && ia >= 0) {
+        if (rbfv_step_frame(v, ia - (int)v->frame) != 0)
+            return fail(s, "no such frame");
+    } else if ((strcmp(cmd, "next") == 0 || strcmp(cmd, "prev") == 0) && n == 1) {
+        if (rbfv_step_frame(v, cmd[0] == 'n' ? 1 : -1) != 0)
+            return fail(s, "no such frame");
+    } else if (strcmp(cmd, "open") == 0 && n == 2) {
+        rc = rbfv_open_file(v, a);
+        if (rc < 0)
+            return fail(s, "path too long");
+    } else if (strcmp(cmd, "scene") == 0 && n == 3) {
+        rc = open_scene(s, v, a, b);
+    } else if (strcmp(cmd, "quit") == 0 && n == 1) {
+        v->quit = 1;
+        return YIELD;
+    } else {
+        return fail(s, "unknown action or wrong arguments");
+    }
+    return rc;
+}
+
 int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
 {
     while (s->pos < s->count) {
         char cmd[32], a[MAX_LINE], b[64];
-        int n = sscanf(s->lines[s->pos], "%31s %4199s %63s", cmd, a, b), ia = 0, ib = 0;
+        int n = sscanf(s->lines[s->pos], "%31s %4199s %63s", cmd, a, b), ia = 0, ib = 0, rc;
         double now = rbfv_now_ms();
         if (s->spin_until > 0.0) {
             if (spin_step(s, v, now))
@@ -234,88 +330,16 @@ int rbfv_script_step(rbfv_script *s, rbfv_viewer *v)
              strcmp(cmd, "window-shot") == 0) &&
             !rbfv_is_refined(v))
             return 0; /* until the full frame of this view is on screen */
-        if (strcmp(cmd, "drag") == 0 && n == 3) {
-            push_drag(SDL_BUTTON_LEFT, ia, ib);
-        } else if (strcmp(cmd, "pan") == 0 && n == 3) {
-            push_drag(SDL_BUTTON_RIGHT, ia, ib);
-        } else if (strcmp(cmd, "wheel") == 0 && n == 2) {
-            SDL_Event ev;
-            memset(&ev, 0, sizeof ev);
-            ev.type = SDL_MOUSEWHEEL;
-            ev.wheel.y = ia;
-            SDL_PushEvent(&ev);
-        } else if (strcmp(cmd, "key") == 0 && n == 2) {
-            if (!push_key(a))
-                return fail(s, "unknown key");
-        } else if (strcmp(cmd, "set") == 0 && n == 3) {
-            if (rbfv_set_value(v, a, b) != 0)
-                return fail(s, "bad setting");
-        } else if (strcmp(cmd, "wait") == 0 && n == 1) {
-        } else if (strcmp(cmd, "screenshot") == 0 && n == 2) {
-            int rc = rbfv_write_screenshot(v, a);
-            if (rc)
-                return rc;
-        } else if (strcmp(cmd, "window-shot") == 0 && n == 2) {
-            if (strlen(a) >= sizeof v->window_shot)
-                return fail(s, "path too long");
-            strcpy(v->window_shot, a);
-            v->redraw = 1;
-        } else if (strcmp(cmd, "spin") == 0 && n == 2 && ia > 0) {
-            SDL_Event ev;
-            memset(&ev, 0, sizeof ev);
-            ev.type = SDL_MOUSEBUTTONDOWN;
-            ev.button.button = SDL_BUTTON_LEFT;
-            SDL_PushEvent(&ev);
-            v->num_moving = 0;
-            s->spin_start = now;
-            s->spin_cpu_start = cpu_ms();
-            s->spin_until = now + ia;
+        rc = event_action(s, v, cmd, a, n, ia, ib, now);
+        if (rc == NOT_MINE)
+            rc = viewer_action(s, v, cmd, a, b, n, ia, ib, now);
+        if (rc == HOLD)
             return 0;
-        } else if (strcmp(cmd, "save-scene") == 0 && n == 2) {
-            int rc = rbfv_save_scene(v, a);
-            if (rc)
-                return rc;
-        } else if (strcmp(cmd, "resize") == 0 && n == 3 && ia >= 16 && ib >= 16) {
-            rbfv_resize(v, ia, ib);
-        } else if (strcmp(cmd, "sleep") == 0 && n == 2 && ia >= 0) {
-            s->sleep_until = now + ia;
-            return 0;
-        } else if (strcmp(cmd, "frame") == 0 && n == 2 && ia >= 0) {
-            if (rbfv_step_frame(v, ia - (int)v->frame) != 0)
-                return fail(s, "no such frame");
-        } else if ((strcmp(cmd, "next") == 0 || strcmp(cmd, "prev") == 0) && n == 1) {
-            if (rbfv_step_frame(v, cmd[0] == 'n' ? 1 : -1) != 0)
-                return fail(s, "no such frame");
-        } else if (strcmp(cmd, "open") == 0 && n == 2) {
-            int rc = rbfv_open_file(v, a);
-            if (rc < 0)
-                return fail(s, "path too long");
-            if (rc)
-                return rc;
-        } else if (strcmp(cmd, "scene") == 0 && n == 3) {
-            rbft_desc src;
-            rbft_error e;
-            int rc;
-            rbft_desc_init(&src);
-            if (rbft_scene_from_name(a, &src.generator, &e) != RBFT_OK ||
-                !rbft_parse_count(b, &src.n))
-                return fail(s, "bad scene");
-            src.source = RBFT_SOURCE_GENERATOR;
-            src.set = RBFT_SET_OF(RBFT_SET_SOURCE, RBFT_SET_N);
-            rc = rbfv_open(v, &src);
-            if (rc)
-                return rc;
-        } else if (strcmp(cmd, "quit") == 0 && n == 1) {
-            v->quit = 1;
-            ++s->pos;
-            return 0;
-        } else {
-            return fail(s, "unknown action or wrong arguments");
-        }
+        if (rc > 0)
+            return rc;
         ++s->pos;
-        if (strcmp(cmd, "drag") == 0 || strcmp(cmd, "pan") == 0 || strcmp(cmd, "wheel") == 0 ||
-            strcmp(cmd, "key") == 0)
-            return 0; /* let the event loop handle the injected events first */
+        if (rc == YIELD)
+            return 0;
     }
     return 0;
 }
