@@ -386,6 +386,19 @@ int main(int argc, char **argv)
         rbfv_script_free(v->script);
         return RBFV_EXIT_LIB;
     }
+    /* Without X11 or Wayland SDL falls back to a driver that shows nothing, and the
+     * viewer would wait for input forever; asked for by name (SDL_VIDEODRIVER) it is kept. */
+    if (!getenv("SDL_VIDEODRIVER") && SDL_GetCurrentVideoDriver() &&
+        (!strcmp(SDL_GetCurrentVideoDriver(), "offscreen") ||
+         !strcmp(SDL_GetCurrentVideoDriver(), "dummy"))) {
+        fprintf(stderr, "rbfview: no display to open a window on (neither DISPLAY nor "
+                        "WAYLAND_DISPLAY reaches a server; SDL chose its '%s' driver): run it "
+                        "in a desktop session or under Xvfb; rbfrender writes images without one\n",
+                SDL_GetCurrentVideoDriver());
+        SDL_Quit();
+        rbfv_script_free(v->script);
+        return RBFV_EXIT_LIB;
+    }
     frame_event = SDL_RegisterEvents(1);
     v->rt = rbfv_renderer_create(notify_frame, v);
     rc = v->rt ? rbfv_load(v, NULL, 0) : RBFV_EXIT_LIB;
