@@ -53,13 +53,44 @@ typedef enum rbf_status {
     RBF_ERR_ISA_UNSUPPORTED,      /* requested SIMD backend not supported by this CPU/OS */
     RBF_ERR_BVH_BUILD,            /* Embree failed to build the BVH */
     RBF_ERR_THREAD,               /* a worker thread could not be started */
-    RBF_STATUS_COUNT
-} rbf_status;
+    RBF_STATUS_COUNT,             /* 20: one past the core library's codes */
 
-/* Message describing the last error returned on the calling thread ("" if none). */
+    /* Returned by rbfvol_io (readers, selections, colour maps; rbfvol_io.h says
+     * which function returns which). The numbers are fixed: compiled callers
+     * compare against them. */
+    RBF_IO_ERR_OPEN = 64,         /* cannot open or read the file (reason from errno) */
+    RBF_IO_ERR_FORMAT = 65,       /* not this format: wrong magic, unsupported version/dtype */
+    RBF_IO_ERR_PARSE = 66,        /* a line or field is malformed (bad number, ragged row) */
+    RBF_IO_ERR_TRUNCATED = 67,    /* the file ends before the data its header promises */
+    RBF_IO_ERR_ENCODING = 68,     /* a text file holds bytes that are not UTF-8, or NUL */
+    RBF_IO_ERR_UNKNOWN_ELEMENT = 69, /* element symbol (or its radius) not in the tables */
+    RBF_IO_ERR_MISSING = 70,      /* a requested column, dataset, model or frame is absent */
+    RBF_IO_ERR_TOO_LARGE = 71,    /* a count exceeds the file's size or max_particles */
+    RBF_IO_ERR_SELECTION = 72,    /* a selection string is malformed, names data the file
+                                     lacks, or selects nothing */
+
+    /* Returned by rbfvol_image (rbfvol_image.h). */
+    RBF_IMAGE_ERR_FORMAT = 80,    /* unknown file extension or format */
+    RBF_IMAGE_ERR_WRITE = 81      /* the file could not be created, written, flushed or
+                                     renamed (reason from errno) */
+} rbf_status;
+/* One past the largest code: every status is in [0, RBF_STATUS_END). Values in
+ * between that are no code (20..63, 73..79) are named "unknown status N". */
+#define RBF_STATUS_END 82
+
+/* Message describing the last error returned on the calling thread ("" if none).
+ * Every failing function of rbfvol, rbfvol_io and rbfvol_image sets it, starting
+ * with the code's name: "RBF_ERR_BAD_DT: dt = -1 must be > 0",
+ * "RBF_IO_ERR_PARSE: atoms.xyz:3: ...". */
 const char *rbf_last_error(void);
-/* Stable symbolic name of a status code, e.g. "RBF_ERR_BAD_DT". */
+/* Stable symbolic name of any status code of the three libraries, e.g.
+ * "RBF_ERR_BAD_DT", "RBF_IO_ERR_PARSE", "RBF_IMAGE_ERR_WRITE". A value that is
+ * no code gives "unknown status N" (in a per-thread buffer that the next such
+ * call overwrites). */
 const char *rbf_status_name(rbf_status status);
+/* The code a name as rbf_status_name spells it stands for; RBF_ERR_BAD_PARAMETER
+ * (and *out unchanged) for a name that is no code. */
+rbf_status rbf_status_from_name(const char *name, rbf_status *out);
 /* Sets the message rbf_last_error() returns on the calling thread (printf-style,
  * used as given: no status name is prepended) and returns status. For libraries
  * layered on rbfvol (rbfvol_image reports through it) and for callers' own checks. */

@@ -42,12 +42,11 @@
 extern "C" {
 #endif
 
-/* Status codes beyond rbfvol.h's (macros, as in rbfvol_io.h). The writer also
+/* The writer's status codes, RBF_IMAGE_ERR_FORMAT (80: unknown file extension or
+ * format) and RBF_IMAGE_ERR_WRITE (81: the file could not be created, written,
+ * flushed or renamed), are members of rbf_status in rbfvol.h. The writer also
  * returns RBF_ERR_NULL_ARGUMENT, RBF_ERR_BAD_IMAGE_SIZE, RBF_ERR_BAD_PARAMETER
  * and RBF_ERR_OUT_OF_MEMORY. */
-#define RBF_IMAGE_ERR_FORMAT ((rbf_status)80) /* unknown file extension or format */
-#define RBF_IMAGE_ERR_WRITE ((rbf_status)81)  /* the file could not be created, written,
-                                                 flushed or renamed (reason from errno) */
 
 typedef enum rbf_image_format {
     RBF_IMAGE_FORMAT_AUTO = 0, /* from the path's extension, case-insensitive:

@@ -22,22 +22,12 @@
 extern "C" {
 #endif
 
-/* Status codes beyond rbfvol.h's, returned as rbf_status (macros, as C enums cannot
- * be extended). Readers also return
+/* The readers' status codes (RBF_IO_ERR_OPEN ... RBF_IO_ERR_SELECTION, 64..72) are
+ * members of rbf_status in rbfvol.h, named by rbf_status_name. Readers also return
  * RBF_ERR_NULL_ARGUMENT, RBF_ERR_BAD_PARAMETER (options), RBF_ERR_OUT_OF_MEMORY,
  * RBF_ERR_NONFINITE_POSITION, RBF_ERR_NONFINITE_VALUE, RBF_ERR_BAD_RADIUS and
  * RBF_ERR_NO_PARTICLES (a file or frame with no particles). */
-#define RBF_IO_ERR_OPEN ((rbf_status)64)   /* cannot open or read the file (reason from errno) */
-#define RBF_IO_ERR_FORMAT ((rbf_status)65) /* not this format: wrong magic, unsupported version/dtype */
-#define RBF_IO_ERR_PARSE ((rbf_status)66)  /* a line or field is malformed (bad number, ragged row) */
-#define RBF_IO_ERR_TRUNCATED ((rbf_status)67) /* the file ends before the data its header promises */
-#define RBF_IO_ERR_ENCODING ((rbf_status)68)  /* a text file holds bytes that are not UTF-8, or NUL */
-#define RBF_IO_ERR_UNKNOWN_ELEMENT ((rbf_status)69) /* element symbol (or its radius) not in the tables */
-#define RBF_IO_ERR_MISSING ((rbf_status)70)  /* a requested column, dataset, model or frame is absent */
-#define RBF_IO_ERR_TOO_LARGE ((rbf_status)71) /* a count exceeds the file's size or max_particles */
-#define RBF_IO_ERR_SELECTION ((rbf_status)72) /* a selection string is malformed, names data
-                                                  the file lacks, or selects nothing */
-#define RBF_IO_STATUS_END 73
+#define RBF_IO_STATUS_END 73 /* one past the readers' codes */
 
 /* Where and why reading failed. line: 1-based text line, or for binary files the
  * 1-based record (particle row); 0 when the problem is not tied to one. */
@@ -50,7 +40,8 @@ typedef struct rbf_io_error {
 
 /* "file:line: message" (or "file: message") into buf; returns buf. */
 const char *rbf_io_error_format(const rbf_io_error *err, char *buf, size_t size);
-/* Symbolic name of any status, core or IO, e.g. "RBF_IO_ERR_PARSE". */
+/* rbf_status_name((rbf_status)status), kept for programs written before the
+ * readers' codes joined rbf_status. */
 const char *rbf_io_status_name(int status);
 /* Opens path for reading ("rb") if it is a regular file, the one open of every
  * file rbfvol reads. A FIFO, device, socket or directory is refused without
