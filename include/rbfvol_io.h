@@ -6,7 +6,9 @@
  * A reader fills an rbf_particle_data container; rbf_particle_data_apply hands
  * it to a scene. Every function validates its arguments, returns RBF_OK or an
  * error, and on error leaves *out empty (everything freed) and fills *err with
- * the file, the line or record, and what is wrong, so the user can fix the file. */
+ * the file, the line or record, and what is wrong, so the user can fix the file.
+ * A failure also sets rbf_last_error() (rbfvol.h) to the same words, after the
+ * code's name: "RBF_IO_ERR_PARSE: atoms.xyz:3: ..." (err may be NULL then). */
 #ifndef RBFVOL_IO_H
 #define RBFVOL_IO_H
 
@@ -47,8 +49,8 @@ const char *rbf_io_status_name(int status);
  * file rbfvol reads. A FIFO, device, socket or directory is refused without
  * blocking (opened with O_NONBLOCK, then fstat) with RBF_IO_ERR_OPEN in err
  * (err->file = path) saying what it is; so is a file that cannot be opened.
- * Returns NULL on failure: path NULL is RBF_ERR_NULL_ARGUMENT; err NULL, nothing
- * to report into, only NULL. */
+ * Returns NULL on failure: path NULL is RBF_ERR_NULL_ARGUMENT; err NULL is
+ * refused too (NULL, and rbf_last_error() says so). */
 FILE *rbf_io_open_regular(const char *path, rbf_io_error *err);
 
 /* ---------------------------------------------------------------- options */

@@ -47,8 +47,8 @@ static int range_ok(float v0, float v1, float a0, float a1)
            a0 >= 0 && a1 >= 0;
 }
 
-rbf_status rbf_colormap_builtin(const char *name, float v0, float v1, float a0, float a1,
-                                rbf_colormap *out, rbf_io_error *err)
+static rbf_status do_colormap_builtin(const char *name, float v0, float v1, float a0, float a1,
+                                      rbf_colormap *out, rbf_io_error *err)
 {
     rbf_io_error scratch;
     const float(*rows)[4];
@@ -212,9 +212,9 @@ static unsigned long long line_of(const char *json, const char *at)
     return line;
 }
 
-rbf_status rbf_colormap_parse_paraview(const char *json, size_t len, const char *name,
-                                       float v0, float v1, float a0, float a1,
-                                       rbf_colormap *out, rbf_io_error *err)
+static rbf_status do_colormap_parse_paraview(const char *json, size_t len, const char *name,
+                                             float v0, float v1, float a0, float a1,
+                                             rbf_colormap *out, rbf_io_error *err)
 {
     rbf_io_error scratch;
     cJSON *root, *map = NULL;
@@ -270,8 +270,8 @@ rbf_status rbf_colormap_parse_paraview(const char *json, size_t len, const char 
     return st;
 }
 
-rbf_status rbf_colormap_read_paraview(const char *path, const char *name, float v0, float v1,
-                                      float a0, float a1, rbf_colormap *out, rbf_io_error *err)
+static rbf_status do_colormap_read_paraview(const char *path, const char *name, float v0, float v1,
+                                            float a0, float a1, rbf_colormap *out, rbf_io_error *err)
 {
     rbf_io_error scratch;
     io_source src;
@@ -300,4 +300,41 @@ rbf_status rbf_colormap_read_paraview(const char *path, const char *name, float 
                            : rbf_colormap_parse_paraview(buf, len, name, v0, v1, a0, a1, out, err);
     free(buf);
     return st;
+}
+
+/* The public entry points: each failure also becomes the thread's last error
+ * (rbf_last_error), worded as err says it (io_report, lib/io/io_error.c). */
+
+rbf_status rbf_colormap_builtin(const char *name, float v0, float v1, float a0, float a1,
+                                rbf_colormap *out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_colormap_builtin(name, v0, v1, a0, a1, out, err), "rbf_colormap_builtin");
+}
+
+rbf_status rbf_colormap_parse_paraview(const char *json, size_t len, const char *name,
+                                       float v0, float v1, float a0, float a1,
+                                       rbf_colormap *out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_colormap_parse_paraview(json, len, name, v0, v1, a0, a1, out, err), "rbf_colormap_parse_paraview");
+}
+
+rbf_status rbf_colormap_read_paraview(const char *path, const char *name, float v0, float v1,
+                                      float a0, float a1, rbf_colormap *out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_colormap_read_paraview(path, name, v0, v1, a0, a1, out, err), "rbf_colormap_read_paraview");
 }

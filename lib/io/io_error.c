@@ -3,6 +3,7 @@
 #include "io_internal.h"
 
 #include <stdarg.h>
+#include <stdio.h>
 #include <string.h>
 
 void io_error_reset(rbf_io_error *err, const char *file)
@@ -52,4 +53,16 @@ const char *rbf_io_error_format(const rbf_io_error *err, char *buf, size_t size)
         snprintf(buf, size, "%s: %s", err->file[0] ? err->file : "(memory)", err->message);
     }
     return buf;
+}
+
+rbf_status io_report(const rbf_io_error *err, rbf_status st, const char *function)
+{
+    char where[sizeof err->file + sizeof err->message + 32];
+    if (st == RBF_OK)
+        return st;
+    if (err->file[0] || err->line)
+        rbf_io_error_format(err, where, sizeof where);
+    else /* no file to name (a NULL argument, a selection): the function instead */
+        snprintf(where, sizeof where, "%s: %s", function, err->message);
+    return rbf_set_error(st, "%s: %s", rbf_status_name(st), where);
 }

@@ -19,6 +19,10 @@ void io_error_reset(rbf_io_error *err, const char *file);
 /* Fills err (keeps err->file) and returns st, so readers can `return io_fail(...)`. */
 rbf_status io_fail(rbf_io_error *err, rbf_status st, unsigned long long line,
                    const char *fmt, ...) IO_PRINTF(4, 5);
+/* At a public function's return: a failure (st != RBF_OK) becomes the thread's
+ * last error too (rbf_last_error), "CODE_NAME: file:line: message" as err holds it
+ * (function names the call when err names no file). Returns st. Needs lib/error.c. */
+rbf_status io_report(const rbf_io_error *err, rbf_status st, const char *function);
 
 /* ------------------------------------------------------------------ source */
 #define IO_CODEC_GZIP 1

@@ -201,8 +201,8 @@ rbf_status io_start(const char *name, const rbf_read_options **opt,
     return io_check_options(*opt, err);
 }
 
-rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
-                              rbf_particle_data *out, rbf_io_error *err)
+static rbf_status do_read_particles(const char *path, const rbf_read_options *opt,
+                                    rbf_particle_data *out, rbf_io_error *err)
 {
     rbf_read_options defaults;
     rbf_io_error scratch;
@@ -232,9 +232,9 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
     return st;
 }
 
-rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *name,
-                                  const rbf_read_options *opt, rbf_particle_data *out,
-                                  rbf_io_error *err)
+static rbf_status do_read_particles_mem(const void *data, size_t size, const char *name,
+                                        const rbf_read_options *opt, rbf_particle_data *out,
+                                        rbf_io_error *err)
 {
     rbf_read_options defaults;
     rbf_io_error scratch;
@@ -258,4 +258,30 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
     if (st != RBF_OK)
         rbf_particle_data_free(out);
     return st;
+}
+
+/* The public entry points: each failure also becomes the thread's last error
+ * (rbf_last_error), worded as err says it (io_report, lib/io/io_error.c). */
+
+rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
+                              rbf_particle_data *out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_read_particles(path, opt, out, err), "rbf_read_particles");
+}
+
+rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *name,
+                                  const rbf_read_options *opt, rbf_particle_data *out,
+                                  rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_read_particles_mem(data, size, name, opt, out, err), "rbf_read_particles_mem");
 }

@@ -612,7 +612,7 @@ static rbf_status apply(const rbf_selection *sel, rbf_particle_data *data, rbf_i
 }
 
 /* The public calls start a fresh error record; the readers' own use keeps the file name. */
-rbf_status rbf_selection_compile(const char *text, rbf_selection **out, rbf_io_error *err)
+static rbf_status do_selection_compile(const char *text, rbf_selection **out, rbf_io_error *err)
 {
     rbf_io_error scratch;
     if (!err)
@@ -621,8 +621,8 @@ rbf_status rbf_selection_compile(const char *text, rbf_selection **out, rbf_io_e
     return io_selection_compile(text, out, err);
 }
 
-rbf_status rbf_selection_match(const rbf_selection *sel, const rbf_particle_data *data,
-                               unsigned char *mask, size_t *count, rbf_io_error *err)
+static rbf_status do_selection_match(const rbf_selection *sel, const rbf_particle_data *data,
+                                     unsigned char *mask, size_t *count, rbf_io_error *err)
 {
     rbf_io_error scratch;
     if (!err)
@@ -631,8 +631,8 @@ rbf_status rbf_selection_match(const rbf_selection *sel, const rbf_particle_data
     return match(sel, data, mask, count, err);
 }
 
-rbf_status rbf_selection_apply(const rbf_selection *sel, rbf_particle_data *data,
-                               rbf_io_error *err)
+static rbf_status do_selection_apply(const rbf_selection *sel, rbf_particle_data *data,
+                                     rbf_io_error *err)
 {
     rbf_io_error scratch;
     if (!err)
@@ -657,4 +657,39 @@ rbf_status io_apply_select(const rbf_read_options *opt, rbf_particle_data *out,
         out->labels = NULL;
     }
     return st;
+}
+
+/* The public entry points: each failure also becomes the thread's last error
+ * (rbf_last_error), worded as err says it (io_report, lib/io/io_error.c). */
+
+rbf_status rbf_selection_compile(const char *text, rbf_selection **out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_selection_compile(text, out, err), "rbf_selection_compile");
+}
+
+rbf_status rbf_selection_match(const rbf_selection *sel, const rbf_particle_data *data,
+                               unsigned char *mask, size_t *count, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_selection_match(sel, data, mask, count, err), "rbf_selection_match");
+}
+
+rbf_status rbf_selection_apply(const rbf_selection *sel, rbf_particle_data *data,
+                               rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_selection_apply(sel, data, err), "rbf_selection_apply");
 }

@@ -204,7 +204,7 @@ rbf_status io_check_regular(const char *path, rbf_io_error *err)
     return RBF_OK;
 }
 
-FILE *rbf_io_open_regular(const char *path, rbf_io_error *err)
+static FILE *do_io_open_regular(const char *path, rbf_io_error *err)
 {
     struct stat sb;
     int fd, flags;
@@ -373,4 +373,18 @@ void io_frame_complete(io_source *src)
         src->frames->says_complete = 1;
         src->frames->complete = src->frames->count;
     }
+}
+
+/* The public open: a failure also becomes the thread's last error (io_report). */
+FILE *rbf_io_open_regular(const char *path, rbf_io_error *err)
+{
+    FILE *f;
+    if (!err) {
+        rbf_set_error(RBF_ERR_NULL_ARGUMENT, "%s: rbf_io_open_regular: err is NULL",
+                      rbf_status_name(RBF_ERR_NULL_ARGUMENT));
+        return NULL;
+    }
+    if (!(f = do_io_open_regular(path, err)))
+        io_report(err, err->status, "rbf_io_open_regular");
+    return f;
 }

@@ -179,8 +179,8 @@ static rbf_status index_frames(rbf_trajectory *t, rbf_io_error *err)
     return RBF_OK;
 }
 
-rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
-                               rbf_trajectory **out, rbf_io_error *err)
+static rbf_status do_trajectory_open(const char *path, const rbf_read_options *opt,
+                                     rbf_trajectory **out, rbf_io_error *err)
 {
     rbf_read_options defaults;
     rbf_particle_data none;
@@ -236,8 +236,8 @@ const char *rbf_trajectory_frame_path(const rbf_trajectory *t, size_t frame)
     return t->files ? t->files[frame] : t->path;
 }
 
-rbf_status rbf_trajectory_read(rbf_trajectory *t, size_t frame, rbf_particle_data *out,
-                               rbf_io_error *err)
+static rbf_status do_trajectory_read(rbf_trajectory *t, size_t frame, rbf_particle_data *out,
+                                     rbf_io_error *err)
 {
     rbf_read_options o;
     rbf_io_error scratch;
@@ -288,8 +288,8 @@ void rbf_trajectory_close(rbf_trajectory *t)
     free(t);
 }
 
-rbf_status rbf_count_frames(const char *path, const rbf_read_options *opt, size_t *count,
-                            rbf_io_error *err)
+static rbf_status do_count_frames(const char *path, const rbf_read_options *opt, size_t *count,
+                                  rbf_io_error *err)
 {
     rbf_trajectory *t;
     rbf_status st;
@@ -307,4 +307,40 @@ rbf_status rbf_count_frames(const char *path, const rbf_read_options *opt, size_
     *count = t->count;
     rbf_trajectory_close(t);
     return RBF_OK;
+}
+
+/* The public entry points: each failure also becomes the thread's last error
+ * (rbf_last_error), worded as err says it (io_report, lib/io/io_error.c). */
+
+rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
+                               rbf_trajectory **out, rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_trajectory_open(path, opt, out, err), "rbf_trajectory_open");
+}
+
+rbf_status rbf_trajectory_read(rbf_trajectory *t, size_t frame, rbf_particle_data *out,
+                               rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_trajectory_read(t, frame, out, err), "rbf_trajectory_read");
+}
+
+rbf_status rbf_count_frames(const char *path, const rbf_read_options *opt, size_t *count,
+                            rbf_io_error *err)
+{
+    rbf_io_error scratch;
+    if (!err) {
+        io_error_reset(&scratch, NULL);
+        err = &scratch;
+    }
+    return io_report(err, do_count_frames(path, opt, count, err), "rbf_count_frames");
 }

@@ -2,7 +2,7 @@
 # every kind of failed write. Added from cmake/rbfvol_package.cmake.
 find_package(cmocka REQUIRED)
 
-foreach(name write failures)
+foreach(name write failures last_error)
   add_executable(test_image_${name} test_image_${name}.c)
   target_include_directories(test_image_${name} PRIVATE ${CMOCKA_INCLUDE_DIR}
                              ${PROJECT_SOURCE_DIR}/lib/image)
