@@ -24,14 +24,13 @@
 #include "bench_subset.h"
 #include "bench_variants.h"
 #include "cli_parse.h"
+#include "exit_codes.h"
 #include "param_options.h"
 #include "particle_file.h"
 #include "rbfvol.h"
 #include "scenes.h"
 #include "tfn_colormap.h"
 
-#define EXIT_LIB 1
-#define EXIT_USAGE 2
 #define MAX_FRAMES 1000
 #define MAX_VALUES 32
 #define KERNEL_REPS 3 /* kernel-rate measurements per backend, alternated; median */

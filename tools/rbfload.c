@@ -4,15 +4,13 @@
  * `rbfload --help` lists them. Short forms kept from earlier versions:
  * -f FORMAT, -r RADIUS-MODE, -F FIELD-MODE, -n FRAME, -t PARTTYPE. */
 #define _POSIX_C_SOURCE 200809L
+#include "exit_codes.h"
 #include "particle_file.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-#define EXIT_READ 1
-#define EXIT_USAGE 2
 
 static void usage(FILE *f)
 {
@@ -124,7 +122,7 @@ int main(int argc, char **argv)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     if (rbft_load_particles(path, format, &o, &p, &e) != RBFT_OK) {
         fprintf(stderr, "rbfload: %s\n", e.message);
-        return EXIT_READ;
+        return EXIT_LIB;
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     bytes = p.n * 3 * sizeof(float) + (p.radii ? p.n * sizeof(float) : 0) +

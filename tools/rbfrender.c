@@ -30,6 +30,7 @@
 #include "particle_file.h"
 #include "paths.h"
 #include "raw_particles.h"
+#include "exit_codes.h"
 #include "rbfvol.h"
 #include "scene_file.h"
 #include "scene_layers.h"
@@ -39,8 +40,6 @@
 #include "tfn_colormap.h"
 #include "projection_image.h"
 
-#define EXIT_LIB 1
-#define EXIT_USAGE 2
 #define MAX_FRAMES 10000
 
 /* The demo: a scene that looks good and renders 1 MP in well under a second. */

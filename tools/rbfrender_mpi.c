@@ -27,6 +27,7 @@
 #include "camera_fit.h"
 #include "cli_parse.h"
 #include "param_options.h"
+#include "exit_codes.h"
 #include "particle_file.h"
 #include "paths.h"
 #include "rbfvol.h"
@@ -36,8 +37,6 @@
 #include "scenes.h"
 #include "tfn_from_data.h"
 
-#define EXIT_LIB 1
-#define EXIT_USAGE 2
 #define DEFAULT_SIZE 1024 /* rbfrender's default image side */
 
 typedef struct options {

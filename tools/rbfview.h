@@ -12,13 +12,15 @@
 #include <SDL.h>
 
 #include "analysis_options.h"
+#include "exit_codes.h"
 #include "rbfview_render.h"
 #include "particle_file.h"
 #include "rbfvol_io.h"
 #include "scene_file.h"
 
-#define RBFV_EXIT_LIB 1
-#define RBFV_EXIT_USAGE 2
+/* The viewer's names for the tools' exit codes (exit_codes.h). */
+#define RBFV_EXIT_LIB EXIT_LIB
+#define RBFV_EXIT_USAGE EXIT_USAGE
 
 /* What the command line asked for (each layer keeps its set bits). */
 typedef struct rbfv_options {
