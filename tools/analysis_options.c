@@ -163,8 +163,9 @@ rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_s
         lo = i == 0 || v < lo ? v : lo;
         hi = i == 0 || v > hi ? v : hi;
     }
-    if (rbf_scene_set_attribute(scene, a->attribute, p->n) != RBF_OK)
-        return rbft_fail(err, RBFT_ERR_LIBRARY, "rbf_scene_set_attribute: %s", rbf_last_error());
+    const rbf_status set = rbf_scene_set_attribute(scene, a->attribute, p->n);
+    if (set != RBF_OK) /* passed up as it is: the library names what was wrong */
+        return rbft_fail(err, set, "rbf_scene_set_attribute: %s", rbf_last_error());
     if (a->range_set)
         lo = a->range[0], hi = a->range[1];
     if (!(hi > lo)) /* a constant quantity: any range holding it */

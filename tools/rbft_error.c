@@ -22,16 +22,3 @@ void rbft_error_clear(rbft_error *err)
         err->message[0] = '\0';
     }
 }
-
-const char *rbft_status_name(rbft_status status)
-{
-    switch (status) {
-    case RBFT_OK: return "RBFT_OK";
-    case RBFT_ERR_ARGUMENT: return "RBFT_ERR_ARGUMENT";
-    case RBFT_ERR_MEMORY: return "RBFT_ERR_MEMORY";
-    case RBFT_ERR_IO: return "RBFT_ERR_IO";
-    case RBFT_ERR_FORMAT: return "RBFT_ERR_FORMAT";
-    case RBFT_ERR_LIBRARY: return "RBFT_ERR_LIBRARY";
-    }
-    return "RBFT_ERR_UNKNOWN";
-}

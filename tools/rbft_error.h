@@ -2,22 +2,29 @@
  * (scene generators, raw particle files, scene files, image output).
  *
  * The tools do not use thread-local state: every fallible function takes an
- * optional rbft_error * (NULL to ignore) that receives a readable message. */
+ * optional rbft_error * (NULL to ignore) that receives a readable message, in the
+ * terms of the option or file the user gave, which the program prints. */
 #ifndef RBFT_ERROR_H
 #define RBFT_ERROR_H
+
+#include "rbfvol.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef enum rbft_status {
-    RBFT_OK = 0,
-    RBFT_ERR_ARGUMENT,   /* a bad argument: NULL, N out of range, unknown name */
-    RBFT_ERR_MEMORY,     /* an allocation failed (or would overflow) */
-    RBFT_ERR_IO,         /* a file could not be opened, read or written */
-    RBFT_ERR_FORMAT,     /* a file's contents are malformed (bad magic, truncated, bad JSON) */
-    RBFT_ERR_LIBRARY     /* rbfvol returned an error; see rbf_last_error() */
-} rbft_status;
+/* The tools' statuses are the library's (one status type, rbfvol.h): each kind of
+ * failure a helper reports is the library code that means it, so rbf_status_name
+ * names it and a library status can be passed up as it is. The programs choose
+ * their exit code by kind: RBFT_ERR_ARGUMENT is a usage error (exit_codes.h). */
+typedef rbf_status rbft_status;
+#define RBFT_OK RBF_OK
+#define RBFT_ERR_ARGUMENT RBF_ERR_BAD_PARAMETER /* a bad argument: NULL, N out of range,
+                                                    unknown name */
+#define RBFT_ERR_MEMORY RBF_ERR_OUT_OF_MEMORY   /* an allocation failed (or would overflow) */
+#define RBFT_ERR_IO RBF_IO_ERR_OPEN             /* a file could not be opened, read or written */
+#define RBFT_ERR_FORMAT RBF_IO_ERR_FORMAT       /* a file's contents are malformed (bad magic,
+                                                    truncated, bad JSON) */
 
 #define RBFT_ERROR_LEN 512
 
@@ -36,9 +43,6 @@ rbft_status rbft_fail(rbft_error *err, rbft_status status, const char *fmt, ...)
 
 /* Clears err (status RBFT_OK, empty message). NULL is a no-op. */
 void rbft_error_clear(rbft_error *err);
-
-/* Stable name of a status, e.g. "RBFT_ERR_FORMAT". */
-const char *rbft_status_name(rbft_status status);
 
 #ifdef __cplusplus
 }
