@@ -42,7 +42,7 @@ typedef struct rbf_io_error {
 
 /* "file:line: message" (or "file: message") into buf; returns buf. */
 const char *rbf_io_error_format(const rbf_io_error *err, char *buf, size_t size);
-/* rbf_status_name((rbf_status)status), kept for programs written before the
+/* The same as rbf_status_name(status), kept for programs written before the
  * readers' codes joined rbf_status. */
 const char *rbf_io_status_name(int status);
 /* Opens path for reading ("rb") if it is a regular file, the one open of every
