@@ -32,8 +32,12 @@ rbf_status rbf_fail(rbf_status status, const char *fmt, ...)
 rbf_status rbf_set_error(rbf_status status, const char *fmt, ...)
 {
     va_list ap;
+    if (!fmt) { /* no literal "" here: clang warns of an empty format string */
+        last_error[0] = '\0';
+        return status;
+    }
     va_start(ap, fmt);
-    vsnprintf(last_error, sizeof last_error, fmt ? fmt : "", ap);
+    vsnprintf(last_error, sizeof last_error, fmt, ap);
     va_end(ap);
     return status;
 }
