@@ -5,10 +5,8 @@
 #ifndef RBFRENDER_MPI_H
 #define RBFRENDER_MPI_H
 
+#include "exit_codes.h"
 #include "scene_file.h"
-
-#define EXIT_LIB 1
-#define EXIT_USAGE 2
 
 typedef struct rbfrm_options {
     rbft_desc d;       /* items given on the command line (set bits) */
