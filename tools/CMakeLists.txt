@@ -63,7 +63,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists-viewer.cmake)
 
 # ---- rbfbench (owned by another engineer: edit this block freely) ----------
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rbfbench.c)
-  add_executable(rbfbench rbfbench.c bench_variants.c bench_subset.c)
+  add_executable(rbfbench rbfbench.c rbfbench_options.c rbfbench_scene.c rbfbench_run.c
+    rbfbench_report.c rbfbench_json_csv.c rbfbench_machine.c bench_variants.c bench_subset.c)
   target_link_libraries(rbfbench PRIVATE rbftools rbfvol Threads::Threads m)
 endif()
 # ---- end rbfbench -----------------------------------------------------------
