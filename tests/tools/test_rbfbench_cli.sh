@@ -4,7 +4,9 @@
 # Checks: --help exits 0; bad options exit 2 with a usage message; a tiny run
 # of every supported backend exits 0 and writes a table, JSON and CSV; a tiny
 # sweep runs; --variant-cases times the variants it names on each backend;
-# --subset refuses N outside [1, n] and keeps N particles.
+# --subset refuses N outside [1, n] and keeps N particles; a --scene-file's
+# scene, camera and render parameters reach the bench, the command line
+# overrides them, and what the bench does not time is refused naming the key.
 set -u
 BENCH=${1:?usage: test_rbfbench_cli.sh PATH/TO/rbfbench}
 TMP=$(mktemp -d)
@@ -86,4 +88,42 @@ assert t["pilot_renders"] >= 2 and t["plan_ms"] > 0 and t["plan_cpu_ms"] >= 0, t
 assert t["plan_cpu_ms"] <= 2 * t["plan_ms"] + 20, t' "$TMP/t.json" \
         || fail "--target-error JSON: target has no plan timing"
 fi
+# --scene-file: the scene file's layer lies over the scene's preset, the
+# command line's over the scene file (rbfrender's layering).
+cat > "$TMP/scene.json" << 'EOF'
+{ "version": 1,
+  "scene": { "generator": "uniform", "n": 1500, "seed": 3, "leaf_size": 8 },
+  "camera": { "eye": [0.5, 0.5, 3], "look_at": [0.5, 0.5, 0.5], "up": [0, 1, 0], "fovy": 30 },
+  "render": { "width": 36, "height": 28, "sigma": 2.5, "dt": 0.02 } }
+EOF
+"$BENCH" --scene-file "$TMP/scene.json" --frames 1 --kernel-seconds 0.01 --backends scalar \
+    --no-error --no-progress --quiet --json - > "$TMP/sf.json" 2> "$TMP/err" \
+    || { cat "$TMP/err" >&2; fail "--scene-file exit status"; }
+"$BENCH" --scene-file "$TMP/scene.json" --sigma 3 --n 1200 --width 30 --dt 0.03 --frames 1 \
+    --kernel-seconds 0.01 --backends scalar --no-error --no-progress --quiet --json - \
+    > "$TMP/sf2.json" 2> /dev/null || fail "--scene-file with options: exit status"
+if command -v python3 > /dev/null 2>&1; then
+    python3 -c 'import json,sys
+d = json.load(open(sys.argv[1])); s, p, c = d["scene"], d["params"], d["camera"]
+assert (s["name"], s["n"], s["seed"], s["leaf_size"]) == ("uniform", 1500, 3, 8), s
+assert (p["width"], p["height"], p["sigma"], p["dt_source"]) == (36, 28, 2.5, "scene file"), p
+assert abs(p["dt"] - 0.02) < 1e-8 and d["results"][0]["sigma"] == 2.5, p
+assert c["eye"] == [0.5, 0.5, 3] and c["fovy_degrees"] == 30, c
+d = json.load(open(sys.argv[2])); s, p = d["scene"], d["params"]
+assert (s["name"], s["n"], s["seed"], s["leaf_size"]) == ("uniform", 1200, 3, 8), s
+assert (p["width"], p["height"], p["sigma"], p["dt_source"]) == (30, 28, 3, "--dt"), p
+assert abs(p["dt"] - 0.03) < 1e-8 and d["camera"]["fovy_degrees"] == 30, p' \
+        "$TMP/sf.json" "$TMP/sf2.json" || fail "--scene-file: settings did not reach the bench"
+else
+    grep -q '"n": 1500,' "$TMP/sf.json" || fail "--scene-file: scene n is not 1500"
+    grep -q '"sigma": 3,' "$TMP/sf2.json" || fail "--scene-file: --sigma 3 did not win"
+fi
+printf '{ "version": 1, "render": { "lighting": true } }\n' > "$TMP/lit.json"
+"$BENCH" --scene-file "$TMP/lit.json" --n 1000 --frames 1 --no-progress > /dev/null 2> "$TMP/err"
+rc=$?
+[ "$rc" -eq 2 ] || fail "--scene-file with render.lighting exited $rc, not 2"
+grep -q "'render.lighting' is not timed" "$TMP/err" || fail "render.lighting: message names no key"
+"$BENCH" --scene-file "$TMP/missing.json" --no-progress > /dev/null 2> "$TMP/err"
+rc=$?
+[ "$rc" -eq 1 ] || fail "a missing --scene-file exited $rc, not 1"
 echo "rbfbench CLI smoke test passed"
