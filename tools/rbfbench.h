@@ -2,9 +2,9 @@
  *
  * Calls go one way, top to bottom, never back up:
  *   rbfbench.c           main: the route of a run, from options to output
- *   rbfbench_options.c   the command line into `options` (and --help)
  *   rbfbench_scene.c     the scene from the render description: preset <
  *                        --scene-file < command line; BVH commits, --build-only
+ *   rbfbench_options.c   the command line into `options` (and --help)
  *   rbfbench_report.c    the text table
  *   rbfbench_json_csv.c  the JSON and CSV files
  *   rbfbench_run.c       the timing loop, kernel rates, the reference errors, the

@@ -60,8 +60,7 @@ static metrics compare(const rbf_framebuffer *a, const rbf_framebuffer *b)
  * The warm-up frame counts the work (params.count_work: evaluations, slots,
  * particles; the counts of a frame do not depend on timing); the timed
  * frames do not, since counting costs 5-10% of a frame. */
-int time_variants(variant *v, int nv, int frames, const bench_scene *s,
-                         rbf_framebuffer *fb)
+int time_variants(variant *v, int nv, int frames, const bench_scene *s, rbf_framebuffer *fb)
 {
     int f, i;
     for (i = 0; i < nv; ++i) {
@@ -221,7 +220,7 @@ int has_conv(const options *o)
 }
 
 int measure_errors(variant *v, int nv, const options *o, const bench_scene *s,
-                          ref_cache *refs, rbf_render_params *conv_out)
+                   ref_cache *refs, rbf_render_params *conv_out)
 {
     rbf_framebuffer *fb = NULL;
     rbf_render_params conv;
@@ -262,7 +261,7 @@ int measure_errors(variant *v, int nv, const options *o, const bench_scene *s,
  * variant (warm-up, then --frames frames; after the RBF variants, not
  * interleaved with them), and its error measured against the same references. */
 int run_grid_baseline(const options *o, const bench_scene *s, const rbf_scene *scene,
-                             ref_cache *refs, const rbf_render_params *conv, grid_result *out)
+                      ref_cache *refs, const rbf_render_params *conv, grid_result *out)
 {
     rbf_framebuffer *fb = NULL, *efb = NULL;
     double *ms = malloc((size_t)o->frames * sizeof *ms);
