@@ -84,8 +84,9 @@ static int refuse_untimed(const char *path, const rbft_desc *f)
     return EXIT_USAGE;
 }
 
-/* The layers below the preset's view: the bench's defaults, --preset,
- * --scene-file (read into *file_d), the command line; merged into *d. */
+/* The description's layers merged into *d: the bench's defaults, --preset's,
+ * --scene-file's (read into *file_d), the command line's. The scene's own
+ * preset (camera, transfer functions, dt) joins once its particles are loaded. */
 static int stack_layers(const options *o, rbft_desc *pre_l, rbft_desc *file_d, rbft_desc *d)
 {
     rbft_error e;
