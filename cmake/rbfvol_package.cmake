@@ -12,7 +12,7 @@ include(CMakePackageConfigHelpers)
 # ---- version --------------------------------------------------------------
 configure_file(${PROJECT_SOURCE_DIR}/cmake/rbfvol_version.h.in
                ${PROJECT_BINARY_DIR}/include/rbfvol_version.h @ONLY)
-target_sources(rbfvol PRIVATE ${PROJECT_SOURCE_DIR}/lib/version.c)
+target_sources(rbfvol PRIVATE ${PROJECT_SOURCE_DIR}/lib/runtime/version.c)
 target_include_directories(rbfvol PUBLIC ${PROJECT_BINARY_DIR}/include)
 
 # ---- shared libraries -----------------------------------------------------

@@ -1,17 +1,25 @@
 # The core library. Only simd/kernel_<isa>.c get ISA flags (per source file),
 # so the rest of the library runs on any x86-64 and the widest backend is
-# picked at run time (lib/dispatch.c).
+# picked at run time (lib/backend/dispatch.c).
 set(RBFVOL_SIMD_DIR ${PROJECT_SOURCE_DIR}/simd)
+# One folder per room (docs/architecture.md); headers are included by their
+# path from lib/ ("scene/scene.h"), and lib/kernel_api.h, the contract with
+# simd/, sits at the top.
 add_library(rbfvol STATIC
-  error.c cpu.c dispatch.c workers.c scene.c bvh.c camera.c rays.c tfn.c frame.c framebuffer.c
-  render.c reference.c kernel_rate.c composite.c kdtree.c brick.c brick_render.c
-  enum_names.c params.c projection.c reference_projection.c parallel.c grid.c target_error.c steps.c truncation.c
+  runtime/error.c runtime/workers.c runtime/parallel.c
+  backend/cpu.c backend/dispatch.c backend/kernel_rate.c
+  camera/camera.c camera/camera_fit.c
+  scene/scene.c scene/bvh.c
+  frame/frame.c frame/framebuffer.c frame/rays.c frame/tfn.c frame/steps.c frame/truncation.c
+  render/render.c render/projection.c render/grid.c
+  planner/target_error.c
+  reference/reference.c reference/reference_projection.c
+  params/params.c params/enum_names.c
+  bricks/kdtree.c bricks/brick.c bricks/brick_render.c bricks/composite.c
   ${RBFVOL_SIMD_DIR}/kernel_scalar.c
   ${RBFVOL_SIMD_DIR}/kernel_sse.c
   ${RBFVOL_SIMD_DIR}/kernel_avx2.c
   ${RBFVOL_SIMD_DIR}/kernel_avx512.c)
-# The camera fit and named views (rbf_camera_fit*).
-target_sources(rbfvol PRIVATE camera_fit.c)
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_sse.c PROPERTIES COMPILE_OPTIONS "-msse4.1")
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx2.c PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(${RBFVOL_SIMD_DIR}/kernel_avx512.c PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512dq")

@@ -7,11 +7,11 @@
 #include <stddef.h>
 #include <stdint.h>
 
-#include "bvh.h"
-#include "camera.h"
-#include "particles.h"
-#include "steps.h"
-#include "tfn.h"
+#include "scene/bvh.h"
+#include "camera/camera.h"
+#include "scene/particles.h"
+#include "frame/steps.h"
+#include "frame/tfn.h"
 
 /* One ray, set up in double and rounded, identical for every backend. klo and
  * khi bound its sample indices: sample k (t = (k + 0.5) dt) is taken iff
@@ -27,7 +27,7 @@ typedef struct rbf_ray {
 
 /* The variant descriptor: which compile-time specialisation of the kernel a
  * frame runs, one bit per feature it may need; its value indexes
- * rbf_backend.tiles. The core picks it per frame (lib/dispatch.c,
+ * rbf_backend.tiles. The core picks it per frame (lib/backend/dispatch.c,
  * rbf_frame_variant); every backend compiles each entry of RBF_VARIANTS. A
  * new feature takes the next bit: here, in rbf_frame_variant and
  * rbf_variant_name, and where simd/kernel/ tests it. */
@@ -47,9 +47,9 @@ typedef unsigned rbf_variant;
 #define RBF_FIELDS_MAX 64
 #define RBF_FIELD_HIDDEN 0xFFFFFFFFu
 
-/* rbf_render_brick's clip (lib/brick_render.c): every ray keeps only its
+/* rbf_render_brick's clip (lib/bricks/brick_render.c): every ray keeps only its
  * share of the brick, from the world-space ray of `view` so that the bricks
- * of a partition agree bit for bit on each shared plane (lib/rays.c,
+ * of a partition agree bit for bit on each shared plane (lib/frame/rays.c,
  * rbf_ray_brick_range). */
 typedef struct rbf_brick_clip {
     rbf_view view;               /* the caller's camera, world coordinates */
@@ -65,7 +65,7 @@ typedef struct rbf_frame {
     double box_lo[3], box_hi[3]; /* sigma-expanded box, scene-relative */
     float dt, inv_dt, sigma, kappa, alpha_ext; /* kappa: times the kernel's peak scale */
     float kernel_offset;         /* subtracted from each exp term: e^(-sigma^2/2) for the smooth
-                                    kernel, 0 for the Gaussian (lib/kernel_shape.h) */
+                                    kernel, 0 for the Gaussian (lib/frame/kernel_shape.h) */
     float sigma2_eff;            /* sigma^2, capped where exp2 would underflow */
     float table_scale;           /* one radius: sqrt(log2(e) / 2 r^2), else 1 */
     int K;                       /* samples per ray per pass */
@@ -104,7 +104,7 @@ typedef struct rbf_counters {
     uint64_t samples, evaluations, slots, rows_reached, particles, nodes, passes;
 } rbf_counters;
 
-/* Projection mode (lib/projection.c): what the core hands a backend's
+/* Projection mode (lib/render/projection.c): what the core hands a backend's
  * projection entry point. Pixel (i, j)'s ray is rbf_view_ray's, its float
  * origin moved `shift` along it (the sigma-grown box's near distance, so
  * float stays accurate with a far camera): the camera ray's t >= 0 is t >=
@@ -194,7 +194,7 @@ static inline size_t rbf_kernel_scratch_floats(int K, int num_slots, int lanes)
            10 * (RBF_CANDIDATES_MAX + 64) + 64;
 }
 
-/* Shared, ISA-independent ray set-up (lib/rays.c). */
+/* Shared, ISA-independent ray set-up (lib/frame/rays.c). */
 void rbf_ray_setup(const rbf_frame *f, int i, int j, rbf_ray *ray);
 /* With f->brick: pixel (i, j)'s share of the brick as frame sample indices
  * [klo, khi) and t from the ray's moved origin [tin, tout) (all 0: none). */

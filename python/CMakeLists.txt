@@ -32,7 +32,7 @@ if(RBFVOL_PY_ANALYSIS)
   target_compile_definitions(_core PRIVATE RBFVOL_PY_ANALYSIS=1)
 endif()
 target_compile_features(_core PRIVATE cxx_std_17)
-# lib/framebuffer.h: rbf_check_image_size, so a projection's size is refused
+# lib/frame/framebuffer.h: rbf_check_image_size, so a projection's size is refused
 # before its output is allocated, with the words render uses
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lib)
 target_link_libraries(_core PRIVATE rbfvol_py_classify rbfvol_io rbfvol m)

@@ -23,7 +23,7 @@
  * Each stage lives in its own template under kernel/ (included below in
  * dependency order; each says what it owns):
  *   packet_tpl.h    rays per lane, the bounding cylinder of a pass
- *   rays_tpl.h      ray set-up, in double vectors, bit for bit lib/rays.c's
+ *   rays_tpl.h      ray set-up, in double vectors, bit for bit lib/frame/rays.c's
  *   window_tpl.h    the window's sample positions and buffer rows
  *   lists_tpl.h     candidates, survivors, jobs; the group's state
  *   eval_tpl.h      the kernel proper (add_row) over the jobs of one flush

@@ -90,7 +90,7 @@ static inline vfloat vf_exp2_fast(vfloat x) { return vf_exp2_fast_unclamped(vf_e
 
 /* For a caller that keeps only the lanes with x in [RBF_EXP2_MIN_ARG, 0] and
  * discards the others by its mask (the kernel rows: a support ends before
- * exp2 would fall below 2^-125, lib/frame.c, and the exponent is never
+ * exp2 would fall below 2^-125, lib/frame/frame.c, and the exponent is never
  * positive): the same values in the kept lanes, without the two clamp uops
  * where the ISA's float-to-int conversion is defined for any input (the
  * other lanes get an unspecified value, NaN included); the scalar build

@@ -1,4 +1,4 @@
-/* Adaptive steps (params.adaptive_steps, lib/steps.h) in the packet renderer
+/* Adaptive steps (params.adaptive_steps, lib/frame/steps.h) in the packet renderer
  * (backend under test, RBFVOL_ISA) against the double reference taking the
  * same schedule; a homogeneous medium, whose opacity over the extent is the
  * same however the extent is cut into intervals (closed form); images bit

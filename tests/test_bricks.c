@@ -12,7 +12,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "framebuffer.h"
+#include "frame/framebuffer.h"
 #include "test_util.h"
 
 #define EXACT 1e-5

@@ -12,8 +12,8 @@
 
 #include <embree3/rtcore.h>
 
-#include "bvh.h"
-#include "scene.h"
+#include "scene/bvh.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 typedef struct cloud {

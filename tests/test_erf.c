@@ -6,7 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-#include "render_internal.h"
+#include "render/render_internal.h"
 #include "test_util.h"
 
 /* The documented bounds (projection_tpl.h, docs/accuracy.md). */

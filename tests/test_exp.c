@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <xmmintrin.h>
 
-#include "render_internal.h"
+#include "render/render_internal.h"
 #include "test_util.h"
 
 /* ulp of the float nearest to v (v > 0, normal) */

@@ -1,4 +1,4 @@
-/* The parameter table (lib/params.c) against what the header documents, and
+/* The parameter table (lib/params/params.c) against what the header documents, and
  * every row's range against what the render calls actually accept. The
  * expected defaults and ranges below are written from include/rbfvol.h's
  * comments, not read from the table. */

@@ -11,8 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dispatch.h"
-#include "render_internal.h"
+#include "backend/dispatch.h"
+#include "render/render_internal.h"
 #include "test_util.h"
 
 static const double SQRT_2PI = 2.5066282746310002;

@@ -1,11 +1,11 @@
 /* The kernels' vectorised ray set-up (simd/kernel/rays_tpl.h, through
- * rbf_backend.packet_rays) against the shared scalar one (lib/rays.c,
+ * rbf_backend.packet_rays) against the shared scalar one (lib/frame/rays.c,
  * rbf_ray_setup, which the reference uses): every field of every lane's ray
  * bit for bit equal, for perspective and orthographic cameras, a camera far
  * from the data (moved ray origins), one inside the volume (rays from t = 0),
  * axis-parallel rays, and an image whose edge and tile cut packets.
  * The box's pixel bound (rbf_view_box_pixels) against every ray's own box
- * test, and frames with the tiles outside it skipped (lib/render.c) against
+ * test, and frames with the tiles outside it skipped (lib/render/render.c) against
  * frames that render every tile (a traced render culls none), bit for bit;
  * the same for a box behind the eye (every tile skipped), and frames with no
  * bound (the eye in the box, the box across the eye's plane). */
@@ -13,12 +13,12 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "camera.h"
-#include "dispatch.h"
-#include "frame.h"
-#include "rays.h"
-#include "render_internal.h"
-#include "scene.h"
+#include "camera/camera.h"
+#include "backend/dispatch.h"
+#include "frame/frame.h"
+#include "frame/rays.h"
+#include "render/render_internal.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 static void check_camera(const rbf_backend *b, const rbf_scene *s, const rbf_camera *cam,

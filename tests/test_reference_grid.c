@@ -1,4 +1,4 @@
-/* The reference's particle search (lib/reference.c: one uniform grid per
+/* The reference's particle search (lib/reference/reference.c: one uniform grid per
  * octave of support radius) against a brute-force sum over every particle,
  * in double, on clouds whose radii span one value, one octave and four
  * decades; and the reference's rows on 1 and 2 threads: the same image bit
@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "render_internal.h"
-#include "scene.h"
+#include "render/render_internal.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 /* kappa sum of k_i exp(-d^2 / 2 r_i^2) over every committed particle with

@@ -9,11 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "camera.h"
-#include "dispatch.h"
-#include "frame.h"
-#include "render_internal.h"
-#include "scene.h"
+#include "camera/camera.h"
+#include "backend/dispatch.h"
+#include "frame/frame.h"
+#include "render/render_internal.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 /* Brute force in double: the first ball of ray o + t d at t >= 0 (the nearer

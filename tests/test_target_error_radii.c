@@ -14,7 +14,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "camera.h"
+#include "camera/camera.h"
 #include "test_util.h"
 
 #define N_PARTICLES 800

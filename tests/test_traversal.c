@@ -8,8 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "render_internal.h"
-#include "scene.h"
+#include "render/render_internal.h"
+#include "scene/scene.h"
 #include "test_util.h"
 
 #define BAND 1e-5

@@ -1,4 +1,4 @@
-/* Amplitude-aware truncation (params.amplitude_tolerance, lib/truncation.h)
+/* Amplitude-aware truncation (params.amplitude_tolerance, lib/frame/truncation.h)
  * in the packet renderer (backend under test, RBFVOL_ISA) against the double
  * reference with the same supports; against the untruncated image (the
  * reference at the same sigma) the error falls with the tolerance while the
@@ -9,7 +9,7 @@
 #include <string.h>
 
 #include "test_util.h"
-#include "truncation.h"
+#include "frame/truncation.h"
 
 typedef struct setup {
     tu_cloud cloud;

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dispatch.h"
+#include "backend/dispatch.h"
 #include "test_util.h"
 
 #define RMSE_BOUND 1e-5

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "render_internal.h"
+#include "render/render_internal.h"
 #include "test_util.h"
 
 /* grad Phi of the reference vs central differences of Phi, rel. error <= 1e-3

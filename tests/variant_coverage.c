@@ -7,7 +7,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "dispatch.h"
+#include "backend/dispatch.h"
 
 int main(int argc, char **argv)
 {

@@ -1,6 +1,6 @@
 /* Render values refused when the options are read, in the options' own terms,
  * instead of by rbf_render after the file is loaded (with API wording and
- * exit 1). The ranges are the library's (lib/frame.c rbf_check_render_args). */
+ * exit 1). The ranges are the library's (lib/frame/frame.c rbf_check_render_args). */
 #include "option_checks.h"
 
 #include <math.h>

@@ -295,7 +295,7 @@ static const opt_def opt_defs[] = {
     {"subset", O_SUBSET, 1},
 };
 
-/* A number for the library's parameter key, checked by its row (lib/params.c)
+/* A number for the library's parameter key, checked by its row (lib/params/params.c)
  * with the same message as rbfrender's; 0 or the usage exit code. */
 static int param_arg(const char *key, const char *arg, const char *name, double *out)
 {

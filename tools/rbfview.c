@@ -176,7 +176,7 @@ int rbfv_set_value(rbfv_viewer *v, const char *name, const char *value)
             return 1;
         p->isa = isa;
     } else if (script_param_key(name)) {
-        /* the library's row parses and range-checks it (lib/params.c) */
+        /* the library's row parses and range-checks it (lib/params/params.c) */
         if (rbf_params_set(p, script_param_key(name), value) != RBF_OK) {
             fprintf(stderr, "rbfview: set %s %s: %s\n", name, value, rbf_last_error());
             return 1;

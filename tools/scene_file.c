@@ -18,7 +18,7 @@
 #include <string.h>
 
 /* ------------------------------------------------------------------ names */
-/* The names are the library's (lib/enum_names.c); these keep the tools' error type. */
+/* The names are the library's (lib/params/enum_names.c); these keep the tools' error type. */
 const char *rbft_bvh_quality_name(rbf_bvh_quality q) { return rbf_bvh_quality_name(q); }
 const char *rbft_exp_mode_name(rbf_exp_mode m) { return rbf_exp_mode_name(m); }
 const char *rbft_projection_name(rbf_projection p) { return rbf_projection_name(p); }
@@ -1009,7 +1009,7 @@ static rbft_status read_render(reader *r, const cJSON *o, rbft_desc *d)
     }
     if ((st = read_render_features(r, o, d)) != RBFT_OK)
         return st;
-    return rbft_check_param_items(d, 1, r->err); /* the library's ranges (lib/params.c) */
+    return rbft_check_param_items(d, 1, r->err); /* the library's ranges (lib/params/params.c) */
 }
 
 static rbft_status parse_in(const char *json, const char *base_dir, rbft_desc *d,

@@ -22,7 +22,7 @@
 #include "rbfvol.h"
 #include "rbfvol_io.h"
 extern "C" {
-#include "framebuffer.h" // rbf_check_image_size: the size test rbf_framebuffer_create makes
+#include "frame/framebuffer.h" // rbf_check_image_size: the size test rbf_framebuffer_create makes
 }
 
 namespace nb = nanobind;
@@ -333,7 +333,7 @@ void apply_params(rbf_render_params &p, nb::dict d, params_storage &keep)
         std::string key = arg<std::string>(k, "a keyword", "a string");
         const std::string what = "render(): " + key;
         // A number of the library's table: its row checks the range and names
-        // the key (lib/params.c), as rbfrender and scene files do.
+        // the key (lib/params/params.c), as rbfrender and scene files do.
         const rbf_param_info *info = rbf_param_find(key.c_str());
         if (info && !(info->modes & RBF_PARAM_SCENE) &&
             (info->type == RBF_PARAM_INT || info->type == RBF_PARAM_FLOAT)) {

@@ -1,5 +1,5 @@
 """render()'s numeric keywords are checked by the library's parameter table
-(lib/params.c), as rbfrender's options and scene files are: the same values
+(lib/params/params.c), as rbfrender's options and scene files are: the same values
 refused with the range the header documents, and the values the header calls
 "off" (0) accepted. The ranges below are written from include/rbfvol.h, not read
 from the table."""

@@ -3,7 +3,7 @@
 #ifndef RBF_KERNEL_BLEND_TPL_H
 #define RBF_KERNEL_BLEND_TPL_H
 
-/* Exact piecewise-linear classification of v by one table (lib/tfn.h).
+/* Exact piecewise-linear classification of v by one table (lib/frame/tfn.h).
  * Small tables (the common case): c_0 + sum_j s_j (c_{j+1} - c_j), s_j = (v -
  * x_j) / (x_{j+1} - x_j) clamped to [0, 1]: every term is bounded by its
  * segment's rise, so steep segments neither cancel (as unclamped ramps did)

@@ -1,5 +1,5 @@
 /* The kernel proper: w exp2(a |x_k - p|^2) (smooth kernel: minus the edge
- * value, lib/kernel_shape.h) added to the sample buffer,
+ * value, lib/frame/kernel_shape.h) added to the sample buffer,
  * one flat loop over (row, survivor) jobs per flush. */
 #ifndef RBF_KERNEL_EVAL_TPL_H
 #define RBF_KERNEL_EVAL_TPL_H

@@ -28,7 +28,7 @@ RBF_INLINE vmask RBF_FN(cylinder_test)(const rbf_cylinder *c, vfloat x, vfloat y
 
 /* The window rows [k0, k1] a particle's support may reach on the rays of the
  * cylinder (none: k0 > k1). With r0 = max |o_l - co|, r1 = max |d_l - cd|,
- * a0 = max |(o_l - co) . cd| (origins moved along their rays, lib/rays.c,
+ * a0 = max |(o_l - co) . cd| (origins moved along their rays, lib/frame/rays.c,
  * spread across the axis: a0 << r0),
  * cmin = min d_l . cd over the lanes, a lane l has
  *   h_l >= hc - (r0 + (tb + R) r1)          (distance of p to the lane ray)

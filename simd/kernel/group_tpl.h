@@ -146,7 +146,7 @@ RBF_INLINE void RBF_FN(render_group)(const rbf_frame *f, int gx, int gy, int x1,
 }
 
 /* One tile entry point per compiled variant (the core picks one per frame:
- * lib/dispatch.c); v is a constant in each, so every feature test folds. */
+ * lib/backend/dispatch.c); v is a constant in each, so every feature test folds. */
 #define RBF_TILE_VARIANT(v)                                                                       \
     static void RBF_FN(tile_##v)(const rbf_frame *f, int x0, int y0, int x1, int y1, float *buf, \
                                  rbf_counters *cnt, const rbf_trace *trace)                       \

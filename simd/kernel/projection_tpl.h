@@ -1,4 +1,4 @@
-/* Projection mode on packets (lib/projection.c hands out the tiles): per
+/* Projection mode on packets (lib/render/projection.c hands out the tiles): per
  * pixel and field the line integral of the field along the ray, t >= 0, in
  * closed form per particle (docs/accuracy.md "Projection mode"). A packet's
  * rays traverse the BVH together; in a leaf the particles are filtered L at a

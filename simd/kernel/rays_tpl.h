@@ -1,5 +1,5 @@
 /* A packet's rays set up several at a time in double vectors: the same IEEE
- * operations in the same order as the shared scalar set-up (lib/rays.c,
+ * operations in the same order as the shared scalar set-up (lib/frame/rays.c,
  * rbf_ray_setup, which the reference and the scalar backend use), so every
  * lane gets bit for bit the same ray and sample range. The scalar set-up was
  * about a fifth of a small scene's frame (a divide-bound ~300 cycles a ray);
@@ -71,7 +71,7 @@ static inline rv_d rv_first_sample(rv_d t, double dt, rv_i on)
     return k;
 }
 
-/* lib/rays.c safe_inverse on float lanes */
+/* lib/frame/rays.c safe_inverse on float lanes */
 static inline rv_f rv_safe_inverse(rv_f d)
 {
     const rv_fi tiny = (rv_fi)(d < 1e-30f) & (rv_fi)(d > -1e-30f);
@@ -168,7 +168,7 @@ static void RBF_FN(record_rays)(RBF_FN(packet) *pk)
     }
 }
 
-/* rbf_render_brick: each lane keeps its share of the brick (lib/rays.c,
+/* rbf_render_brick: each lane keeps its share of the brick (lib/frame/rays.c,
  * rbf_ray_brick_range, in place of the range against the frame's box), so
  * that adjacent bricks split every ray at the same sample. Once per lane at
  * set-up, outside the window loop; rbf_render never comes here. */

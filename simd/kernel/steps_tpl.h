@@ -1,4 +1,4 @@
-/* Adaptive steps (lib/steps.h, docs/accuracy.md "Adaptive steps"): per lane,
+/* Adaptive steps (lib/frame/steps.h, docs/accuracy.md "Adaptive steps"): per lane,
  * the current interval [s, s + w) of grid samples and its sample row
  * n = s + (w - 1)/2, advanced from the lane's own transmittance; and the
  * window rows some lane may still sample, so that the kernel evaluates only

@@ -1,6 +1,6 @@
 #!/bin/sh
 # docs/library.md's parameter table is what the library's table says
-# (rbfrender --list-params prints lib/params.c's rows): a row added, renamed or
+# (rbfrender --list-params prints lib/params/params.c's rows): a row added, renamed or
 # given another default or range without the documentation fails here.
 # usage: test_param_docs.sh PATH/TO/rbfrender PATH/TO/docs/library.md
 set -eu
