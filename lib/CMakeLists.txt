@@ -6,7 +6,7 @@ set(RBFVOL_SIMD_DIR ${PROJECT_SOURCE_DIR}/simd)
 # path from lib/ ("scene/scene.h"), and lib/kernel_api.h, the contract with
 # simd/, sits at the top.
 add_library(rbfvol STATIC
-  runtime/error.c runtime/workers.c runtime/parallel.c
+  runtime/error.c runtime/workers.c
   backend/cpu.c backend/dispatch.c backend/kernel_rate.c
   camera/camera.c camera/camera_fit.c
   scene/scene.c scene/bvh.c

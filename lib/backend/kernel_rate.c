@@ -1,10 +1,10 @@
 /* rbf_measure_kernel_rate: the bare-kernel ceiling for rbfbench's efficiency
  * figure, run on the same workers as rendering (lib/runtime/workers.c: FTZ/DAZ). */
 #include <stdlib.h>
-#include <time.h>
 
 #include "backend/dispatch.h"
 #include "runtime/error.h"
+#include "runtime/clock.h"
 #include "runtime/workers.h"
 
 /* One worker's measurement, a cache line of its own. */
@@ -20,13 +20,6 @@ typedef struct rate_job {
     rate_slot *per_worker;
 } rate_job;
 
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
 static void run(void *arg, int w)
 {
     const rate_job *j = arg;
@@ -37,10 +30,10 @@ static void run(void *arg, int w)
         return;
     for (int i = 0; i < ROWS * j->backend->lanes; ++i)
         block[i] = 0.0f;
-    const double t0 = now_ms();
+    const double t0 = rbf_now_ms();
     do {
         out->slots += j->backend->kernel_block(block, ROWS, 4096, j->exp_mode);
-        out->ms = now_ms() - t0;
+        out->ms = rbf_now_ms() - t0;
     } while (out->ms < j->seconds * 1e3);
     free(block);
 }
@@ -59,13 +52,13 @@ rbf_status rbf_measure_kernel_rate(rbf_isa isa, rbf_exp_mode exp_mode, int threa
     if (st)
         return st;
     if (threads == 0)
-        threads = rbf_workers_default();
+        threads = rbf_workers_count(0);
     rate_job job = {rbf_backend_for(isa), (int)exp_mode, seconds, NULL};
     if (posix_memalign((void **)&job.per_worker, 64, (size_t)threads * sizeof *job.per_worker))
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %d benchmark threads", threads);
     for (int i = 0; i < threads; ++i)
         job.per_worker[i] = (rate_slot){0, 0.0};
-    const int started = rbf_workers_run(threads, run, &job);
+    const int started = rbf_workers_run(threads, RBF_WORKER_MXCSR, run, &job);
     double total = 0.0;
     for (int i = 0; i < started; ++i)
         if (job.per_worker[i].ms > 0.0)

@@ -11,7 +11,7 @@
 #include "frame/frame.h"
 #include "frame/framebuffer.h"
 #include "frame/kernel_shape.h"
-#include "runtime/parallel.h"
+#include "runtime/workers.h"
 #include "frame/rays.h"
 #include "render/render_internal.h"
 #include "scene/scene.h"
@@ -429,7 +429,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
     rf.by_attribute = params->attribute_colormap != NULL;
     rbf_light_direction(params, camera, rf.light);
     rf.unlit_ratio = RBF_UNLIT_RATIO / rf.p->max_radius;
-    const int threads = rbf_parallel_threads(params->threads);
+    const int threads = rbf_workers_count(params->threads);
     rf.scratch = malloc((size_t)threads * 5 * rf.p->num_fields * sizeof *rf.scratch);
     rf.support_s2 = params->amplitude_tolerance > 0.0f ? rbf_support_table_d(rf.p, tfns, params)
                                                        : NULL;
@@ -444,7 +444,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
         rf.lo[a] = rf.p->center[a] + (rf.p->lo[a] - grow);
         rf.hi[a] = rf.p->center[a] + (rf.p->hi[a] + grow);
     }
-    rbf_parallel_rows(params->height, threads, reference_row, &rf);
+    rbf_workers_rows(params->height, threads, RBF_CALLER_MXCSR, reference_row, &rf);
     free(rf.scratch);
     free(rf.support_s2);
     grid_free(&rf.g);

@@ -11,7 +11,8 @@
 #include "frame/frame.h"
 #include "frame/framebuffer.h"
 #include "frame/kernel_shape.h"
-#include "runtime/parallel.h"
+#include "runtime/clock.h"
+#include "runtime/workers.h"
 #include "render/projection.h"
 #include "frame/rays.h"
 #include "scene/scene.h"
@@ -141,9 +142,9 @@ rbf_status rbf_grid_create(const rbf_scene *scene, double spacing, const rbf_ren
     *h = g;
     scatter_job jb = {h, p, rbf_kernel_shape_of(params->kernel, params->sigma),
                       params->sigma, params->kappa, 0};
-    jb.slabs = 4 * rbf_parallel_threads(params->threads);
+    jb.slabs = 4 * rbf_workers_count(params->threads);
     jb.slabs = jb.slabs > h->dims[2] ? h->dims[2] : jb.slabs;
-    rbf_parallel_rows(jb.slabs, params->threads, scatter_slab, &jb);
+    rbf_workers_rows(jb.slabs, params->threads, RBF_CALLER_MXCSR, scatter_slab, &jb);
     h->resample_ms = rbf_now_ms() - t0;
     *out = h;
     return rbf_ok();
@@ -316,7 +317,8 @@ rbf_status rbf_render_grid(const rbf_grid *grid, const rbf_camera *camera, const
         jb->params = params;
         jb->tables = tables;
         jb->rgba = fb->rgba;
-        threads = rbf_parallel_rows(params->height, params->threads > 256 ? 256 : params->threads,
+        threads = rbf_workers_rows(params->height, params->threads > 256 ? 256 : params->threads,
+                                   RBF_CALLER_MXCSR,
                                     cast_row, jb);
     }
     if (!st && stats) {

@@ -1,7 +1,7 @@
 /* Projection mode, fast path: the frame for the backend's packet kernel
  * (simd/kernel/projection_tpl.h: ray packets through the scene's BVH, the
  * closed-form line integral per particle and lane, compensated float sums),
- * tiles spread over threads (lib/runtime/parallel.h); every pixel is computed from
+ * tiles spread over the pool's workers (lib/runtime/workers.h); every pixel is computed from
  * its own ray alone, whichever packet, tile or thread takes it. Also the
  * argument checks shared with the reference, and the colour mapping. */
 #include "render/projection.h"
@@ -10,16 +10,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <xmmintrin.h>
-
 #include "scene/bvh.h"
 #include "backend/dispatch.h"
 #include "runtime/error.h"
 #include "frame/frame.h"
 #include "frame/framebuffer.h"
-#include "runtime/parallel.h"
 #include "scene/scene.h"
 #include "frame/tfn.h"
+#include "runtime/clock.h"
 #include "runtime/workers.h"
 
 rbf_status rbf_check_projection_args(const rbf_scene *scene, const rbf_camera *camera,
@@ -64,18 +62,15 @@ typedef struct proj_job {
     uint64_t terms[256]; /* per worker */
 } proj_job;
 
-/* One tile, on the backend's packets, with the workers' MXCSR (round to
- * nearest whatever the caller set, FTZ/DAZ) and the caller's restored. */
+/* One tile, on the backend's packets (the pool runs it under the workers'
+ * MXCSR: round to nearest whatever the caller set, FTZ/DAZ). */
 static void project_tile(void *user, int t, int worker)
 {
     proj_job *jb = user;
     const int x0 = (t % jb->tiles_x) * jb->tile, y0 = (t / jb->tiles_x) * jb->tile;
     const int x1 = x0 + jb->tile < jb->frame.width ? x0 + jb->tile : jb->frame.width;
     const int y1 = y0 + jb->tile < jb->frame.height ? y0 + jb->tile : jb->frame.height;
-    const unsigned saved = _mm_getcsr();
-    _mm_setcsr(RBF_WORKER_MXCSR);
     jb->terms[worker] += jb->fn(&jb->frame, x0, y0, x1, y1, jb->stacks + (size_t)worker * jb->stack_len);
-    _mm_setcsr(saved);
 }
 
 rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camera,
@@ -124,14 +119,14 @@ rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camer
     jb->tile = params->tile_size;
     jb->tiles_x = (params->width + jb->tile - 1) / jb->tile;
     jb->tiles = jb->tiles_x * ((params->height + jb->tile - 1) / jb->tile);
-    const int threads = rbf_parallel_threads(params->threads > 256 ? 256 : params->threads);
+    const int threads = rbf_workers_count(params->threads > 256 ? 256 : params->threads);
     jb->stack_len = 2 * ((size_t)scene->bvh.depth + 2);
     jb->stacks = malloc((size_t)threads * jb->stack_len * sizeof *jb->stacks);
     if (!jb->stacks) {
         free(jb);
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "projection: cannot allocate traversal stacks");
     }
-    const int ran = rbf_parallel_rows(jb->tiles, threads, project_tile, jb);
+    const int ran = rbf_workers_rows(jb->tiles, threads, RBF_WORKER_MXCSR, project_tile, jb);
     if (stats) {
         memset(stats, 0, sizeof *stats);
         for (int w = 0; w < 256; ++w)

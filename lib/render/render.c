@@ -5,7 +5,6 @@
  * bit-identical for any thread count). */
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "backend/dispatch.h"
 #include "runtime/error.h"
@@ -13,6 +12,7 @@
 #include "frame/rays.h"
 #include "render/render_internal.h"
 #include "scene/scene.h"
+#include "runtime/clock.h"
 #include "runtime/workers.h"
 
 /* What one worker reports, a cache line of its own (the kernel bumps the
@@ -73,19 +73,12 @@ static void work(void *arg, int w)
     free(scratch);
 }
 
-static double now_ms(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
 rbf_status rbf_render_frame(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
                             int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
                             rbf_render_stats *stats, const rbf_trace *trace,
                             const rbf_brick_clip *brick)
 {
-    const double t0 = now_ms();
+    const double t0 = rbf_now_ms();
     rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb);
     if (st)
         return st;
@@ -118,7 +111,7 @@ rbf_status rbf_render_frame(const rbf_scene *scene, const rbf_camera *camera, co
     jb.tiles_total = jb.tiles_x * ((params->height + jb.tile - 1) / jb.tile);
     jb.scratch_floats = rbf_kernel_scratch_floats(params->buffer_len, fs.frame.num_fields * fs.frame.channels,
                                                   backend->lanes);
-    int nthreads = params->threads ? params->threads : rbf_workers_default();
+    int nthreads = rbf_workers_count(params->threads);
     if (trace) {
         nthreads = 1;             /* observers are not thread-safe */
         fs.frame.count_work = 1;  /* traced particles are the counted ones */
@@ -138,7 +131,7 @@ rbf_status rbf_render_frame(const rbf_scene *scene, const rbf_camera *camera, co
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %d workers", nthreads);
     }
     memset(jb.slots, 0, (size_t)nthreads * sizeof *jb.slots);
-    const int started = rbf_workers_run(nthreads, work, &jb);
+    const int started = rbf_workers_run(nthreads, RBF_WORKER_MXCSR, work, &jb);
     rbf_counters total;
     memset(&total, 0, sizeof total);
     int failed = 0;
@@ -159,7 +152,7 @@ rbf_status rbf_render_frame(const rbf_scene *scene, const rbf_camera *camera, co
     if (failed || jb.next_tile < jb.tiles_total)
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "a worker could not allocate its sample buffer");
     if (stats) {
-        stats->ms = now_ms() - t0;
+        stats->ms = rbf_now_ms() - t0;
         stats->isa = isa;
         stats->threads = started;
         stats->samples = total.samples;

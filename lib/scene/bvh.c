@@ -17,7 +17,7 @@
 #include <string.h>
 
 #include "runtime/error.h"
-#include "runtime/parallel.h"
+#include "runtime/workers.h"
 
 /* ThreadSanitizer cannot see the synchronisation inside Embree's threads
  * (its TBB is not instrumented), so it took every node a build callback wrote
@@ -180,7 +180,7 @@ static void cut(const uint64_t *keys, size_t a, size_t b, int bit, clusters *cl)
 }
 
 /* The parallel passes of the Morton sort, over a fixed split of the particles
- * into chunks (rbf_parallel_chunks): every chunk's result lands where the
+ * into chunks (rbf_chunk_count): every chunk's result lands where the
  * one-thread loop would put it, so the order is the same on any thread count. */
 enum { DIGITS = 1024, SORT_GRAIN = 16384 };
 typedef struct sort_job {
@@ -299,7 +299,7 @@ static int morton_clusters(const float *x, const float *y, const float *z, const
 {
     memset(cl, 0, sizeof *cl);
     cl->size = size;
-    sort_job j = {{x, y, z}, radius, radius_const, n, rbf_parallel_chunks(n, SORT_GRAIN),
+    sort_job j = {{x, y, z}, radius, radius_const, n, rbf_chunk_count(n, SORT_GRAIN),
                   NULL, {0}, {0}, NULL, NULL, NULL, 0, cl};
     j.box = malloc(j.chunks * sizeof *j.box);
     j.hist = malloc(j.chunks * sizeof *j.hist);
@@ -311,7 +311,7 @@ static int morton_clusters(const float *x, const float *y, const float *z, const
     int ok = j.box && j.hist && j.keys && j.tmp && cl->sorted && cl->start && cl->xyzr;
     if (ok) {
         const int rows = (int)j.chunks;
-        rbf_parallel_rows(rows, threads, box_chunk, &j);
+        rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, box_chunk, &j);
         float lo[3], hi[3];
         for (int d = 0; d < 3; ++d) {
             lo[d] = j.box[0][d], hi[d] = j.box[0][3 + d];
@@ -323,20 +323,20 @@ static int morton_clusters(const float *x, const float *y, const float *z, const
             /* 1023.99 / extent, in double: the extent may be tiny */
             j.scale[d] = hi[d] > lo[d] ? (float)(1023.99 / ((double)hi[d] - lo[d])) : 0.0f;
         }
-        rbf_parallel_rows(rows, threads, code_chunk, &j);
+        rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, code_chunk, &j);
         for (int pass = 0; pass < 3; ++pass) {
             j.shift = 32 + 10 * pass;
             if (pass > 0)
-                rbf_parallel_rows(rows, threads, count_chunk, &j);
+                rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, count_chunk, &j);
             offsets(&j);
-            rbf_parallel_rows(rows, threads, scatter_chunk, &j);
+            rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, scatter_chunk, &j);
             uint64_t *t = j.keys;
             j.keys = j.tmp;
             j.tmp = t;
         }
         free(j.tmp); /* before the gather's arrays are touched: a lower peak */
         j.tmp = NULL;
-        rbf_parallel_rows(rows, threads, gather_chunk, &j);
+        rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, gather_chunk, &j);
         cut(j.keys, 0, n, 29, cl);
         cl->start[cl->count] = (uint32_t)n;
     }
@@ -550,7 +550,7 @@ static int flatten_parallel(flatten_ctx *c, const build_node *root, size_t n, in
     j.depth = malloc((j.num_tasks + 1) * sizeof *j.depth);
     const int ok = !j.nomem && j.leaves && j.depth;
     if (ok) {
-        rbf_parallel_rows((int)j.num_tasks, threads, flatten_task, &j);
+        rbf_workers_rows((int)j.num_tasks, threads, RBF_CALLER_MXCSR, flatten_task, &j);
         for (size_t i = j.num_top; i-- > 0;)
             join(c->nodes, j.top[i].node);
         c->num_nodes = root->nodes;
@@ -646,8 +646,8 @@ rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the BVH for %zu particles", n);
     }
     prim_job pj = {x, y, z, radius, radius_const, clustered ? &cl : NULL, prims, num_prims,
-                   rbf_parallel_chunks(num_prims, 4096)};
-    rbf_parallel_rows((int)pj.chunks, threads, prim_chunk, &pj);
+                   rbf_chunk_count(num_prims, 4096)};
+    rbf_workers_rows((int)pj.chunks, threads, RBF_CALLER_MXCSR, prim_chunk, &pj);
 
     rbf_status st = RBF_OK;
     RTCDevice device = device_for(dev, threads);

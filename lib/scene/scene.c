@@ -8,7 +8,8 @@
 #include <string.h>
 
 #include "runtime/error.h"
-#include "runtime/parallel.h"
+#include "runtime/clock.h"
+#include "runtime/workers.h"
 
 /* Refuses sizes whose byte count would overflow size_t. */
 static void *alloc_array(size_t n, size_t elem)
@@ -362,7 +363,7 @@ static void drop_staged(rbf_scene *s)
 }
 
 /* The commit's loops over the particles, on a fixed split into chunks
- * (rbf_parallel_chunks): what each chunk finds is combined in chunk order, so
+ * (rbf_chunk_count): what each chunk finds is combined in chunk order, so
  * the result is the same on any thread count. */
 enum { COMMIT_GRAIN = 16384 };
 typedef struct commit_job {
@@ -493,7 +494,7 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     memset(&j, 0, sizeof j);
     j.s = s;
     j.n = n;
-    j.chunks = rbf_parallel_chunks(n, COMMIT_GRAIN);
+    j.chunks = rbf_chunk_count(n, COMMIT_GRAIN);
     j.box = malloc(j.chunks * sizeof *j.box);
     j.where = malloc(j.chunks * sizeof *j.where);
     j.max_radius = malloc(j.chunks * sizeof *j.max_radius);
@@ -506,7 +507,7 @@ rbf_status rbf_scene_commit(rbf_scene *s)
         goto fail_rel;
     }
     const int rows = (int)j.chunks;
-    rbf_parallel_rows(rows, threads, box_chunk, &j);
+    rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, box_chunk, &j);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     size_t ilo[3] = {0, 0, 0}, ihi[3] = {0, 0, 0};
     for (size_t c = 0; c < j.chunks; ++c) /* in order: the first particle at the extreme */
@@ -539,7 +540,7 @@ rbf_status rbf_scene_commit(rbf_scene *s)
         st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate %zu relative positions", n);
         goto fail_rel;
     }
-    rbf_parallel_rows(rows, threads, rel_chunk, &j);
+    rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, rel_chunk, &j);
 
     rbf_bvh bvh;
     uint32_t *order = NULL;
@@ -576,7 +577,7 @@ rbf_status rbf_scene_commit(rbf_scene *s)
     }
     j.order = order;
     j.p = &p;
-    rbf_parallel_rows(rows, threads, permute_chunk, &j);
+    rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, permute_chunk, &j);
     free(order);
     p.max_radius = s->radius_const;
     if (p.radius) {
