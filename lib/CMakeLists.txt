@@ -11,7 +11,7 @@ add_library(rbfvol STATIC
   camera/camera.c camera/camera_fit.c
   scene/scene.c scene/bvh.c
   frame/frame.c frame/framebuffer.c frame/rays.c frame/tfn.c frame/steps.c frame/truncation.c
-  render/render.c render/projection.c render/grid.c
+  render/render.c render/frame_render.c render/projection.c render/grid.c
   planner/target_error.c
   reference/reference.c reference/reference_projection.c
   params/params.c params/enum_names.c

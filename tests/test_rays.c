@@ -32,9 +32,10 @@ static void check_camera(const rbf_backend *b, const rbf_scene *s, const rbf_cam
     p.dt = dt;
     rbf_framebuffer *fb = NULL;
     TU_EXPECT(rbf_framebuffer_create(p.width, p.height, &fb), RBF_OK);
-    TU_EXPECT(rbf_check_render_args(s, cam, &tf, 1, &p, fb), RBF_OK);
+    rbf_frame_view fv;
+    TU_EXPECT(rbf_check_render_args(s, cam, &tf, 1, &p, fb, &fv), RBF_OK);
     rbf_frame_storage fs;
-    TU_EXPECT(rbf_frame_prepare(s, cam, &tf, 1, &p, fb, &fs), RBF_OK);
+    TU_EXPECT(rbf_frame_prepare(s, cam, &tf, 1, &p, &fv, fb, &fs), RBF_OK);
     const rbf_frame *f = &fs.frame;
     /* a tile cut that is not packet-aligned, as the last tile of a row */
     const int x1 = width - 3, y1 = height - 1;

@@ -67,9 +67,10 @@ static void hits_vs_brute_force(void **state)
     p.isa = isa;
     rbf_framebuffer *fb = NULL;
     TU_EXPECT(rbf_framebuffer_create(p.width, p.height, &fb), RBF_OK);
-    TU_EXPECT(rbf_check_render_args(s, &cam, &tf, 1, &p, fb), RBF_OK);
+    rbf_frame_view fv;
+    TU_EXPECT(rbf_check_render_args(s, &cam, &tf, 1, &p, fb, &fv), RBF_OK);
     rbf_frame_storage fs;
-    TU_EXPECT(rbf_frame_prepare(s, &cam, &tf, 1, &p, fb, &fs), RBF_OK);
+    TU_EXPECT(rbf_frame_prepare(s, &cam, &tf, 1, &p, &fv, fb, &fs), RBF_OK);
     const rbf_frame *f = &fs.frame;
     const rbf_backend *b = rbf_backend_for(isa);
     int hits = 0, misses = 0, skipped = 0;

@@ -18,12 +18,12 @@ rbf_status rbf_scene_extent(const rbf_scene *scene, float sigma, rbf_box *out)
     rbf_status st = rbf_check_committed(scene);
     if (st)
         return st;
-    /* the same expression as the frame's box (lib/frame/frame.c), in world coordinates */
-    const rbf_particles *q = &scene->p;
-    const double grow = (double)sigma * q->max_radius;
+    /* the frame's box (lib/frame/frame.c), in world coordinates */
+    double lo[3], hi[3];
+    rbf_frame_box(scene, sigma, lo, hi);
     for (int a = 0; a < 3; ++a) {
-        out->lo[a] = q->center[a] + (q->lo[a] - grow);
-        out->hi[a] = q->center[a] + (q->hi[a] + grow);
+        out->lo[a] = scene->p.center[a] + lo[a];
+        out->hi[a] = scene->p.center[a] + hi[a];
     }
     return rbf_ok();
 }

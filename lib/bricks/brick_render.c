@@ -6,7 +6,7 @@
 #include "camera/camera.h"
 #include "runtime/error.h"
 #include "frame/frame.h"
-#include "render/render_internal.h"
+#include "render/frame_render.h"
 
 static rbf_status check_box(const rbf_box *b, const char *name, int solid)
 {
@@ -29,7 +29,8 @@ rbf_status rbf_render_brick(const rbf_scene *scene, const rbf_box *brick, const 
     rbf_status st;
     if ((st = check_box(brick, "brick", 1)) || (st = check_box(extent, "extent", 0)))
         return st;
-    if ((st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb)))
+    rbf_frame_view fv;
+    if ((st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb, &fv)))
         return st;
     if (params->target_error > 0.0f)
         return rbf_fail(RBF_ERR_BAD_PARAMETER,
@@ -52,5 +53,5 @@ rbf_status rbf_render_brick(const rbf_scene *scene, const rbf_box *brick, const 
         clip.ext_lo[a] = extent->lo[a];
         clip.ext_hi[a] = extent->hi[a];
     }
-    return rbf_render_frame(scene, camera, tfns, num_tfns, params, fb, stats, NULL, &clip);
+    return rbf_frame_render(scene, camera, tfns, num_tfns, params, &fv, fb, stats, NULL, &clip);
 }

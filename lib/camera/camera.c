@@ -13,7 +13,10 @@ rbf_camera rbf_camera_default(void)
 
 static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
 
-rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view *v)
+/* The camera's axes (unit forward f, right r, up u) and the image plane's
+ * half extent (hw, hh), after every check of the camera's values. */
+static rbf_status camera_axes(const rbf_camera *cam, int width, int height, double f[3],
+                              double r[3], double u[3], double *hw_out, double *hh_out)
 {
     if (!cam)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "camera is NULL");
@@ -27,8 +30,8 @@ rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view
                             "|coordinate| <= %g",
                             a < 3 ? "eye" : "look_at", a % 3, v, RBF_COORD_MAX);
     }
-    double f[3] = {cam->look_at[0] - cam->eye[0], cam->look_at[1] - cam->eye[1],
-                   cam->look_at[2] - cam->eye[2]};
+    for (int a = 0; a < 3; ++a)
+        f[a] = cam->look_at[a] - cam->eye[a];
     double flen = sqrt(dot3(f, f));
     /* relative to the coordinates' size only: a scene (and camera) of size
      * 1e-13 is as valid as one of size 1 */
@@ -49,14 +52,12 @@ rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view
     for (int a = 0; a < 3 && umax > 0.0; ++a)
         up[a] = cam->up[a] / umax;
     double ulen = sqrt(dot3(up, up));
-    double r[3];
     cross3(f, up, r);
     double rlen = sqrt(dot3(r, r));
     if (!(ulen > 0.0) || !(rlen > 1e-9 * ulen))
         return rbf_fail(RBF_ERR_BAD_CAMERA, "camera up is zero or parallel to the view direction");
     for (int a = 0; a < 3; ++a)
         r[a] /= rlen;
-    double u[3];
     cross3(r, f, u);
     double aspect = (double)width / (double)height, hh;
     if (cam->projection == RBF_PERSPECTIVE) {
@@ -72,7 +73,23 @@ rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view
         return rbf_fail(RBF_ERR_BAD_CAMERA, "projection = %d is not an rbf_projection",
                         (int)cam->projection);
     }
-    double hw = aspect * hh;
+    *hw_out = aspect * hh;
+    *hh_out = hh;
+    return RBF_OK;
+}
+
+rbf_status rbf_camera_check(const rbf_camera *cam, int width, int height)
+{
+    double f[3], r[3], u[3], hw, hh;
+    return camera_axes(cam, width, height, f, r, u, &hw, &hh);
+}
+
+rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view *v)
+{
+    double f[3], r[3], u[3], hw, hh;
+    rbf_status st = camera_axes(cam, width, height, f, r, u, &hw, &hh);
+    if (st)
+        return st;
     for (int a = 0; a < 3; ++a) {
         /* image-plane point of pixel corner (0, 0), and steps per pixel */
         double corner = -hw * r[a] + hh * u[a];

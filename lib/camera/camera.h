@@ -12,6 +12,8 @@ typedef struct rbf_view {
 } rbf_view;
 
 rbf_status rbf_view_setup(const rbf_camera *cam, int width, int height, rbf_view *view);
+/* rbf_view_setup's checks alone, saying what is wrong with the camera. */
+rbf_status rbf_camera_check(const rbf_camera *cam, int width, int height);
 void rbf_view_ray(const rbf_view *view, int i, int j, double o[3], double d[3]);
 /* A lower bound of t at which any ray of the view meets the box [lo, hi]
  * (0 when the eye, or an orthographic ray's start, may be inside it). */

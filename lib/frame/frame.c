@@ -99,7 +99,8 @@ rbf_status rbf_check_committed(const rbf_scene *scene)
 
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_tfn *tfns, int num_tfns,
-                                 const rbf_render_params *p, const rbf_framebuffer *fb)
+                                 const rbf_render_params *p, const rbf_framebuffer *fb,
+                                 rbf_frame_view *out)
 {
     if (!scene) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "scene is NULL");
     if (!camera) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "camera is NULL");
@@ -131,19 +132,42 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     for (int m = 0; m < num_tfns; ++m)
         if ((st = rbf_tfn_validate(&tfns[m], m)))
             return st;
-    rbf_view view;
-    if ((st = rbf_view_setup(camera, p->width, p->height, &view)))
+    /* the camera as given is checked; the frame's view is the camera
+     * relative to the scene centre, built here once and passed on */
+    rbf_frame_view local;
+    rbf_frame_view *v = out ? out : &local;
+    if ((st = rbf_camera_check(camera, p->width, p->height)) ||
+        (st = rbf_scene_relative_view(scene, camera, p->width, p->height, &v->view)))
         return st;
-    const rbf_particles *q = &scene->p;
-    double grow = (double)p->sigma * q->max_radius, lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = q->center[a] + (q->lo[a] - grow);
-        hi[a] = q->center[a] + (q->hi[a] + grow);
-    }
-    return rbf_check_sample_range(&view, camera, lo, hi, p->dt);
+    rbf_frame_box(scene, p->sigma, v->box_lo, v->box_hi);
+    double eye[3];
+    for (int a = 0; a < 3; ++a)
+        eye[a] = camera->eye[a] - scene->p.center[a];
+    return rbf_check_sample_range(&v->view, eye, v->box_lo, v->box_hi, p->dt);
 }
 
-rbf_status rbf_check_sample_range(const rbf_view *view, const rbf_camera *camera,
+rbf_status rbf_scene_relative_view(const rbf_scene *scene, const rbf_camera *camera, int width,
+                                   int height, rbf_view *view)
+{
+    rbf_camera rel = *camera;
+    for (int a = 0; a < 3; ++a) {
+        rel.eye[a] -= scene->p.center[a];
+        rel.look_at[a] -= scene->p.center[a];
+    }
+    return rbf_view_setup(&rel, width, height, view);
+}
+
+void rbf_frame_box(const rbf_scene *scene, float sigma, double lo[3], double hi[3])
+{
+    const rbf_particles *q = &scene->p;
+    const double grow = (double)sigma * q->max_radius;
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = q->lo[a] - grow;
+        hi[a] = q->hi[a] + grow;
+    }
+}
+
+rbf_status rbf_check_sample_range(const rbf_view *view, const double eye[3],
                                   const double lo[3], const double hi[3], float dt)
 {
     /* Sample indices are carried in float lanes, counted from the frame's
@@ -153,7 +177,7 @@ rbf_status rbf_check_sample_range(const rbf_view *view, const rbf_camera *camera
     for (int corner = 0; corner < 8; ++corner) {
         double d2 = 0.0;
         for (int a = 0; a < 3; ++a) {
-            double e = ((corner >> a) & 1 ? hi[a] : lo[a]) - camera->eye[a];
+            double e = ((corner >> a) & 1 ? hi[a] : lo[a]) - eye[a];
             d2 += e * e;
         }
         far = d2 > far ? d2 : far;
@@ -174,20 +198,14 @@ rbf_status rbf_check_sample_range(const rbf_view *view, const rbf_camera *camera
 
 rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
                              const rbf_tfn *tfns, int num_tfns, const rbf_render_params *p,
-                             rbf_framebuffer *fb, rbf_frame_storage *out)
+                             const rbf_frame_view *fv, rbf_framebuffer *fb,
+                             rbf_frame_storage *out)
 {
     memset(out, 0, sizeof *out);
     rbf_frame *f = &out->frame;
     const rbf_particles *q = &scene->p;
-    /* camera relative to the scene centre, so the kernels' floats stay small */
-    rbf_camera rel = *camera;
-    for (int a = 0; a < 3; ++a) {
-        rel.eye[a] -= q->center[a];
-        rel.look_at[a] -= q->center[a];
-    }
-    rbf_status st = rbf_view_setup(&rel, p->width, p->height, &f->view);
-    if (st)
-        return st;
+    f->view = fv->view;
+    rbf_status st;
     out->tables = calloc((size_t)num_tfns, sizeof *out->tables);
     if (!out->tables)
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate transfer function tables");
@@ -217,10 +235,9 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
         out->has_attribute_table = 1;
         f->attribute_map = &out->attribute_table;
     }
-    const double grow = (double)p->sigma * q->max_radius;
     for (int a = 0; a < 3; ++a) {
-        f->box_lo[a] = q->lo[a] - grow;
-        f->box_hi[a] = q->hi[a] + grow;
+        f->box_lo[a] = fv->box_lo[a];
+        f->box_hi[a] = fv->box_hi[a];
     }
     f->p = q;
     f->nodes = scene->bvh.nodes;
@@ -313,7 +330,7 @@ rbf_status rbf_frame_clip_to_brick(rbf_frame *f, const rbf_brick_clip *clip,
         lo[a] = clip->lo[a];
         hi[a] = clip->hi[a];
     }
-    rbf_status st = rbf_check_sample_range(&clip->view, camera, lo, hi, f->dt);
+    rbf_status st = rbf_check_sample_range(&clip->view, camera->eye, lo, hi, f->dt);
     if (st)
         return st;
     /* the first sample index from the global extent, the same for every brick

@@ -30,18 +30,38 @@ int rbf_field_shown(const rbf_render_params *p, uint32_t m);
 /* RBF_ERR_NOT_COMMITTED, saying why, unless the (non-NULL) scene is committed:
  * shared by every entry point that renders a scene. */
 rbf_status rbf_check_committed(const rbf_scene *scene);
-/* Checks every argument of rbf_render / rbf_render_reference. */
+/* What rbf_check_render_args derives from a frame's arguments, built once
+ * per frame and passed on to rbf_frame_prepare: the view of the camera
+ * relative to the scene centre (so the kernels' floats stay small) and the
+ * box of the centres grown by sigma times the largest radius, in the same
+ * coordinates. */
+typedef struct rbf_frame_view {
+    rbf_view view;
+    double box_lo[3], box_hi[3];
+} rbf_frame_view;
+
+/* Checks every argument of rbf_render / rbf_render_reference / rbf_render_grid
+ * and, when out is not NULL, leaves there the view and box it checked. */
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_tfn *tfns, int num_tfns,
-                                 const rbf_render_params *params, const rbf_framebuffer *fb);
-/* Builds the frame (after rbf_check_render_args succeeded). */
+                                 const rbf_render_params *params, const rbf_framebuffer *fb,
+                                 rbf_frame_view *out);
+/* The (checked) camera relative to the scene centre, viewed at width x height. */
+rbf_status rbf_scene_relative_view(const rbf_scene *scene, const rbf_camera *camera, int width,
+                                   int height, rbf_view *view);
+/* The box of the scene's relative centres grown by sigma times the largest
+ * radius (docs/conventions.md "Ray extent"). */
+void rbf_frame_box(const rbf_scene *scene, float sigma, double lo[3], double hi[3]);
+/* Builds the frame from what rbf_check_render_args accepted and derived. */
 rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
                              const rbf_tfn *tfns, int num_tfns, const rbf_render_params *params,
-                             rbf_framebuffer *fb, rbf_frame_storage *out);
+                             const rbf_frame_view *fv, rbf_framebuffer *fb,
+                             rbf_frame_storage *out);
 void rbf_frame_release(rbf_frame_storage *s);
-/* The sample counters' range over the box [lo, hi] (world) seen by view from
- * camera: RBF_ERR_BAD_DT, saying why, when float indices would not hold it. */
-rbf_status rbf_check_sample_range(const rbf_view *view, const rbf_camera *camera,
+/* The sample counters' range over the box [lo, hi] seen by view from eye
+ * (all in one frame of coordinates): RBF_ERR_BAD_DT, saying why, when float
+ * indices would not hold it. */
+rbf_status rbf_check_sample_range(const rbf_view *view, const double eye[3],
                                   const double lo[3], const double hi[3], float dt);
 /* rbf_render_brick: narrows a prepared frame (without adaptive steps) to the
  * brick's share of each ray; center is the scene's. */

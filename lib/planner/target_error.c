@@ -24,7 +24,7 @@
 #include "runtime/error.h"
 #include "frame/frame.h"
 #include "frame/framebuffer.h"
-#include "render/render_internal.h"
+#include "render/frame_render.h"
 #include "scene/scene.h"
 
 #define PILOT_SIDE 96
@@ -48,7 +48,12 @@ static rbf_status pilot_render(pilot *pl, const rbf_render_params *p, rbf_frameb
     q.target_error = 0.0f;
     q.count_work = 0;
     ++pl->renders;
-    return rbf_render(pl->scene, pl->camera, pl->tfns, pl->num_tfns, &q, fb, NULL);
+    rbf_frame_view fv; /* what rbf_render would check, and render below any planning */
+    rbf_status st = rbf_check_render_args(pl->scene, pl->camera, pl->tfns, pl->num_tfns, &q, fb, &fv);
+    if (st)
+        return st;
+    return rbf_frame_render(pl->scene, pl->camera, pl->tfns, pl->num_tfns, &q, &fv, fb, NULL, NULL,
+                            NULL);
 }
 
 static double max_abs_diff(const rbf_framebuffer *a, const rbf_framebuffer *b)
@@ -215,7 +220,7 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
     {
         rbf_render_params c = p;
         c.width = c.height = 1;
-        rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, &c, &probe);
+        rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, &c, &probe, NULL);
         if (st)
             return st;
     }

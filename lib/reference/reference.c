@@ -406,7 +406,7 @@ rbf_status rbf_render_reference(const rbf_scene *scene, const rbf_camera *camera
                                 const rbf_tfn *tfns, int num_tfns,
                                 const rbf_render_params *params, rbf_framebuffer *fb)
 {
-    rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb);
+    rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, params, fb, NULL);
     if (st)
         return st;
     reference_frame rf;

@@ -3,6 +3,7 @@
  * it is what the fast path (lib/render/projection.c) is tested against. */
 #include <string.h>
 
+#include "frame/frame.h"
 #include "runtime/error.h"
 #include "render/projection.h"
 #include "scene/scene.h"

@@ -295,7 +295,8 @@ rbf_status rbf_render_grid(const rbf_grid *grid, const rbf_camera *camera, const
 {
     const double t0 = rbf_now_ms();
     if (!grid) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "grid is NULL");
-    rbf_status st = rbf_check_render_args(grid->scene, camera, tfns, num_tfns, params, fb);
+    rbf_frame_view fv;
+    rbf_status st = rbf_check_render_args(grid->scene, camera, tfns, num_tfns, params, fb, &fv);
     if (st)
         return st;
     cast_job *jb = calloc(1, sizeof *jb);
@@ -309,8 +310,7 @@ rbf_status rbf_render_grid(const rbf_grid *grid, const rbf_camera *camera, const
     for (; built < num_tfns; ++built)
         if ((st = rbf_tfn_table_build(&tfns[built], params->opacity_scale, &tables[built])))
             break;
-    if (!st)
-        st = rbf_scene_relative_view(grid->scene, camera, params->width, params->height, &jb->view);
+    jb->view = fv.view; /* the camera relative to the scene centre */
     int threads = 0;
     if (!st) {
         jb->g = grid;

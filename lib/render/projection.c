@@ -42,17 +42,6 @@ rbf_status rbf_check_projection_args(const rbf_scene *scene, const rbf_camera *c
     return rbf_view_setup(camera, p->width, p->height, &view);
 }
 
-rbf_status rbf_scene_relative_view(const rbf_scene *scene, const rbf_camera *camera, int width,
-                               int height, rbf_view *view)
-{
-    rbf_camera rel = *camera;
-    for (int a = 0; a < 3; ++a) {
-        rel.eye[a] -= scene->p.center[a];
-        rel.look_at[a] -= scene->p.center[a];
-    }
-    return rbf_view_setup(&rel, width, height, view);
-}
-
 typedef struct proj_job {
     rbf_proj_frame frame;
     rbf_projection_fn fn;
@@ -108,10 +97,7 @@ rbf_status rbf_render_projection(const rbf_scene *scene, const rbf_camera *camer
     /* the float origins moved to the sigma-grown box's near distance (the
      * same for every ray: pixels stay independent of packets and tiles) */
     double lo[3], hi[3];
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = (double)p->lo[a] - (double)params->sigma * p->max_radius;
-        hi[a] = (double)p->hi[a] + (double)params->sigma * p->max_radius;
-    }
+    rbf_frame_box(scene, params->sigma, lo, hi);
     f->shift = rbf_view_near(&f->view, lo, hi);
     f->tmin = (float)-f->shift;
     const rbf_backend *b = rbf_backend_for(isa);

@@ -27,9 +27,4 @@ static inline double rbf_projection_term(const rbf_particles *p, size_t i,
     return kappa * k * rbf_kernel_line_integral(shape, b2, tc, 0.0, INFINITY, r, sigma);
 }
 
-/* The camera moved to scene-relative coordinates (as the packet renderer
- * does), for the projection and the grid baseline. */
-rbf_status rbf_scene_relative_view(const rbf_scene *scene, const rbf_camera *camera, int width,
-                               int height, rbf_view *view);
-
 #endif

@@ -11,13 +11,6 @@ rbf_status rbf_render_traced(const rbf_scene *scene, const rbf_camera *camera, c
                              int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
                              rbf_render_stats *stats, const rbf_trace *trace);
 
-/* Either of them: with brick, rbf_render_brick's share of each ray (after
- * the caller checked what only bricks refuse). */
-rbf_status rbf_render_frame(const rbf_scene *scene, const rbf_camera *camera, const rbf_tfn *tfns,
-                            int num_tfns, const rbf_render_params *params, rbf_framebuffer *fb,
-                            rbf_render_stats *stats, const rbf_trace *trace,
-                            const rbf_brick_clip *brick);
-
 /* Phi_m and grad Phi_m (3 per field) at world point x, in double by the
  * reference's direct sum (Gaussian kernel): the truth of the gradient test. */
 rbf_status rbf_reference_field_at(const rbf_scene *scene, float sigma, float kappa,
