@@ -10,6 +10,7 @@
  * leaves) and lets Embree's SAH builder build the tree above them, so it bins
  * a twentieth as many primitives. */
 #include "scene/bvh.h"
+#include "scene/bvh_build.h"
 
 #include <embree3/rtcore.h>
 #include <stdio.h>
@@ -42,27 +43,6 @@
 #define BUILD_WROTE(ctx) ((void)(ctx))
 #define BUILD_READS(ctx) ((void)(ctx))
 #endif
-
-typedef struct build_node {
-    unsigned count;                 /* 0: inner; leaf: primitives */
-    uint32_t nodes, parts;          /* of the subtree: our nodes and particles (set
-                                       bottom-up, so the flattening can place
-                                       subtrees before it has visited them) */
-    struct build_node *child[2];
-    unsigned prim[];                /* leaf: primitive ids */
-} build_node;
-
-/* Morton clusters: the particles sorted by the 30-bit Morton codes of their
- * centres in the centres' box (stable LSD radix sort, 3 passes of 10 bits),
- * cut where the codes split (as a radix tree would) until each run has at most
- * `size` particles: a cluster is then a Morton cell, never a run that
- * straddles two distant ones. */
-typedef struct clusters {
-    uint32_t *sorted; /* particle indices, Morton order */
-    float (*xyzr)[4]; /* their centres and radii, in that order (read in sequence) */
-    uint32_t *start;  /* cluster c = sorted[start[c], start[c + 1]) */
-    size_t count, size; /* clusters, and the most particles one holds */
-} clusters;
 
 /* What the build callbacks share: the clusters (medium quality, else NULL). */
 typedef struct build_ctx {
@@ -148,206 +128,6 @@ static void *create_leaf(RTCThreadLocalAllocator alloc, const struct RTCBuildPri
     return node;
 }
 
-/* bits of v (< 1024) spread to every third bit */
-static uint32_t spread3(uint32_t v)
-{
-    v = (v | v << 16) & 0x030000FFu;
-    v = (v | v << 8) & 0x0300F00Fu;
-    v = (v | v << 4) & 0x030C30C3u;
-    v = (v | v << 2) & 0x09249249u;
-    return v;
-}
-
-/* Cuts keys[a, b) (sorted; their codes agree above `bit`) into clusters. */
-static void cut(const uint64_t *keys, size_t a, size_t b, int bit, clusters *cl)
-{
-    while (b - a > cl->size && bit >= 0) {
-        /* first key with the bit set: the codes are sorted and agree above it */
-        size_t lo = a, hi = b;
-        while (lo < hi) {
-            const size_t mid = lo + (hi - lo) / 2;
-            if (keys[mid] >> (32 + bit) & 1u)
-                hi = mid;
-            else
-                lo = mid + 1;
-        }
-        if (lo > a && lo < b)
-            cut(keys, a, lo, bit - 1, cl), a = lo;
-        --bit;
-    }
-    for (; a < b; a += cl->size) /* at most C, or equal codes: chunks of C */
-        cl->start[cl->count++] = (uint32_t)a;
-}
-
-/* The parallel passes of the Morton sort, over a fixed split of the particles
- * into chunks (rbf_chunk_count): every chunk's result lands where the
- * one-thread loop would put it, so the order is the same on any thread count. */
-enum { DIGITS = 1024, SORT_GRAIN = 16384 };
-typedef struct sort_job {
-    const float *v[3], *radius;
-    float radius_const;
-    size_t n, chunks;
-    float (*box)[6];            /* per chunk: lo, hi of the centres */
-    float lo[3], scale[3];
-    uint64_t *keys, *tmp;       /* code << 32 | particle */
-    uint32_t (*hist)[DIGITS];   /* per chunk: digit counts, then scatter offsets */
-    int shift;                  /* the pass's digit */
-    clusters *cl;
-} sort_job;
-
-static void box_chunk(void *user, int c, int worker)
-{
-    (void)worker;
-    sort_job *j = user;
-    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
-                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
-    float *box = j->box[c];
-    for (int d = 0; d < 3; ++d) {
-        const float *v = j->v[d];
-        float lo = v[a], hi = v[a];
-        for (size_t i = a + 1; i < b; ++i) {
-            lo = v[i] < lo ? v[i] : lo;
-            hi = v[i] > hi ? v[i] : hi;
-        }
-        box[d] = lo;
-        box[3 + d] = hi;
-    }
-}
-
-/* Codes of the chunk's particles, and the chunk's counts of the first digit. */
-static void code_chunk(void *user, int c, int worker)
-{
-    (void)worker;
-    sort_job *j = user;
-    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
-                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
-    uint32_t *count = j->hist[c];
-    memset(count, 0, DIGITS * sizeof *count);
-    for (size_t i = a; i < b; ++i) {
-        uint32_t q[3];
-        for (int d = 0; d < 3; ++d) {
-            const float f = (j->v[d][i] - j->lo[d]) * j->scale[d];
-            q[d] = f <= 0.0f ? 0u : (f >= 1023.0f ? 1023u : (uint32_t)f);
-        }
-        const uint32_t code = spread3(q[0]) << 2 | spread3(q[1]) << 1 | spread3(q[2]);
-        j->keys[i] = (uint64_t)code << 32 | (uint64_t)i;
-        ++count[code & (DIGITS - 1)];
-    }
-}
-
-static void count_chunk(void *user, int c, int worker)
-{
-    (void)worker;
-    sort_job *j = user;
-    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
-                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
-    uint32_t *count = j->hist[c];
-    memset(count, 0, DIGITS * sizeof *count);
-    for (size_t i = a; i < b; ++i)
-        ++count[j->keys[i] >> j->shift & (DIGITS - 1)];
-}
-
-/* Stable: chunk c's keys of digit d go after those of the chunks before it. */
-static void scatter_chunk(void *user, int c, int worker)
-{
-    (void)worker;
-    sort_job *j = user;
-    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
-                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
-    uint32_t *at = j->hist[c];
-    for (size_t i = a; i < b; ++i)
-        j->tmp[at[j->keys[i] >> j->shift & (DIGITS - 1)]++] = j->keys[i];
-}
-
-static void gather_chunk(void *user, int c, int worker)
-{
-    (void)worker;
-    sort_job *j = user;
-    const size_t a = rbf_chunk_begin(j->n, j->chunks, (size_t)c),
-                 b = rbf_chunk_begin(j->n, j->chunks, (size_t)c + 1);
-    for (size_t k = a; k < b; ++k) {
-        const uint32_t i = (uint32_t)j->keys[k];
-        j->cl->sorted[k] = i;
-        j->cl->xyzr[k][0] = j->v[0][i], j->cl->xyzr[k][1] = j->v[1][i];
-        j->cl->xyzr[k][2] = j->v[2][i];
-        j->cl->xyzr[k][3] = j->radius ? j->radius[i] : j->radius_const;
-    }
-}
-
-/* Counts per (chunk, digit) -> where each chunk's first key of each digit goes. */
-static void offsets(sort_job *j)
-{
-    uint32_t at = 0;
-    for (int d = 0; d < DIGITS; ++d)
-        for (size_t c = 0; c < j->chunks; ++c) {
-            const uint32_t k = j->hist[c][d];
-            j->hist[c][d] = at;
-            at += k;
-        }
-}
-
-static void free_clusters(clusters *cl)
-{
-    free(cl->sorted);
-    free(cl->start);
-    free(cl->xyzr);
-    memset(cl, 0, sizeof *cl);
-}
-
-static int morton_clusters(const float *x, const float *y, const float *z, const float *radius,
-                           float radius_const, size_t n, size_t size, int threads, clusters *cl)
-{
-    memset(cl, 0, sizeof *cl);
-    cl->size = size;
-    sort_job j = {{x, y, z}, radius, radius_const, n, rbf_chunk_count(n, SORT_GRAIN),
-                  NULL, {0}, {0}, NULL, NULL, NULL, 0, cl};
-    j.box = malloc(j.chunks * sizeof *j.box);
-    j.hist = malloc(j.chunks * sizeof *j.hist);
-    j.keys = malloc(n * sizeof *j.keys);
-    j.tmp = malloc(n * sizeof *j.tmp);
-    cl->sorted = malloc(n * sizeof *cl->sorted);
-    cl->start = malloc((n + 1) * sizeof *cl->start);
-    cl->xyzr = malloc(n * sizeof *cl->xyzr);
-    int ok = j.box && j.hist && j.keys && j.tmp && cl->sorted && cl->start && cl->xyzr;
-    if (ok) {
-        const int rows = (int)j.chunks;
-        rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, box_chunk, &j);
-        float lo[3], hi[3];
-        for (int d = 0; d < 3; ++d) {
-            lo[d] = j.box[0][d], hi[d] = j.box[0][3 + d];
-            for (size_t c = 1; c < j.chunks; ++c) {
-                lo[d] = j.box[c][d] < lo[d] ? j.box[c][d] : lo[d];
-                hi[d] = j.box[c][3 + d] > hi[d] ? j.box[c][3 + d] : hi[d];
-            }
-            j.lo[d] = lo[d];
-            /* 1023.99 / extent, in double: the extent may be tiny */
-            j.scale[d] = hi[d] > lo[d] ? (float)(1023.99 / ((double)hi[d] - lo[d])) : 0.0f;
-        }
-        rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, code_chunk, &j);
-        for (int pass = 0; pass < 3; ++pass) {
-            j.shift = 32 + 10 * pass;
-            if (pass > 0)
-                rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, count_chunk, &j);
-            offsets(&j);
-            rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, scatter_chunk, &j);
-            uint64_t *t = j.keys;
-            j.keys = j.tmp;
-            j.tmp = t;
-        }
-        free(j.tmp); /* before the gather's arrays are touched: a lower peak */
-        j.tmp = NULL;
-        rbf_workers_rows(rows, threads, RBF_CALLER_MXCSR, gather_chunk, &j);
-        cut(j.keys, 0, n, 29, cl);
-        cl->start[cl->count] = (uint32_t)n;
-    }
-    free(j.box);
-    free(j.hist);
-    free(j.keys);
-    free(j.tmp);
-    if (!ok)
-        free_clusters(cl);
-    return ok;
-}
 
 /* Embree's primitives: one box per particle, or per cluster (medium). */
 typedef struct prim_job {
@@ -387,189 +167,6 @@ static void prim_chunk(void *user, int chunk, int worker)
         pr->geomID = 0;
         pr->primID = (unsigned)c;
     }
-}
-
-typedef struct flatten_ctx {
-    const float *x, *y, *z, *radius;
-    float radius_const;
-    rbf_bvh_node *nodes;
-    size_t num_nodes, num_leaves, depth;
-    uint32_t *order;
-    size_t placed;
-    const clusters *cl; /* medium: leaves hold clusters */
-} flatten_ctx;
-
-/* Appends sorted particle k (medium) to leaf node n. */
-static void place_sorted(flatten_ctx *c, rbf_bvh_node *n, size_t k)
-{
-    const float *v = c->cl->xyzr[k];
-    for (int a = 0; a < 3; ++a) {
-        n->lo[a] = v[a] < n->lo[a] ? v[a] : n->lo[a];
-        n->hi[a] = v[a] > n->hi[a] ? v[a] : n->hi[a];
-    }
-    n->max_radius = v[3] > n->max_radius ? v[3] : n->max_radius;
-    c->order[c->placed++] = c->cl->sorted[k];
-}
-
-/* Appends particle p to leaf node n. */
-static void place(flatten_ctx *c, rbf_bvh_node *n, unsigned p)
-{
-    float v[3] = {c->x[p], c->y[p], c->z[p]};
-    for (int a = 0; a < 3; ++a) {
-        n->lo[a] = v[a] < n->lo[a] ? v[a] : n->lo[a];
-        n->hi[a] = v[a] > n->hi[a] ? v[a] : n->hi[a];
-    }
-    float r = c->radius ? c->radius[p] : c->radius_const;
-    n->max_radius = r > n->max_radius ? r : n->max_radius;
-    c->order[c->placed++] = p;
-}
-
-/* An inner node's box and radius from its two children (done). */
-static void join(rbf_bvh_node *nodes, size_t me)
-{
-    rbf_bvh_node *n = &nodes[me];
-    const rbf_bvh_node *l = &nodes[me + 1], *r = &nodes[n->index];
-    for (int a = 0; a < 3; ++a) {
-        n->lo[a] = l->lo[a] < r->lo[a] ? l->lo[a] : r->lo[a];
-        n->hi[a] = l->hi[a] > r->hi[a] ? l->hi[a] : r->hi[a];
-    }
-    n->max_radius = l->max_radius > r->max_radius ? l->max_radius : r->max_radius;
-    n->count = 0;
-}
-
-/* Depth-first: node b at c->num_nodes, its particles from c->placed. */
-static void flatten(flatten_ctx *c, const build_node *b, size_t depth)
-{
-    size_t me = c->num_nodes++;
-    rbf_bvh_node *n = &c->nodes[me];
-    c->depth = depth > c->depth ? depth : c->depth;
-    if (b->count) {
-        n->index = (uint32_t)c->placed;
-        n->max_radius = 0.0f;
-        for (int a = 0; a < 3; ++a) {
-            n->lo[a] = 3.4e38f;
-            n->hi[a] = -3.4e38f;
-        }
-        for (unsigned i = 0; i < b->count; ++i) {
-            if (!c->cl) {
-                place(c, n, b->prim[i]);
-                continue;
-            }
-            const unsigned id = b->prim[i];
-            for (size_t k = c->cl->start[id]; k < c->cl->start[id + 1]; ++k)
-                place_sorted(c, n, k);
-        }
-        n->count = (uint32_t)(c->placed - n->index);
-        c->num_leaves++;
-        return;
-    }
-    flatten(c, b->child[0], depth + 1);
-    n->index = (uint32_t)c->num_nodes;
-    flatten(c, b->child[1], depth + 1);
-    join(c->nodes, me);
-}
-
-/* Parallel flattening: the nodes above subtrees of at most `grain` particles
- * are laid out first (a subtree's place follows from the sizes of those
- * before it), then the subtrees are flattened in parallel, then the boxes of
- * the nodes above them are joined bottom-up. The array is what the one-thread
- * depth-first walk writes. */
-typedef struct flat_task {
-    const build_node *b;
-    size_t node, placed, depth;
-} flat_task;
-
-typedef struct flat_job {
-    flatten_ctx base;
-    size_t grain;
-    flat_task *tasks, *top; /* subtrees; nodes above them (depth-first order) */
-    size_t num_tasks, num_top, cap_tasks, cap_top;
-    size_t *leaves, *depth; /* per task */
-    int bad, nomem;
-} flat_job;
-
-static void push(flat_task **a, size_t *len, size_t *cap, flat_task t, int *nomem)
-{
-    if (*len == *cap) {
-        const size_t c = *cap ? 2 * *cap : 64;
-        flat_task *g = realloc(*a, c * sizeof *g);
-        if (!g) {
-            *nomem = 1;
-            return;
-        }
-        *a = g;
-        *cap = c;
-    }
-    (*a)[(*len)++] = t;
-}
-
-static void split_top(flat_job *j, const build_node *b, size_t node, size_t placed, size_t depth)
-{
-    const flat_task t = {b, node, placed, depth};
-    if (j->nomem)
-        return;
-    if (b->count || b->parts <= j->grain) {
-        push(&j->tasks, &j->num_tasks, &j->cap_tasks, t, &j->nomem);
-        return;
-    }
-    push(&j->top, &j->num_top, &j->cap_top, t, &j->nomem);
-    const build_node *l = b->child[0];
-    j->base.nodes[node].index = (uint32_t)(node + 1 + l->nodes);
-    split_top(j, l, node + 1, placed, depth + 1);
-    split_top(j, b->child[1], node + 1 + l->nodes, placed + l->parts, depth + 1);
-}
-
-static void flatten_task(void *user, int i, int worker)
-{
-    (void)worker;
-    flat_job *j = user;
-    const flat_task *t = &j->tasks[i];
-    flatten_ctx c = j->base;
-    c.num_nodes = t->node;
-    c.placed = t->placed;
-    c.num_leaves = 0;
-    c.depth = 0;
-    flatten(&c, t->b, t->depth);
-    j->leaves[i] = c.num_leaves;
-    j->depth[i] = c.depth;
-    if (c.num_nodes != t->node + t->b->nodes || c.placed != t->placed + t->b->parts)
-        __atomic_store_n(&j->bad, 1, __ATOMIC_RELAXED);
-}
-
-/* 0: out of memory; the tree is in c (nodes, leaves, depth) with c->placed
- * particles placed, or *bad set when Embree's sizes did not add up. */
-static int flatten_parallel(flatten_ctx *c, const build_node *root, size_t n, int threads,
-                            int *bad)
-{
-    flat_job j;
-    memset(&j, 0, sizeof j);
-    j.base = *c;
-    j.grain = n / 64 > 4096 ? n / 64 : 4096;
-    split_top(&j, root, 0, 0, 1);
-    j.leaves = malloc((j.num_tasks + 1) * sizeof *j.leaves);
-    j.depth = malloc((j.num_tasks + 1) * sizeof *j.depth);
-    const int ok = !j.nomem && j.leaves && j.depth;
-    if (ok) {
-        rbf_workers_rows((int)j.num_tasks, threads, RBF_CALLER_MXCSR, flatten_task, &j);
-        for (size_t i = j.num_top; i-- > 0;)
-            join(c->nodes, j.top[i].node);
-        c->num_nodes = root->nodes;
-        c->placed = root->parts;
-        c->num_leaves = 0;
-        c->depth = 0;
-        for (size_t i = 0; i < j.num_tasks; ++i) {
-            c->num_leaves += j.leaves[i];
-            c->depth = j.depth[i] > c->depth ? j.depth[i] : c->depth;
-        }
-        for (size_t i = 0; i < j.num_top; ++i)
-            c->depth = j.top[i].depth > c->depth ? j.top[i].depth : c->depth;
-        *bad = j.bad;
-    }
-    free(j.tasks);
-    free(j.top);
-    free(j.leaves);
-    free(j.depth);
-    return ok;
 }
 
 void rbf_bvh_device_release(rbf_bvh_device *dev)
@@ -631,7 +228,7 @@ rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
     const int clustered = quality == RBF_BVH_MEDIUM;
     clusters cl;
     memset(&cl, 0, sizeof cl);
-    if (clustered && !morton_clusters(x, y, z, radius, radius_const, n, csize, threads, &cl))
+    if (clustered && !rbf_bvh_morton_clusters(x, y, z, radius, radius_const, n, csize, threads, &cl))
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the Morton order of %zu particles", n);
     const size_t cluster = clustered ? csize : 1;
     const size_t num_prims = clustered ? cl.count : n;
@@ -642,7 +239,7 @@ rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
     uint32_t *order = malloc(n * sizeof *order);
     rbf_bvh_node *nodes = NULL;
     if (!prims || !order) {
-        free(prims); free(order); free_clusters(&cl);
+        free(prims); free(order); rbf_bvh_free_clusters(&cl);
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the BVH for %zu particles", n);
     }
     prim_job pj = {x, y, z, radius, radius_const, clustered ? &cl : NULL, prims, num_prims,
@@ -706,7 +303,7 @@ rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
     }
     flatten_ctx c = {x, y, z, radius, radius_const, nodes, 0, 0, 0, order, 0, clustered ? &cl : NULL};
     int bad = 0;
-    if (!flatten_parallel(&c, root, n, threads, &bad)) {
+    if (!rbf_bvh_flatten(&c, root, n, threads, &bad)) {
         st = rbf_fail(RBF_ERR_OUT_OF_MEMORY, "cannot allocate the BVH's subtree list (%zu particles)", n);
         goto done;
     }
@@ -723,7 +320,7 @@ rbf_status rbf_bvh_build_on(rbf_bvh_device *dev, const float *x, const float *y,
     nodes = NULL;
     order = NULL;
 done:
-    free_clusters(&cl);
+    rbf_bvh_free_clusters(&cl);
     if (bvh)
         rtcReleaseBVH(bvh);
     if (device && !dev)
