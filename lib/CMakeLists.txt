@@ -9,7 +9,7 @@ add_library(rbfvol STATIC
   runtime/error.c runtime/workers.c
   backend/cpu.c backend/dispatch.c backend/kernel_rate.c
   camera/camera.c camera/camera_fit.c
-  scene/scene.c scene/bvh.c scene/bvh_morton.c scene/bvh_flatten.c
+  scene/scene.c scene/scene_commit.c scene/bvh.c scene/bvh_morton.c scene/bvh_flatten.c
   frame/frame.c frame/framebuffer.c frame/rays.c frame/tfn.c frame/steps.c frame/truncation.c
   render/render.c render/frame_render.c render/projection.c render/grid.c
   planner/target_error.c

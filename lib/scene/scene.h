@@ -39,6 +39,11 @@ struct rbf_scene {
 
 enum { DROPPED_POSITIONS = 1, DROPPED_RADII = 2, DROPPED_VALUES = 4, DROPPED_FIELDS = 8 };
 
+/* Refuses (NULL) sizes whose byte count would overflow size_t, and 0. */
+void *rbf_scene_alloc_array(size_t n, size_t elem);
+/* Frees what the last commit made; the scene is then not committed. */
+void rbf_scene_free_committed(rbf_scene *s);
+
 /* kappa * sum |k_i| <= RBF_FIELD_MAX (after commit), or why not. */
 rbf_status rbf_scene_check_kappa(const rbf_scene *scene, float kappa);
 /* The projection's range (after commit): kappa * kernel_scale * sum |k_i| <=
