@@ -200,9 +200,12 @@ static double min_radius_on_screen(const rbf_scene *scene, const rbf_camera *cam
     return best;
 }
 
-rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camera,
-                                 const rbf_tfn *tfns, int num_tfns, const rbf_render_params *in,
-                                 rbf_render_params *out, rbf_error_plan *plan)
+/* The planner's own arguments, and the render's as the pilots will see them
+ * (target_error off; checked at 1 x 1, the pilots' size being the planner's). */
+static rbf_status check_plan_args(const rbf_scene *scene, const rbf_camera *camera,
+                                  const rbf_tfn *tfns, int num_tfns,
+                                  const rbf_render_params *in, const rbf_render_params *out,
+                                  const rbf_error_plan *plan)
 {
     if (!out) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "out is NULL");
     if (!plan) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "plan is NULL");
@@ -211,19 +214,113 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
     /* in float, as the field is: the double 1e-6 is above the float 1e-6 */
     if (!(in->target_error >= RBF_TARGET_ERROR_MIN && in->target_error <= 1.0f))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "target_error = %.9g must be in [1e-6, 1]", target);
-    /* the arguments as the pilots will see them (target_error off) */
-    rbf_render_params p = *in;
-    p.target_error = 0.0f;
+    rbf_render_params c = *in;
+    c.target_error = 0.0f;
+    c.width = c.height = 1;
     rbf_framebuffer probe = {1, 1, NULL};
     float px[4];
     probe.rgba = px;
-    {
-        rbf_render_params c = p;
-        c.width = c.height = 1;
-        rbf_status st = rbf_check_render_args(scene, camera, tfns, num_tfns, &c, &probe, NULL);
-        if (st)
+    return rbf_check_render_args(scene, camera, tfns, num_tfns, &c, &probe, NULL);
+}
+
+/* sigma: the smallest candidate whose pilot differs from the sigma = 6 pilot
+ * by at most a third of the target, at a quarter of the smallest radius the
+ * pilot's own rays reach at sigma = 6 (or half the opaque step tau_dt). */
+static rbf_status choose_sigma(pilot *pl, const rbf_render_params *in, double tau_dt,
+                               double target, rbf_render_params *p, rbf_error_plan *plan)
+{
+    double rmin = min_radius_on_screen(pl->scene, pl->camera, in, p->width, p->height,
+                                       SIGMA_CONVERGED);
+    if (!(rmin < INFINITY)) /* no particle is on screen: any step gives the background */
+        rmin = min_radius(&pl->scene->p);
+    p->dt = (float)fmin(0.25 * rmin, 0.5 * tau_dt);
+    p->sigma = SIGMA_CONVERGED;
+    rbf_render_params conv = *p;
+    conv.alpha_ext = 1.0f;
+    conv.kernel = RBF_KERNEL_GAUSSIAN;
+    conv.amplitude_tolerance = 0.0f; /* its truncation counts as sigma's */
+    rbf_status st = pilot_render(pl, &conv, pl->a);
+    if (st)
+        return st;
+    const int ncand = (int)(sizeof sigma_candidates / sizeof *sigma_candidates);
+    for (int c = 0; c < ncand; ++c) {
+        rbf_render_params q = *p;
+        q.alpha_ext = 1.0f;
+        q.sigma = sigma_candidates[c];
+        if ((st = pilot_render(pl, &q, pl->b)))
             return st;
+        plan->truncation = max_abs_diff(pl->a, pl->b);
+        p->sigma = q.sigma;
+        if (plan->truncation <= target / 3.0)
+            break;
     }
+    return RBF_OK;
+}
+
+/* dt: start at half the smallest radius the image's own rays reach at the
+ * chosen sigma (a particle no ray passes through is in neither this image
+ * nor the converged one: its size does not matter), then halve until the
+ * step error estimated from the dt - dt/2 pilot difference d is <= target /
+ * 3: d rho / (rho - 1), rho the ratio of consecutive differences (the
+ * observed order, 2^p), clamped to [2, 4], 2 (first order, the safe
+ * assumption) until there are two. When d grows as dt halves, float32
+ * rounding over the longer sum of samples has overtaken the step error (the
+ * floor): halving more only errs more, so dt goes back to the previous one
+ * (the smallest difference), and early termination, if its share is needed,
+ * is turned off. */
+static rbf_status choose_dt(pilot *pl, const rbf_render_params *in, double tau_dt, double target,
+                            rbf_render_params *p, rbf_error_plan *plan)
+{
+    double rmin = min_radius_on_screen(pl->scene, pl->camera, in, in->width, in->height, p->sigma);
+    if (!(rmin < INFINITY))
+        rmin = min_radius(&pl->scene->p);
+    plan->min_radius = rmin;
+    double dt = fmin(0.5 * rmin, tau_dt), d_prev = INFINITY, step_prev = INFINITY;
+    int at_floor = 0;
+    p->dt = (float)dt;
+    rbf_render_params q = *p;
+    q.alpha_ext = 1.0f;
+    rbf_status st = pilot_render(pl, &q, pl->a);
+    if (st)
+        return st;
+    for (int h = 0; h < MAX_HALVINGS; ++h) {
+        q.dt = (float)(0.5 * dt);
+        if ((st = pilot_render(pl, &q, pl->b)))
+            return st;
+        const double d = max_abs_diff(pl->a, pl->b);
+        if (h > 0 && d >= d_prev) { /* the floor: the previous dt was the best */
+            dt *= 2.0;
+            plan->step = step_prev;
+            at_floor = 1;
+            break;
+        }
+        const double rho = h > 0 ? fmin(4.0, fmax(2.0, d_prev / d)) : 2.0;
+        plan->step = d * rho / (rho - 1.0);
+        if (plan->step <= target / 3.0)
+            break;
+        d_prev = d;
+        step_prev = plan->step;
+        dt *= 0.5;
+        rbf_framebuffer *t = pl->a;
+        pl->a = pl->b;
+        pl->b = t;
+    }
+    if (at_floor && plan->truncation + plan->step + (1.0 - p->alpha_ext) > target)
+        p->alpha_ext = 1.0f; /* exact: termination's share goes to the step */
+    p->dt = (float)dt;
+    return RBF_OK;
+}
+
+rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camera,
+                                 const rbf_tfn *tfns, int num_tfns, const rbf_render_params *in,
+                                 rbf_render_params *out, rbf_error_plan *plan)
+{
+    rbf_status st = check_plan_args(scene, camera, tfns, num_tfns, in, out, plan);
+    if (st)
+        return st;
+    const double target = in->target_error;
+    rbf_render_params p = *in;
+    p.target_error = 0.0f;
     memset(plan, 0, sizeof *plan);
     plan->target = target;
 
@@ -239,7 +336,7 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
     p.width = W >= H ? (W < PILOT_SIDE ? W : PILOT_SIDE) : (int)fmax(1.0, floor((double)PILOT_SIDE * W / H + 0.5));
     p.height = H > W ? (H < PILOT_SIDE ? H : PILOT_SIDE) : (int)fmax(1.0, floor((double)p.width * H / W + 0.5));
     pilot pl = {scene, camera, tfns, num_tfns, NULL, NULL, 0};
-    rbf_status st = rbf_framebuffer_create(p.width, p.height, &pl.a);
+    st = rbf_framebuffer_create(p.width, p.height, &pl.a);
     if (!st)
         st = rbf_framebuffer_create(p.width, p.height, &pl.b);
     if (st) {
@@ -250,85 +347,15 @@ rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camer
     /* steps: a fraction of the smallest radius on screen, shorter where the
      * transfer function is opaque (tau dt <= 1/2); its steepness is left to
      * the pilots (a step in opacity makes the step error first order, which
-     * the halving below assumes anyway) */
+     * the halving assumes anyway) */
     double tau_max, slope_max;
     tfn_scales(tfns, num_tfns, p.opacity_scale, &tau_max, &slope_max);
     (void)slope_max;
     const double tau_dt = tau_max > 0.0 ? 0.5 / tau_max : INFINITY;
-
-    /* sigma against the sigma = 6 pilot, at a quarter of the smallest radius
-     * the pilot's own rays reach at sigma = 6 */
-    double rmin = min_radius_on_screen(scene, camera, in, p.width, p.height, SIGMA_CONVERGED);
-    if (!(rmin < INFINITY)) /* no particle is on screen: any step gives the background */
-        rmin = min_radius(&scene->p);
-    p.dt = (float)fmin(0.25 * rmin, 0.5 * tau_dt);
-    p.sigma = SIGMA_CONVERGED;
-    rbf_render_params conv = p;
-    conv.alpha_ext = 1.0f;
-    conv.kernel = RBF_KERNEL_GAUSSIAN;
-    conv.amplitude_tolerance = 0.0f; /* its truncation counts as sigma's */
-    if ((st = pilot_render(&pl, &conv, pl.a)))
+    if ((st = choose_sigma(&pl, in, tau_dt, target, &p, plan)) ||
+        (st = choose_dt(&pl, in, tau_dt, target, &p, plan)))
         goto done;
-    const int ncand = (int)(sizeof sigma_candidates / sizeof *sigma_candidates);
-    for (int c = 0; c < ncand; ++c) {
-        rbf_render_params q = p;
-        q.alpha_ext = 1.0f;
-        q.sigma = sigma_candidates[c];
-        if ((st = pilot_render(&pl, &q, pl.b)))
-            goto done;
-        plan->truncation = max_abs_diff(pl.a, pl.b);
-        p.sigma = q.sigma;
-        if (plan->truncation <= target / 3.0)
-            break;
-    }
 
-    /* dt: start at half the smallest radius the image's own rays reach at
-     * the chosen sigma (a particle no ray passes through is in neither this
-     * image nor the converged one: its size does not matter), then halve
-     * until the step error estimated from the dt - dt/2 pilot difference d
-     * is <= target / 3: d rho / (rho - 1), rho the ratio of consecutive
-     * differences (the observed order, 2^p), clamped to [2, 4], 2 (first
-     * order, the safe assumption) until there are two. When d grows as dt
-     * halves, float32 rounding over the longer sum of samples has overtaken
-     * the step error (the floor): halving more only errs more, so dt goes
-     * back to the previous one (the smallest difference), and early
-     * termination, if its share is needed, is turned off. */
-    rmin = min_radius_on_screen(scene, camera, in, W, H, p.sigma);
-    if (!(rmin < INFINITY))
-        rmin = min_radius(&scene->p);
-    plan->min_radius = rmin;
-    double dt = fmin(0.5 * rmin, tau_dt), d_prev = INFINITY, step_prev = INFINITY;
-    int at_floor = 0;
-    p.dt = (float)dt;
-    rbf_render_params q = p;
-    q.alpha_ext = 1.0f;
-    if ((st = pilot_render(&pl, &q, pl.a)))
-        goto done;
-    for (int h = 0; h < MAX_HALVINGS; ++h) {
-        q.dt = (float)(0.5 * dt);
-        if ((st = pilot_render(&pl, &q, pl.b)))
-            goto done;
-        const double d = max_abs_diff(pl.a, pl.b);
-        if (h > 0 && d >= d_prev) { /* the floor: the previous dt was the best */
-            dt *= 2.0;
-            plan->step = step_prev;
-            at_floor = 1;
-            break;
-        }
-        const double rho = h > 0 ? fmin(4.0, fmax(2.0, d_prev / d)) : 2.0;
-        plan->step = d * rho / (rho - 1.0);
-        if (plan->step <= target / 3.0)
-            break;
-        d_prev = d;
-        step_prev = plan->step;
-        dt *= 0.5;
-        rbf_framebuffer *t = pl.a;
-        pl.a = pl.b;
-        pl.b = t;
-    }
-    if (at_floor && plan->truncation + plan->step + (1.0 - p.alpha_ext) > target)
-        p.alpha_ext = 1.0f; /* exact: termination's share goes to the step */
-    p.dt = (float)dt;
     plan->termination = 1.0 - p.alpha_ext;
     plan->predicted = plan->truncation + plan->step + plan->termination;
     plan->pilot_renders = pl.renders;
