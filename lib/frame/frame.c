@@ -196,6 +196,20 @@ rbf_status rbf_check_sample_range(const rbf_view *view, const double eye[3],
     return RBF_OK;
 }
 
+/* The light of lit volumes and of spheres: its direction and the shading
+ * coefficients. */
+static void set_light(rbf_frame *f, const rbf_render_params *p, const rbf_camera *camera)
+{
+    double l[3];
+    rbf_light_direction(p, camera, l);
+    for (int a = 0; a < 3; ++a)
+        f->light[a] = (float)l[a];
+    f->ambient = p->ambient;
+    f->diffuse = p->diffuse;
+    f->specular = p->specular;
+    f->shininess = p->shininess;
+}
+
 rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
                              const rbf_tfn *tfns, int num_tfns, const rbf_render_params *p,
                              const rbf_frame_view *fv, rbf_framebuffer *fb,
@@ -264,14 +278,7 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
     f->lighting = p->lighting;
     f->channels = 1 + (p->lighting ? 3 : 0) + (f->attribute_map ? 1 : 0);
     if (p->lighting) {
-        double l[3];
-        rbf_light_direction(p, camera, l);
-        for (int a = 0; a < 3; ++a)
-            f->light[a] = (float)l[a];
-        f->ambient = p->ambient;
-        f->diffuse = p->diffuse;
-        f->specular = p->specular;
-        f->shininess = p->shininess;
+        set_light(f, p, camera);
         /* one radius: the gradient sums run in positions scaled by table_scale */
         f->grad_scale = q->radius ? 1.0f : 1.0f / (f->table_scale * rc * rc);
         f->unlit_ratio = (float)(RBF_UNLIT_RATIO / q->max_radius);
@@ -284,16 +291,8 @@ rbf_status rbf_frame_prepare(const rbf_scene *scene, const rbf_camera *camera,
         f->sphere_tmin = (float)(-rbf_frame_sample_base(f) * (double)p->dt);
         for (int m = 0; m < num_tfns && m < RBF_FIELDS_MAX; ++m)
             rbf_sphere_color(p, tfns, (uint32_t)m, f->sphere_rgb[m]);
-        if (!p->lighting) { /* spheres are shaded whether or not the volume is */
-            double l[3];
-            rbf_light_direction(p, camera, l);
-            for (int a = 0; a < 3; ++a)
-                f->light[a] = (float)l[a];
-            f->ambient = p->ambient;
-            f->diffuse = p->diffuse;
-            f->specular = p->specular;
-            f->shininess = p->shininess;
-        }
+        if (!p->lighting) /* spheres are shaded whether or not the volume is */
+            set_light(f, p, camera);
     }
     f->exp_mode = (int)p->exp_mode;
     f->count_work = p->count_work;

@@ -93,6 +93,29 @@ static rbf_status global_extent(const rbf_mpi_domain *d, const rbf_scene *scene,
     return st;
 }
 
+/* The ranks' times and work, their maxima and means: always, stats or not,
+ * since a rank passing NULL must not skip a collective. */
+static void report(const rbf_mpi_domain *d, const rbf_render_stats *local, double render_ms,
+                   double cpu_ms, double composite_ms, int changed, rbf_mpi_stats *stats)
+{
+    double mx[3] = {render_ms, cpu_ms, (double)local->evaluations}, sum[3], big[3];
+    MPI_Allreduce(mx, big, 3, MPI_DOUBLE, MPI_MAX, d->comm);
+    MPI_Allreduce(mx, sum, 3, MPI_DOUBLE, MPI_SUM, d->comm);
+    if (stats) {
+        stats->local = *local;
+        stats->render_ms = render_ms;
+        stats->render_ms_max = big[0];
+        stats->render_ms_mean = sum[0] / d->size;
+        stats->render_cpu_ms = cpu_ms;
+        stats->render_cpu_ms_max = big[1];
+        stats->render_cpu_ms_mean = sum[1] / d->size;
+        stats->composite_ms = composite_ms;
+        stats->evaluations_max = (unsigned long long)big[2];
+        stats->evaluations_sum = (unsigned long long)sum[2];
+        stats->order_changed = changed;
+    }
+}
+
 rbf_status rbf_mpi_render(MPI_Comm comm, rbf_mpi_domain *d, const rbf_scene *scene,
                           const rbf_camera *camera, const rbf_tfn *tfns, int num_tfns,
                           const rbf_render_params *p, rbf_compositor how, int root,
@@ -197,22 +220,6 @@ rbf_status rbf_mpi_render(MPI_Comm comm, rbf_mpi_domain *d, const rbf_scene *sce
     double composite_ms = now_ms(CLOCK_MONOTONIC) - t0;
     if (st != RBF_OK)
         return st;
-    /* always, stats or not: a rank passing NULL must not skip a collective */
-    double mx[3] = {render_ms, cpu_ms, (double)local.evaluations}, sum[3], big[3];
-    MPI_Allreduce(mx, big, 3, MPI_DOUBLE, MPI_MAX, d->comm);
-    MPI_Allreduce(mx, sum, 3, MPI_DOUBLE, MPI_SUM, d->comm);
-    if (stats) {
-        stats->local = local;
-        stats->render_ms = render_ms;
-        stats->render_ms_max = big[0];
-        stats->render_ms_mean = sum[0] / d->size;
-        stats->render_cpu_ms = cpu_ms;
-        stats->render_cpu_ms_max = big[1];
-        stats->render_cpu_ms_mean = sum[1] / d->size;
-        stats->composite_ms = composite_ms;
-        stats->evaluations_max = (unsigned long long)big[2];
-        stats->evaluations_sum = (unsigned long long)sum[2];
-        stats->order_changed = changed;
-    }
+    report(d, &local, render_ms, cpu_ms, composite_ms, changed, stats);
     return RBF_OK;
 }
