@@ -53,6 +53,9 @@ if(RBFVOL_BUILD_TOOLS) # rbfrender's analysis options
   add_test(NAME variants_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_variants_cli.sh
                                      $<TARGET_FILE:rbfrender>)
 endif()
+# lib/'s rooms: file and function sizes, one thread pool, no call cycle.
+add_test(NAME lib_rooms COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_lib_rooms.sh
+                                ${PROJECT_SOURCE_DIR}/lib)
 rbf_add_test(scene_memory ONCE)
 rbf_add_test(bvh ONCE)
 rbf_add_test(grid ONCE)
