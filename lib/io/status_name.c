@@ -1,4 +1,4 @@
-/* The readers' old name function: rbf_status_name (lib/error.c) names every code of
+/* The readers' old name function: rbf_status_name (lib/runtime/error.c) names every code of
  * the three libraries now; this stays for programs that call it. */
 #include "rbfvol_io.h"
 

@@ -22,9 +22,9 @@ TARGETS=${*:-"xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 
 mkdir -p "$OUT"
 
 # The readers without apply.c (it needs the core's scene), plus the core's
-# lib/error.c, which needs nothing else: a reader's failure is also the thread's
+# lib/runtime/error.c, which needs nothing else: a reader's failure is also the thread's
 # last error (rbf_set_error) and every code is named there (rbf_status_name).
-IO_SRCS="$ROOT/lib/error.c"
+IO_SRCS="$ROOT/lib/runtime/error.c"
 for f in "$ROOT"/lib/io/*.c; do
   case "$(basename "$f")" in apply.c) ;; *) IO_SRCS="$IO_SRCS $f" ;; esac
 done
