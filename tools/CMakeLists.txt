@@ -27,6 +27,8 @@ add_library(rbftools STATIC
   raw_particles.c
   particle_file.c
   tfn_colormap.c
+  scene_file_desc.c
+  scene_file_merge.c
   scene_file.c
   scene_layers.c)
 target_include_directories(rbftools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

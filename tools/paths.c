@@ -161,3 +161,43 @@ int rbft_path_resolve(const char *path, const char *base_dir, char *out, size_t 
     strcat(out, path);
     return 1;
 }
+
+int rbft_path_map_colormaps(const char *list, const char *base_dir, int to_relative, char *out,
+                            size_t cap)
+{
+    const char *p = list;
+    size_t len = 0;
+    out[0] = '\0';
+    while (p) {
+        const char *comma = strchr(p, ','), *json;
+        size_t n = comma ? (size_t)(comma - p) : strlen(p), k;
+        char entry[PATH_MAX], path[PATH_MAX], mapped[PATH_MAX];
+        if (n >= sizeof entry)
+            return 0;
+        memcpy(entry, p, n);
+        entry[n] = '\0';
+        json = strstr(entry, ".json");
+        if (json && (json[5] == '\0' || json[5] == ':')) {
+            k = (size_t)(json + 5 - entry);
+            memcpy(path, entry, k);
+            path[k] = '\0';
+            if (!(to_relative ? rbft_path_relative(path, base_dir, mapped, sizeof mapped)
+                              : rbft_path_resolve(path, base_dir, mapped, sizeof mapped)))
+                return 0;
+            if (strlen(mapped) + strlen(entry + k) >= sizeof path)
+                return 0;
+            strcpy(path, mapped);
+            strcat(path, entry + k);
+        } else {
+            strcpy(path, entry);
+        }
+        if (len + strlen(path) + 2 > cap)
+            return 0;
+        if (len)
+            out[len++] = ',';
+        strcpy(out + len, path);
+        len += strlen(path);
+        p = comma ? comma + 1 : NULL;
+    }
+    return 1;
+}

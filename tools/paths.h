@@ -37,6 +37,12 @@ int rbft_path_dirname(const char *path, char *out, size_t cap);
 /* Resolves path read from a file in directory base_dir: absolute paths stay,
  * relative ones are joined to base_dir. Returns 0 if out is too small. */
 int rbft_path_resolve(const char *path, const char *base_dir, char *out, size_t cap);
+/* A comma-separated colour-map list (--colormap, a scene file's colormap) with
+ * each PATH.json entry (PATH.json:MAP too) made relative to base_dir
+ * (to_relative) or resolved against it; names of built-in maps stay. Into out;
+ * returns 0 if an entry or out is too small. */
+int rbft_path_map_colormaps(const char *list, const char *base_dir, int to_relative, char *out,
+                            size_t cap);
 
 #ifdef __cplusplus
 }

@@ -17,216 +17,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* ------------------------------------------------------------------ names */
-/* The names are the library's (lib/enum_names.c); these keep the tools' error type. */
-const char *rbft_bvh_quality_name(rbf_bvh_quality q) { return rbf_bvh_quality_name(q); }
-const char *rbft_exp_mode_name(rbf_exp_mode m) { return rbf_exp_mode_name(m); }
-const char *rbft_projection_name(rbf_projection p) { return rbf_projection_name(p); }
-
-static rbft_status from_library(rbf_status st, rbft_error *err)
-{
-    return st == RBF_OK ? RBFT_OK : rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());
-}
-rbft_status rbft_bvh_quality_from_name(const char *s, rbf_bvh_quality *out, rbft_error *err)
-{
-    return from_library(rbf_bvh_quality_from_name(s ? s : "", out), err);
-}
-rbft_status rbft_exp_mode_from_name(const char *s, rbf_exp_mode *out, rbft_error *err)
-{
-    return from_library(rbf_exp_mode_from_name(s ? s : "", out), err);
-}
-rbft_status rbft_projection_from_name(const char *s, rbf_projection *out, rbft_error *err)
-{
-    return from_library(rbf_projection_from_name(s ? s : "", out), err);
-}
-
-/* ------------------------------------------------------------ desc basics */
-void rbft_desc_init(rbft_desc *d)
-{
-    memset(d, 0, sizeof *d);
-    d->source = RBFT_SOURCE_GENERATOR;
-    d->generator = RBFT_SCENE_CLUSTERED;
-    d->n = 200000;
-    d->seed = 1;
-    strcpy(d->format, "auto");
-    d->bvh_quality = RBF_BVH_MEDIUM;
-    d->leaf_size = (int)rbf_param_find("leaf_size")->default_value; /* the library's */
-    d->camera = rbf_camera_default();
-    d->params = rbf_render_params_default();
-    d->read = rbf_read_options_default();
-    d->range[0] = 0.0f;
-    d->range[1] = 1.0f;
-    d->frame_last = UINT32_MAX;
-    d->fps = 24;
-}
-
-rbf_read_options rbft_desc_read_options(const rbft_desc *d)
-{
-    rbf_read_options o = d->read;
-    o.radius_column = d->radius_column[0] ? d->radius_column : NULL;
-    o.value_column = d->value_column[0] ? d->value_column : NULL;
-    o.npy_values = d->npy_values[0] ? d->npy_values : NULL;
-    o.npy_radii = d->npy_radii[0] ? d->npy_radii : NULL;
-    o.npy_fields = d->npy_fields[0] ? d->npy_fields : NULL;
-    o.select = d->select[0] ? d->select : NULL;
-    return o;
-}
-
-void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
-{
-    const rbft_set s = src->set;
-    int a;
-#define HAS(item) rbft_set_has(s, item)
-    if (HAS(RBFT_SET_SOURCE)) {
-        dst->source = src->source;
-        dst->generator = src->generator;
-        memcpy(dst->file, src->file, sizeof dst->file);
-    }
-    if (HAS(RBFT_SET_N)) dst->n = src->n;
-    if (HAS(RBFT_SET_SEED)) dst->seed = src->seed;
-    if (HAS(RBFT_SET_FORMAT)) memcpy(dst->format, src->format, sizeof dst->format);
-    if (HAS(RBFT_SET_BVH_QUALITY)) dst->bvh_quality = src->bvh_quality;
-    if (HAS(RBFT_SET_LEAF_SIZE)) dst->leaf_size = src->leaf_size;
-    if (HAS(RBFT_SET_PROJECTION)) dst->camera.projection = src->camera.projection;
-    for (a = 0; a < 3; ++a) {
-        if (HAS(RBFT_SET_EYE)) dst->camera.eye[a] = src->camera.eye[a];
-        if (HAS(RBFT_SET_LOOK_AT)) dst->camera.look_at[a] = src->camera.look_at[a];
-        if (HAS(RBFT_SET_UP)) dst->camera.up[a] = src->camera.up[a];
-    }
-    if (HAS(RBFT_SET_FOVY)) dst->camera.fovy_degrees = src->camera.fovy_degrees;
-    if (HAS(RBFT_SET_ORTHO_HEIGHT)) dst->camera.height = src->camera.height;
-    if (HAS(RBFT_SET_TFNS)) dst->tfns = src->tfns;
-    if (HAS(RBFT_SET_DT)) dst->params.dt = src->params.dt;
-    if (HAS(RBFT_SET_SIGMA)) dst->params.sigma = src->params.sigma;
-    if (HAS(RBFT_SET_KAPPA)) dst->params.kappa = src->params.kappa;
-    if (HAS(RBFT_SET_OPACITY)) dst->params.opacity_scale = src->params.opacity_scale;
-    if (HAS(RBFT_SET_ALPHA_EXT)) dst->params.alpha_ext = src->params.alpha_ext;
-    if (HAS(RBFT_SET_BUFFER_LEN)) dst->params.buffer_len = src->params.buffer_len;
-    if (HAS(RBFT_SET_TILE)) dst->params.tile_size = src->params.tile_size;
-    if (HAS(RBFT_SET_THREADS)) dst->params.threads = src->params.threads;
-    if (HAS(RBFT_SET_ISA)) dst->params.isa = src->params.isa;
-    if (HAS(RBFT_SET_EXP)) dst->params.exp_mode = src->params.exp_mode;
-    if (HAS(RBFT_SET_KERNEL)) dst->params.kernel = src->params.kernel;
-    if (HAS(RBFT_SET_TARGET_ERROR)) dst->params.target_error = src->params.target_error;
-    if (HAS(RBFT_SET_ADAPTIVE_STEPS))
-        dst->params.adaptive_steps = src->params.adaptive_steps;
-    if (HAS(RBFT_SET_AMPLITUDE_TOLERANCE))
-        dst->params.amplitude_tolerance = src->params.amplitude_tolerance;
-    if (HAS(RBFT_SET_WIDTH)) dst->params.width = src->params.width;
-    if (HAS(RBFT_SET_HEIGHT)) dst->params.height = src->params.height;
-    if (HAS(RBFT_SET_BACKGROUND))
-        memcpy(dst->params.background, src->params.background, sizeof dst->params.background);
-    if (HAS(RBFT_SET_REFERENCE)) dst->reference = src->reference;
-    if (HAS(RBFT_SET_OUTPUT)) memcpy(dst->output, src->output, sizeof dst->output);
-    if (HAS(RBFT_SET_RADIUS_MODE)) dst->read.radius_mode = src->read.radius_mode;
-    if (HAS(RBFT_SET_RADIUS)) dst->read.radius = src->read.radius;
-    if (HAS(RBFT_SET_RADIUS_SCALE)) dst->read.radius_scale = src->read.radius_scale;
-    if (HAS(RBFT_SET_RADIUS_COLUMN))
-        memcpy(dst->radius_column, src->radius_column, sizeof dst->radius_column);
-    if (HAS(RBFT_SET_VALUE_MODE)) dst->read.value_mode = src->read.value_mode;
-    if (HAS(RBFT_SET_VALUE_COLUMN))
-        memcpy(dst->value_column, src->value_column, sizeof dst->value_column);
-    if (HAS(RBFT_SET_FIELD_MODE)) dst->read.field_mode = src->read.field_mode;
-    if (HAS(RBFT_SET_FRAME)) dst->read.frame = src->read.frame;
-    if (HAS(RBFT_SET_PART_TYPE)) dst->read.hdf5_part_type = src->read.hdf5_part_type;
-    if (HAS(RBFT_SET_UNKNOWN_OK)) dst->read.unknown_element_ok = src->read.unknown_element_ok;
-    if (HAS(RBFT_SET_SELECT)) memcpy(dst->select, src->select, sizeof dst->select);
-    if (HAS(RBFT_SET_KEEP_VIRTUAL))
-        dst->read.keep_virtual_sites = src->read.keep_virtual_sites;
-    if (HAS(RBFT_SET_NPY)) { /* .npy side files beside .npy positions */
-        memcpy(dst->npy_values, src->npy_values, sizeof dst->npy_values);
-        memcpy(dst->npy_radii, src->npy_radii, sizeof dst->npy_radii);
-        memcpy(dst->npy_fields, src->npy_fields, sizeof dst->npy_fields);
-    }
-    if (HAS(RBFT_SET_TRAJECTORY)) {
-        dst->all_frames = src->all_frames;
-        dst->frame_first = src->frame_first;
-        dst->frame_last = src->frame_last;
-    }
-    if (HAS(RBFT_SET_MP4)) memcpy(dst->mp4, src->mp4, sizeof dst->mp4);
-    if (HAS(RBFT_SET_FPS)) dst->fps = src->fps;
-    if (HAS(RBFT_SET_COLORMAP)) memcpy(dst->colormap, src->colormap, sizeof dst->colormap);
-    if (HAS(RBFT_SET_RANGE)) memcpy(dst->range, src->range, sizeof dst->range);
-    if (HAS(RBFT_SET_FIELD_RANGES)) {
-        memcpy(dst->field_ranges, src->field_ranges, sizeof dst->field_ranges);
-        dst->num_field_ranges = src->num_field_ranges;
-    }
-    if (HAS(RBFT_SET_LOG)) dst->log_scale = src->log_scale;
-    if (HAS(RBFT_SET_LEGEND)) dst->legend = src->legend;
-    /* the overlays are on only when asked (never saved, so no set bit) */
-    dst->scale_bar |= src->scale_bar;
-    dst->axes |= src->axes;
-    if (HAS(RBFT_SET_LIGHTING)) dst->params.lighting = src->params.lighting;
-    if (HAS(RBFT_SET_LIGHT_DIR))
-        memcpy(dst->params.light_dir, src->params.light_dir, sizeof dst->params.light_dir);
-    if (HAS(RBFT_SET_AMBIENT)) dst->params.ambient = src->params.ambient;
-    if (HAS(RBFT_SET_DIFFUSE)) dst->params.diffuse = src->params.diffuse;
-    if (HAS(RBFT_SET_SPECULAR)) dst->params.specular = src->params.specular;
-    if (HAS(RBFT_SET_SHININESS)) dst->params.shininess = src->params.shininess;
-    if (HAS(RBFT_SET_VISIBLE_FIELDS)) dst->params.visible_fields = src->params.visible_fields;
-    if (HAS(RBFT_SET_SPHERE_SCALE)) dst->params.sphere_scale = src->params.sphere_scale;
-    if (HAS(RBFT_SET_SPHERE_FIELDS)) dst->params.sphere_fields = src->params.sphere_fields;
-    if (HAS(RBFT_SET_SPHERE_COLORS)) {
-        memcpy(dst->sphere_colors, src->sphere_colors, sizeof dst->sphere_colors);
-        dst->num_sphere_colors = src->num_sphere_colors;
-    }
-    if (HAS(RBFT_SET_COLOR_BY)) memcpy(dst->color_by, src->color_by, sizeof dst->color_by);
-    if (HAS(RBFT_SET_COLOR_MAP)) memcpy(dst->color_map, src->color_map, sizeof dst->color_map);
-    if (HAS(RBFT_SET_COLOR_RANGE))
-        memcpy(dst->color_range, src->color_range, sizeof dst->color_range);
-    if (HAS(RBFT_SET_MODE)) dst->projection_mode = src->projection_mode;
-    if (HAS(RBFT_SET_PROJECTION_SCALE)) dst->projection_linear = src->projection_linear;
-#undef HAS
-    dst->set = rbft_set_union(dst->set, s);
-}
-
 /* ---------------------------------------------------------------- reading */
 typedef struct reader {
     rbft_error *err;
     const char *base_dir; /* relative paths in the file are relative to it (NULL: as is) */
 } reader;
-
-/* Applies fn(entry path) to each PATH.json entry of a comma-separated colour-map
- * list: paths made relative to (to_relative) or resolved against base_dir. */
-static int map_colormap_paths(const char *list, const char *base_dir, int to_relative,
-                              char *out, size_t cap)
-{
-    const char *p = list;
-    size_t len = 0;
-    out[0] = '\0';
-    while (p) {
-        const char *comma = strchr(p, ','), *json;
-        size_t n = comma ? (size_t)(comma - p) : strlen(p), k;
-        char entry[RBFT_PATH_LEN], path[RBFT_PATH_LEN], mapped[RBFT_PATH_LEN];
-        if (n >= sizeof entry)
-            return 0;
-        memcpy(entry, p, n);
-        entry[n] = '\0';
-        json = strstr(entry, ".json");
-        if (json && (json[5] == '\0' || json[5] == ':')) {
-            k = (size_t)(json + 5 - entry);
-            memcpy(path, entry, k);
-            path[k] = '\0';
-            if (!(to_relative ? rbft_path_relative(path, base_dir, mapped, sizeof mapped)
-                              : rbft_path_resolve(path, base_dir, mapped, sizeof mapped)))
-                return 0;
-            if (strlen(mapped) + strlen(entry + k) >= sizeof path)
-                return 0;
-            strcpy(path, mapped);
-            strcat(path, entry + k);
-        } else {
-            strcpy(path, entry);
-        }
-        if (len + strlen(path) + 2 > cap)
-            return 0;
-        if (len)
-            out[len++] = ',';
-        strcpy(out + len, path);
-        len += strlen(path);
-        p = comma ? comma + 1 : NULL;
-    }
-    return 1;
-}
 
 /* A path read from the file, resolved against r->base_dir into dst. */
 static rbft_status take_path(reader *r, const char *key, const char *s, char *dst, size_t cap)
@@ -244,7 +39,7 @@ static rbft_status take_path(reader *r, const char *key, const char *s, char *ds
 static rbft_status take_colormap(reader *r, const char *key, const char *list, char *dst,
                                  size_t cap)
 {
-    if (!(r->base_dir ? map_colormap_paths(list, r->base_dir, 0, dst, cap) : strlen(list) < cap))
+    if (!(r->base_dir ? rbft_path_map_colormaps(list, r->base_dir, 0, dst, cap) : strlen(list) < cap))
         return rbft_fail(r->err, RBFT_ERR_FORMAT, "scene file: '%s' is too long", key);
     if (!r->base_dir)
         strcpy(dst, list);
@@ -1223,7 +1018,7 @@ static int add_classification(cJSON *root, const rbft_desc *d, const char *base_
     double range[2];
     range[0] = d->range[0];
     range[1] = d->range[1];
-    if (!base_dir || !map_colormap_paths(d->colormap, base_dir, 1, cm, sizeof cm))
+    if (!base_dir || !rbft_path_map_colormaps(d->colormap, base_dir, 1, cm, sizeof cm))
         strcpy(cm, d->colormap);
     if (!o || !cJSON_AddStringToObject(o, "colormap", cm) || !add_vec(o, "range", range, 2))
         return 0;
@@ -1310,7 +1105,7 @@ static int add_attribute(cJSON *root, const rbft_desc *d, const char *base_dir)
     cJSON *o = cJSON_AddObjectToObject(root, "attribute");
     char cm[RBFT_PATH_LEN];
     double range[2];
-    if (!base_dir || !map_colormap_paths(d->color_map, base_dir, 1, cm, sizeof cm))
+    if (!base_dir || !rbft_path_map_colormaps(d->color_map, base_dir, 1, cm, sizeof cm))
         strcpy(cm, d->color_map);
     range[0] = d->color_range[0];
     range[1] = d->color_range[1];
