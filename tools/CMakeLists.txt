@@ -30,6 +30,7 @@ add_library(rbftools STATIC
   scene_file_desc.c
   scene_file_merge.c
   scene_file.c
+  scene_file_write.c
   scene_layers.c)
 target_include_directories(rbftools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rbftools
