@@ -29,7 +29,9 @@ add_library(rbftools STATIC
   tfn_colormap.c
   scene_file_desc.c
   scene_file_merge.c
-  scene_file.c
+  scene_file_values.c
+  scene_file_read.c
+  scene_file_read_render.c
   scene_file_write.c
   scene_layers.c)
 target_include_directories(rbftools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

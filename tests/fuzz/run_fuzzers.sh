@@ -5,7 +5,7 @@
 # target crashes or breaks an invariant (the harnesses abort on a broken one).
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
 # Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview)
-# and the selection language (select) need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file.c)
+# and the selection language (select) need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file_*.c)
 # also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
 # default build/: run tools/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
@@ -50,7 +50,7 @@ for t in $TARGETS; do
         continue
       fi
       under_test=$ROOT/tools/raw_particles.c
-      [ "$t" = scene_file ] && under_test=$ROOT/tools/scene_file.c
+      [ "$t" = scene_file ] && under_test=$(echo "$ROOT"/tools/scene_file_*.c)
       # the all-or-nothing writes of scene and raw files (lib/commit, in rbfvol_image)
       srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/status_name.c $ROOT/lib/commit/commit_file.c $under_test"
       extra="$BUILD/tools/librbftools.a $BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;
