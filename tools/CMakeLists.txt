@@ -53,7 +53,9 @@ else()
   message(STATUS "rbftools: cairo not found, legend text in the 3x5 pixel font")
 endif()
 
-add_executable(rbfrender rbfrender.c projection_image.c)
+add_executable(rbfrender rbfrender.c rbfrender_args.c rbfrender_checks.c rbfrender_load.c
+  rbfrender_frames.c rbfrender_trajectory.c rbfrender_image.c rbfrender_report.c
+  projection_image.c)
 target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 # rbfrender-mpi: rbfrender's single-frame render over MPI ranks
 # (docs/distributed.md), only where librbfvol_mpi is built.
