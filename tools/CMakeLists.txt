@@ -27,7 +27,12 @@ add_library(rbftools STATIC
   raw_particles.c
   particle_file.c
   tfn_colormap.c
-  scene_file.c
+  scene_file_desc.c
+  scene_file_merge.c
+  scene_file_values.c
+  scene_file_read.c
+  scene_file_read_render.c
+  scene_file_write.c
   scene_layers.c)
 target_include_directories(rbftools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rbftools
@@ -48,7 +53,9 @@ else()
   message(STATUS "rbftools: cairo not found, legend text in the 3x5 pixel font")
 endif()
 
-add_executable(rbfrender rbfrender.c projection_image.c)
+add_executable(rbfrender rbfrender.c rbfrender_args.c rbfrender_checks.c rbfrender_load.c
+  rbfrender_frames.c rbfrender_trajectory.c rbfrender_image.c rbfrender_report.c
+  projection_image.c)
 target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 # rbfrender-mpi: rbfrender's single-frame render over MPI ranks
 # (docs/distributed.md), only where librbfvol_mpi is built.
