@@ -253,6 +253,16 @@ rbf_status rbf_camera_fit(size_t n, const float *xyz, const float *radii, float 
                           float sigma, const rbf_camera_fit_spec *spec, rbf_camera *camera,
                           size_t *outliers);
 
+/* The axis-aligned box [lo, hi] of the spheres rbf_camera_fit frames: centres
+ * xyz (3n floats), radii sigma * radii[i] (radii NULL: sigma * radius), with
+ * the same far outliers left out unless keep_outliers (the count in
+ * *outliers, may be NULL). The box the fit sees, for tools that sample the
+ * data through a fitted view (rbf_phi_sample in rbfvol_io.h). Arguments are
+ * checked as rbf_camera_fit checks them; lo and hi must not be NULL. */
+rbf_status rbf_support_box(size_t n, const float *xyz, const float *radii, float radius,
+                           float sigma, int keep_outliers, double lo[3], double hi[3],
+                           size_t *outliers);
+
 /* rbf_camera_fit on a committed scene's particles (RBF_ERR_NOT_COMMITTED
  * before its first commit); sigma as in rbf_render_params. */
 rbf_status rbf_camera_fit_scene(const rbf_scene *scene, float sigma,

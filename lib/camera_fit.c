@@ -313,30 +313,74 @@ rbf_status rbf_camera_fit_view(const char *name, const double up[3], rbf_camera_
     return rbf_ok();
 }
 
+/* The checks of rbf_camera_fit's caller arrays (what = "camera fit", ...). */
+static rbf_status check_spheres(const char *what, size_t n, const float *xyz, const float *radii,
+                                float radius, float sigma)
+{
+    if (n == 0)
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "%s: n = 0: no particles to frame", what);
+    if (!(sigma > 0.0f) || !isfinite(sigma))
+        return rbf_fail(RBF_ERR_BAD_SIGMA, "%s: sigma = %g must be finite and > 0", what,
+                        (double)sigma);
+    if (!radii && (!(radius >= 0.0f) || !isfinite(radius)))
+        return rbf_fail(RBF_ERR_BAD_RADIUS, "%s: radius = %g must be finite and >= 0", what,
+                        (double)radius);
+    for (size_t i = 0; i < n; ++i) {
+        if (!isfinite(xyz[3 * i]) || !isfinite(xyz[3 * i + 1]) || !isfinite(xyz[3 * i + 2]))
+            return rbf_fail(RBF_ERR_NONFINITE_POSITION, "%s: xyz of particle %zu is not "
+                            "finite", what, i);
+        if (radii && (!(radii[i] >= 0.0f) || !isfinite(radii[i])))
+            return rbf_fail(RBF_ERR_BAD_RADIUS, "%s: radii[%zu] = %g must be finite "
+                            "and >= 0", what, i, (double)radii[i]);
+    }
+    return RBF_OK;
+}
+
+rbf_status rbf_support_box(size_t n, const float *xyz, const float *radii, float radius,
+                           float sigma, int keep_outliers, double lo[3], double hi[3],
+                           size_t *outliers)
+{
+    spheres s = {n, xyz, radii, radius, NULL, sigma};
+    double med[3], cut2 = INFINITY, c[3];
+    size_t left = 0;
+    rbf_status st;
+    if (!xyz || !lo || !hi)
+        return rbf_fail(RBF_ERR_NULL_ARGUMENT, "%s is NULL", !xyz ? "xyz" : !lo ? "lo" : "hi");
+    if ((st = check_spheres("support box", n, xyz, radii, radius, sigma)))
+        return st;
+    if (!keep_outliers && (st = outlier_cut(&s, med, &cut2)))
+        return st;
+    for (int a = 0; a < 3; ++a) {
+        lo[a] = INFINITY;
+        hi[a] = -INFINITY;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        double r = sphere_at(&s, i, c);
+        if (cut2 < INFINITY && dist2(c, med) > cut2) {
+            ++left;
+            continue;
+        }
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = c[a] - r < lo[a] ? c[a] - r : lo[a];
+            hi[a] = c[a] + r > hi[a] ? c[a] + r : hi[a];
+        }
+    }
+    if (outliers)
+        *outliers = left;
+    return rbf_ok();
+}
+
 rbf_status rbf_camera_fit(size_t n, const float *xyz, const float *radii, float radius,
                           float sigma, const rbf_camera_fit_spec *spec, rbf_camera *camera,
                           size_t *outliers)
 {
     spheres s = {n, xyz, radii, radius, NULL, sigma};
+    rbf_status st;
     if (!xyz || !spec || !camera)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "%s is NULL",
                         !xyz ? "xyz" : !spec ? "spec" : "camera");
-    if (n == 0)
-        return rbf_fail(RBF_ERR_NO_PARTICLES, "camera fit: n = 0: no particles to frame");
-    if (!(sigma > 0.0f) || !isfinite(sigma))
-        return rbf_fail(RBF_ERR_BAD_SIGMA, "camera fit: sigma = %g must be finite and > 0",
-                        (double)sigma);
-    if (!radii && (!(radius >= 0.0f) || !isfinite(radius)))
-        return rbf_fail(RBF_ERR_BAD_RADIUS, "camera fit: radius = %g must be finite and >= 0",
-                        (double)radius);
-    for (size_t i = 0; i < n; ++i) {
-        if (!isfinite(xyz[3 * i]) || !isfinite(xyz[3 * i + 1]) || !isfinite(xyz[3 * i + 2]))
-            return rbf_fail(RBF_ERR_NONFINITE_POSITION, "camera fit: xyz of particle %zu is not "
-                            "finite", i);
-        if (radii && (!(radii[i] >= 0.0f) || !isfinite(radii[i])))
-            return rbf_fail(RBF_ERR_BAD_RADIUS, "camera fit: radii[%zu] = %g must be finite "
-                            "and >= 0", i, (double)radii[i]);
-    }
+    if ((st = check_spheres("camera fit", n, xyz, radii, radius, sigma)))
+        return st;
     return fit(&s, spec, camera, outliers);
 }
 

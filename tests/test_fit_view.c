@@ -294,6 +294,60 @@ static void test_scene_equals_arrays(void **state)
     rbf_scene_release(s);
 }
 
+/* rbf_support_box: centres grown by sigma r (closed form for two spheres), the
+ * fit's outliers left out (the same count rbf_camera_fit reports), every
+ * sphere inside, bad arguments named. */
+static void test_support_box(void **state)
+{
+    enum { N = 300 };
+    const float two[6] = {0, 0, 0, 4, 1, -2}, r2[2] = {0.5f, 0.25f}, nan3[3] = {0, NAN, 0};
+    float xyz[3 * (N + 3)];
+    rbf_camera_fit_spec spec = rbf_camera_fit_spec_default();
+    rbf_camera cam;
+    double lo[3], hi[3];
+    size_t left = 99, fit_left = 0;
+    (void)state;
+    assert_int_equal(rbf_support_box(2, two, r2, 0.0f, 2.0f, 0, lo, hi, &left), RBF_OK);
+    assert_int_equal(left, 0);
+    assert_float_equal(lo[0], -1.0, 1e-12);
+    assert_float_equal(hi[0], 4.5, 1e-12);
+    assert_float_equal(lo[1], -1.0, 1e-12);
+    assert_float_equal(hi[1], 1.5, 1e-12);
+    assert_float_equal(lo[2], -2.5, 1e-12);
+    assert_float_equal(hi[2], 1.0, 1e-12);
+    for (int i = 0; i < N + 3; ++i) {
+        xyz[3 * i + 0] = (float)((i * 7) % 11) / 10.0f;
+        xyz[3 * i + 1] = (float)((i * 3) % 13) / 12.0f;
+        xyz[3 * i + 2] = (float)((i * 5) % 17) / 16.0f;
+    }
+    for (int i = N; i < N + 3; ++i)
+        xyz[3 * i] = 1e4f * (float)(i - N + 1);
+    assert_int_equal(rbf_camera_fit(N + 3, xyz, NULL, 0.02f, 2.0f, &spec, &cam, &fit_left),
+                     RBF_OK);
+    assert_int_equal(rbf_support_box(N + 3, xyz, NULL, 0.02f, 2.0f, 0, lo, hi, &left), RBF_OK);
+    assert_int_equal(left, fit_left);
+    assert_int_equal(left, 3);
+    for (int i = 0; i < N; ++i) /* by brute force: every kept sphere inside */
+        for (int a = 0; a < 3; ++a) {
+            assert_true(xyz[3 * i + a] - 0.04 >= lo[a] - 1e-7);
+            assert_true(xyz[3 * i + a] + 0.04 <= hi[a] + 1e-7);
+        }
+    assert_float_equal(hi[0], 1.0 + 0.04, 1e-6); /* the largest kept x is 1.0 */
+    assert_int_equal(rbf_support_box(N + 3, xyz, NULL, 0.02f, 2.0f, 1, lo, hi, &left), RBF_OK);
+    assert_int_equal(left, 0);
+    assert_true(hi[0] > 3e4);
+    assert_int_equal(rbf_support_box(1, NULL, NULL, 1, 2, 0, lo, hi, NULL), RBF_ERR_NULL_ARGUMENT);
+    assert_non_null(strstr(rbf_last_error(), "xyz"));
+    assert_int_equal(rbf_support_box(1, two, NULL, 1, 2, 0, NULL, hi, NULL), RBF_ERR_NULL_ARGUMENT);
+    assert_non_null(strstr(rbf_last_error(), "lo"));
+    assert_int_equal(rbf_support_box(0, two, NULL, 1, 2, 0, lo, hi, NULL), RBF_ERR_NO_PARTICLES);
+    assert_non_null(strstr(rbf_last_error(), "n = 0"));
+    assert_int_equal(rbf_support_box(1, nan3, NULL, 1, 2, 0, lo, hi, NULL),
+                     RBF_ERR_NONFINITE_POSITION);
+    assert_int_equal(rbf_support_box(1, two, NULL, 1, 0, 0, lo, hi, NULL), RBF_ERR_BAD_SIGMA);
+    assert_non_null(strstr(rbf_last_error(), "sigma"));
+}
+
 static void test_bad_arguments_named(void **state)
 {
     const float c[3] = {0, 0, 0}, nan3[3] = {0, NAN, 0}, bad_r[1] = {-1.0f};
@@ -347,6 +401,7 @@ int main(void)
         cmocka_unit_test(test_up_is_honoured),
         cmocka_unit_test(test_outliers_left_out),
         cmocka_unit_test(test_scene_equals_arrays),
+        cmocka_unit_test(test_support_box),
         cmocka_unit_test(test_bad_arguments_named),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
