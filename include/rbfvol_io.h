@@ -288,6 +288,75 @@ int rbf_format_from_name(const char *name);
 /* The names of every format but auto, ", "-separated ("xyz, pdb, ..."), for messages. */
 const char *rbf_format_list(void);
 
+/* ---------------------------------------------------- ranges from the data
+ * A quick low-resolution look at the field Phi as the renderer will see it, to
+ * choose transfer-function ranges from the data (rbfrender's, rbfview's and
+ * Python's Scene.auto_range choice for files; docs/library.md, "Ranges from
+ * the data"). Rays of a res x res grid through the camera are marched across
+ * the support box (rbf_support_box, far outliers left out); at each step every
+ * field's Phi_m (kappa times the sum of k exp(-d^2 / 2 r^2) over the particles
+ * of field m within sigma r, docs/conventions.md) is summed exactly in double.
+ * The nonzero values are kept with the ray they came from: their percentiles
+ * give a value range, and their sums along rays a peak opacity. */
+#define RBF_PHI_RAYS 64        /* rays per side of the tools' look */
+#define RBF_PHI_STEPS 192      /* samples per ray across the supports */
+#define RBF_PHI_MAX_FIELDS 256 /* fields a sample set can tell apart */
+#define RBF_AUTO_TAU 1.5f      /* optical depth of the median ray: opacity 0.78 */
+
+typedef struct rbf_phi_samples {
+    size_t count;    /* nonzero (sample, field) values */
+    float *phi;      /* count values of Phi_m */
+    uint32_t *ray;   /* count ray indices, in [0, num_rays) */
+    uint8_t *field;  /* count field ids (< num_fields of the data) */
+    int num_rays;
+    float step;      /* spacing of the samples along a ray (world units) */
+} rbf_phi_samples;
+
+/* Samples Phi of data on res x res rays of camera (image aspect width : height;
+ * perspective rays from the eye, orthographic ones from the eye's plane), at
+ * most max_steps steps per ray across the support box. data needs positions
+ * (xyz or xyz64), radii >= 0, num_fields in [1, RBF_PHI_MAX_FIELDS] and field
+ * ids below it; res in [1, 1024], max_steps >= 1, width and height >= 1,
+ * sigma > 0, kappa finite, a camera that gives rays. A bad argument is
+ * RBF_ERR_NULL_ARGUMENT or RBF_ERR_BAD_PARAMETER (RBF_ERR_BAD_CAMERA for the
+ * camera) with a message naming it; *out is then empty. err may be NULL. */
+rbf_status rbf_phi_sample(const rbf_particle_data *data, const rbf_camera *camera, int width,
+                          int height, float sigma, float kappa, int res, int max_steps,
+                          rbf_phi_samples *out, rbf_io_error *err);
+void rbf_phi_samples_free(rbf_phi_samples *samples); /* NULL ok; leaves it empty */
+
+/* 1 if data has per-particle values of both signs (a signed quantity, such as
+ * a charge); 0 otherwise (also for NULL). */
+int rbf_particle_values_signed(const rbf_particle_data *data);
+
+/* The value range of field `field` of the samples (-1: of all fields):
+ *   linear: [0, the 99.5th percentile of the nonzero Phi];
+ *   log_scale: [the 2nd percentile of the positive Phi, the 99.5th];
+ *   signed (not log; values_signed, or at least 2 % of the values negative
+ *   reaching 1 % of the positive extent): symmetric [-m, m], m the larger
+ *   99.5th percentile of Phi > 0 and of -Phi > 0, and *is_signed = 1;
+ *   only negative values: [-(99.5th percentile of -Phi), 0].
+ * RBF_ERR_BAD_PARAMETER when there is nothing to measure (no nonzero Phi of
+ * that field, no positive Phi for log_scale, no spread). */
+rbf_status rbf_auto_range(const rbf_phi_samples *samples, int field, int values_signed,
+                          int log_scale, float range[2], int *is_signed, rbf_io_error *err);
+/* The range of all fields into range, and each field's own range over its own
+ * samples into ranges[0 .. num_fields) (a field the camera does not see, or
+ * num_fields 1, keeps the range of all). num_fields in [1, RBF_PHI_MAX_FIELDS]. */
+rbf_status rbf_auto_ranges(const rbf_phi_samples *samples, int num_fields, int values_signed,
+                           int log_scale, float range[2], float (*ranges)[2], int *is_signed,
+                           rbf_io_error *err);
+/* The opacity ramp's shape over [lo, hi] at peak 1, at value v: linear
+ * (v - lo) / (hi - lo), log(v / lo) / log(hi / lo) for log_scale, or
+ * |v| / max(|lo|, |hi|) when lo < 0 < hi (not log); clamped to [0, 1]. */
+float rbf_opacity_shape(float v, float lo, float hi, int log_scale);
+/* The peak extinction a_max at which the median ray with any opacity reaches
+ * optical depth RBF_AUTO_TAU, each sample's opacity shaped over its field's
+ * range ranges[field] (num_ranges entries; fields beyond use the last).
+ * 1 / step when no ray has any (1 for NULL samples or ranges). */
+float rbf_auto_peak(const rbf_phi_samples *samples, const float (*ranges)[2], int num_ranges,
+                    int log_scale);
+
 /* --------------------------------------------------------------- elements */
 /* Atomic number of a symbol ("Si", case-insensitive, or a number "14"); 0 if unknown. */
 int rbf_element_from_symbol(const char *symbol, size_t len);

@@ -12,15 +12,6 @@ set(RBFVOL_BUILD_TESTS OFF CACHE BOOL "" FORCE)
 set(RBFVOL_BUILD_TOOLS OFF CACHE BOOL "" FORCE)
 add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/.. rbfvol EXCLUDE_FROM_ALL)
 
-# rbfrender's data-driven transfer-function ranges (tools/tfn_auto.h), for
-# colour maps given by name (src/classify.cpp).
-set(RBFVOL_TOOLS ${CMAKE_CURRENT_SOURCE_DIR}/../tools)
-add_library(rbfvol_py_classify STATIC ${RBFVOL_TOOLS}/field_sample.c ${RBFVOL_TOOLS}/tfn_auto.c
-  ${RBFVOL_TOOLS}/camera_fit.c ${RBFVOL_TOOLS}/rbft_error.c)
-set_target_properties(rbfvol_py_classify PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(rbfvol_py_classify PUBLIC ${RBFVOL_TOOLS})
-target_link_libraries(rbfvol_py_classify PUBLIC rbfvol)
-
 nanobind_add_module(_core NB_STATIC src/core.cpp src/classify.cpp)
 # Shading, attribute colouring and field subsets are bound when the header has
 # them (so the package builds against the library before and after they exist).
@@ -35,5 +26,5 @@ target_compile_features(_core PRIVATE cxx_std_17)
 # lib/framebuffer.h: rbf_check_image_size, so a projection's size is refused
 # before its output is allocated, with the words render uses
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lib)
-target_link_libraries(_core PRIVATE rbfvol_py_classify rbfvol_io rbfvol m)
+target_link_libraries(_core PRIVATE rbfvol_io rbfvol m)
 install(TARGETS _core LIBRARY DESTINATION rbfvol COMPONENT python)

@@ -11,9 +11,7 @@ add_library(rbftools STATIC
   cli_parse.c
   analysis_options.c
   paths.c
-  camera_fit.c
-  field_sample.c
-  tfn_auto.c
+  camera_orbit.c
   tfn_from_data.c
   frame_sequence.c
   mp4_check.c

@@ -93,6 +93,22 @@ static rbft_status take_data(const char *path, rbf_particle_data *dp, rbft_parti
     return RBFT_OK;
 }
 
+rbf_particle_data rbft_particles_view(const rbft_particles *p)
+{
+    rbf_particle_data d;
+    memset(&d, 0, sizeof d);
+    d.n = p->n;
+    d.xyz = p->xyz;
+    d.radius = p->radii;
+    d.const_radius = p->radius;
+    d.value = p->values;
+    d.const_value = p->value;
+    d.field = p->fields;
+    d.num_fields = p->num_fields;
+    d.attribute = p->attribute;
+    return d;
+}
+
 static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
                            rbft_particles *out, rbft_error *err)
 {

@@ -47,6 +47,11 @@ rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particle
 const char *rbft_trajectory_warning(const rbft_trajectory *t);
 void rbft_trajectory_close(rbft_trajectory *t); /* NULL ok */
 
+/* p's arrays as rbfvol_io's container, borrowed (nothing copied; no field
+ * names): for the library functions that take rbf_particle_data
+ * (rbf_phi_sample, ...). Never rbf_particle_data_free the view. */
+rbf_particle_data rbft_particles_view(const rbft_particles *p);
+
 /* Radii the renderer can use: rbfvol's representable range (rbfvol.h). */
 #define RBFT_MIN_RADIUS ((float)RBF_RADIUS_MIN)
 #define RBFT_MAX_RADIUS ((float)RBF_RADIUS_MAX)

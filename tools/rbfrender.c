@@ -17,7 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "camera_fit.h"
+#include "camera_orbit.h"
 #include "analysis_options.h"
 #include "cli_parse.h"
 #include "frame_sequence.h"
@@ -34,7 +34,6 @@
 #include "scene_file.h"
 #include "scene_layers.h"
 #include "scenes.h"
-#include "tfn_auto.h"
 #include "tfn_from_data.h"
 #include "tfn_colormap.h"
 #include "projection_image.h"
@@ -860,8 +859,8 @@ static int classify(const options *o, const rbft_desc *file_d, const rbft_partic
     say("classify    range %g:%g%s%s, peak extinction %g (from %zu samples of %d x %d "
         "rays, %.1f ms)\n",
         (double)rep.range[0], (double)rep.range[1], d->log_scale ? " log" : "",
-        rep.is_signed ? " signed" : "", (double)rep.a_max, rep.samples, RBFT_CLASSIFY_RAYS,
-        RBFT_CLASSIFY_RAYS, now_ms() - t0);
+        rep.is_signed ? " signed" : "", (double)rep.a_max, rep.samples, RBF_PHI_RAYS,
+        RBF_PHI_RAYS, now_ms() - t0);
     for (f = 0; rep.per_field && f < (int)l->num_fields; ++f)
         say("            field %d (%s): range %g:%g\n", f,
             l->field_names[f][0] ? l->field_names[f] : "-", (double)d->field_ranges[f][0],

@@ -24,7 +24,7 @@
 #include <mpi.h>
 
 #include "analysis_options.h"
-#include "camera_fit.h"
+#include "camera_orbit.h"
 #include "cli_parse.h"
 #include "param_options.h"
 #include "particle_file.h"

@@ -4,7 +4,6 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "camera_fit.h"
 #include "particle_file.h"
 #include "tfn_colormap.h"
 
@@ -107,7 +106,9 @@ rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const 
         if (rbft_set_has(d->set, RBFT_SET_FOVY))
             spec.fovy_degrees = d->camera.fovy_degrees;
         spec.aspect = aspect;
-        st = rbft_camera_fit(p, d->params.sigma, &spec, &out->camera, &far, err);
+        if (rbf_camera_fit(p->n, p->xyz, p->radii, p->radius, d->params.sigma, &spec,
+                           &out->camera, &far) != RBF_OK)
+            st = rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());
     }
     if (outliers)
         *outliers = far;

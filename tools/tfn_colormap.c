@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "rbfvol_io.h"
-#include "tfn_auto.h"
+#include "particle_file.h"
 
 typedef struct ramp {
     const char *name;
@@ -346,7 +346,7 @@ static void place(const rbf_tfn_point *u, int nu, float lo, float hi, float a_ma
         n = m;
         for (k = 0; k < n; ++k) {
             rbft_tfn_eval(u, nu, (pts[k].x - lo) / (hi - lo), pts[k].rgba);
-            pts[k].rgba[3] = a_max * rbft_opacity_shape(pts[k].x, lo, hi, 0);
+            pts[k].rgba[3] = a_max * rbf_opacity_shape(pts[k].x, lo, hi, 0);
         }
     }
     for (k = 1; k < n; ++k) /* rounding must not break the strict order */

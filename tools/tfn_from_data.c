@@ -4,8 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "field_sample.h"
-#include "tfn_auto.h"
+#include "particle_file.h"
 #include "tfn_colormap.h"
 
 /* The default colour-map list for d's fields (tfn_from_data.h). */
@@ -20,38 +19,50 @@ static const char *default_colormap(const rbft_desc *d, int any_signed)
     return "viridis";
 }
 
+/* A library failure of the look at Phi as the tools' error; nothing to measure
+ * (RBF_ERR_BAD_PARAMETER) says which option helps. */
+static rbft_status from_io(rbf_status st, const rbf_io_error *ioe, rbft_error *err)
+{
+    if (st == RBF_ERR_OUT_OF_MEMORY)
+        return rbft_fail(err, RBFT_ERR_MEMORY, "%s", ioe->message);
+    return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s%s", ioe->message,
+                     st == RBF_ERR_BAD_PARAMETER && strstr(ioe->message, "auto range")
+                         ? " (give --range LO:HI, or check the camera)" : "");
+}
+
 /* Samples Phi through d's camera and finds the range (want_auto) and the peak. */
 static rbft_status from_samples(const rbft_particles *p, rbft_desc *d, int want_auto,
                                 float range[2], float (*ranges)[2], float *a_max,
                                 rbft_classify_report *rep, rbft_error *err)
 {
-    const int nf = (int)p->num_fields, values_signed = rbft_values_signed(p);
-    rbft_phi_samples smp;
-    rbft_status st;
-    memset(&smp, 0, sizeof smp);
-    st = rbft_phi_sample(p, &d->camera, d->params.width, d->params.height, d->params.sigma,
-                         d->params.kappa, RBFT_CLASSIFY_RAYS, RBFT_CLASSIFY_STEPS, &smp, err);
-    if (st != RBFT_OK)
-        return st;
+    const rbf_particle_data view = rbft_particles_view(p);
+    const int nf = (int)p->num_fields, values_signed = rbf_particle_values_signed(&view);
+    rbf_phi_samples smp;
+    rbf_io_error ioe;
+    rbf_status st;
+    st = rbf_phi_sample(&view, &d->camera, d->params.width, d->params.height, d->params.sigma,
+                        d->params.kappa, RBF_PHI_RAYS, RBF_PHI_STEPS, &smp, &ioe);
+    if (st != RBF_OK)
+        return from_io(st, &ioe, err);
     if (want_auto) {
-        st = rbft_auto_ranges(&smp, nf, values_signed, d->log_scale, range, ranges,
-                              &rep->is_signed, err);
-        if (st != RBFT_OK) { /* nothing to measure: RBFT_ERR_ARGUMENT */
-            rbft_phi_samples_free(&smp);
-            return st;
+        st = rbf_auto_ranges(&smp, nf, values_signed, d->log_scale, range, ranges,
+                             &rep->is_signed, &ioe);
+        if (st != RBF_OK) { /* nothing to measure: RBFT_ERR_ARGUMENT */
+            rbf_phi_samples_free(&smp);
+            return from_io(st, &ioe, err);
         }
         rep->per_field = nf > 1;
     }
     if (!(range[1] > range[0]) || (d->log_scale && !(range[0] > 0.0f))) {
-        rbft_phi_samples_free(&smp);
+        rbf_phi_samples_free(&smp);
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--range %g:%g%s", (double)range[0],
                          (double)range[1],
                          d->log_scale ? ": --log needs 0 < LO < HI" : ": need LO < HI");
     }
-    *a_max = rbft_auto_peak_fields(&smp, (const float (*)[2])ranges, nf, d->log_scale);
+    *a_max = rbf_auto_peak(&smp, (const float (*)[2])ranges, nf, d->log_scale);
     rep->sampled = 1;
     rep->samples = smp.count;
-    rbft_phi_samples_free(&smp);
+    rbf_phi_samples_free(&smp);
     return RBFT_OK;
 }
 

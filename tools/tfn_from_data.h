@@ -4,13 +4,13 @@
  * particle files"):
  *   - a file whose scene file gives no transfer functions, or any render given
  *     --colormap / --range / --log / --range auto, is classified here;
- *   - the value range is found from the data (tfn_auto.h) unless a range is
+ *   - the value range is found from the data (rbfvol_io.h: rbf_auto_ranges) unless a range is
  *     given; with several fields each field gets its own range over its own
  *     samples (a field the camera does not see keeps the range of all);
  *   - the colour maps: the given list, else diverging for a signed field,
  *     cpk for element fields, category for type fields, viridis otherwise;
  *   - the peak extinction: the median ray that meets a support reaches
- *     opacity 1 - exp(-RBFT_AUTO_TAU).
+ *     opacity 1 - exp(-RBF_AUTO_TAU) (rbf_auto_peak).
  * Otherwise the preset's (or the scene file's) transfer functions stay. */
 #ifndef RBFT_TFN_FROM_DATA_H
 #define RBFT_TFN_FROM_DATA_H

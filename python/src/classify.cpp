@@ -1,6 +1,6 @@
 // rbfvol._core.auto_classify: the transfer-function ranges rbfrender chooses
-// for a file (tools/tfn_auto.h over tools/field_sample.h: a quick 64 x 64-ray
-// look at Phi through the camera), so that a colour map given by name renders
+// for a file (rbfvol_io.h: rbf_auto_ranges over rbf_phi_sample, a quick
+// 64 x 64-ray look at Phi through the camera), so that a colour map given by name renders
 // a dense crystal as readably in Python as on the command line. Arrays come in
 // the C layout (float32 / uint32, C-contiguous); rbfvol/scene.py converts.
 #include <nanobind/nanobind.h>
@@ -15,8 +15,7 @@
 #include <vector>
 
 #include "classify.h"
-#include "field_sample.h"
-#include "tfn_auto.h"
+#include "rbfvol_io.h"
 
 namespace nb = nanobind;
 using namespace nb::literals;
@@ -29,9 +28,9 @@ using u32_in = nb::ndarray<const uint32_t, nb::ndim<1>, nb::c_contig, nb::device
 
 // Frees the samples on every way out.
 struct samples_guard {
-    rbft_phi_samples s;
+    rbf_phi_samples s;
     samples_guard() { std::memset(&s, 0, sizeof s); }
-    ~samples_guard() { rbft_phi_samples_free(&s); }
+    ~samples_guard() { rbf_phi_samples_free(&s); }
 };
 
 // Returns {"range": (lo, hi), "field_ranges": [(lo, hi), ...], "a_max": a, "signed": b}
@@ -43,33 +42,33 @@ nb::object auto_classify(xyz_in xyz, std::optional<f32_in> radii, float radius,
                          std::vector<double> up, int projection, double fovy, double height,
                          int width_px, int height_px, float sigma, float kappa, bool log_scale)
 {
-    if (num_fields < 1 || num_fields > RBFT_MAX_FIELDS)
+    if (num_fields < 1 || num_fields > RBF_PHI_MAX_FIELDS)
         throw nb::value_error(("auto_classify: num_fields must be in [1, " +
-                               std::to_string(RBFT_MAX_FIELDS) + "]").c_str());
+                               std::to_string(RBF_PHI_MAX_FIELDS) + "]").c_str());
     if (eye.size() != 3 || look_at.size() != 3 || up.size() != 3)
         throw nb::value_error("auto_classify: eye, look_at and up need 3 numbers");
     const size_t n = xyz.shape(0);
-    rbft_particles p;
+    rbf_particle_data p; // a borrowed view of the arrays, never freed
     std::memset(&p, 0, sizeof p);
     p.n = n;
     p.xyz = const_cast<float *>(xyz.data());
-    p.radius = radius;
-    p.value = value;
+    p.const_radius = radius;
+    p.const_value = value;
     p.num_fields = num_fields;
     if (radii) {
         if (radii->shape(0) != n)
             throw nb::value_error("auto_classify: radii length differs from positions");
-        p.radii = const_cast<float *>(radii->data());
+        p.radius = const_cast<float *>(radii->data());
     }
     if (values) {
         if (values->shape(0) != n)
             throw nb::value_error("auto_classify: values length differs from positions");
-        p.values = const_cast<float *>(values->data());
+        p.value = const_cast<float *>(values->data());
     }
     if (fields) {
         if (fields->shape(0) != n)
             throw nb::value_error("auto_classify: fields length differs from positions");
-        p.fields = const_cast<uint32_t *>(fields->data());
+        p.field = const_cast<uint32_t *>(fields->data());
     }
     rbf_camera cam = rbf_camera_default();
     cam.projection = (rbf_projection)projection;
@@ -80,29 +79,30 @@ nb::object auto_classify(xyz_in xyz, std::optional<f32_in> radii, float radius,
     cam.height = height;
 
     samples_guard smp;
-    rbft_error e;
-    rbft_status sampled;
-    const int values_signed = rbft_values_signed(&p);
+    rbf_io_error e;
+    rbf_status sampled;
+    const int values_signed = rbf_particle_values_signed(&p);
     {
         nb::gil_scoped_release unlocked;
-        sampled = rbft_phi_sample(&p, &cam, width_px, height_px, sigma, kappa,
-                                  RBFT_CLASSIFY_RAYS, RBFT_CLASSIFY_STEPS, &smp.s, &e);
+        sampled = rbf_phi_sample(&p, &cam, width_px, height_px, sigma, kappa, RBF_PHI_RAYS,
+                                 RBF_PHI_STEPS, &smp.s, &e);
     }
-    if (sampled == RBFT_ERR_ARGUMENT && std::strstr(e.message, "fields["))
+    if (sampled == RBF_ERR_BAD_FIELD_ID)
         throw nb::value_error(("auto_classify: " + std::string(e.message)).c_str());
-    if (sampled != RBFT_OK) // a camera or size the render will refuse with the library's own message
+    if (sampled != RBF_OK) // a camera or size the render will refuse with the library's own message
         return nb::none();
-    float range[2], ranges[RBFT_MAX_FIELDS][2];
+    std::vector<float> store(2 * (size_t)num_fields);
+    float range[2], (*ranges)[2] = reinterpret_cast<float(*)[2]>(store.data());
     int is_signed = 0;
-    if (rbft_auto_ranges(&smp.s, (int)num_fields, values_signed, log_scale ? 1 : 0, range, ranges,
-                         &is_signed, &e) != RBFT_OK ||
+    if (rbf_auto_ranges(&smp.s, (int)num_fields, values_signed, log_scale ? 1 : 0, range, ranges,
+                        &is_signed, &e) != RBF_OK ||
         !(range[1] > range[0]) || (log_scale && !(range[0] > 0.0f)))
         return nb::none(); // nothing in view to measure: the caller keeps its default
     nb::list field_ranges;
     for (uint32_t m = 0; m < num_fields; ++m)
         field_ranges.append(nb::make_tuple(ranges[m][0], ranges[m][1]));
     const float a_max =
-        rbft_auto_peak_fields(&smp.s, (const float(*)[2])ranges, (int)num_fields, log_scale ? 1 : 0);
+        rbf_auto_peak(&smp.s, (const float(*)[2])ranges, (int)num_fields, log_scale ? 1 : 0);
     nb::dict out;
     out["range"] = nb::make_tuple(range[0], range[1]);
     out["field_ranges"] = field_ranges;

@@ -21,11 +21,11 @@ BUILD=${RBFVOL_BUILD:-$ROOT/build}
 TARGETS=${*:-"xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview select rbfp scene_file"}
 mkdir -p "$OUT"
 
-# The readers without the two files that need the core library (apply.c,
-# status_name.c); the reader targets need neither.
+# The readers without the files that need the core library (apply.c,
+# status_name.c, field_sample.c); the reader targets need none of them.
 IO_SRCS=""
 for f in "$ROOT"/lib/io/*.c; do
-  case "$(basename "$f")" in apply.c|status_name.c) ;; *) IO_SRCS="$IO_SRCS $f" ;; esac
+  case "$(basename "$f")" in apply.c|status_name.c|field_sample.c) ;; *) IO_SRCS="$IO_SRCS $f" ;; esac
 done
 HDF5_CFLAGS=$(pkg-config --cflags hdf5 2>/dev/null || echo "-I/usr/include/hdf5/serial")
 HDF5_LIBS=$(pkg-config --libs hdf5 2>/dev/null || echo "-L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5")
@@ -52,7 +52,7 @@ for t in $TARGETS; do
       under_test=$ROOT/tools/raw_particles.c
       [ "$t" = scene_file ] && under_test=$ROOT/tools/scene_file.c
       # the all-or-nothing writes of scene and raw files (lib/commit, in rbfvol_image)
-      srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/status_name.c $ROOT/lib/commit/commit_file.c $under_test"
+      srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/status_name.c $ROOT/lib/io/field_sample.c $ROOT/lib/commit/commit_file.c $under_test"
       extra="$BUILD/tools/librbftools.a $BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;
   esac
   echo "== fuzz_$t: build"

@@ -9,7 +9,7 @@ endif()
 # Debian's cmocka config sets CMOCKA_INCLUDE_DIR and CMOCKA_LIBRARIES only.
 find_package(cmocka REQUIRED)
 
-foreach(name scenes raw_particles particle_file scene_file colormaps_paths camera_fit tfn_auto legend
+foreach(name scenes raw_particles particle_file scene_file colormaps_paths camera_orbit classify legend
          mp4_check)
   add_executable(test_tools_${name} test_${name}.c)
   target_include_directories(test_tools_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
@@ -99,11 +99,6 @@ if(TARGET rbfrender)
   add_test(NAME tools_save_scene
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_save_scene.sh $<TARGET_FILE:rbfrender>
             ${PROJECT_SOURCE_DIR}/tests/io/data ${CMAKE_CURRENT_BINARY_DIR}/save_scene)
-endif()
-# The first-image test reads the readers' sample files.
-if(TARGET test_tools_tfn_auto)
-  target_compile_definitions(test_tools_tfn_auto PRIVATE
-    DATA_DIR="${PROJECT_SOURCE_DIR}/tests/io/data")
 endif()
 
 # Every output rbfrender writes (images, scene files, raw particles, MP4) against

@@ -1,15 +1,29 @@
-/* Low-resolution sampling of Phi along camera rays (field_sample.h). */
-#include "field_sample.h"
+/* Low-resolution sampling of Phi along camera rays (rbfvol_io.h: rbf_phi_sample),
+ * for transfer-function ranges chosen from the data. A uniform grid of its own
+ * finds the particles near a sample: the scene's BVH and the reference's grid
+ * need a committed scene, and this runs on a container before any scene. */
+#include "io_internal.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "camera_fit.h"
-
 #define PI_D 3.14159265358979323846
 #define GRID_MAX 64               /* cells per axis at most */
 #define INSERT_MAX (32u << 20)    /* particle-in-cell entries at most */
+
+/* The particles as the sampler reads them: float centres (the container's, or
+ * a copy of its doubles), radii, values, field ids. */
+typedef struct cloud {
+    size_t n;
+    const float *xyz;
+    const float *radii;
+    float radius;
+    const float *values;
+    float value;
+    const uint32_t *fields;
+    uint32_t num_fields;
+} cloud;
 
 typedef struct grid {
     double lo[3], cell;
@@ -18,7 +32,7 @@ typedef struct grid {
     uint32_t *ids;
 } grid;
 
-static float radius_of(const rbft_particles *p, size_t i)
+static float radius_of(const cloud *p, size_t i)
 {
     return p->radii ? p->radii[i] : p->radius;
 }
@@ -32,7 +46,7 @@ static int cell_range(const grid *g, double c, double r, int a, int *c0, int *c1
 }
 
 /* Counting sort of particles into every cell their support touches. */
-static int grid_build(grid *g, const rbft_particles *p, float sigma, const double lo[3],
+static int grid_build(grid *g, const cloud *p, float sigma, const double lo[3],
                       const double hi[3])
 {
     double ext = 0.0, rsum = 0.0;
@@ -77,6 +91,7 @@ static int grid_build(grid *g, const rbft_particles *p, float sigma, const doubl
         if (total <= INSERT_MAX)
             break;
         free(g->start); /* big supports: coarser cells */
+        g->start = NULL;
         g->cell *= 2.0;
     }
     g->ids = (uint32_t *)malloc((total ? total : 1) * sizeof *g->ids);
@@ -116,8 +131,8 @@ static int grid_build(grid *g, const rbft_particles *p, float sigma, const doubl
 }
 
 /* Phi_m at x for every field into phi[0..num_fields). */
-static void eval(const grid *g, const rbft_particles *p, float sigma, float kappa,
-                 const double x[3], double *phi)
+static void eval(const grid *g, const cloud *p, float sigma, float kappa, const double x[3],
+                 double *phi)
 {
     int c[3], a;
     uint32_t k, j;
@@ -167,7 +182,7 @@ static int clip(const double o[3], const double d[3], const double lo[3], const 
     return *t1 > *t0;
 }
 
-static int push(rbft_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_t field)
+static int push(rbf_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_t field)
 {
     if (s->count == *cap) {
         size_t nc = *cap ? 2 * *cap : 4096;
@@ -212,78 +227,110 @@ static int camera_usable(const rbf_camera *cam)
         return 0;
     return cam->projection == RBF_ORTHOGRAPHIC
                ? isfinite(cam->height) && cam->height > 0.0
-               : isfinite(cam->fovy_degrees) && cam->fovy_degrees > 0.0 &&
-                     cam->fovy_degrees < 180.0;
+               : cam->projection == RBF_PERSPECTIVE && isfinite(cam->fovy_degrees) &&
+                     cam->fovy_degrees > 0.0 && cam->fovy_degrees < 180.0;
 }
 
-rbft_status rbft_phi_sample(const rbft_particles *p, const rbf_camera *cam, int width,
-                            int height, float sigma, float kappa, int res, int max_steps,
-                            rbft_phi_samples *out, rbft_error *err)
+/* Checks the arguments and fills *p from data (*tmp: a float copy of xyz64). */
+static rbf_status check_args(const rbf_particle_data *data, const rbf_camera *cam, int width,
+                             int height, float sigma, float kappa, int res, int max_steps,
+                             cloud *p, float **tmp, rbf_io_error *err)
 {
-    double lo[3], hi[3], fwd[3], right[3], up[3], diag = 0.0, tanh_, aspect, phi[RBFT_MAX_FIELDS];
-    grid g;
-    size_t cap = 0;
-    int a, i, j;
-    if (!p || !cam || !out || p->n == 0 || res < 1 || res > 1024 || max_steps < 1 ||
-        width < 1 || height < 1)
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "field sample: bad argument");
-    /* eval() sums into phi[RBFT_MAX_FIELDS] indexed by the field id: an id
+    size_t k;
+    if (!data || !cam)
+        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "field sample: %s is NULL",
+                       !data ? "data" : "camera");
+    if (!data->xyz && !data->xyz64)
+        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "field sample: data has no positions "
+                       "(xyz and xyz64 are NULL)");
+    if (data->n == 0)
+        return io_fail(err, RBF_ERR_NO_PARTICLES, 0, "field sample: data.n = 0: no particles");
+    if (res < 1 || res > 1024)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "field sample: res = %d not in [1, 1024]",
+                       res);
+    if (max_steps < 1)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "field sample: max_steps = %d must be "
+                       ">= 1", max_steps);
+    if (width < 1 || height < 1)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "field sample: %s = %d must be >= 1",
+                       width < 1 ? "width" : "height", width < 1 ? width : height);
+    if (!(sigma > 0.0f) || !isfinite(sigma))
+        return io_fail(err, RBF_ERR_BAD_SIGMA, 0, "field sample: sigma = %g must be finite "
+                       "and > 0", (double)sigma);
+    if (!isfinite(kappa))
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "field sample: kappa = %g must be finite",
+                       (double)kappa);
+    /* eval() sums into phi[RBF_PHI_MAX_FIELDS] indexed by the field id: an id
      * outside [0, num_fields) would write past it (a caller's array changed
      * after it was checked, say), so every id is checked here, where it is read. */
-    if (p->num_fields < 1 || p->num_fields > RBFT_MAX_FIELDS)
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "field sample: num_fields %u not in [1, %d]",
-                         (unsigned)p->num_fields, RBFT_MAX_FIELDS);
-    if (p->fields) {
-        size_t k;
-        for (k = 0; k < p->n; ++k)
-            if (p->fields[k] >= p->num_fields)
-                return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                                 "field sample: fields[%zu] = %u is not below num_fields %u", k,
-                                 (unsigned)p->fields[k], (unsigned)p->num_fields);
-    }
+    if (data->num_fields < 1 || data->num_fields > RBF_PHI_MAX_FIELDS)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "field sample: num_fields %u not in "
+                       "[1, %d]", (unsigned)data->num_fields, RBF_PHI_MAX_FIELDS);
+    if (data->field)
+        for (k = 0; k < data->n; ++k)
+            if (data->field[k] >= data->num_fields)
+                return io_fail(err, RBF_ERR_BAD_FIELD_ID, 0, "field sample: fields[%zu] = %u "
+                               "is not below num_fields %u", k, (unsigned)data->field[k],
+                               (unsigned)data->num_fields);
     if (!camera_usable(cam))
-        return rbft_fail(err, RBFT_ERR_ARGUMENT,
-                         "field sample: the camera gives no rays (eye at look_at, up along "
-                         "the view, a field of view or height not > 0, or not finite)");
-    memset(out, 0, sizeof *out);
-    memset(&g, 0, sizeof g);
-    rbft_support_box(p, sigma, lo, hi);
-    for (a = 0; a < 3; ++a) {
-        lo[a] -= 1e-6 * (fabs(lo[a]) + 1e-30);
-        hi[a] += 1e-6 * (fabs(hi[a]) + 1e-30);
-        diag += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+        return io_fail(err, RBF_ERR_BAD_CAMERA, 0, "field sample: the camera gives no rays "
+                       "(eye at look_at, up along the view, a field of view or height not "
+                       "> 0, or not finite)");
+    p->n = data->n;
+    p->xyz = data->xyz;
+    if (!p->xyz) { /* positions read in double: the sampler's float copy */
+        float *f = (float *)malloc(3 * data->n * sizeof *f);
+        if (!f)
+            return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "field sample: out of memory");
+        for (k = 0; k < 3 * data->n; ++k)
+            f[k] = (float)data->xyz64[k];
+        *tmp = f;
+        p->xyz = f;
     }
-    diag = sqrt(diag);
-    if (!grid_build(&g, p, sigma, lo, hi)) {
-        free(g.start);
-        free(g.ids);
-        return rbft_fail(err, RBFT_ERR_MEMORY, "field sample: out of memory");
-    }
-    /* camera basis */
+    p->radii = data->radius;
+    p->radius = data->const_radius;
+    p->values = data->value;
+    p->value = data->const_value;
+    p->fields = data->field;
+    p->num_fields = data->num_fields;
+    return RBF_OK;
+}
+
+/* The camera's unit forward, right and up. */
+static void camera_basis(const rbf_camera *cam, double fwd[3], double right[3], double up[3])
+{
+    double l, m;
+    int a;
     for (a = 0; a < 3; ++a)
         fwd[a] = cam->look_at[a] - cam->eye[a];
-    {
-        double l = sqrt(fwd[0] * fwd[0] + fwd[1] * fwd[1] + fwd[2] * fwd[2]), m;
-        for (a = 0; a < 3; ++a)
-            fwd[a] /= l;
-        right[0] = fwd[1] * cam->up[2] - fwd[2] * cam->up[1];
-        right[1] = fwd[2] * cam->up[0] - fwd[0] * cam->up[2];
-        right[2] = fwd[0] * cam->up[1] - fwd[1] * cam->up[0];
-        m = sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
-        for (a = 0; a < 3; ++a)
-            right[a] /= m;
-        up[0] = right[1] * fwd[2] - right[2] * fwd[1];
-        up[1] = right[2] * fwd[0] - right[0] * fwd[2];
-        up[2] = right[0] * fwd[1] - right[1] * fwd[0];
-    }
-    aspect = (double)width / (double)height;
-    tanh_ = tan(0.5 * cam->fovy_degrees * PI_D / 180.0);
-    out->num_rays = res * res;
-    out->step = (float)(diag / max_steps);
+    l = sqrt(fwd[0] * fwd[0] + fwd[1] * fwd[1] + fwd[2] * fwd[2]);
+    for (a = 0; a < 3; ++a)
+        fwd[a] /= l;
+    right[0] = fwd[1] * cam->up[2] - fwd[2] * cam->up[1];
+    right[1] = fwd[2] * cam->up[0] - fwd[0] * cam->up[2];
+    right[2] = fwd[0] * cam->up[1] - fwd[1] * cam->up[0];
+    m = sqrt(right[0] * right[0] + right[1] * right[1] + right[2] * right[2]);
+    for (a = 0; a < 3; ++a)
+        right[a] /= m;
+    up[0] = right[1] * fwd[2] - right[2] * fwd[1];
+    up[1] = right[2] * fwd[0] - right[0] * fwd[2];
+    up[2] = right[0] * fwd[1] - right[1] * fwd[0];
+}
+
+/* Marches every ray of the res x res grid and keeps the nonzero Phi_m. */
+static int march(const grid *g, const cloud *p, const rbf_camera *cam, double aspect,
+                 float sigma, float kappa, int res, const double lo[3], const double hi[3],
+                 rbf_phi_samples *out)
+{
+    double fwd[3], right[3], up[3], phi[RBF_PHI_MAX_FIELDS];
+    double tanh_ = tan(0.5 * cam->fovy_degrees * PI_D / 180.0);
+    size_t cap = 0;
+    int a, i, j;
+    camera_basis(cam, fwd, right, up);
     for (j = 0; j < res; ++j)
         for (i = 0; i < res; ++i) {
             double sx = (2.0 * (i + 0.5) / res - 1.0) * aspect, sy = 1.0 - 2.0 * (j + 0.5) / res;
-            double o[3], d[3], t0, t1, t;
+            double o[3], d[3], t0, t1, t, l;
             for (a = 0; a < 3; ++a) {
                 if (cam->projection == RBF_ORTHOGRAPHIC) {
                     o[a] = cam->eye[a] + 0.5 * cam->height * (sx * right[a] + sy * up[a]);
@@ -293,11 +340,9 @@ rbft_status rbft_phi_sample(const rbft_particles *p, const rbf_camera *cam, int 
                     d[a] = fwd[a] + tanh_ * (sx * right[a] + sy * up[a]);
                 }
             }
-            {
-                double l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-                for (a = 0; a < 3; ++a)
-                    d[a] /= l;
-            }
+            l = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+            for (a = 0; a < 3; ++a)
+                d[a] /= l;
             if (!clip(o, d, lo, hi, &t0, &t1))
                 continue;
             for (t = t0 + 0.5 * out->step; t < t1; t += out->step) {
@@ -305,23 +350,65 @@ rbft_status rbft_phi_sample(const rbft_particles *p, const rbf_camera *cam, int 
                 uint32_t f;
                 for (a = 0; a < 3; ++a)
                     x[a] = o[a] + t * d[a];
-                eval(&g, p, sigma, kappa, x, phi);
+                eval(g, p, sigma, kappa, x, phi);
                 for (f = 0; f < p->num_fields; ++f)
                     if (phi[f] != 0.0 &&
-                        !push(out, &cap, (float)phi[f], (uint32_t)(j * res + i), f)) {
-                        free(g.start);
-                        free(g.ids);
-                        rbft_phi_samples_free(out);
-                        return rbft_fail(err, RBFT_ERR_MEMORY, "field sample: out of memory");
-                    }
+                        !push(out, &cap, (float)phi[f], (uint32_t)(j * res + i), f))
+                        return 0;
             }
         }
-    free(g.start);
-    free(g.ids);
-    return RBFT_OK;
+    return 1;
 }
 
-void rbft_phi_samples_free(rbft_phi_samples *s)
+rbf_status rbf_phi_sample(const rbf_particle_data *data, const rbf_camera *camera, int width,
+                          int height, float sigma, float kappa, int res, int max_steps,
+                          rbf_phi_samples *out, rbf_io_error *err)
+{
+    rbf_io_error local;
+    double lo[3], hi[3], diag = 0.0;
+    cloud p;
+    grid g;
+    float *tmp = NULL;
+    rbf_status st;
+    int a;
+    if (!err)
+        err = &local;
+    io_error_reset(err, NULL);
+    if (!out)
+        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "field sample: out is NULL");
+    memset(out, 0, sizeof *out);
+    memset(&p, 0, sizeof p);
+    if ((st = check_args(data, camera, width, height, sigma, kappa, res, max_steps, &p, &tmp,
+                         err)) != RBF_OK)
+        return st;
+    if ((st = rbf_support_box(p.n, p.xyz, p.radii, p.radius, sigma, 0, lo, hi, NULL)) != RBF_OK) {
+        free(tmp);
+        return io_fail(err, st, 0, "field sample: %s", rbf_last_error());
+    }
+    for (a = 0; a < 3; ++a) {
+        lo[a] -= 1e-6 * (fabs(lo[a]) + 1e-30);
+        hi[a] += 1e-6 * (fabs(hi[a]) + 1e-30);
+        diag += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+    }
+    diag = sqrt(diag);
+    memset(&g, 0, sizeof g);
+    out->num_rays = res * res;
+    out->step = (float)(diag / max_steps);
+    if (!grid_build(&g, &p, sigma, lo, hi) ||
+        !march(&g, &p, camera, (double)width / (double)height, sigma, kappa, res, lo, hi, out)) {
+        free(g.start);
+        free(g.ids);
+        free(tmp);
+        rbf_phi_samples_free(out);
+        return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "field sample: out of memory");
+    }
+    free(g.start);
+    free(g.ids);
+    free(tmp);
+    return RBF_OK;
+}
+
+void rbf_phi_samples_free(rbf_phi_samples *s)
 {
     if (!s)
         return;
@@ -329,16 +416,4 @@ void rbft_phi_samples_free(rbft_phi_samples *s)
     free(s->ray);
     free(s->field);
     memset(s, 0, sizeof *s);
-}
-
-static int cmp_float(const void *a, const void *b)
-{
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
-}
-
-float rbft_quantile(float *v, size_t n, double q)
-{
-    qsort(v, n, sizeof *v, cmp_float);
-    return v[(size_t)(q * (double)(n - 1) + 0.5)];
 }
