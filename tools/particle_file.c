@@ -1,4 +1,4 @@
-/* Loading particle files: raw .rbfp here, everything else through rbfvol_io. */
+/* Loading particle files of every format, raw .rbfp too, through rbfvol_io. */
 #include "particle_file.h"
 
 #include <errno.h>
@@ -8,13 +8,6 @@
 #include <string.h>
 
 #include "cli_parse.h"
-#include "raw_particles.h"
-
-static int ends_with(const char *s, const char *suffix)
-{
-    size_t n = strlen(s), m = strlen(suffix);
-    return n >= m && strcmp(s + n - m, suffix) == 0;
-}
 
 /* Index of s in names[0..count), or -1. */
 static int pick(const char *s, const char *const *names, int count)
@@ -26,21 +19,27 @@ static int pick(const char *s, const char *const *names, int count)
     return -1;
 }
 
-/* A --format name: rbfvol_io's (rbf_format_from_name: auto = 0, ...) or the tools'
- * own raw .rbfp (FORMAT_RAW); -1 if neither. */
-#define FORMAT_RAW 1000
-
-static int format_index(const char *format)
+/* rbfvol_io's format names but raw, ", "-separated: the tools name their own
+ * raw .rbfp apart, beside auto, in --help and in messages. */
+static const char *formats_but_raw(void)
 {
-    return strcmp(format, "raw") == 0 ? FORMAT_RAW : rbf_format_from_name(format);
+    static char list[256];
+    if (!list[0]) {
+        size_t len = 0;
+        int k;
+        for (k = 1; k < (int)RBF_FORMAT_RAW && len < sizeof list; ++k)
+            len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", k > 1 ? ", " : "",
+                                    rbf_format_name((rbf_format)k));
+    }
+    return list;
 }
 
 rbft_status rbft_format_check(const char *format, rbft_error *err)
 {
-    if (!format || format_index(format) < 0)
+    if (!format || rbf_format_from_name(format) < 0)
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "unknown format '%s' (expected auto, raw, %s)", format ? format : "",
-                         rbf_format_list());
+                         formats_but_raw());
     return RBFT_OK;
 }
 
@@ -79,6 +78,9 @@ static rbft_status take_data(const char *path, rbf_particle_data *dp, rbft_parti
     out->num_fields = d.num_fields;
     out->attribute = d.attribute;
     free(d.labels); /* asked for by no tool; NULL unless a caller set keep_labels */
+    if (d.format == RBF_FORMAT_RAW && d.field_names) /* .rbfp names no field: "" stays */
+        for (f = 0; f < d.num_fields; ++f)
+            d.field_names[f][0] = '\0';
     /* the one line the dropped sites are worth (docs/formats.md) */
     if (d.virtual_sites)
         fprintf(stderr, "%s: dropped %zu virtual sites (massless M, MW, LP, EP of 4- and "
@@ -137,9 +139,7 @@ rbft_status rbft_load_particles(const char *path, const char *format,
     memset(out, 0, sizeof *out);
     if ((st = rbft_format_check(format ? format : "auto", err)) != RBFT_OK)
         return st;
-    k = format_index(format ? format : "auto");
-    if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp")))
-        return rbft_raw_read(path, out, err);
+    k = rbf_format_from_name(format ? format : "auto");
     return load_io(path, (rbf_format)k, opt, out, err);
 }
 
@@ -252,7 +252,7 @@ rbft_status rbft_particles_check(const rbft_particles *p, const char *source, rb
 struct rbft_trajectory {
     const char *path;
     rbf_read_options opt;
-    rbf_trajectory *io; /* NULL for a raw file */
+    rbf_trajectory *io;
     size_t frames;
 };
 
@@ -274,10 +274,8 @@ rbft_status rbft_trajectory_open(const char *path, const char *format,
         return rbft_fail(err, RBFT_ERR_MEMORY, "trajectory: out of memory");
     t->path = path;
     t->opt = opt ? *opt : rbf_read_options_default();
-    k = format_index(format ? format : "auto");
-    if (k == FORMAT_RAW || (k == 0 && ends_with(path, ".rbfp"))) {
-        t->frames = 1;
-    } else {
+    k = rbf_format_from_name(format ? format : "auto");
+    {
         rbf_io_error ioe;
         char buf[600];
         t->opt.format = (rbf_format)k;
@@ -308,8 +306,6 @@ rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particle
     if (frame >= t->frames)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s: frame %zu of %zu (frames count from 0)",
                          t->path, frame, t->frames);
-    if (!t->io)
-        return rbft_raw_read(t->path, out, err);
     memset(&ioe, 0, sizeof ioe);
     if (rbf_trajectory_read(t->io, frame, &d, &ioe) != RBF_OK)
         return rbft_fail(err, status_from_io(ioe.status), "%s",
@@ -498,7 +494,7 @@ const char *rbft_read_options_help(void)
     if (!help[0])
         snprintf(help, sizeof help, "  --format F          auto (default: .rbfp is raw, else by "
                  "extension), raw, or one of\n                      %s\n"
-                 "                      (docs/formats.md)\n%s", rbf_format_list(),
+                 "                      (docs/formats.md)\n%s", formats_but_raw(),
                  read_options_help_rest);
     return help;
 }

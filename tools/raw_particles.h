@@ -1,5 +1,6 @@
-/* rbftools: the raw particle file (".rbfp"), a minimal documented binary layout
- * (see docs/tools.md). All numbers little-endian.
+/* rbftools: the writer of the raw particle file (".rbfp"), a minimal documented
+ * binary layout (docs/formats.md); rbfvol_io reads it (RBF_FORMAT_RAW, through
+ * rbf_read_particles and the tools' loader). All numbers little-endian.
  *
  *   offset size  field
  *   0      4     magic "RBFP"
@@ -28,10 +29,8 @@ extern "C" {
 #define RBFT_RAW_PER_PARTICLE_VALUE 2u
 #define RBFT_RAW_PER_PARTICLE_FIELD 4u
 
+/* Writes p to path, all or nothing (a failed or killed write keeps the old file). */
 rbft_status rbft_raw_write(const char *path, const rbft_particles *p, rbft_error *err);
-/* Reads a whole file into *out (zeroed on error). Checks magic, version,
- * flags, n <= RBFT_MAX_PARTICLES, exact length and field ids < num_fields. */
-rbft_status rbft_raw_read(const char *path, rbft_particles *out, rbft_error *err);
 
 #ifdef __cplusplus
 }

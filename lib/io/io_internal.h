@@ -263,6 +263,9 @@ rbf_status io_read_dcd(io_source *src, const rbf_read_options *opt, rbf_particle
                        rbf_io_error *err);
 rbf_status io_read_trr(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
+/* The raw .rbfp layout (read_rbfp.c). */
+rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                        rbf_io_error *err);
 rbf_status io_read_xtc(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
 rbf_status io_read_poscar(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,

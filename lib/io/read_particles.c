@@ -23,6 +23,7 @@ static const struct {
     {"xdatcar", "xdatcar"},
     {"trr", "trr"},
     {"xtc", "xtc"},
+    {"raw", "rbfp"},
 };
 
 /* VASP's files have fixed names and no extension: the name's start decides. */
@@ -178,6 +179,7 @@ static rbf_status run_format(io_source *src, const char *path, rbf_format f,
     case RBF_FORMAT_XDATCAR: return io_read_xdatcar(src, opt, out, err);
     case RBF_FORMAT_TRR: return io_read_trr(src, opt, out, err);
     case RBF_FORMAT_XTC: return io_read_xtc(src, opt, out, err);
+    case RBF_FORMAT_RAW: return io_read_rbfp(src, opt, out, err);
     default: return io_fail(err, RBF_IO_ERR_FORMAT, 0, "format cannot be read from here");
     }
 }

@@ -206,7 +206,8 @@ rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
         (st = io_pick_format(path, opt, &t->format, err)) == RBF_OK) {
         if (t->format == RBF_FORMAT_HDF5)
             st = find_series(t, err);
-        else if (t->format == RBF_FORMAT_NPY || t->format == RBF_FORMAT_LAMMPS_DATA)
+        else if (t->format == RBF_FORMAT_NPY || t->format == RBF_FORMAT_LAMMPS_DATA ||
+                 t->format == RBF_FORMAT_RAW)
             st = find_single(t, err);
         else
             st = index_frames(t, err);

@@ -4,8 +4,8 @@
 # copy of its seed corpus in tests/fuzz/corpus/<target>. Exits non-zero if any
 # target crashes or breaks an invariant (the harnesses abort on a broken one).
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
-# Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview)
-# and the selection language (select) need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file.c)
+# Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview rbfp)
+# and the selection language (select) need only lib/io; scene_file (tools/scene_file.c)
 # also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
 # default build/: run tools/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
@@ -42,16 +42,15 @@ for t in $TARGETS; do
   extra=""
   case $t in
     hdf5) max_len=16384 ;;
-    rbfp|scene_file)
+    scene_file)
       # The file under test is instrumented; the rest of the tools and the core
       # come uninstrumented from the Release build's static libraries.
       if [ ! -f "$BUILD/lib/librbfvol.a" ] || [ ! -f "$BUILD/tools/librbftools.a" ]; then
         echo "skip fuzz_$t: no $BUILD/lib/librbfvol.a or librbftools.a (build Release first)"
         continue
       fi
-      under_test=$ROOT/tools/raw_particles.c
-      [ "$t" = scene_file ] && under_test=$ROOT/tools/scene_file.c
-      # the all-or-nothing writes of scene and raw files (lib/commit, in rbfvol_image)
+      under_test=$ROOT/tools/scene_file.c
+      # the all-or-nothing writes of scene files (lib/commit, in rbfvol_image)
       srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/status_name.c $ROOT/lib/io/field_sample.c $ROOT/lib/commit/commit_file.c $under_test"
       extra="$BUILD/tools/librbftools.a $BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;
   esac

@@ -11,7 +11,7 @@ static void names_round_trip(void **state)
     assert_int_equal(rbf_format_from_name("auto"), RBF_FORMAT_AUTO);
     assert_int_equal(rbf_format_from_name("lammps-data"), RBF_FORMAT_LAMMPS_DATA);
     assert_int_equal(rbf_format_from_name("LAMMPS"), -1); /* names are exact */
-    assert_int_equal(rbf_format_from_name("raw"), -1);    /* the tools' own, not a reader */
+    assert_int_equal(rbf_format_from_name("raw"), RBF_FORMAT_RAW); /* the tools' .rbfp */
     assert_int_equal(rbf_format_from_name(NULL), -1);
     for (f = 1; strcmp(rbf_format_name((rbf_format)f), "unknown") != 0; f++) {
         const char *name = rbf_format_name((rbf_format)f);
@@ -29,6 +29,7 @@ static void extensions(void **state)
         {"run.lammpstrj.gz", RBF_FORMAT_LAMMPS}, {"s.xyz.bz2", RBF_FORMAT_XYZ},
         {"snap.hdf", RBF_FORMAT_HDF5},        {"in.lmp", RBF_FORMAT_LAMMPS_DATA},
         {"conf.gro", RBF_FORMAT_GRO},         {"p.npy", RBF_FORMAT_NPY},
+        {"cloud.rbfp", RBF_FORMAT_RAW},       {"cloud.rbfp.gz", RBF_FORMAT_RAW},
         {"dir.pdb/file", RBF_FORMAT_AUTO},    {"noext", RBF_FORMAT_AUTO},
         {"x.toolongextension", RBF_FORMAT_AUTO}, {"x.xy", RBF_FORMAT_AUTO}};
     size_t i;

@@ -1,5 +1,6 @@
-/* Raw particle files: round trips, and rejection of truncated, bad-magic,
- * bad-version, unknown-flag, trailing-byte and bad-field files. */
+/* The raw particle writer: round trips through the loader (which reads .rbfp
+ * with rbfvol_io), the documented layout byte by byte, and failed writes. (The
+ * reader's refusals of bad files: tests/io/test_io_rbfp.c.) */
 #define _POSIX_C_SOURCE 200809L
 #include <setjmp.h>
 #include <stdarg.h>
@@ -12,6 +13,7 @@
 
 #include <cmocka.h>
 
+#include "particle_file.h"
 #include "raw_particles.h"
 #include "test_util.h"
 
@@ -64,14 +66,6 @@ static unsigned char *slurp(const char *path, long *len)
     return buf;
 }
 
-static void spit(const char *path, const unsigned char *buf, long len)
-{
-    FILE *fp = fopen(path, "wb");
-    assert_non_null(fp);
-    assert_int_equal(fwrite(buf, 1, (size_t)len, fp), (size_t)len);
-    fclose(fp);
-}
-
 static void check_equal(const rbft_particles *a, const rbft_particles *b)
 {
     assert_int_equal(a->n, b->n);
@@ -101,7 +95,7 @@ static void test_round_trip_all_scenes(void **state)
         expect = (long)RBFT_RAW_HEADER_BYTES + 12L * 777 + (a.radii ? 4L * 777 : 0) +
                  (a.values ? 4L * 777 : 0) + (a.fields ? 4L * 777 : 0);
         assert_int_equal(file_size(f->path), expect);
-        assert_int_equal(rbft_raw_read(f->path, &b, &err), RBFT_OK);
+        assert_int_equal(rbft_load_particles(f->path, "auto", NULL, &b, &err), RBFT_OK);
         check_equal(&a, &b);
         rbft_particles_free(&a);
         rbft_particles_free(&b);
@@ -141,73 +135,11 @@ static void test_round_trip_constants_and_layout(void **state)
         assert_true(r == 0.125f);
     }
     free(buf);
-    assert_int_equal(rbft_raw_read(f->path, &b, NULL), RBFT_OK);
+    assert_int_equal(rbft_load_particles(f->path, "raw", NULL, &b, NULL), RBFT_OK);
     check_equal(&a, &b);
     assert_null(b.radii);
     rbft_particles_free(&a);
     rbft_particles_free(&b);
-}
-
-/* Writes a valid clustered file, lets `mutate` change it, expects FORMAT. */
-static void expect_format_error(fixture *f, void (*mutate)(unsigned char *, long *),
-                                const char *needle)
-{
-    rbft_particles a, b;
-    rbft_error err;
-    unsigned char *buf;
-    long len;
-    assert_int_equal(rbft_scene_generate(RBFT_SCENE_NANOSPHERE, 50, 1, &a, NULL), RBFT_OK);
-    assert_int_equal(rbft_raw_write(f->path, &a, NULL), RBFT_OK);
-    rbft_particles_free(&a);
-    buf = slurp(f->path, &len);
-    mutate(buf, &len);
-    spit(f->path, buf, len);
-    free(buf);
-    memset(&b, 0x55, sizeof b);
-    assert_int_equal(rbft_raw_read(f->path, &b, &err), RBFT_ERR_FORMAT);
-    assert_null(b.xyz); /* zeroed on error */
-    assert_int_equal(b.n, 0);
-    if (!strstr(err.message, needle))
-        fail_msg("message '%s' lacks '%s'", err.message, needle);
-}
-
-static void cut_one(unsigned char *b, long *len) { (void)b; *len -= 1; }
-static void cut_header(unsigned char *b, long *len) { (void)b; *len = 20; }
-static void cut_half(unsigned char *b, long *len) { (void)b; *len = 32 + (*len - 32) / 2; }
-static void bad_magic(unsigned char *b, long *len) { (void)len; b[0] = 'X'; }
-static void bad_version(unsigned char *b, long *len) { (void)len; b[4] = 2; }
-static void bad_flags(unsigned char *b, long *len) { (void)len; b[16] |= 8; }
-static void zero_n(unsigned char *b, long *len) { (void)len; memset(b + 8, 0, 8); }
-static void huge_n(unsigned char *b, long *len) { (void)len; b[15] = 0x7f; }
-static void zero_fields(unsigned char *b, long *len) { (void)len; memset(b + 20, 0, 4); }
-static void trailing(unsigned char *b, long *len) { b[*len] = 0; *len += 1; }
-static void bad_field_id(unsigned char *b, long *len) { b[*len - 4] = 9; }
-/* Header only, claiming 2^28 particles (the maximum): refused from the file size,
- * before the 4 GiB the header asks for would be allocated. */
-static void header_only_max_n(unsigned char *b, long *len)
-{
-    memset(b + 8, 0, 8);
-    b[11] = 0x10;
-    *len = 32;
-}
-
-static void test_rejects_bad_files(void **state)
-{
-    fixture *f = (fixture *)*state;
-    expect_format_error(f, cut_one, "truncated");
-    expect_format_error(f, cut_header, "truncated header");
-    expect_format_error(f, cut_half, "truncated");
-    expect_format_error(f, bad_magic, "bad magic");
-    expect_format_error(f, bad_version, "version");
-    expect_format_error(f, bad_flags, "flag");
-    expect_format_error(f, zero_n, "out of range");
-    expect_format_error(f, huge_n, "out of range");
-    expect_format_error(f, zero_fields, "num_fields");
-    expect_format_error(f, trailing, "trailing");
-    expect_format_error(f, bad_field_id, "field id");
-    expect_format_error(f, header_only_max_n,
-                        "truncated (header says 268435456 particles");
-    expect_format_error(f, cut_one, "the file has");
 }
 
 static void test_io_errors(void **state)
@@ -217,13 +149,12 @@ static void test_io_errors(void **state)
     rbft_error err;
     char missing[700];
     join_path(missing, sizeof missing, f->dir, "does-not-exist.rbfp");
-    assert_int_equal(rbft_raw_read(missing, &q, &err), RBFT_ERR_IO);
+    assert_int_equal(rbft_load_particles(missing, "auto", NULL, &q, &err), RBFT_ERR_IO);
     assert_non_null(strstr(err.message, "does-not-exist"));
     assert_int_equal(rbft_scene_generate(RBFT_SCENE_UNIFORM, 10, 1, &p, NULL), RBFT_OK);
     join_path(missing, sizeof missing, f->dir, "no/such/dir/p.rbfp");
     assert_int_equal(rbft_raw_write(missing, &p, &err), RBFT_ERR_IO);
     assert_int_equal(rbft_raw_write(NULL, &p, &err), RBFT_ERR_ARGUMENT);
-    assert_int_equal(rbft_raw_read(NULL, &q, &err), RBFT_ERR_ARGUMENT);
     rbft_particles_free(&p);
 }
 
@@ -232,7 +163,6 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_round_trip_all_scenes, setup, teardown),
         cmocka_unit_test_setup_teardown(test_round_trip_constants_and_layout, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_rejects_bad_files, setup, teardown),
         cmocka_unit_test_setup_teardown(test_io_errors, setup, teardown),
     };
     return cmocka_run_group_tests_name("tools_raw_particles", tests, NULL, NULL);
