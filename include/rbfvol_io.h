@@ -386,9 +386,16 @@ typedef struct rbf_colormap {
  * at v1: matplotlib's "viridis", "inferno", "hot" (our "heat") and "gray" ("grey"),
  * their sRGB tables decoded to linear at control points chosen so that linear
  * interpolation stays within half an 8-bit step of matplotlib's 256 colours once
- * encoded (lib/io/gen_tables.py). */
+ * encoded (lib/io/gen_tables.py); and the ramps "cool" (transparent black, cyan,
+ * magenta), "rainbow" (transparent black, blue, cyan, green, yellow, red) and
+ * "diverging" (alias "coolwarm": Moreland's blue, grey, red, for signed fields),
+ * their sRGB colours sampled at 33 points, each decoded. Names are matched
+ * without case; an unknown one is RBF_ERR_BAD_PARAMETER listing them. */
 rbf_status rbf_colormap_builtin(const char *name, float v0, float v1, float a0, float a1,
                                 rbf_colormap *out, rbf_io_error *err);
+/* The built-in maps' names, ", "-separated, aliases left out: "viridis, inferno,
+ * heat, grey, cool, rainbow, diverging". */
+const char *rbf_colormap_names(void);
 /* ParaView colour-map JSON (a list of maps or one map object): RGBPoints gives the
  * colours (sRGB, as ParaView writes them; decoded to linear at every point), Points (x, opacity, midpoint, sharpness) the opacity; without Points the
  * opacity is a0..a1 as above. Takes the map named `name` (NULL: the first). If v0 < v1

@@ -91,9 +91,10 @@ typedef struct rbft_tfns {
 int rbft_tfns_view(const rbft_tfns *set, rbf_tfn views[RBFT_MAX_FIELDS]);
 
 /* A colour map by name over [x0, x1], opacity rising linearly from 0 at x0 to
- * a_max at x1: rbfvol_io's built-ins "viridis", "inferno", "heat" (alias "hot"),
- * "grey" (alias "gray"), and the tools' "cool" and "rainbow" (transparent black
- * at x0). Implemented in tfn_colormap.c, which also reads ParaView JSON maps. */
+ * a_max at x1: rbfvol_io's built-ins (rbf_colormap_builtin: "viridis",
+ * "inferno", "heat" (alias "hot"), "grey" (alias "gray"), "cool", "rainbow",
+ * "diverging" (alias "coolwarm")). Implemented in tfn_colormap.c, which also
+ * reads ParaView JSON maps. */
 rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
                           rbf_tfn_point points[RBFT_MAX_TFN_POINTS], int *num_points,
                           rbft_error *err);

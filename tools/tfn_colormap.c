@@ -1,5 +1,5 @@
 /* Colour maps as transfer functions: rbfvol_io's built-ins and ParaView JSON,
- * plus the two ramps rbfvol_io lacks ("cool", "rainbow"). */
+ * in lists per field, plus the tools' solid per-field colours (cpk, category). */
 #include "tfn_colormap.h"
 
 #include <math.h>
@@ -10,52 +10,10 @@
 #include "rbfvol_io.h"
 #include "particle_file.h"
 
-typedef struct ramp {
-    const char *name;
-    int n;
-    int from_black; /* 1: a transparent black point precedes the colours */
-    float rgb[5][3];
-} ramp;
-
-/* Only maps rbfvol_io does not have; every other colour table lives there.
- * "diverging" is Moreland's cool-warm (blue, grey, red) for signed fields. */
-static const ramp tool_ramps[] = {
-    {"cool", 2, 1, {{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 1.0f}}},
-    {"rainbow", 5, 1,
-     {{0.1f, 0.2f, 1.0f}, {0.0f, 0.9f, 1.0f}, {0.2f, 1.0f, 0.2f}, {1.0f, 0.9f, 0.0f},
-      {1.0f, 0.15f, 0.05f}}},
-    {"diverging", 5, 0,
-     {{0.230f, 0.299f, 0.754f}, {0.552f, 0.690f, 0.996f}, {0.866f, 0.866f, 0.866f},
-      {0.956f, 0.604f, 0.486f}, {0.706f, 0.016f, 0.150f}}},
-};
-
 const char *rbft_tfn_ramp_names(void)
 {
     return "viridis inferno heat grey cool rainbow diverging, cpk (per-element colours), "
            "category (a distinct colour per field)";
-}
-
-/* The colours over [x0, x1] (after a transparent black point if from_black),
- * opacity linear from 0 to a_max. The ramp's colours are sRGB, interpolated in
- * sRGB as their authors meant; it is sampled at RAMP_SAMPLES points and each
- * sample decoded to linear light, where the renderer interpolates on. */
-#define RAMP_SAMPLES 33
-static void tool_ramp(const ramp *rp, float x0, float x1, float a_max, rbf_tfn_point *pts,
-                      int *num_points)
-{
-    int i, c, k = rp->from_black, n = rp->n + k;
-    for (i = 0; i < RAMP_SAMPLES; ++i) {
-        float t = (float)i / (float)(RAMP_SAMPLES - 1), at = t * (float)(n - 1), f;
-        int j = (int)at < n - 1 ? (int)at : n - 2;
-        f = at - (float)j;
-        pts[i].x = i == RAMP_SAMPLES - 1 ? x1 : x0 + (x1 - x0) * t;
-        for (c = 0; c < 3; ++c) {
-            float a = j - k < 0 ? 0.0f : rp->rgb[j - k][c], b = rp->rgb[j + 1 - k][c];
-            pts[i].rgba[c] = rbf_srgb_to_linear(a + f * (b - a));
-        }
-        pts[i].rgba[3] = a_max * t;
-    }
-    *num_points = RAMP_SAMPLES;
 }
 
 /* Copies map (opacity times a_scale) into pts, resampling evenly if it is long. */
@@ -105,7 +63,6 @@ rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
     rbf_colormap map;
     rbf_io_error ioe;
     rbf_status st;
-    size_t r;
     if (!name || !points || !num_points)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "tf ramp: NULL argument");
     if (!(x1 > x0) || !isfinite(x0) || !isfinite(x1) || !isfinite(x1 - x0))
@@ -116,16 +73,8 @@ rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "colour map '%s': the peak opacity %g must be finite and >= 0", name,
                          (double)a_max);
-    for (r = 0; r < sizeof tool_ramps / sizeof tool_ramps[0]; ++r)
-        if (strcmp(tool_ramps[r].name, name) == 0) {
-            tool_ramp(&tool_ramps[r], x0, x1, a_max, points, num_points);
-            return RBFT_OK;
-        }
     memset(&ioe, 0, sizeof ioe);
-    if (strcmp(name, "coolwarm") == 0)
-        return rbft_tfn_ramp("diverging", x0, x1, a_max, points, num_points, err);
-    st = rbf_colormap_builtin(strcmp(name, "hot") == 0 ? "heat" : name, x0, x1, 0.0f, a_max,
-                              &map, &ioe);
+    st = rbf_colormap_builtin(name, x0, x1, 0.0f, a_max, &map, &ioe);
     if (st == RBF_ERR_BAD_PARAMETER)
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "unknown colour map '%s' (expected %s, or FILE.json[:MAP])", name,

@@ -2,9 +2,9 @@
  *
  * A colour-map entry is
  *   - a name: rbfvol_io's built-ins "viridis", "inferno", "heat" (alias "hot"),
- *     "grey" (alias "gray"), or the tools' own "cool", "rainbow" and
- *     "diverging" (alias "coolwarm": blue, grey, red, for signed fields)
- *     (rbft_tfn_ramp in scenes.h);
+ *     "grey" (alias "gray"), "cool", "rainbow" and "diverging" (alias
+ *     "coolwarm": blue, grey, red, for signed fields) (rbf_colormap_builtin,
+ *     through rbft_tfn_ramp in scenes.h);
  *   - or "PATH.json" / "PATH.json:MAP": the first map (or the one named MAP) of a
  *     ParaView colour-map file, its x range rescaled onto [x0, x1].
  * Colours are linear RGB: every table (built-in, the tools' ramps, JSON) is sRGB

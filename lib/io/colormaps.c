@@ -1,5 +1,6 @@
-/* Colour maps as rbf_tfn control points: built-ins (viridis, inferno, heat, grey)
- * and ParaView's colour-map JSON (File > Export of the colour map editor):
+/* Colour maps as rbf_tfn control points: built-ins (matplotlib's viridis,
+ * inferno, heat, grey as tables; the ramps cool, rainbow, diverging) and
+ * ParaView's colour-map JSON (File > Export of the colour map editor):
  *   [{"Name": "...", "RGBPoints": [x, r, g, b, ...], "Points": [x, a, mid, sharp, ...]}]
  * Midpoint/sharpness are ignored (opacity is linear between points). Both are
  * sRGB tables; the points they give are linear (rbf_srgb_to_linear). */
@@ -41,6 +42,61 @@ static rbf_status alloc_points(rbf_colormap *out, int n, rbf_io_error *err)
     return RBF_OK;
 }
 
+/* The ramps given by a few sRGB colours, evenly spaced (after a transparent
+ * black point if from_black). "diverging" is Moreland's cool-warm (blue, grey,
+ * red) for signed fields. */
+typedef struct ramp {
+    const char *name;
+    int n;
+    int from_black;
+    float rgb[5][3];
+} ramp;
+
+static const ramp ramps[] = {
+    {"cool", 2, 1, {{0.0f, 1.0f, 1.0f}, {1.0f, 0.0f, 1.0f}}},
+    {"rainbow", 5, 1,
+     {{0.1f, 0.2f, 1.0f}, {0.0f, 0.9f, 1.0f}, {0.2f, 1.0f, 0.2f}, {1.0f, 0.9f, 0.0f},
+      {1.0f, 0.15f, 0.05f}}},
+    {"diverging", 5, 0,
+     {{0.230f, 0.299f, 0.754f}, {0.552f, 0.690f, 0.996f}, {0.866f, 0.866f, 0.866f},
+      {0.956f, 0.604f, 0.486f}, {0.706f, 0.016f, 0.150f}}},
+};
+#define RAMP_SAMPLES 33
+
+/* Other spellings of the built-in names (matplotlib's, ParaView's). */
+static const struct {
+    const char *alias, *name;
+} aliases[] = {{"hot", "heat"}, {"gray", "grey"}, {"coolwarm", "diverging"}};
+
+const char *rbf_colormap_names(void)
+{
+    return "viridis, inferno, heat, grey, cool, rainbow, diverging";
+}
+
+/* A ramp sampled at RAMP_SAMPLES points: its sRGB colours interpolated in sRGB,
+ * as their authors meant, each sample decoded to linear light, where the
+ * renderer interpolates on. */
+static rbf_status ramp_points(const ramp *rp, float v0, float v1, float a0, float a1,
+                              rbf_colormap *out, rbf_io_error *err)
+{
+    int i, c, k = rp->from_black, n = rp->n + k;
+    rbf_status st;
+    if ((st = alloc_points(out, RAMP_SAMPLES, err)) != RBF_OK)
+        return st;
+    for (i = 0; i < RAMP_SAMPLES; ++i) {
+        float t = (float)i / (float)(RAMP_SAMPLES - 1), at = t * (float)(n - 1), f;
+        int j = (int)at < n - 1 ? (int)at : n - 2;
+        f = at - (float)j;
+        out->points[i].x = i == RAMP_SAMPLES - 1 ? v1 : v0 + t * (v1 - v0);
+        for (c = 0; c < 3; ++c) {
+            float a = j - k < 0 ? 0.0f : rp->rgb[j - k][c], b = rp->rgb[j + 1 - k][c];
+            out->points[i].rgba[c] = rbf_srgb_to_linear(a + f * (b - a));
+        }
+        out->points[i].rgba[3] = a0 + t * (a1 - a0);
+    }
+    return RBF_OK;
+}
+
 static int range_ok(float v0, float v1, float a0, float a1)
 {
     return isfinite(v0) && isfinite(v1) && v0 < v1 && isfinite(a0) && isfinite(a1) &&
@@ -63,13 +119,20 @@ rbf_status rbf_colormap_builtin(const char *name, float v0, float v1, float a0, 
     if (!range_ok(v0, v1, a0, a1))
         return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
                        "need v0 < v1 and finite opacities >= 0");
+    snprintf(out->name, sizeof out->name, "%s", name);
+    for (i = 0; i < (int)(sizeof aliases / sizeof aliases[0]); i++)
+        if (io_streq_nocase(name, aliases[i].alias))
+            name = aliases[i].name;
+    for (i = 0; i < (int)(sizeof ramps / sizeof ramps[0]); i++)
+        if (io_streq_nocase(name, ramps[i].name))
+            return ramp_points(&ramps[i], v0, v1, a0, a1, out, err);
     if (io_streq_nocase(name, "viridis")) { rows = rbf_cmap_viridis; n = RBF_CMAP_VIRIDIS_POINTS; }
     else if (io_streq_nocase(name, "inferno")) { rows = rbf_cmap_inferno; n = RBF_CMAP_INFERNO_POINTS; }
     else if (io_streq_nocase(name, "heat")) { rows = rbf_cmap_heat; n = RBF_CMAP_HEAT_POINTS; }
-    else if (io_streq_nocase(name, "grey") || io_streq_nocase(name, "gray")) { rows = rbf_cmap_grey; n = RBF_CMAP_GREY_POINTS; }
+    else if (io_streq_nocase(name, "grey")) { rows = rbf_cmap_grey; n = RBF_CMAP_GREY_POINTS; }
     else
-        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
-                       "unknown colour map '%.32s' (viridis, inferno, heat, grey)", name);
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "unknown colour map '%.32s' (%s)", name,
+                       rbf_colormap_names());
     if ((st = alloc_points(out, n, err)) != RBF_OK)
         return st;
     for (i = 0; i < n; i++) {
@@ -80,7 +143,6 @@ rbf_status rbf_colormap_builtin(const char *name, float v0, float v1, float a0, 
         out->points[i].rgba[3] = a0 + t * (a1 - a0);
     }
     out->points[n - 1].x = v1; /* exact end despite rounding */
-    snprintf(out->name, sizeof out->name, "%s", name);
     return RBF_OK;
 }
 

@@ -1,4 +1,5 @@
-/* Colour maps: built-ins and ParaView JSON (RGBPoints, Points, names, rescaling). */
+/* Colour maps: built-ins (tables and ramps, aliases) and ParaView JSON (RGBPoints,
+ * Points, names, rescaling). */
 #include "io_test.h"
 
 static void builtins(void **state)
@@ -114,10 +115,65 @@ static void paraview_errors(void **state)
     rbf_colormap_free(&m);
 }
 
+/* sRGB c decoded (the closed form). */
+static double lin(double c)
+{
+    return c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+}
+
+/* The ramps: cool is transparent black, then cyan at the middle sample, magenta
+ * at the end (its sRGB colours, decoded); rainbow's last colour at the end;
+ * diverging's grey at the middle, opacity a0..a1; the aliases give their maps;
+ * the names list every canonical name, and an unknown name's message lists it. */
+static void ramps(void **state)
+{
+    rbf_colormap m, a;
+    rbf_io_error e;
+    int i;
+    (void)state;
+    assert_int_equal(rbf_colormap_builtin("cool", 2, 4, 0, 8, &m, &e), RBF_OK);
+    assert_int_equal(m.num_points, 33);
+    assert_float_equal(m.points[0].x, 2.0f, 0);
+    assert_float_equal(m.points[32].x, 4.0f, 0);
+    for (i = 0; i < 3; i++)
+        assert_float_equal(m.points[0].rgba[i], 0.0f, 0);
+    assert_float_near(m.points[16].rgba[0], 0.0, 1e-7);
+    assert_float_near(m.points[16].rgba[1], 1.0, 1e-6);
+    assert_float_near(m.points[16].rgba[2], 1.0, 1e-6);
+    assert_float_near(m.points[32].rgba[0], 1.0, 1e-6);
+    assert_float_near(m.points[32].rgba[1], 0.0, 1e-7);
+    assert_float_near(m.points[8].rgba[1], lin(0.5), 1e-6); /* sRGB 0.5 between black and cyan */
+    for (i = 0; i < 33; i++)
+        assert_float_near(m.points[i].rgba[3], 8.0 * i / 32.0, 1e-5);
+    rbf_colormap_free(&m);
+    assert_int_equal(rbf_colormap_builtin("rainbow", 0, 1, 0, 1, &m, &e), RBF_OK);
+    assert_float_near(m.points[32].rgba[0], 1.0, 1e-6); /* its last colour: red (1, 0.15, 0.05) */
+    assert_float_near(m.points[32].rgba[1], lin(0.15), 1e-6);
+    assert_float_near(m.points[32].rgba[2], lin(0.05), 1e-6);
+    rbf_colormap_free(&m);
+    assert_int_equal(rbf_colormap_builtin("diverging", -1, 1, 0, 1, &m, &e), RBF_OK);
+    for (i = 0; i < 3; i++)
+        assert_float_near(m.points[16].rgba[i], lin(0.866), 1e-6);
+    assert_int_equal(rbf_colormap_builtin("coolwarm", -1, 1, 0, 1, &a, &e), RBF_OK);
+    assert_int_equal(a.num_points, m.num_points);
+    assert_memory_equal(a.points, m.points, (size_t)m.num_points * sizeof *m.points);
+    rbf_colormap_free(&a);
+    rbf_colormap_free(&m);
+    assert_int_equal(rbf_colormap_builtin("heat", 0, 1, 0, 1, &m, &e), RBF_OK);
+    assert_int_equal(rbf_colormap_builtin("hot", 0, 1, 0, 1, &a, &e), RBF_OK);
+    assert_memory_equal(a.points, m.points, (size_t)m.num_points * sizeof *m.points);
+    rbf_colormap_free(&a);
+    rbf_colormap_free(&m);
+    assert_string_equal(rbf_colormap_names(), "viridis, inferno, heat, grey, cool, rainbow, diverging");
+    assert_int_equal(rbf_colormap_builtin("jet", 0, 1, 0, 1, &m, &e), RBF_ERR_BAD_PARAMETER);
+    assert_non_null(strstr(e.message, rbf_colormap_names()));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(builtins), cmocka_unit_test(paraview), cmocka_unit_test(paraview_errors),
+        cmocka_unit_test(builtins), cmocka_unit_test(ramps), cmocka_unit_test(paraview),
+        cmocka_unit_test(paraview_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
