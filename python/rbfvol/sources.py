@@ -14,7 +14,14 @@ _RADIUS_MODES = {"auto": 0, "covalent": 1, "vdw": 2, "constant": 3, "column": 4,
 _VALUE_MODES = {"constant": 0, "column": 1, "mass": 2, "density": 3, "mass-density": 4}
 _FIELD_MODES = {"one": 0, "element": 1, "type": 2}
 _FORMATS = {"auto": 0, "xyz": 1, "pdb": 2, "lammps": 3, "hdf5": 4, "npy": 5, "gro": 6,
-            "lammps-data": 7, "dcd": 8, "poscar": 9, "xdatcar": 10, "trr": 11, "xtc": 12}
+            "lammps-data": 7, "dcd": 8, "poscar": 9, "xdatcar": 10, "trr": 11, "xtc": 12,
+            "raw": 13}
+# A column or side file given without its mode implies the mode, as rbfrender's
+# --radius-column, --value-column, --npy-values, --npy-radii and --npy-fields do.
+_IMPLIED_MODES = (("radius_column", "radius_mode", "column"), ("npy_radii", "radius_mode", "column"),
+                  ("value_column", "value_mode", "column"), ("npy_values", "value_mode", "column"),
+                  ("npy_fields", "field_mode", "type"))
+_DEFAULT_MODES = {"radius_mode": "auto", "value_mode": "constant", "field_mode": "one"}
 
 
 def _atoms_scene(positions, numbers, radius, radius_scale, by_element, value, **scene_kw):
@@ -101,21 +108,32 @@ def from_hdf5(snapshot, part_type=0, value="mass", smoothing_factor=None, **scen
     return Scene(positions, radii=radii, values=values, field_names=[f"PartType{part_type}"], **scene_kw)
 
 
-def read_file(path, format="auto", radius_mode="auto", value_mode="constant", field_mode="one",
+def read_file(path, format="auto", radius_mode=None, value_mode=None, field_mode=None,
               **options):
     """A Scene from any file the C readers take (XYZ, PDB, LAMMPS dump, HDF5,
     .npy, GROMACS .gro, LAMMPS data, DCD, VASP POSCAR/XDATCAR, GROMACS TRR and
-    XTC; docs/formats.md), read by rbfvol_io itself.
+    XTC, the tools' raw .rbfp; docs/formats.md), read by rbfvol_io itself, with
+    every read option rbfrender takes.
     format: "auto" (by extension), "xyz", "pdb", "lammps", "hdf5", "npy", "gro",
-    "lammps-data", "dcd", "poscar", "xdatcar", "trr", "xtc". Options as rbf_read_options: radius, radius_scale,
+    "lammps-data", "dcd", "poscar", "xdatcar", "trr", "xtc", "raw". Modes:
+    radius_mode (default "auto"), value_mode ("constant"), field_mode ("one");
+    radius_column or npy_radii given without radius_mode imply "column",
+    value_column or npy_values "column", npy_fields field_mode "type" (as
+    rbfrender's options). Options as rbf_read_options: radius, radius_scale,
     radius_column, smoothing_factor, value, value_column, unknown_element_ok,
-    frame, hdf5_part_type, hdf5_coordinates, npy_values, npy_radii,
+    frame, hdf5_part_type, hdf5_coordinates, npy_values, npy_radii, npy_fields,
     max_particles, attribute_column (a per-particle column kept as the Scene's
     attribute, for render(attribute_colormap=...)), select (keep only the atoms a
     selection such as "protein and not name H*" selects; docs/selections.md),
     keep_virtual_sites (keep TIP4P/TIP5P M, MW, LP sites, dropped by default).
     Reader errors raise RbfError with file and line."""
     opts = dict(options)
+    given = {"radius_mode": radius_mode, "value_mode": value_mode, "field_mode": field_mode}
+    for option, mode, implied in _IMPLIED_MODES:
+        if given[mode] is None and opts.get(option) is not None:
+            given[mode] = implied
+    radius_mode, value_mode, field_mode = (given[k] if given[k] is not None else _DEFAULT_MODES[k]
+                                           for k in ("radius_mode", "value_mode", "field_mode"))
     for key, table, given in (("format", _FORMATS, format), ("radius_mode", _RADIUS_MODES, radius_mode),
                               ("value_mode", _VALUE_MODES, value_mode),
                               ("field_mode", _FIELD_MODES, field_mode)):

@@ -569,7 +569,7 @@ nb::object view(T *data, size_t n, size_t cols, nb::handle owner)
 nb::dict read_particles(const std::string &path, nb::dict opts)
 {
     rbf_read_options o = rbf_read_options_default();
-    std::string radius_column, value_column, coords, npy_values, npy_radii, attribute_column, select;
+    std::string radius_column, value_column, coords, npy_values, npy_radii, npy_fields, attribute_column, select;
     for (auto [k, v] : opts) {
         std::string key = arg<std::string>(k, "a keyword", "a string");
         const std::string what = "read_file(): " + key;
@@ -590,6 +590,7 @@ nb::dict read_particles(const std::string &path, nb::dict opts)
         else if (key == "hdf5_coordinates") { coords = arg<std::string>(v, what, "a string"); o.hdf5_coordinates = coords.c_str(); }
         else if (key == "npy_values") { npy_values = arg<std::string>(v, what, "a string"); o.npy_values = npy_values.c_str(); }
         else if (key == "npy_radii") { npy_radii = arg<std::string>(v, what, "a string"); o.npy_radii = npy_radii.c_str(); }
+        else if (key == "npy_fields") { npy_fields = arg<std::string>(v, what, "a string"); o.npy_fields = npy_fields.c_str(); }
         else if (key == "attribute_column") { attribute_column = arg<std::string>(v, what, "a column name (a string)"); o.attribute_column = attribute_column.c_str(); }
         else if (key == "select") { select = arg<std::string>(v, what, "a selection (a string, docs/selections.md)"); o.select = select.c_str(); }
         else if (key == "max_particles") o.max_particles = arg<size_t>(v, what, "a non-negative integer");
