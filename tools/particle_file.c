@@ -111,6 +111,17 @@ rbf_particle_data rbft_particles_view(const rbft_particles *p)
     return d;
 }
 
+rbf_status rbft_particles_apply(const rbft_particles *p, rbf_scene *scene)
+{
+    rbf_particle_data d;
+    if (!p)
+        return RBF_ERR_NULL_ARGUMENT;
+    d = rbft_particles_view(p);
+    if (!d.field) /* no ids: one field, whatever num_fields says */
+        d.num_fields = 1;
+    return rbf_particle_data_apply(&d, scene);
+}
+
 static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
                            rbft_particles *out, rbft_error *err)
 {

@@ -136,26 +136,6 @@ void rbft_particles_free(rbft_particles *p)
     memset(p, 0, sizeof *p);
 }
 
-rbf_status rbft_particles_apply(const rbft_particles *p, rbf_scene *scene)
-{
-    rbf_status st;
-    if (!p || !scene)
-        return RBF_ERR_NULL_ARGUMENT;
-    st = rbf_scene_set_positions(scene, p->xyz, p->n);
-    if (st != RBF_OK)
-        return st;
-    st = p->radii ? rbf_scene_set_radii(scene, p->radii, p->n)
-                  : rbf_scene_set_radius(scene, p->radius);
-    if (st != RBF_OK)
-        return st;
-    st = p->values ? rbf_scene_set_values(scene, p->values, p->n)
-                   : rbf_scene_set_value(scene, p->value);
-    if (st != RBF_OK)
-        return st;
-    return rbf_scene_set_fields(scene, p->fields, p->fields ? p->n : 0,
-                                p->fields ? p->num_fields : 1);
-}
-
 /* --------------------------------------------------------------- uniform */
 static rbft_status gen_uniform(size_t n, rbft_rng *rng, rbft_particles *out, rbft_error *err)
 {

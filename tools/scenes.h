@@ -76,8 +76,9 @@ rbft_status rbft_scene_generate(rbft_scene_kind kind, uint64_t n, uint64_t seed,
                                 rbft_particles *out, rbft_error *err);
 
 /* Sets positions, radii, values and fields of an rbf_scene from p (the library
- * copies them). Does not commit. Returns the library status (message in
- * rbf_last_error()). */
+ * copies them) through rbfvol_io's rbf_particle_data_apply, the one apply
+ * function (particle_file.c; without field ids p is one field). Does not
+ * commit. Returns the library status (message in rbf_last_error()). */
 rbf_status rbft_particles_apply(const rbft_particles *p, rbf_scene *scene);
 
 /* A set of transfer functions, one per field, stored by value. */
