@@ -12,7 +12,6 @@ import numpy as np
 
 from . import _core
 
-BUILTIN = ("viridis", "inferno", "heat", "grey")
 # Per-element colours, one constant colour per field from its element name
 # (Scene.render(transfer_functions="cpk"), as rbfrender's --colormap cpk).
 CPK = "cpk"
@@ -50,10 +49,16 @@ def srgb_to_linear(c):
     return np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
 
 
+def _library_maps():
+    """The library's own colour maps (rbf_colormap_names), the one list of them."""
+    return tuple(n.strip() for n in _core.colormap_names().split(","))
+
+
 def colormap(name, v0=0.0, v1=1.0, a0=0.0, a1=1.0):
     """A named colour map over [v0, v1], opacity (extinction) rising linearly from
-    a0 at v0 to a1 at v1. The library's own maps (viridis, inferno, heat, grey)
-    come from rbfvol_io; a ParaView JSON file is "path.json" or "path.json:MAP";
+    a0 at v0 to a1 at v1. The library's own maps (viridis, inferno, heat, grey,
+    cool, rainbow, diverging: rbf_colormap_names) come from rbfvol_io, as
+    rbfrender's --colormap takes them; a ParaView JSON file is "path.json" or "path.json:MAP";
     any other name is looked up in matplotlib. "cpk" colours each field by its
     element, so it is given to Scene.render, which knows the fields' names."""
     if not isinstance(name, str):
@@ -62,7 +67,7 @@ def colormap(name, v0=0.0, v1=1.0, a0=0.0, a1=1.0):
     if name == CPK:
         raise ValueError("colour map 'cpk' colours each field by its element: give it to "
                          "Scene.render(transfer_functions='cpk') of a scene whose fields are elements")
-    if name in BUILTIN:
+    if name in _library_maps():
         return TransferFunction(_core.colormap_builtin(name, v0, v1, a0, a1))
     path, _, map_name = str(name).partition(".json")
     if _:
@@ -82,7 +87,7 @@ def from_matplotlib(cmap, v0=0.0, v1=1.0, a0=0.0, a1=1.0, samples=None):
         try:
             cmap = matplotlib.colormaps[cmap]
         except KeyError:
-            raise ValueError(f"unknown colour map {cmap!r}: the library's are {', '.join(BUILTIN)} "
+            raise ValueError(f"unknown colour map {cmap!r}: the library's are {', '.join(_library_maps())} "
                              f"and '{CPK}' (per element); a ParaView 'file.json[:MAP]'; or any "
                              "matplotlib colormap name") from None
     elif not callable(cmap):

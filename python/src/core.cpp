@@ -687,6 +687,7 @@ NB_MODULE(_core, m)
     rbfvol_bind_classify(m);
     m.def("read_particles", &read_particles, "path"_a, "options"_a);
     m.def("check_image_size", &check_image_size, "width"_a, "height"_a);
+    m.def("colormap_names", [] { return std::string(rbf_colormap_names()); });
     m.def("colormap_builtin", [](const std::string &name, float v0, float v1, float a0, float a1) {
         rbf_colormap map;
         rbf_io_error err;

@@ -75,3 +75,18 @@ def test_to_srgb8_and_display():
     assert tuple(out[0, 1]) == (0, 0, 255, 255)
     png = rbfvol.display(img)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_library_names_are_the_library_maps():
+    """colormap() takes every name rbf_colormap_names lists, as rbfrender does:
+    the library's points, the ramps included (cool starts transparent black,
+    where matplotlib's cool is cyan)."""
+    from rbfvol import _core
+    names = [n.strip() for n in _core.colormap_names().split(",")]
+    assert {"viridis", "cool", "rainbow", "diverging"} <= set(names)
+    for name in names:
+        tf = rbfvol.colormap(name, -1.0, 2.0, 0.0, 3.0)
+        np.testing.assert_array_equal(tf.points, _core.colormap_builtin(name, -1.0, 2.0, 0.0, 3.0))
+    cool = rbfvol.colormap("cool").points
+    assert cool.shape == (33, 5) and np.all(cool[0, 1:] == 0.0)
+    np.testing.assert_allclose(cool[16, 1:4], (0.0, 1.0, 1.0), atol=1e-6)
