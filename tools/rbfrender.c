@@ -8,7 +8,7 @@
  * Exit codes: 0 ok, 1 library or I/O error, 2 bad options or scene file. */
 #include "rbfrender.h"
 
-#include "camera_fit.h"
+#include "camera_orbit.h"
 #include "raw_particles.h"
 #include "scene_layers.h"
 

@@ -4,7 +4,7 @@
  * scene is checked later (rbfrender_checks.c). */
 #include "rbfrender.h"
 
-#include "camera_fit.h"
+#include "camera_orbit.h"
 #include "cli_parse.h"
 #include "legend.h"
 #include "overlay_scale.h"

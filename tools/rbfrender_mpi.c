@@ -22,7 +22,7 @@
 
 #include <mpi.h>
 
-#include "camera_fit.h"
+#include "camera_orbit.h"
 #include "particle_file.h"
 #include "paths.h"
 #include "rbfrender_mpi.h"

@@ -76,8 +76,9 @@ rbft_status rbft_scene_generate(rbft_scene_kind kind, uint64_t n, uint64_t seed,
                                 rbft_particles *out, rbft_error *err);
 
 /* Sets positions, radii, values and fields of an rbf_scene from p (the library
- * copies them). Does not commit. Returns the library status (message in
- * rbf_last_error()). */
+ * copies them) through rbfvol_io's rbf_particle_data_apply, the one apply
+ * function (particle_file.c; without field ids p is one field). Does not
+ * commit. Returns the library status (message in rbf_last_error()). */
 rbf_status rbft_particles_apply(const rbft_particles *p, rbf_scene *scene);
 
 /* A set of transfer functions, one per field, stored by value. */
@@ -91,9 +92,10 @@ typedef struct rbft_tfns {
 int rbft_tfns_view(const rbft_tfns *set, rbf_tfn views[RBFT_MAX_FIELDS]);
 
 /* A colour map by name over [x0, x1], opacity rising linearly from 0 at x0 to
- * a_max at x1: rbfvol_io's built-ins "viridis", "inferno", "heat" (alias "hot"),
- * "grey" (alias "gray"), and the tools' "cool" and "rainbow" (transparent black
- * at x0). Implemented in tfn_colormap.c, which also reads ParaView JSON maps. */
+ * a_max at x1: rbfvol_io's built-ins (rbf_colormap_builtin: "viridis",
+ * "inferno", "heat" (alias "hot"), "grey" (alias "gray"), "cool", "rainbow",
+ * "diverging" (alias "coolwarm")). Implemented in tfn_colormap.c, which also
+ * reads ParaView JSON maps. */
 rbft_status rbft_tfn_ramp(const char *name, float x0, float x1, float a_max,
                           rbf_tfn_point points[RBFT_MAX_TFN_POINTS], int *num_points,
                           rbft_error *err);
