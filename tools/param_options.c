@@ -97,12 +97,12 @@ rbft_status rbft_check_param_items(const rbft_desc *d, int scene_file, rbft_erro
     return RBFT_OK;
 }
 
-void rbft_param_options_help(FILE *f)
+void rbft_param_options_help(FILE *f, int (*takes)(const char *option))
 {
     for (size_t i = 0; i < sizeof options / sizeof options[0]; ++i) {
         const rbf_param_info *info = rbf_param_find(options[i].key);
         char range[160];
-        if (!info)
+        if (!info || (takes && !takes(options[i].option)))
             continue;
         rbf_param_range_text(info, range, sizeof range);
         fprintf(f, "  %-22s %s (default %g)\n  %-22s %s\n", options[i].option, range,

@@ -36,8 +36,10 @@ double rbft_param_value(const rbf_render_params *p, const char *key);
  * table; names are the options (scene_file 0) or 'render.KEY' (scene_file 1). */
 rbft_status rbft_check_param_items(const rbft_desc *d, int scene_file, rbft_error *err);
 
-/* rbfrender --help's lines for these options: range, default and doc from the table. */
-void rbft_param_options_help(FILE *f);
+/* The --help lines of these options (rbfrender, rbfbench, rbfview, rbfrender-mpi):
+ * each option's range, default and doc from the table, so a new row shows in every
+ * program's help. takes(option) says which ones the program has (NULL: all). */
+void rbft_param_options_help(FILE *f, int (*takes)(const char *option));
 /* The library's whole table as a Markdown table (rbfrender --list-params;
  * docs/library.md "Parameters" holds its output, checked by a test). */
 void rbft_param_table_markdown(FILE *f);

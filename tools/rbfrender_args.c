@@ -112,7 +112,7 @@ static void usage(FILE *f)
         "Exit status: 0 ok, 1 library or I/O error, 2 bad options or scene file.\n",
         rbft_read_options_help(), rbft_tfn_ramp_names(), rbft_analysis_usage);
     fprintf(f, "\nRender parameters (ranges and defaults: the library's table):\n");
-    rbft_param_options_help(f);
+    rbft_param_options_help(f, NULL);
 }
 
 int usage_error(const char *fmt, const char *a, const char *b)

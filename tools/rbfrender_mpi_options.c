@@ -71,7 +71,7 @@ static void usage(void)
            "  --quiet   -o, --output PATH (.png | .exr | .pfm | .raw)\n",
            rbft_read_options_help());
     printf("Numeric render parameters (the library's ranges):\n");
-    rbft_param_options_help(stdout);
+    rbft_param_options_help(stdout, NULL);
     printf("Refused (the message says why):");
     for (size_t i = 0; i < sizeof refused / sizeof refused[0]; ++i)
         printf(" --%s", refused[i].name);
