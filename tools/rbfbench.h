@@ -74,6 +74,10 @@ typedef struct options {
 int parse_args(int argc, char **argv, options *o);
 /* Prints "rbfbench: MESSAGE" and the usage to stderr; returns EXIT_USAGE. */
 int usage_error(const char *fmt, ...);
+/* Whether OPTION ("--dt") is one of the render parameters rbfbench takes. */
+int takes_param_option(const char *option);
+/* The --help text (rbfbench_report.c). */
+void print_usage(FILE *f);
 
 /* ----------------------------------------------------------- machine */
 double now_ms(void);

@@ -1,6 +1,6 @@
 /* rbfbench's command line: the options table, their parsing into `options`
  * (the render description's items into its command-line layer, o->cli, with
- * their set bits), --help, and the sweep's default values. */
+ * their set bits), and the sweep's default values (--help: rbfbench_report.c). */
 #define _POSIX_C_SOURCE 200809L
 
 #include <math.h>
@@ -22,89 +22,6 @@ const char *const sweep_names[SWEEP_COUNT] = {"none", "dt", "sigma", "alpha-ext"
                                               "buffer-len", "leaf-size", "kernel",
                                               "adaptive-steps", "amplitude-tolerance"};
 
-static void usage(FILE *f)
-{
-    fprintf(f,
-        "usage: rbfbench [options]\n"
-        "Times one scene through every supported SIMD backend (alternating them\n"
-        "frame by frame in one process) and reports ms/frame, speed-ups, samples/s,\n"
-        "evaluations/s, efficiency against the bare kernel rate, BVH build time,\n"
-        "memory, and error against the double-precision reference.\n"
-        "\n"
-        "Scene (default: --scene clustered --n 200000 --seed 1):\n"
-        "  --preset NAME       peer | clustered1m (docs/rbfbench.md); options override it\n"
-        "  --scene-file F.json render description (docs/tools.md): its scene, camera,\n"
-        "                      transfer functions and render parameters over the\n"
-        "                      preset; options override it (docs/rbfbench.md)\n"
-        "  --scene NAME        uniform | clustered | nanosphere\n"
-        "  --n N               number of particles (suffix k or M allowed: 1M)\n"
-        "  --seed S            generator seed\n"
-        "  --file PATH         particle file instead of a built-in scene (any format:\n"
-        "                      raw .rbfp, XYZ, PDB, LAMMPS, HDF5, .npy)\n"
-        "  --subset N          keep N particles of the scene or file, a random subset\n"
-        "                      seeded by --seed and nested across N (k/M suffixes); the\n"
-        "                      camera, transfer function and dt stay the full set's\n"
-        "%s"
-        "  --bvh-quality Q     low | medium | high      --leaf-size N (1..32)\n"
-        "\n"
-        "Rendering (defaults: the scene's preset dt, sigma 2, kappa 1, alpha-ext 0.99):\n"
-        "  --width W --height H   image size (default 1024 x 1024)\n"
-        "  --dt DT --sigma S --kappa K --alpha-ext A\n"
-        "  --buffer-len K --tile T\n"
-        "  --threads N         worker threads, rendering and BVH build (default 0 = one per core)\n"
-        "  --exp MODE          accurate | fast\n"
-        "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
-        "  --adaptive-steps F  steps grow with footprint and falling transmittance, up to\n"
-        "                      F dt (3, 9, 27, ...; docs/accuracy.md); 0: fixed dt\n"
-        "  --amplitude-tolerance E  supports end where a particle's term falls below E\n"
-        "                      times the transfer function's range (docs/accuracy.md)\n"
-        "  --target-error E    let the library choose sigma, dt, alpha-ext and exp for\n"
-        "                      this max abs error; the error check then measures it\n"
-        "                      against dt/8, sigma 6 (unless --converged is given)\n"
-        "  --colormap LIST     one colour map per field, comma-separated (the last\n"
-        "                      repeats): %s,\n"
-        "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
-        "\n"
-        "Measurement:\n"
-        "  --backends LIST     comma list of scalar,sse,avx2,avx512 or 'all'\n"
-        "                      (default all the CPU supports; sweeps: the widest)\n"
-        "  --frames N          timed frames per variant after one warm-up (default 7, >= 1)\n"
-        "  --kernel-seconds S  length of each bare-kernel measurement (default 0.3)\n"
-        "  --error-size W[xH]  resolution of the error check (default 128, same camera\n"
-        "                      and aspect)      --no-error   skip the error check\n"
-        "  --variants          time every kernel variant (lighting, attribute, exp,\n"
-        "                      radius kind, fields) on the scene, widest backend\n"
-        "                      (or each of --backends); wall and CPU ms per frame\n"
-        "  --variant-cases LIST  only these variants (implies --variants): lean,\n"
-        "                      lighting, attribute, lighting+attribute, exp-fast,\n"
-        "                      other-radius, other-radius+lighting, two-fields, all\n"
-        "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size |\n"
-        "                      kernel | adaptive-steps | amplitude-tolerance: ms/frame\n"
-        "                      and error for each value\n"
-        "  --values LIST       sweep values (comma list; dt: world units)\n"
-        "                      (--sweep kernel: gaussian,smooth; adaptive-steps: 1,3,9,27)\n"
-        "  --converged DT[,SIGMA]  'conv' errors against a reference at this dt, no\n"
-        "                      early termination, and each variant's own sigma and\n"
-        "                      kernel, or the truncated Gaussian at SIGMA\n"
-        "  --baseline grid     also time the structured-grid baseline (resampled,\n"
-        "                      trilinear ray casting) at each --grid-spacing H[,H...]\n"
-        "\n"
-        "Output:\n"
-        "  --json PATH|-  --csv PATH|-   machine-readable results (- = stdout; the\n"
-        "                      text table then goes to stderr)\n"
-        "  --progress | --no-progress    progress line on stderr (default: if a tty)\n"
-        "  --quiet             no text table (with --json/--csv)\n"
-        "  --drop-staged       commit with rbf_scene_set_keep_staged(scene, 0): the\n"
-        "                      staged copies are freed after commit (staged_bytes 0)\n"
-        "  --build-only        no rendering: commit the scene --frames times at each BVH\n"
-        "                      quality (low, medium, high alternating; or --bvh-quality)\n"
-        "                      and print build/commit wall ms, process CPU ms, particles/s\n"
-        "  -h, --help          this text\n"
-        "\n"
-        "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n",
-        rbft_read_options_help(), rbft_tfn_ramp_names());
-}
-
 int usage_error(const char *fmt, ...)
 {
     va_list ap;
@@ -113,7 +30,7 @@ int usage_error(const char *fmt, ...)
     vfprintf(stderr, fmt, ap);
     va_end(ap);
     fprintf(stderr, "\n");
-    usage(stderr);
+    print_usage(stderr);
     return EXIT_USAGE;
 }
 
@@ -249,6 +166,14 @@ static const param_opt param_opts[] = {
 };
 #undef P_INT
 #undef P_FLOAT
+
+int takes_param_option(const char *option)
+{
+    for (size_t k = 0; k < sizeof param_opts / sizeof *param_opts; ++k)
+        if (strcmp(param_opts[k].name, option + 2) == 0) /* "--dt" without its dashes */
+            return 1;
+    return 0;
+}
 
 /* A number for the library's parameter key, checked by its row (lib/params/params.c)
  * with the same message as rbfrender's; 0 or the usage exit code. */
@@ -540,7 +465,7 @@ static int next_option(int argc, char **argv, int *i, options *o)
     if (!def)
         return usage_error("unknown option '--%s'", name);
     if (def->id == O_HELP) {
-        usage(stdout);
+        print_usage(stdout);
         return -1;
     }
     if (def->has_arg) {

@@ -1,4 +1,5 @@
-/* rbfbench's text table: the header (machine, scene, BVH, camera, render
+/* rbfbench's texts: --help (its render parameters' lines from the library's
+ * table), and the text table: the header (machine, scene, BVH, camera, render
  * parameters, plan, protocol), then the backends' table with the per-frame
  * counts and the error check, or the sweep's table; the grid baseline. */
 #define _POSIX_C_SOURCE 200809L
@@ -6,7 +7,92 @@
 #include <math.h>
 #include <stdio.h>
 
+#include "param_options.h"
+#include "particle_file.h"
 #include "rbfbench.h"
+
+void print_usage(FILE *f)
+{
+    fprintf(f,
+        "usage: rbfbench [options]\n"
+        "Times one scene through every supported SIMD backend (alternating them\n"
+        "frame by frame in one process) and reports ms/frame, speed-ups, samples/s,\n"
+        "evaluations/s, efficiency against the bare kernel rate, BVH build time,\n"
+        "memory, and error against the double-precision reference.\n"
+        "\n"
+        "Scene (default: --scene clustered --n 200000 --seed 1):\n"
+        "  --preset NAME       peer | clustered1m (docs/rbfbench.md); options override it\n"
+        "  --scene-file F.json render description (docs/tools.md): its scene, camera,\n"
+        "                      transfer functions and render parameters over the\n"
+        "                      preset; options override it (docs/rbfbench.md)\n"
+        "  --scene NAME        uniform | clustered | nanosphere\n"
+        "  --n N               number of particles (suffix k or M allowed: 1M)\n"
+        "  --seed S            generator seed\n"
+        "  --file PATH         particle file instead of a built-in scene (any format:\n"
+        "                      raw .rbfp, XYZ, PDB, LAMMPS, HDF5, .npy)\n"
+        "  --subset N          keep N particles of the scene or file, a random subset\n"
+        "                      seeded by --seed and nested across N (k/M suffixes); the\n"
+        "                      camera, transfer function and dt stay the full set's\n"
+        "%s"
+        "  --bvh-quality Q     low | medium | high      --leaf-size N (1..32)\n"
+        "\n"
+        "Rendering (defaults: the scene's preset dt, sigma 2, kappa 1, alpha-ext 0.99):\n"
+        "  --width W --height H   image size (default 1024 x 1024)\n"
+        "  --threads N         worker threads, rendering and BVH build (default 0 = one per core)\n"
+        "  --exp MODE          accurate | fast\n"
+        "  --kernel K          gaussian | smooth (docs/accuracy.md)\n"
+        "  --adaptive-steps F  steps grow with footprint and falling transmittance, up to\n"
+        "                      F dt (3, 9, 27, ...; docs/accuracy.md); 0: fixed dt\n"
+        "  --amplitude-tolerance E  supports end where a particle's term falls below E\n"
+        "                      times the transfer function's range (docs/accuracy.md)\n"
+        "  --target-error E    let the library choose sigma, dt, alpha-ext and exp for\n"
+        "                      this max abs error; the error check then measures it\n"
+        "                      against dt/8, sigma 6 (unless --converged is given)\n"
+        "  --colormap LIST     one colour map per field, comma-separated (the last\n"
+        "                      repeats): %s,\n"
+        "                      or PATH.json[:MAP] (ParaView), over the preset's range\n"
+        "\n"
+        "Measurement:\n"
+        "  --backends LIST     comma list of scalar,sse,avx2,avx512 or 'all'\n"
+        "                      (default all the CPU supports; sweeps: the widest)\n"
+        "  --frames N          timed frames per variant after one warm-up (default 7, >= 1)\n"
+        "  --kernel-seconds S  length of each bare-kernel measurement (default 0.3)\n"
+        "  --error-size W[xH]  resolution of the error check (default 128, same camera\n"
+        "                      and aspect)      --no-error   skip the error check\n"
+        "  --variants          time every kernel variant (lighting, attribute, exp,\n"
+        "                      radius kind, fields) on the scene, widest backend\n"
+        "                      (or each of --backends); wall and CPU ms per frame\n"
+        "  --variant-cases LIST  only these variants (implies --variants): lean,\n"
+        "                      lighting, attribute, lighting+attribute, exp-fast,\n"
+        "                      other-radius, other-radius+lighting, two-fields, all\n"
+        "  --sweep WHAT        dt | sigma | alpha-ext | exp | buffer-len | leaf-size |\n"
+        "                      kernel | adaptive-steps | amplitude-tolerance: ms/frame\n"
+        "                      and error for each value\n"
+        "  --values LIST       sweep values (comma list; dt: world units)\n"
+        "                      (--sweep kernel: gaussian,smooth; adaptive-steps: 1,3,9,27)\n"
+        "  --converged DT[,SIGMA]  'conv' errors against a reference at this dt, no\n"
+        "                      early termination, and each variant's own sigma and\n"
+        "                      kernel, or the truncated Gaussian at SIGMA\n"
+        "  --baseline grid     also time the structured-grid baseline (resampled,\n"
+        "                      trilinear ray casting) at each --grid-spacing H[,H...]\n"
+        "\n"
+        "Output:\n"
+        "  --json PATH|-  --csv PATH|-   machine-readable results (- = stdout; the\n"
+        "                      text table then goes to stderr)\n"
+        "  --progress | --no-progress    progress line on stderr (default: if a tty)\n"
+        "  --quiet             no text table (with --json/--csv)\n"
+        "  --drop-staged       commit with rbf_scene_set_keep_staged(scene, 0): the\n"
+        "                      staged copies are freed after commit (staged_bytes 0)\n"
+        "  --build-only        no rendering: commit the scene --frames times at each BVH\n"
+        "                      quality (low, medium, high alternating; or --bvh-quality)\n"
+        "                      and print build/commit wall ms, process CPU ms, particles/s\n"
+        "  -h, --help          this text\n"
+        "\n"
+        "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n",
+        rbft_read_options_help(), rbft_tfn_ramp_names());
+    fprintf(f, "\nRender parameters (ranges and defaults: the library's table):\n");
+    rbft_param_options_help(f, takes_param_option);
+}
 
 static void fmt_num(char *buf, size_t cap, const char *fmt, double x)
 {
