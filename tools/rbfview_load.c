@@ -29,7 +29,6 @@ static void usage(FILE *f)
         "%s"
         "  --scene-file F.json           a render description (rbfrender's schema)\n"
         "  --colormap LIST (--tf)        colour maps per field: %s\n"
-        "  --dt --sigma --kappa --opacity --alpha-ext   render parameters\n"
         "  --isa I --threads N           backend, worker threads (0 = one per core)\n"
         "  --width W --height H          window size (default %d x %d)\n"
         "  --view V                      fitted view: iso | x | -x | y | -y | z | -z\n"
@@ -44,6 +43,8 @@ static void usage(FILE *f)
         "  p screenshot, w save scene, space play/pause frames, left/right step,\n"
         "  h overlay, q or Esc quit.\n",
         rbft_read_options_help(), rbft_tfn_ramp_names(), DEFAULT_SIZE, DEFAULT_SIZE);
+    fprintf(f, "\nRender parameters (ranges and defaults: the library's table):\n");
+    rbft_param_options_help(f, NULL); /* apply_option takes every one of them */
 }
 
 static int usage_error(const char *what, const char *arg)
