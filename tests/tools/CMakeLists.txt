@@ -180,6 +180,15 @@ if(TARGET rbfrender AND TARGET rbfbench)
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_param_conformance.sh $<TARGET_FILE:param_probe>
             $<TARGET_FILE:rbfrender> ${CMAKE_CURRENT_BINARY_DIR}/param_conformance
             $<TARGET_FILE:rbfbench>)
+  # --help of rbfrender, rbfbench and rbfview: each parameter's line from the library's table.
+  set(param_help_view "")
+  if(TARGET rbfview)
+    set(param_help_view $<TARGET_FILE:rbfview>)
+  endif()
+  add_test(NAME tools_param_help
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_param_help.sh $<TARGET_FILE:param_probe>
+            $<TARGET_FILE:rbfrender> ${CMAKE_CURRENT_BINARY_DIR}/param_help
+            $<TARGET_FILE:rbfbench> ${param_help_view})
 endif()
 if(TARGET rbfrender)
   add_test(NAME tools_param_docs
