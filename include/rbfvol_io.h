@@ -156,13 +156,22 @@ typedef struct rbf_read_options {
                                   selects are kept. Checked when the options are. */
     int keep_labels;           /* 1: fill out->labels (atom names, residues, ...) where
                                   the format has them; also on whenever select is set */
-    int keep_virtual_sites;    /* PDB and GRO: 0 (default) drops the massless virtual
+    int keep_virtual_sites;    /* PDB, GRO and topologies: 0 (default) drops the massless virtual
                                   sites of 4- and 5-site water models and lone pairs (an
                                   atom of a water residue named other than O* or H*, e.g.
                                   TIP4P's M, MW, OM, TIP5P's LP1, EP1; an LP* or EP* atom
                                   with no element): they carry no electrons to draw. The
                                   count is out->virtual_sites. 1 keeps them, as element X
                                   with the constant radius */
+    const char *topology;      /* NULL (default): none; else a PSF (CHARMM / NAMD / X-PLOR,
+                                  .psf) or AMBER PRMTOP (.prmtop, .parm7) file whose atoms
+                                  name the coordinates of every frame read (same count and
+                                  order): elements (from the atomic number, else the mass,
+                                  else the name), labels (names, residues, segments, types)
+                                  for select, attributes "charge" and "mass", value mode
+                                  mass, field modes element and type. Massless atoms
+                                  (virtual sites, lone pairs) follow keep_virtual_sites.
+                                  docs/formats.md, "Topologies" */
 } rbf_read_options;
 
 rbf_read_options rbf_read_options_default(void);

@@ -237,6 +237,40 @@ rbf_status io_coordinates_only(const rbf_read_options *opt, const char *what, rb
 void io_cell_from_lengths(double cell[3][3], double a, double b, double c, double alpha,
                           double beta, double gamma);
 
+/* ---------------------------------------------------------------- topology */
+/* The atoms of a topology file (PSF, PRMTOP): what names the coordinates of a
+ * coordinates-only trajectory (options.topology, lib/io/topology.c). */
+typedef struct io_topology {
+    size_t n;
+    rbf_atom_label *labels; /* index, name, resname, resid, segid, chain, type, z */
+    double *charge;         /* n, in e */
+    double *mass;           /* n, in u */
+} io_topology;
+
+/* Allocates the n atoms of t (zeroed, label.index = i); RBF_ERR_OUT_OF_MEMORY else. */
+rbf_status io_topology_alloc(io_topology *t, size_t n, rbf_io_error *err);
+void io_topology_free(io_topology *t); /* leaves it empty */
+/* Element of a topology atom without an atomic number: its mass, else its name. */
+int io_topology_element(double mass, const char *name, const char *resname);
+/* The readers: t gets every atom of the file (nothing on failure). */
+rbf_status io_read_psf(io_source *src, const rbf_read_options *opt, io_topology *t,
+                       rbf_io_error *err);
+rbf_status io_read_prmtop(io_source *src, const rbf_read_options *opt, io_topology *t,
+                          rbf_io_error *err);
+/* Reads options.topology (by extension, else by its first bytes); err->file names it. */
+rbf_status io_topology_read(const char *path, const rbf_read_options *opt, io_topology *t,
+                            rbf_io_error *err);
+/* The options a coordinates-only reader gets under a topology: constant radii and
+ * values, one field, no attribute, labels or selection (the topology serves them). */
+rbf_read_options io_topology_coordinate_options(const rbf_read_options *opt);
+/* Replaces *frame (read with the coordinate options from traj) by the particles of
+ * t at its positions, with radii, values, fields, attributes and labels as opt
+ * asks, then applies opt->select. The counts must agree (an error naming both
+ * files). frame is freed on failure. */
+rbf_status io_topology_apply(const io_topology *t, const char *topo_path, const char *traj,
+                             const rbf_read_options *opt, rbf_particle_data *frame,
+                             rbf_io_error *err);
+
 /* ----------------------------------------------------------------- readers */
 /* Shared by rbf_read_particles and the trajectory: resets err and out, applies
  * defaults (opt may point to NULL; *opt is then set to defaults), checks options. */

@@ -40,8 +40,9 @@ static const struct {
     const char *what;
 } unread[] = {
     {"nc ncdf netcdf", "an AMBER NetCDF trajectory"},
-    {"psf", "a PSF topology (names and bonds, no coordinates)"},
-    {"prmtop parm7 top tpr itp", "a topology (no coordinates)"},
+    {"psf prmtop parm7", "a topology (names, residues, masses: no coordinates; give it as "
+                         "the topology option, --topology in the tools, with a trajectory)"},
+    {"top tpr itp", "a GROMACS topology (no coordinates)"},
     {"cif mmcif", "a PDBx/mmCIF file"},
     {"crd cor", "a CHARMM coordinate file"},
 };
@@ -201,6 +202,29 @@ rbf_status io_start(const char *name, const rbf_read_options **opt,
     return io_check_options(*opt, err);
 }
 
+/* options.topology: the topology, then the coordinates (a file, or data of size
+ * bytes when data is set) read with the coordinate options, then both together. */
+static rbf_status read_with_topology(const char *path, const void *data, size_t size,
+                                     const rbf_read_options *opt, rbf_particle_data *out,
+                                     rbf_io_error *err)
+{
+    rbf_read_options defaults, coord;
+    rbf_particle_data none;
+    io_topology t;
+    rbf_status st;
+    memset(out, 0, sizeof *out);
+    if ((st = io_start(path, &opt, &defaults, &none, err)) != RBF_OK ||
+        (st = io_topology_read(opt->topology, opt, &t, err)) != RBF_OK)
+        return st;
+    coord = io_topology_coordinate_options(opt);
+    st = data ? rbf_read_particles_mem(data, size, path, &coord, out, err)
+              : rbf_read_particles(path, &coord, out, err);
+    if (st == RBF_OK && (st = io_topology_apply(&t, opt->topology, path, opt, out, err)) != RBF_OK)
+        rbf_particle_data_free(out);
+    io_topology_free(&t);
+    return st;
+}
+
 rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
                               rbf_particle_data *out, rbf_io_error *err)
 {
@@ -215,6 +239,8 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
         io_error_reset(err, path);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
+    if (opt && opt->topology)
+        return read_with_topology(path, NULL, 0, opt, out, err);
     /* A directory or a missing file is named as such before its extension matters. */
     if ((st = io_start(path, &opt, &defaults, out, err)) != RBF_OK ||
         (st = io_check_regular(path, err)) != RBF_OK ||
@@ -247,6 +273,8 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
         io_error_reset(err, name);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", out ? "data" : "out");
     }
+    if (opt && opt->topology)
+        return read_with_topology(name, data, size, opt, out, err);
     if ((st = io_start(name, &opt, &defaults, out, err)) != RBF_OK ||
         (st = io_pick_format(name, opt, &f, err)) != RBF_OK)
         return st;

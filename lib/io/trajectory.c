@@ -13,6 +13,9 @@
 struct rbf_trajectory {
     char *path;
     rbf_read_options opt;   /* the caller's options; frame is set per read */
+    rbf_read_options coord; /* what the format's reader gets (under a topology: the
+                               coordinate options), else opt */
+    io_topology topo;       /* options.topology's atoms, read once; n 0 without */
     rbf_format format;
     io_frame_pos *pos;      /* frame starts (text formats), or NULL */
     char **files;           /* one file per frame (a series), or NULL */
@@ -132,7 +135,7 @@ static rbf_status index_frames(rbf_trajectory *t, rbf_io_error *err)
     io_frame_list list;
     io_source src;
     rbf_particle_data scratch;
-    rbf_read_options o = t->opt;
+    rbf_read_options o = t->coord;
     rbf_status st;
     int cut;
     memset(&list, 0, sizeof list);
@@ -202,6 +205,15 @@ rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
     }
     t->opt = *opt;
+    t->coord = *opt;
+    if (opt->topology) {
+        if ((st = io_topology_read(opt->topology, opt, &t->topo, err)) != RBF_OK) {
+            rbf_trajectory_close(t);
+            return st;
+        }
+        io_error_reset(err, path);
+        t->coord = io_topology_coordinate_options(opt);
+    }
     if ((st = io_check_regular(path, err)) == RBF_OK &&
         (st = io_pick_format(path, opt, &t->format, err)) == RBF_OK) {
         if (t->format == RBF_FORMAT_HDF5)
@@ -256,19 +268,24 @@ rbf_status rbf_trajectory_read(rbf_trajectory *t, size_t frame, rbf_particle_dat
                        "frame %zu requested, the trajectory has %zu (frames count from 0: "
                        "0 to %zu)", frame, t->count, t->count - 1);
     }
-    o = t->opt;
+    o = t->coord;
     o.frame = 0;
-    if (t->files)
-        return rbf_read_particles(t->files[frame], &o, out, err);
-    io_error_reset(err, t->path);
-    if ((st = io_source_open(&src, t->path, err)) != RBF_OK)
-        return st;
-    if ((st = io_source_seek(&src, t->pos[frame].offset, err)) == RBF_OK) {
-        src.line_base = t->pos[frame].line ? t->pos[frame].line - 1 : 0;
-        src.frame_base = (unsigned)frame;
-        st = io_run_reader(&src, t->path, t->format, &o, out, err);
+    if (t->files) {
+        st = rbf_read_particles(t->files[frame], &o, out, err);
+    } else {
+        io_error_reset(err, t->path);
+        if ((st = io_source_open(&src, t->path, err)) != RBF_OK)
+            return st;
+        if ((st = io_source_seek(&src, t->pos[frame].offset, err)) == RBF_OK) {
+            src.line_base = t->pos[frame].line ? t->pos[frame].line - 1 : 0;
+            src.frame_base = (unsigned)frame;
+            st = io_run_reader(&src, t->path, t->format, &o, out, err);
+        }
+        io_source_close(&src);
     }
-    io_source_close(&src);
+    if (st == RBF_OK && t->opt.topology)
+        st = io_topology_apply(&t->topo, t->opt.topology, rbf_trajectory_frame_path(t, frame),
+                               &t->opt, out, err);
     if (st != RBF_OK)
         rbf_particle_data_free(out);
     return st;
@@ -283,6 +300,7 @@ void rbf_trajectory_close(rbf_trajectory *t)
         for (i = 0; i < t->count; i++)
             free(t->files[i]);
     free(t->files);
+    io_topology_free(&t->topo);
     free(t->pos);
     free(t->path);
     free(t);

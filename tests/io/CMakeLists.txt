@@ -20,3 +20,20 @@ endforeach()
 # byte-flip test makes it do so): suppressed by library name, as for the fuzzers.
 set_tests_properties(io_hdf5 PROPERTIES ENVIRONMENT
   "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan.supp")
+
+# Topology + trajectory against MDAnalysis: the truth is written at test time from
+# MDAnalysisTests' files (not committed); without MDAnalysis the test is skipped (77).
+find_package(Python3 COMPONENTS Interpreter)
+add_executable(test_io_topology test_io_topology.c)
+target_include_directories(test_io_topology PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_io_topology PRIVATE rbfvol_io ${CMOCKA_LIBRARIES} m)
+target_compile_definitions(test_io_topology PRIVATE IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(Python3_Interpreter_FOUND)
+  set(topology_truth ${CMAKE_CURRENT_BINARY_DIR}/topology_truth/topology.truth)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/topology_truth)
+  add_test(NAME io_topology COMMAND sh -c
+    "\"$1\" \"$2\" \"$3\" && \"$4\" \"$3\"" sh ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/dump_mda_topology.py ${topology_truth}
+    $<TARGET_FILE:test_io_topology>)
+  set_tests_properties(io_topology PROPERTIES SKIP_RETURN_CODE 77)
+endif()
