@@ -320,13 +320,13 @@ void rbft_trajectory_close(rbft_trajectory *t)
 typedef enum read_opt {
     R_RADIUS_MODE, R_RADIUS, R_RADIUS_SCALE, R_RADIUS_COLUMN, R_VALUE_MODE, R_VALUE_COLUMN,
     R_FIELD_MODE, R_FRAME, R_PART_TYPE, R_UNKNOWN_ELEMENT_OK, R_NPY_VALUES, R_NPY_RADII,
-    R_NPY_FIELDS, R_SELECT, R_KEEP_VIRTUAL_SITES, R_COUNT
+    R_NPY_FIELDS, R_SELECT, R_KEEP_VIRTUAL_SITES, R_TOPOLOGY, R_COUNT
 } read_opt;
 
 static const char *const read_opt_names[R_COUNT] = {
     "radius-mode", "radius", "radius-scale", "radius-column", "value-mode", "value-column",
     "field-mode", "frame", "part-type", "unknown-element-ok", "npy-values", "npy-radii",
-    "npy-fields", "select", "keep-virtual-sites"};
+    "npy-fields", "select", "keep-virtual-sites", "topology"};
 
 int rbft_read_option_arity(const char *name)
 {
@@ -446,6 +446,7 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
         break;
     case R_SELECT: opt->select = arg; break; /* checked when the file is read */
     case R_KEEP_VIRTUAL_SITES: opt->keep_virtual_sites = 1; break;
+    case R_TOPOLOGY: opt->topology = arg; break; /* read with the file */
     default: break;
     }
     if (m < 0)
@@ -473,7 +474,9 @@ static const char read_options_help_rest[] =
            "  --select \"S\"        keep only the atoms S selects, e.g. \"protein and not\n"
            "                      name H*\" (docs/selections.md)\n"
            "  --keep-virtual-sites  keep the massless sites of TIP4P/TIP5P water (M, MW,\n"
-           "                      LP, EP) as element X with --radius (default: dropped)\n";
+           "                      LP, EP) as element X with --radius (default: dropped)\n"
+           "  --topology T.psf    a PSF or PRMTOP naming the atoms of --file (a DCD, XTC,\n"
+           "                      TRR ... of the same atoms): elements, residues, segments\n";
 
 const char *rbft_read_options_help(void)
 {

@@ -69,6 +69,7 @@ rbf_read_options rbft_desc_read_options(const rbft_desc *d)
     o.npy_radii = d->npy_radii[0] ? d->npy_radii : NULL;
     o.npy_fields = d->npy_fields[0] ? d->npy_fields : NULL;
     o.select = d->select[0] ? d->select : NULL;
+    o.topology = d->topology[0] ? d->topology : NULL;
     return o;
 }
 
@@ -131,6 +132,7 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (HAS(RBFT_SET_PART_TYPE)) dst->read.hdf5_part_type = src->read.hdf5_part_type;
     if (HAS(RBFT_SET_UNKNOWN_OK)) dst->read.unknown_element_ok = src->read.unknown_element_ok;
     if (HAS(RBFT_SET_SELECT)) memcpy(dst->select, src->select, sizeof dst->select);
+    if (HAS(RBFT_SET_TOPOLOGY)) memcpy(dst->topology, src->topology, sizeof dst->topology);
     if (HAS(RBFT_SET_KEEP_VIRTUAL))
         dst->read.keep_virtual_sites = src->read.keep_virtual_sites;
     if (HAS(RBFT_SET_NPY)) { /* .npy side files beside .npy positions */
@@ -426,7 +428,8 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
                                        "radius_column", "value_mode", "value_column",
                                        "field_mode",  "frame",      "part_type",
                                        "unknown_element_ok", "npy_values", "npy_radii",
-                                       "npy_fields", "select", "keep_virtual_sites", NULL};
+                                       "npy_fields", "select", "keep_virtual_sites",
+                                       "topology", NULL};
     const char *col;
     const cJSON *flag;
     uint64_t frame = 0;
@@ -475,6 +478,15 @@ static rbft_status read_read(reader *r, const cJSON *o, rbft_desc *d)
                            sizeof d->value_column)) != RBFT_OK)
             return st;
         rbft_set_add(&set, RBFT_SET_VALUE_COLUMN);
+    }
+    if ((st = get_str(r, o, "scene.read", "topology", &col)) != RBFT_OK)
+        return st;
+    if (col) { /* relative to the scene file; "" is none */
+        d->topology[0] = '\0';
+        if (col[0] && (st = take_path(r, "scene.read.topology", col, d->topology,
+                                      sizeof d->topology)) != RBFT_OK)
+            return st;
+        rbft_set_add(&set, RBFT_SET_TOPOLOGY);
     }
     { /* .npy side files: paths relative to the scene file */
         static const char *const npy_keys[3] = {"npy_values", "npy_radii", "npy_fields"};
@@ -1203,6 +1215,7 @@ static int add_read(cJSON *scene, const rbft_desc *d, const char *base_dir)
            add_path(o, "npy_values", d->npy_values, base_dir) &&
            add_path(o, "npy_radii", d->npy_radii, base_dir) &&
            add_path(o, "npy_fields", d->npy_fields, base_dir) &&
+           (!d->topology[0] || add_path(o, "topology", d->topology, base_dir)) &&
            cJSON_AddNumberToObject(o, "radius", r->radius) &&
            cJSON_AddNumberToObject(o, "radius_scale", r->radius_scale) &&
            cJSON_AddStringToObject(o, "radius_column", d->radius_column) &&

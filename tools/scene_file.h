@@ -97,6 +97,7 @@ enum rbft_set_item {
     RBFT_SET_AMPLITUDE_TOLERANCE = 65,
     RBFT_SET_SELECT = 66, /* scene.read.select */
     RBFT_SET_KEEP_VIRTUAL = 67, /* scene.read.keep_virtual_sites */
+    RBFT_SET_TOPOLOGY = 68, /* scene.read.topology */
     RBFT_SET_COUNT
 };
 /* the set must hold every item (a negative array size stops the build otherwise) */
@@ -106,7 +107,7 @@ typedef char rbft_set_holds_every_item[RBFT_SET_COUNT <= 64 * RBFT_SET_WORDS ? 1
     RBFT_SET_OF(RBFT_SET_RADIUS_MODE, RBFT_SET_RADIUS, RBFT_SET_RADIUS_SCALE,               \
                 RBFT_SET_RADIUS_COLUMN, RBFT_SET_VALUE_MODE, RBFT_SET_VALUE_COLUMN,         \
                 RBFT_SET_FIELD_MODE, RBFT_SET_FRAME, RBFT_SET_PART_TYPE, RBFT_SET_UNKNOWN_OK,  \
-                RBFT_SET_SELECT, RBFT_SET_KEEP_VIRTUAL)
+                RBFT_SET_SELECT, RBFT_SET_KEEP_VIRTUAL, RBFT_SET_TOPOLOGY)
 
 typedef enum rbft_source { RBFT_SOURCE_GENERATOR = 0, RBFT_SOURCE_FILE } rbft_source;
 
@@ -126,6 +127,7 @@ typedef struct rbft_desc {
     char radius_column[256], value_column[256];
     char npy_values[RBFT_PATH_LEN], npy_radii[RBFT_PATH_LEN], npy_fields[RBFT_PATH_LEN];
     char select[1024];            /* the selection (docs/selections.md), "" = every atom */
+    char topology[RBFT_PATH_LEN]; /* a PSF/PRMTOP naming the file's atoms, "" = none */
     /* view and classification */
     rbf_camera camera;
     rbft_tfns tfns;

@@ -30,6 +30,7 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
         {"npy-fields", {RBFT_SET_NPY, RBFT_SET_FIELD_MODE, RBFT_SET_END}},
         {"select", {RBFT_SET_SELECT, RBFT_SET_END}},
         {"keep-virtual-sites", {RBFT_SET_KEEP_VIRTUAL, RBFT_SET_END}},
+        {"topology", {RBFT_SET_TOPOLOGY, RBFT_SET_END}},
     };
     size_t k;
     rbft_status st = rbft_read_option_apply(&d->read, name, arg, err);
@@ -59,6 +60,13 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
                              "characters at most)", d->read.select, sizeof d->select - 1);
         strcpy(d->select, d->read.select);
         d->read.select = NULL;
+    }
+    if (d->read.topology) { /* the topology's path likewise */
+        if (strlen(d->read.topology) >= sizeof d->topology)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "--topology '%.60s...' is too long",
+                             d->read.topology);
+        strcpy(d->topology, d->read.topology);
+        d->read.topology = NULL;
     }
     { /* the .npy side files likewise */
         const char **src[3] = {&d->read.npy_values, &d->read.npy_radii, &d->read.npy_fields};

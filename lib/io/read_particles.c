@@ -40,8 +40,8 @@ static const struct {
     const char *what;
 } unread[] = {
     {"nc ncdf netcdf", "an AMBER NetCDF trajectory"},
-    {"psf prmtop parm7", "a topology (names, residues, masses: no coordinates; give it as "
-                         "the topology option, --topology in the tools, with a trajectory)"},
+    {"psf", "a PSF topology"},
+    {"prmtop parm7", "an AMBER PRMTOP topology"},
     {"top tpr itp", "a GROMACS topology (no coordinates)"},
     {"cif mmcif", "a PDBx/mmCIF file"},
     {"crd cor", "a CHARMM coordinate file"},
@@ -146,6 +146,13 @@ rbf_status io_pick_format(const char *name, const rbf_read_options *opt,
         char ext[16];
         size_t i;
         path_extension(name ? name : "", ext, sizeof ext);
+        if (ext_in(ext, "psf prmtop parm7")) /* read as options.topology */
+            return io_fail(err, RBF_IO_ERR_FORMAT, 0,
+                           "'.%s' is %s (no coordinates): give it as the topology option "
+                           "(--topology in the tools) of a trajectory of its atoms; formats "
+                           "with coordinates: %s", ext,
+                           ext_in(ext, "psf") ? unread[1].what : unread[2].what,
+                           rbf_format_list());
         for (i = 0; ext[0] && i < sizeof unread / sizeof unread[0]; i++)
             if (ext_in(ext, unread[i].exts))
                 return io_fail(err, RBF_IO_ERR_FORMAT, 0,

@@ -60,6 +60,14 @@ static void unknown_extension_lists_formats(void **state)
     assert_int_equal(rbf_read_particles_mem(text, strlen(text), "adk.psf", &o, &d, &e),
                      RBF_IO_ERR_FORMAT);
     assert_non_null(strstr(e.message, "'.psf' is a PSF topology"));
+    assert_non_null(strstr(e.message, "as the topology option (--topology in the tools)"));
+    assert_non_null(strstr(e.message, "formats with coordinates: xyz, pdb"));
+    assert_int_equal(rbf_read_particles_mem(text, strlen(text), "x.parm7", &o, &d, &e),
+                     RBF_IO_ERR_FORMAT);
+    assert_non_null(strstr(e.message, "'.parm7' is an AMBER PRMTOP topology"));
+    assert_non_null(strstr(e.message, ", xtc")); /* the whole list fits */
+    assert_int_equal(rbf_read_particles_mem(text, strlen(text), "x.cif", &o, &d, &e),
+                     RBF_IO_ERR_FORMAT);
     assert_non_null(strstr(e.message, "does not read; it reads xyz, pdb"));
     assert_int_equal(rbf_read_particles_mem(text, strlen(text), "md.nc.gz", &o, &d, &e),
                      RBF_IO_ERR_FORMAT);

@@ -87,6 +87,14 @@ if(TARGET rbfrender AND TARGET rbfbench)
             ${CMAKE_CURRENT_BINARY_DIR}/file_formats_cli)
 endif()
 
+# --topology with a DCD (MDAnalysisTests' files; skipped without them).
+if(TARGET rbfrender)
+  add_test(NAME tools_topology_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_topology_cli.sh $<TARGET_FILE:rbfrender>
+            ${CMAKE_CURRENT_BINARY_DIR}/topology_cli)
+  set_tests_properties(tools_topology_cli PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Output checks, --quiet, --help and message wording of rbfrender and rbfload.
 if(TARGET rbfrender AND TARGET rbfload)
   add_test(NAME tools_cli_checks
