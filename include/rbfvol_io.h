@@ -63,7 +63,7 @@ FILE *rbf_io_open_regular(const char *path, rbf_io_error *err);
 /* ---------------------------------------------------------------- options */
 typedef enum rbf_format {
     RBF_FORMAT_AUTO = 0, /* by extension: .xyz .extxyz .pdb .ent .lammpstrj .dump .h5 .hdf5
-                            .npy .gro .data .lmp .dcd .poscar .vasp .trr .xtc, a name
+                            .npy .gro .data .lmp .dcd .poscar .vasp .trr .xtc .nc .ncdf, a name
                             starting with POSCAR, CONTCAR or XDATCAR, each also with .gz
                             or .bz2 */
     RBF_FORMAT_XYZ, RBF_FORMAT_PDB, RBF_FORMAT_LAMMPS, RBF_FORMAT_HDF5, RBF_FORMAT_NPY,
@@ -73,7 +73,8 @@ typedef enum rbf_format {
     RBF_FORMAT_POSCAR,       /* VASP POSCAR / CONTCAR (by name: POSCAR*, CONTCAR*, .vasp) */
     RBF_FORMAT_XDATCAR,      /* VASP XDATCAR trajectory (by name: XDATCAR*) */
     RBF_FORMAT_TRR,          /* GROMACS TRR trajectory (XDR; nm, converted to angstrom) */
-    RBF_FORMAT_XTC           /* GROMACS XTC trajectory (compressed; nm, to angstrom) */
+    RBF_FORMAT_XTC,          /* GROMACS XTC trajectory (compressed; nm, to angstrom) */
+    RBF_FORMAT_NETCDF        /* AMBER NetCDF trajectory (.nc .ncdf; needs libnetcdf) */
 } rbf_format;
 
 typedef enum rbf_radius_mode {

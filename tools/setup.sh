@@ -5,7 +5,7 @@ set -euo pipefail
 
 PACKAGES=(
   build-essential cmake ninja-build pkg-config
-  libembree-dev libopenimageio-dev libcmocka-dev libcjson-dev libhdf5-dev
+  libembree-dev libopenimageio-dev libcmocka-dev libcjson-dev libhdf5-dev libnetcdf-dev
   zlib1g-dev libbz2-dev
   valgrind clang-14 libclang-rt-14-dev
   python3 python3-dev python3-venv python3-pip

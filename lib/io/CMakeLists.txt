@@ -11,11 +11,21 @@ add_library(rbfvol_io STATIC
   atom_names.c particle_data.c read_particles.c trajectory.c apply.c status_name.c
   read_xyz.c read_pdb.c read_lammps.c read_hdf5.c read_npy.c
   read_gro.c read_lammps_data.c read_dcd.c read_vasp.c read_trr.c read_xtc.c binary.c
-  colormaps.c srgb.c select.c element_masses.c topology.c read_psf.c read_prmtop.c)
+  colormaps.c srgb.c select.c element_masses.c topology.c read_psf.c read_prmtop.c
+  read_netcdf.c)
 set_target_properties(rbfvol_io PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
   C_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
 target_compile_definitions(rbfvol_io PRIVATE ${HDF5_C_DEFINITIONS})
 target_include_directories(rbfvol_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../../include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
+# AMBER NetCDF trajectories: optional (read_netcdf.c says so when missing).
+pkg_check_modules(NETCDF IMPORTED_TARGET netcdf)
+if(NETCDF_FOUND)
+  target_compile_definitions(rbfvol_io PRIVATE RBFVOL_HAVE_NETCDF=1)
+  target_link_libraries(rbfvol_io PRIVATE PkgConfig::NETCDF)
+  message(STATUS "rbfvol_io: AMBER NetCDF through libnetcdf ${NETCDF_VERSION}")
+else()
+  message(STATUS "rbfvol_io: libnetcdf not found, AMBER NetCDF is not read")
+endif()
 target_link_libraries(rbfvol_io PUBLIC rbfvol PRIVATE ${HDF5_C_LIBRARIES} PkgConfig::CJSON
   ZLIB::ZLIB BZip2::BZip2 m)

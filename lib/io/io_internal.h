@@ -303,6 +303,11 @@ rbf_status io_read_poscar(io_source *src, const rbf_read_options *opt, rbf_parti
                           rbf_io_error *err);
 rbf_status io_read_xdatcar(io_source *src, const rbf_read_options *opt,
                            rbf_particle_data *out, rbf_io_error *err);
+/* AMBER NetCDF from path, or from data (size bytes) when data is set (path names it). */
+rbf_status io_read_netcdf(const char *path, const void *data, size_t size,
+                          const rbf_read_options *opt, rbf_particle_data *out,
+                          rbf_io_error *err);
+rbf_status io_netcdf_frames(const char *path, size_t *frames, rbf_io_error *err);
 rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err);
 

@@ -23,6 +23,7 @@ static const struct {
     {"xdatcar", "xdatcar"},
     {"trr", "trr"},
     {"xtc", "xtc"},
+    {"netcdf", "nc ncdf netcdf"},
 };
 
 /* VASP's files have fixed names and no extension: the name's start decides. */
@@ -39,7 +40,6 @@ static const struct {
     const char *exts;
     const char *what;
 } unread[] = {
-    {"nc ncdf netcdf", "an AMBER NetCDF trajectory"},
     {"psf", "a PSF topology"},
     {"prmtop parm7", "an AMBER PRMTOP topology"},
     {"top tpr itp", "a GROMACS topology (no coordinates)"},
@@ -151,7 +151,7 @@ rbf_status io_pick_format(const char *name, const rbf_read_options *opt,
                            "'.%s' is %s (no coordinates): give it as the topology option "
                            "(--topology in the tools) of a trajectory of its atoms; formats "
                            "with coordinates: %s", ext,
-                           ext_in(ext, "psf") ? unread[1].what : unread[2].what,
+                           ext_in(ext, "psf") ? unread[0].what : unread[1].what,
                            rbf_format_list());
         for (i = 0; ext[0] && i < sizeof unread / sizeof unread[0]; i++)
             if (ext_in(ext, unread[i].exts))
@@ -253,8 +253,9 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
         (st = io_check_regular(path, err)) != RBF_OK ||
         (st = io_pick_format(path, opt, &f, err)) != RBF_OK)
         return st;
-    if (f == RBF_FORMAT_HDF5) {
-        if ((st = io_read_hdf5(path, opt, out, err)) == RBF_OK)
+    if (f == RBF_FORMAT_HDF5 || f == RBF_FORMAT_NETCDF) { /* libraries that open files */
+        if ((st = f == RBF_FORMAT_HDF5 ? io_read_hdf5(path, opt, out, err)
+                                       : io_read_netcdf(path, NULL, 0, opt, out, err)) == RBF_OK)
             st = io_apply_select(opt, out, err);
     } else if ((st = io_source_open(&src, path, err)) == RBF_OK) {
         st = io_run_reader(&src, path, f, opt, out, err);
@@ -287,6 +288,13 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
         return st;
     if (f == RBF_FORMAT_HDF5)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "HDF5 is read from files only");
+    if (f == RBF_FORMAT_NETCDF) {
+        if ((st = io_read_netcdf(name, data, size, opt, out, err)) == RBF_OK)
+            st = io_apply_select(opt, out, err);
+        if (st != RBF_OK)
+            rbf_particle_data_free(out);
+        return st;
+    }
     io_source_mem(&src, data, size);
     st = io_run_reader(&src, NULL, f, opt, out, err);
     io_source_close(&src); /* frees the decompressor of gzip/bzip2 data */

@@ -220,6 +220,8 @@ rbf_status rbf_trajectory_open(const char *path, const rbf_read_options *opt,
             st = find_series(t, err);
         else if (t->format == RBF_FORMAT_NPY || t->format == RBF_FORMAT_LAMMPS_DATA)
             st = find_single(t, err);
+        else if (t->format == RBF_FORMAT_NETCDF && (st = find_single(t, err)) == RBF_OK)
+            st = io_netcdf_frames(path, &t->count, err); /* read by frame number */
         else
             st = index_frames(t, err);
     }
@@ -270,8 +272,9 @@ rbf_status rbf_trajectory_read(rbf_trajectory *t, size_t frame, rbf_particle_dat
     }
     o = t->coord;
     o.frame = 0;
-    if (t->files) {
-        st = rbf_read_particles(t->files[frame], &o, out, err);
+    if (t->files || t->format == RBF_FORMAT_NETCDF) {
+        o.frame = t->files ? 0 : (unsigned)frame;
+        st = rbf_read_particles(t->files ? t->files[frame] : t->path, &o, out, err);
     } else {
         io_error_reset(err, t->path);
         if ((st = io_source_open(&src, t->path, err)) != RBF_OK)

@@ -23,11 +23,14 @@ static const char *dash(const char *s)
     return strcmp(s, "-") == 0 ? "" : s;
 }
 
+/* 0 for a NetCDF trajectory in a build without libnetcdf (the reader says so). */
 static int readable(const char *traj)
 {
-    const char *dot = strrchr(traj, '.');
-    return !(dot && (strcmp(dot, ".nc") == 0 || strcmp(dot, ".ncdf") == 0)) ||
-           rbf_format_from_path("x.nc") != RBF_FORMAT_AUTO;
+    rbf_read_options o = rbf_read_options_default();
+    rbf_io_error err;
+    size_t frames;
+    return rbf_count_frames(traj, &o, &frames, &err) == RBF_OK ||
+           !strstr(err.message, "reads no AMBER NetCDF");
 }
 
 /* Labels, the charge or mass attribute and elements of frame d against the truth. */
