@@ -3,8 +3,9 @@
  * I integer, E/F real), then its items. Read: POINTERS (NATOM first, NRES 12th),
  * ATOM_NAME, CHARGE (in e times 18.2223, Amber's unit; divided back to e), MASS,
  * ATOM_TYPE_INDEX (label.type), ATOMIC_NUMBER (newer files), RESIDUE_LABEL and
- * RESIDUE_POINTER (the first atom of each residue). Residues are numbered 1..NRES
- * and the segment is "SYSTEM", as MDAnalysis does. Other sections are skipped. */
+ * RESIDUE_POINTER (the first atom of each residue). Residues are numbered 1..NRES,
+ * as MDAnalysis does; a PRMTOP has no segments (MDAnalysis' placeholder "SYSTEM"
+ * is not a segment of the file): segid stays "". Other sections are skipped. */
 #include "io_internal.h"
 
 #include <stdlib.h>
@@ -208,7 +209,6 @@ static rbf_status build(const prmtop *p, io_topology *t, rbf_io_error *err)
             memcpy(l->resname, p->resnames[r], 5);
             l->resid = (int32_t)(r + 1);
         }
-        strcpy(l->segid, "SYSTEM");
         l->type = (uint32_t)p->type[i];
         l->z = (uint16_t)(p->z[i] > 0 ? p->z[i]
                                       : io_topology_element(p->mass[i], l->name, l->resname));

@@ -13,6 +13,7 @@ OUT, per pair:
   end
 The NetCDF trajectory of bala.prmtop is also written as OUT's directory/bala.dcd with
 MDAnalysis (pair "bala.prmtop bala.dcd"), so that PRMTOP is checked with a DCD too.
+A PRMTOP has no segments: MDAnalysis' placeholder segid SYSTEM is written as "-".
 Elements: the topology's own (PRMTOP ATOMIC_NUMBER) where MDAnalysis reads them,
 else MDAnalysis' guess from the names (its default guesser).
 """
@@ -31,7 +32,7 @@ except ImportError:
 D = os.path.join(os.path.dirname(MDAnalysisTests.__file__), "data")
 PAIRS = [("adk.psf", "adk_dims.dcd"), ("Amber/bala.prmtop", "Amber/bala.ncdf"),
          ("Amber/ace_tip3p.parm7", "Amber/ace_tip3p.nc")]
-SELECT = ["protein", "name CA", "resname ALA GLY", "segid 4AKE SYSTEM", "resid 5-9",
+SELECT = ["protein", "name CA", "resname ALA GLY", "segid 4AKE", "resid 5-9",
           "protein and not name H*", "water", "resname WAT and name O"]
 outdir = os.path.dirname(os.path.abspath(sys.argv[1]))
 bala_dcd = os.path.join(outdir, "bala.dcd")
@@ -57,9 +58,10 @@ with open(sys.argv[1], "w") as out:
         n, nf = len(a), len(u.trajectory)
         out.write("case %s %s atoms %d frames %d\n" % (os.path.join(D, top),
                                                       os.path.join(D, traj), n, nf))
+        prmtop = top.endswith((".prmtop", ".parm7"))
         for i in range(n):
             out.write("atom %s %s %d %s %s %s %.6f %.5f\n" % (
-                word(a.names[i]), word(a.resnames[i]), a.resids[i], word(a.segids[i]),
+                word(a.names[i]), word(a.resnames[i]), a.resids[i], "-" if prmtop and a.segids[i] == "SYSTEM" else word(a.segids[i]),
                 word(a.elements[i]).capitalize(), word(a.types[i]), a.charges[i],
                 a.masses[i]))
         for text in SELECT:
