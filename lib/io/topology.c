@@ -195,5 +195,7 @@ rbf_status io_topology_apply(const io_topology *t, const char *topo_path, const 
     if (st != RBF_OK)
         return st;
     *frame = out;
-    return io_apply_select(opt, frame, err);
+    if ((st = io_apply_select(opt, frame, err)) != RBF_OK)
+        rbf_particle_data_free(frame);
+    return st;
 }

@@ -4,12 +4,13 @@
 # copy of its seed corpus in tests/fuzz/corpus/<target>. Exits non-zero if any
 # target crashes or breaks an invariant (the harnesses abort on a broken one).
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
-# Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview)
+# Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc netcdf npy npy_side hdf5 trajectory paraview),
+# topologies (psf prmtop)
 # and the selection language (select) need only lib/io; rbfp and scene_file (tools/raw_particles.c, tools/scene_file.c)
 # also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
 # default build/: run tools/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
-# libbz2-dev, libembree-dev.
+# libbz2-dev, libembree-dev (libnetcdf-dev for the NetCDF reader).
 set -eu
 SECONDS_PER_TARGET=${1:-20}
 [ $# -gt 0 ] && shift
@@ -18,7 +19,7 @@ ROOT=$(cd "$HERE/../.." && pwd)
 OUT=${FUZZ_OUT:-/tmp/rbfvol_fuzz}
 CC=${CC_FUZZ:-clang-14}
 BUILD=${RBFVOL_BUILD:-$ROOT/build}
-TARGETS=${*:-"xyz pdb lammps lammps_data gro dcd vasp trr xtc npy npy_side hdf5 trajectory paraview select rbfp scene_file"}
+TARGETS=${*:-"xyz pdb lammps lammps_data gro dcd vasp trr xtc netcdf psf prmtop npy npy_side hdf5 trajectory paraview select rbfp scene_file"}
 mkdir -p "$OUT"
 
 # The readers without the two files that need the core library (apply.c,
@@ -31,6 +32,11 @@ HDF5_CFLAGS=$(pkg-config --cflags hdf5 2>/dev/null || echo "-I/usr/include/hdf5/
 HDF5_LIBS=$(pkg-config --libs hdf5 2>/dev/null || echo "-L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5")
 CJSON_CFLAGS=$(pkg-config --cflags libcjson)
 LIBS="$HDF5_LIBS $(pkg-config --libs libcjson) -lz -lbz2 -lm"
+# AMBER NetCDF when libnetcdf is there, as in the CMake build (else its refusal is fuzzed)
+if pkg-config --exists netcdf; then
+  HDF5_CFLAGS="$HDF5_CFLAGS -DRBFVOL_HAVE_NETCDF=1 $(pkg-config --cflags netcdf)"
+  LIBS="$(pkg-config --libs netcdf) $LIBS"
+fi
 FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io -I$ROOT/lib/commit -I$ROOT/tools $HDF5_CFLAGS $CJSON_CFLAGS"
 
 # libhdf5 (not ours) leaks on some corrupt files: suppressed by name only.
