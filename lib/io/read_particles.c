@@ -210,8 +210,8 @@ rbf_status io_start(const char *name, const rbf_read_options **opt,
 }
 
 /* options.topology: the topology, then the coordinates (a file, or data of size
- * bytes when data is set) read with the coordinate options, then both together. */
-static rbf_status read_with_topology(const char *path, const void *data, size_t size,
+ * bytes when mem is 1) read with the coordinate options, then both together. */
+static rbf_status read_with_topology(const char *path, int mem, const void *data, size_t size,
                                      const rbf_read_options *opt, rbf_particle_data *out,
                                      rbf_io_error *err)
 {
@@ -224,7 +224,7 @@ static rbf_status read_with_topology(const char *path, const void *data, size_t 
         (st = io_topology_read(opt->topology, opt, &t, err)) != RBF_OK)
         return st;
     coord = io_topology_coordinate_options(opt);
-    st = data ? rbf_read_particles_mem(data, size, path, &coord, out, err)
+    st = mem ? rbf_read_particles_mem(data, size, path, &coord, out, err)
               : rbf_read_particles(path, &coord, out, err);
     if (st == RBF_OK && (st = io_topology_apply(&t, opt->topology, path, opt, out, err)) != RBF_OK)
         rbf_particle_data_free(out);
@@ -247,7 +247,7 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
     if (opt && opt->topology)
-        return read_with_topology(path, NULL, 0, opt, out, err);
+        return read_with_topology(path, 0, NULL, 0, opt, out, err);
     /* A directory or a missing file is named as such before its extension matters. */
     if ((st = io_start(path, &opt, &defaults, out, err)) != RBF_OK ||
         (st = io_check_regular(path, err)) != RBF_OK ||
@@ -282,7 +282,7 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", out ? "data" : "out");
     }
     if (opt && opt->topology)
-        return read_with_topology(name, data, size, opt, out, err);
+        return read_with_topology(name, 1, data, size, opt, out, err);
     if ((st = io_start(name, &opt, &defaults, out, err)) != RBF_OK ||
         (st = io_pick_format(name, opt, &f, err)) != RBF_OK)
         return st;
