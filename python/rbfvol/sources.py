@@ -14,7 +14,7 @@ _RADIUS_MODES = {"auto": 0, "covalent": 1, "vdw": 2, "constant": 3, "column": 4,
 _VALUE_MODES = {"constant": 0, "column": 1, "mass": 2, "density": 3, "mass-density": 4}
 _FIELD_MODES = {"one": 0, "element": 1, "type": 2}
 _FORMATS = {"auto": 0, "xyz": 1, "pdb": 2, "lammps": 3, "hdf5": 4, "npy": 5, "gro": 6,
-            "lammps-data": 7, "dcd": 8, "poscar": 9, "xdatcar": 10, "trr": 11, "xtc": 12}
+            "lammps-data": 7, "dcd": 8, "poscar": 9, "xdatcar": 10, "trr": 11, "xtc": 12, "netcdf": 13}
 
 
 def _atoms_scene(positions, numbers, radius, radius_scale, by_element, value, **scene_kw):
@@ -105,15 +105,17 @@ def read_file(path, format="auto", radius_mode="auto", value_mode="constant", fi
               **options):
     """A Scene from any file the C readers take (XYZ, PDB, LAMMPS dump, HDF5,
     .npy, GROMACS .gro, LAMMPS data, DCD, VASP POSCAR/XDATCAR, GROMACS TRR and
-    XTC; docs/formats.md), read by rbfvol_io itself.
+    XTC, AMBER NetCDF; docs/formats.md), read by rbfvol_io itself.
     format: "auto" (by extension), "xyz", "pdb", "lammps", "hdf5", "npy", "gro",
-    "lammps-data", "dcd", "poscar", "xdatcar", "trr", "xtc". Options as rbf_read_options: radius, radius_scale,
+    "lammps-data", "dcd", "poscar", "xdatcar", "trr", "xtc", "netcdf". Options as rbf_read_options: radius, radius_scale,
     radius_column, smoothing_factor, value, value_column, unknown_element_ok,
     frame, hdf5_part_type, hdf5_coordinates, npy_values, npy_radii,
     max_particles, attribute_column (a per-particle column kept as the Scene's
     attribute, for render(attribute_colormap=...)), select (keep only the atoms a
     selection such as "protein and not name H*" selects; docs/selections.md),
-    keep_virtual_sites (keep TIP4P/TIP5P M, MW, LP sites, dropped by default).
+    keep_virtual_sites (keep TIP4P/TIP5P M, MW, LP sites, dropped by default),
+    topology (a PSF or PRMTOP naming the atoms of a coordinates-only trajectory
+    such as a DCD: elements, residues, charges; docs/formats.md, "Topologies").
     Reader errors raise RbfError with file and line."""
     opts = dict(options)
     for key, table, given in (("format", _FORMATS, format), ("radius_mode", _RADIUS_MODES, radius_mode),

@@ -569,7 +569,8 @@ nb::object view(T *data, size_t n, size_t cols, nb::handle owner)
 nb::dict read_particles(const std::string &path, nb::dict opts)
 {
     rbf_read_options o = rbf_read_options_default();
-    std::string radius_column, value_column, coords, npy_values, npy_radii, attribute_column, select;
+    std::string radius_column, value_column, coords, npy_values, npy_radii, attribute_column, select,
+        topology;
     for (auto [k, v] : opts) {
         std::string key = arg<std::string>(k, "a keyword", "a string");
         const std::string what = "read_file(): " + key;
@@ -591,6 +592,7 @@ nb::dict read_particles(const std::string &path, nb::dict opts)
         else if (key == "npy_values") { npy_values = arg<std::string>(v, what, "a string"); o.npy_values = npy_values.c_str(); }
         else if (key == "npy_radii") { npy_radii = arg<std::string>(v, what, "a string"); o.npy_radii = npy_radii.c_str(); }
         else if (key == "attribute_column") { attribute_column = arg<std::string>(v, what, "a column name (a string)"); o.attribute_column = attribute_column.c_str(); }
+        else if (key == "topology") { topology = arg<std::string>(v, what, "a topology file name (a string)"); o.topology = topology.c_str(); }
         else if (key == "select") { select = arg<std::string>(v, what, "a selection (a string, docs/selections.md)"); o.select = select.c_str(); }
         else if (key == "max_particles") o.max_particles = arg<size_t>(v, what, "a non-negative integer");
         else throw nb::type_error(("read_particles() got an unexpected keyword argument '" + key + "'").c_str());

@@ -53,3 +53,22 @@ def test_read_file_takes_the_new_names():
     s = rbfvol.read_file(os.path.join(DATA, "water_mda.xtc"), format="xtc", radius_mode="constant",
                          radius=1.0, frame=3)
     assert s.info()["num_particles"] == 120
+
+
+def test_topology_names_a_dcd_as_mdanalysis_does():
+    """read_file(dcd, topology=psf): elements, selections and positions of the
+    alpha carbons of MDAnalysisTests' adenylate kinase, as MDAnalysis reads them."""
+    mda = pytest.importorskip("MDAnalysis")
+    tests = pytest.importorskip("MDAnalysisTests.datafiles")
+    u = mda.Universe(tests.PSF, tests.DCD)
+    ca = u.select_atoms("protein and name CA")
+    u.trajectory[5]
+    rbfvol.read_file(tests.DCD, topology=tests.PSF, frame=5, field_mode="element",
+                     select="protein and name CA")  # the keyword reaches the reader
+    d = _core.read_particles(tests.DCD, {"topology": tests.PSF, "frame": 5, "field_mode": 1,
+                                         "select": "protein and name CA"})
+    assert len(d["positions"]) == len(ca) == 214
+    np.testing.assert_allclose(d["positions"], ca.positions, atol=1e-4)
+    assert list(d["field_names"]) == ["H", "C", "N", "O", "S"]
+    with pytest.raises(rbfvol.RbfError, match="adk_dims.dcd has 3341"):
+        rbfvol.read_file(tests.DCD, topology=tests.PRM)
