@@ -46,6 +46,10 @@ if(TARGET rbfvol_io)
   find_package(BZip2 REQUIRED)
   target_link_libraries(rbfvol_io_shared PRIVATE rbfvol_shared ${HDF5_C_LIBRARIES}
                         PkgConfig::RBFVOL_PKG_CJSON ZLIB::ZLIB BZip2::BZip2 m)
+  pkg_check_modules(RBFVOL_PKG_NETCDF QUIET IMPORTED_TARGET netcdf) # as lib/io/CMakeLists.txt
+  if(RBFVOL_PKG_NETCDF_FOUND)
+    target_link_libraries(rbfvol_io_shared PRIVATE PkgConfig::RBFVOL_PKG_NETCDF)
+  endif()
 endif()
 if(TARGET rbfvol_image)
   pkg_check_modules(RBFVOL_PKG_OIIO REQUIRED IMPORTED_TARGET OpenImageIO)

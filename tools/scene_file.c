@@ -1215,7 +1215,7 @@ static int add_read(cJSON *scene, const rbft_desc *d, const char *base_dir)
            add_path(o, "npy_values", d->npy_values, base_dir) &&
            add_path(o, "npy_radii", d->npy_radii, base_dir) &&
            add_path(o, "npy_fields", d->npy_fields, base_dir) &&
-           (!d->topology[0] || add_path(o, "topology", d->topology, base_dir)) &&
+           add_path(o, "topology", d->topology, base_dir) &&
            cJSON_AddNumberToObject(o, "radius", r->radius) &&
            cJSON_AddNumberToObject(o, "radius_scale", r->radius_scale) &&
            cJSON_AddStringToObject(o, "radius_column", d->radius_column) &&
