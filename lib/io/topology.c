@@ -52,9 +52,8 @@ static int is_prmtop(const char *path, io_source *src)
     const char *dot = strrchr(path, '.'), *slash = strrchr(path, '/');
     unsigned char head[8] = {0};
     if (dot && (!slash || dot > slash)) {
-        if (io_streq_nocase(dot, ".prmtop") || io_streq_nocase(dot, ".parm7") ||
-            io_streq_nocase(dot, ".top"))
-            return 1;
+        if (io_streq_nocase(dot, ".prmtop") || io_streq_nocase(dot, ".parm7"))
+            return 1; /* ".top" is AMBER's or GROMACS': the content decides */
         if (io_streq_nocase(dot, ".psf"))
             return 0;
     }
