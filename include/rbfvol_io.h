@@ -56,7 +56,7 @@ FILE *rbf_io_open_regular(const char *path, rbf_io_error *err);
 /* ---------------------------------------------------------------- options */
 typedef enum rbf_format {
     RBF_FORMAT_AUTO = 0, /* by extension: .xyz .extxyz .pdb .ent .lammpstrj .dump .h5 .hdf5
-                            .npy .gro .data .lmp .dcd .poscar .vasp .trr .xtc .rbfp, a name
+                            .npy .gro .data .lmp .dcd .poscar .vasp .trr .xtc .nc .ncdf .rbfp, a name
                             starting with POSCAR, CONTCAR or XDATCAR, each also with .gz
                             or .bz2 */
     RBF_FORMAT_XYZ, RBF_FORMAT_PDB, RBF_FORMAT_LAMMPS, RBF_FORMAT_HDF5, RBF_FORMAT_NPY,
@@ -67,10 +67,11 @@ typedef enum rbf_format {
     RBF_FORMAT_XDATCAR,      /* VASP XDATCAR trajectory (by name: XDATCAR*) */
     RBF_FORMAT_TRR,          /* GROMACS TRR trajectory (XDR; nm, converted to angstrom) */
     RBF_FORMAT_XTC,          /* GROMACS XTC trajectory (compressed; nm, to angstrom) */
-    RBF_FORMAT_RAW           /* the tools' raw particle file .rbfp (docs/formats.md): it
+    RBF_FORMAT_RAW,          /* the tools' raw particle file .rbfp (docs/formats.md): it
                                 carries its own radii, values and field ids, so of the
                                 options only max_particles applies */
-} rbf_format;
+    RBF_FORMAT_NETCDF        /* AMBER NetCDF trajectory (.nc .ncdf; needs libnetcdf) */
+} rbf_format; /* values are ABI: new formats are appended */
 
 typedef enum rbf_radius_mode {
     RBF_RADIUS_AUTO = 0,   /* covalent if elements are known, else smoothing length (HDF5),
@@ -152,13 +153,22 @@ typedef struct rbf_read_options {
                                   selects are kept. Checked when the options are. */
     int keep_labels;           /* 1: fill out->labels (atom names, residues, ...) where
                                   the format has them; also on whenever select is set */
-    int keep_virtual_sites;    /* PDB and GRO: 0 (default) drops the massless virtual
+    int keep_virtual_sites;    /* PDB, GRO and topologies: 0 (default) drops the massless virtual
                                   sites of 4- and 5-site water models and lone pairs (an
                                   atom of a water residue named other than O* or H*, e.g.
                                   TIP4P's M, MW, OM, TIP5P's LP1, EP1; an LP* or EP* atom
                                   with no element): they carry no electrons to draw. The
                                   count is out->virtual_sites. 1 keeps them, as element X
                                   with the constant radius */
+    const char *topology;      /* NULL (default): none; else a PSF (CHARMM / NAMD / X-PLOR,
+                                  .psf) or AMBER PRMTOP (.prmtop, .parm7) file whose atoms
+                                  name the coordinates of every frame read (same count and
+                                  order): elements (from the atomic number, else the mass,
+                                  else the name), labels (names, residues, segments, types)
+                                  for select, attributes "charge" and "mass", value mode
+                                  mass, field modes element and type. Massless atoms
+                                  (virtual sites, lone pairs) follow keep_virtual_sites.
+                                  docs/formats.md, "Topologies" */
 } rbf_read_options;
 
 rbf_read_options rbf_read_options_default(void);

@@ -56,5 +56,6 @@ rbf_read_options rbft_desc_read_options(const rbft_desc *d)
     o.npy_radii = d->npy_radii[0] ? d->npy_radii : NULL;
     o.npy_fields = d->npy_fields[0] ? d->npy_fields : NULL;
     o.select = d->select[0] ? d->select : NULL;
+    o.topology = d->topology[0] ? d->topology : NULL;
     return o;
 }

@@ -62,6 +62,7 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (HAS(RBFT_SET_PART_TYPE)) dst->read.hdf5_part_type = src->read.hdf5_part_type;
     if (HAS(RBFT_SET_UNKNOWN_OK)) dst->read.unknown_element_ok = src->read.unknown_element_ok;
     if (HAS(RBFT_SET_SELECT)) memcpy(dst->select, src->select, sizeof dst->select);
+    if (HAS(RBFT_SET_TOPOLOGY)) memcpy(dst->topology, src->topology, sizeof dst->topology);
     if (HAS(RBFT_SET_KEEP_VIRTUAL))
         dst->read.keep_virtual_sites = src->read.keep_virtual_sites;
     if (HAS(RBFT_SET_NPY)) { /* .npy side files beside .npy positions */

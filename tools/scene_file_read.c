@@ -32,7 +32,8 @@ static rbft_status read_read(rbft_sf_reader *r, const cJSON *o, rbft_desc *d)
                                        "radius_column", "value_mode", "value_column",
                                        "field_mode",  "frame",      "part_type",
                                        "unknown_element_ok", "npy_values", "npy_radii",
-                                       "npy_fields", "select", "keep_virtual_sites", NULL};
+                                       "npy_fields", "select", "keep_virtual_sites",
+                                       "topology", NULL};
     const char *col;
     const cJSON *flag;
     uint64_t frame = 0;
@@ -82,6 +83,15 @@ static rbft_status read_read(rbft_sf_reader *r, const cJSON *o, rbft_desc *d)
                                    sizeof d->value_column)) != RBFT_OK)
             return st;
         rbft_set_add(&set, RBFT_SET_VALUE_COLUMN);
+    }
+    if ((st = rbft_sf_get_str(r, o, "scene.read", "topology", &col)) != RBFT_OK)
+        return st;
+    if (col) { /* relative to the scene file; "" is none */
+        d->topology[0] = '\0';
+        if (col[0] && (st = rbft_sf_take_path(r, "scene.read.topology", col, d->topology,
+                                              sizeof d->topology)) != RBFT_OK)
+            return st;
+        rbft_set_add(&set, RBFT_SET_TOPOLOGY);
     }
     { /* .npy side files: paths relative to the scene file */
         static const char *const npy_keys[3] = {"npy_values", "npy_radii", "npy_fields"};

@@ -24,6 +24,7 @@ static const struct {
     {"trr", "trr"},
     {"xtc", "xtc"},
     {"raw", "rbfp"},
+    {"netcdf", "nc ncdf netcdf"},
 };
 
 /* VASP's files have fixed names and no extension: the name's start decides. */
@@ -40,9 +41,9 @@ static const struct {
     const char *exts;
     const char *what;
 } unread[] = {
-    {"nc ncdf netcdf", "an AMBER NetCDF trajectory"},
-    {"psf", "a PSF topology (names and bonds, no coordinates)"},
-    {"prmtop parm7 top tpr itp", "a topology (no coordinates)"},
+    {"psf", "a PSF topology"},
+    {"prmtop parm7", "an AMBER PRMTOP topology"},
+    {"top tpr itp", "a GROMACS topology (no coordinates)"},
     {"cif mmcif", "a PDBx/mmCIF file"},
     {"crd cor", "a CHARMM coordinate file"},
 };
@@ -146,6 +147,13 @@ rbf_status io_pick_format(const char *name, const rbf_read_options *opt,
         char ext[16];
         size_t i;
         path_extension(name ? name : "", ext, sizeof ext);
+        if (ext_in(ext, "psf prmtop parm7")) /* read as options.topology */
+            return io_fail(err, RBF_IO_ERR_FORMAT, 0,
+                           "'.%s' is %s (no coordinates): give it as the topology option "
+                           "(--topology in the tools) of a trajectory of its atoms; formats "
+                           "with coordinates: %s", ext,
+                           ext_in(ext, "psf") ? unread[0].what : unread[1].what,
+                           rbf_format_list());
         for (i = 0; ext[0] && i < sizeof unread / sizeof unread[0]; i++)
             if (ext_in(ext, unread[i].exts))
                 return io_fail(err, RBF_IO_ERR_FORMAT, 0,
@@ -203,6 +211,29 @@ rbf_status io_start(const char *name, const rbf_read_options **opt,
     return io_check_options(*opt, err);
 }
 
+/* options.topology: the topology, then the coordinates (a file, or data of size
+ * bytes when mem is 1) read with the coordinate options, then both together. */
+static rbf_status read_with_topology(const char *path, int mem, const void *data, size_t size,
+                                     const rbf_read_options *opt, rbf_particle_data *out,
+                                     rbf_io_error *err)
+{
+    rbf_read_options defaults, coord;
+    rbf_particle_data none;
+    io_topology t;
+    rbf_status st;
+    memset(out, 0, sizeof *out);
+    if ((st = io_start(path, &opt, &defaults, &none, err)) != RBF_OK ||
+        (st = io_topology_read(opt->topology, opt, &t, err)) != RBF_OK)
+        return st;
+    coord = io_topology_coordinate_options(opt);
+    st = mem ? rbf_read_particles_mem(data, size, path, &coord, out, err)
+              : rbf_read_particles(path, &coord, out, err);
+    if (st == RBF_OK && (st = io_topology_apply(&t, opt->topology, path, opt, out, err)) != RBF_OK)
+        rbf_particle_data_free(out);
+    io_topology_free(&t);
+    return st;
+}
+
 static rbf_status do_read_particles(const char *path, const rbf_read_options *opt,
                                     rbf_particle_data *out, rbf_io_error *err)
 {
@@ -217,13 +248,16 @@ static rbf_status do_read_particles(const char *path, const rbf_read_options *op
         io_error_reset(err, path);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
+    if (opt && opt->topology)
+        return read_with_topology(path, 0, NULL, 0, opt, out, err);
     /* A directory or a missing file is named as such before its extension matters. */
     if ((st = io_start(path, &opt, &defaults, out, err)) != RBF_OK ||
         (st = io_check_regular(path, err)) != RBF_OK ||
         (st = io_pick_format(path, opt, &f, err)) != RBF_OK)
         return st;
-    if (f == RBF_FORMAT_HDF5) {
-        if ((st = io_read_hdf5(path, opt, out, err)) == RBF_OK)
+    if (f == RBF_FORMAT_HDF5 || f == RBF_FORMAT_NETCDF) { /* libraries that open files */
+        if ((st = f == RBF_FORMAT_HDF5 ? io_read_hdf5(path, opt, out, err)
+                                       : io_read_netcdf(path, NULL, 0, opt, out, err)) == RBF_OK)
             st = io_apply_select(opt, out, err);
     } else if ((st = io_source_open(&src, path, err)) == RBF_OK) {
         st = io_run_reader(&src, path, f, opt, out, err);
@@ -249,11 +283,20 @@ static rbf_status do_read_particles_mem(const void *data, size_t size, const cha
         io_error_reset(err, name);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", out ? "data" : "out");
     }
+    if (opt && opt->topology)
+        return read_with_topology(name, 1, data, size, opt, out, err);
     if ((st = io_start(name, &opt, &defaults, out, err)) != RBF_OK ||
         (st = io_pick_format(name, opt, &f, err)) != RBF_OK)
         return st;
     if (f == RBF_FORMAT_HDF5)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "HDF5 is read from files only");
+    if (f == RBF_FORMAT_NETCDF) {
+        if ((st = io_read_netcdf(name, data, size, opt, out, err)) == RBF_OK)
+            st = io_apply_select(opt, out, err);
+        if (st != RBF_OK)
+            rbf_particle_data_free(out);
+        return st;
+    }
     io_source_mem(&src, data, size);
     st = io_run_reader(&src, NULL, f, opt, out, err);
     io_source_close(&src); /* frees the decompressor of gzip/bzip2 data */
