@@ -27,6 +27,12 @@ if(TARGET rbfvol_mpi_shared) # rbfvol_mpi.h includes mpi.h: preprocess it with t
             $<TARGET_FILE:rbfvol_mpi_shared> ${PROJECT_SOURCE_DIR}/include/rbfvol_mpi.h)
 endif()
 
+# The house rules of docs/architecture.md, read from the sources: file and function
+# lengths in lib/ and tools/, program folders of 12 files at most, no include or
+# call cycle among the files of lib/ or tools/.
+add_test(NAME package.house_rules
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_house.py ${PROJECT_SOURCE_DIR})
+
 # What users read (README, docs/, public headers, tools, examples) names no
 # notes outside the repository and no issue numbers.
 add_test(NAME package.user_facing_references

@@ -2,11 +2,8 @@
 # whose screenshot must equal rbfrender's offline render of the saved scene,
 # and a session that resizes, switches files and quits mid-render.
 
-# The files of rbfview call each other one way only (tools/rbfview.h): no
-# call circle among them, read from the sources (no build needed).
-file(GLOB RBFVIEW_SOURCES ${PROJECT_SOURCE_DIR}/tools/rbfview*.c)
-add_test(NAME viewer_layers
-  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${RBFVIEW_SOURCES})
+# That its files call each other one way only is checked with every other folder's
+# (tests/package/check_house.py).
 
 if(NOT TARGET rbfview OR NOT TARGET rbfrender)
   return()
