@@ -1,7 +1,7 @@
 # The rbfvol Python extension. The C library is built from the repository this
 # folder sits in (static, position-independent) and linked into the module, so
 # the wheel carries it inside; only Embree, HDF5 and cJSON stay shared system
-# libraries (tools/setup.sh installs them).
+# libraries (tools/scripts/setup.sh installs them).
 cmake_minimum_required(VERSION 3.18)
 project(rbfvol_python LANGUAGES C CXX)
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds and installs the Python package (pip install ./python: the C library is
 # compiled into the extension), then runs its pytest suite in strict mode (a test
-# that cannot run fails instead of skipping). Run by tools/run_tests.sh after the
+# that cannot run fails instead of skipping). Run by tools/scripts/run_tests.sh after the
 # C suite, so build/tools/rbfrender exists for the bit-for-bit comparison.
 # Extra arguments go to pytest.
 set -uo pipefail

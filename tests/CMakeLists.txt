@@ -69,7 +69,7 @@ rbf_add_test(truncation PER_BACKEND)
 rbf_add_test(bricks PER_BACKEND)
 rbf_add_test(kdtree ONCE)
 
-# Not a test: lists the entry points a suite run logged (tools/check_variant_coverage.sh).
+# Not a test: lists the entry points a suite run logged (tools/scripts/check_variant_coverage.sh).
 add_executable(variant_coverage variant_coverage.c)
 target_link_libraries(variant_coverage PRIVATE rbfvol)
 target_include_directories(variant_coverage PRIVATE ${PROJECT_SOURCE_DIR}/lib)
@@ -89,8 +89,8 @@ if(TARGET rbfrender AND TARGET rbfload)
             ${CMAKE_CURRENT_BINARY_DIR}/hostile_inputs)
 endif()
 
-# tools/plot_tradeoff.py: its Pareto front on hand-made rbfbench JSON, and the PNG.
+# tools/scripts/plot_tradeoff.py: its Pareto front on hand-made rbfbench JSON, and the PNG.
 add_test(NAME plot_tradeoff
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_tradeoff.sh
-                 ${PROJECT_SOURCE_DIR}/tools/plot_tradeoff.py)
+                 ${PROJECT_SOURCE_DIR}/tools/scripts/plot_tradeoff.py)
 set_tests_properties(plot_tradeoff PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# tools/plot_tradeoff.py on hand-made rbfbench JSON whose Pareto front is
+# tools/scripts/plot_tradeoff.py on hand-made rbfbench JSON whose Pareto front is
 # known: the front it prints must be exactly that, and with matplotlib it
 # must write a PNG. Usage: test_plot_tradeoff.sh PATH/TO/plot_tradeoff.py
 # (exit 77 = skipped when python3 is missing).

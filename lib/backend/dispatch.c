@@ -94,7 +94,7 @@ const char *rbf_variant_name(rbf_variant v, char *buf, size_t size)
  * RBFVOL_VARIANT_LOG=PATH each one's first run also appends
  * "ISA VARIANT NAME" (a projection's: "ISA projection VARIANT NAME") to PATH,
  * so a check after the whole suite can name the compiled entry points no test
- * ran (tools/check_variant_coverage.sh). */
+ * ran (tools/scripts/check_variant_coverage.sh). */
 static uint64_t runs[RBF_ISA_COUNT][RBF_VARIANT_COUNT];
 static uint64_t projection_runs[RBF_ISA_COUNT][RBF_PROJECTION_VARIANT_COUNT];
 

@@ -158,7 +158,7 @@ rbf_status io_netcdf_frames(const char *path, size_t *frames, rbf_io_error *err)
 #else /* built without libnetcdf */
 
 #define NO_NETCDF "this build of rbfvol_io reads no AMBER NetCDF: libnetcdf (Debian's " \
-                  "libnetcdf-dev, installed by tools/setup.sh) was not found when it was built"
+                  "libnetcdf-dev, installed by tools/scripts/setup.sh) was not found when it was built"
 
 rbf_status io_read_netcdf(const char *path, const void *data, size_t size,
                           const rbf_read_options *opt, rbf_particle_data *out,

@@ -1,4 +1,4 @@
-/* libFuzzer target for the JSON scene-file parser (tools/scene_file_read.c): parse
+/* libFuzzer target for the JSON scene-file parser (tools/common/scene_file_read.c): parse
  * the input; a description that parses must write back to JSON and that JSON
  * must parse again to the same JSON (rbfrender --save-scene relies on it). */
 #include "scene_file.h"

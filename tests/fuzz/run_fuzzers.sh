@@ -8,7 +8,7 @@
 # topologies (psf prmtop)
 # and the selection language (select) need only lib/io; scene_file (tools/scene_file_*.c)
 # also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
-# default build/: run tools/run_tests.sh first); without it they are skipped.
+# default build/: run tools/scripts/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
 # libbz2-dev, libembree-dev (libnetcdf-dev for the NetCDF reader).
 set -eu
@@ -39,7 +39,7 @@ if pkg-config --exists netcdf; then
   HDF5_CFLAGS="$HDF5_CFLAGS -DRBFVOL_HAVE_NETCDF=1 $(pkg-config --cflags netcdf)"
   LIBS="$(pkg-config --libs netcdf) $LIBS"
 fi
-FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io -I$ROOT/lib/commit -I$ROOT/tools $HDF5_CFLAGS $CJSON_CFLAGS"
+FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io -I$ROOT/lib/commit -I$ROOT/tools/common $HDF5_CFLAGS $CJSON_CFLAGS"
 
 # libhdf5 (not ours) leaks on some corrupt files: suppressed by name only.
 export LSAN_OPTIONS="suppressions=$HERE/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"

@@ -18,7 +18,7 @@ foreach(name scenes raw_particles particle_file scene_file colormaps_paths camer
 endforeach()
 
 # The legend's labels are cairo's when rbftools was built with it: the test
-# checks that it was (tools/legend_text.h).
+# checks that it was (tools/common/legend_text.h).
 get_target_property(rbftools_defs rbftools COMPILE_DEFINITIONS)
 if(rbftools_defs MATCHES "RBFT_HAVE_CAIRO")
   target_compile_definitions(test_tools_legend PRIVATE RBFT_EXPECT_CAIRO=1)
@@ -53,7 +53,7 @@ if(TARGET rbfvol_image AND TARGET rbfrender)
 endif()
 
 # The scale bar and axes triad through rbfrender's PNG (issue 22 item 2); they
-# need cairo (tools/overlay_scale.h), without it rbfrender refuses them.
+# need cairo (tools/common/overlay_scale.h), without it rbfrender refuses them.
 if(TARGET rbfvol_image AND TARGET rbfrender AND rbftools_defs MATCHES "RBFT_HAVE_CAIRO")
   add_executable(test_tools_overlays test_overlays.c)
   target_include_directories(test_tools_overlays PRIVATE ${CMOCKA_INCLUDE_DIR}
@@ -141,7 +141,7 @@ if(TARGET rbfrender)
             ${CMAKE_CURRENT_BINARY_DIR}/scene_features)
 endif()
 
-# The layering rbfrender and rbfview share (tools/scene_layers.h).
+# The layering rbfrender and rbfview share (tools/common/scene_layers.h).
 add_executable(test_tools_scene_layers test_scene_layers.c)
 target_include_directories(test_tools_scene_layers PRIVATE ${CMOCKA_INCLUDE_DIR})
 target_link_libraries(test_tools_scene_layers PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
@@ -157,8 +157,8 @@ endif()
 
 # rbfrender's option checks, the category/cpk colour maps and the projection legend.
 add_executable(test_tools_option_checks test_option_checks.c
-  ${PROJECT_SOURCE_DIR}/tools/projection_image.c)
-target_include_directories(test_tools_option_checks PRIVATE ${CMOCKA_INCLUDE_DIR})
+  ${PROJECT_SOURCE_DIR}/tools/rbfrender/projection_image.c)
+target_include_directories(test_tools_option_checks PRIVATE ${CMOCKA_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/tools/rbfrender)
 target_link_libraries(test_tools_option_checks PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
 add_test(NAME tools_option_checks COMMAND test_tools_option_checks)
 
@@ -210,10 +210,10 @@ if(TARGET rbfrender)
             ${CMAKE_CURRENT_BINARY_DIR}/target_error_cli)
 endif()
 
-# rbfbench --subset: nested seeded subsets, every per-particle array kept (tools/bench_subset.c).
+# rbfbench --subset: nested seeded subsets, every per-particle array kept (tools/rbfbench/bench_subset.c).
 add_executable(test_tools_bench_subset test_bench_subset.c
-  ${PROJECT_SOURCE_DIR}/tools/bench_subset.c)
-target_include_directories(test_tools_bench_subset PRIVATE ${CMOCKA_INCLUDE_DIR})
+  ${PROJECT_SOURCE_DIR}/tools/rbfbench/bench_subset.c)
+target_include_directories(test_tools_bench_subset PRIVATE ${CMOCKA_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/tools/rbfbench)
 target_link_libraries(test_tools_bench_subset PRIVATE rbftools rbfvol ${CMOCKA_LIBRARIES} m)
 add_test(NAME tools_bench_subset COMMAND test_tools_bench_subset)
 

@@ -1,4 +1,4 @@
-/* rbfbench --subset (tools/bench_subset.h): every particle is tagged with its
+/* rbfbench --subset (tools/rbfbench/bench_subset.h): every particle is tagged with its
  * index in every per-particle array, so a subset tells which particles it kept.
  * Checks: exactly N distinct particles of the original, in the original order;
  * every array kept its particle's entries; the subsets of one seed are nested

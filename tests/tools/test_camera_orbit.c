@@ -1,4 +1,4 @@
-/* Orbits of a camera around its look-at (tools/camera_orbit.h), checked against
+/* Orbits of a camera around its look-at (tools/common/camera_orbit.h), checked against
  * the geometry: the distance kept, the turn by the angles asked. (The fit to
  * the supports is the library's: tests/test_fit_view.c.) */
 #include <math.h>

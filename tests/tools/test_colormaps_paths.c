@@ -1,5 +1,5 @@
 /* ParaView colour maps at scale and with repeated x (lib/io/colormaps.c), and
- * the tools' path helpers (tools/paths.h): relative paths that resolve back
+ * the tools' path helpers (tools/common/paths.h): relative paths that resolve back
  * to the same file, output checks. */
 #define _XOPEN_SOURCE 700
 #include <math.h>

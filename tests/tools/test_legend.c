@@ -1,4 +1,4 @@
-/* The colour bar (tools/legend.h): opaque, the transfer function's colours
+/* The colour bar (tools/common/legend.h): opaque, the transfer function's colours
  * from the low end (bottom) to the high end (top), labels beside it, the rest
  * of the image untouched; the 3x5 font draws the glyphs it has. */
 #include <setjmp.h>

@@ -1,5 +1,5 @@
-/* rbfrender's option checks (tools/option_checks.h), the "category" and "cpk"
- * colour-map entries, and the projection legend (tools/projection_image.h):
+/* rbfrender's option checks (tools/common/option_checks.h), the "category" and "cpk"
+ * colour-map entries, and the projection legend (tools/rbfrender/projection_image.h):
  * each against what it must mean, not against its own output. */
 #include <math.h>
 #include <setjmp.h>

@@ -1,4 +1,4 @@
-/* rbfrender's scale bar and axes triad (tools/overlay_scale.h, overlay_axes.h),
+/* rbfrender's scale bar and axes triad (tools/common/overlay_scale.h, overlay_axes.h),
  * checked through the PNG's pixels on a real protein excerpt
  * (tests/io/data/charmm_adk.pdb):
  *   - --scale-bar: the labelled length (rbfrender's "scale bar" line) is a

@@ -1,4 +1,4 @@
-/* The layering rbfrender and rbfview share (tools/scene_layers.h): options
+/* The layering rbfrender and rbfview share (tools/common/scene_layers.h): options
  * over a scene file over the preset, item by item; the scene file's analysis
  * features handed to the analysis options; their errors name the key. */
 #include <setjmp.h>

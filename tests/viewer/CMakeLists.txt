@@ -1,4 +1,4 @@
-# rbfview under Xvfb (xvfb-run, installed by tools/setup.sh): scripted sessions
+# rbfview under Xvfb (xvfb-run, installed by tools/scripts/setup.sh): scripted sessions
 # whose screenshot must equal rbfrender's offline render of the saved scene,
 # and a session that resizes, switches files and quits mid-render.
 
@@ -20,7 +20,7 @@ set_tests_properties(viewer_script PROPERTIES ENVIRONMENT
 
 # The camera control alone (no window): closed-form geometry.
 find_package(cmocka REQUIRED)
-add_executable(test_viewer_orbit test_orbit.c ${PROJECT_SOURCE_DIR}/tools/rbfview_orbit.c)
-target_include_directories(test_viewer_orbit PRIVATE ${CMOCKA_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/tools)
+add_executable(test_viewer_orbit test_orbit.c ${PROJECT_SOURCE_DIR}/tools/rbfview/rbfview_orbit.c)
+target_include_directories(test_viewer_orbit PRIVATE ${CMOCKA_INCLUDE_DIR} ${PROJECT_SOURCE_DIR}/tools/common ${PROJECT_SOURCE_DIR}/tools/rbfview)
 target_link_libraries(test_viewer_orbit PRIVATE rbfvol ${CMOCKA_LIBRARIES} m)
 add_test(NAME viewer_orbit COMMAND test_viewer_orbit)

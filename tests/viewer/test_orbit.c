@@ -1,4 +1,4 @@
-/* rbfview's camera control (tools/rbfview_orbit.c) against closed-form
+/* rbfview's camera control (tools/rbfview/rbfview_orbit.c) against closed-form
  * geometry: a yaw of 90 degrees puts the eye where the rotation matrix says,
  * orbiting keeps the distance to look_at and (yaw) the height along up, four
  * quarter turns and a pitch there and back return to the start, the pitch

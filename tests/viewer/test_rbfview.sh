@@ -11,7 +11,7 @@
 set -u
 V="$1"; R="$2"; DATA="$3"; D="$4"
 . "$(dirname "$0")/../tools/cli_lib.sh"
-command -v Xvfb >/dev/null 2>&1 || { echo "Xvfb missing: run tools/setup.sh"; exit 1; }
+command -v Xvfb >/dev/null 2>&1 || { echo "Xvfb missing: run tools/scripts/setup.sh"; exit 1; }
 # One virtual X server for the whole test, on a free display (-displayfd), so
 # that parallel tests do not collide (xvfb-run's clean-up also failed now and
 # then when a session exited at once).

@@ -4,8 +4,8 @@
 # test through CTest, then installs the Python package and runs its pytest
 # suite. Extra arguments go to ctest (e.g. -R tools_).
 set -euo pipefail
-cd "$(dirname "$0")/.."
-bash tools/setup.sh
+cd "$(dirname "$0")/../.."
+bash tools/scripts/setup.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRBFVOL_BUILD_TOOLS=ON -DRBFVOL_BUILD_TESTS=ON
 cmake --build build
 ctest --test-dir build --output-on-failure "$@"

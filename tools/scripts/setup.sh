@@ -26,7 +26,7 @@ done
 
 if [ "${#missing[@]}" -eq 0 ]; then
   echo "setup.sh: all ${#PACKAGES[@]} packages present"
-  bash "$(dirname "$0")/../python/setup_python.sh"  # pip packages of python/ (idempotent)
+  bash "$(dirname "$0")/../../python/setup_python.sh"  # pip packages of python/ (idempotent)
   exit 0
 fi
 
@@ -44,4 +44,4 @@ export DEBIAN_FRONTEND=noninteractive
 "${SUDO[@]}" apt-get update
 "${SUDO[@]}" apt-get install -y "${missing[@]}"
 echo "setup.sh: done"
-bash "$(dirname "$0")/../python/setup_python.sh"  # pip packages of python/ (idempotent)
+bash "$(dirname "$0")/../../python/setup_python.sh"  # pip packages of python/ (idempotent)

@@ -15,7 +15,7 @@
 
 Deterministic from --seed. Needs numpy, ase and h5py.
 
-    tools/bench/make_real_data.py --out /tmp/realdata [--only silica]
+    tools/scripts/bench/make_real_data.py --out /tmp/realdata [--only silica]
 """
 import argparse
 import os

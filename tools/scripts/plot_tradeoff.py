@@ -7,12 +7,12 @@ grid baseline (--baseline grid) if present. Every point is a setting a user
 can choose; the Pareto front (no other point is both faster and more accurate)
 is drawn as a line and marked, so the settings worth choosing stand out.
 
-    tools/plot_tradeoff.py dt.json sigma.json grid.json -o tradeoff.png
-    tools/plot_tradeoff.py *.json --metric max_abs --print-front
+    tools/scripts/plot_tradeoff.py dt.json sigma.json grid.json -o tradeoff.png
+    tools/scripts/plot_tradeoff.py *.json --metric max_abs --print-front
 
 The error is the 'converged' one when the run had a converged reference
 (--sweep dt/sigma/alpha-ext or --converged), else the error against the
-reference at the same parameters. Needs matplotlib (tools/setup.sh installs it)
+reference at the same parameters. Needs matplotlib (tools/scripts/setup.sh installs it)
 unless only --print-front is asked for.
 """
 import argparse
@@ -109,7 +109,7 @@ def main(argv):
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        sys.exit("plot_tradeoff: matplotlib is missing (tools/setup.sh installs it)")
+        sys.exit("plot_tradeoff: matplotlib is missing (tools/scripts/setup.sh installs it)")
     fig, ax = plt.subplots(figsize=(8, 5.5), dpi=120)
     markers = "osD^v<>ph*"
     for k, (name, pts) in enumerate(all_series):

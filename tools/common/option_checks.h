@@ -1,5 +1,5 @@
 /* rbfrender's render values checked in option terms before any work
- * (tools/option_checks.c): values the renderer would refuse, options the
+ * (tools/common/option_checks.c): values the renderer would refuse, options the
  * chosen mode ignores, and field ids the loaded file does not have. Each
  * failure is RBFT_ERR_ARGUMENT (exit 2) with a message naming the option. */
 #ifndef RBFT_OPTION_CHECKS_H

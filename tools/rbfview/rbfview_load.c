@@ -43,7 +43,8 @@ static void usage(FILE *f)
         "  p screenshot, w save scene, space play/pause frames, left/right step,\n"
         "  h overlay, q or Esc quit.\n",
         rbft_read_options_help(), rbft_tfn_ramp_names(), DEFAULT_SIZE, DEFAULT_SIZE);
-    fprintf(f, "\nRender parameters (ranges and defaults: the library's table):\n");
+    fprintf(f, "\nRender parameters (the library's table: its ranges, and the library's defaults\n"
+               "where the lines above name none of this program's or the scene's preset):\n");
     rbft_param_options_help(f, NULL); /* apply_option takes every one of them */
 }
 

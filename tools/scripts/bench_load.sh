@@ -1,6 +1,6 @@
 #!/bin/sh
 # Peak memory of loading a 10M-particle XYZ file with rbfload.
-# usage: tools/bench_load.sh [RBFLOAD] [N]   (RBFLOAD default: build/tools/rbfload)
+# usage: tools/scripts/bench_load.sh [RBFLOAD] [N]   (RBFLOAD default: build/tools/rbfload)
 # Prints rbfload's report, the peak RSS from /usr/bin/time -v, and the ratio of
 # peak RSS to the loaded arrays' size (the target is <= 1.5).
 set -eu

@@ -1,4 +1,4 @@
-/* The analysis-feature options of rbfrender (tools/analysis_options.c):
+/* The analysis-feature options of rbfrender (tools/common/analysis_options.c):
  * shading (--light, --light-dir, --ambient, --diffuse, --specular,
  * --shininess), colour by attribute (--color-by, --color-map, --color-range)
  * the shown fields (--fields) and opaque balls (--spheres, --sphere-fields,

@@ -1,5 +1,5 @@
 /* rbfbench --variants: the cost of each kernel variant on one scene, timed in
- * one run (tools/bench_variants.c). */
+ * one run (tools/rbfbench/bench_variants.c). */
 #ifndef RBFT_BENCH_VARIANTS_H
 #define RBFT_BENCH_VARIANTS_H
 #include <stdio.h>

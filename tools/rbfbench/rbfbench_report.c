@@ -90,7 +90,8 @@ void print_usage(FILE *f)
         "\n"
         "Exit status: 0 ok, 1 library or I/O error, 2 bad options.\n",
         rbft_read_options_help(), rbft_tfn_ramp_names());
-    fprintf(f, "\nRender parameters (ranges and defaults: the library's table):\n");
+    fprintf(f, "\nRender parameters (the library's table: its ranges, and the library's defaults\n"
+               "where the lines above name none of this program's or the scene's preset):\n");
     rbft_param_options_help(f, takes_param_option);
 }
 

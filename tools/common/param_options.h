@@ -1,5 +1,5 @@
 /* The front ends' spellings of the library's render parameters
- * (tools/param_options.c): which description item each one sets and its
+ * (tools/common/param_options.c): which description item each one sets and its
  * command-line option. Ranges and defaults are never written here: they are the
  * library's table (rbf_param_find, lib/params/params.c). */
 #ifndef RBFT_PARAM_OPTIONS_H

@@ -3,10 +3,10 @@
 # real molecules from MDAnalysisTests' data files (written by others, not by
 # this project) with no options but the size, then feature images from the
 # built-in scenes: density, shading, colour by attribute, a field subset,
-# opaque spheres. Usage: bash tools/make_readme_images.sh [BUILD_DIR] (default build).
+# opaque spheres. Usage: bash tools/scripts/make_readme_images.sh [BUILD_DIR] (default build).
 # The molecules need python3 with MDAnalysisTests (python/setup_python.sh installs it).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 render="${1:-build}/tools/rbfrender"
 out=docs/images
 mkdir -p "$out"

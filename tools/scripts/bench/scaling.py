@@ -5,11 +5,11 @@ subsets of one data set (--subsets-of or --file), or one scene recipe per size
 (--scene). With --qualities it also times the three BVH build qualities against
 the frame time each gives (for trajectories, where the build is paid every frame).
 
-    tools/bench/scaling.py --rbfbench build/tools/rbfbench \\
+    tools/scripts/bench/scaling.py --rbfbench build/tools/rbfbench \\
         --subsets-of "--scene clustered --n 82M" \\
         --sizes 10k,100k,1M,10M,82M --out scaling   # scaling.md, .csv, .png
-    tools/bench/scaling.py --file snapshot.rbfp --sizes 10k,100k,1M --out scaling
-    tools/bench/scaling.py --scene uniform --sizes 10k,100k,1M,4M --out scaling
+    tools/scripts/bench/scaling.py --file snapshot.rbfp --sizes 10k,100k,1M --out scaling
+    tools/scripts/bench/scaling.py --scene uniform --sizes 10k,100k,1M,4M --out scaling
 
 Subsets (--subsets-of ARGS, or --file PATH for --subsets-of "--file PATH"):
 every size runs rbfbench ARGS --subset N --seed S, so each row is N particles

@@ -5,7 +5,7 @@
 # ran, then lists them all (build/tests/variant_coverage). Backends the CPU
 # lacks are listed as skipped.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 build=${1:-build}
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT

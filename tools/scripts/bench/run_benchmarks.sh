@@ -2,7 +2,7 @@
 # Builds rbfbench (Release) and runs the benchmark presets of docs/rbfbench.md,
 # writing docs/benchmarks/<name>.txt (the table) and <name>.json (everything).
 #
-#   tools/bench/run_benchmarks.sh [--build DIR] [--out DIR] [--frames N] [--quick]
+#   tools/scripts/bench/run_benchmarks.sh [--build DIR] [--out DIR] [--frames N] [--quick]
 #                                 [--no-sweeps]
 #
 # What runs (about 10-15 minutes on the 2-core reference machine):
@@ -19,7 +19,7 @@
 # reports medians; each .txt records the load average at start and end.
 set -eu
 
-ROOT=$(cd "$(dirname "$0")/../.." && pwd)
+ROOT=$(cd "$(dirname "$0")/../../.." && pwd)
 BUILD="$ROOT/build-bench"
 OUT="$ROOT/docs/benchmarks"
 FRAMES=5

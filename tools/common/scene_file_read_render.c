@@ -75,7 +75,7 @@ rbft_status rbft_sf_read_classification(rbft_sf_reader *r, const cJSON *o, rbft_
 }
 
 /* render.KEY for every numeric parameter of the library's table
- * (tools/param_options.c): the number, checked against the library's row. */
+ * (tools/common/param_options.c): the number, checked against the library's row. */
 static rbft_status get_params(rbft_sf_reader *r, const cJSON *o, rbft_desc *d)
 {
     int n = 0;
