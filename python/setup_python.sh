@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the pip packages the Python package, its tests and examples need,
 # only those missing (idempotent), into the interpreter python_env.sh picks.
-# Called by tools/setup.sh. Nothing is pinned.
+# Called by tools/scripts/setup.sh. Nothing is pinned.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 PY=$(bash "$here/python_env.sh")

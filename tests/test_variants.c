@@ -4,7 +4,7 @@
  * compared with the double-precision reference, within the core bounds
  * (RMSE <= 1e-5, max <= 2e-3 at alpha_ext = 1; fast exp within 20x, as in
  * test_render). A backend the CPU lacks is skipped, saying so. Which entry
- * points the whole suite ran is checked by tools/check_variant_coverage.sh. */
+ * points the whole suite ran is checked by tools/scripts/check_variant_coverage.sh. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

@@ -96,7 +96,7 @@ def test_issue_repro_does_not_crash():
 
 
 def test_field_sampler_refuses_ids_beyond_num_fields():
-    # the C sampler checks every id where it reads them (tools/field_sample.c)
+    # the C sampler checks every id where it reads them (lib/io/field_sample.c)
     x = np.random.default_rng(2).random((50, 3)).astype(np.float32)
     ids = np.zeros(50, dtype=np.uint32)
     ids[10] = 17
