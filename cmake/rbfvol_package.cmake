@@ -95,6 +95,14 @@ if(TARGET rbfvol_mpi) # rbfvolConfig.cmake defines rbfvol::mpi only if built
 else()
   set(RBFVOL_HAVE_MPI OFF)
 endif()
+# The static rbfvol_io needs libnetcdf when it was built with it (AMBER NetCDF).
+if(TARGET rbfvol_io AND RBFVOL_PKG_NETCDF_FOUND)
+  set(RBFVOL_HAVE_NETCDF ON)
+  set(RBFVOL_IO_PC_NETCDF " netcdf")
+else()
+  set(RBFVOL_HAVE_NETCDF OFF)
+  set(RBFVOL_IO_PC_NETCDF "")
+endif()
 if(TARGET rbfvol_image) # rbfvolConfig.cmake defines rbfvol::image only if built
   set(RBFVOL_HAVE_IMAGE ON)
 else()
