@@ -22,6 +22,15 @@ BASE_CLI = ["--radius-mode", "constant", "--value-mode", "constant", "--field-mo
 BASE_KW = dict(radius_mode="constant", value_mode="constant", field_mode="one")
 
 
+def mda_file(name):
+    """A file of MDAnalysisTests (AMBER NetCDF, PSF topologies), when installed."""
+    try:
+        import MDAnalysisTests.datafiles as files
+    except ImportError:
+        pytest.skip("MDAnalysisTests is not installed (python/setup_python.sh installs it)")
+    return getattr(files, name)
+
+
 def rbfrender():
     p = os.environ.get("RBFRENDER", str(REPO / "build" / "tools" / "rbfrender"))
     need(os.access(p, os.X_OK), f"rbfrender not built at {p} (build the C tools, or set RBFRENDER)")
@@ -74,7 +83,7 @@ FORMAT_FILES = {"xyz": "si8.xyz", "pdb": "charmm_adk.pdb", "lammps": "si8.lammps
                 "hdf5": "snap_gadget.hdf5", "npy": "points16.npy", "gro": "water_ase.gro",
                 "lammps-data": "si8_ase.data", "dcd": "cell_mda.dcd", "poscar": "POSCAR_nacl",
                 "xdatcar": "XDATCAR_mgo", "trr": "box_mda.trr", "xtc": "water_mda.xtc",
-                "raw": None, "auto": "si8.xyz"}
+                "raw": None, "auto": "si8.xyz", "netcdf": "mda:NCDF"}
 
 
 def test_every_format_rbfrender_takes(tmp_path):
@@ -89,7 +98,9 @@ def test_every_format_rbfrender_takes(tmp_path):
                       values=rng.random(50).astype(np.float32),
                       fields=(np.arange(50) % 3).astype(np.uint32), num_fields=3)
     for fmt in sorted(formats):
-        path = raw if FORMAT_FILES[fmt] is None else DATA / FORMAT_FILES[fmt]
+        name = FORMAT_FILES[fmt]
+        path = (raw if name is None else mda_file(name[4:]) if name.startswith("mda:")
+                else DATA / name)
         cli, kw = ["--format", fmt], dict(format=fmt)
         if fmt != "raw":  # raw files carry their own radii, values and fields
             cli, kw = cli + BASE_CLI, dict(kw, **BASE_KW)
@@ -140,6 +151,8 @@ def read_option_cases(tmp_path):
         "npy_fields": [(pts, ["--npy-fields", str(DATA / "fields16_i4.npy")],
                         dict(npy_fields=str(DATA / "fields16_i4.npy")))],
         "select": [(adk, ["--select", "name CA", "--field-mode", "one"], dict(select="name CA"))],
+        "topology": [(mda_file("DCD"), ["--topology", mda_file("PSF"), "--field-mode", "element"],
+                      dict(topology=mda_file("PSF"), field_mode="element"))],
         "keep_virtual_sites": [(DATA / "select_tip4p.gro.gz", ["--keep-virtual-sites",
                                                                "--field-mode", "one"],
                                 dict(keep_virtual_sites=True))],

@@ -27,9 +27,11 @@ static const char *formats_but_raw(void)
     if (!list[0]) {
         size_t len = 0;
         int k;
-        for (k = 1; k < (int)RBF_FORMAT_RAW && len < sizeof list; ++k)
-            len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", k > 1 ? ", " : "",
-                                    rbf_format_name((rbf_format)k));
+        /* every format the library names, but raw (said apart, before the list) */
+        for (k = 1; strcmp(rbf_format_name((rbf_format)k), "unknown") && len < sizeof list; ++k)
+            if (k != (int)RBF_FORMAT_RAW)
+                len += (size_t)snprintf(list + len, sizeof list - len, "%s%s", len ? ", " : "",
+                                        rbf_format_name((rbf_format)k));
     }
     return list;
 }
