@@ -15,6 +15,10 @@
 #define RBFP_RADIUS 1u /* flag bits: per-particle radius, value, field id */
 #define RBFP_VALUE 2u
 #define RBFP_FIELD 4u
+/* Far above what a scene renders (64) or a sample set tells apart (256), and
+ * small enough that naming the fields costs nothing (a header claiming 2^32
+ * fields used to take minutes to name them). */
+#define RBFP_MAX_FIELDS 65536u
 
 static uint32_t get_u32(const unsigned char *p)
 {
@@ -118,6 +122,9 @@ static rbf_status read_header(io_source *src, const rbf_read_options *opt, rbf_p
                        (unsigned long long)opt->max_particles);
     if (out->num_fields == 0)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "num_fields is 0");
+    if (out->num_fields > RBFP_MAX_FIELDS)
+        return io_fail(err, RBF_IO_ERR_TOO_LARGE, 0, "num_fields %u is more than %u",
+                       out->num_fields, RBFP_MAX_FIELDS);
     expect = RBFP_HEADER + *n * (12u + 4u * (uint64_t)(((*flags & RBFP_RADIUS) != 0) +
                                                         ((*flags & RBFP_VALUE) != 0) +
                                                         ((*flags & RBFP_FIELD) != 0)));

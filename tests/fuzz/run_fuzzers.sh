@@ -6,7 +6,7 @@
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
 # Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc netcdf npy npy_side hdf5 trajectory paraview rbfp),
 # topologies (psf prmtop)
-# and the selection language (select) need only lib/io; scene_file (tools/scene_file_*.c)
+# and the selection language (select) need only lib/io; scene_file (tools/common/scene_file_*.c)
 # also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
 # default build/: run tools/scripts/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
@@ -57,7 +57,7 @@ for t in $TARGETS; do
         echo "skip fuzz_$t: no $BUILD/lib/librbfvol.a or librbftools.a (build Release first)"
         continue
       fi
-      under_test=$(echo "$ROOT"/tools/scene_file_*.c)
+      under_test=$(echo "$ROOT"/tools/common/scene_file_*.c)
       # the all-or-nothing writes of scene files (lib/commit, in rbfvol_image)
       srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/field_sample.c $ROOT/lib/commit/commit_file.c $under_test"
       extra="$BUILD/tools/librbftools.a $BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;

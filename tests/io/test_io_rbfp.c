@@ -182,6 +182,12 @@ static void header_only_max_n(unsigned char *b, size_t *len)
     *len = 32;
 }
 /* No per-particle radii and a constant one of -1; no values and an infinite one. */
+/* A header claiming 2^32 - 1 fields (libFuzzer's find: naming them took minutes). */
+static void huge_fields(unsigned char *b, size_t *len)
+{
+    *len = lay_out(b, 0, 1);
+    put_u32(b + 20, 0xFFFFFFFFu);
+}
 static void bad_const_radius(unsigned char *b, size_t *len)
 {
     *len = lay_out(b, 0, 1);
@@ -205,6 +211,7 @@ static void test_refuses_bad_files(void **state)
     expect_refused(zero_n, RBF_IO_ERR_TOO_LARGE, "particle count 0 out of range");
     expect_refused(huge_n, RBF_IO_ERR_TOO_LARGE, "out of range [1, 268435456]");
     expect_refused(zero_fields, RBF_IO_ERR_FORMAT, "num_fields is 0");
+    expect_refused(huge_fields, RBF_IO_ERR_TOO_LARGE, "num_fields 4294967295 is more than 65536");
     expect_refused(trailing, RBF_IO_ERR_FORMAT, "trailing bytes");
     expect_refused(bad_field_id, RBF_IO_ERR_PARSE, "field id 9 of particle 4 >= num_fields 3");
     expect_refused(nan_position, RBF_ERR_NONFINITE_POSITION, "particle 0 has a bad position");
