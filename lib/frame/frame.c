@@ -97,6 +97,12 @@ rbf_status rbf_check_committed(const rbf_scene *scene)
     return RBF_OK;
 }
 
+rbf_status rbf_check_committed_size(const rbf_scene *scene, int width, int height)
+{
+    const rbf_status st = rbf_check_committed(scene);
+    return st ? st : rbf_check_image_size(width, height);
+}
+
 rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_tfn *tfns, int num_tfns,
                                  const rbf_render_params *p, const rbf_framebuffer *fb,
@@ -107,10 +113,7 @@ rbf_status rbf_check_render_args(const rbf_scene *scene, const rbf_camera *camer
     if (!tfns) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "tfns is NULL");
     if (!p) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "params is NULL");
     if (!fb) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "framebuffer is NULL");
-    rbf_status st0 = rbf_check_committed(scene);
-    if (st0)
-        return st0;
-    rbf_status st = rbf_check_image_size(p->width, p->height);
+    rbf_status st = rbf_check_committed_size(scene, p->width, p->height);
     if (st)
         return st;
     if (fb->width != p->width || fb->height != p->height)

@@ -30,6 +30,9 @@ int rbf_field_shown(const rbf_render_params *p, uint32_t m);
 /* RBF_ERR_NOT_COMMITTED, saying why, unless the (non-NULL) scene is committed:
  * shared by every entry point that renders a scene. */
 rbf_status rbf_check_committed(const rbf_scene *scene);
+/* rbf_check_committed, then the image size (rbf_check_image_size): how both
+ * render calls start once their pointers are checked. */
+rbf_status rbf_check_committed_size(const rbf_scene *scene, int width, int height);
 /* What rbf_check_render_args derives from a frame's arguments, built once
  * per frame and passed on to rbf_frame_prepare: the view of the camera
  * relative to the scene centre (so the kernels' floats stay small) and the

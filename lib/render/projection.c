@@ -27,10 +27,7 @@ rbf_status rbf_check_projection_args(const rbf_scene *scene, const rbf_camera *c
     if (!camera) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "camera is NULL");
     if (!p) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "params is NULL");
     if (!out) return rbf_fail(RBF_ERR_NULL_ARGUMENT, "out is NULL");
-    rbf_status st0 = rbf_check_committed(scene);
-    if (st0)
-        return st0;
-    rbf_status st = rbf_check_image_size(p->width, p->height);
+    rbf_status st = rbf_check_committed_size(scene, p->width, p->height);
     if (st)
         return st;
     if ((st = rbf_params_check(p, RBF_PARAM_PROJECTION))) /* lib/params/params.c */
