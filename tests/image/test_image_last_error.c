@@ -14,25 +14,12 @@
 
 #include "image_test.h"
 #include "rbfvol_image.h"
+#include "../last_error_check.h"
 
-static void check(int line, rbf_status st, rbf_status want, const char *word1, const char *word2)
-{
-    const char *last = rbf_last_error();
-    const char *name = rbf_status_name(want);
-    if (st != want)
-        fail_msg("line %d: got %s, expected %s (last error \"%s\")", line, rbf_status_name(st),
-                 name, last);
-    if (strncmp(last, name, strlen(name)) != 0 || strncmp(last + strlen(name), ": ", 2) != 0)
-        fail_msg("line %d: last error \"%s\" does not start with \"%s: \"", line, last, name);
-    if (word1 && !strstr(last, word1))
-        fail_msg("line %d: last error \"%s\" does not name \"%s\"", line, last, word1);
-    if (word2 && !strstr(last, word2))
-        fail_msg("line %d: last error \"%s\" does not name \"%s\"", line, last, word2);
-}
 #define CHECK(call, want, w1, w2)                                                                \
     do {                                                                                         \
         rbf_set_error(RBF_OK, "%s", "");                                                         \
-        check(__LINE__, (call), want, w1, w2);                                                   \
+        check_last_error(__LINE__, (call), want, w1, w2);                                        \
     } while (0)
 
 static void image_codes_are_named(void **state)

@@ -5,6 +5,7 @@
  * that can fail through a NULL argument, and the file functions through a
  * missing file and a file of the wrong format. */
 #include "io_test.h"
+#include "../last_error_check.h"
 
 #include <sys/stat.h>
 
@@ -22,15 +23,7 @@ static void check(int line, rbf_status st, rbf_status want, const rbf_io_error *
 {
     const char *last = rbf_last_error();
     const char *name = rbf_status_name(want);
-    if (st != want)
-        fail_msg("line %d: got %s, expected %s (last error \"%s\")", line, rbf_status_name(st),
-                 name, last);
-    if (strncmp(last, name, strlen(name)) != 0 || strncmp(last + strlen(name), ": ", 2) != 0)
-        fail_msg("line %d: last error \"%s\" does not start with \"%s: \"", line, last, name);
-    if (word1 && !strstr(last, word1))
-        fail_msg("line %d: last error \"%s\" does not name \"%s\"", line, last, word1);
-    if (word2 && !strstr(last, word2))
-        fail_msg("line %d: last error \"%s\" does not name \"%s\"", line, last, word2);
+    check_last_error(line, st, want, word1, word2);
     if (err) {
         char formatted[600];
         if (err->status != want)
