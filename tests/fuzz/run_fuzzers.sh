@@ -1,8 +1,10 @@
-#!/bin/sh
+#!/usr/bin/env bash
 # Builds the fuzz targets with clang-14 (libFuzzer + ASan + UBSan) straight from
 # the sources (not through CMake) and runs each for SECONDS (default 20) on a
-# copy of its seed corpus in tests/fuzz/corpus/<target>. Exits non-zero if any
-# target crashes or breaks an invariant (the harnesses abort on a broken one).
+# copy of its seed corpus in tests/fuzz/corpus/<target>, FUZZ_JOBS (default: the
+# number of CPUs) at a time. The reader sources are compiled once and linked into
+# every target. Exits non-zero if any target crashes or breaks an invariant (the
+# harnesses abort on a broken one).
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
 # Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc netcdf npy npy_side hdf5 trajectory paraview rbfp),
 # topologies (psf prmtop)
@@ -11,7 +13,7 @@
 # default build/: run tools/scripts/run_tests.sh first); without it they are skipped.
 # Needs: clang-14, libclang-rt-14-dev, libhdf5-dev, libcjson-dev, zlib1g-dev,
 # libbz2-dev, libembree-dev (libnetcdf-dev for the NetCDF reader).
-set -eu
+set -euo pipefail
 SECONDS_PER_TARGET=${1:-20}
 [ $# -gt 0 ] && shift
 HERE=$(cd "$(dirname "$0")" && pwd)
@@ -39,44 +41,92 @@ if pkg-config --exists netcdf; then
   HDF5_CFLAGS="$HDF5_CFLAGS -DRBFVOL_HAVE_NETCDF=1 $(pkg-config --cflags netcdf)"
   LIBS="$(pkg-config --libs netcdf) $LIBS"
 fi
-FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io -I$ROOT/lib/commit -I$ROOT/tools/common $HDF5_CFLAGS $CJSON_CFLAGS"
+SAN="address,undefined"
+FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fno-sanitize-recover=undefined -I$ROOT/include -I$ROOT/lib/io -I$ROOT/lib/commit -I$ROOT/tools/common $HDF5_CFLAGS $CJSON_CFLAGS"
 
 # libhdf5 (not ours) leaks on some corrupt files: suppressed by name only.
 export LSAN_OPTIONS="suppressions=$HERE/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
-status=0
-for t in $TARGETS; do
-  max_len=4096
-  srcs="$IO_SRCS"
-  extra=""
+JOBS=${FUZZ_JOBS:-$(nproc 2>/dev/null || echo 1)}
+
+# Each source once, instrumented (fuzzer-no-link: the coverage counters without
+# libFuzzer's main), into $OUT/obj; a target is its harness plus these objects.
+mkdir -p "$OUT/obj"
+objects() {  # objects SRC... : prints the object of each source, compiling it if needed
+  local src obj
+  for src in "$@"; do
+    obj="$OUT/obj/$(echo "${src#"$ROOT"/}" | tr / _).o"
+    if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ]; then
+      # shellcheck disable=SC2086
+      $CC $FLAGS -fsanitize=fuzzer-no-link,$SAN -c -o "$obj" "$src"
+    fi
+    printf '%s ' "$obj"
+  done
+}
+echo "== build the reader sources once"
+IO_OBJS=$(objects $IO_SRCS)
+
+build_target() {  # build_target T : links $OUT/fuzz_T; returns 2 when skipped
+  local t=$1 objs=$IO_OBJS extra="" under_test
   case $t in
-    hdf5) max_len=16384 ;;
     scene_file)
       # The file under test is instrumented; the rest of the tools and the core
       # come uninstrumented from the Release build's static libraries.
       if [ ! -f "$BUILD/lib/librbfvol.a" ] || [ ! -f "$BUILD/tools/librbftools.a" ]; then
         echo "skip fuzz_$t: no $BUILD/lib/librbfvol.a or librbftools.a (build Release first)"
-        continue
+        return 2
       fi
       under_test=$(echo "$ROOT"/tools/common/scene_file_*.c)
       # the all-or-nothing writes of scene files (lib/commit, in rbfvol_image)
-      srcs="$IO_SRCS $ROOT/lib/io/apply.c $ROOT/lib/io/field_sample.c $ROOT/lib/commit/commit_file.c $under_test"
+      # shellcheck disable=SC2086
+      objs="$IO_OBJS $(objects "$ROOT/lib/io/apply.c" "$ROOT/lib/io/field_sample.c" "$ROOT/lib/commit/commit_file.c" $under_test)"
       extra="$BUILD/tools/librbftools.a $BUILD/lib/librbfvol.a -lembree3 -lpthread -lstdc++" ;;
   esac
   echo "== fuzz_$t: build"
   # shellcheck disable=SC2086
-  $CC $FLAGS -o "$OUT/fuzz_$t" "$HERE/fuzz_$t.c" $srcs $extra $LIBS
+  $CC $FLAGS -fsanitize=fuzzer,$SAN -o "$OUT/fuzz_$t" "$HERE/fuzz_$t.c" $objs $extra $LIBS
+}
+
+run_target() {  # run_target T : one bounded run; its verdict line, its log on failure
+  local t=$1 max_len=4096
+  [ "$t" = hdf5 ] && max_len=16384
   rm -rf "$OUT/corpus_$t" "$OUT/artifacts_$t"
   mkdir -p "$OUT/corpus_$t" "$OUT/artifacts_$t"
   cp "$HERE/corpus/$t"/* "$OUT/corpus_$t/" 2>/dev/null || true
-  echo "== fuzz_$t: run ${SECONDS_PER_TARGET}s"
   if ! "$OUT/fuzz_$t" -max_total_time="$SECONDS_PER_TARGET" -max_len=$max_len -timeout=10 \
        -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$OUT/artifacts_$t/" \
        "$OUT/corpus_$t" > "$OUT/fuzz_$t.log" 2>&1; then
     echo "FAIL fuzz_$t: crash, see $OUT/fuzz_$t.log and $OUT/artifacts_$t/"
     tail -40 "$OUT/fuzz_$t.log"
-    status=1
-  else
-    echo "ok   fuzz_$t: $(grep -E 'stat::number_of_executed_units' "$OUT/fuzz_$t.log" | awk '{print $2}') runs"
+    return 1
   fi
+  echo "ok   fuzz_$t: $(grep -E 'stat::number_of_executed_units' "$OUT/fuzz_$t.log" | awk '{print $2}') runs in ${SECONDS_PER_TARGET}s"
+}
+
+status=0
+built=""
+for t in $TARGETS; do
+  rc=0
+  build_target "$t" || rc=$?
+  if [ $rc -eq 0 ]; then built="$built $t"; elif [ $rc -ne 2 ]; then status=1; fi
 done
+
+# JOBS runs at a time; each run's output is printed whole when it ends.
+echo "== run each target ${SECONDS_PER_TARGET}s, $JOBS at a time"
+pids=()
+names=()
+reap() {  # waits for the oldest run and prints its output
+  local out="$OUT/run_${names[0]}.out"
+  wait "${pids[0]}" || status=1
+  cat "$out"
+  rm -f "$out"
+  pids=("${pids[@]:1}")
+  names=("${names[@]:1}")
+}
+for t in $built; do
+  [ ${#pids[@]} -ge "$JOBS" ] && reap
+  run_target "$t" > "$OUT/run_$t.out" 2>&1 &
+  pids+=($!)
+  names+=("$t")
+done
+while [ ${#pids[@]} -gt 0 ]; do reap; done
 exit $status
