@@ -57,45 +57,70 @@ class Camera:
         return cls.look_at(eye, c, up, fovy, projection, height)
 
     @classmethod
-    def fit(cls, scene_or_bounds, azimuth=0.0, elevation=0.0, up=(0, 1, 0), fovy=45.0,
-            projection="perspective", aspect=1.0, margin=1.05, sigma=2.0):
-        """A camera that frames the whole scene (or a (lo, hi) box): the sphere
-        around the particle centres' box, grown by sigma times the largest
-        radius, fills the narrower of the two image axes (aspect = width/height)."""
-        aspect, margin, sigma = (_positive(v, w) for v, w in
-                                 ((aspect, "aspect"), (margin, "margin"), (sigma, "sigma")))
-        fovy = _positive(fovy, "fovy")
-        if projection == "perspective" and not fovy < 180.0:
-            raise ValueError(f"fovy must be in (0, 180) degrees, got {fovy!r}")
+    def fit(cls, scene_or_bounds, azimuth=None, elevation=None, up=None, fovy=None,
+            projection=None, aspect=1.0, fill=0.85, sigma=2.0, view=None, keep_outliers=False,
+            margin=None):
+        """A camera that frames the whole scene (or a (lo, hi) box), by the
+        library's camera fit (rbf_camera_fit, the one rbfrender and rbfview use):
+        the particles' supports (spheres of sigma times each radius, their exact
+        silhouettes) span `fill` of the image width or height, whichever limits
+        (aspect = width / height), centred; far outliers are left out unless
+        keep_outliers. The direction is a named `view` ("iso", "x", "-x", "y",
+        "-y", "z", "-z": orthographic for the axis ones) or an orbit at
+        `azimuth`/`elevation` degrees about `up`; with neither it is "iso", as
+        rbfrender's first view of a file. `up` replaces the view's up; `fovy`
+        and `projection` replace the view's. margin (older spelling) is 1 / fill."""
+        if view is not None and (azimuth is not None or elevation is not None):
+            raise ValueError("Camera.fit takes a view or azimuth/elevation, not both")
+        if view is not None and not isinstance(view, str):
+            raise TypeError(f"view must be a name such as 'iso' or 'z', got {type(view).__name__}")
+        if margin is not None:
+            fill = 1.0 / _positive(margin, "margin")
+        aspect, fill, sigma = (_positive(v, w) for v, w in
+                               ((aspect, "aspect"), (fill, "fill"), (sigma, "sigma")))
+        if fill > 1.0:
+            raise ValueError(f"fill must be in (0, 1], got {fill!r}")
+        up = None if up is None else _vec3(up, "up")
+        if azimuth is None and elevation is None:
+            spec = list(_core.camera_fit_spec(view or "iso", up))
+        else:
+            spec = list(_core.camera_fit_spec("iso", None))
+            u = up or (0.0, 1.0, 0.0)
+            spec[1] = tuple(float(x) for x in _direction(azimuth or 0.0, elevation or 0.0, u))
+            spec[2] = u
+        if projection is not None:
+            spec[0] = _projection_code(projection)
+        if fovy is not None:
+            fovy = _positive(fovy, "fovy")
+            if spec[0] == _core.PERSPECTIVE and not fovy < 180.0:
+                raise ValueError(f"fovy must be in (0, 180) degrees, got {fovy!r}")
+            spec[3] = fovy
+        spec[4], spec[5], spec[6] = fill, aspect, bool(keep_outliers)
         if isinstance(scene_or_bounds, (tuple, list)) and len(scene_or_bounds) == 2:
-            lo, hi = (np.array(_vec3(b, w)) for b, w in zip(scene_or_bounds, ("lo", "hi")))
-            grow = 0.0
-        elif callable(getattr(scene_or_bounds, "info", None)):
-            info = scene_or_bounds.info()
-            lo, hi = np.array(info["bounds_lo"], float), np.array(info["bounds_hi"], float)
-            grow = sigma * info["max_radius"]
+            lo, hi = (_vec3(b, w) for b, w in zip(scene_or_bounds, ("lo", "hi")))
+            corners = np.array([[(lo, hi)[(k >> a) & 1][a] for a in range(3)] for k in range(8)],
+                               dtype=np.float32)
+            t = _core.camera_fit_points(corners, tuple(spec))
+        elif callable(getattr(scene_or_bounds, "_fit_camera", None)):
+            t = scene_or_bounds._fit_camera(float(sigma), tuple(spec))[0]
         else:
             raise TypeError("Camera.fit needs a Scene or (lo, hi) bounds of 3 numbers each, "
                             f"got {type(scene_or_bounds).__name__}")
-        center = 0.5 * (lo + hi)
-        radius = 0.5 * float(np.linalg.norm(hi - lo)) + grow
-        radius = max(radius, 1e-6 * max(1.0, float(np.abs(center).max())))
-        narrow = min(1.0, aspect)  # the horizontal axis is narrower when aspect < 1
-        if projection == "orthographic":
-            height = 2.0 * radius * margin / narrow
-            return cls.orbit(center, 3.0 * radius, azimuth, elevation, up, fovy, projection, height)
-        half = math.radians(fovy) / 2.0
-        half_narrow = math.atan(math.tan(half) * narrow)
-        distance = radius * margin / math.sin(half_narrow)
-        return cls.orbit(center, distance, azimuth, elevation, up, fovy, projection)
+        proj, eye, target, cam_up, cam_fovy, height = t
+        return cls(tuple(eye), tuple(target), tuple(cam_up), float(cam_fovy),
+                   "perspective" if proj == _core.PERSPECTIVE else "orthographic", float(height))
 
     def _as_tuple(self):
-        proj = {"perspective": _core.PERSPECTIVE, "orthographic": _core.ORTHOGRAPHIC}.get(
-            self.projection)
-        if proj is None:
-            raise ValueError(f"projection must be 'perspective' or 'orthographic', got {self.projection!r}")
-        return (proj, _vec3(self.eye, "eye"), _vec3(self.target, "target"), _vec3(self.up, "up"),
+        return (_projection_code(self.projection), _vec3(self.eye, "eye"), _vec3(self.target, "target"), _vec3(self.up, "up"),
                 float(self.fovy), float(self.height))
+
+
+def _projection_code(projection):
+    proj = {"perspective": _core.PERSPECTIVE, "orthographic": _core.ORTHOGRAPHIC}.get(projection) \
+        if isinstance(projection, str) else None
+    if proj is None:
+        raise ValueError(f"projection must be 'perspective' or 'orthographic', got {projection!r}")
+    return proj
 
 
 def _direction(azimuth, elevation, up):

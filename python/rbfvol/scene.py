@@ -140,8 +140,11 @@ class _State:
         self.field_names = list(names) if names is not None and len(names) == self.num_fields else None
         self.auto_cache = None
 
-    def info(self):  # what Camera.fit reads
+    def info(self):
         return dict(self._info)
+
+    def _fit_camera(self, sigma, spec):  # what Camera.fit calls
+        return self.core.fit_camera(sigma, spec)
 
 
 class Scene:
@@ -226,12 +229,15 @@ class Scene:
             self._state = state  # the one step that makes the update visible
         return self
 
+    def _fit_camera(self, sigma, spec):  # what Camera.fit calls
+        return self._state._fit_camera(sigma, spec)
+
     def info(self):
         """rbf_scene_info as a dict (bounds, max_radius, BVH size, bytes, build_ms)."""
         return self._state.info()
 
-    def camera(self, azimuth=0.0, elevation=0.0, **kw):
-        """A camera that frames the scene (Camera.fit)."""
+    def camera(self, azimuth=None, elevation=None, **kw):
+        """A camera that frames the scene (Camera.fit; with no direction, its "iso" view)."""
         return Camera.fit(self._state, azimuth, elevation, **kw)
 
     def default_range(self):

@@ -165,6 +165,43 @@ using image_out = nb::ndarray<nb::numpy, float, nb::ndim<3>>;
 // One rbf_scene. Renders take the lock shared (the C library allows concurrent
 // renders of one committed scene), changes take it exclusive (it forbids
 // changing a scene while it renders). Both wait with the GIL released.
+// rbf_camera_fit_spec as rbfvol.Camera.fit packs it: (projection, direction,
+// up, fovy_degrees, fill, aspect, keep_outliers); the library checks each field.
+nb::tuple spec_to_tuple(const rbf_camera_fit_spec &f)
+{
+    return nb::make_tuple((int)f.projection,
+                          nb::make_tuple(f.direction[0], f.direction[1], f.direction[2]),
+                          nb::make_tuple(f.up[0], f.up[1], f.up[2]), f.fovy_degrees, f.fill,
+                          f.aspect, (bool)f.keep_outliers);
+}
+
+std::vector<double> vec3(nb::handle h, const char *what);
+
+rbf_camera_fit_spec spec_from_tuple(nb::tuple t)
+{
+    if (t.size() != 7)
+        throw nb::value_error("camera fit spec needs 7 items");
+    rbf_camera_fit_spec f = rbf_camera_fit_spec_default();
+    f.projection = (rbf_projection)arg<int>(t[0], "camera projection", "an integer");
+    std::vector<double> d = vec3(t[1], "direction"), u = vec3(t[2], "up");
+    for (int k = 0; k < 3; ++k) {
+        f.direction[k] = d[k];
+        f.up[k] = u[k];
+    }
+    f.fovy_degrees = arg<double>(t[3], "camera fovy", "a number");
+    f.fill = arg<double>(t[4], "fill", "a number");
+    f.aspect = arg<double>(t[5], "aspect", "a number");
+    f.keep_outliers = arg<bool>(t[6], "keep_outliers", "a bool") ? 1 : 0;
+    return f;
+}
+
+nb::tuple camera_to_tuple(const rbf_camera &c)
+{
+    return nb::make_tuple((int)c.projection, nb::make_tuple(c.eye[0], c.eye[1], c.eye[2]),
+                          nb::make_tuple(c.look_at[0], c.look_at[1], c.look_at[2]),
+                          nb::make_tuple(c.up[0], c.up[1], c.up[2]), c.fovy_degrees, c.height);
+}
+
 class scene {
 public:
     scene() { check(rbf_scene_create(&s_)); }
@@ -265,6 +302,22 @@ public:
         d["build_ms"] = i.build_ms;
         d["builds"] = i.builds;
         return d;
+    }
+
+    // rbf_camera_fit_scene: (camera tuple, far outliers left out)
+    nb::tuple fit_camera(float sigma, nb::tuple spec) const
+    {
+        rbf_camera_fit_spec f = spec_from_tuple(spec);
+        rbf_camera c;
+        size_t outliers = 0;
+        rbf_status st;
+        {
+            nb::gil_scoped_release nogil;
+            std::shared_lock<std::shared_mutex> lock(mutex_);
+            st = rbf_camera_fit_scene(s_, sigma, &f, &c, &outliers);
+        }
+        check(st);
+        return nb::make_tuple(camera_to_tuple(c), outliers);
     }
 
     nb::tuple render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict params,
@@ -680,6 +733,7 @@ NB_MODULE(_core, m)
         .def("set_bvh_options", &scene::set_bvh_options)
         .def("commit", &scene::commit)
         .def("info", &scene::info)
+        .def("fit_camera", &scene::fit_camera, "sigma"_a, "spec"_a)
         .def("render", &scene::render, "camera"_a, "tfns"_a.noconvert(), "params"_a,
              "reference"_a)
         .def("projection", &scene::projection, "camera"_a, "params"_a, "reference"_a);
@@ -687,6 +741,22 @@ NB_MODULE(_core, m)
           "colormap"_a.noconvert(), "log_scale"_a);
 
     rbfvol_bind_classify(m);
+    // rbf_camera_fit_spec_default, then rbf_camera_fit_view(name, up) (up None: the view's)
+    m.def("camera_fit_spec", [](const std::string &view, nb::object up) {
+        rbf_camera_fit_spec f = rbf_camera_fit_spec_default();
+        std::vector<double> u;
+        if (!up.is_none())
+            u = vec3(up, "up");
+        check(rbf_camera_fit_view(view.c_str(), up.is_none() ? nullptr : u.data(), &f));
+        return spec_to_tuple(f);
+    }, "view"_a, "up"_a.none());
+    // rbf_camera_fit of points (3n float32) of radius 0: framing a box's corners
+    m.def("camera_fit_points", [](positions_in xyz, nb::tuple spec) {
+        rbf_camera_fit_spec f = spec_from_tuple(spec);
+        rbf_camera c;
+        check(rbf_camera_fit(xyz.shape(0), xyz.data(), nullptr, 0.0f, 1.0f, &f, &c, nullptr));
+        return camera_to_tuple(c);
+    }, "xyz"_a.noconvert(), "spec"_a);
     m.def("read_particles", &read_particles, "path"_a, "options"_a);
     m.def("check_image_size", &check_image_size, "width"_a, "height"_a);
     m.def("colormap_names", [] { return std::string(rbf_colormap_names()); });

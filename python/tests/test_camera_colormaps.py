@@ -14,21 +14,70 @@ def test_orbit_and_look_at():
         rbfvol.Camera.look_at((0, 0), (0, 0, 1))
 
 
-@pytest.mark.parametrize("projection", ["perspective", "orthographic"])
+@pytest.mark.parametrize("view", [None, "z", "-x", "y"])
 @pytest.mark.parametrize("w,h", [(64, 64), (96, 48), (40, 80)])
-def test_fit_frames_the_whole_scene(projection, w, h):
+def test_fit_frames_the_supports_at_fill(view, w, h):
+    # the fit's rule (rbf_camera_fit): the supports' silhouettes span `fill` of
+    # the limiting image axis, centred; with the Gaussian truncated at sigma r
+    # the covered pixels are exactly the union of those silhouettes
     rng = np.random.default_rng(2)
-    xyz = rng.random((3000, 3)) * 3.0 + 100.0  # a cube: its bounding sphere is tight
+    xyz = rng.random((3000, 3)) * (3.0, 2.0, 1.0) + 100.0
     s = rbfvol.Scene(xyz, radii=0.05)
-    cam = s.camera(azimuth=20, elevation=15, projection=projection, aspect=w / h)
-    a = s.render(cam, rbfvol.colormap("grey", 0, 1, 0, 40), w, h)[..., 3]
+    fill = 0.8
+    cam = rbfvol.Camera.fit(s, view=view, aspect=w / h, fill=fill)
+    a = s.render(cam, rbfvol.colormap("grey", 0, 1, 0, 40), w, h, dt=0.01)[..., 3]
     border = np.concatenate([a[0], a[-1], a[:, 0], a[:, -1]])
-    assert border.max() < 1e-3  # nothing cut off at the edges
-    rows, cols = np.nonzero(a > 0.01)
-    # and fills the narrower axis well: a cube's face spans >= 1/sqrt(3) of the
-    # diameter of its bounding sphere, which fit() makes 1/1.05 of that axis
-    span = (np.ptp(rows) + 1) / h if w >= h else (np.ptp(cols) + 1) / w
-    assert span > 0.5
+    assert border.max() == 0.0  # nothing cut off at the edges
+    rows, cols = np.nonzero(a > 0.0)
+    span_r, span_c = (np.ptp(rows) + 1) / h, (np.ptp(cols) + 1) / w
+    limiting = max(span_r, span_c)
+    assert fill - 2.5 / min(w, h) <= limiting <= fill + 1.0 / min(w, h), (span_r, span_c)
+    # centred: the margins on each side of the limiting axis differ by a pixel at most
+    lo, hi, n = (rows.min(), rows.max(), h) if span_r >= span_c else (cols.min(), cols.max(), w)
+    assert abs(lo - (n - 1 - hi)) <= 1
+
+
+def test_fit_takes_the_azimuth_orbit_and_a_box():
+    s = rbfvol.Scene(np.random.default_rng(1).random((500, 3)), radii=0.05)
+    a = s.camera(azimuth=90, elevation=0)  # from +x (about +y, starting at +z)
+    d = np.subtract(a.eye, a.target)
+    assert d[0] > 0 and abs(d[1]) < 1e-9 * np.linalg.norm(d) and abs(d[2]) < 1e-9 * np.linalg.norm(d)
+    # a (lo, hi) box is framed by its corners: the unit cube's from +z, orthographic,
+    # shows its unit face at fill of the square image
+    c = rbfvol.Camera.fit(((0, 0, 0), (1, 1, 1)), view="z", fill=0.5)
+    assert c.projection == "orthographic" and np.isclose(c.height, 2.0)
+    assert np.allclose(c.target[:2], (0.5, 0.5))
+    with pytest.raises(ValueError, match="view or azimuth"):
+        rbfvol.Camera.fit(s, view="z", azimuth=10)
+    with pytest.raises(rbfvol.RbfError, match="nope"):
+        rbfvol.Camera.fit(s, view="nope")
+    with pytest.raises(ValueError, match="fill"):
+        rbfvol.Camera.fit(s, fill=1.5)
+
+
+@pytest.mark.parametrize("name,args", [("si8.xyz", []), ("si8.xyz", ["--view", "-y"]),
+                                       ("select_adk.pdb.gz", ["--view", "x", "--up", "0,0,1"])])
+def test_default_camera_is_rbfrenders(tmp_path, name, args):
+    # Python frames a file as rbfrender does: the same library fit, the same camera
+    import json
+    import os
+    import subprocess
+    from conftest import REPO, need
+    exe = os.environ.get("RBFRENDER", str(REPO / "build" / "tools" / "rbfrender"))
+    need(os.access(exe, os.X_OK), f"rbfrender not built at {exe} (build the C tools, or set RBFRENDER)")
+    path = REPO / "tests" / "io" / "data" / name
+    subprocess.run([exe, "--file", str(path), "--width", "160", "--height", "120",
+                    "--save-scene", str(tmp_path / "s.json"), "-o", str(tmp_path / "s.png")] + args,
+                   check=True, capture_output=True)
+    want = json.loads((tmp_path / "s.json").read_text())["camera"]
+    view = args[args.index("--view") + 1] if "--view" in args else None
+    up = tuple(float(x) for x in args[args.index("--up") + 1].split(",")) if "--up" in args else None
+    cam = rbfvol.Camera.fit(rbfvol.read_file(str(path)), view=view, up=up, aspect=160 / 120)
+    assert cam.projection == want["projection"]
+    scale = np.linalg.norm(np.subtract(want["eye"], want["look_at"]))
+    for got, key in ((cam.eye, "eye"), (cam.target, "look_at"), (cam.up, "up")):
+        assert np.allclose(got, want[key], rtol=0, atol=1e-7 * max(scale, 1.0)), key  # float inputs
+    assert np.isclose(cam.fovy, want["fovy"]) and np.isclose(cam.height, want["height"], rtol=1e-6)
 
 
 def test_builtin_viridis_equals_matplotlib_viridis():
