@@ -136,9 +136,27 @@ static void test_bad_arguments(void **state)
     TU_EXPECT(rbf_grid_create(s, 1e-4, &p, &g), RBF_ERR_BAD_PARAMETER); /* 4e4^3 nodes */
     TU_EXPECT(rbf_grid_create(NULL, 0.5, &p, &g), RBF_ERR_NULL_ARGUMENT);
     TU_EXPECT(rbf_grid_create(s, 0.5, NULL, &g), RBF_ERR_NULL_ARGUMENT);
+    /* the parameters the grid reads are checked by the library's table rows,
+     * each refusal naming its key and giving the row's range */
     p.sigma = 0.0f;
     TU_EXPECT(rbf_grid_create(s, 0.5, &p, &g), RBF_ERR_BAD_SIGMA);
+    p.sigma = 1001.0f;
+    TU_EXPECT(rbf_grid_create(s, 0.5, &p, &g), RBF_ERR_BAD_SIGMA);
+    assert_non_null(strstr(rbf_last_error(), "sigma = 1001"));
     p.sigma = 2.0f;
+    p.kappa = -1.0f;
+    TU_EXPECT(rbf_grid_create(s, 0.5, &p, &g), RBF_ERR_BAD_KAPPA);
+    assert_non_null(strstr(rbf_last_error(), "kappa"));
+    p.kappa = 1.0f;
+    p.kernel = (rbf_kernel)7;
+    TU_EXPECT(rbf_grid_create(s, 0.5, &p, &g), RBF_ERR_BAD_PARAMETER);
+    assert_non_null(strstr(rbf_last_error(), "kernel"));
+    p.kernel = RBF_KERNEL_GAUSSIAN;
+    p.threads = 1025;
+    TU_EXPECT(rbf_grid_create(s, 0.5, &p, &g), RBF_ERR_BAD_PARAMETER);
+    assert_non_null(strstr(rbf_last_error(), "threads"));
+    p.threads = 0;
+    assert_null(g);
     TU_EXPECT(rbf_grid_create(s, 0.5, &p, &g), RBF_OK);
     rbf_camera cam = side_camera();
     rbf_tfn_point pts[4];

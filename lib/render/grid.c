@@ -98,15 +98,16 @@ rbf_status rbf_grid_create(const rbf_scene *scene, double spacing, const rbf_ren
         return st0;
     if (!(isfinite(spacing) && spacing > 0.0))
         return rbf_fail(RBF_ERR_BAD_PARAMETER, "spacing = %g must be finite and > 0", spacing);
-    if (!(isfinite(params->sigma) && params->sigma > 0.0f && params->sigma <= 1e3f))
-        return rbf_fail(RBF_ERR_BAD_SIGMA, "sigma = %g must be finite, > 0 and <= 1000",
-                        (double)params->sigma);
-    if (!(isfinite(params->kappa) && params->kappa > 0.0f))
-        return rbf_fail(RBF_ERR_BAD_KAPPA, "kappa = %g must be finite and > 0", (double)params->kappa);
-    if ((int)params->kernel < RBF_KERNEL_GAUSSIAN || params->kernel > RBF_KERNEL_SMOOTH)
-        return rbf_fail(RBF_ERR_BAD_PARAMETER, "kernel = %d is not an rbf_kernel", (int)params->kernel);
-    if (params->threads < 0 || params->threads > 1024)
-        return rbf_fail(RBF_ERR_BAD_PARAMETER, "threads = %d must be in [0, 1024]", params->threads);
+    /* the grid reads these four of the parameters: checked by their rows of
+     * the library's table (lib/params/params.c), as rbf_render checks them */
+    static const char *const used[] = {"sigma", "kappa", "kernel", "threads"};
+    const double value[] = {params->sigma, params->kappa, (double)params->kernel,
+                            (double)params->threads};
+    for (size_t k = 0; k < sizeof used / sizeof used[0]; ++k) {
+        const rbf_status st = rbf_param_check_value(rbf_param_find(used[k]), value[k], NULL);
+        if (st)
+            return st;
+    }
     const double t0 = rbf_now_ms();
     const rbf_particles *p = &scene->p;
     const double grow = (double)params->sigma * p->max_radius;
