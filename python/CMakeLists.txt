@@ -27,4 +27,21 @@ target_compile_features(_core PRIVATE cxx_std_17)
 # before its output is allocated, with the words render uses
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../lib)
 target_link_libraries(_core PRIVATE rbfvol_io rbfvol m)
+# rbfvol.mpi (an mpi4py communicator) when the library builds librbfvol_mpi and
+# mpi4py, whose C API header the binding includes, is importable at build time.
+if(TARGET rbfvol_mpi)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -c "import mpi4py; print(mpi4py.get_include())"
+                  OUTPUT_VARIABLE RBFVOL_MPI4PY_INCLUDE OUTPUT_STRIP_TRAILING_WHITESPACE
+                  RESULT_VARIABLE mpi4py_missing ERROR_QUIET)
+  if(mpi4py_missing EQUAL 0)
+    message(STATUS "rbfvol Python: MPI binding on (mpi4py headers in ${RBFVOL_MPI4PY_INCLUDE})")
+    # the binding is C++ but calls MPI's C API: not Open MPI's / MPICH's old C++
+    # bindings, which mpi.h pulls in otherwise (unresolved at -O0)
+    target_compile_definitions(_core PRIVATE RBFVOL_PY_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+    target_include_directories(_core PRIVATE ${RBFVOL_MPI4PY_INCLUDE})
+    target_link_libraries(_core PRIVATE rbfvol_mpi)
+  else()
+    message(STATUS "rbfvol Python: mpi4py not importable, rbfvol.mpi is not built")
+  endif()
+endif()
 install(TARGETS _core LIBRARY DESTINATION rbfvol COMPONENT python)

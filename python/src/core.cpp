@@ -21,6 +21,10 @@
 #include "classify.h"
 #include "rbfvol.h"
 #include "rbfvol_io.h"
+#ifdef RBFVOL_PY_MPI
+#include <mpi4py/mpi4py.h>
+#include "rbfvol_mpi.h"
+#endif
 extern "C" {
 #include "frame/framebuffer.h" // rbf_check_image_size: the size test rbf_framebuffer_create makes
 }
@@ -694,6 +698,86 @@ nb::ndarray<nb::numpy, float, nb::shape<-1, 5>> colormap_array(rbf_colormap &map
     return nb::ndarray<nb::numpy, float, nb::shape<-1, 5>>(rows, {n, 5}, owner);
 }
 
+#ifdef RBFVOL_PY_MPI
+// rbfvol.mpi.render: one frame of the particles spread over an mpi4py
+// communicator's ranks (rbf_mpi_decompose + rbf_mpi_render, docs/distributed.md).
+// Collective: every rank calls it with its own particles; the image is returned
+// on root, None elsewhere. Every rank raises the same RbfError when one fails.
+using positions_d_any = nb::ndarray<const double, nb::shape<-1, 3>, nb::c_contig, nb::device::cpu>;
+using floats_any = nb::ndarray<const float, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+using ids_any = nb::ndarray<const uint32_t, nb::ndim<1>, nb::c_contig, nb::device::cpu>;
+
+nb::object mpi_render(nb::handle comm_obj, positions_d_any xyz, nb::object radii, float radius,
+                      nb::object values, float value, nb::object fields, uint32_t num_fields,
+                      nb::tuple camera, std::vector<tfn_in> tfns, nb::dict params, int root,
+                      int compositor, float ghost_sigma)
+{
+    if (import_mpi4py() < 0)
+        throw nb::python_error();
+    MPI_Comm *comm = PyMPIComm_Get(comm_obj.ptr());
+    if (!comm)
+        throw nb::python_error();
+    rbf_camera cam = camera_from_tuple(camera);
+    rbf_render_params p = rbf_render_params_default();
+    params_storage keep;
+    apply_params(p, params, keep);
+    std::vector<std::vector<rbf_tfn_point>> points(tfns.size());
+    std::vector<rbf_tfn> tf(tfns.size());
+    for (size_t m = 0; m < tfns.size(); ++m) {
+        points[m] = tfn_points(tfns[m]);
+        tf[m] = {points[m].data(), (int)points[m].size()};
+    }
+    rbf_mpi_particles local = rbf_mpi_particles_default();
+    local.n = xyz.shape(0);
+    local.xyz = xyz.data();
+    floats_any r, v;
+    ids_any ids;
+    if (radii.is_none()) local.radius = radius;
+    else { r = nb::cast<floats_any>(radii, false); local.radii = r.data(); }
+    if (values.is_none()) local.value = value;
+    else { v = nb::cast<floats_any>(values, false); local.values = v.data(); }
+    if (!fields.is_none()) { ids = nb::cast<ids_any>(fields, false); local.field_ids = ids.data(); }
+    local.num_fields = num_fields;
+    rbf_mpi_decompose_options opt = rbf_mpi_decompose_options_default();
+    opt.sigma = ghost_sigma;
+
+    int rank = 0;
+    MPI_Comm_rank(*comm, &rank);
+    rbf_framebuffer *fb = nullptr;
+    rbf_status status = RBF_OK;
+    std::string message;
+    {
+        nb::gil_scoped_release nogil; // MPI is called from this thread only
+        rbf_scene *scene = nullptr;
+        rbf_mpi_domain *domain = nullptr;
+        status = rbf_mpi_decompose(*comm, &local, &opt, &scene, &domain);
+        // the framebuffer on root; a failure there is every rank's (rbf_mpi_agree)
+        if (status == RBF_OK)
+            status = rbf_mpi_agree(*comm, rank == root
+                                              ? rbf_framebuffer_create(p.width, p.height, &fb)
+                                              : RBF_OK);
+        if (status == RBF_OK)
+            status = rbf_mpi_render(*comm, domain, scene, &cam, tf.data(), (int)tf.size(), &p,
+                                    (rbf_compositor)compositor, root, fb, nullptr);
+        if (status != RBF_OK)
+            message = rbf_last_error();
+        rbf_mpi_domain_release(domain);
+        rbf_scene_release(scene);
+    }
+    if (status != RBF_OK) {
+        rbf_framebuffer_release(fb);
+        throw rbf_exception{(int)status, message};
+    }
+    if (rank != root) {
+        rbf_framebuffer_release(fb);
+        return nb::none();
+    }
+    nb::capsule owner(fb, [](void *f) noexcept { rbf_framebuffer_release((rbf_framebuffer *)f); });
+    float *pixels = const_cast<float *>(rbf_framebuffer_pixels(fb));
+    return nb::cast(image_out(pixels, {(size_t)p.height, (size_t)p.width, 4}, owner));
+}
+#endif
+
 } // namespace
 
 NB_MODULE(_core, m)
@@ -741,6 +825,14 @@ NB_MODULE(_core, m)
           "colormap"_a.noconvert(), "log_scale"_a);
 
     rbfvol_bind_classify(m);
+#ifdef RBFVOL_PY_MPI
+    m.attr("HAVE_MPI") = true;
+    m.def("mpi_render", &mpi_render, "comm"_a, "xyz"_a.noconvert(), "radii"_a.none(), "radius"_a,
+          "values"_a.none(), "value"_a, "fields"_a.none(), "num_fields"_a, "camera"_a,
+          "tfns"_a.noconvert(), "params"_a, "root"_a, "compositor"_a, "ghost_sigma"_a);
+#else
+    m.attr("HAVE_MPI") = false;
+#endif
     // rbf_camera_fit_spec_default, then rbf_camera_fit_view(name, up) (up None: the view's)
     m.def("camera_fit_spec", [](const std::string &view, nb::object up) {
         rbf_camera_fit_spec f = rbf_camera_fit_spec_default();
