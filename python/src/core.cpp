@@ -825,6 +825,33 @@ NB_MODULE(_core, m)
           "colormap"_a.noconvert(), "log_scale"_a);
 
     rbfvol_bind_classify(m);
+    // the library's parameter table (rbf_param_at), for the conformance test and tools
+    m.def("param_table", [] {
+        static const char *const types[] = {"int", "float", "bool", "enum", "float3", "mask"};
+        nb::list rows;
+        for (int i = 0; i < rbf_param_count(); ++i) {
+            const rbf_param_info *r = rbf_param_at(i);
+            nb::dict d;
+            d["key"] = r->key;
+            d["type"] = types[r->type];
+            d["default"] = r->default_value;
+            d["min"] = r->min;
+            d["max"] = r->max;
+            d["min_exclusive"] = (bool)r->min_exclusive;
+            d["max_exclusive"] = (bool)r->max_exclusive;
+            d["zero_is_off"] = (bool)r->zero_is_off;
+            d["volume"] = (bool)(r->modes & RBF_PARAM_VOLUME);
+            d["projection"] = (bool)(r->modes & RBF_PARAM_PROJECTION);
+            d["scene"] = (bool)(r->modes & RBF_PARAM_SCENE);
+            nb::list names;
+            for (int k = 0; k < r->num_names; ++k)
+                names.append(nb::str(r->names[k]));
+            d["names"] = names;
+            d["doc"] = r->doc;
+            rows.append(d);
+        }
+        return rows;
+    });
 #ifdef RBFVOL_PY_MPI
     m.attr("HAVE_MPI") = true;
     m.def("mpi_render", &mpi_render, "comm"_a, "xyz"_a.noconvert(), "radii"_a.none(), "radius"_a,
