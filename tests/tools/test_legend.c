@@ -377,6 +377,52 @@ static void test_hidden_fields_are_not_listed(void **state)
  * and black keeps white ink and a dark outline in its box on each, and the
  * white ink is the same set on all three. With cairo (the build found it) the
  * glyphs are antialiased: the ink has grey edges, which the 3x5 font has not. */
+/* 32 fields (a CHARMM system's atom types): every swatch is drawn inside the
+ * image, in columns to the left of the bar when one column does not fit, and
+ * the category colours of all 64 fields a scene can hold differ. */
+static void test_many_swatches_fit_in_columns(void **state)
+{
+    const int w = 640, h = 480, n = 32;
+    float *img = (float *)calloc((size_t)w * h * 4, sizeof(float));
+    static char names[64][16];
+    static rbft_tfns t;
+    int f, g, k, x, y;
+    (void)state;
+    assert_non_null(img);
+    memset(&t, 0, sizeof t);
+    t.count = n;
+    for (f = 0; f < n; ++f) { /* each field a solid category colour, as rbfrender gives it */
+        snprintf(names[f], sizeof names[f], "type %d", f + 1);
+        t.num_points[f] = 2;
+        for (k = 0; k < 2; ++k) {
+            t.points[f][k].x = (float)k;
+            rbft_category_rgb(f, t.points[f][k].rgba);
+            t.points[f][k].rgba[3] = 1.0f;
+        }
+    }
+    rbft_draw_legend_fields(img, w, h, &t, 0.0f, 1.0f, 0, (const char(*)[16])names);
+    for (f = 0; f < n; ++f) { /* each swatch: a block of its colour somewhere in the image */
+        const float *c = t.points[f][t.num_points[f] - 1].rgba;
+        int count = 0;
+        for (y = 0; y < h; ++y)
+            for (x = 0; x < w; ++x) {
+                const float *p = img + 4 * ((size_t)y * w + x);
+                count += p[3] == 1.0f && p[0] == c[0] && p[1] == c[1] && p[2] == c[2];
+            }
+        assert_true(count >= 16 * 16); /* a whole swatch, not a clipped sliver */
+    }
+    for (f = 0; f < 64; ++f)
+        for (g = 0; g < f; ++g) {
+            float a[3], b[3], d = 0.0f;
+            rbft_category_rgb(f, a);
+            rbft_category_rgb(g, b);
+            for (k = 0; k < 3; ++k)
+                d += (a[k] - b[k]) * (a[k] - b[k]);
+            assert_true(d > 1e-4f);
+        }
+    free(img);
+}
+
 static void test_label_reads_on_any_background(void **state)
 {
     enum { LW = 160, LH = 40 };
@@ -423,6 +469,7 @@ int main(void)
         cmocka_unit_test(test_color_by_legend_shows_the_attribute),
         cmocka_unit_test(test_hidden_fields_are_not_listed),
         cmocka_unit_test(test_label_reads_on_any_background),
+        cmocka_unit_test(test_many_swatches_fit_in_columns),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

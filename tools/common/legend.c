@@ -39,19 +39,32 @@ void rbft_draw_legend_spec(float *rgba, int width, int height, const rbft_legend
     const int gap = th / 2 + 2 * scale; /* above the bar: clear of its top label */
     const int has_title = L && L->title && L->title[0];
     float rgba_v[4];
+    const int num = L && L->num_swatches < RBFT_MAX_FIELDS ? L->num_swatches : RBFT_MAX_FIELDS;
+    const int title_h = has_title ? th + 4 * scale : 0;
+    int rows = num, col_w = 0; /* swatches per column; columns step leftwards by col_w */
     if (!rgba || !L || !L->bar || L->bar_points < 1 || width < 48 || height < 48 ||
         !(L->hi > L->lo))
         return;
-    if (L->num_swatches > 0 || has_title) { /* room above the bar: shorten it */
-        int need = gap + L->num_swatches * (sh + 2) + scale + (has_title ? th + 4 * scale : 0);
+    if (num > 0 || has_title) { /* room above the bar: shorten it */
+        int need = gap + num * (sh + 2) + scale + title_h;
         y0 = need > y0 ? need : y0;
-        if (y1 - y0 < height / 8)
+        if (y1 - y0 < height / 8) {
+            /* the bar keeps an eighth of the image; the swatches that do not fit
+             * above it in one column go on in further columns to its left */
             y0 = y1 - height / 8;
+            rows = (y0 - gap - scale - title_h) / (sh + 2);
+            rows = rows < 1 ? 1 : rows;
+        }
+    }
+    for (f = 0; f < num; ++f) { /* a column: its widest label, the swatch, a gap */
+        int w = rbft_label_width(L->swatch_name[f], scale) + 3 * scale + bw + bw;
+        col_w = w > col_w ? w : col_w;
     }
     frame(rgba, width, height, x0, y0, x1, y1, scale);
-    for (f = 0; f < L->num_swatches && f < RBFT_MAX_FIELDS; ++f)
-        frame(rgba, width, height, x0, y0 - gap - (f + 1) * (sh + 2), x1,
-              y0 - gap - (f + 1) * (sh + 2) + sh, scale);
+    for (f = 0; f < num; ++f) {
+        int sy = y0 - gap - (f % rows + 1) * (sh + 2), dx = (f / rows) * col_w;
+        frame(rgba, width, height, x0 - dx, sy, x1 - dx, sy + sh, scale);
+    }
     for (y = y0; y < y1; ++y) {
         double t = 1.0 - (double)(y - y0) / (double)(y1 - y0 - 1 > 0 ? y1 - y0 - 1 : 1);
         float v = L->log_scale && L->lo > 0.0f
@@ -67,19 +80,19 @@ void rbft_draw_legend_spec(float *rgba, int width, int height, const rbft_legend
         label(rgba, width, height, x0 - scale * 3,
               y0 + (int)((double)L->hi / (L->hi - L->lo) * (y1 - y0 - 1)), scale, 0.0f);
     /* one swatch per field above the bar, the first lowest, each labelled with
-     * its name at its left */
-    for (f = 0; f < L->num_swatches && f < RBFT_MAX_FIELDS; ++f) {
-        int sy = y0 - gap - (f + 1) * (sh + 2);
+     * its name at its left; column by column leftwards when they do not fit */
+    for (f = 0; f < num; ++f) {
+        int sy = y0 - gap - (f % rows + 1) * (sh + 2), dx = (f / rows) * col_w;
         for (y = sy; y < sy + sh; ++y)
-            for (x = x0; x < x1; ++x)
+            for (x = x0 - dx; x < x1 - dx; ++x)
                 rbft_put_pixel(rgba, width, height, x, y, L->swatch_rgb[f]);
         if (L->swatch_name[f][0])
             rbft_draw_label(rgba, width, height,
-                            x0 - scale * 3 - rbft_label_width(L->swatch_name[f], scale),
+                            x0 - dx - scale * 3 - rbft_label_width(L->swatch_name[f], scale),
                             sy + sh / 2 - th / 2, scale, L->swatch_name[f]);
     }
     if (has_title) { /* right-aligned with the bar, above everything else */
-        int top = y0 - gap - L->num_swatches * (sh + 2) - th - 2 * scale;
+        int top = y0 - gap - (num < rows ? num : rows) * (sh + 2) - th - 2 * scale;
         char t[48];
         snprintf(t, sizeof t, "%.47s", L->title);
         rbft_draw_label(rgba, width, height, x1 - rbft_label_width(t, scale), top, scale, t);

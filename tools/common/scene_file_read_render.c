@@ -43,13 +43,13 @@ rbft_status rbft_sf_read_classification(rbft_sf_reader *r, const cJSON *o, rbft_
         int n = 0;
         if (!cJSON_IsArray(fr) || cJSON_GetArraySize(fr) > RBFT_MAX_FIELDS)
             return rbft_sf_bad_type(r, "classification", "field_ranges",
-                                    "an array of at most 16 [lo, hi] pairs");
+                                    "an array of at most 64 [lo, hi] pairs");
         for (e = fr->child; e; e = e->next, ++n) {
             const cJSON *lo = cJSON_IsArray(e) && cJSON_GetArraySize(e) == 2 ? e->child : NULL;
             if (!lo || !cJSON_IsNumber(lo) || !cJSON_IsNumber(lo->next) ||
                 !(fabs(lo->valuedouble) <= FLT_MAX) || !(fabs(lo->next->valuedouble) <= FLT_MAX))
                 return rbft_sf_bad_type(r, "classification", "field_ranges",
-                                        "an array of at most 16 [lo, hi] pairs");
+                                        "an array of at most 64 [lo, hi] pairs");
             d->field_ranges[n][0] = (float)lo->valuedouble;
             d->field_ranges[n][1] = (float)lo->next->valuedouble;
         }

@@ -33,7 +33,7 @@ extern "C" {
 /* Largest N the generators and the raw reader accept (2^28, about 2.7e8). */
 #define RBFT_MAX_PARTICLES ((uint64_t)1 << 28)
 /* Fixed capacities of transfer-function sets used by the tools. */
-#define RBFT_MAX_FIELDS 16
+#define RBFT_MAX_FIELDS 64
 #define RBFT_MAX_TFN_POINTS 64
 
 typedef enum rbft_scene_kind {

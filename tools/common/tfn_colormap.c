@@ -217,15 +217,36 @@ void rbft_tfn_eval(const rbf_tfn_point *pts, int n, float x, float rgba[4])
 }
 
 /* Distinct colours for fields without a colour of their own (field-mode type):
- * Tableau 10 (sRGB), in order, repeating after 10 fields. */
+ * Tableau 10 (sRGB) for the first 10 fields; then hues stepped by the golden
+ * angle at two saturations and brightnesses, so that no two of the 64 fields a
+ * scene can hold share a colour (though past 20 or so, near ones look alike). */
 static const unsigned category[10] = {0x4E79A7, 0xF28E2B, 0xE15759, 0x76B7B2, 0x59A14F,
                                       0xEDC948, 0xB07AA1, 0xFF9DA7, 0x9C755F, 0xBAB0AC};
 
+/* HSV (each in [0, 1]) to sRGB-encoded RGB */
+static void hsv_rgb(double h, double s, double v, float out[3])
+{
+    const double f6 = 6.0 * (h - floor(h));
+    const int i = (int)f6 % 6;
+    const double f = f6 - floor(f6), p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
+    for (int c = 0; c < 3; ++c)
+        out[c] = (float)rgb[i][c];
+}
+
 void rbft_category_rgb(int field, float rgb[3])
 {
-    const unsigned v = category[(field < 0 ? 0 : field) % 10];
+    field = field < 0 ? 0 : field;
+    if (field < 10) {
+        const unsigned v = category[field];
+        for (int c = 0; c < 3; ++c)
+            rgb[c] = rbf_srgb_to_linear((float)((v >> (16 - 8 * c)) & 0xFFu) / 255.0f);
+        return;
+    }
+    const int k = field - 10;
+    hsv_rgb(0.07 + 0.6180339887498949 * k, k % 2 ? 0.45 : 0.75, (k / 2) % 2 ? 0.70 : 0.95, rgb);
     for (int c = 0; c < 3; ++c)
-        rgb[c] = rbf_srgb_to_linear((float)((v >> (16 - 8 * c)) & 0xFFu) / 255.0f);
+        rgb[c] = rbf_srgb_to_linear(rgb[c]);
 }
 
 static int is_cpk(const char *spec) { return strcmp(spec, "cpk") == 0 || strcmp(spec, "element") == 0; }

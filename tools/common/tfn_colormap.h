@@ -43,8 +43,8 @@ void rbft_tfn_eval(const rbf_tfn_point *pts, int n, float x, float rgba[4]);
  * (rbf_srgb_to_linear), ready for the renderer. */
 int rbft_element_rgb(const char *symbol, float rgb[3]);
 
-/* Field f's colour of the "category" entry: Tableau 10, repeating after 10;
- * linear RGB (decoded from Tableau's sRGB). */
+/* Field f's colour of the "category" entry: Tableau 10 for fields 0..9, then
+ * golden-angle hues (no two of 64 fields alike); linear RGB (decoded from sRGB). */
 void rbft_category_rgb(int field, float rgb[3]);
 
 /* Transfer functions for every field of p from a colour-map list (entries as
