@@ -1,7 +1,7 @@
 /* rbfvol_io: particle file readers and colour maps for rbfvol (C99).
  *
  * Formats (docs/formats.md says exactly what is read): XYZ / extended XYZ,
- * PDB, LAMMPS text dump and data file, HDF5 snapshots (GADGET, SWIFT, AREPO), NumPy
+ * PDB, PDBx/mmCIF, LAMMPS text dump and data file, HDF5 snapshots (GADGET, SWIFT, AREPO), NumPy
  * .npy, GROMACS .gro, TRR and XTC, CHARMM/NAMD DCD, VASP POSCAR/CONTCAR/XDATCAR.
  * A reader fills an rbf_particle_data container; rbf_particle_data_apply hands
  * it to a scene. Every function validates its arguments, returns RBF_OK or an
@@ -56,7 +56,7 @@ FILE *rbf_io_open_regular(const char *path, rbf_io_error *err);
 /* ---------------------------------------------------------------- options */
 typedef enum rbf_format {
     RBF_FORMAT_AUTO = 0, /* by extension: .xyz .extxyz .pdb .ent .lammpstrj .dump .h5 .hdf5
-                            .npy .gro .data .lmp .dcd .poscar .vasp .trr .xtc .nc .ncdf .rbfp, a name
+                            .npy .gro .data .lmp .dcd .poscar .vasp .trr .xtc .nc .ncdf .rbfp .cif .mmcif, a name
                             starting with POSCAR, CONTCAR or XDATCAR, each also with .gz
                             or .bz2 */
     RBF_FORMAT_XYZ, RBF_FORMAT_PDB, RBF_FORMAT_LAMMPS, RBF_FORMAT_HDF5, RBF_FORMAT_NPY,
@@ -70,7 +70,8 @@ typedef enum rbf_format {
     RBF_FORMAT_RAW,          /* the tools' raw particle file .rbfp (docs/formats.md): it
                                 carries its own radii, values and field ids, so of the
                                 options only max_particles applies */
-    RBF_FORMAT_NETCDF        /* AMBER NetCDF trajectory (.nc .ncdf; needs libnetcdf) */
+    RBF_FORMAT_NETCDF,       /* AMBER NetCDF trajectory (.nc .ncdf; needs libnetcdf) */
+    RBF_FORMAT_MMCIF         /* PDBx/mmCIF (.cif .mmcif): _atom_site, models as frames */
 } rbf_format; /* values are ABI: new formats are appended */
 
 typedef enum rbf_radius_mode {

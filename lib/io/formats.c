@@ -27,6 +27,7 @@ static const struct {
     {"xtc", "xtc"},
     {"raw", "rbfp"},
     {"netcdf", "nc ncdf netcdf"},
+    {"mmcif", "cif mmcif mcif"},
 };
 
 /* VASP's files have fixed names and no extension: the name's start decides. */
@@ -46,7 +47,6 @@ static const struct {
     {"psf", "a PSF topology"},
     {"prmtop parm7", "an AMBER PRMTOP topology"},
     {"top tpr itp", "a GROMACS topology (no coordinates)"},
-    {"cif mmcif", "a PDBx/mmCIF file"},
     {"crd cor", "a CHARMM coordinate file"},
 };
 

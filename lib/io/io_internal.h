@@ -289,6 +289,10 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
                        rbf_io_error *err);
 rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
+/* PDBx/mmCIF (read_mmcif.c); io_mmcif_frames counts the models of a file. */
+rbf_status io_read_mmcif(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                         rbf_io_error *err);
+rbf_status io_mmcif_frames(const char *path, size_t *frames, rbf_io_error *err);
 rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                           rbf_io_error *err);
 rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options *opt,

@@ -15,6 +15,7 @@ static rbf_status run_format(io_source *src, const char *path, rbf_format f,
     switch (f) {
     case RBF_FORMAT_XYZ: return io_read_xyz(src, opt, out, err);
     case RBF_FORMAT_PDB: return io_read_pdb(src, opt, out, err);
+    case RBF_FORMAT_MMCIF: return io_read_mmcif(src, opt, out, err);
     case RBF_FORMAT_LAMMPS: return io_read_lammps(src, opt, out, err);
     case RBF_FORMAT_NPY: return io_read_npy(src, path, opt, out, err);
     case RBF_FORMAT_GRO: return io_read_gro(src, opt, out, err);

@@ -223,6 +223,9 @@ static rbf_status do_trajectory_open(const char *path, const rbf_read_options *o
             st = find_single(t, err);
         else if (t->format == RBF_FORMAT_NETCDF && (st = find_single(t, err)) == RBF_OK)
             st = io_netcdf_frames(path, &t->count, err); /* read by frame number */
+        else if (t->format == RBF_FORMAT_MMCIF && (st = find_single(t, err)) == RBF_OK)
+            st = io_mmcif_frames(path, &t->count, err); /* a model is read by its number:
+                                                           its rows need the loop's header */
         else
             st = index_frames(t, err);
     }
@@ -273,7 +276,7 @@ static rbf_status do_trajectory_read(rbf_trajectory *t, size_t frame, rbf_partic
     }
     o = t->coord;
     o.frame = 0;
-    if (t->files || t->format == RBF_FORMAT_NETCDF) {
+    if (t->files || t->format == RBF_FORMAT_NETCDF || t->format == RBF_FORMAT_MMCIF) {
         o.frame = t->files ? 0 : (unsigned)frame;
         st = rbf_read_particles(t->files ? t->files[frame] : t->path, &o, out, err);
     } else {

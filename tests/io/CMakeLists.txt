@@ -39,3 +39,18 @@ if(Python3_Interpreter_FOUND)
     $<TARGET_FILE:test_io_topology>)
   set_tests_properties(io_topology PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# mmCIF against MDAnalysis' read of the PDB twins MDAnalysisTests ships (written at
+# test time by dump_mda_mmcif.py); without MDAnalysis the test is skipped (77).
+add_executable(test_io_mmcif test_io_mmcif.c)
+target_include_directories(test_io_mmcif PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_io_mmcif PRIVATE rbfvol_io ${CMOCKA_LIBRARIES} m)
+target_compile_definitions(test_io_mmcif PRIVATE IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(Python3_Interpreter_FOUND)
+  set(mmcif_truth ${CMAKE_CURRENT_BINARY_DIR}/mmcif_truth.txt)
+  add_test(NAME io_mmcif COMMAND sh -c
+    "\"$1\" \"$2\" \"$3\" && \"$4\" \"$3\"" sh ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/dump_mda_mmcif.py ${mmcif_truth}
+    $<TARGET_FILE:test_io_mmcif>)
+  set_tests_properties(io_mmcif PROPERTIES SKIP_RETURN_CODE 77)
+endif()

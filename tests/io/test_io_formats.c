@@ -67,7 +67,7 @@ static void unknown_extension_lists_formats(void **state)
                      RBF_IO_ERR_FORMAT);
     assert_non_null(strstr(e.message, "'.parm7' is an AMBER PRMTOP topology"));
     assert_non_null(strstr(e.message, ", xtc")); /* the whole list fits */
-    assert_int_equal(rbf_read_particles_mem(text, strlen(text), "x.cif", &o, &d, &e),
+    assert_int_equal(rbf_read_particles_mem(text, strlen(text), "x.crd", &o, &d, &e),
                      RBF_IO_ERR_FORMAT);
     assert_non_null(strstr(e.message, "does not read; it reads xyz, pdb"));
     assert_int_equal(rbf_read_particles_mem(text, strlen(text), "md.nc.gz", &o, &d, &e),
