@@ -9,7 +9,7 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 add_library(rbfvol_io STATIC
   io_error.c source.c lines.c tokens.c builder.c fields.c elements.c
   atom_names.c particle_data.c read_particles.c trajectory.c apply.c status_name.c
-  read_xyz.c read_pdb.c read_mmcif.c cif_lexer.c read_lammps.c read_hdf5.c read_npy.c
+  read_xyz.c read_pdb.c read_mmcif.c cif_lexer.c read_lammps.c read_hdf5.c read_hdf5_pieces.c read_npy.c
   read_gro.c read_lammps_data.c read_dcd.c read_vasp.c read_trr.c read_xtc.c binary.c
   formats.c colormaps.c srgb.c select.c select_parse.c element_masses.c field_sample.c auto_range.c
   read_rbfp.c topology.c topology_data.c read_psf.c read_prmtop.c read_netcdf.c)

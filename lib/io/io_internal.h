@@ -319,7 +319,14 @@ rbf_status io_read_netcdf(const char *path, const void *data, size_t size,
                           const rbf_read_options *opt, rbf_particle_data *out,
                           rbf_io_error *err);
 rbf_status io_netcdf_frames(const char *path, size_t *frames, rbf_io_error *err);
+/* An HDF5 snapshot: every piece of a multi-file one (read_hdf5_pieces.c), each read
+ * by io_read_hdf5_file, which reads one file (read_hdf5.c). */
 rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err);
+rbf_status io_read_hdf5_file(const char *path, const rbf_read_options *opt,
+                             rbf_particle_data *out, rbf_io_error *err);
+/* 1 if path names no file but is the STEM of a multi-file snapshot whose piece
+ * STEM.0.hdf5 (or .0.h5) exists: its name goes into first (size bytes). */
+int io_hdf5_first_piece(const char *path, char *first, size_t size);
 
 #endif

@@ -1,7 +1,7 @@
 /* HDF5 snapshots in the GADGET-2/4, SWIFT and AREPO layout: /PartTypeN/Coordinates
  * (N x 3), SmoothingLength, Masses (or /Header MassTable[N]), Density; float or
  * double (HDF5 converts to float while reading, in its own small buffer). One file
- * of a multi-file snapshot is read. HDF5's own error printing is switched off
+ * (read_hdf5_pieces.c joins the pieces of a multi-file snapshot). HDF5's own error printing is switched off
  * while reading: every failure becomes one message naming the dataset.
  * A dataset's shape is believed only as far as the bytes stored for it can hold:
  * a 3 KB file declaring a never-written (2^24, 3) chunked dataset would otherwise
@@ -430,8 +430,8 @@ static rbf_status read_file(h5_ctx *c, const char *path, const rbf_read_options 
     return st;
 }
 
-rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
-                        rbf_io_error *err)
+rbf_status io_read_hdf5_file(const char *path, const rbf_read_options *opt,
+                             rbf_particle_data *out, rbf_io_error *err)
 {
     h5_ctx c;
     H5E_auto2_t print;

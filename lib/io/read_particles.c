@@ -80,12 +80,15 @@ static rbf_status do_read_particles(const char *path, const rbf_read_options *op
     io_source src;
     rbf_format f;
     rbf_status st;
+    char first[4096];
     if (!err)
         err = &scratch;
     if (!path || !out) {
         io_error_reset(err, path);
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
+    if (io_hdf5_first_piece(path, first, sizeof first))
+        path = first; /* the STEM of a multi-file snapshot: all its pieces are read */
     if (opt && opt->topology)
         return read_with_topology(path, 0, NULL, 0, opt, out, err);
     /* A directory or a missing file is named as such before its extension matters. */

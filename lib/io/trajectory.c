@@ -190,6 +190,7 @@ static rbf_status do_trajectory_open(const char *path, const rbf_read_options *o
     rbf_io_error scratch;
     rbf_trajectory *t;
     rbf_status st;
+    char first[4096];
     if (!err)
         err = &scratch;
     if (!path || !out) {
@@ -197,6 +198,8 @@ static rbf_status do_trajectory_open(const char *path, const rbf_read_options *o
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
     *out = NULL;
+    if (io_hdf5_first_piece(path, first, sizeof first))
+        path = first; /* the STEM of a multi-file snapshot: frames are its series */
     if ((st = io_start(path, &opt, &defaults, &none, err)) != RBF_OK)
         return st;
     t = (rbf_trajectory *)calloc(1, sizeof *t);

@@ -54,3 +54,19 @@ if(Python3_Interpreter_FOUND)
     $<TARGET_FILE:test_io_mmcif>)
   set_tests_properties(io_mmcif PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# Multi-file snapshots written at test time with h5py (write_snapshot_pieces.py) against
+# h5py's concatenation of the pieces; without h5py the test is skipped (77).
+add_executable(test_io_hdf5_pieces test_io_hdf5_pieces.c)
+target_include_directories(test_io_hdf5_pieces PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_io_hdf5_pieces PRIVATE rbfvol_io ${CMOCKA_LIBRARIES} m)
+target_compile_definitions(test_io_hdf5_pieces PRIVATE IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(Python3_Interpreter_FOUND)
+  set(pieces_dir ${CMAKE_CURRENT_BINARY_DIR}/snapshot_pieces)
+  add_test(NAME io_hdf5_pieces COMMAND sh -c
+    "\"$1\" \"$2\" \"$3\" && \"$4\" \"$3\"" sh ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/write_snapshot_pieces.py ${pieces_dir}
+    $<TARGET_FILE:test_io_hdf5_pieces>)
+  set_tests_properties(io_hdf5_pieces PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan.supp")
+endif()
