@@ -95,6 +95,20 @@ if(TARGET rbfrender)
   set_tests_properties(tools_topology_cli PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
+# mmCIF files render as their PDB twins (MDAnalysisTests'; skipped without them), and a
+# multi-file snapshot (written with h5py; skipped without it) as the same particles in one file.
+if(TARGET rbfrender)
+  add_test(NAME tools_mmcif_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_mmcif_cli.sh $<TARGET_FILE:rbfrender>
+            ${CMAKE_CURRENT_BINARY_DIR}/mmcif_cli)
+  find_package(Python3 COMPONENTS Interpreter)
+  add_test(NAME tools_snapshot_pieces_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_snapshot_pieces_cli.sh $<TARGET_FILE:rbfrender>
+            ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/io/data/write_snapshot_pieces.py
+            ${CMAKE_CURRENT_BINARY_DIR}/snapshot_pieces_cli)
+  set_tests_properties(tools_mmcif_cli tools_snapshot_pieces_cli PROPERTIES SKIP_RETURN_CODE 77)
+endif()
+
 # Output checks, --quiet, --help and message wording of rbfrender and rbfload.
 if(TARGET rbfrender AND TARGET rbfload)
   add_test(NAME tools_cli_checks

@@ -125,8 +125,8 @@ rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const 
 
 int rbft_desc_molecular(const rbft_desc *d)
 {
-    static const char *const molecular[] = {"xyz", "pdb", "gro", "lammps", "lammps-data",
-                                            "poscar", "xdatcar"};
+    static const char *const molecular[] = {"xyz",    "pdb",         "mmcif",  "gro",
+                                            "lammps", "lammps-data", "poscar", "xdatcar"};
     const char *fmt = strcmp(d->format, "auto") == 0 ? rbf_format_name(rbf_format_from_path(d->file))
                                                      : d->format;
     size_t k;

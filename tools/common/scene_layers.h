@@ -38,7 +38,7 @@ rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const 
                              double aspect, rbft_preset *out, size_t *outliers, rbft_error *err);
 
 /* 1 if d's source is a file of atoms with elements or types (xyz, pdb, gro,
- * lammps, lammps-data, poscar, xdatcar) rendered as a volume: its first picture
+ * lammps, lammps-data, poscar, xdatcar, mmcif) rendered as a volume: its first picture
  * has balls and lighting unless d (or the command line) says otherwise. */
 int rbft_desc_molecular(const rbft_desc *d);
 
