@@ -138,7 +138,8 @@ typedef struct rbf_read_options {
                                   in out->attribute (e.g. for colour by attribute): a
                                   LAMMPS dump column, an extended-XYZ property (a
                                   component of a wider one as "name[k]"), PDB
-                                  "occupancy" / "bfactor" / "charge", GROMACS "vx" "vy"
+                                  "occupancy" / "bfactor" / "charge" (mmCIF: these or
+                                  any _atom_site item by name), GROMACS "vx" "vy"
                                   "vz", a LAMMPS data atom-style column ("q", "mol",
                                   "diameter", "density", "id"), or an N-row HDF5 dataset
                                   ("Velocities[0]" for a component). A missing column is
@@ -208,11 +209,13 @@ typedef struct rbf_particle_data {
                                (angstrom); all 0 when has_cell is 0 */
     size_t virtual_sites;   /* virtual sites dropped (options.keep_virtual_sites) */
     rbf_atom_label *labels; /* n, or NULL: only with options.keep_labels or select, from
-                               the formats that have them (PDB, GRO, XYZ, POSCAR, LAMMPS
+                               the formats that have them (PDB, mmCIF, GRO, XYZ, POSCAR, LAMMPS
                                dump and data; docs/selections.md says which fields) */
 } rbf_particle_data;
 
-/* Reads a particle file. opt may be NULL (defaults). */
+/* Reads a particle file. opt may be NULL (defaults). An HDF5 snapshot written in
+ * pieces (Header NumFilesPerSnapshot > 1: STEM.0.hdf5 ... STEM.N-1.hdf5) is read
+ * whole from any piece, or from STEM; a missing piece is an error naming it. */
 rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
                               rbf_particle_data *out, rbf_io_error *err);
 /* Reads from memory (text formats and .npy; opt->format must not be AUTO unless
@@ -256,11 +259,12 @@ rbf_status rbf_particle_data_apply(const rbf_particle_data *data, rbf_scene *sce
  *     }
  *
  * Frames count from 0. A frame is: a PDB MODEL (a file without MODEL records is
- * one frame), a LAMMPS dump timestep, an XYZ / extended XYZ frame, a GROMACS .gro
+ * one frame), an mmCIF model (pdbx_PDB_model_num), a LAMMPS dump timestep, an XYZ / extended XYZ frame, a GROMACS .gro
  * frame, a DCD, TRR, XTC or XDATCAR frame; gzip/bzip2-compressed files alike. HDF5: a numbered series of snapshots,
  * the path naming the first (snap_007.hdf5 -> snap_007, snap_008, ... while the
  * files exist; the last run of digits before the extension counts, zero-padded to its
- * width); a name without digits is one frame. .npy: one frame.
+ * width); a name without digits is one frame; a member may be a multi-file snapshot
+ * (snap_007.0.hdf5 ... read as one, below). .npy: one frame.
  * Cost: open reads the file once, without parsing atoms, and keeps one offset per
  * frame (16 bytes); rbf_trajectory_read(i) seeks to frame i and parses only that
  * frame (compressed files: decompresses up to it, parses one frame). Each read

@@ -4,7 +4,7 @@
 # copy of its seed corpus in tests/fuzz/corpus/<target>. Exits non-zero if any
 # target crashes or breaks an invariant (the harnesses abort on a broken one).
 #   bash tests/fuzz/run_fuzzers.sh [SECONDS] [TARGET...]
-# Readers (xyz pdb lammps lammps_data gro dcd vasp trr xtc netcdf npy npy_side hdf5 trajectory paraview rbfp),
+# Readers (xyz pdb mmcif lammps lammps_data gro dcd vasp trr xtc netcdf npy npy_side hdf5 trajectory paraview rbfp),
 # topologies (psf prmtop)
 # and the selection language (select) need only lib/io; scene_file (tools/common/scene_file_*.c)
 # also link librbftools.a and librbfvol.a from a Release build (RBFVOL_BUILD,
@@ -19,7 +19,7 @@ ROOT=$(cd "$HERE/../.." && pwd)
 OUT=${FUZZ_OUT:-/tmp/rbfvol_fuzz}
 CC=${CC_FUZZ:-clang-14}
 BUILD=${RBFVOL_BUILD:-$ROOT/build}
-TARGETS=${*:-"xyz pdb lammps lammps_data gro dcd vasp trr xtc netcdf psf prmtop npy npy_side hdf5 trajectory paraview select rbfp scene_file"}
+TARGETS=${*:-"xyz pdb mmcif lammps lammps_data gro dcd vasp trr xtc netcdf psf prmtop npy npy_side hdf5 trajectory paraview select rbfp scene_file"}
 mkdir -p "$OUT"
 
 # The readers without the files that need the core library (apply.c: the scene;
