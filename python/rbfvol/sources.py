@@ -15,7 +15,7 @@ _VALUE_MODES = {"constant": 0, "column": 1, "mass": 2, "density": 3, "mass-densi
 _FIELD_MODES = {"one": 0, "element": 1, "type": 2}
 _FORMATS = {"auto": 0, "xyz": 1, "pdb": 2, "lammps": 3, "hdf5": 4, "npy": 5, "gro": 6,
             "lammps-data": 7, "dcd": 8, "poscar": 9, "xdatcar": 10, "trr": 11, "xtc": 12,
-            "raw": 13, "netcdf": 14}
+            "raw": 13, "netcdf": 14, "mmcif": 15}
 # A column or side file given without its mode implies the mode, as rbfrender's
 # --radius-column, --value-column, --npy-values, --npy-radii and --npy-fields do.
 _IMPLIED_MODES = (("radius_column", "radius_mode", "column"), ("npy_radii", "radius_mode", "column"),
@@ -112,10 +112,10 @@ def read_file(path, format="auto", radius_mode=None, value_mode=None, field_mode
               **options):
     """A Scene from any file the C readers take (XYZ, PDB, LAMMPS dump, HDF5,
     .npy, GROMACS .gro, LAMMPS data, DCD, VASP POSCAR/XDATCAR, GROMACS TRR and
-    XTC, AMBER NetCDF, the tools' raw .rbfp; docs/formats.md), read by rbfvol_io itself, with
+    XTC, AMBER NetCDF, PDBx/mmCIF, the tools' raw .rbfp; docs/formats.md), read by rbfvol_io itself, with
     every read option rbfrender takes.
     format: "auto" (by extension), "xyz", "pdb", "lammps", "hdf5", "npy", "gro",
-    "lammps-data", "dcd", "poscar", "xdatcar", "trr", "xtc", "raw", "netcdf". Modes:
+    "lammps-data", "dcd", "poscar", "xdatcar", "trr", "xtc", "raw", "netcdf", "mmcif". Modes:
     radius_mode (default "auto"), value_mode ("constant"), field_mode ("one");
     radius_column or npy_radii given without radius_mode imply "column",
     value_column or npy_values "column", npy_fields field_mode "type" (as

@@ -23,12 +23,14 @@ BASE_KW = dict(radius_mode="constant", value_mode="constant", field_mode="one")
 
 
 def mda_file(name):
-    """A file of MDAnalysisTests (AMBER NetCDF, PSF topologies), when installed."""
+    """A file of MDAnalysisTests (AMBER NetCDF, PSF topologies), when installed;
+    "DIR/file" names a file in one of its folders (MMCIF/1BD2_short.cif.gz)."""
     try:
         import MDAnalysisTests.datafiles as files
     except ImportError:
         pytest.skip("MDAnalysisTests is not installed (python/setup_python.sh installs it)")
-    return getattr(files, name)
+    folder, _, rest = name.partition("/")
+    return os.path.join(getattr(files, folder), rest) if rest else getattr(files, name)
 
 
 def rbfrender():
@@ -83,7 +85,8 @@ FORMAT_FILES = {"xyz": "si8.xyz", "pdb": "charmm_adk.pdb", "lammps": "si8.lammps
                 "hdf5": "snap_gadget.hdf5", "npy": "points16.npy", "gro": "water_ase.gro",
                 "lammps-data": "si8_ase.data", "dcd": "cell_mda.dcd", "poscar": "POSCAR_nacl",
                 "xdatcar": "XDATCAR_mgo", "trr": "box_mda.trr", "xtc": "water_mda.xtc",
-                "raw": None, "auto": "si8.xyz", "netcdf": "mda:NCDF"}
+                "raw": None, "auto": "si8.xyz", "netcdf": "mda:NCDF",
+                "mmcif": "mda:MMCIF/1BD2_short.cif.gz"}
 
 
 def test_every_format_rbfrender_takes(tmp_path):
