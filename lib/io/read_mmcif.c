@@ -410,6 +410,9 @@ rbf_status io_read_mmcif(io_source *src, const rbf_read_options *opt, rbf_partic
         return io_fail(err, RBF_IO_ERR_MISSING, 0,
                        "mmCIF has no masses or densities: a value column names an "
                        "_atom_site item (occupancy, bfactor, ...)");
+    if (opt->value_mode == RBF_VALUE_COLUMN && !opt->value_column) /* npy_values only */
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0,
+                       "mmCIF values come from an _atom_site item: set value_column");
     if (!(c = (cif_reader *)malloc(sizeof *c)))
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
     io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT,

@@ -336,6 +336,14 @@ static void test_refusals(void **state)
                 "value '1' without a data name");
     o.value_mode = RBF_VALUE_MASS;
     expect_fail(HEAD "C 1 2 3\n", RBF_FORMAT_MMCIF, &o, RBF_IO_ERR_MISSING, 0, "no masses");
+    o.value_mode = RBF_VALUE_COLUMN;
+    o.npy_values = "v.npy"; /* a side file, no item */
+    expect_fail(HEAD "C 1 2 3\n", RBF_FORMAT_MMCIF, &o, RBF_ERR_BAD_PARAMETER, 0,
+                "set value_column");
+    o.npy_values = NULL;
+    o.value_column = "occupancy";
+    expect_fail(HEAD "C 1 2 3\n", RBF_FORMAT_MMCIF, &o, RBF_IO_ERR_MISSING, 0,
+                "value column 'occupancy': _atom_site has no item occupancy");
 }
 
 int main(int argc, char **argv)
