@@ -190,6 +190,7 @@ static rbf_status do_trajectory_open(const char *path, const rbf_read_options *o
     rbf_io_error scratch;
     rbf_trajectory *t;
     rbf_status st;
+    char first[4096];
     if (!err)
         err = &scratch;
     if (!path || !out) {
@@ -197,6 +198,8 @@ static rbf_status do_trajectory_open(const char *path, const rbf_read_options *o
         return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "%s is NULL", path ? "out" : "path");
     }
     *out = NULL;
+    if (io_hdf5_first_piece(path, first, sizeof first))
+        path = first; /* the STEM of a multi-file snapshot: frames are its series */
     if ((st = io_start(path, &opt, &defaults, &none, err)) != RBF_OK)
         return st;
     t = (rbf_trajectory *)calloc(1, sizeof *t);
@@ -223,6 +226,9 @@ static rbf_status do_trajectory_open(const char *path, const rbf_read_options *o
             st = find_single(t, err);
         else if (t->format == RBF_FORMAT_NETCDF && (st = find_single(t, err)) == RBF_OK)
             st = io_netcdf_frames(path, &t->count, err); /* read by frame number */
+        else if (t->format == RBF_FORMAT_MMCIF && (st = find_single(t, err)) == RBF_OK)
+            st = io_mmcif_frames(path, &t->count, err); /* a model is read by its number:
+                                                           its rows need the loop's header */
         else
             st = index_frames(t, err);
     }
@@ -273,7 +279,7 @@ static rbf_status do_trajectory_read(rbf_trajectory *t, size_t frame, rbf_partic
     }
     o = t->coord;
     o.frame = 0;
-    if (t->files || t->format == RBF_FORMAT_NETCDF) {
+    if (t->files || t->format == RBF_FORMAT_NETCDF || t->format == RBF_FORMAT_MMCIF) {
         o.frame = t->files ? 0 : (unsigned)frame;
         st = rbf_read_particles(t->files ? t->files[frame] : t->path, &o, out, err);
     } else {
