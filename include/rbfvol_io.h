@@ -169,6 +169,12 @@ typedef struct rbf_read_options {
                                   mass, field modes element and type. Massless atoms
                                   (virtual sites, lone pairs) follow keep_virtual_sites.
                                   docs/formats.md, "Topologies" */
+    int wrap;                  /* 1: every frame read is wrapped into its periodic cell
+                                  (rbf_particle_data_wrap); a frame without a cell is
+                                  RBF_IO_ERR_MISSING. 0 (default): positions as stored */
+    unsigned replicate[3];     /* images of the cell along a, b, c (rbf_particle_data_
+                                  replicate) after the selection and the wrap; 0 or 1
+                                  (default 0): none along that vector. Needs a cell as wrap */
 } rbf_read_options;
 
 rbf_read_options rbf_read_options_default(void);
@@ -201,10 +207,13 @@ typedef struct rbf_particle_data {
     char **field_names;     /* num_fields names: "Si", "O", "type 1", or "all" */
     float const_radius, const_value;
     rbf_format format;      /* the format that was read */
-    int has_cell;           /* 1: the frame has a periodic cell (DCD with a unit cell,
-                               POSCAR, XDATCAR, TRR and XTC with a box) */
+    int has_cell;           /* 1: the frame has a periodic cell (PDB CRYST1, GRO box,
+                               extended XYZ Lattice=, LAMMPS dump and data box, DCD with
+                               a unit cell, POSCAR, XDATCAR, TRR and XTC with a box,
+                               AMBER NetCDF cell; docs/formats.md, "Periodic cells") */
     double cell[3][3];      /* its edge vectors a, b, c as rows, in the positions' unit
                                (angstrom); all 0 when has_cell is 0 */
+    double cell_origin[3];  /* the cell's corner: (xlo, ylo, zlo) of a LAMMPS box, else 0 */
     size_t virtual_sites;   /* virtual sites dropped (options.keep_virtual_sites) */
     rbf_atom_label *labels; /* n, or NULL: only with options.keep_labels or select, from
                                the formats that have them (PDB, GRO, XYZ, POSCAR, LAMMPS
@@ -220,6 +229,22 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
                                   const rbf_read_options *opt, rbf_particle_data *out,
                                   rbf_io_error *err);
 void rbf_particle_data_free(rbf_particle_data *data); /* NULL ok; leaves it empty */
+
+/* Periodic cells (docs/formats.md, "Periodic cells"), on a frame with has_cell.
+ * Wrap: every position x becomes origin + cell^T frac(s), s = the fractional
+ * coordinates of x - origin and frac(s) = s - floor(s) in [0, 1), as ASE's
+ * atoms.wrap() for a cell at the origin. Replicate: counts[k] >= 1 images along
+ * edge k; image (i, j, l) holds every particle moved by i a + j b + l c, images in
+ * the order of ASE's atoms.repeat (i slowest, l fastest, each image all particles
+ * in their order), every per-particle array (radii, values, fields, attributes,
+ * labels) copied alike; the cell becomes (counts[0] a, counts[1] b, counts[2] c).
+ * Errors: NULL data or counts RBF_ERR_NULL_ARGUMENT; no cell RBF_IO_ERR_MISSING; a
+ * cell of zero volume or not finite, a count of 0 RBF_ERR_BAD_PARAMETER; more than
+ * max_particles (or memory) RBF_IO_ERR_TOO_LARGE / RBF_ERR_OUT_OF_MEMORY; err
+ * (may be NULL) names the argument, and data is left as it was. */
+rbf_status rbf_particle_data_wrap(rbf_particle_data *data, rbf_io_error *err);
+rbf_status rbf_particle_data_replicate(rbf_particle_data *data, const unsigned counts[3],
+                                       size_t max_particles, rbf_io_error *err);
 
 /* Selections (docs/selections.md): compile once, apply to any number of frames. */
 typedef struct rbf_selection rbf_selection;

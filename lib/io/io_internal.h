@@ -217,6 +217,10 @@ rbf_status io_selection_compile(const char *text, rbf_selection **out, rbf_io_er
 rbf_status io_apply_select(const rbf_read_options *opt, rbf_particle_data *out,
                            rbf_io_error *err);
 
+/* Applies options.wrap and options.replicate to a frame just read (no-op without). */
+rbf_status io_apply_periodic(const rbf_read_options *opt, rbf_particle_data *out,
+                             rbf_io_error *err);
+
 /* ------------------------------------------------------------------ binary */
 /* Bytes left in a file of known size; ~0 when the size is unknown (compressed). */
 unsigned long long io_bytes_left(const io_source *src);
@@ -287,6 +291,9 @@ rbf_status io_run_reader(io_source *src, const char *path, rbf_format f,
                          const rbf_read_options *opt, rbf_particle_data *out, rbf_io_error *err);
 rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
+/* The cell of a PDB's header: the last CRYST1 before its first ATOM, HETATM or
+ * ENDMDL record (1), or none (0); for a trajectory's models without their own. */
+int io_pdb_header_cell(io_source *src, double cell[3][3]);
 rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
 rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,

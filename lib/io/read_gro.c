@@ -137,23 +137,38 @@ static rbf_status need_line(io_lines *lr, rbf_io_error *err, const char *what)
 
 /* The box line holds 3 or 9 numbers (GROMACS reads them free-format), or none
  * (ASE writes an empty line for a system without a cell); 1 or 2 on the file's
- * last line is a cut file, else a malformed one. */
-static rbf_status check_box_line(const io_lines *lr, rbf_io_error *err)
+ * last line is a cut file, else a malformed one. box gets the 9 numbers in the
+ * file's order, v1(x) v2(y) v3(z) v1(y) v1(z) v2(x) v2(z) v3(x) v3(y), 0 where absent. */
+static rbf_status check_box_line(const io_lines *lr, double box[9], rbf_io_error *err)
 {
     io_tokens t;
-    double v;
     size_t k;
     io_tokenize(lr->line, &t);
+    memset(box, 0, 9 * sizeof *box);
     for (k = 0; k < t.count; k++)
-        if (io_parse_double(t.tok[k], &v))
-            return io_fail(err, RBF_IO_ERR_PARSE, lr->lineno,
-                           "box line: '%s' is not a number (GRO format)", t.tok[k]);
+        if (k >= 9 || io_parse_double(t.tok[k], &box[k]))
+            return io_fail(err, RBF_IO_ERR_PARSE, lr->lineno, k >= 9
+                           ? "box line has more than 9 numbers (GRO format)"
+                           : "box line: '%s' is not a number (GRO format)", t.tok[k]);
     if (t.count == 0 || t.count == 3 || t.count == 9)
         return RBF_OK;
     return io_fail(err, t.count < 3 && io_lines_bytes_left(lr) == 0 ? RBF_IO_ERR_TRUNCATED
                                                                      : RBF_IO_ERR_PARSE,
                    lr->lineno, "box line has %zu numbers, not 3 or 9 (or none) (GRO format)",
                    (size_t)t.count);
+}
+
+/* The box (nm) as edge vectors in angstrom: a = (v1x v1y v1z), b = (v2x v2y v2z),
+ * c = (v3x v3y v3z), as GROMACS and MDAnalysis read it; an all-zero box is none. */
+static void set_cell(const double box[9], rbf_particle_data *out)
+{
+    static const int where[9][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2},
+                                    {1, 0}, {1, 2}, {2, 0}, {2, 1}};
+    int k;
+    for (k = 0; k < 9; k++) {
+        out->cell[where[k][0]][where[k][1]] = 10.0 * box[k];
+        out->has_cell |= box[k] != 0.0;
+    }
 }
 
 rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
@@ -164,6 +179,7 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
     rbf_radius_mode rm;
     rbf_status st;
     unsigned f;
+    double box[9];
     if ((st = gro_modes(opt, &rm, err)) != RBF_OK)
         return st;
     io_lines_init(&lr, src);
@@ -216,7 +232,7 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
         if (st == RBF_OK)
             st = need_line(&lr, err, "the box line that ends a GRO frame");
         if (st == RBF_OK)
-            st = check_box_line(&lr, err);
+            st = check_box_line(&lr, box, err);
         if (st != RBF_OK)
             break;
         io_frame_complete(src); /* a trajectory cut after here keeps this frame */
@@ -226,8 +242,8 @@ rbf_status io_read_gro(io_source *src, const rbf_read_options *opt, rbf_particle
             st = io_fail(err, RBF_ERR_NO_PARTICLES, lr.lineno, "frame %u has no atoms%s",
                          f + src->frame_base, b.virtual_sites ? " but virtual sites "
                          "(keep_virtual_sites, --keep-virtual-sites in the tools, keeps them)" : "");
-        else
-            st = io_builder_finish(&b, RBF_FORMAT_GRO, out);
+        else if ((st = io_builder_finish(&b, RBF_FORMAT_GRO, out)) == RBF_OK)
+            set_cell(box, out);
         break;
     }
     io_builder_free(&b);

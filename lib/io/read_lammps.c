@@ -220,6 +220,22 @@ static rbf_status read_natoms(io_lines *lr, const rbf_read_options *opt,
     return RBF_OK;
 }
 
+/* The box as edge vectors a = (lx, 0, 0), b = (xy, ly, 0), c = (xz, yz, lz) from
+ * the corner (xlo, ylo, zlo), as LAMMPS defines its cell (and ASE reads it). */
+static void box_cell(const lmp_box *box, rbf_particle_data *out)
+{
+    int k;
+    memset(out->cell, 0, sizeof out->cell);
+    for (k = 0; k < 3; k++) {
+        out->cell[k][k] = box->hi[k] - box->lo[k];
+        out->cell_origin[k] = box->lo[k];
+    }
+    out->cell[1][0] = box->tilt[0];
+    out->cell[2][0] = box->tilt[1];
+    out->cell[2][1] = box->tilt[2];
+    out->has_cell = 1;
+}
+
 rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
                           rbf_particle_data *out, rbf_io_error *err)
 {
@@ -308,8 +324,9 @@ rbf_status io_read_lammps(io_source *src, const rbf_read_options *opt,
     if (st == RBF_OK && !done)
         st = frame == 0 ? io_fail(err, RBF_IO_ERR_FORMAT, 0, "no ITEM: ATOMS section")
                         : io_fail_frame(err, opt->frame, frame, "timestep");
-    if (st == RBF_OK)
-        st = io_builder_finish(&b, RBF_FORMAT_LAMMPS, out);
+    if (st == RBF_OK && (st = io_builder_finish(&b, RBF_FORMAT_LAMMPS, out)) == RBF_OK &&
+        box.have)
+        box_cell(&box, out);
     io_builder_free(&b);
     io_lines_free(&lr);
     return st;

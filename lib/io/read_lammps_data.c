@@ -37,6 +37,8 @@ typedef struct lmp_data {
     int value_col, radius_col; /* row columns, -1 none */
     int attr_col;              /* row column of attribute_column, LMP_ATTR_MASS, or -1 */
     rbf_radius_mode rm;
+    double lo[3], hi[3], tilt[3]; /* "xlo xhi" ... and "xy xz yz" header lines */
+    int box_axes;                 /* bit k: axis k's bounds were given */
 } lmp_data;
 
 static int is_keyword_line(const char *s)
@@ -53,14 +55,58 @@ static void strip_comment(char *s)
         *h = '\0';
 }
 
-/* Header line "N atoms", "M atom types"; others (bonds, box) are not needed. */
+/* A box header line, "xlo xhi" (and y, z) or "xy xz yz": 1 if it is one (read
+ * into d), 0 if not, -1 if its numbers do not parse. */
+static int box_line(lmp_data *d, const io_tokens *t)
+{
+    static const char *const lo[3] = {"xlo", "ylo", "zlo"}, *const hi[3] = {"xhi", "yhi", "zhi"};
+    int k;
+    if (t->count == 6 && strcmp(t->tok[3], "xy") == 0 && strcmp(t->tok[4], "xz") == 0 &&
+        strcmp(t->tok[5], "yz") == 0) {
+        for (k = 0; k < 3; k++)
+            if (io_parse_double(t->tok[k], &d->tilt[k]))
+                return -1;
+        return 1;
+    }
+    for (k = 0; t->count == 4 && k < 3; k++)
+        if (strcmp(t->tok[2], lo[k]) == 0 && strcmp(t->tok[3], hi[k]) == 0) {
+            if (io_parse_double(t->tok[0], &d->lo[k]) || io_parse_double(t->tok[1], &d->hi[k]))
+                return -1;
+            d->box_axes |= 1 << k;
+            return 1;
+        }
+    return 0;
+}
+
+/* The box as edge vectors a = (lx, 0, 0), b = (xy, ly, 0), c = (xz, yz, lz) from
+ * (xlo, ylo, zlo), once all three axes' bounds were given. */
+static void box_cell(const lmp_data *d, rbf_particle_data *out)
+{
+    int k;
+    if (d->box_axes != 7)
+        return;
+    for (k = 0; k < 3; k++) {
+        out->cell[k][k] = d->hi[k] - d->lo[k];
+        out->cell_origin[k] = d->lo[k];
+    }
+    out->cell[1][0] = d->tilt[0];
+    out->cell[2][0] = d->tilt[1];
+    out->cell[2][1] = d->tilt[2];
+    out->has_cell = 1;
+}
+
+/* Header line "N atoms", "M atom types", the box; others (bonds, ...) are not needed. */
 static rbf_status header_line(lmp_data *d, io_lines *lr, const rbf_read_options *opt,
                               rbf_io_error *err)
 {
     io_tokens t;
     unsigned long long v;
+    int box;
     strip_comment(lr->line);
     io_tokenize(lr->line, &t);
+    if ((box = box_line(d, &t)) != 0)
+        return box > 0 ? RBF_OK : io_fail(err, RBF_IO_ERR_PARSE, lr->lineno,
+                                          "box line: its numbers do not parse");
     if (t.count < 2 || io_parse_ulong(t.tok[0], &v))
         return RBF_OK;
     if (t.count == 2 && strcmp(t.tok[1], "atoms") == 0) {
@@ -373,8 +419,8 @@ rbf_status io_read_lammps_data(io_source *src, const rbf_read_options *opt,
             st = io_fail(err, RBF_IO_ERR_TRUNCATED, atoms_line,
                          "the header promises %llu atoms, the Atoms section has %zu", d.natoms,
                          b.n);
-        else
-            st = io_builder_finish(&b, RBF_FORMAT_LAMMPS_DATA, out);
+        else if ((st = io_builder_finish(&b, RBF_FORMAT_LAMMPS_DATA, out)) == RBF_OK)
+            box_cell(&d, out);
     }
     io_builder_free(&b);
     io_lines_free(&lr);

@@ -142,6 +142,16 @@ static rbf_status do_read_particles_mem(const void *data, size_t size, const cha
     return st;
 }
 
+/* The read options' wrap and replicate, last (after the selection and a topology),
+ * on a frame read whole; out is emptied when they fail. */
+static rbf_status periodic(const rbf_read_options *opt, rbf_particle_data *out,
+                           rbf_io_error *err, rbf_status st)
+{
+    if (st == RBF_OK && opt && (st = io_apply_periodic(opt, out, err)) != RBF_OK)
+        rbf_particle_data_free(out);
+    return st;
+}
+
 /* The public entry points: each failure also becomes the thread's last error
  * (rbf_last_error), worded as err says it (io_report, lib/io/io_error.c). */
 
@@ -153,7 +163,8 @@ rbf_status rbf_read_particles(const char *path, const rbf_read_options *opt,
         io_error_reset(&scratch, NULL);
         err = &scratch;
     }
-    return io_report(err, do_read_particles(path, opt, out, err), "rbf_read_particles");
+    return io_report(err, periodic(opt, out, err, do_read_particles(path, opt, out, err)),
+                     "rbf_read_particles");
 }
 
 rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *name,
@@ -165,5 +176,7 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
         io_error_reset(&scratch, NULL);
         err = &scratch;
     }
-    return io_report(err, do_read_particles_mem(data, size, name, opt, out, err), "rbf_read_particles_mem");
+    return io_report(err,
+                     periodic(opt, out, err, do_read_particles_mem(data, size, name, opt, out, err)),
+                     "rbf_read_particles_mem");
 }

@@ -171,6 +171,42 @@ static rbf_status atom_record(io_builder *b, const io_lines *lr, int rcol, int v
     return io_builder_add(b, &a, lr->lineno);
 }
 
+/* A CRYST1 record: a b c (columns 7-15, 16-24, 25-33) and alpha beta gamma (34-40,
+ * 41-47, 48-54) into *cell (1), or 0 for none: a record that does not parse (as
+ * MDAnalysis, which warns and keeps no cell), and the PDB standard's placeholder
+ * a = b = c = 1 of a structure that is not a crystal. */
+static int cryst1_cell(const char *line, size_t len, double cell[3][3])
+{
+    static const size_t col[6][2] = {{7, 15}, {16, 24}, {25, 33}, {34, 40}, {41, 47}, {48, 54}};
+    double v[6];
+    char f[16];
+    int k;
+    for (k = 0; k < 6; k++) {
+        io_fixed_field(line, len, col[k][0], col[k][1], f, sizeof f);
+        if (io_parse_double(f, &v[k]) || !(k < 3 ? v[k] > 0.0 : v[k] > 0.0 && v[k] < 180.0))
+            return 0;
+    }
+    if (v[0] == 1.0 && v[1] == 1.0 && v[2] == 1.0)
+        return 0;
+    io_cell_from_lengths(cell, v[0], v[1], v[2], v[3], v[4], v[5]);
+    return 1;
+}
+
+int io_pdb_header_cell(io_source *src, double cell[3][3])
+{
+    io_lines lr;
+    rbf_io_error err;
+    rbf_status st = RBF_OK;
+    int has = 0;
+    io_lines_init(&lr, src);
+    while (io_lines_next(&lr, &err, &st) > 0 && strncmp(lr.line, "ATOM  ", 6) != 0 &&
+           strncmp(lr.line, "HETATM", 6) != 0 && strncmp(lr.line, "ENDMDL", 6) != 0)
+        if (strncmp(lr.line, "CRYST1", 6) == 0)
+            has = cryst1_cell(lr.line, lr.len, cell);
+    io_lines_free(&lr);
+    return has;
+}
+
 static rbf_status pdb_modes(const rbf_read_options *opt, rbf_radius_mode *rm, int *rcol,
                             int *vcol, int *acol, rbf_io_error *err)
 {
@@ -201,6 +237,8 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
     unsigned models = 0, ended = 0; /* MODEL and ENDMDL records seen */
     uint32_t records = 0;
     int in_target = opt->frame == 0; /* atoms before any MODEL belong to model 0 */
+    int has_cell = 0; /* the last CRYST1 read before the model ends */
+    double cell[3][3];
     if ((st = pdb_modes(opt, &rm, &rcol, &vcol, &acol, err)) != RBF_OK)
         return st;
     io_lines_init(&lr, src);
@@ -228,6 +266,8 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
             in_target = 0;
         } else if (strncmp(l, "END", 3) == 0 && (l[3] == '\0' || l[3] == ' ')) {
             break;
+        } else if (strncmp(l, "CRYST1", 6) == 0) {
+            has_cell = cryst1_cell(l, lr.len, cell);
         } else if (in_target && (strncmp(l, "ATOM  ", 6) == 0 ||
                                  strncmp(l, "HETATM", 6) == 0)) {
             if ((st = atom_record(&b, &lr, rcol, vcol, acol, &records)) != RBF_OK)
@@ -254,8 +294,11 @@ rbf_status io_read_pdb(io_source *src, const rbf_read_options *opt, rbf_particle
                          models ? " in the requested model" : "",
                          b.virtual_sites ? " but virtual sites (keep_virtual_sites, "
                          "--keep-virtual-sites in the tools, keeps them)" : "");
-        else if ((st = io_builder_finish(&b, RBF_FORMAT_PDB, out)) == RBF_OK)
+        else if ((st = io_builder_finish(&b, RBF_FORMAT_PDB, out)) == RBF_OK) {
             segids_from_chains(out);
+            if ((out->has_cell = has_cell) != 0)
+                memcpy(out->cell, cell, sizeof cell);
+        }
     }
     io_builder_free(&b);
     io_lines_free(&lr);

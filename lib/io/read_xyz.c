@@ -4,6 +4,8 @@
 #include "io_internal.h"
 
 #include <ctype.h>
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 typedef struct xyz_layout {
@@ -27,6 +29,28 @@ static int find_key(const char *s, const char *key)
             return (int)(i + k);
     }
     return -1;
+}
+
+/* Lattice="ax ay az bx by bz cx cy cz" of an extended XYZ comment: the cell's edge
+ * vectors as rows (ASE's extxyz). 0 without the key, 1 read, -1 malformed. */
+static int parse_lattice(const char *comment, double cell[3][3])
+{
+    int at = find_key(comment, "lattice="), k;
+    const char *v;
+    char *end;
+    if (at < 0)
+        return 0;
+    v = comment + at;
+    if (*v++ != '"')
+        return -1;
+    for (k = 0; k < 9; k++) {
+        cell[k / 3][k % 3] = strtod(v, &end);
+        if (end == v || !isfinite(cell[k / 3][k % 3]))
+            return -1;
+        v = end;
+    }
+    v += strspn(v, " \t");
+    return *v == '"' ? 1 : -1;
 }
 
 /* Parses "name:T:count:..." of the Properties value into columns. */
@@ -228,6 +252,8 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
     rbf_status st = RBF_OK;
     unsigned long long count = 0, i;
     unsigned f;
+    int has_cell = 0;
+    double cell[3][3];
     io_lines_init(&lr, src);
     memset(&b, 0, sizeof b);
     for (f = 0;; f++) {
@@ -263,6 +289,11 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
             continue;
         }
         value_col = value_column_name(opt, 0);
+        if ((has_cell = parse_lattice(lr.line, cell)) < 0) {
+            st = io_fail(err, RBF_IO_ERR_PARSE, lr.lineno,
+                         "Lattice= must be 9 numbers in double quotes (the cell's vectors)");
+            break;
+        }
         if ((st = parse_properties(lr.line, opt, value_col, &lay, err, lr.lineno)) != RBF_OK ||
             (st = resolve_modes(opt, &lay, value_col, &rm, err, lr.lineno)) != RBF_OK)
             break;
@@ -282,8 +313,9 @@ rbf_status io_read_xyz(io_source *src, const rbf_read_options *opt, rbf_particle
             if ((st = parse_atom(&b, &lr, &lay, &a)) != RBF_OK)
                 break;
         }
-        if (st == RBF_OK)
-            st = io_builder_finish(&b, RBF_FORMAT_XYZ, out);
+        if (st == RBF_OK && (st = io_builder_finish(&b, RBF_FORMAT_XYZ, out)) == RBF_OK &&
+            (out->has_cell = has_cell) != 0)
+            memcpy(out->cell, cell, sizeof cell);
         break;
     }
     io_builder_free(&b);

@@ -58,6 +58,8 @@ rbf_read_options io_topology_coordinate_options(const rbf_read_options *opt)
     o.keep_virtual_sites = 1; /* every atom, so that the counts can agree */
     o.unknown_element_ok = 1;
     o.topology = NULL;
+    o.wrap = 0; /* wrap and images apply to the atoms the topology names */
+    memset(o.replicate, 0, sizeof o.replicate);
     return o;
 }
 
@@ -149,6 +151,7 @@ rbf_status io_topology_apply(const io_topology *t, const char *topo_path, const 
     if (st == RBF_OK) {
         out.has_cell = frame->has_cell;
         memcpy(out.cell, frame->cell, sizeof out.cell);
+        memcpy(out.cell_origin, frame->cell_origin, sizeof out.cell_origin);
         out.virtual_sites = b.virtual_sites;
     }
     rbf_particle_data_free(frame);

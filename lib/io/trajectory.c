@@ -20,6 +20,8 @@ struct rbf_trajectory {
     io_frame_pos *pos;      /* frame starts (text formats), or NULL */
     char **files;           /* one file per frame (a series), or NULL */
     size_t count;
+    int head_has_cell;       /* PDB: a CRYST1 before the first atom, for every model */
+    double head_cell[3][3];
     char warning[sizeof ((rbf_io_error *)0)->message + 160]; /* frames dropped, or "" */
 };
 
@@ -182,6 +184,18 @@ static rbf_status index_frames(rbf_trajectory *t, rbf_io_error *err)
     return RBF_OK;
 }
 
+/* A PDB's CRYST1 before its first atom: the cell of every model without its own. */
+static rbf_status header_cell(rbf_trajectory *t, rbf_io_error *err)
+{
+    io_source src;
+    rbf_status st = io_source_open(&src, t->path, err);
+    if (st != RBF_OK)
+        return st;
+    t->head_has_cell = io_pdb_header_cell(&src, t->head_cell);
+    io_source_close(&src);
+    return RBF_OK;
+}
+
 static rbf_status do_trajectory_open(const char *path, const rbf_read_options *opt,
                                      rbf_trajectory **out, rbf_io_error *err)
 {
@@ -226,6 +240,8 @@ static rbf_status do_trajectory_open(const char *path, const rbf_read_options *o
         else
             st = index_frames(t, err);
     }
+    if (st == RBF_OK && t->format == RBF_FORMAT_PDB)
+        st = header_cell(t, err);
     if (st != RBF_OK) {
         rbf_trajectory_close(t);
         return st;
@@ -273,6 +289,8 @@ static rbf_status do_trajectory_read(rbf_trajectory *t, size_t frame, rbf_partic
     }
     o = t->coord;
     o.frame = 0;
+    o.wrap = 0; /* after the topology, below */
+    memset(o.replicate, 0, sizeof o.replicate);
     if (t->files || t->format == RBF_FORMAT_NETCDF) {
         o.frame = t->files ? 0 : (unsigned)frame;
         st = rbf_read_particles(t->files ? t->files[frame] : t->path, &o, out, err);
@@ -287,9 +305,15 @@ static rbf_status do_trajectory_read(rbf_trajectory *t, size_t frame, rbf_partic
         }
         io_source_close(&src);
     }
+    if (st == RBF_OK && !out->has_cell && t->head_has_cell) { /* a model without a CRYST1 */
+        memcpy(out->cell, t->head_cell, sizeof out->cell);
+        out->has_cell = 1;
+    }
     if (st == RBF_OK && t->opt.topology)
         st = io_topology_apply(&t->topo, t->opt.topology, rbf_trajectory_frame_path(t, frame),
                                &t->opt, out, err);
+    if (st == RBF_OK)
+        st = io_apply_periodic(&t->opt, out, err);
     if (st != RBF_OK)
         rbf_particle_data_free(out);
     return st;

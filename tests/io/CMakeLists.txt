@@ -39,3 +39,20 @@ if(Python3_Interpreter_FOUND)
     $<TARGET_FILE:test_io_topology>)
   set_tests_properties(io_topology PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# Periodic cells, wrap and images against ASE and MDAnalysis: the truth is written at
+# test time (tests/io/data/dump_cells.py, with files ASE writes beside it); skipped (77)
+# without ASE or MDAnalysis.
+add_executable(test_io_periodic test_io_periodic.c)
+target_include_directories(test_io_periodic PRIVATE ${CMOCKA_INCLUDE_DIR})
+target_link_libraries(test_io_periodic PRIVATE rbfvol_io ${CMOCKA_LIBRARIES} m)
+target_compile_definitions(test_io_periodic PRIVATE IO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+if(Python3_Interpreter_FOUND)
+  set(cells_truth ${CMAKE_CURRENT_BINARY_DIR}/cells_truth/cells.truth)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cells_truth)
+  add_test(NAME io_periodic COMMAND sh -c
+    "\"$1\" \"$2\" \"$3\" && \"$4\" \"$3\"" sh ${Python3_EXECUTABLE}
+    ${CMAKE_CURRENT_SOURCE_DIR}/data/dump_cells.py ${cells_truth}
+    $<TARGET_FILE:test_io_periodic>)
+  set_tests_properties(io_periodic PROPERTIES SKIP_RETURN_CODE 77)
+endif()
