@@ -21,6 +21,7 @@ add_library(rbftools STATIC
   common/mp4_check.c
   common/option_checks.c
   common/overlay_axes.c
+  common/overlay_cell.c
   common/overlay_scale.c
   common/param_options.c
   common/particle_file.c

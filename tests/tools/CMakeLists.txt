@@ -67,6 +67,20 @@ if(TARGET rbfvol_image AND TARGET rbfrender AND rbftools_defs MATCHES "RBFT_HAVE
   add_test(NAME tools_overlays COMMAND test_tools_overlays)
 endif()
 
+# --cell, --wrap and --replicate through rbfrender's PNG and exit codes (issue 23
+# item 4, issue 22 item 2): the cell's edges projected by the test's own camera.
+if(TARGET rbfvol_image AND TARGET rbfrender AND rbftools_defs MATCHES "RBFT_HAVE_CAIRO")
+  add_executable(test_tools_cell_overlay test_cell_overlay.c)
+  target_include_directories(test_tools_cell_overlay PRIVATE ${CMOCKA_INCLUDE_DIR}
+                             ${PROJECT_SOURCE_DIR}/lib/image)
+  target_compile_definitions(test_tools_cell_overlay PRIVATE
+    RBFRENDER="$<TARGET_FILE:rbfrender>" WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+    _POSIX_C_SOURCE=200809L)
+  target_link_libraries(test_tools_cell_overlay PRIVATE rbfvol_image rbfvol ${CMOCKA_LIBRARIES} m)
+  add_dependencies(test_tools_cell_overlay rbfrender)
+  add_test(NAME tools_cell_overlay COMMAND test_tools_cell_overlay)
+endif()
+
 if(TARGET rbfrender)
   add_test(NAME tools_rbfrender_cli
     COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_rbfrender.sh $<TARGET_FILE:rbfrender>

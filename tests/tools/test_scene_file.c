@@ -84,6 +84,8 @@ static void make_full(rbft_desc *d)
     d->read.unknown_element_ok = 1;
     strcpy(d->select, "protein and name \"C*\" or sphere 1 2 3 4");
     d->read.keep_virtual_sites = 1;
+    d->read.wrap = 1;
+    d->read.replicate[0] = 2, d->read.replicate[1] = 1, d->read.replicate[2] = 1000;
     strcpy(d->colormap, "heat,inferno");
     d->range[0] = -1.0f / 3.0f;
     d->range[1] = 7.25f;
@@ -129,6 +131,8 @@ static void check_same_read(const rbft_desc *a, const rbft_desc *b)
     assert_int_equal(a->read.unknown_element_ok, b->read.unknown_element_ok);
     assert_string_equal(a->select, b->select);
     assert_int_equal(a->read.keep_virtual_sites, b->read.keep_virtual_sites);
+    assert_int_equal(a->read.wrap, b->read.wrap);
+    assert_memory_equal(a->read.replicate, b->read.replicate, sizeof a->read.replicate);
     assert_true(rbft_set_equal(rbft_set_intersect(b->set, RBFT_SET_READ_ALL), RBFT_SET_READ_ALL));
 }
 
@@ -335,6 +339,10 @@ static void test_rejects_bad_keys_and_types(void **state)
         {"{\"camera\": {\"projection\": \"fisheye\"}}", "'camera.projection'"},
         {"{\"scene\": {\"generator\": \"cube\"}}", "'scene.generator'"},
         {"{\"scene\": {\"n\": 1.5}}", "'scene.n' must be an integer"},
+        {"{\"scene\": {\"read\": {\"replicate\": [2, 0, 1]}}}", "'scene.read.replicate' must be [NA"},
+        {"{\"scene\": {\"read\": {\"replicate\": [2, 1.5, 1]}}}", "'scene.read.replicate' must be [NA"},
+        {"{\"scene\": {\"read\": {\"replicate\": [2, 1]}}}", "'scene.read.replicate'"},
+        {"{\"scene\": {\"read\": {\"wrap\": 1}}}", "'scene.read.wrap' must be true or false"},
         {"{\"scene\": {\"n\": 0}}", "'scene.n' must be an integer"},
         {"{\"scene\": {\"seed\": \"12x\"}}", "'scene.seed'"},
         {"{\"scene\": {\"generator\": \"uniform\", \"file\": \"a.rbfp\"}}", "exclusive"},

@@ -28,8 +28,7 @@ static int normalize(double v[3])
     return 1;
 }
 
-/* forward (eye to look_at), right and up of the image, as rbf_render's camera */
-static int basis(const rbf_camera *c, double f[3], double r[3], double u[3])
+int rbft_camera_basis(const rbf_camera *c, double f[3], double r[3], double u[3])
 {
     int i;
     for (i = 0; i < 3; ++i)
@@ -48,7 +47,7 @@ int rbft_axes_layout(const rbf_camera *camera, int width, int height, rbft_axes 
     const int scale = height >= 768 ? 3 : height >= 256 ? 2 : 1; /* the legend's sizes */
     double f[3], r[3], u[3];
     int a;
-    if (!camera || !out || !basis(camera, f, r, u))
+    if (!camera || !out || !rbft_camera_basis(camera, f, r, u))
         return -1;
     out->length = 12 * scale + (width < height ? width : height) / 16;
     /* room for the labels beyond the tips */
@@ -65,7 +64,7 @@ int rbft_axes_layout(const rbf_camera *camera, int width, int height, rbft_axes 
 static double depth(const rbf_camera *c, int a)
 {
     double f[3], r[3], u[3];
-    return basis(c, f, r, u) ? f[a] : 0.0;
+    return rbft_camera_basis(c, f, r, u) ? f[a] : 0.0;
 }
 #endif
 

@@ -24,6 +24,10 @@ typedef struct rbft_axes {
     double dir[3][2];
 } rbft_axes;
 
+/* Unit forward (eye to look_at), right and up of the image, as rbf_render's
+ * camera: 1, or 0 for a camera with no basis. */
+int rbft_camera_basis(const rbf_camera *c, double f[3], double r[3], double u[3]);
+
 /* The triad of camera for a width x height image. 0, or -1 for a camera with
  * no basis (eye at look_at, up along the view). */
 int rbft_axes_layout(const rbf_camera *camera, int width, int height, rbft_axes *out);

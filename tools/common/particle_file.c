@@ -79,6 +79,9 @@ static rbft_status take_data(const char *path, rbf_particle_data *dp, rbft_parti
     out->fields = d.field;
     out->num_fields = d.num_fields;
     out->attribute = d.attribute;
+    out->has_cell = d.has_cell;
+    memcpy(out->cell, d.cell, sizeof out->cell);
+    memcpy(out->cell_origin, d.cell_origin, sizeof out->cell_origin);
     free(d.labels); /* asked for by no tool; NULL unless a caller set keep_labels */
     if (d.format == RBF_FORMAT_RAW && d.field_names) /* .rbfp names no field: "" stays */
         for (f = 0; f < d.num_fields; ++f)
@@ -345,18 +348,31 @@ void rbft_trajectory_close(rbft_trajectory *t)
 typedef enum read_opt {
     R_RADIUS_MODE, R_RADIUS, R_RADIUS_SCALE, R_RADIUS_COLUMN, R_VALUE_MODE, R_VALUE_COLUMN,
     R_FIELD_MODE, R_FRAME, R_PART_TYPE, R_UNKNOWN_ELEMENT_OK, R_NPY_VALUES, R_NPY_RADII,
-    R_NPY_FIELDS, R_SELECT, R_KEEP_VIRTUAL_SITES, R_TOPOLOGY, R_COUNT
+    R_NPY_FIELDS, R_SELECT, R_KEEP_VIRTUAL_SITES, R_TOPOLOGY, R_WRAP, R_REPLICATE, R_COUNT
 } read_opt;
 
 static const char *const read_opt_names[R_COUNT] = {
     "radius-mode", "radius", "radius-scale", "radius-column", "value-mode", "value-column",
     "field-mode", "frame", "part-type", "unknown-element-ok", "npy-values", "npy-radii",
-    "npy-fields", "select", "keep-virtual-sites", "topology"};
+    "npy-fields", "select", "keep-virtual-sites", "topology", "wrap", "replicate"};
 
 int rbft_read_option_arity(const char *name)
 {
     int k = name ? pick(name, read_opt_names, R_COUNT) : -1;
-    return k < 0 ? -1 : k != R_UNKNOWN_ELEMENT_OK && k != R_KEEP_VIRTUAL_SITES;
+    return k < 0 ? -1 : k != R_UNKNOWN_ELEMENT_OK && k != R_KEEP_VIRTUAL_SITES && k != R_WRAP;
+}
+
+/* "NA,NB,NC", each 1 .. 1000, into counts; 0 if malformed. */
+static int parse_replicate(const char *s, unsigned counts[3])
+{
+    int k, used = 0;
+    if (sscanf(s, "%u,%u,%u%n", &counts[0], &counts[1], &counts[2], &used) != 3 ||
+        s[used] != '\0' || strspn(s, "0123456789,") != strlen(s))
+        return 0;
+    for (k = 0; k < 3; k++)
+        if (counts[k] < 1 || counts[k] > 1000)
+            return 0;
+    return 1;
 }
 
 static int parse_positive(const char *s, float *out)
@@ -421,9 +437,9 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
     unsigned long u = 0;
     if (!opt || k < 0)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "unknown read option '--%s'", name ? name : "");
-    if (k != R_UNKNOWN_ELEMENT_OK && k != R_KEEP_VIRTUAL_SITES && !arg)
+    if (rbft_read_option_arity(name) == 1 && !arg)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s needs a value", name);
-    if (k != R_UNKNOWN_ELEMENT_OK && k != R_KEEP_VIRTUAL_SITES && !arg[0])
+    if (rbft_read_option_arity(name) == 1 && !arg[0])
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--%s needs a non-empty value", name);
     switch ((read_opt)k) {
     case R_RADIUS_MODE:
@@ -472,6 +488,13 @@ rbft_status rbft_read_option_apply(rbf_read_options *opt, const char *name, cons
     case R_SELECT: opt->select = arg; break; /* checked when the file is read */
     case R_KEEP_VIRTUAL_SITES: opt->keep_virtual_sites = 1; break;
     case R_TOPOLOGY: opt->topology = arg; break; /* read with the file */
+    case R_WRAP: opt->wrap = 1; break;
+    case R_REPLICATE:
+        if (!parse_replicate(arg, opt->replicate))
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "bad value '%s' for --replicate: "
+                             "expected NA,NB,NC, three whole numbers from 1 to 1000 (e.g. 2,2,1)",
+                             arg);
+        break;
     default: break;
     }
     if (m < 0)
@@ -501,12 +524,14 @@ static const char read_options_help_rest[] =
            "  --keep-virtual-sites  keep the massless sites of TIP4P/TIP5P water (M, MW,\n"
            "                      LP, EP) as element X with --radius (default: dropped)\n"
            "  --topology T.psf    a PSF or PRMTOP naming the atoms of --file (a DCD, XTC,\n"
-           "                      TRR ... of the same atoms): elements, residues, segments\n";
+           "                      TRR ... of the same atoms): elements, residues, segments\n"
+           "  --wrap              wrap the atoms into the file's periodic cell\n"
+           "  --replicate NA,NB,NC  NA x NB x NC images of the cell (after --select, --wrap)\n";
 
 const char *rbft_read_options_help(void)
 {
     /* The format names come from rbfvol_io, so a new reader needs no edit here. */
-    static char help[2048];
+    static char help[4096];
     if (!help[0])
         snprintf(help, sizeof help, "  --format F          auto (default: .rbfp is raw, else by "
                  "extension), raw, or one of\n                      %s\n"

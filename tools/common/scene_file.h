@@ -98,6 +98,8 @@ enum rbft_set_item {
     RBFT_SET_SELECT = 66, /* scene.read.select */
     RBFT_SET_KEEP_VIRTUAL = 67, /* scene.read.keep_virtual_sites */
     RBFT_SET_TOPOLOGY = 68, /* scene.read.topology */
+    RBFT_SET_WRAP = 69, /* scene.read.wrap */
+    RBFT_SET_REPLICATE = 70, /* scene.read.replicate */
     RBFT_SET_COUNT
 };
 /* the set must hold every item (a negative array size stops the build otherwise) */
@@ -107,7 +109,8 @@ typedef char rbft_set_holds_every_item[RBFT_SET_COUNT <= 64 * RBFT_SET_WORDS ? 1
     RBFT_SET_OF(RBFT_SET_RADIUS_MODE, RBFT_SET_RADIUS, RBFT_SET_RADIUS_SCALE,               \
                 RBFT_SET_RADIUS_COLUMN, RBFT_SET_VALUE_MODE, RBFT_SET_VALUE_COLUMN,         \
                 RBFT_SET_FIELD_MODE, RBFT_SET_FRAME, RBFT_SET_PART_TYPE, RBFT_SET_UNKNOWN_OK,  \
-                RBFT_SET_SELECT, RBFT_SET_KEEP_VIRTUAL, RBFT_SET_TOPOLOGY)
+                RBFT_SET_SELECT, RBFT_SET_KEEP_VIRTUAL, RBFT_SET_TOPOLOGY, RBFT_SET_WRAP,       \
+                RBFT_SET_REPLICATE)
 
 typedef enum rbft_source { RBFT_SOURCE_GENERATOR = 0, RBFT_SOURCE_FILE } rbft_source;
 
@@ -138,6 +141,7 @@ typedef struct rbft_desc {
     int log_scale;                /* 1: colour maps spaced logarithmically over range */
     int legend;                   /* 1: a colour bar with the range in the image */
     int scale_bar, axes;          /* 1: a scale bar / axes triad (overlay_*.h; not saved) */
+    int cell;                     /* 1: the file's periodic cell drawn (overlay_cell.h; not saved) */
     /* rendering */
     rbf_render_params params;     /* width, height, dt, ..., background, isa, exp_mode */
     int reference;                /* 1: rbf_render_reference */

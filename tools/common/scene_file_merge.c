@@ -65,6 +65,9 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (HAS(RBFT_SET_TOPOLOGY)) memcpy(dst->topology, src->topology, sizeof dst->topology);
     if (HAS(RBFT_SET_KEEP_VIRTUAL))
         dst->read.keep_virtual_sites = src->read.keep_virtual_sites;
+    if (HAS(RBFT_SET_WRAP)) dst->read.wrap = src->read.wrap;
+    if (HAS(RBFT_SET_REPLICATE))
+        memcpy(dst->read.replicate, src->read.replicate, sizeof dst->read.replicate);
     if (HAS(RBFT_SET_NPY)) { /* .npy side files beside .npy positions */
         memcpy(dst->npy_values, src->npy_values, sizeof dst->npy_values);
         memcpy(dst->npy_radii, src->npy_radii, sizeof dst->npy_radii);
@@ -87,6 +90,7 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (HAS(RBFT_SET_LEGEND)) dst->legend = src->legend;
     /* the overlays are on only when asked (never saved, so no set bit) */
     dst->scale_bar |= src->scale_bar;
+    dst->cell |= src->cell;
     dst->axes |= src->axes;
     if (HAS(RBFT_SET_LIGHTING)) dst->params.lighting = src->params.lighting;
     if (HAS(RBFT_SET_LIGHT_DIR))

@@ -25,6 +25,24 @@
         }                                                                                    \
     } while (0)
 
+/* scene.read.replicate: [NA, NB, NC], whole numbers 1 .. 1000 (--replicate's). */
+static rbft_status read_replicate(rbft_sf_reader *r, const cJSON *o, rbft_desc *d, rbft_set *set)
+{
+    double v[3];
+    int present = 0, k;
+    rbft_status st = rbft_sf_get_vec(r, o, "scene.read", "replicate", 3, v, &present);
+    if (st != RBFT_OK || !present)
+        return st;
+    for (k = 0; k < 3; k++)
+        if (!(v[k] >= 1.0 && v[k] <= 1000.0) || v[k] != (double)(unsigned)v[k])
+            return rbft_sf_bad_type(r, "scene.read", "replicate",
+                                    "[NA, NB, NC], three whole numbers from 1 to 1000");
+    for (k = 0; k < 3; k++)
+        d->read.replicate[k] = (unsigned)v[k];
+    rbft_set_add(set, RBFT_SET_REPLICATE);
+    return RBFT_OK;
+}
+
 /* scene.read: how the file is read (rbfvol_io options). */
 static rbft_status read_read(rbft_sf_reader *r, const cJSON *o, rbft_desc *d)
 {
@@ -33,7 +51,7 @@ static rbft_status read_read(rbft_sf_reader *r, const cJSON *o, rbft_desc *d)
                                        "field_mode",  "frame",      "part_type",
                                        "unknown_element_ok", "npy_values", "npy_radii",
                                        "npy_fields", "select", "keep_virtual_sites",
-                                       "topology", NULL};
+                                       "topology", "wrap", "replicate", NULL};
     const char *col;
     const cJSON *flag;
     uint64_t frame = 0;
@@ -125,6 +143,10 @@ static rbft_status read_read(rbft_sf_reader *r, const cJSON *o, rbft_desc *d)
         d->read.keep_virtual_sites = cJSON_IsTrue(flag) ? 1 : 0;
         rbft_set_add(&set, RBFT_SET_KEEP_VIRTUAL);
     }
+    if ((st = rbft_sf_get_bool(r, o, "scene.read", "wrap", &d->read.wrap, RBFT_SET_WRAP,
+                               &set)) != RBFT_OK ||
+        (st = read_replicate(r, o, d, &set)) != RBFT_OK)
+        return st;
     d->set = rbft_set_union(d->set, set);
     return RBFT_OK;
 }

@@ -65,6 +65,23 @@ static int add_path(cJSON *obj, const char *key, const char *path, const char *b
     return cJSON_AddStringToObject(obj, key, path) != NULL;
 }
 
+/* wrap and replicate (1 for a count of 0: no images) */
+static int add_periodic(cJSON *o, const rbf_read_options *r)
+{
+    cJSON *rep;
+    int k;
+    if (!cJSON_AddBoolToObject(o, "wrap", r->wrap != 0) ||
+        !(rep = cJSON_AddArrayToObject(o, "replicate")))
+        return 0;
+    for (k = 0; k < 3; k++) {
+        cJSON *n = cJSON_CreateNumber(r->replicate[k] ? r->replicate[k] : 1);
+        if (!n)
+            return 0;
+        cJSON_AddItemToArray(rep, n);
+    }
+    return 1;
+}
+
 static int add_read(cJSON *scene, const rbft_desc *d, const char *base_dir)
 {
     const rbf_read_options *r = &d->read;
@@ -84,7 +101,8 @@ static int add_read(cJSON *scene, const rbft_desc *d, const char *base_dir)
            cJSON_AddNumberToObject(o, "frame", r->frame) &&
            cJSON_AddNumberToObject(o, "part_type", r->hdf5_part_type) &&
            cJSON_AddBoolToObject(o, "unknown_element_ok", r->unknown_element_ok != 0) &&
-           cJSON_AddBoolToObject(o, "keep_virtual_sites", r->keep_virtual_sites != 0);
+           cJSON_AddBoolToObject(o, "keep_virtual_sites", r->keep_virtual_sites != 0) &&
+           add_periodic(o, r);
 }
 
 static int add_classification(cJSON *root, const rbft_desc *d, const char *base_dir)

@@ -30,6 +30,8 @@ rbft_status rbft_desc_read_option(rbft_desc *d, const char *name, const char *ar
         {"select", {RBFT_SET_SELECT, RBFT_SET_END}},
         {"keep-virtual-sites", {RBFT_SET_KEEP_VIRTUAL, RBFT_SET_END}},
         {"topology", {RBFT_SET_TOPOLOGY, RBFT_SET_END}},
+        {"wrap", {RBFT_SET_WRAP, RBFT_SET_END}},
+        {"replicate", {RBFT_SET_REPLICATE, RBFT_SET_END}},
     };
     size_t k;
     rbft_status st = rbft_read_option_apply(&d->read, name, arg, err);

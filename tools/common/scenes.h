@@ -61,6 +61,8 @@ typedef struct rbft_particles {
     char field_names[RBFT_MAX_FIELDS][16]; /* "Si", "type 2" from files; "" otherwise */
     float *attribute;    /* n floats of the file's attribute column (rbf_read_options'
                             attribute_column), or NULL: none was read */
+    int has_cell;        /* 1: the file's frame has a periodic cell (rbf_particle_data's) */
+    double cell[3][3], cell_origin[3]; /* its edge vectors as rows, and its corner */
 } rbft_particles;
 
 /* Allocates arrays for n particles: xyz always, the others when asked.

@@ -67,6 +67,7 @@ static void usage(FILE *f)
         "                      molecular files): exact for orthographic views, true at\n"
         "                      the look-at distance for perspective ones\n"
         "  --axes              draw the world x, y, z axes as the camera sees them (top left)\n"
+        "  --cell              draw the edges of the file's periodic cell\n"
         "  --dt DT             sample spacing (default: the scene's preset)\n"
         "  --sigma S --kappa K --opacity SCALE --alpha-ext A\n"
         "  --buffer-len K      samples per ray per pass\n"
@@ -140,7 +141,7 @@ enum opt_id {
     O_QUIET, O_HELP, O_LIST_PARAMS, O_AZIMUTH, O_ELEVATION, O_ROLL, O_ZOOM, O_RANGE, O_LOG, O_ALL_FRAMES, O_MP4, O_FPS, O_LEGEND,
     O_FRAME_RANGE,
     O_KERNEL, O_TARGET_ERROR, O_MODE, O_PROJECTION_SCALE, O_ADAPTIVE_STEPS,
-    O_AMPLITUDE_TOLERANCE, O_VIEW, O_NO_LIGHT, O_NO_SPHERES, O_SCALE_BAR, O_AXES,
+    O_AMPLITUDE_TOLERANCE, O_VIEW, O_NO_LIGHT, O_NO_SPHERES, O_SCALE_BAR, O_AXES, O_CELL,
     O_READ /* a read option of particle_file.h */
 };
 
@@ -180,7 +181,7 @@ static const opt_def opt_defs[] = {
     {"frame-range", O_FRAME_RANGE, 1},
     {"view", O_VIEW, 1},             {"no-light", O_NO_LIGHT, 0},
     {"no-spheres", O_NO_SPHERES, 0},
-    {"scale-bar", O_SCALE_BAR, 0},   {"axes", O_AXES, 0},
+    {"scale-bar", O_SCALE_BAR, 0},   {"axes", O_AXES, 0},              {"cell", O_CELL, 0},
 };
 
 /* "LO:HI" with finite floats LO < HI. */
@@ -421,14 +422,13 @@ static int apply_look_option(options *o, const opt_def *def, const char *arg)
         break;
     case O_SCALE_BAR:
     case O_AXES:
+    case O_CELL:
         if (!rbft_overlays_available())
             return usage_error("--%s needs cairo, and this rbfrender was built without it "
-                               "(libcairo2-dev, RBFVOL_LEGEND_CAIRO=ON)%s",
-                               def->id == O_AXES ? "axes" : "scale-bar", "");
-        if (def->id == O_AXES)
-            d->axes = 1;
-        else
-            d->scale_bar = 1;
+                               "(libcairo2-dev, RBFVOL_LEGEND_CAIRO=ON)%s", def->name, "");
+        d->axes |= def->id == O_AXES;
+        d->cell |= def->id == O_CELL;
+        d->scale_bar |= def->id == O_SCALE_BAR;
         break;
     case O_LEGEND:
         d->legend = 1;

@@ -50,6 +50,12 @@ int check_render_options(const options *o, const rbft_desc *d, const rbft_partic
 {
     const rbft_cli_analysis an = {o->analysis_name, o->analysis_arg, o->num_analysis};
     rbft_error e;
+    if (p && d->cell && !p->has_cell) {
+        fprintf(stderr, "rbfrender: --cell: %s has no periodic cell (docs/formats.md, "
+                "\"Periodic cells\", lists the formats that give one)\n",
+                d->source == RBFT_SOURCE_FILE ? d->file : "a generated scene");
+        return EXIT_USAGE;
+    }
     if ((p ? rbft_check_field_ids(&an, p, &e)
            : rbft_check_render_options(&o->d, d, &an, &e)) == RBFT_OK)
         return 0;

@@ -5,6 +5,7 @@
 
 #include "legend.h"
 #include "overlay_axes.h"
+#include "overlay_cell.h"
 #include "overlay_scale.h"
 #include "rbfvol_image.h"
 #include "scene_layers.h"
@@ -27,7 +28,7 @@ rbft_status write_image(const rbft_desc *d, const rbft_particles *p, const rbf_f
     rbft_status st;
     rbf_image_options io = rbf_image_options_default();
     memcpy(io.background, d->params.background, sizeof io.background);
-    if (!d->legend && !d->scale_bar && !d->axes)
+    if (!d->legend && !d->scale_bar && !d->axes && !d->cell)
         return image_status(rbf_image_write(path, px, w, h, &io), e);
     copy = (float *)malloc((size_t)w * (size_t)h * 4 * sizeof *copy);
     if (!copy)
@@ -42,6 +43,8 @@ rbft_status write_image(const rbft_desc *d, const rbft_particles *p, const rbf_f
         else
             say("scale bar   none: the image is too small for one\n");
     }
+    if (d->cell && p->has_cell) /* under the axes, the bar and the legend */
+        rbft_draw_cell(copy, w, h, &d->camera, p->cell, p->cell_origin);
     if (d->axes)
         rbft_draw_axes(copy, w, h, &d->camera, NULL);
     if (d->legend) { /* what the image shows: the attribute's map and range, or the shown fields' */
