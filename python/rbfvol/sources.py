@@ -127,7 +127,11 @@ def read_file(path, format="auto", radius_mode=None, value_mode=None, field_mode
     selection such as "protein and not name H*" selects; docs/selections.md),
     keep_virtual_sites (keep TIP4P/TIP5P M, MW, LP sites, dropped by default),
     topology (a PSF or PRMTOP naming the atoms of a coordinates-only trajectory
-    such as a DCD: elements, residues, charges; docs/formats.md, "Topologies").
+    such as a DCD: elements, residues, charges; docs/formats.md, "Topologies"),
+    wrap (True: the atoms wrapped into the file's periodic cell, as ASE's
+    atoms.wrap()), replicate ((NA, NB, NC) images of the cell, in ASE's
+    atoms.repeat order; after select and wrap); a file without a cell raises
+    RbfError naming the option (docs/formats.md, "Periodic cells").
     Reader errors raise RbfError with file and line."""
     opts = dict(options)
     given = {"radius_mode": radius_mode, "value_mode": value_mode, "field_mode": field_mode}

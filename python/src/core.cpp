@@ -596,6 +596,13 @@ nb::dict read_particles(const std::string &path, nb::dict opts)
         else if (key == "topology") { topology = arg<std::string>(v, what, "a topology file name (a string)"); o.topology = topology.c_str(); }
         else if (key == "select") { select = arg<std::string>(v, what, "a selection (a string, docs/selections.md)"); o.select = select.c_str(); }
         else if (key == "max_particles") o.max_particles = arg<size_t>(v, what, "a non-negative integer");
+        else if (key == "wrap") o.wrap = arg<bool>(v, what, "True or False") ? 1 : 0;
+        else if (key == "replicate") {
+            std::vector<unsigned> r = arg<std::vector<unsigned>>(v, what, "3 whole numbers (NA, NB, NC)");
+            if (r.size() != 3 || !r[0] || !r[1] || !r[2])
+                throw nb::value_error((what + ": expected 3 whole numbers >= 1 (NA, NB, NC)").c_str());
+            std::memcpy(o.replicate, r.data(), sizeof o.replicate);
+        }
         else throw nb::type_error(("read_particles() got an unexpected keyword argument '" + key + "'").c_str());
     }
     auto *data = new rbf_particle_data();
@@ -625,6 +632,18 @@ nb::dict read_particles(const std::string &path, nb::dict opts)
         names.append(data->field_names ? nb::str(data->field_names[m]) : nb::str("all"));
     d["field_names"] = names;
     d["format"] = rbf_format_name(data->format);
+    /* the periodic cell (docs/formats.md, "Periodic cells"): None without one */
+    if (data->has_cell) {
+        const double(*c)[3] = data->cell;
+        d["cell"] = nb::make_tuple(nb::make_tuple(c[0][0], c[0][1], c[0][2]),
+                                   nb::make_tuple(c[1][0], c[1][1], c[1][2]),
+                                   nb::make_tuple(c[2][0], c[2][1], c[2][2]));
+        d["cell_origin"] = nb::make_tuple(data->cell_origin[0], data->cell_origin[1],
+                                          data->cell_origin[2]);
+    } else {
+        d["cell"] = nb::none();
+        d["cell_origin"] = nb::none();
+    }
     return d;
 }
 

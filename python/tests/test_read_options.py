@@ -156,6 +156,9 @@ def read_option_cases(tmp_path):
         "keep_virtual_sites": [(DATA / "select_tip4p.gro.gz", ["--keep-virtual-sites",
                                                                "--field-mode", "one"],
                                 dict(keep_virtual_sites=True))],
+        "wrap": [(DATA / "si8.extxyz", ["--wrap", "--field-mode", "one"], dict(wrap=True))],
+        "replicate": [(DATA / "si8.lammpstrj", ["--replicate", "2,1,3", "--field-mode", "type"],
+                       dict(replicate=(2, 1, 3), field_mode="type"))],
     }
 
 
