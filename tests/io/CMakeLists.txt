@@ -69,6 +69,7 @@ if(Python3_Interpreter_FOUND)
     $<TARGET_FILE:test_io_hdf5_pieces>)
   set_tests_properties(io_hdf5_pieces PROPERTIES SKIP_RETURN_CODE 77
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/fuzz/lsan.supp")
+endif()
 
 # Periodic cells, wrap and images against ASE and MDAnalysis: the truth is written at
 # test time (tests/io/data/dump_cells.py, with files ASE writes beside it); skipped (77)
