@@ -221,6 +221,31 @@ rbf_status rbf_read_particles_mem(const void *data, size_t size, const char *nam
                                   rbf_io_error *err);
 void rbf_particle_data_free(rbf_particle_data *data); /* NULL ok; leaves it empty */
 
+/* Slices of a file, for processes that each read their own share (rbfrender-mpi,
+ * docs/distributed.md). Formats whose particle i lies at a place known from the
+ * header: RBF_FORMAT_RAW (.rbfp), RBF_FORMAT_NPY (positions, and the npy_radii
+ * and npy_values side files alike; not npy_fields, whose number of fields needs
+ * every id) and RBF_FORMAT_HDF5 (a hyperslab of every N-row dataset of the part
+ * type: Coordinates, SmoothingLength, Masses, Density, the value, radius and
+ * attribute columns). rbf_format_reads_ranges says which (1) and which not (0). */
+int rbf_format_reads_ranges(rbf_format format);
+/* The file's particle count from its header (HDF5: the rows of Coordinates),
+ * without reading the particles. A format not read by range is RBF_IO_ERR_FORMAT
+ * with a message saying so; the other errors as rbf_read_particles. */
+rbf_status rbf_read_count(const char *path, const rbf_read_options *opt, size_t *count,
+                          rbf_io_error *err);
+/* Reads particles [first, first + count) of path: the same numbers as those rows
+ * of rbf_read_particles (a concatenation of ranges is the whole read, bit for
+ * bit), with num_fields, field names and constants as the whole read has them;
+ * error lines count from the file's first particle. opt->max_particles bounds
+ * count, not the file. first + count beyond the file's count is
+ * RBF_ERR_BAD_PARAMETER naming first and count; count 0 checks the file and
+ * first and returns an empty *out (n = 0, nothing allocated). options.select and
+ * options.topology are refused (RBF_ERR_BAD_PARAMETER naming them), and so is
+ * a format not read by range (RBF_IO_ERR_FORMAT). */
+rbf_status rbf_read_range(const char *path, const rbf_read_options *opt, size_t first,
+                          size_t count, rbf_particle_data *out, rbf_io_error *err);
+
 /* Selections (docs/selections.md): compile once, apply to any number of frames. */
 typedef struct rbf_selection rbf_selection;
 /* Compiles text. A malformed one is RBF_IO_ERR_SELECTION with a message naming the

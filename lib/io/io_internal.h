@@ -304,6 +304,29 @@ rbf_status io_read_trr(io_source *src, const rbf_read_options *opt, rbf_particle
 /* The raw .rbfp layout (read_rbfp.c). */
 rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err);
+
+/* ------------------------------------------------------ ranges (read_range.c)
+ * The particles [first, first + count) of a file (rbf_read_range), or every
+ * one (whole: the plain readers, which then take exactly their old path). */
+typedef struct io_range {
+    int whole;                       /* 1: every particle, read in order */
+    int count_only;                  /* 1: the reader stops after setting total */
+    unsigned long long first, count; /* set from total when whole */
+    unsigned long long total;        /* out: the file's particle count */
+} io_range;
+
+io_range io_range_whole(void);
+/* Once the reader knows the file's total: records it, and for a range checks
+ * first + count <= total (RBF_ERR_BAD_PARAMETER naming first and count) and
+ * count <= max_particles (RBF_IO_ERR_TOO_LARGE); for whole sets [0, total). */
+rbf_status io_range_apply(io_range *r, unsigned long long total, const rbf_read_options *opt,
+                          rbf_io_error *err);
+rbf_status io_read_rbfp_range(io_source *src, const rbf_read_options *opt, io_range *r,
+                              rbf_particle_data *out, rbf_io_error *err);
+rbf_status io_read_npy_range(io_source *src, const char *path, const rbf_read_options *opt,
+                             io_range *r, rbf_particle_data *out, rbf_io_error *err);
+rbf_status io_read_hdf5_range(const char *path, const rbf_read_options *opt, io_range *r,
+                              rbf_particle_data *out, rbf_io_error *err);
 rbf_status io_read_xtc(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
 rbf_status io_read_poscar(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,

@@ -27,6 +27,8 @@ typedef struct h5_ctx {
     rbf_io_error *err;
     const rbf_read_options *opt;
     int corrupt;            /* an HDF5 call failed where the file should answer */
+    io_range *range;        /* the rows to read (whole: all of them) */
+    hsize_t first, rows;    /* rows [first, first + rows) of every N-row dataset */
 } h5_ctx;
 
 /* 1 if the link exists, 0 if not; a failing lookup marks the file corrupt, so
@@ -116,7 +118,26 @@ static rbf_status open_dataset(h5_ctx *c, const char *name, int cols, hsize_t *n
     return RBF_OK;
 }
 
-/* Reads a dataset converted by HDF5 to memtype (float or double) into dst. */
+/* Rows [c->first, c->first + c->rows) x columns [col, col + cols) of a dataset
+ * of one or two dimensions into dst as memtype, by a hyperslab. */
+static herr_t read_rows(h5_ctx *c, hid_t ds, hid_t memtype, hsize_t col, hsize_t cols, void *dst)
+{
+    hsize_t start[2] = {c->first, col}, count[2] = {c->rows, cols}, elems = c->rows * cols;
+    hid_t fspace = H5Dget_space(ds), mspace = H5Screate_simple(1, &elems, NULL);
+    int rank = fspace >= 0 ? H5Sget_simple_extent_ndims(fspace) : -1;
+    herr_t r = (rank == 1 || rank == 2) && mspace >= 0 && c->rows > 0 &&
+                       H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, NULL, count, NULL) >= 0
+                   ? H5Dread(ds, memtype, mspace, fspace, H5P_DEFAULT, dst)
+                   : -1;
+    if (mspace >= 0)
+        H5Sclose(mspace);
+    if (fspace >= 0)
+        H5Sclose(fspace);
+    return r;
+}
+
+/* Reads a dataset converted by HDF5 to memtype (float or double) into dst: all
+ * of it, or the range's rows. */
 static rbf_status read_as(h5_ctx *c, const char *name, int cols, hsize_t n, hid_t memtype,
                           void *dst)
 {
@@ -125,7 +146,9 @@ static rbf_status read_as(h5_ctx *c, const char *name, int cols, hsize_t n, hid_
     rbf_status st = open_dataset(c, name, cols, &n, &ds);
     if (st != RBF_OK)
         return st;
-    r = n ? H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, dst) : 0;
+    r = !n ? 0
+        : c->range->whole ? H5Dread(ds, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, dst)
+                          : read_rows(c, ds, memtype, 0, (hsize_t)cols, dst);
     H5Dclose(ds);
     if (r < 0)
         return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "cannot read %s/%s (truncated or "
@@ -185,7 +208,7 @@ static rbf_status read_masses(h5_ctx *c, int type, hsize_t n, float *dst)
         return io_fail(c->err, RBF_IO_ERR_FORMAT, 0,
                        "no %s/Masses and MassTable[%d] is %g: a mass must be finite and > 0",
                        c->group_name, type, table[type]);
-    for (i = 0; i < n; i++)
+    for (i = 0; i < c->rows; i++)
         dst[i] = (float)table[type];
     return RBF_OK;
 }
@@ -218,8 +241,8 @@ static rbf_status read_attribute(h5_ctx *c, const char *spec, hsize_t n, float *
     char name[128], have[160] = "";
     size_t blen;
     unsigned k;
-    hid_t ds, fspace, mspace;
-    hsize_t dims[2] = {0, 0}, start[2], count[2];
+    hid_t ds, fspace;
+    hsize_t dims[2] = {0, 0};
     herr_t r;
     if (!io_column_component(spec, &blen, &k) || blen >= sizeof name)
         return io_fail(c->err, RBF_ERR_BAD_PARAMETER, 0, "attribute_column '%.64s': expected "
@@ -264,20 +287,7 @@ static rbf_status read_attribute(h5_ctx *c, const char *spec, hsize_t n, float *
             return st;
         }
     }
-    start[0] = 0;
-    start[1] = k;
-    count[0] = n;
-    count[1] = 1;
-    fspace = H5Dget_space(ds);
-    mspace = H5Screate_simple(1, count, NULL);
-    r = fspace >= 0 && mspace >= 0 &&
-                H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, NULL, count, NULL) >= 0
-            ? H5Dread(ds, H5T_NATIVE_FLOAT, mspace, fspace, H5P_DEFAULT, dst)
-            : -1;
-    if (mspace >= 0)
-        H5Sclose(mspace);
-    if (fspace >= 0)
-        H5Sclose(fspace);
+    r = read_rows(c, ds, H5T_NATIVE_FLOAT, k, 1, dst);
     H5Dclose(ds);
     if (r < 0)
         return io_fail(c->err, RBF_IO_ERR_TRUNCATED, 0, "cannot read %s/%s (truncated or "
@@ -306,14 +316,14 @@ static float smoothing_factor(h5_ctx *c, const rbf_read_options *opt)
 /* Radius from cell volume m / rho (AREPO). */
 static rbf_status cell_radii(h5_ctx *c, const rbf_read_options *opt, hsize_t n, float *dst)
 {
-    float *rho = (float *)malloc((size_t)n * sizeof(float) + 1);
+    float *rho = (float *)malloc((size_t)c->rows * sizeof(float) + 1);
     rbf_status st;
     hsize_t i;
     if (!rho)
         return io_fail(c->err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory");
     if ((st = read_masses(c, opt->hdf5_part_type, n, dst)) == RBF_OK &&
         (st = read_floats(c, "Density", 1, n, rho)) == RBF_OK)
-        for (i = 0; i < n; i++)
+        for (i = 0; i < c->rows; i++)
             dst[i] = IO_CELL_FACTOR * cbrtf(3.0f * dst[i] / (4.0f * 3.14159265f * rho[i]));
     free(rho);
     return st;
@@ -325,7 +335,7 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
     rbf_radius_mode rm = opt->radius_mode;
     io_builder b;
     hsize_t n = 0, i;
-    hid_t ds;
+    hid_t ds = -1;
     rbf_status st;
     int cells = 0;
     float factor = 1.0f;
@@ -343,6 +353,10 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
     if (n == 0)
         return io_fail(c->err, RBF_ERR_NO_PARTICLES, 0, "/%s/%s has 0 rows: no particles of "
                        "part type %d in this file", c->group_name, coords, opt->hdf5_part_type);
+    if ((st = io_range_apply(c->range, n, opt, c->err)) != RBF_OK || c->range->count_only)
+        return st;
+    c->first = c->range->first;
+    c->rows = c->range->count;
     if (rm == RBF_RADIUS_AUTO)
         rm = exists(c, c->group, "SmoothingLength") ? RBF_RADIUS_SMOOTHING
              : exists(c, c->group, "Density") ? RBF_RADIUS_SMOOTHING : RBF_RADIUS_CONSTANT;
@@ -353,11 +367,11 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
         cells = !exists(c, c->group, "SmoothingLength");
         factor = cells ? 1.0f : smoothing_factor(c, opt);
     }
-    if (n > opt->max_particles)
+    if (c->range->whole && n > opt->max_particles)
         return io_fail(c->err, RBF_IO_ERR_TOO_LARGE, 0, "%llu particles exceed max_particles",
                        (unsigned long long)n);
     io_builder_init(&b, opt, c->err, rm, opt->value_mode != RBF_VALUE_CONSTANT, IO_KEY_NONE);
-    if ((st = io_builder_reserve(&b, (size_t)n)) != RBF_OK ||
+    if ((st = io_builder_reserve(&b, (size_t)c->rows)) != RBF_OK ||
         (st = b.xyz64 ? read_as(c, coords, 3, n, H5T_NATIVE_DOUBLE, b.xyz64)
                       : read_floats(c, coords, 3, n, b.xyz)) != RBF_OK)
         goto done;
@@ -370,15 +384,15 @@ static rbf_status read_group(h5_ctx *c, const rbf_read_options *opt, rbf_particl
         st = read_values(c, opt, n, b.value);
     if (st == RBF_OK && b.per_attribute)
         st = read_attribute(c, opt->attribute_column, n, b.attribute);
-    for (i = 0; st == RBF_OK && i < n; i++) {
+    for (i = 0; st == RBF_OK && i < c->rows; i++) {
         if (b.per_radius)
             b.radius[i] *= factor * opt->radius_scale;
         if (opt->value_mode == RBF_VALUE_MASS_DENSITY) /* m over the kernel's volume */
             b.value[i] = mass_density(b.value[i], b.per_radius ? b.radius[i]
                                                              : opt->radius * opt->radius_scale);
-        st = io_check_particle(&b, (size_t)i, (unsigned long long)i + 1);
+        st = io_check_particle(&b, (size_t)i, (unsigned long long)(c->first + i) + 1);
     }
-    b.n = (size_t)n;
+    b.n = (size_t)c->rows;
     if (st == RBF_OK)
         st = io_builder_finish(&b, RBF_FORMAT_HDF5, out);
 done:
@@ -430,8 +444,8 @@ static rbf_status read_file(h5_ctx *c, const char *path, const rbf_read_options 
     return st;
 }
 
-rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
-                        rbf_io_error *err)
+rbf_status io_read_hdf5_range(const char *path, const rbf_read_options *opt, io_range *r,
+                              rbf_particle_data *out, rbf_io_error *err)
 {
     h5_ctx c;
     H5E_auto2_t print;
@@ -446,6 +460,7 @@ rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_parti
     memset(&c, 0, sizeof c);
     c.err = err;
     c.opt = opt;
+    c.range = r;
     /* HDF5 prints its error stack to stderr by default: off while we read, so a
      * failure is our one message; the caller's setting is restored. */
     H5Eget_auto2(H5E_DEFAULT, &print, &print_data);
@@ -453,4 +468,11 @@ rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_parti
     st = read_file(&c, path, opt, out);
     H5Eset_auto2(H5E_DEFAULT, print, print_data);
     return st;
+}
+
+rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
+                        rbf_io_error *err)
+{
+    io_range whole = io_range_whole();
+    return io_read_hdf5_range(path, opt, &whole, out, err);
 }

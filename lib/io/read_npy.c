@@ -108,8 +108,9 @@ static unsigned long long le(const unsigned char *p, int n)
     return v;
 }
 
-static rbf_status read_header(io_source *src, const rbf_read_options *opt, npy_array *a,
-                              rbf_io_error *err)
+/* The header; a range read (whole 0) leaves max_particles to its own count. */
+static rbf_status read_header(io_source *src, const rbf_read_options *opt, int whole,
+                              npy_array *a, rbf_io_error *err)
 {
     unsigned char pre[12];
     unsigned long long hlen;
@@ -139,7 +140,7 @@ static rbf_status read_header(io_source *src, const rbf_read_options *opt, npy_a
     free(h);
     if (st != RBF_OK)
         return st;
-    if (a->shape[0] > opt->max_particles || a->shape[1] > 3)
+    if ((whole && a->shape[0] > opt->max_particles) || a->shape[1] > 3)
         return io_fail(err, RBF_IO_ERR_TOO_LARGE, 0, "shape (%llu, %llu) is too large",
                        a->shape[0], a->shape[1]);
     if (src->size_known &&
@@ -188,18 +189,32 @@ static rbf_status read_numbers(io_source *src, const npy_array *a, float *dst, d
     return RBF_OK;
 }
 
-/* Reads an N-vector from a second .npy file (values, radii, field ids: ints ok);
- * errors name it. */
-static rbf_status read_vector(const char *path, const rbf_read_options *opt, size_t n,
+/* Rows [first, first + count) of an array of `cols` numbers per row, from the
+ * source standing at its data: a seek there unless the whole array is read. */
+static rbf_status read_rows(io_source *src, const npy_array *a, const io_range *r, int cols,
+                            float *dst, double *dst64, rbf_io_error *err)
+{
+    rbf_status st;
+    if (!r->whole &&
+        (st = io_source_seek(src, src->consumed + r->first * (unsigned long long)cols *
+                                                      (unsigned)a->elsize, err)) != RBF_OK)
+        return st;
+    return read_numbers(src, a, dst, dst64, (size_t)r->count * (size_t)cols, err);
+}
+
+/* Reads rows r of an N-vector (N = r->total) from a second .npy file (values,
+ * radii, field ids: ints ok); errors name it. */
+static rbf_status read_vector(const char *path, const rbf_read_options *opt, const io_range *r,
                               int ints_ok, float *dst, rbf_io_error *err)
 {
+    const size_t n = (size_t)r->total;
     rbf_io_error e;
     io_source src;
     npy_array a;
     rbf_status st;
     io_error_reset(&e, path);
     if ((st = io_source_open(&src, path, &e)) == RBF_OK) {
-        if ((st = read_header(&src, opt, &a, &e)) == RBF_OK) {
+        if ((st = read_header(&src, opt, r->whole, &a, &e)) == RBF_OK) {
             if (a.kind != 'f' && !ints_ok)
                 st = io_fail(&e, RBF_IO_ERR_FORMAT, 0, "an integer dtype, not float32 or "
                              "float64: save values and radii as arr.astype('float32')");
@@ -208,7 +223,7 @@ static rbf_status read_vector(const char *path, const rbf_read_options *opt, siz
                              "shape (%llu, %llu) does not match %zu positions", a.shape[0],
                              a.shape[1], n);
             else
-                st = read_numbers(&src, &a, dst, NULL, n, &e);
+                st = read_rows(&src, &a, r, 1, dst, NULL, &e);
         }
         io_source_close(&src);
     }
@@ -219,15 +234,16 @@ static rbf_status read_vector(const char *path, const rbf_read_options *opt, siz
 
 /* Field ids from a side file: integers (any integer dtype, or floats with
  * integral values) in [0, 65536). The ids land in keys as they are. */
-static rbf_status read_field_ids(const char *path, const rbf_read_options *opt, size_t n,
-                                 uint32_t *keys, rbf_io_error *err)
+static rbf_status read_field_ids(const char *path, const rbf_read_options *opt,
+                                 const io_range *r, uint32_t *keys, rbf_io_error *err)
 {
+    const size_t n = (size_t)r->count;
     float *v = (float *)malloc(n * sizeof *v + 1);
     rbf_status st;
     size_t i;
     if (!v)
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory for %zu field ids", n);
-    st = read_vector(path, opt, n, 1, v, err);
+    st = read_vector(path, opt, r, 1, v, err);
     for (i = 0; st == RBF_OK && i < n; i++) {
         if (!(v[i] >= 0.0f && v[i] < 65536.0f && v[i] == (float)(uint32_t)v[i])) {
             io_error_reset(err, path);
@@ -241,8 +257,8 @@ static rbf_status read_field_ids(const char *path, const rbf_read_options *opt, 
     return st;
 }
 
-rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options *opt,
-                       rbf_particle_data *out, rbf_io_error *err)
+rbf_status io_read_npy_range(io_source *src, const char *path, const rbf_read_options *opt,
+                             io_range *r, rbf_particle_data *out, rbf_io_error *err)
 {
     io_builder b;
     npy_array a;
@@ -266,7 +282,11 @@ rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options 
     if (src->compression)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "compressed .npy is not read: decompress "
                        "it (or save with np.save, uncompressed)");
-    if ((st = read_header(src, opt, &a, err)) != RBF_OK)
+    /* field ids name num_fields = the largest id + 1 of the whole file */
+    if (!r->whole && opt->npy_fields)
+        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "options.npy_fields: per-particle field "
+                       "ids are not read by range (their count of fields needs every id)");
+    if ((st = read_header(src, opt, r->whole, &a, err)) != RBF_OK)
         return st;
     if (a.kind != 'f')
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions of an integer dtype, not "
@@ -274,20 +294,22 @@ rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options 
     if (a.shape[1] != 3)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "positions must have shape (N, 3), not "
                        "(%llu, %llu)", a.shape[0], a.shape[1]);
-    n = (size_t)a.shape[0];
+    if ((st = io_range_apply(r, a.shape[0], opt, err)) != RBF_OK || r->count_only)
+        return st;
+    n = (size_t)r->count;
     io_builder_init(&b, opt, err, rm, opt->value_mode != RBF_VALUE_CONSTANT,
                     opt->npy_fields ? IO_KEY_INDEX : IO_KEY_NONE);
     if ((st = io_builder_reserve(&b, n)) == RBF_OK &&
-        (st = read_numbers(src, &a, b.xyz, b.xyz64, 3 * n, err)) == RBF_OK && b.per_radius)
-        st = read_vector(opt->npy_radii, opt, n, 0, b.radius, err);
+        (st = read_rows(src, &a, r, 3, b.xyz, b.xyz64, err)) == RBF_OK && b.per_radius)
+        st = read_vector(opt->npy_radii, opt, r, 0, b.radius, err);
     if (st == RBF_OK && b.per_value)
-        st = read_vector(opt->npy_values, opt, n, 0, b.value, err);
+        st = read_vector(opt->npy_values, opt, r, 0, b.value, err);
     if (st == RBF_OK && opt->npy_fields)
-        st = read_field_ids(opt->npy_fields, opt, n, b.key, err);
+        st = read_field_ids(opt->npy_fields, opt, r, b.key, err);
     for (i = 0; st == RBF_OK && i < n; i++) {
         if (b.per_radius)
             b.radius[i] *= opt->radius_scale;
-        st = io_check_particle(&b, i, (unsigned long long)i + 1);
+        st = io_check_particle(&b, i, r->first + i + 1);
         if (st == RBF_ERR_BAD_RADIUS || st == RBF_ERR_NONFINITE_VALUE) {
             rbf_io_error e = *err; /* name the file that holds the bad number */
             io_error_reset(err, st == RBF_ERR_BAD_RADIUS ? opt->npy_radii : opt->npy_values);
@@ -299,4 +321,11 @@ rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options 
         st = io_builder_finish(&b, RBF_FORMAT_NPY, out);
     io_builder_free(&b);
     return st;
+}
+
+rbf_status io_read_npy(io_source *src, const char *path, const rbf_read_options *opt,
+                       rbf_particle_data *out, rbf_io_error *err)
+{
+    io_range whole = io_range_whole();
+    return io_read_npy_range(src, path, opt, &whole, out, err);
 }

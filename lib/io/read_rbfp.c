@@ -64,21 +64,23 @@ static rbf_status name_fields(rbf_particle_data *out)
     return RBF_OK;
 }
 
-/* Every particle's position finite, radius > 0 and value finite, ids below num_fields. */
-static rbf_status check_particles(const rbf_particle_data *d, rbf_io_error *err)
+/* Every particle's position finite, radius > 0 and value finite, ids below
+ * num_fields; particle i is number base + i of the file (a range's first). */
+static rbf_status check_particles(const rbf_particle_data *d, size_t base, rbf_io_error *err)
 {
-    size_t i;
+    size_t i, j;
     for (i = 0; i < d->n; ++i) {
+        j = base + i;
         const float *x = d->xyz + 3 * i;
         if (!(isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])))
-            return io_fail(err, RBF_ERR_NONFINITE_POSITION, i + 1, "particle %zu has a bad "
-                           "position (not finite)", i);
+            return io_fail(err, RBF_ERR_NONFINITE_POSITION, j + 1, "particle %zu has a bad "
+                           "position (not finite)", j);
         if (d->radius && !(isfinite(d->radius[i]) && d->radius[i] > 0))
-            return io_fail(err, RBF_ERR_BAD_RADIUS, i + 1, "particle %zu has a bad radius "
-                           "(must be finite and > 0)", i);
+            return io_fail(err, RBF_ERR_BAD_RADIUS, j + 1, "particle %zu has a bad radius "
+                           "(must be finite and > 0)", j);
         if (d->value && !isfinite(d->value[i]))
-            return io_fail(err, RBF_ERR_NONFINITE_VALUE, i + 1, "particle %zu has a bad value "
-                           "(not finite)", i);
+            return io_fail(err, RBF_ERR_NONFINITE_VALUE, j + 1, "particle %zu has a bad value "
+                           "(not finite)", j);
     }
     if (!d->radius && !(isfinite(d->const_radius) && d->const_radius > 0))
         return io_fail(err, RBF_ERR_BAD_RADIUS, 0, "the constant radius is %g: radii must be "
@@ -88,14 +90,16 @@ static rbf_status check_particles(const rbf_particle_data *d, rbf_io_error *err)
                        "be finite", (double)d->const_value);
     for (i = 0; d->field && i < d->n; ++i)
         if (d->field[i] >= d->num_fields)
-            return io_fail(err, RBF_IO_ERR_PARSE, i + 1, "field id %u of particle %zu >= "
-                           "num_fields %u", d->field[i], i, d->num_fields);
+            return io_fail(err, RBF_IO_ERR_PARSE, base + i + 1, "field id %u of particle %zu "
+                           ">= num_fields %u", d->field[i], base + i, d->num_fields);
     return RBF_OK;
 }
 
-/* The header's checks; *n and *flags out. */
-static rbf_status read_header(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
-                              uint64_t *n, uint32_t *flags, rbf_io_error *err)
+/* The header's checks; *n and *flags out. A range read (whole 0) checks
+ * max_particles against its own count, not the file's. */
+static rbf_status read_header(io_source *src, const rbf_read_options *opt, int whole,
+                              rbf_particle_data *out, uint64_t *n, uint32_t *flags,
+                              rbf_io_error *err)
 {
     unsigned char h[RBFP_HEADER];
     uint32_t version;
@@ -116,7 +120,7 @@ static rbf_status read_header(io_source *src, const rbf_read_options *opt, rbf_p
                        version, RBFP_VERSION);
     if (*flags & ~7u)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "unknown flag bits 0x%x", *flags);
-    if (*n == 0 || *n > (uint64_t)opt->max_particles)
+    if (*n == 0 || (whole && *n > (uint64_t)opt->max_particles))
         return io_fail(err, RBF_IO_ERR_TOO_LARGE, 0, "particle count %llu out of range "
                        "[1, %llu]", (unsigned long long)*n,
                        (unsigned long long)opt->max_particles);
@@ -136,17 +140,32 @@ static rbf_status read_header(io_source *src, const rbf_read_options *opt, rbf_p
     return RBF_OK;
 }
 
-rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
-                        rbf_io_error *err)
+/* Reads count words of each particle's section (per words per particle; the
+ * section starts at byte *at) for particles [first, first + count) of n: a
+ * seek to the range unless the whole file is read in order. */
+static int read_section(io_source *src, const io_range *r, uint64_t *at, uint64_t n,
+                        unsigned per, void *dst, size_t first, size_t count, rbf_io_error *err)
 {
-    uint64_t n = 0;
+    uint64_t start = *at + 4u * per * (uint64_t)first;
+    *at += 4u * per * n;
+    if (!r->whole && io_source_seek(src, start, err) != RBF_OK)
+        return 0;
+    return read_words(src, dst, (size_t)per * count);
+}
+
+rbf_status io_read_rbfp_range(io_source *src, const rbf_read_options *opt, io_range *r,
+                              rbf_particle_data *out, rbf_io_error *err)
+{
+    uint64_t n = 0, at = RBFP_HEADER;
     uint32_t flags = 0;
     unsigned char extra;
     rbf_status st;
-    size_t count;
-    if ((st = read_header(src, opt, out, &n, &flags, err)) != RBF_OK)
+    size_t first, count;
+    if ((st = read_header(src, opt, r->whole, out, &n, &flags, err)) != RBF_OK ||
+        (st = io_range_apply(r, n, opt, err)) != RBF_OK || r->count_only)
         return st;
-    count = (size_t)n;
+    first = (size_t)r->first;
+    count = (size_t)r->count;
     out->format = RBF_FORMAT_RAW;
     out->xyz = (float *)malloc(3 * count * sizeof *out->xyz);
     if (flags & RBFP_RADIUS)
@@ -159,13 +178,13 @@ rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particl
         (!out->value && (flags & RBFP_VALUE)) || (!out->field && (flags & RBFP_FIELD)) ||
         name_fields(out) != RBF_OK)
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory for %zu particles", count);
-    if (!read_words(src, out->xyz, 3 * count) ||
-        (out->radius && !read_words(src, out->radius, count)) ||
-        (out->value && !read_words(src, out->value, count)) ||
-        (out->field && !read_words(src, out->field, count)))
+    if (!read_section(src, r, &at, n, 3, out->xyz, first, count, err) ||
+        (out->radius && !read_section(src, r, &at, n, 1, out->radius, first, count, err)) ||
+        (out->value && !read_section(src, r, &at, n, 1, out->value, first, count, err)) ||
+        (out->field && !read_section(src, r, &at, n, 1, out->field, first, count, err)))
         return io_fail(err, RBF_IO_ERR_TRUNCATED, 0, "truncated (header says %llu particles)",
                        (unsigned long long)n);
-    if (io_source_read(src, &extra, 1) == 1)
+    if (r->whole && io_source_read(src, &extra, 1) == 1)
         return io_fail(err, RBF_IO_ERR_FORMAT, 0, "trailing bytes after %llu particles",
                        (unsigned long long)n);
     out->n = count;
@@ -173,5 +192,12 @@ rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particl
         out->field = (uint32_t *)calloc(count, sizeof *out->field);
     if (out->num_fields > 1 && !out->field)
         return io_fail(err, RBF_ERR_OUT_OF_MEMORY, 0, "out of memory for %zu field ids", count);
-    return check_particles(out, err);
+    return check_particles(out, first, err);
+}
+
+rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
+                        rbf_io_error *err)
+{
+    io_range whole = io_range_whole();
+    return io_read_rbfp_range(src, opt, &whole, out, err);
 }

@@ -3,7 +3,7 @@ find_package(cmocka REQUIRED) # sets CMOCKA_LIBRARIES and CMOCKA_INCLUDE_DIR
 find_package(HDF5 REQUIRED COMPONENTS C) # test_io_hdf5 writes its own snapshots
 
 foreach(name xyz pdb lammps npy hdf5 colormaps samples trajectory gro_data double attribute
-    formats dcd vasp trr xtc select virtual_sites lammps_masses last_error auto_range rbfp)
+    formats dcd vasp trr xtc select virtual_sites lammps_masses last_error auto_range rbfp range)
   add_executable(test_io_${name} test_io_${name}.c)
   target_include_directories(test_io_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(test_io_${name} PRIVATE rbfvol_io ${CMOCKA_LIBRARIES} m)
@@ -13,7 +13,7 @@ foreach(name xyz pdb lammps npy hdf5 colormaps samples trajectory gro_data doubl
 endforeach()
 find_package(ZLIB REQUIRED) # test_io_rbfp writes a gzip-compressed file
 target_link_libraries(test_io_rbfp PRIVATE ZLIB::ZLIB)
-foreach(t test_io_hdf5 test_io_double) # these write their own HDF5 files
+foreach(t test_io_hdf5 test_io_double test_io_range) # these write their own HDF5 files
   target_include_directories(${t} PRIVATE ${HDF5_C_INCLUDE_DIRS} ${HDF5_INCLUDE_DIRS})
   target_compile_definitions(${t} PRIVATE ${HDF5_C_DEFINITIONS})
   target_link_libraries(${t} PRIVATE ${HDF5_C_LIBRARIES})
