@@ -294,6 +294,58 @@ rbf_status rbf_support_box(size_t n, const float *xyz, const float *radii, float
                            float sigma, int keep_outliers, double lo[3], double hi[3],
                            size_t *outliers);
 
+/* rbf_camera_fit and rbf_support_box of particles shared by several holders
+ * (the ranks of an MPI job, each holding some rows of one array of n_total
+ * particles), with the same result bit for bit as one call on the whole array.
+ * The fit reads the whole data only through every stride-th centre (the outlier
+ * rule's medians) and through minima, maxima and counts over the particles it
+ * keeps, which combine exactly in any order. So:
+ *   1. every holder sends the centres of its rows whose global index is a
+ *      multiple of rbf_fit_sample_stride(n_total), in global order, to one
+ *      holder, which calls rbf_fit_cut_from_sample and shares the cut;
+ *   2. every holder calls rbf_fit_extent_of on its rows; the extents combine by
+ *      rbf_fit_extent_merge (lo: minimum, hi and wedge: maximum, left: sum);
+ *   3. a perspective camera fit: every holder calls rbf_fit_wedge_of with the
+ *      combined extent, and the wedges combine the same way (maximum);
+ *   4. rbf_fit_finish makes the camera from the combined extent; a support box
+ *      (spec NULL in step 2) is the combined extent's lo and hi.
+ * A holder may have no rows (n = 0, xyz NULL). */
+typedef struct rbf_fit_cut {
+    double center[3]; /* the sample's median centre */
+    double cut2;      /* a centre farther than sqrt(cut2) from it is an outlier (INFINITY: none) */
+} rbf_fit_cut;
+
+typedef struct rbf_fit_extent {
+    double lo[3], hi[3];     /* least and greatest sphere extent along the view's right,
+                                up and back (spec NULL: along x, y, z) */
+    double wedge[4];         /* perspective fit: the greatest A and B of the horizontal and
+                                vertical wedge (rbf_fit_wedge_of) */
+    unsigned long long left; /* outliers left out */
+} rbf_fit_extent;
+
+/* The stride of the outlier rule's sample of n_total particles (>= 1). */
+size_t rbf_fit_sample_stride(size_t n_total);
+/* The cut from the m sampled centres (3m floats) of n_total particles (m must be
+ * the sample's size: ceil(n_total / stride)); keep_outliers 1 gives no cut. */
+rbf_status rbf_fit_cut_from_sample(size_t n_total, size_t m, const float *centres,
+                                   int keep_outliers, rbf_fit_cut *cut);
+/* An extent with nothing in it (lo +inf, hi, wedge -inf, left 0). */
+rbf_fit_extent rbf_fit_extent_empty(void);
+void rbf_fit_extent_merge(rbf_fit_extent *into, const rbf_fit_extent *other);
+/* One holder's n rows (checked as rbf_camera_fit checks them) into *ext (set,
+ * not merged). spec NULL: the support box's axes. */
+rbf_status rbf_fit_extent_of(const rbf_fit_cut *cut, const rbf_camera_fit_spec *spec, size_t n,
+                             const float *xyz, const float *radii, float radius, float sigma,
+                             rbf_fit_extent *ext);
+/* One holder's wedge maxima into ext->wedge, given the combined extent all. */
+rbf_status rbf_fit_wedge_of(const rbf_fit_cut *cut, const rbf_camera_fit_spec *spec,
+                            const rbf_fit_extent *all, size_t n, const float *xyz,
+                            const float *radii, float radius, float sigma, rbf_fit_extent *ext);
+/* The camera from the combined extent (and wedge, for perspective);
+ * RBF_ERR_NO_PARTICLES when it holds no sphere. */
+rbf_status rbf_fit_finish(const rbf_camera_fit_spec *spec, const rbf_fit_extent *all,
+                          rbf_camera *camera, size_t *outliers);
+
 /* rbf_camera_fit on a committed scene's particles (RBF_ERR_NOT_COMMITTED
  * before its first commit); sigma as in rbf_render_params. */
 rbf_status rbf_camera_fit_scene(const rbf_scene *scene, float sigma,

@@ -8,7 +8,7 @@ set(RBFVOL_SIMD_DIR ${PROJECT_SOURCE_DIR}/simd)
 add_library(rbfvol STATIC
   runtime/error.c runtime/workers.c
   backend/cpu.c backend/dispatch.c backend/kernel_rate.c
-  camera/camera.c camera/camera_fit.c
+  camera/camera.c camera/camera_fit.c camera/fit_shared.c
   scene/scene.c scene/scene_commit.c scene/bvh.c scene/bvh_morton.c scene/bvh_flatten.c
   frame/frame.c frame/framebuffer.c frame/rays.c frame/tfn.c frame/steps.c frame/truncation.c
   render/render.c render/frame_render.c render/projection.c render/grid.c

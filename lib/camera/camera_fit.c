@@ -8,19 +8,11 @@
 #include "runtime/error.h"
 #include "scene/particles.h"
 #include "scene/scene.h"
+#include "camera/fit_stages.h"
 #include "camera/vec3.h"
 
 #define PI_D 3.14159265358979323846
 #define SAMPLE_MAX 65536 /* particles sampled for the outlier rule's medians */
-
-/* The spheres to frame: caller's floats, or a committed scene's particles. */
-typedef struct spheres {
-    size_t n;
-    const float *xyz, *radii; /* caller's arrays (xyz NULL: the scene's) */
-    float radius;
-    const rbf_particles *p;
-    double sigma;
-} spheres;
 
 /* Centre of sphere i in world coordinates; returns its radius (sigma r). */
 static double sphere_at(const spheres *s, size_t i, double c[3])
@@ -54,35 +46,50 @@ static double dist2(const double c[3], const double m[3])
     return dot3(d, d);
 }
 
-/* The outlier rule of rbf_camera_fit_spec: median centre med and squared cut
- * distance *cut2 (INFINITY: keep all), from at most SAMPLE_MAX spheres. */
-static rbf_status outlier_cut(const spheres *s, double med[3], double *cut2)
+size_t rbf_fit_sample_stride(size_t n_total)
 {
-    size_t stride = s->n > SAMPLE_MAX ? s->n / SAMPLE_MAX : 1, m, i;
-    double c[3], *v;
-    med[0] = med[1] = med[2] = 0.0;
-    *cut2 = INFINITY;
-    if (s->n <= 3)
+    return n_total > SAMPLE_MAX ? n_total / SAMPLE_MAX : 1;
+}
+
+rbf_status fit_cut_of_sample(size_t n_total, size_t m, const double *centres, rbf_fit_cut *cut)
+{
+    size_t i;
+    double *v;
+    cut->center[0] = cut->center[1] = cut->center[2] = 0.0;
+    cut->cut2 = INFINITY;
+    if (n_total <= 3)
         return RBF_OK;
-    v = (double *)malloc(((s->n + stride - 1) / stride + 1) * sizeof *v);
+    v = (double *)malloc((m + 1) * sizeof *v);
     if (!v)
         return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "camera fit: no memory for the outlier sample");
     for (int a = 0; a < 3; ++a) {
-        for (m = 0, i = 0; i < s->n; i += stride) {
-            sphere_at(s, i, c);
-            v[m++] = c[a];
-        }
-        med[a] = quantile(v, m, 0.5);
+        for (i = 0; i < m; ++i)
+            v[i] = centres[3 * i + a];
+        cut->center[a] = quantile(v, m, 0.5);
     }
-    for (m = 0, i = 0; i < s->n; i += stride) {
-        sphere_at(s, i, c);
-        v[m++] = dist2(c, med);
-    }
+    for (i = 0; i < m; ++i)
+        v[i] = dist2(centres + 3 * i, cut->center);
     double q95 = sqrt(quantile(v, m, 0.95));
     if (q95 > 0.0)
-        *cut2 = 16.0 * q95 * q95; /* (4 q95)^2 */
+        cut->cut2 = 16.0 * q95 * q95; /* (4 q95)^2 */
     free(v);
     return RBF_OK;
+}
+
+/* The outlier rule of rbf_camera_fit_spec over s itself: its median centre
+ * and squared cut distance, from at most SAMPLE_MAX spheres. */
+static rbf_status outlier_cut(const spheres *s, rbf_fit_cut *cut)
+{
+    size_t stride = rbf_fit_sample_stride(s->n), m, i;
+    double *c = (double *)malloc(3 * ((s->n + stride - 1) / stride + 1) * sizeof *c);
+    rbf_status st;
+    if (!c)
+        return rbf_fail(RBF_ERR_OUT_OF_MEMORY, "camera fit: no memory for the outlier sample");
+    for (m = 0, i = 0; i < s->n; i += stride)
+        sphere_at(s, i, c + 3 * m++);
+    st = fit_cut_of_sample(s->n, m, c, cut);
+    free(c);
+    return st;
 }
 
 static int finite3(const double v[3]) { return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]); }
@@ -154,40 +161,97 @@ static void axis_add(axis_fit *f, double x, double w, double r)
     f->b = pb > f->b ? pb : f->b;
 }
 
-static rbf_status fit(const spheres *s, const rbf_camera_fit_spec *spec, rbf_camera *camera,
-                      size_t *outliers)
+/* The horizontal and vertical wedges of spec, holding e's maxima. */
+static void wedges(const rbf_camera_fit_spec *spec, const rbf_fit_extent *e, axis_fit *fx,
+                   axis_fit *fy)
 {
-    double right[3], up[3], back[3], med[3], cut2 = INFINITY, c[3];
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    double floor_r = 0.0;
-    size_t left = 0, i;
-    rbf_status st;
-    if ((st = check_spec(spec)) || (st = view_basis("camera fit", spec->direction, spec->up, right, up, back)))
-        return st;
-    if (!spec->keep_outliers && (st = outlier_cut(s, med, &cut2)))
-        return st;
-    /* pass 1: the orthographic extent (x = right, y = up, z = back) */
-    for (i = 0; i < s->n; ++i) {
+    double t = tan(0.5 * spec->fovy_degrees * PI_D / 180.0) * spec->fill;
+    double tx = atan(t * spec->aspect), ty = atan(t);
+    axis_fit x = {cos(tx), sin(tx), e->wedge[0], e->wedge[1]};
+    axis_fit y = {cos(ty), sin(ty), e->wedge[2], e->wedge[3]};
+    *fx = x;
+    *fy = y;
+}
+
+/* The radius that frames a lone point of radius 0 (0 for any other extent). */
+static double floor_radius(const rbf_fit_extent *e)
+{
+    const double *lo = e->lo, *hi = e->hi;
+    if (!(hi[0] - lo[0] > 0.0) && !(hi[1] - lo[1] > 0.0))
+        return 1e-6 * fmax(1.0, fmax(fabs(lo[0]), fmax(fabs(lo[1]), fabs(lo[2]))));
+    return 0.0;
+}
+
+rbf_fit_extent rbf_fit_extent_empty(void)
+{
+    rbf_fit_extent e;
+    for (int a = 0; a < 3; ++a) {
+        e.lo[a] = INFINITY;
+        e.hi[a] = -INFINITY;
+    }
+    for (int k = 0; k < 4; ++k)
+        e.wedge[k] = -INFINITY;
+    e.left = 0;
+    return e;
+}
+
+rbf_status fit_setup(const rbf_camera_fit_spec *spec, fit_basis *b)
+{
+    rbf_status st = check_spec(spec);
+    return st ? st : view_basis("camera fit", spec->direction, spec->up, b->right, b->up, b->back);
+}
+
+void fit_extent(const spheres *s, const rbf_fit_cut *cut, const fit_basis *b, rbf_fit_extent *e)
+{
+    double c[3];
+    for (size_t i = 0; i < s->n; ++i) {
         double r = sphere_at(s, i, c), q[3];
-        if (cut2 < INFINITY && dist2(c, med) > cut2) {
-            ++left;
+        if (cut->cut2 < INFINITY && dist2(c, cut->center) > cut->cut2) {
+            ++e->left;
             continue;
         }
-        q[0] = dot3(c, right);
-        q[1] = dot3(c, up);
-        q[2] = dot3(c, back);
+        if (b) {
+            q[0] = dot3(c, b->right);
+            q[1] = dot3(c, b->up);
+            q[2] = dot3(c, b->back);
+        } else {
+            memcpy(q, c, sizeof q);
+        }
         for (int a = 0; a < 3; ++a) {
-            lo[a] = q[a] - r < lo[a] ? q[a] - r : lo[a];
-            hi[a] = q[a] + r > hi[a] ? q[a] + r : hi[a];
+            e->lo[a] = q[a] - r < e->lo[a] ? q[a] - r : e->lo[a];
+            e->hi[a] = q[a] + r > e->hi[a] ? q[a] + r : e->hi[a];
         }
     }
-    if (!(hi[0] - lo[0] > 0.0) && !(hi[1] - lo[1] > 0.0)) {
-        /* one point of radius 0: frame a small sphere around it */
-        floor_r = 1e-6 * fmax(1.0, fmax(fabs(lo[0]), fmax(fabs(lo[1]), fabs(lo[2]))));
-        for (int a = 0; a < 3; ++a) {
-            lo[a] -= floor_r;
-            hi[a] += floor_r;
-        }
+}
+
+void fit_wedge(const spheres *s, const rbf_fit_cut *cut, const fit_basis *b,
+               const rbf_camera_fit_spec *spec, const rbf_fit_extent *all, rbf_fit_extent *e)
+{
+    double floor_r = floor_radius(all), c[3];
+    axis_fit fx, fy;
+    wedges(spec, e, &fx, &fy);
+    for (size_t i = 0; i < s->n; ++i) {
+        double r = fmax(sphere_at(s, i, c), floor_r);
+        if (cut->cut2 < INFINITY && dist2(c, cut->center) > cut->cut2)
+            continue;
+        axis_add(&fx, dot3(c, b->right), dot3(c, b->back), r);
+        axis_add(&fy, dot3(c, b->up), dot3(c, b->back), r);
+    }
+    e->wedge[0] = fx.a;
+    e->wedge[1] = fx.b;
+    e->wedge[2] = fy.a;
+    e->wedge[3] = fy.b;
+}
+
+rbf_status fit_finish(const rbf_camera_fit_spec *spec, const fit_basis *b, const rbf_fit_extent *e,
+                      rbf_camera *camera, size_t *outliers)
+{
+    double lo[3], hi[3], floor_r = floor_radius(e);
+    if (!(e->hi[0] >= e->lo[0]))
+        return rbf_fail(RBF_ERR_NO_PARTICLES, "camera fit: no sphere to frame");
+    for (int a = 0; a < 3; ++a) { /* one point of radius 0: a small sphere around it */
+        lo[a] = e->lo[a] - floor_r;
+        hi[a] = e->hi[a] + floor_r;
     }
     double mid[3], depth = hi[2] - lo[2], ex, ey, eb;
     for (int a = 0; a < 3; ++a)
@@ -202,17 +266,8 @@ static rbf_status fit(const spheres *s, const rbf_camera_fit_spec *spec, rbf_cam
         ey = mid[1];
         eb = hi[2] + fmax(0.5 * depth, 0.5 * h); /* rays start on the eye's plane */
     } else {
-        double t = tan(0.5 * spec->fovy_degrees * PI_D / 180.0) * spec->fill;
-        double tx = atan(t * spec->aspect), ty = atan(t);
-        axis_fit fx = {cos(tx), sin(tx), -INFINITY, -INFINITY};
-        axis_fit fy = {cos(ty), sin(ty), -INFINITY, -INFINITY};
-        for (i = 0; i < s->n; ++i) {
-            double r = fmax(sphere_at(s, i, c), floor_r);
-            if (cut2 < INFINITY && dist2(c, med) > cut2)
-                continue;
-            axis_add(&fx, dot3(c, right), dot3(c, back), r);
-            axis_add(&fy, dot3(c, up), dot3(c, back), r);
-        }
+        axis_fit fx, fy;
+        wedges(spec, e, &fx, &fy);
         ex = (fx.a - fx.b) / (2.0 * fx.cos_t / fx.sin_t);
         ey = (fy.a - fy.b) / (2.0 * fy.cos_t / fy.sin_t);
         eb = fmax(0.5 * (fx.a + fx.b), 0.5 * (fy.a + fy.b));
@@ -221,16 +276,31 @@ static rbf_status fit(const spheres *s, const rbf_camera_fit_spec *spec, rbf_cam
         camera->height = 2.0 * (eb - mid[2]) * tan(0.5 * spec->fovy_degrees * PI_D / 180.0);
     }
     for (int a = 0; a < 3; ++a) {
-        camera->eye[a] = ex * right[a] + ey * up[a] + eb * back[a];
-        camera->look_at[a] = ex * right[a] + ey * up[a] + mid[2] * back[a];
-        camera->up[a] = up[a];
+        camera->eye[a] = ex * b->right[a] + ey * b->up[a] + eb * b->back[a];
+        camera->look_at[a] = ex * b->right[a] + ey * b->up[a] + mid[2] * b->back[a];
+        camera->up[a] = b->up[a];
     }
     if (!finite3(camera->eye) || !(camera->height > 0.0) || !isfinite(camera->height))
         return rbf_fail(RBF_ERR_BAD_CAMERA, "camera fit: the spheres' extent overflows a camera "
                         "in double precision");
     if (outliers)
-        *outliers = left;
+        *outliers = (size_t)e->left;
     return rbf_ok();
+}
+
+static rbf_status fit(const spheres *s, const rbf_camera_fit_spec *spec, rbf_camera *camera,
+                      size_t *outliers)
+{
+    rbf_fit_cut cut = {{0.0, 0.0, 0.0}, INFINITY};
+    rbf_fit_extent e = rbf_fit_extent_empty();
+    fit_basis b;
+    rbf_status st;
+    if ((st = fit_setup(spec, &b)) || (!spec->keep_outliers && (st = outlier_cut(s, &cut))))
+        return st;
+    fit_extent(s, &cut, &b, &e); /* pass 1: the orthographic extent */
+    if (spec->projection == RBF_PERSPECTIVE)
+        fit_wedge(s, &cut, &b, spec, &e, &e); /* pass 2: the wedges */
+    return fit_finish(spec, &b, &e, camera, outliers);
 }
 
 rbf_camera_fit_spec rbf_camera_fit_spec_default(void)
@@ -313,8 +383,7 @@ rbf_status rbf_camera_fit_view(const char *name, const double up[3], rbf_camera_
     return rbf_ok();
 }
 
-/* The checks of rbf_camera_fit's caller arrays (what = "camera fit", ...). */
-static rbf_status check_spheres(const char *what, size_t n, const float *xyz, const float *radii,
+rbf_status fit_check_spheres(const char *what, size_t n, const float *xyz, const float *radii,
                                 float radius, float sigma)
 {
     if (n == 0)
@@ -341,32 +410,20 @@ rbf_status rbf_support_box(size_t n, const float *xyz, const float *radii, float
                            size_t *outliers)
 {
     spheres s = {n, xyz, radii, radius, NULL, sigma};
-    double med[3], cut2 = INFINITY, c[3];
-    size_t left = 0;
+    rbf_fit_cut cut = {{0.0, 0.0, 0.0}, INFINITY};
+    rbf_fit_extent e = rbf_fit_extent_empty();
     rbf_status st;
     if (!xyz || !lo || !hi)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "%s is NULL", !xyz ? "xyz" : !lo ? "lo" : "hi");
-    if ((st = check_spheres("support box", n, xyz, radii, radius, sigma)))
+    if ((st = fit_check_spheres("support box", n, xyz, radii, radius, sigma)))
         return st;
-    if (!keep_outliers && (st = outlier_cut(&s, med, &cut2)))
+    if (!keep_outliers && (st = outlier_cut(&s, &cut)))
         return st;
-    for (int a = 0; a < 3; ++a) {
-        lo[a] = INFINITY;
-        hi[a] = -INFINITY;
-    }
-    for (size_t i = 0; i < n; ++i) {
-        double r = sphere_at(&s, i, c);
-        if (cut2 < INFINITY && dist2(c, med) > cut2) {
-            ++left;
-            continue;
-        }
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = c[a] - r < lo[a] ? c[a] - r : lo[a];
-            hi[a] = c[a] + r > hi[a] ? c[a] + r : hi[a];
-        }
-    }
+    fit_extent(&s, &cut, NULL, &e);
+    memcpy(lo, e.lo, sizeof e.lo);
+    memcpy(hi, e.hi, sizeof e.hi);
     if (outliers)
-        *outliers = left;
+        *outliers = (size_t)e.left;
     return rbf_ok();
 }
 
@@ -379,7 +436,7 @@ rbf_status rbf_camera_fit(size_t n, const float *xyz, const float *radii, float 
     if (!xyz || !spec || !camera)
         return rbf_fail(RBF_ERR_NULL_ARGUMENT, "%s is NULL",
                         !xyz ? "xyz" : !spec ? "spec" : "camera");
-    if ((st = check_spheres("camera fit", n, xyz, radii, radius, sigma)))
+    if ((st = fit_check_spheres("camera fit", n, xyz, radii, radius, sigma)))
         return st;
     return fit(&s, spec, camera, outliers);
 }

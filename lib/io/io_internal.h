@@ -305,7 +305,7 @@ rbf_status io_read_trr(io_source *src, const rbf_read_options *opt, rbf_particle
 rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err);
 
-/* ------------------------------------------------------ ranges (read_range.c)
+/* ------------------------------------------------- ranges (range.c, read_range.c)
  * The particles [first, first + count) of a file (rbf_read_range), or every
  * one (whole: the plain readers, which then take exactly their old path). */
 typedef struct io_range {

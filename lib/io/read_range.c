@@ -4,38 +4,10 @@
  * by range: .rbfp (sections of fixed-size words), .npy (C-order rows, and the
  * side files of radii and values alike) and HDF5 (hyperslabs of every N-row
  * dataset). The readers are the plain ones given an io_range, so a range reads
- * exactly what the whole read holds at those rows. */
+ * exactly what the whole read holds at those rows (the range itself: range.c). */
 #include "io_internal.h"
 
 #include <string.h>
-
-io_range io_range_whole(void)
-{
-    io_range r;
-    memset(&r, 0, sizeof r);
-    r.whole = 1;
-    return r;
-}
-
-rbf_status io_range_apply(io_range *r, unsigned long long total, const rbf_read_options *opt,
-                          rbf_io_error *err)
-{
-    r->total = total;
-    if (r->whole) {
-        r->first = 0;
-        r->count = total;
-        return RBF_OK;
-    }
-    if (r->count_only)
-        return RBF_OK;
-    if (r->first > total || r->count > total - r->first)
-        return io_fail(err, RBF_ERR_BAD_PARAMETER, 0, "range: first = %llu, count = %llu "
-                       "reaches past the file's %llu particles", r->first, r->count, total);
-    if (r->count > (unsigned long long)opt->max_particles)
-        return io_fail(err, RBF_IO_ERR_TOO_LARGE, 0, "range: count = %llu exceeds "
-                       "max_particles %llu", r->count, (unsigned long long)opt->max_particles);
-    return RBF_OK;
-}
 
 int rbf_format_reads_ranges(rbf_format format)
 {
