@@ -356,6 +356,28 @@ rbf_status rbf_phi_sample(const rbf_particle_data *data, const rbf_camera *camer
                           rbf_phi_samples *out, rbf_io_error *err);
 void rbf_phi_samples_free(rbf_phi_samples *samples); /* NULL ok; leaves it empty */
 
+/* rbf_phi_sample of particles spread over several holders (the ranks of an MPI
+ * job): each sample of Phi is a sum over the particles, so every holder sums
+ * its own into a dense array with a slot for every sample, the arrays are
+ * added (an MPI_Reduce with MPI_SUM), and the sum becomes the sample set. The
+ * box is the support box of all holders' particles (rbfvol.h: rbf_fit_extent_of
+ * with spec NULL, outliers left out, combined). The samples are rbf_phi_sample's
+ * of the whole data but for the order of the sums (double rounding, before the
+ * values become floats). Doubles in a dense array: */
+size_t rbf_phi_dense_size(int res, int max_steps, uint32_t num_fields);
+/* One holder's particles rows (rows->num_fields: the whole data's; rows->n may
+ * be 0) into dense (rbf_phi_dense_size doubles, overwritten). Arguments as
+ * rbf_phi_sample, and box_lo < box_hi finite. */
+rbf_status rbf_phi_sample_part(const rbf_particle_data *rows, const rbf_camera *camera,
+                               int width, int height, float sigma, float kappa, int res,
+                               int max_steps, const double box_lo[3], const double box_hi[3],
+                               double *dense, rbf_io_error *err);
+/* The summed dense array as rbf_phi_sample's sample set (same order). */
+rbf_status rbf_phi_samples_from_dense(const double *dense, int res, int max_steps,
+                                      uint32_t num_fields, const double box_lo[3],
+                                      const double box_hi[3], rbf_phi_samples *out,
+                                      rbf_io_error *err);
+
 /* 1 if data has per-particle values of both signs (a signed quantity, such as
  * a charge); 0 otherwise (also for NULL). */
 int rbf_particle_values_signed(const rbf_particle_data *data);

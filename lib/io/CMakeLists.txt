@@ -11,7 +11,7 @@ add_library(rbfvol_io STATIC
   atom_names.c particle_data.c read_particles.c trajectory.c apply.c status_name.c
   read_xyz.c read_pdb.c read_lammps.c read_hdf5.c read_npy.c
   read_gro.c read_lammps_data.c read_dcd.c read_vasp.c read_trr.c read_xtc.c binary.c
-  formats.c colormaps.c srgb.c select.c select_parse.c element_masses.c field_sample.c auto_range.c
+  formats.c colormaps.c srgb.c select.c select_parse.c element_masses.c field_sample.c field_sample_shared.c auto_range.c
   read_rbfp.c range.c read_range.c topology.c topology_data.c read_psf.c read_prmtop.c read_netcdf.c)
 set_target_properties(rbfvol_io PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
   C_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)

@@ -182,7 +182,7 @@ static int clip(const double o[3], const double d[3], const double lo[3], const 
     return *t1 > *t0;
 }
 
-static int push(rbf_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_t field)
+int io_phi_push(rbf_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_t field)
 {
     if (s->count == *cap) {
         size_t nc = *cap ? 2 * *cap : 4096;
@@ -317,10 +317,12 @@ static void camera_basis(const rbf_camera *cam, double fwd[3], double right[3], 
     up[2] = right[0] * fwd[1] - right[1] * fwd[0];
 }
 
-/* Marches every ray of the res x res grid and keeps the nonzero Phi_m. */
+/* Marches every ray of the res x res grid and keeps the nonzero Phi_m; or, with
+ * dense set, writes every sample's Phi_m (zero or not) into sample slot k of its
+ * ray: dense[((ray * slots) + k) * num_fields + m] (field_sample_shared.c). */
 static int march(const grid *g, const cloud *p, const rbf_camera *cam, double aspect,
                  float sigma, float kappa, int res, const double lo[3], const double hi[3],
-                 rbf_phi_samples *out)
+                 rbf_phi_samples *out, double *dense, size_t slots)
 {
     double fwd[3], right[3], up[3], phi[RBF_PHI_MAX_FIELDS];
     double tanh_ = tan(0.5 * cam->fovy_degrees * PI_D / 180.0);
@@ -345,57 +347,69 @@ static int march(const grid *g, const cloud *p, const rbf_camera *cam, double as
                 d[a] /= l;
             if (!clip(o, d, lo, hi, &t0, &t1))
                 continue;
-            for (t = t0 + 0.5 * out->step; t < t1; t += out->step) {
+            size_t k = 0, ray = (size_t)j * (size_t)res + (size_t)i;
+            for (t = t0 + 0.5 * out->step; t < t1; t += out->step, ++k) {
                 double x[3];
                 uint32_t f;
                 for (a = 0; a < 3; ++a)
                     x[a] = o[a] + t * d[a];
                 eval(g, p, sigma, kappa, x, phi);
+                if (dense) {
+                    if (k < slots)
+                        memcpy(dense + (ray * slots + k) * p->num_fields, phi,
+                               p->num_fields * sizeof *phi);
+                    continue;
+                }
                 for (f = 0; f < p->num_fields; ++f)
                     if (phi[f] != 0.0 &&
-                        !push(out, &cap, (float)phi[f], (uint32_t)(j * res + i), f))
+                        !io_phi_push(out, &cap, (float)phi[f], (uint32_t)(j * res + i), f))
                         return 0;
             }
         }
     return 1;
 }
 
-rbf_status rbf_phi_sample(const rbf_particle_data *data, const rbf_camera *camera, int width,
-                          int height, float sigma, float kappa, int res, int max_steps,
-                          rbf_phi_samples *out, rbf_io_error *err)
+float io_phi_step(double lo[3], double hi[3], int max_steps)
 {
-    rbf_io_error local;
-    double lo[3], hi[3], diag = 0.0;
+    double diag = 0.0;
+    int a;
+    for (a = 0; a < 3; ++a) { /* a margin, so samples on the box's faces are inside */
+        lo[a] -= 1e-6 * (fabs(lo[a]) + 1e-30);
+        hi[a] += 1e-6 * (fabs(hi[a]) + 1e-30);
+        diag += (hi[a] - lo[a]) * (hi[a] - lo[a]);
+    }
+    return (float)(sqrt(diag) / max_steps);
+}
+
+rbf_status io_phi_run(const rbf_particle_data *data, const rbf_camera *camera, int width,
+                      int height, float sigma, float kappa, int res, int max_steps,
+                      const double box_lo[3], const double box_hi[3], rbf_phi_samples *out,
+                      double *dense, rbf_io_error *err)
+{
+    double lo[3], hi[3];
     cloud p;
     grid g;
     float *tmp = NULL;
     rbf_status st;
-    int a;
-    if (!err)
-        err = &local;
-    io_error_reset(err, NULL);
-    if (!out)
-        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "field sample: out is NULL");
     memset(out, 0, sizeof *out);
     memset(&p, 0, sizeof p);
     if ((st = check_args(data, camera, width, height, sigma, kappa, res, max_steps, &p, &tmp,
                          err)) != RBF_OK)
         return st;
-    if ((st = rbf_support_box(p.n, p.xyz, p.radii, p.radius, sigma, 0, lo, hi, NULL)) != RBF_OK) {
+    if (box_lo) { /* the box of every holder's particles (field_sample_shared.c) */
+        memcpy(lo, box_lo, sizeof lo);
+        memcpy(hi, box_hi, sizeof hi);
+    } else if ((st = rbf_support_box(p.n, p.xyz, p.radii, p.radius, sigma, 0, lo, hi, NULL)) !=
+               RBF_OK) {
         free(tmp);
         return io_fail(err, st, 0, "field sample: %s", rbf_last_error());
     }
-    for (a = 0; a < 3; ++a) {
-        lo[a] -= 1e-6 * (fabs(lo[a]) + 1e-30);
-        hi[a] += 1e-6 * (fabs(hi[a]) + 1e-30);
-        diag += (hi[a] - lo[a]) * (hi[a] - lo[a]);
-    }
-    diag = sqrt(diag);
+    out->step = io_phi_step(lo, hi, max_steps);
     memset(&g, 0, sizeof g);
     out->num_rays = res * res;
-    out->step = (float)(diag / max_steps);
     if (!grid_build(&g, &p, sigma, lo, hi) ||
-        !march(&g, &p, camera, (double)width / (double)height, sigma, kappa, res, lo, hi, out)) {
+        !march(&g, &p, camera, (double)width / (double)height, sigma, kappa, res, lo, hi, out,
+               dense, (size_t)max_steps + 2)) {
         free(g.start);
         free(g.ids);
         free(tmp);
@@ -406,6 +420,20 @@ rbf_status rbf_phi_sample(const rbf_particle_data *data, const rbf_camera *camer
     free(g.ids);
     free(tmp);
     return RBF_OK;
+}
+
+rbf_status rbf_phi_sample(const rbf_particle_data *data, const rbf_camera *camera, int width,
+                          int height, float sigma, float kappa, int res, int max_steps,
+                          rbf_phi_samples *out, rbf_io_error *err)
+{
+    rbf_io_error local;
+    if (!err)
+        err = &local;
+    io_error_reset(err, NULL);
+    if (!out)
+        return io_fail(err, RBF_ERR_NULL_ARGUMENT, 0, "field sample: out is NULL");
+    return io_phi_run(data, camera, width, height, sigma, kappa, res, max_steps, NULL, NULL, out,
+                      NULL, err);
 }
 
 void rbf_phi_samples_free(rbf_phi_samples *s)

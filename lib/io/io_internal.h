@@ -341,4 +341,19 @@ rbf_status io_netcdf_frames(const char *path, size_t *frames, rbf_io_error *err)
 rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err);
 
+/* ------------------------------------------------------ Phi samples (field_sample.c)
+ * rbf_phi_sample's steps, shared with the sampling of particles spread over
+ * holders (field_sample_shared.c). */
+/* Widens the support box [lo, hi] by the sampler's margin; the step along rays. */
+float io_phi_step(double lo[3], double hi[3], int max_steps);
+/* Samples data through camera in the box [box_lo, box_hi] (NULL: data's own
+ * support box): the nonzero Phi into out, or with dense set every sample's Phi
+ * into its slot (max_steps + 2 slots per ray, num_fields doubles each). */
+rbf_status io_phi_run(const rbf_particle_data *data, const rbf_camera *camera, int width,
+                      int height, float sigma, float kappa, int res, int max_steps,
+                      const double box_lo[3], const double box_hi[3], rbf_phi_samples *out,
+                      double *dense, rbf_io_error *err);
+/* Appends one sample to s (capacity *cap); 0 when out of memory. */
+int io_phi_push(rbf_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_t field);
+
 #endif

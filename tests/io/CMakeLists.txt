@@ -3,7 +3,7 @@ find_package(cmocka REQUIRED) # sets CMOCKA_LIBRARIES and CMOCKA_INCLUDE_DIR
 find_package(HDF5 REQUIRED COMPONENTS C) # test_io_hdf5 writes its own snapshots
 
 foreach(name xyz pdb lammps npy hdf5 colormaps samples trajectory gro_data double attribute
-    formats dcd vasp trr xtc select virtual_sites lammps_masses last_error auto_range rbfp range)
+    formats dcd vasp trr xtc select virtual_sites lammps_masses last_error auto_range rbfp range phi_shared)
   add_executable(test_io_${name} test_io_${name}.c)
   target_include_directories(test_io_${name} PRIVATE ${CMOCKA_INCLUDE_DIR})
   target_link_libraries(test_io_${name} PRIVATE rbfvol_io ${CMOCKA_LIBRARIES} m)
