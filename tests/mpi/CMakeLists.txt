@@ -72,6 +72,10 @@ else()
 endif()
 rbf_add_mpi_test(mpi_failure)
 rbf_add_mpi_test(mpi_projection)
+# Every rank reads its own slice of a .rbfp (rbf_read_range) and the camera fit,
+# support box and Phi samples are computed collectively: equal to the whole read's.
+rbf_add_mpi_test(mpi_parallel_read)
+target_link_libraries(test_mpi_parallel_read PRIVATE rbfvol_io)
 
 # The command line: rbfrender-mpi against rbfrender with the same options, and
 # refused options / a missing file failing on every rank (test_rbfrender_mpi.sh).
