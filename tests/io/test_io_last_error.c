@@ -154,6 +154,16 @@ static void trajectories(void **state)
     CHECK(rbf_count_frames(NULL, NULL, &n, NULL), RBF_ERR_NULL_ARGUMENT, NULL, "path", NULL);
     CHECK(rbf_count_frames(missing_path(), NULL, &n, &e), RBF_IO_ERR_OPEN, &e,
           "no_such_file.xyz", NULL);
+    /* slices of a file (rbf_read_range): a text format cannot be read by range */
+    CHECK(rbf_read_count(one, NULL, NULL, &e), RBF_ERR_NULL_ARGUMENT, &e, "count", NULL);
+    CHECK(rbf_read_count(missing_path(), NULL, &n, NULL), RBF_IO_ERR_OPEN, NULL,
+          "no_such_file.xyz", NULL);
+    CHECK(rbf_read_count(one, NULL, &n, &e), RBF_IO_ERR_FORMAT, &e, "one_frame.xyz",
+          "not read by range");
+    CHECK(rbf_read_range(NULL, NULL, 0, 1, &d, &e), RBF_ERR_NULL_ARGUMENT, &e, "path", NULL);
+    CHECK(rbf_read_range(one, NULL, 0, 1, NULL, NULL), RBF_ERR_NULL_ARGUMENT, NULL, "out", NULL);
+    CHECK(rbf_read_range(one, NULL, 0, 1, &d, NULL), RBF_IO_ERR_FORMAT, NULL, "one_frame.xyz",
+          "not read by range");
     remove(one);
     remove(bad);
 }
