@@ -250,6 +250,31 @@ rbf_status rbf_particle_data_wrap(rbf_particle_data *data, rbf_io_error *err);
 rbf_status rbf_particle_data_replicate(rbf_particle_data *data, const unsigned counts[3],
                                        size_t max_particles, rbf_io_error *err);
 
+/* Slices of a file, for processes that each read their own share (rbfrender-mpi,
+ * docs/distributed.md). Formats whose particle i lies at a place known from the
+ * header: RBF_FORMAT_RAW (.rbfp), RBF_FORMAT_NPY (positions, and the npy_radii
+ * and npy_values side files alike; not npy_fields, whose number of fields needs
+ * every id) and RBF_FORMAT_HDF5 (a hyperslab of every N-row dataset of the part
+ * type: Coordinates, SmoothingLength, Masses, Density, the value, radius and
+ * attribute columns). rbf_format_reads_ranges says which (1) and which not (0). */
+int rbf_format_reads_ranges(rbf_format format);
+/* The file's particle count from its header (HDF5: the rows of Coordinates),
+ * without reading the particles. A format not read by range is RBF_IO_ERR_FORMAT
+ * with a message saying so; the other errors as rbf_read_particles. */
+rbf_status rbf_read_count(const char *path, const rbf_read_options *opt, size_t *count,
+                          rbf_io_error *err);
+/* Reads particles [first, first + count) of path: the same numbers as those rows
+ * of rbf_read_particles (a concatenation of ranges is the whole read, bit for
+ * bit), with num_fields, field names and constants as the whole read has them;
+ * error lines count from the file's first particle. opt->max_particles bounds
+ * count, not the file. first + count beyond the file's count is
+ * RBF_ERR_BAD_PARAMETER naming first and count; count 0 checks the file and
+ * first and returns an empty *out (n = 0, nothing allocated). options.select and
+ * options.topology are refused (RBF_ERR_BAD_PARAMETER naming them), and so is
+ * a format not read by range (RBF_IO_ERR_FORMAT). */
+rbf_status rbf_read_range(const char *path, const rbf_read_options *opt, size_t first,
+                          size_t count, rbf_particle_data *out, rbf_io_error *err);
+
 /* Selections (docs/selections.md): compile once, apply to any number of frames. */
 typedef struct rbf_selection rbf_selection;
 /* Compiles text. A malformed one is RBF_IO_ERR_SELECTION with a message naming the
@@ -360,6 +385,28 @@ rbf_status rbf_phi_sample(const rbf_particle_data *data, const rbf_camera *camer
                           int height, float sigma, float kappa, int res, int max_steps,
                           rbf_phi_samples *out, rbf_io_error *err);
 void rbf_phi_samples_free(rbf_phi_samples *samples); /* NULL ok; leaves it empty */
+
+/* rbf_phi_sample of particles spread over several holders (the ranks of an MPI
+ * job): each sample of Phi is a sum over the particles, so every holder sums
+ * its own into a dense array with a slot for every sample, the arrays are
+ * added (an MPI_Reduce with MPI_SUM), and the sum becomes the sample set. The
+ * box is the support box of all holders' particles (rbfvol.h: rbf_fit_extent_of
+ * with spec NULL, outliers left out, combined). The samples are rbf_phi_sample's
+ * of the whole data but for the order of the sums (double rounding, before the
+ * values become floats). Doubles in a dense array: */
+size_t rbf_phi_dense_size(int res, int max_steps, uint32_t num_fields);
+/* One holder's particles rows (rows->num_fields: the whole data's; rows->n may
+ * be 0) into dense (rbf_phi_dense_size doubles, overwritten). Arguments as
+ * rbf_phi_sample, and box_lo < box_hi finite. */
+rbf_status rbf_phi_sample_part(const rbf_particle_data *rows, const rbf_camera *camera,
+                               int width, int height, float sigma, float kappa, int res,
+                               int max_steps, const double box_lo[3], const double box_hi[3],
+                               double *dense, rbf_io_error *err);
+/* The summed dense array as rbf_phi_sample's sample set (same order). */
+rbf_status rbf_phi_samples_from_dense(const double *dense, int res, int max_steps,
+                                      uint32_t num_fields, const double box_lo[3],
+                                      const double box_hi[3], rbf_phi_samples *out,
+                                      rbf_io_error *err);
 
 /* 1 if data has per-particle values of both signs (a signed quantity, such as
  * a charge); 0 otherwise (also for NULL). */

@@ -315,6 +315,29 @@ rbf_status io_read_trr(io_source *src, const rbf_read_options *opt, rbf_particle
 /* The raw .rbfp layout (read_rbfp.c). */
 rbf_status io_read_rbfp(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err);
+
+/* ------------------------------------------------- ranges (range.c, read_range.c)
+ * The particles [first, first + count) of a file (rbf_read_range), or every
+ * one (whole: the plain readers, which then take exactly their old path). */
+typedef struct io_range {
+    int whole;                       /* 1: every particle, read in order */
+    int count_only;                  /* 1: the reader stops after setting total */
+    unsigned long long first, count; /* set from total when whole */
+    unsigned long long total;        /* out: the file's particle count */
+} io_range;
+
+io_range io_range_whole(void);
+/* Once the reader knows the file's total: records it, and for a range checks
+ * first + count <= total (RBF_ERR_BAD_PARAMETER naming first and count) and
+ * count <= max_particles (RBF_IO_ERR_TOO_LARGE); for whole sets [0, total). */
+rbf_status io_range_apply(io_range *r, unsigned long long total, const rbf_read_options *opt,
+                          rbf_io_error *err);
+rbf_status io_read_rbfp_range(io_source *src, const rbf_read_options *opt, io_range *r,
+                              rbf_particle_data *out, rbf_io_error *err);
+rbf_status io_read_npy_range(io_source *src, const char *path, const rbf_read_options *opt,
+                             io_range *r, rbf_particle_data *out, rbf_io_error *err);
+rbf_status io_read_hdf5_range(const char *path, const rbf_read_options *opt, io_range *r,
+                              rbf_particle_data *out, rbf_io_error *err);
 rbf_status io_read_xtc(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
                        rbf_io_error *err);
 rbf_status io_read_poscar(io_source *src, const rbf_read_options *opt, rbf_particle_data *out,
@@ -332,8 +355,26 @@ rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_parti
                         rbf_io_error *err);
 rbf_status io_read_hdf5_file(const char *path, const rbf_read_options *opt,
                              rbf_particle_data *out, rbf_io_error *err);
+/* The pieces of the snapshot path belongs to (NumFilesPerSnapshot), 1 for a
+ * one-file snapshot or a header that cannot be read (its reader says why). */
+long long io_hdf5_pieces(const char *path, int part_type);
 /* 1 if path names no file but is the STEM of a multi-file snapshot whose piece
  * STEM.0.hdf5 (or .0.h5) exists: its name goes into first (size bytes). */
 int io_hdf5_first_piece(const char *path, char *first, size_t size);
+
+/* ------------------------------------------------------ Phi samples (field_sample.c)
+ * rbf_phi_sample's steps, shared with the sampling of particles spread over
+ * holders (field_sample_shared.c). */
+/* Widens the support box [lo, hi] by the sampler's margin; the step along rays. */
+float io_phi_step(double lo[3], double hi[3], int max_steps);
+/* Samples data through camera in the box [box_lo, box_hi] (NULL: data's own
+ * support box): the nonzero Phi into out, or with dense set every sample's Phi
+ * into its slot (max_steps + 2 slots per ray, num_fields doubles each). */
+rbf_status io_phi_run(const rbf_particle_data *data, const rbf_camera *camera, int width,
+                      int height, float sigma, float kappa, int res, int max_steps,
+                      const double box_lo[3], const double box_hi[3], rbf_phi_samples *out,
+                      double *dense, rbf_io_error *err);
+/* Appends one sample to s (capacity *cap); 0 when out of memory. */
+int io_phi_push(rbf_phi_samples *s, size_t *cap, float v, uint32_t ray, uint32_t field);
 
 #endif

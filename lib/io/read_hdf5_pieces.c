@@ -260,6 +260,20 @@ static rbf_status read_pieces(const char *path, const rbf_read_options *opt, lon
     return st;
 }
 
+long long io_hdf5_pieces(const char *path, int part_type)
+{
+    H5E_auto2_t print;
+    void *print_data;
+    h5_header h;
+    rbf_io_error ignored;
+    rbf_status st;
+    H5Eget_auto2(H5E_DEFAULT, &print, &print_data);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    st = read_header(path, part_type, &h, &ignored);
+    H5Eset_auto2(H5E_DEFAULT, print, print_data);
+    return st == RBF_OK && h.files > 1 ? h.files : 1;
+}
+
 rbf_status io_read_hdf5(const char *path, const rbf_read_options *opt, rbf_particle_data *out,
                         rbf_io_error *err)
 {
