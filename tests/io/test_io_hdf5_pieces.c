@@ -182,6 +182,18 @@ static void test_refusals(void **state)
     assert_non_null(strstr(e.message, "hold 12 particles of part type 0, the Header's "
                                       "NumPart_Total says 13"));
     assert_null(d.xyz);
+    /* a range of one piece is not that range of the snapshot: refused, for the
+     * count too (a one-file snapshot is read by range, io_range) */
+    {
+        size_t n = 0;
+        assert_int_equal(rbf_read_range(in_dir("snap_004.1.hdf5"), &o, 0, 1, &d, &e),
+                         RBF_IO_ERR_FORMAT);
+        assert_non_null(strstr(e.message, "in 3 files is not read by range"));
+        assert_int_equal(rbf_read_count(in_dir("snap_004.0.hdf5"), &o, &n, &e),
+                         RBF_IO_ERR_FORMAT);
+        assert_int_equal(rbf_read_count(in_dir("single_004.hdf5"), &o, &n, &e), RBF_OK);
+        assert_int_equal(n, 12);
+    }
     unlink(p0);
     unlink(p1);
     unlink(renamed);
