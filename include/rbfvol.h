@@ -544,6 +544,17 @@ typedef struct rbf_error_plan {
     int pilot_renders, pilot_width, pilot_height;
     double min_radius;  /* the smallest radius on screen (of a particle some ray of the
                            image passes within sigma radii of): the first dt is half of it */
+    /* the pilots' work summed, with params.count_work (else 0): compare with a frame's
+       rbf_render_stats to see what planning costs */
+    uint64_t pilot_evaluations, pilot_kernel_slots, pilot_samples;
+    /* what the plan was made for, which rbf_error_plan_still_valid compares */
+    int width, height;          /* the image's size */
+    uint64_t fingerprint;       /* of the transfer functions and the parameters the plan keeps */
+    size_t num_particles;
+    uint32_t num_fields;
+    double extent;              /* diagonal of the box of the particle centres */
+    double max_radius, abs_value_sum, abs_column_sum; /* sum |k_i| and sum |k_i| r_i */
+    double footprint;           /* a pixel's width at the centre of that box (world units) */
 } rbf_error_plan;
 
 /* Chooses alpha_ext, exp_mode, sigma and dt for params->target_error (the
@@ -555,6 +566,23 @@ typedef struct rbf_error_plan {
 rbf_status rbf_plan_target_error(const rbf_scene *scene, const rbf_camera *camera,
                                  const rbf_tfn *tfns, int num_tfns, const rbf_render_params *params,
                                  rbf_render_params *out, rbf_error_plan *plan);
+
+/* Whether `plan` (from rbf_plan_target_error) still holds for this scene, camera,
+ * transfer functions and params (as given to the planner, target_error set), so that
+ * the frames of a trajectory or an orbit render its settings without planning again
+ * (docs/accuracy.md "Reusing a plan"). *valid = 1 when: the image size, the transfer
+ * functions and every parameter but the four the plan sets are the same; the scene has
+ * as many particles and fields; its box of centres (diagonal), largest radius, sum |k_i|
+ * and sum |k_i| r_i are each within RBF_PLAN_TOLERANCE (relative) of the planned ones;
+ * a pixel's width at the box centre is too (camera distance, field of view, zoom); and
+ * no particle smaller than the plan's smallest radius on screen is reached by a ray
+ * (dt was chosen from it). Else *valid = 0 and *reason (if not NULL) names the first
+ * rule that failed (a static string). Costs a pass over the radii below that radius. */
+#define RBF_PLAN_TOLERANCE 0.05
+rbf_status rbf_error_plan_still_valid(const rbf_error_plan *plan, const rbf_scene *scene,
+                                      const rbf_camera *camera, const rbf_tfn *tfns,
+                                      int num_tfns, const rbf_render_params *params, int *valid,
+                                      const char **reason);
 
 /* ------------------------------------------------------------- projection */
 /* Projection mode (docs/accuracy.md): per pixel and field, the line integral

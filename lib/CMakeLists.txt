@@ -13,6 +13,8 @@ add_library(rbfvol STATIC
   frame/frame.c frame/framebuffer.c frame/rays.c frame/tfn.c frame/steps.c frame/truncation.c
   render/render.c render/frame_render.c render/projection.c render/grid.c
   planner/target_error.c
+  planner/screen_radius.c
+  planner/plan_reuse.c
   reference/reference.c reference/reference_projection.c
   params/params.c params/enum_names.c
   bricks/kdtree.c bricks/brick.c bricks/brick_render.c bricks/composite.c

@@ -4,7 +4,7 @@
 # double 1e-6 and refused it), the float below it refused by the option check;
 # a target the planner cannot reach renders with a warning on stderr naming the
 # target and the prediction (printed whatever --quiet says), a reachable one
-# warns not.
+# warns not; --all-frames plans again only when the plan no longer holds.
 # usage: test_target_error_cli.sh PATH/TO/rbfrender WORKDIR
 set -u
 R="$1"
@@ -34,5 +34,21 @@ else
 fi
 "$R" $TINY --target-error 1e-2 -o "$D/b.png" >"$D/stdout.txt" 2>"$D/stderr.txt"
 grep -q "warning" "$D/stderr.txt" && fail "reachable target 1e-2: warned" || pass "reachable target: no warning"
+
+# --all-frames with a target plans once while the plan holds (rbf_error_plan_still_valid):
+# MgO's 5 frames keep their box and radii; cell_mda.dcd's 7 atoms spread from frame to
+# frame, so each frame plans again and says why
+DATA="$(dirname "$0")/../io/data"
+mkdir -p "$D/traj"
+"$R" --file "$DATA/XDATCAR_mgo" --width 48 --height 40 --threads 2 --all-frames \
+  --target-error 1e-2 -o "$D/traj/m.png" >"$D/stdout.txt" 2>&1
+grep -q "^plans       1 for 5 frames" "$D/stdout.txt" && pass "MgO trajectory: one plan" \
+  || { fail "MgO trajectory: not one plan"; cat "$D/stdout.txt"; }
+"$R" --file "$DATA/cell_mda.dcd" --radius 1 --width 48 --height 40 --threads 2 --all-frames \
+  --target-error 1e-2 -o "$D/traj/c.png" >"$D/stdout.txt" 2>&1
+grep -q "^plans       4 for 4 frames" "$D/stdout.txt" && pass "spreading DCD: a plan per frame" \
+  || { fail "spreading DCD: not a plan per frame"; cat "$D/stdout.txt"; }
+grep -q "^plan        frame 3: planned again (the scene's extent changed)" "$D/stdout.txt" \
+  && pass "spreading DCD: says why it plans again" || fail "spreading DCD: no reason"
 
 [ "$fails" -eq 0 ] || { echo "$fails failure(s)"; exit 1; }

@@ -132,6 +132,7 @@ static int plan_target(options *o, bench_scene *s, const rbf_scene *scene)
 {
     rbf_render_params want = s->params, chosen;
     want.target_error = (float)s->target_error;
+    want.count_work = 1; /* the pilots' work, reported against a frame's */
     progress("planning settings for max abs error %g", s->target_error);
     const double c0 = cpu_ms(), t0 = now_ms();
     if (rbf_plan_target_error(scene, &s->camera, s->views, s->num_tfns, &want, &chosen,
@@ -140,6 +141,18 @@ static int plan_target(options *o, bench_scene *s, const rbf_scene *scene)
     s->plan_ms = now_ms() - t0;
     s->plan_cpu_ms = cpu_ms() - c0;
     s->params = chosen;
+    { /* one frame at the chosen settings, for the planning's CPU time against a frame's */
+        rbf_framebuffer *fb = NULL;
+        if (rbf_framebuffer_create(chosen.width, chosen.height, &fb) != RBF_OK)
+            return lib_error("rbf_framebuffer_create");
+        const double c1 = cpu_ms();
+        const rbf_status st = rbf_render(scene, &s->camera, s->views, s->num_tfns, &chosen, fb,
+                                         NULL);
+        s->plan_frame_cpu_ms = cpu_ms() - c1;
+        rbf_framebuffer_release(fb);
+        if (st != RBF_OK)
+            return lib_error("rbf_render");
+    }
     snprintf(s->dt_note, sizeof s->dt_note, "--target-error %g", s->target_error);
     if (!o->set_conv) { /* the converged image the target is defined against */
         o->set_conv = 1;

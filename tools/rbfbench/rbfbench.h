@@ -108,6 +108,7 @@ typedef struct bench_scene {
     double target_error;       /* --target-error: plan the settings (0 = off) */
     rbf_error_plan plan;       /* what the plan chose */
     double plan_ms, plan_cpu_ms; /* what planning took (wall, process CPU), once */
+    double plan_frame_cpu_ms;    /* process CPU of one frame at the plan's settings */
     int drop_staged;           /* --drop-staged */
     size_t full_n;             /* --subset: the particles of the whole scene (0: no subset) */
     char name[64];             /* scene kind or file name */

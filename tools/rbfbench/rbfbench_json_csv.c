@@ -125,6 +125,9 @@ static void json_sweep_target_error(FILE *f, const run_info *ri)
         json_num(f, s->plan_ms);
         fprintf(f, ", \"plan_cpu_ms\": ");
         json_num(f, s->plan_cpu_ms);
+        fprintf(f, ", \"pilot_evaluations\": %llu, \"pilot_kernel_slots\": %llu",
+                (unsigned long long)s->plan.pilot_evaluations,
+                (unsigned long long)s->plan.pilot_kernel_slots);
         fprintf(f, "}");
     } else {
         fprintf(f, "null");

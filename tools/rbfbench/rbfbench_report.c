@@ -150,8 +150,10 @@ static void print_header(FILE *f, const run_info *ri)
                 s->plan.pilot_height, s->plan.min_radius);
     if (s->target_error > 0.0)
         fprintf(f, "planning  %.1f ms wall, %.1f ms CPU, once (the frames below render the "
-                   "chosen settings; rbf_render with target_error plans at every call)\n",
-                s->plan_ms, s->plan_cpu_ms);
+                   "chosen settings; rbf_render with target_error plans at every call); "
+                   "process CPU %.3f of one frame's at those settings (%.1f ms)\n",
+                s->plan_ms, s->plan_cpu_ms, s->plan_cpu_ms / s->plan_frame_cpu_ms,
+                s->plan_frame_cpu_ms);
     fprintf(f, "timing    %d timed frames per variant after 1 warm-up, variants alternated "
                "round-robin; kernel rate: median of %d x %.2g s\n",
             o->frames, KERNEL_REPS, o->kernel_seconds);
@@ -184,6 +186,15 @@ static void print_backends(FILE *f, const run_info *ri, const variant *v, int nv
     if (s->target_error > 0.0) /* what a frame that plans costs more */
         fprintf(f, "\nplanning / median frame (%s): %.3f wall\n",
                 rbf_isa_name(v[nv - 1].params.isa), s->plan_ms / v[nv - 1].median);
+    if (s->target_error > 0.0 && v[nv - 1].stats.kernel_slots > 0) /* by counting, not timing */
+        fprintf(f, "planning work / frame's (%s): %.3f of the kernel slots (%llu), %.3f of the "
+                   "evaluations (%llu), %.3f of the samples\n",
+                rbf_isa_name(v[nv - 1].params.isa),
+                (double)s->plan.pilot_kernel_slots / (double)v[nv - 1].stats.kernel_slots,
+                (unsigned long long)s->plan.pilot_kernel_slots,
+                (double)s->plan.pilot_evaluations / (double)v[nv - 1].stats.evaluations,
+                (unsigned long long)s->plan.pilot_evaluations,
+                (double)s->plan.pilot_samples / (double)v[nv - 1].stats.samples);
     fprintf(f, "\nper frame: %llu samples, %llu evaluations (%.2f per sample), %llu "
                "particles added, %llu nodes visited, %llu passes (%s)\n",
             (unsigned long long)v[nv - 1].stats.samples,

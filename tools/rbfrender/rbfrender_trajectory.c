@@ -23,7 +23,45 @@ typedef struct trajectory_run {
     rbf_bvh_quality quality;
     size_t first, count;
     double *bvh_ms, *render_ms;
+    /* --target-error: the plan the frames render while it holds (planned again when not) */
+    rbf_error_plan plan;
+    int has_plan;
+    size_t plans;
 } trajectory_run;
+
+/* The settings of frame f: with a target, the plan's while
+ * rbf_error_plan_still_valid says it holds for this frame, else a new plan's. */
+static rbf_status frame_params(trajectory_run *run, const rbf_scene *scene, size_t f,
+                               rbf_render_params *p)
+{
+    const rbft_desc *d = run->d;
+    rbf_status st = RBF_OK;
+    const char *why = NULL;
+    int valid = 0;
+    *p = run->params;
+    if (run->params.target_error <= 0.0f)
+        return RBF_OK;
+    if (run->has_plan)
+        st = rbf_error_plan_still_valid(&run->plan, scene, &d->camera, run->views, run->num_tfns,
+                                        &run->params, &valid, &why);
+    if (st == RBF_OK && !valid) {
+        rbf_render_params chosen;
+        st = rbf_plan_target_error(scene, &d->camera, run->views, run->num_tfns, &run->params,
+                                   &chosen, &run->plan);
+        if (st == RBF_OK) {
+            if (run->has_plan && !run->bar)
+                say("plan        frame %zu: planned again (%s)\n", f, why);
+            run->has_plan = 1;
+            ++run->plans;
+        }
+    }
+    p->dt = run->plan.dt; /* what rbf_plan_target_error's out holds */
+    p->sigma = run->plan.sigma;
+    p->alpha_ext = run->plan.alpha_ext;
+    p->exp_mode = run->plan.exp_mode;
+    p->target_error = 0.0f;
+    return st;
+}
 
 /* Frame f: read, checked, built, rendered and written. Returns 0 or an exit code. */
 static int render_one_frame(trajectory_run *run, size_t f)
@@ -34,6 +72,7 @@ static int render_one_frame(trajectory_run *run, size_t f)
     rbf_scene *scene = NULL;
     rbf_scene_info info;
     rbf_render_stats stats;
+    rbf_render_params params;
     rbft_error e;
     rbf_status st;
     char path[RBFT_PATH_LEN + 64];
@@ -68,13 +107,14 @@ static int render_one_frame(trajectory_run *run, size_t f)
     if (st == RBF_OK)
         st = rbf_scene_get_info(scene, &info);
     if (st == RBF_OK)
-        st = rbf_render(scene, &d->camera, run->views, run->num_tfns, &run->params, run->fb,
-                        &stats);
+        st = frame_params(run, scene, f, &params);
+    if (st == RBF_OK)
+        st = rbf_render(scene, &d->camera, run->views, run->num_tfns, &params, run->fb, &stats);
     rbf_scene_release(scene);
-    if (st == RBF_OK) {
+    if (st == RBF_OK && run->params.target_error > 0.0f) {
         char which[48];
         snprintf(which, sizeof which, "frame %zu: ", f);
-        warn_missed_target(run->params.target_error, stats.predicted_error, which);
+        warn_missed_target(run->params.target_error, run->plan.predicted, which);
     }
     if (st != RBF_OK) {
         rbft_particles_free(&p);
@@ -150,6 +190,8 @@ int render_trajectory(const options *o, const rbft_desc *d, rbft_analysis *a)
     run.quality = quality;
     run.first = first;
     run.count = count;
+    run.has_plan = 0;
+    run.plans = 0;
     run.bvh_ms = (double *)calloc(frames, sizeof *run.bvh_ms);
     run.render_ms = (double *)calloc(frames, sizeof *run.render_ms);
     st = rbf_framebuffer_create(d->params.width, d->params.height, &run.fb);
@@ -167,6 +209,9 @@ int render_trajectory(const options *o, const rbft_desc *d, rbft_analysis *a)
             "(reading included)\n",
             count, median(run.bvh_ms + first, count), median(run.render_ms + first, count),
             total * 1e-3);
+        if (run.params.target_error > 0.0f)
+            say("plans       %zu for %zu frames (a plan is kept while "
+                "rbf_error_plan_still_valid holds)\n", run.plans, count);
     }
     if (d->output[0]) {
         char pattern[RBFT_PATH_LEN + 64];

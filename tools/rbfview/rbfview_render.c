@@ -34,7 +34,38 @@ struct rbfv_renderer {
     int fresh;
     uint64_t full_generation;
     int has_full;
+    /* --target-error: the full and the coarse frames' plans (their sizes differ),
+     * kept while rbf_error_plan_still_valid holds (the render thread's) */
+    rbf_error_plan plan[2];
+    int has_plan[2];
+    unsigned plans;
 };
+
+/* With a target, p's settings from the plan of its size (slot), planned again
+ * when the orbit, zoom or a changed parameter leaves it invalid. */
+static rbf_status planned_params(rbfv_renderer *r, const rbf_scene *scene, const rbf_tfn *views,
+                                 int n, int slot, rbf_render_params *p)
+{
+    rbf_status st = RBF_OK;
+    int valid = 0;
+    if (p->target_error <= 0.0f)
+        return RBF_OK;
+    if (r->has_plan[slot])
+        st = rbf_error_plan_still_valid(&r->plan[slot], scene, &r->job.camera, views, n, p,
+                                        &valid, NULL);
+    if (st == RBF_OK && !valid) {
+        rbf_render_params chosen;
+        st = rbf_plan_target_error(scene, &r->job.camera, views, n, p, &chosen, &r->plan[slot]);
+        r->has_plan[slot] = st == RBF_OK;
+        r->plans += st == RBF_OK;
+    }
+    p->dt = r->plan[slot].dt; /* what rbf_plan_target_error's out holds */
+    p->sigma = r->plan[slot].sigma;
+    p->alpha_ext = r->plan[slot].alpha_ext;
+    p->exp_mode = r->plan[slot].exp_mode;
+    p->target_error = 0.0f;
+    return st;
+}
 
 static uint8_t encode(const uint8_t *lut, float v)
 {
@@ -102,9 +133,14 @@ static void render_job(rbfv_renderer *r, const rbf_scene *scene)
     p.height = (p.height + j->scale - 1) / j->scale;
     p.dt *= j->dt_factor;
     p.count_work = 1; /* the overlay's evaluations/s; the image is the same bit for bit */
+    const float target = p.target_error;
     st = ensure_fb(fb, p.width, p.height);
     if (st == RBF_OK)
+        st = planned_params(r, scene, views, n, full ? 0 : 1, &p);
+    if (st == RBF_OK)
         st = rbf_render(scene, &j->camera, views, n, &p, *fb, &stats);
+    if (st == RBF_OK && target > 0.0f) /* as rbf_render reports it when it plans */
+        stats.predicted_error = r->plan[full ? 0 : 1].predicted;
 
     pthread_mutex_lock(&r->lock);
     r->done.status = st;
@@ -126,6 +162,7 @@ static void render_job(rbfv_renderer *r, const rbf_scene *scene)
     r->done.generation = j->generation;
     r->done.scale = j->scale;
     r->done.dt_factor = j->dt_factor;
+    r->done.plans = r->plans;
     r->fresh = 1;
     if (full && st == RBF_OK) {
         r->has_full = 1;

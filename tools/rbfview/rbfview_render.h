@@ -32,6 +32,8 @@ typedef struct rbfv_frame {
     uint64_t generation;
     int scale;
     float dt_factor;
+    unsigned plans;    /* with a target error: plans made so far (a plan is kept while it
+                          holds: rbf_error_plan_still_valid) */
 } rbfv_frame;
 
 typedef struct rbfv_renderer rbfv_renderer;

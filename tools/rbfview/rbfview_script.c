@@ -195,6 +195,9 @@ static int spin_step(rbfv_script *s, rbfv_viewer *v, double now)
         printf("spin        process CPU %.1f ms per moving frame (%.1f ms over %d render threads)\n",
                n ? cpu / n : 0.0, n && v->shown.stats.threads ? cpu / n / v->shown.stats.threads : 0.0,
                v->shown.stats.threads);
+        if (v->desc.params.target_error > 0.0f)
+            printf("spin        %u plan(s) for the target error so far (kept while valid)\n",
+                   v->shown.plans);
     }
     s->spin_until = 0.0;
     return 0;
