@@ -6,7 +6,8 @@
 # Likewise with lighting, balls, colour by attribute and hidden fields on; a
 # file's first view and colour by a file column against rbfrender's render.
 # A second session exercises every key, resizing, a trajectory, switching
-# files and scenes, and quitting while a frame renders; a bad script is exit 2.
+# files and scenes, and quitting while a frame renders; a bad script is exit 2;
+# an orbit with a target error plans once per image size, not per frame.
 # usage: test_rbfview.sh RBFVIEW RBFRENDER DATADIR WORKDIR
 set -u
 V="$1"; R="$2"; DATA="$3"; D="$4"
@@ -198,6 +199,19 @@ expect_rc 0 "set kernel, buffer_len, opacity" run_view $SMALL --script "$D/setke
 [ -s "$D/setkeys.png" ] && pass "set keys: screenshot written" || fail "set keys: screenshot written"
 expect_rc 2 "--sigma 2000" "$V" $SMALL --sigma 2000
 has "must be in (0, 1000\]" "rbfview --sigma 2000: the library's range"
+
+# --target-error while orbiting: a plan per image size (the full frame and the coarse
+# ones shown while moving), kept while rbf_error_plan_still_valid holds; six orbit
+# steps, each refined to the full frame, would plan at least six times without it
+printf 'wait\ndrag 20 0\nwait\ndrag 20 0\nwait\ndrag 20 0\nwait\ndrag 20 0\nwait\ndrag 20 0\nwait\ndrag 20 0\nwait\nspin 1\nwait\nquit\n' >"$D/target_orbit.txt"
+expect_rc 0 "orbit with --target-error" run_view --scene clustered --n 2000 --width 96 \
+  --height 96 --threads 2 --target-error 1e-2 --script "$D/target_orbit.txt"
+plans=$(sed -n 's/^spin  *\([0-9]*\) plan(s) for the target error.*/\1/p' "$D/out.txt")
+if [ -n "$plans" ] && [ "$plans" -ge 1 ] && [ "$plans" -lt 6 ]; then
+  pass "orbit with --target-error: $plans plan(s) for six orbit steps"
+else
+  fail "orbit with --target-error: plans '$plans'"; cat "$D/out.txt"
+fi
 
 if [ "$fails" -eq 0 ]; then echo "rbfview: all passed"; exit 0; fi
 echo "rbfview: $fails failed"

@@ -14,6 +14,8 @@
  * writer stores but where that lies within 0.03 of a rounding boundary (4096
  * entries: one step off for 5% of values, most in dark tones). */
 #define LUT_SIZE 65536
+/* plans kept, one per image size: the full frame and the coarse scales */
+#define PLANS 8
 
 struct rbfv_renderer {
     pthread_t thread;
@@ -34,22 +36,36 @@ struct rbfv_renderer {
     int fresh;
     uint64_t full_generation;
     int has_full;
-    /* --target-error: the full and the coarse frames' plans (their sizes differ),
-     * kept while rbf_error_plan_still_valid holds (the render thread's) */
-    rbf_error_plan plan[2];
-    int has_plan[2];
+    /* --target-error: a plan per image size (the full frame and the coarse ones
+     * shown while the camera moves), kept while rbf_error_plan_still_valid holds
+     * (the render thread's) */
+    rbf_error_plan plan[PLANS];
+    int has_plan[PLANS], next_plan;
     unsigned plans;
 };
 
-/* With a target, p's settings from the plan of its size (slot), planned again
- * when the orbit, zoom or a changed parameter leaves it invalid. */
+/* The plan slot of p's image size: its own, else the next one round-robin. */
+static int plan_slot(rbfv_renderer *r, const rbf_render_params *p)
+{
+    for (int i = 0; i < PLANS; ++i)
+        if (r->has_plan[i] && r->plan[i].width == p->width && r->plan[i].height == p->height)
+            return i;
+    const int i = r->next_plan;
+    r->next_plan = (i + 1) % PLANS;
+    r->has_plan[i] = 0;
+    return i;
+}
+
+/* With a target, p's settings from the plan of its size, planned again when the
+ * orbit, zoom or a changed parameter leaves it invalid. */
 static rbf_status planned_params(rbfv_renderer *r, const rbf_scene *scene, const rbf_tfn *views,
-                                 int n, int slot, rbf_render_params *p)
+                                 int n, rbf_render_params *p, double *predicted)
 {
     rbf_status st = RBF_OK;
     int valid = 0;
     if (p->target_error <= 0.0f)
         return RBF_OK;
+    const int slot = plan_slot(r, p);
     if (r->has_plan[slot])
         st = rbf_error_plan_still_valid(&r->plan[slot], scene, &r->job.camera, views, n, p,
                                         &valid, NULL);
@@ -59,6 +75,7 @@ static rbf_status planned_params(rbfv_renderer *r, const rbf_scene *scene, const
         r->has_plan[slot] = st == RBF_OK;
         r->plans += st == RBF_OK;
     }
+    *predicted = r->plan[slot].predicted;
     p->dt = r->plan[slot].dt; /* what rbf_plan_target_error's out holds */
     p->sigma = r->plan[slot].sigma;
     p->alpha_ext = r->plan[slot].alpha_ext;
@@ -134,13 +151,14 @@ static void render_job(rbfv_renderer *r, const rbf_scene *scene)
     p.dt *= j->dt_factor;
     p.count_work = 1; /* the overlay's evaluations/s; the image is the same bit for bit */
     const float target = p.target_error;
+    double predicted = 0.0;
     st = ensure_fb(fb, p.width, p.height);
     if (st == RBF_OK)
-        st = planned_params(r, scene, views, n, full ? 0 : 1, &p);
+        st = planned_params(r, scene, views, n, &p, &predicted);
     if (st == RBF_OK)
         st = rbf_render(scene, &j->camera, views, n, &p, *fb, &stats);
     if (st == RBF_OK && target > 0.0f) /* as rbf_render reports it when it plans */
-        stats.predicted_error = r->plan[full ? 0 : 1].predicted;
+        stats.predicted_error = predicted;
 
     pthread_mutex_lock(&r->lock);
     r->done.status = st;
