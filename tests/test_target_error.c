@@ -34,6 +34,17 @@ static void check_target(float target, rbf_kernel kernel)
                   plan.predicted, plan.truncation, plan.step, plan.termination,
                   plan.pilot_renders);
     assert_true(plan.predicted <= target);
+    assert_true(plan.pilot_evaluations == 0 && plan.pilot_kernel_slots == 0);
+    /* counting the pilots' work (for rbfbench's plan / frame ratio) changes no choice */
+    rbf_render_params counted = p, chosen_counted;
+    rbf_error_plan plan_counted;
+    counted.count_work = 1;
+    TU_EXPECT(rbf_plan_target_error(s, &cam, &tf, 1, &counted, &chosen_counted, &plan_counted),
+              RBF_OK);
+    assert_true(plan_counted.dt == plan.dt && plan_counted.sigma == plan.sigma &&
+                plan_counted.predicted == plan.predicted);
+    assert_true(plan_counted.pilot_evaluations > 0 && plan_counted.pilot_samples > 0 &&
+                plan_counted.pilot_evaluations <= plan_counted.pilot_kernel_slots);
     assert_true(chosen.target_error == 0.0f && chosen.width == p.width);
     assert_true(plan.dt == chosen.dt && plan.sigma == chosen.sigma);
     rbf_render_stats st;
