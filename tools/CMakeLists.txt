@@ -13,6 +13,8 @@ pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
 
 add_library(rbftools STATIC
   common/analysis_options.c
+  common/attribute_magnitude.c
+  common/attribute_scale.c
   common/camera_orbit.c
   common/cli_parse.c
   common/frame_sequence.c

@@ -155,6 +155,14 @@ if(TARGET rbfrender AND TARGET rbfbench AND TARGET rbfload)
             ${CMAKE_CURRENT_BINARY_DIR}/read_columns_cli)
 endif()
 
+# Colour by attribute: log and symlog against matplotlib's norms, |v| against
+# NumPy, the constant-column warning, saved scenes replayed byte-identically.
+if(TARGET rbfrender AND TARGET rbfload)
+  add_test(NAME tools_color_scale_cli
+    COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_color_scale_cli.sh $<TARGET_FILE:rbfrender>
+            $<TARGET_FILE:rbfload> ${CMAKE_CURRENT_BINARY_DIR}/color_scale_cli)
+endif()
+
 # rbfrender's option checks, the category/cpk colour maps and the projection legend.
 add_executable(test_tools_option_checks test_option_checks.c
   ${PROJECT_SOURCE_DIR}/tools/rbfrender/projection_image.c)

@@ -5,9 +5,13 @@
  * any --colormap name or ParaView file. */
 #include "analysis_options.h"
 
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "attribute_magnitude.h"
+#include "attribute_scale.h"
 #include "cli_parse.h"
 #include "param_options.h"
 #include "tfn_colormap.h"
@@ -24,6 +28,9 @@ const char rbft_analysis_usage[] =
     "                      component); opacity still from the field\n"
     "  --color-map M       its colour map (viridis, ... or PATH.json[:MAP]; default viridis)\n"
     "  --color-range LO:HI its value range (default: the quantity's min:max)\n"
+    "  --color-scale S     linear (default) | log (values <= 0 take the low end's\n"
+    "                      colour) | symlog (linear within +-T, log outside)\n"
+    "  --color-linthresh T symlog's T > 0 (default: 1/100 of the range's largest |end|)\n"
     "  --fields LIST       show only these fields (comma-separated ids), no rebuild\n"
     "  --spheres S         opaque balls of radius S r_i (0 < S <= sigma) inside the volume\n"
     "  --sphere-fields LIST  balls for these fields only (comma-separated ids; default all)\n"
@@ -35,7 +42,7 @@ static const struct {
     int has_arg;
 } names[] = {{"light", 0},     {"light-dir", 1}, {"ambient", 1},   {"diffuse", 1},
              {"specular", 1},  {"shininess", 1}, {"color-by", 1},  {"color-map", 1},
-             {"color-range", 1}, {"fields", 1}, {"spheres", 1}, {"sphere-fields", 1},
+             {"color-range", 1}, {"color-scale", 1}, {"color-linthresh", 1}, {"fields", 1}, {"spheres", 1}, {"sphere-fields", 1},
              {"sphere-color", 1}};
 
 static int builtin_quantity(const char *q)
@@ -86,8 +93,11 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *p, const c
         return rbft_parse_param(p, name, opt, arg, err); /* the library's range */
     } else if (strcmp(name, "color-by") == 0) {
         if (!arg || !arg[0] || strlen(arg) >= sizeof a->color_by)
-            return bad(err, name, arg ? arg : "", "expected x, y, z, value, radius or a column "
-                       "name (at most 31 characters)");
+            return bad(err, name, arg ? arg : "", "expected x, y, z, value, radius, a column "
+                       "name or |A,B,C| (at most 31 characters)");
+        if (arg[0] == '|' && !rbft_magnitude_parse(arg, NULL, NULL))
+            return bad(err, name, arg, "a magnitude is |NAME| or |A,B,C| (2 to 4 column "
+                       "names, comma-separated, no spaces)");
         strcpy(a->color_by, arg);
     } else if (strcmp(name, "color-map") == 0) {
         if (strlen(arg) >= sizeof a->color_map)
@@ -100,6 +110,17 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *p, const c
             return bad(err, name, arg, "expected LO:HI with LO < HI");
         a->range[0] = lo;
         a->range_set = 1;
+    } else if (strcmp(name, "color-scale") == 0) {
+        const int k = rbft_scale_from_name(arg);
+        if (k < 0)
+            return bad(err, name, arg ? arg : "", "expected linear, log or symlog");
+        a->scale = k;
+    } else if (strcmp(name, "color-linthresh") == 0) {
+        float t;
+        if (!rbft_parse_float(arg, &t) || !(t > 0.0f) || !isfinite(t))
+            return bad(err, name, arg, "expected a finite number > 0");
+        a->linthresh = t;
+        a->linthresh_set = 1;
     } else if (strcmp(name, "spheres") == 0) {
         return rbft_parse_param(p, "sphere_scale", "--spheres", arg, err);
     } else if (strcmp(name, "sphere-color") == 0) {
@@ -148,7 +169,8 @@ rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_s
     a->attribute = malloc((p->n ? p->n : 1) * sizeof *a->attribute);
     if (!a->attribute)
         return rbft_fail(err, RBFT_ERR_MEMORY, "cannot allocate %zu attribute values", p->n);
-    float lo = 0.0f, hi = 0.0f;
+    double lo = 0.0, hi = 0.0, plo = 0.0, phi = 0.0; /* min:max; of the values > 0 */
+    size_t num_pos = 0, num_clamped = 0;
     for (size_t i = 0; i < p->n; ++i) {
         float v;
         switch (q) {
@@ -162,21 +184,69 @@ rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_s
         a->attribute[i] = v;
         lo = i == 0 || v < lo ? v : lo;
         hi = i == 0 || v > hi ? v : hi;
+        if (v > 0.0f) {
+            plo = num_pos == 0 || v < plo ? v : plo;
+            phi = num_pos == 0 || v > phi ? v : phi;
+            ++num_pos;
+        }
     }
-    const rbf_status set = rbf_scene_set_attribute(scene, a->attribute, p->n);
-    if (set != RBF_OK) /* passed up as it is: the library names what was wrong */
-        return rbft_fail(err, set, "rbf_scene_set_attribute: %s", rbf_last_error());
+    if (p->n > 0 && lo == hi)
+        fprintf(stderr, "warning: --color-by '%s' is %g for every particle: one colour, the "
+                "map's middle unless --color-range says otherwise\n", a->color_by, lo);
+    if (a->scale == RBFT_SCALE_LOG) {
+        if (a->range_set && !(a->range[0] > 0.0f))
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "--color-range %g:%g: under --color-scale "
+                             "log the low end must be > 0", (double)a->range[0],
+                             (double)a->range[1]);
+        if (!a->range_set && num_pos == 0 && p->n > 0)
+            return rbft_fail(err, RBFT_ERR_ARGUMENT, "--color-by '%s' --color-scale log: no "
+                             "value is > 0 (min %g, max %g); try --color-scale symlog",
+                             a->color_by, lo, hi);
+        if (!a->range_set)
+            lo = plo, hi = phi;
+    }
     if (a->range_set)
         lo = a->range[0], hi = a->range[1];
-    if (!(hi > lo)) /* a constant quantity: any range holding it */
-        hi = lo + 1.0f;
-    int n = 0;
-    rbft_status st = rbft_colormap_entry(a->color_map[0] ? a->color_map : "viridis", lo, hi, 1.0f,
-                                         a->map_pts, &n, err);
-    if (st != RBFT_OK)
-        return st;
+    if (a->scale == RBFT_SCALE_SYMLOG && !a->linthresh_set) {
+        const double big = fabs(lo) > fabs(hi) ? fabs(lo) : fabs(hi);
+        a->linthresh = big > 0.0 ? (float)(big / 100.0) : 1.0f;
+    }
+    {
+        const double t_low = a->scale == RBFT_SCALE_LOG ? lo : -HUGE_VAL;
+        double t0, t1;
+        for (size_t i = 0; i < p->n; ++i) {
+            double v = a->attribute[i];
+            if (a->scale == RBFT_SCALE_LOG && !(v > 0.0)) {
+                v = t_low; /* log of <= 0: the low end's colour */
+                ++num_clamped;
+            }
+            a->attribute[i] = (float)rbft_scale_forward(a->scale, a->linthresh, v);
+        }
+        if (num_clamped)
+            fprintf(stderr, "warning: --color-by '%s' --color-scale log: %zu of %zu values are "
+                    "<= 0 and take the colour of the low end %g\n", a->color_by, num_clamped,
+                    p->n, lo);
+        t0 = rbft_scale_forward(a->scale, a->linthresh, lo);
+        t1 = rbft_scale_forward(a->scale, a->linthresh, hi);
+        if (!(t1 > t0)) { /* a constant quantity: a range centred on it */
+            t0 -= 0.5;
+            t1 = t0 + 1.0;
+            lo = rbft_scale_inverse(a->scale, a->linthresh, t0);
+            hi = rbft_scale_inverse(a->scale, a->linthresh, t1);
+        }
+        a->shown_range[0] = (float)lo;
+        a->shown_range[1] = (float)hi;
+        const rbf_status set = rbf_scene_set_attribute(scene, a->attribute, p->n);
+        if (set != RBF_OK) /* passed up as it is: the library names what was wrong */
+            return rbft_fail(err, set, "rbf_scene_set_attribute: %s", rbf_last_error());
+        int n = 0;
+        rbft_status st = rbft_colormap_entry(a->color_map[0] ? a->color_map : "viridis",
+                                             (float)t0, (float)t1, 1.0f, a->map_pts, &n, err);
+        if (st != RBFT_OK)
+            return st;
+        a->map.num_points = n;
+    }
     a->map.points = a->map_pts;
-    a->map.num_points = n;
     params->attribute_colormap = &a->map;
     return RBFT_OK;
 }

@@ -15,6 +15,10 @@ typedef struct rbft_analysis {
     char color_map[256];
     int range_set;
     float range[2];
+    int scale;          /* rbft_scale (attribute_scale.h): --color-scale */
+    int linthresh_set;  /* --color-linthresh given (else 1/100 of the range's largest |end|) */
+    float linthresh;    /* symlog's linear threshold, > 0 */
+    float shown_range[2]; /* the range the map spans, in the attribute's own units */
     rbf_tfn_point map_pts[RBFT_MAX_TFN_POINTS];
     rbf_tfn map;
     float *attribute;   /* n values, owned */
@@ -37,8 +41,12 @@ rbft_status rbft_analysis_option(rbft_analysis *a, rbf_render_params *params, co
                                  const char *arg, rbft_error *err);
 
 /* With --color-by: computes the attribute from the particles, sets it on the
- * (uncommitted) scene and the colour map (over --color-range, default the
- * attribute's min:max) into params. */
+ * (uncommitted) scene, each value through the scale (--color-scale: under log,
+ * values <= 0 are clamped to the range's low end, with a line on stderr), and
+ * the colour map over the scaled range (--color-range, default the attribute's
+ * min:max, its positive part under log) into params. A constant attribute gets
+ * a line on stderr and, without --color-range, a range centred on its value
+ * (the map's middle colour). */
 rbft_status rbft_analysis_apply(rbft_analysis *a, const rbft_particles *p, rbf_scene *scene,
                                 rbf_render_params *params, rbft_error *err);
 

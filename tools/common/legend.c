@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "attribute_scale.h"
 #include "legend_text.h"
 #include "tfn_colormap.h"
 
@@ -57,15 +58,23 @@ void rbft_draw_legend_spec(float *rgba, int width, int height, const rbft_legend
         float v = L->log_scale && L->lo > 0.0f
                       ? (float)(L->lo * pow((double)L->hi / L->lo, t))
                       : (float)(L->lo + t * (L->hi - L->lo));
+        if (L->bar_scale) { /* evenly spaced in the attribute's scale, as the image maps it */
+            const double t0 = rbft_scale_forward(L->bar_scale, L->bar_linthresh, L->lo),
+                         t1 = rbft_scale_forward(L->bar_scale, L->bar_linthresh, L->hi);
+            v = (float)(t0 + t * (t1 - t0));
+        }
         rbft_tfn_eval(L->bar, L->bar_points, v, rgba_v);
         for (x = x0; x < x1; ++x)
             rbft_put_pixel(rgba, width, height, x, y, rgba_v);
     }
     label(rgba, width, height, x0 - scale * 3, y0, scale, L->hi);
     label(rgba, width, height, x0 - scale * 3, y1 - 1, scale, L->lo);
-    if (L->lo < 0.0f && L->hi > 0.0f && !L->log_scale)
-        label(rgba, width, height, x0 - scale * 3,
-              y0 + (int)((double)L->hi / (L->hi - L->lo) * (y1 - y0 - 1)), scale, 0.0f);
+    if (L->lo < 0.0f && L->hi > 0.0f && !L->log_scale) { /* 0 where the scale puts it */
+        const double t0 = rbft_scale_forward(L->bar_scale, L->bar_linthresh, L->lo),
+                     t1 = rbft_scale_forward(L->bar_scale, L->bar_linthresh, L->hi);
+        const double at = L->bar_scale ? t1 / (t1 - t0) : (double)L->hi / (L->hi - L->lo);
+        label(rgba, width, height, x0 - scale * 3, y0 + (int)(at * (y1 - y0 - 1)), scale, 0.0f);
+    }
     /* one swatch per field above the bar, the first lowest, each labelled with
      * its name at its left */
     for (f = 0; f < L->num_swatches && f < RBFT_MAX_FIELDS; ++f) {
@@ -143,8 +152,13 @@ void rbft_legend_of_desc(const rbft_desc *d, int num_fields, const char (*names)
     if (!d->projection_mode && d->color_by[0] && amap && amap->num_points >= 2) {
         out->bar = amap->points;
         out->bar_points = amap->num_points;
-        out->lo = amap->points[0].x;
-        out->hi = amap->points[amap->num_points - 1].x;
+        /* the map spans the scaled range: the labels are the attribute's own values */
+        out->bar_scale = d->color_scale;
+        out->bar_linthresh = d->color_linthresh;
+        out->lo = (float)rbft_scale_inverse(d->color_scale, d->color_linthresh,
+                                            amap->points[0].x);
+        out->hi = (float)rbft_scale_inverse(d->color_scale, d->color_linthresh,
+                                            amap->points[amap->num_points - 1].x);
         out->title = d->color_by;
         return;
     }

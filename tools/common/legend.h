@@ -27,6 +27,10 @@ typedef struct rbft_legend {
     int bar_points;
     float lo, hi;             /* the labelled range, lo < hi */
     int log_scale;
+    /* colour by attribute: bar's x are the attribute scaled by bar_scale (rbft_scale,
+     * attribute_scale.h; 0 linear) with symlog's bar_linthresh; lo, hi unscaled */
+    int bar_scale;
+    float bar_linthresh;
     const char *title;        /* above the bar (the quantity); NULL or "": none */
     int num_swatches;         /* 0 (one field, or colour by attribute): none */
     float swatch_rgb[RBFT_MAX_FIELDS][3];

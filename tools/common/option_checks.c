@@ -112,6 +112,10 @@ rbft_status rbft_check_render_options(const rbft_desc *cli, const rbft_desc *fin
         return rbft_fail(err, RBFT_ERR_ARGUMENT,
                          "--color-range is the --color-by quantity's range and has no effect "
                          "without --color-by (the fields' range is --range)");
+    if (!by && (find(an, "color-scale") >= 0 || find(an, "color-linthresh") >= 0))
+        return rbft_fail(err, RBFT_ERR_ARGUMENT,
+                         "--color-scale and --color-linthresh scale the --color-by quantity and "
+                         "have no effect without --color-by (the fields' log scale is --log)");
     return RBFT_OK;
 }
 

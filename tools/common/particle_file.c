@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "attribute_magnitude.h"
 #include "cli_parse.h"
 
 /* Index of s in names[0..count), or -1. */
@@ -124,8 +125,8 @@ rbf_status rbft_particles_apply(const rbft_particles *p, rbf_scene *scene)
     return rbf_particle_data_apply(&d, scene);
 }
 
-static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
-                           rbft_particles *out, rbft_error *err)
+static rbft_status load_one(const char *path, rbf_format format, const rbf_read_options *opt,
+                            rbft_particles *out, rbft_error *err)
 {
     rbf_read_options o = opt ? *opt : rbf_read_options_default();
     rbf_particle_data d;
@@ -139,6 +140,67 @@ static rbft_status load_io(const char *path, rbf_format format, const rbf_read_o
         return rbft_fail(err, status_from_io(ioe.status), "%s",
                          rbf_io_error_format(&ioe, buf, sizeof buf));
     return take_data(path, &d, out, err);
+}
+
+/* The component reads of a magnitude agree on the particles: the same file,
+ * the same options but the column. */
+static rbft_status same_particles(const char *path, const char *column, size_t n, size_t m,
+                                  rbft_error *err)
+{
+    if (n == m)
+        return RBFT_OK;
+    return rbft_fail(err, RBFT_ERR_FORMAT, "%s: reading column '%s' gave %zu particles, the "
+                     "first component %zu", path, column, m, n);
+}
+
+/* attribute_column '|A,B,C|' or '|v|': one read per component, the attribute
+ * their magnitude (attribute_magnitude.h); '|v|' is vx, vy, vz, else v[0..2]. */
+static rbft_status load_magnitude(const char *path, rbf_format format, const rbf_read_options *opt,
+                                  rbft_particles *out, rbft_error *err)
+{
+    char comps[RBFT_MAGNITUDE_MAX][RBFT_MAGNITUDE_NAME];
+    rbf_read_options o = *opt;
+    rbft_status st = RBFT_ERR_ARGUMENT;
+    double *acc = NULL;
+    int count = 0, k, alt;
+    for (alt = 0; rbft_magnitude_components(opt->attribute_column, alt, comps, &count); ++alt) {
+        rbft_error e;
+        o.attribute_column = comps[0];
+        st = load_one(path, format, &o, out, alt == 0 ? err : &e);
+        if (st == RBFT_OK || st != RBFT_ERR_ARGUMENT)
+            break;
+    }
+    if (st != RBFT_OK)
+        return st; /* the first spelling's error: it names the file's columns */
+    acc = (double *)calloc(out->n ? out->n : 1, sizeof *acc);
+    if (!acc) {
+        rbft_particles_free(out);
+        return rbft_fail(err, RBFT_ERR_MEMORY, "%s: cannot allocate a magnitude", path);
+    }
+    rbft_magnitude_accumulate(acc, out->attribute, out->n);
+    for (k = 1; k < count && st == RBFT_OK; ++k) {
+        rbft_particles c;
+        o.attribute_column = comps[k];
+        if ((st = load_one(path, format, &o, &c, err)) == RBFT_OK) {
+            if ((st = same_particles(path, comps[k], out->n, c.n, err)) == RBFT_OK)
+                rbft_magnitude_accumulate(acc, c.attribute, c.n);
+            rbft_particles_free(&c);
+        }
+    }
+    if (st == RBFT_OK)
+        rbft_magnitude_finish(out->attribute, acc, out->n);
+    else
+        rbft_particles_free(out);
+    free(acc);
+    return st;
+}
+
+static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
+                           rbft_particles *out, rbft_error *err)
+{
+    if (opt && rbft_magnitude_parse(opt->attribute_column, NULL, NULL))
+        return load_magnitude(path, format, opt, out, err);
+    return load_one(path, format, opt, out, err);
 }
 
 rbft_status rbft_load_particles(const char *path, const char *format,
@@ -267,7 +329,48 @@ struct rbft_trajectory {
     rbf_read_options opt;
     rbf_trajectory *io;
     size_t frames;
+    /* a magnitude attribute: io reads component 0, comp_io[k] component k */
+    int num_comps;
+    rbf_trajectory *comp_io[RBFT_MAGNITUDE_MAX];
+    char comps[RBFT_MAGNITUDE_MAX][RBFT_MAGNITUDE_NAME];
+    rbf_read_options comp_opt[RBFT_MAGNITUDE_MAX];
 };
+
+/* Opens one reader of t's file with opt, or fails with the library's message. */
+static rbft_status open_io(rbft_trajectory *t, const rbf_read_options *opt, rbf_trajectory **io,
+                           rbft_error *err)
+{
+    rbf_io_error ioe;
+    char buf[600];
+    memset(&ioe, 0, sizeof ioe);
+    if (rbf_trajectory_open(t->path, opt, io, &ioe) != RBF_OK)
+        return rbft_fail(err, status_from_io(ioe.status), "%s",
+                         rbf_io_error_format(&ioe, buf, sizeof buf));
+    return RBFT_OK;
+}
+
+/* The component readers of a magnitude attribute ('|v|': vx, vy, vz, else
+ * v[0..2]); t->io is component 0's. */
+static rbft_status open_magnitude(rbft_trajectory *t, rbft_error *err)
+{
+    rbft_status st = RBFT_ERR_ARGUMENT;
+    int alt, k;
+    for (alt = 0; rbft_magnitude_components(t->opt.attribute_column, alt, t->comps,
+                                            &t->num_comps); ++alt) {
+        rbft_error e;
+        t->comp_opt[0] = t->opt;
+        t->comp_opt[0].attribute_column = t->comps[0];
+        st = open_io(t, &t->comp_opt[0], &t->io, alt == 0 ? err : &e);
+        if (st == RBFT_OK || st != RBFT_ERR_ARGUMENT)
+            break;
+    }
+    for (k = 1; st == RBFT_OK && k < t->num_comps; ++k) {
+        t->comp_opt[k] = t->opt;
+        t->comp_opt[k].attribute_column = t->comps[k];
+        st = open_io(t, &t->comp_opt[k], &t->comp_io[k], err);
+    }
+    return st;
+}
 
 rbft_status rbft_trajectory_open(const char *path, const char *format,
                                  const rbf_read_options *opt, rbft_trajectory **out,
@@ -288,23 +391,49 @@ rbft_status rbft_trajectory_open(const char *path, const char *format,
     t->path = path;
     t->opt = opt ? *opt : rbf_read_options_default();
     k = rbf_format_from_name(format ? format : "auto");
-    {
-        rbf_io_error ioe;
-        char buf[600];
-        t->opt.format = (rbf_format)k;
-        if (t->opt.max_particles > RBFT_MAX_PARTICLES)
-            t->opt.max_particles = (size_t)RBFT_MAX_PARTICLES;
-        memset(&ioe, 0, sizeof ioe);
-        if (rbf_trajectory_open(path, &t->opt, &t->io, &ioe) != RBF_OK) {
-            free(t);
-            return rbft_fail(err, status_from_io(ioe.status), "%s",
-                             rbf_io_error_format(&ioe, buf, sizeof buf));
-        }
-        t->frames = rbf_trajectory_frames(t->io);
+    t->opt.format = (rbf_format)k;
+    if (t->opt.max_particles > RBFT_MAX_PARTICLES)
+        t->opt.max_particles = (size_t)RBFT_MAX_PARTICLES;
+    st = rbft_magnitude_parse(t->opt.attribute_column, NULL, NULL) ? open_magnitude(t, err)
+                                                                   : open_io(t, &t->opt, &t->io, err);
+    if (st != RBFT_OK) {
+        rbft_trajectory_close(t);
+        return st;
     }
+    t->frames = rbf_trajectory_frames(t->io);
     *frames = t->frames;
     *out = t;
     return RBFT_OK;
+}
+
+/* d->attribute (component 0 of frame) becomes the magnitude of every component's. */
+static rbft_status read_magnitude(rbft_trajectory *t, size_t frame, rbf_particle_data *d,
+                                  rbft_error *err)
+{
+    double *acc = (double *)calloc(d->n ? d->n : 1, sizeof *acc);
+    rbft_status st = RBFT_OK;
+    int k;
+    if (!acc)
+        return rbft_fail(err, RBFT_ERR_MEMORY, "%s: cannot allocate a magnitude", t->path);
+    rbft_magnitude_accumulate(acc, d->attribute, d->n);
+    for (k = 1; k < t->num_comps && st == RBFT_OK; ++k) {
+        rbf_particle_data c;
+        rbf_io_error ioe;
+        char buf[600];
+        memset(&ioe, 0, sizeof ioe);
+        if (rbf_trajectory_read(t->comp_io[k], frame, &c, &ioe) != RBF_OK) {
+            st = rbft_fail(err, status_from_io(ioe.status), "%s",
+                           rbf_io_error_format(&ioe, buf, sizeof buf));
+            break;
+        }
+        if ((st = same_particles(t->path, t->comps[k], d->n, c.n, err)) == RBFT_OK)
+            rbft_magnitude_accumulate(acc, c.attribute, c.n);
+        rbf_particle_data_free(&c);
+    }
+    if (st == RBFT_OK)
+        rbft_magnitude_finish(d->attribute, acc, d->n);
+    free(acc);
+    return st;
 }
 
 rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particles *out,
@@ -325,6 +454,13 @@ rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particle
                          rbf_io_error_format(&ioe, buf, sizeof buf));
     if (frame > 0)
         d.virtual_sites = 0; /* said once, with frame 0 */
+    if (t->num_comps > 1) {
+        rbft_status st = read_magnitude(t, frame, &d, err);
+        if (st != RBFT_OK) {
+            rbf_particle_data_free(&d);
+            return st;
+        }
+    }
     return take_data(t->path, &d, out, err);
 }
 
@@ -338,6 +474,8 @@ void rbft_trajectory_close(rbft_trajectory *t)
     if (!t)
         return;
     rbf_trajectory_close(t->io);
+    for (int k = 1; k < RBFT_MAGNITUDE_MAX; ++k)
+        rbf_trajectory_close(t->comp_io[k]);
     free(t);
 }
 

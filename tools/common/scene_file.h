@@ -98,6 +98,8 @@ enum rbft_set_item {
     RBFT_SET_SELECT = 66, /* scene.read.select */
     RBFT_SET_KEEP_VIRTUAL = 67, /* scene.read.keep_virtual_sites */
     RBFT_SET_TOPOLOGY = 68, /* scene.read.topology */
+    RBFT_SET_COLOR_SCALE = 69, /* attribute.scale */
+    RBFT_SET_COLOR_LINTHRESH = 70, /* attribute.linthresh */
     RBFT_SET_COUNT
 };
 /* the set must hold every item (a negative array size stops the build otherwise) */
@@ -150,6 +152,8 @@ typedef struct rbft_desc {
     char color_by[64];            /* attribute source: "" off; x, y, z, value, radius, ... */
     char color_map[RBFT_PATH_LEN]; /* its colour map ("" = viridis) */
     float color_range[2];         /* with RBFT_SET_COLOR_RANGE; else the source's min:max */
+    int color_scale;              /* rbft_scale (attribute_scale.h), RBFT_SET_COLOR_SCALE */
+    float color_linthresh;        /* symlog's threshold, with RBFT_SET_COLOR_LINTHRESH */
     char output[RBFT_PATH_LEN];   /* "" = no image */
     /* a trajectory (--all-frames): frames frame_first .. frame_last (UINT32_MAX: to the
      * end) to numbered images, and the MP4 made of them ("" = none) at fps */

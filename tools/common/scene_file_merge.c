@@ -106,6 +106,8 @@ void rbft_desc_merge(rbft_desc *dst, const rbft_desc *src)
     if (HAS(RBFT_SET_COLOR_MAP)) memcpy(dst->color_map, src->color_map, sizeof dst->color_map);
     if (HAS(RBFT_SET_COLOR_RANGE))
         memcpy(dst->color_range, src->color_range, sizeof dst->color_range);
+    if (HAS(RBFT_SET_COLOR_SCALE)) dst->color_scale = src->color_scale;
+    if (HAS(RBFT_SET_COLOR_LINTHRESH)) dst->color_linthresh = src->color_linthresh;
     if (HAS(RBFT_SET_MODE)) dst->projection_mode = src->projection_mode;
     if (HAS(RBFT_SET_PROJECTION_SCALE)) dst->projection_linear = src->projection_linear;
 #undef HAS

@@ -3,6 +3,7 @@
  * the image mode, the analysis features) and attribute (colour by a column). */
 #include "scene_file_reader.h"
 
+#include "attribute_scale.h"
 #include "param_options.h"
 
 #include <float.h>
@@ -171,8 +172,11 @@ static rbft_status read_render_features(rbft_sf_reader *r, const cJSON *o, rbft_
 /* attribute: colour by a per-particle quantity (docs/analysis.md). */
 rbft_status rbft_sf_read_attribute(rbft_sf_reader *r, const cJSON *o, rbft_desc *d)
 {
-    static const char *const keys[] = {"source", "colormap", "range", NULL};
-    const char *src, *cm;
+    static const char *const keys[] = {"source", "colormap", "range", "scale", "linthresh",
+                                       NULL};
+    const char *src, *cm, *scale;
+    double lt;
+    int lt_present;
     double v[2];
     int present;
     rbft_status st;
@@ -181,8 +185,22 @@ rbft_status rbft_sf_read_attribute(rbft_sf_reader *r, const cJSON *o, rbft_desc 
     if ((st = rbft_sf_check_keys(r, o, "attribute", keys)) ||
         (st = rbft_sf_get_str(r, o, "attribute", "source", &src)) ||
         (st = rbft_sf_get_str(r, o, "attribute", "colormap", &cm)) ||
-        (st = rbft_sf_get_vec(r, o, "attribute", "range", 2, v, &present)))
+        (st = rbft_sf_get_vec(r, o, "attribute", "range", 2, v, &present)) ||
+        (st = rbft_sf_get_str(r, o, "attribute", "scale", &scale)) ||
+        (st = rbft_sf_get_num(r, o, "attribute", "linthresh", &lt, &lt_present)))
         return st;
+    if (scale) {
+        if (rbft_scale_from_name(scale) < 0)
+            return rbft_sf_bad_type(r, "attribute", "scale", "linear, log or symlog");
+        d->color_scale = rbft_scale_from_name(scale);
+        rbft_set_add(&d->set, RBFT_SET_COLOR_SCALE);
+    }
+    if (lt_present) {
+        if (!((float)lt > 0.0f) || !isfinite((float)lt))
+            return rbft_sf_bad_type(r, "attribute", "linthresh", "a finite number > 0");
+        d->color_linthresh = (float)lt;
+        rbft_set_add(&d->set, RBFT_SET_COLOR_LINTHRESH);
+    }
     if (src) {
         if ((st = rbft_sf_copy_str(r, "attribute", "source", src, d->color_by, sizeof d->color_by)))
             return st;

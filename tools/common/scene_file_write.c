@@ -4,6 +4,7 @@
 
 #include "commit_file.h"
 #include "particle_file.h"
+#include "attribute_scale.h"
 #include "paths.h"
 
 #include <cJSON.h>
@@ -187,7 +188,11 @@ static int add_attribute(cJSON *root, const rbft_desc *d, const char *base_dir)
     range[1] = d->color_range[1];
     return o && cJSON_AddStringToObject(o, "source", d->color_by) &&
            cJSON_AddStringToObject(o, "colormap", cm) &&
-           (!rbft_set_has(d->set, RBFT_SET_COLOR_RANGE) || add_vec(o, "range", range, 2));
+           (!rbft_set_has(d->set, RBFT_SET_COLOR_RANGE) || add_vec(o, "range", range, 2)) &&
+           (d->color_scale == RBFT_SCALE_LINEAR ||
+            cJSON_AddStringToObject(o, "scale", rbft_scale_name(d->color_scale))) &&
+           (!rbft_set_has(d->set, RBFT_SET_COLOR_LINTHRESH) ||
+            cJSON_AddNumberToObject(o, "linthresh", (double)d->color_linthresh));
 }
 
 static cJSON *build_json(const rbft_desc *d, const char *base_dir)

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "attribute_scale.h"
 #include "particle_file.h"
 #include "tfn_colormap.h"
 
@@ -227,6 +228,16 @@ rbft_status rbft_desc_analysis(const rbft_desc *d, uint32_t num_fields, rbft_ana
         if ((st = key_option(a, params, "attribute.range", "color-range", range, err)))
             return st;
     }
+    if (rbft_set_has(d->set, RBFT_SET_COLOR_SCALE) &&
+        (st = key_option(a, params, "attribute.scale", "color-scale",
+                         rbft_scale_name(d->color_scale), err)))
+        return st;
+    if (rbft_set_has(d->set, RBFT_SET_COLOR_LINTHRESH)) {
+        char t[32]; /* %.9g reads back the same float */
+        snprintf(t, sizeof t, "%.9g", (double)d->color_linthresh);
+        if ((st = key_option(a, params, "attribute.linthresh", "color-linthresh", t, err)))
+            return st;
+    }
     if (d->num_sphere_colors > 0) {
         if ((uint32_t)d->num_sphere_colors != num_fields)
             return rbft_fail(err, RBFT_ERR_ARGUMENT,
@@ -249,6 +260,14 @@ void rbft_desc_record_analysis(const rbft_analysis *a, const rbf_render_params *
     snprintf(d->color_by, sizeof d->color_by, "%s", a->color_by);
     snprintf(d->color_map, sizeof d->color_map, "%s", a->color_map);
     d->set = rbft_set_union(d->set, RBFT_SET_OF(RBFT_SET_COLOR_BY, RBFT_SET_COLOR_MAP));
+    d->color_scale = a->scale;
+    rbft_set_add(&d->set, RBFT_SET_COLOR_SCALE);
+    d->color_linthresh = a->linthresh; /* given, or the default rbft_analysis_apply chose */
+    if (a->linthresh_set) {
+        rbft_set_add(&d->set, RBFT_SET_COLOR_LINTHRESH);
+    } else {
+        rbft_set_remove(&d->set, RBFT_SET_COLOR_LINTHRESH);
+    }
     if (a->range_set) {
         memcpy(d->color_range, a->range, sizeof d->color_range);
         rbft_set_add(&d->set, RBFT_SET_COLOR_RANGE);

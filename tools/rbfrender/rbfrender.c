@@ -212,11 +212,11 @@ static int build_scene(const options *o, rbft_desc *d, const rbft_particles *l,
      * here, so that --save-scene records it and one frame replays alike */
     if (st == RBF_OK && o->all_frames && analysis->color_by[0] && !analysis->range_set &&
         analysis->map.num_points >= 2) {
-        analysis->range[0] = analysis->map_pts[0].x;
-        analysis->range[1] = analysis->map_pts[analysis->map.num_points - 1].x;
+        memcpy(analysis->range, analysis->shown_range, sizeof analysis->range);
         analysis->range_set = 1;
-        rbft_desc_record_analysis(analysis, &d->params, l->num_fields, d);
     }
+    if (st == RBF_OK && analysis->color_by[0]) /* and the symlog threshold the data chose */
+        rbft_desc_record_analysis(analysis, &d->params, l->num_fields, d);
     if (st == RBF_OK && rbft_set_any(d->set, RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE)))
         st = rbf_scene_set_bvh_options(scene, d->bvh_quality, d->leaf_size);
     if (st == RBF_OK)

@@ -9,6 +9,7 @@
 
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 /* What every frame of one run shares. */
@@ -136,8 +137,7 @@ int render_trajectory(const options *o, const rbft_desc *d, rbft_analysis *a)
         first, last, frames, d->file, rbft_bvh_quality_name(quality));
     /* colour by attribute: every frame over the first one's range */
     if (a->color_by[0] && !a->range_set && a->map.num_points >= 2) {
-        a->range[0] = a->map_pts[0].x;
-        a->range[1] = a->map_pts[a->map.num_points - 1].x;
+        memcpy(a->range, a->shown_range, sizeof a->range);
         a->range_set = 1;
     }
     run.d = d;
