@@ -78,13 +78,34 @@ def from_ase(atoms, radius="covalent", radius_scale=1.0, by_element=True, value=
                         by_element, value, **scene_kw)
 
 
-def from_hdf5(snapshot, part_type=0, value="mass", smoothing_factor=None, **scene_kw):
+def from_hdf5(snapshot, part_type=0, value=None, smoothing_factor=None, *, value_mode=None,
+              value_column=None, **scene_kw):
     """A Scene from a GADGET/AREPO/SWIFT HDF5 snapshot (a path or an open h5py.File):
     PartType<part_type>/Coordinates; radius = SmoothingLength times the kernel
     factor (SWIFT files, which have /HydroScheme: RBF_SMOOTHING_FACTOR_SWIFT = 0.5;
-    others RBF_SMOOTHING_FACTOR_GADGET = 0.27386, the library's constants);
-    value "mass" (Masses, or Header/MassTable), "density" (Density) or a number."""
+    others RBF_SMOOTHING_FACTOR_GADGET = 0.27386, the library's constants).
+    Values as rbfrender's --value-mode: value_mode "constant" (value, default 1.0),
+    "column" (the dataset value_column), "mass" (Masses, or Header/MassTable),
+    "density" (Density) or "mass-density" (Masses / ((2 pi)^(3/2) r^3), r the
+    radius); without one, "density" when the group has a Density dataset, else
+    "constant" (rbfrender's default). value: the constant; the older
+    value="mass" | "density" | "mass-density" still names the mode."""
     import h5py
+    if isinstance(value, str):  # the older spelling: value="mass" names the mode
+        if value_mode is not None and value_mode != value:
+            raise ValueError(f"from_hdf5(): value={value!r} and value_mode={value_mode!r} disagree")
+        value_mode, value = value, None
+    if value_column is not None and value_mode is None:
+        value_mode = "column"  # as rbfrender's --value-column
+    if value_mode is not None and value_mode not in _VALUE_MODES:
+        raise ValueError(f"from_hdf5(): value_mode must be one of {', '.join(_VALUE_MODES)}, "
+                         f"got {value_mode!r}")
+    if value_mode == "column" and not isinstance(value_column, str):
+        raise TypeError(f"from_hdf5(): value_mode 'column' needs value_column, a dataset name, "
+                        f"got {type(value_column).__name__}")
+    if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float, np.number))):
+        raise TypeError(f"from_hdf5(): value must be a number (the constant value), "
+                        f"got {type(value).__name__}")
     f = h5py.File(snapshot, "r") if not isinstance(snapshot, h5py.File) else snapshot
     try:
         group = f[f"PartType{int(part_type)}"]
@@ -93,15 +114,25 @@ def from_hdf5(snapshot, part_type=0, value="mass", smoothing_factor=None, **scen
             smoothing_factor = (_core.SMOOTHING_FACTOR_SWIFT if "HydroScheme" in f
                                 else _core.SMOOTHING_FACTOR_GADGET)
         radii = group["SmoothingLength"][...] * smoothing_factor if "SmoothingLength" in group else None
-        if value == "mass":
+        if value_mode is None:
+            value_mode = "density" if "Density" in group else "constant"
+        if value_mode in ("mass", "mass-density"):
             if "Masses" in group:
-                values = group["Masses"][...]
+                values = np.asarray(group["Masses"][...], dtype=np.float32)
             else:
-                values = float(f["Header"].attrs["MassTable"][int(part_type)])
-        elif value == "density":
+                values = np.float32(f["Header"].attrs["MassTable"][int(part_type)])
+            if value_mode == "mass-density":
+                if radii is None:
+                    raise ValueError("from_hdf5(): value_mode 'mass-density' needs radii "
+                                     f"(PartType{int(part_type)}/SmoothingLength)")
+                r = np.asarray(radii, dtype=np.float32).astype(np.float64)
+                values = (values / ((2.0 * np.pi) ** 1.5 * r ** 3)).astype(np.float32)
+        elif value_mode == "density":
             values = group["Density"][...]
+        elif value_mode == "column":
+            values = group[value_column][...]
         else:
-            values = float(value)
+            values = float(value) if value is not None else 1.0
     finally:
         if f is not snapshot:
             f.close()

@@ -71,8 +71,7 @@ def test_ase_atoms():
     assert s1.num_fields == 1 and s1.info()["max_radius"] == pytest.approx(0.5)
 
 
-@pytest.mark.parametrize("code", ["gadget", "swift"])
-def test_hdf5_snapshot_matches_the_library_hdf5_reader(tmp_path, code):
+def _snapshot(tmp_path, code, density=True):
     h5py = pytest.importorskip("h5py")
     rng = np.random.default_rng(11)
     n = 500
@@ -88,8 +87,27 @@ def test_hdf5_snapshot_matches_the_library_hdf5_reader(tmp_path, code):
         g["Coordinates"] = rng.random((n, 3)) * 10.0
         g["SmoothingLength"] = 0.3 + 0.2 * rng.random(n)
         g["Masses"] = 1.0 + rng.random(n)
-    s = rbfvol.from_hdf5(str(path))
-    c = _core.read_particles(str(path), {"radius_mode": 5, "value_mode": 2})
+        g["InternalEnergy"] = 5.0 + rng.random(n)
+        if density:
+            g["Density"] = 0.5 + 3.0 * rng.random(n)
+    return path
+
+
+# value modes as rbfrender's --value-mode, each against rbfvol_io's own HDF5 reader
+_C_VALUE_MODES = {"constant": 0, "column": 1, "mass": 2, "density": 3, "mass-density": 4}
+
+
+@pytest.mark.parametrize("code", ["gadget", "swift"])
+@pytest.mark.parametrize("mode", ["constant", "column", "mass", "density", "mass-density"])
+def test_hdf5_snapshot_matches_the_library_hdf5_reader(tmp_path, code, mode):
+    h5py = pytest.importorskip("h5py")
+    path = _snapshot(tmp_path, code)
+    kw = {"value_column": "InternalEnergy"} if mode == "column" else {}
+    s = rbfvol.from_hdf5(str(path), value_mode=mode, **kw)
+    opts = {"radius_mode": 5, "value_mode": _C_VALUE_MODES[mode]}
+    if mode == "column":
+        opts["value_column"] = "InternalEnergy"
+    c = _core.read_particles(str(path), opts)
     factor = _core.SMOOTHING_FACTOR_SWIFT if code == "swift" else _core.SMOOTHING_FACTOR_GADGET
     with h5py.File(path) as f:
         h = f["PartType0/SmoothingLength"][...]
@@ -97,8 +115,44 @@ def test_hdf5_snapshot_matches_the_library_hdf5_reader(tmp_path, code):
     cs = rbfvol.Scene(c["positions"], c["radii"], c["values"])
     a = s.render(width=24, height=24, threads=1)
     b = cs.render(width=24, height=24, threads=1)
-    assert a[..., 3].max() > 0.05
-    assert np.abs(a - b).max() < 1e-4
+    assert a[..., 3].max() > 0.01
+    assert np.abs(a - b).max() < 1e-4 * max(1.0, float(np.abs(b).max()))
+
+
+@pytest.mark.parametrize("density", [True, False])
+def test_hdf5_default_is_rbfrenders(tmp_path, density):
+    """No value_mode: Density when the snapshot has it, else the constant 1 (rbfrender's default)."""
+    path = _snapshot(tmp_path, "gadget", density=density)
+    want = rbfvol.from_hdf5(str(path), value_mode="density" if density else "constant")
+    got = rbfvol.from_hdf5(str(path))
+    assert np.array_equal(got.render(width=16, height=16, threads=1),
+                          want.render(width=16, height=16, threads=1))
+
+
+def test_hdf5_old_value_keyword_still_names_the_mode(tmp_path):
+    path = _snapshot(tmp_path, "gadget")
+    for mode in ("mass", "density", "mass-density"):
+        old = rbfvol.from_hdf5(str(path), value=mode)
+        new = rbfvol.from_hdf5(str(path), value_mode=mode)
+        assert np.array_equal(old.render(width=16, height=16, threads=1),
+                              new.render(width=16, height=16, threads=1)), mode
+    # value is the constant (default 1): default_range() spans 0 ... max |value|
+    assert rbfvol.from_hdf5(str(path), value_mode="constant", value=2.0).default_range()[1] == 2.0
+    assert rbfvol.from_hdf5(str(path), value_mode="constant").default_range()[1] == 1.0
+
+
+@pytest.mark.parametrize("kw, exc, words", [
+    ({"value_mode": "masses"}, ValueError, ["value_mode", "mass-density"]),
+    ({"value_mode": "column"}, TypeError, ["value_column"]),
+    ({"value": [1.0]}, TypeError, ["value"]),
+    ({"value": "mass", "value_mode": "density"}, ValueError, ["value", "value_mode"]),
+])
+def test_hdf5_bad_value_arguments_are_named(tmp_path, kw, exc, words):
+    path = _snapshot(tmp_path, "gadget")
+    with pytest.raises(exc) as e:
+        rbfvol.from_hdf5(str(path), **kw)
+    for w in words:
+        assert w in str(e.value)
 
 
 def test_read_file_and_reader_errors(tmp_path):
