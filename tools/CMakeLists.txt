@@ -26,6 +26,7 @@ add_library(rbftools STATIC
   common/overlay_scale.c
   common/param_options.c
   common/particle_file.c
+  common/particle_trajectory.c
   common/paths.c
   common/raw_particles.c
   common/rbft_error.c
