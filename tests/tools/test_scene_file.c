@@ -111,7 +111,10 @@ static void make_full(rbft_desc *d)
     strcpy(d->color_map, "inferno");
     d->color_range[0] = -2.0f / 3.0f;
     d->color_range[1] = 1e-3f;
-    d->set = RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE, RBFT_SET_COLOR_RANGE);
+    d->color_scale = 2; /* symlog: "linear" is not written */
+    d->color_linthresh = 1.0f / 3.0f;
+    d->set = RBFT_SET_OF(RBFT_SET_BVH_QUALITY, RBFT_SET_LEAF_SIZE, RBFT_SET_COLOR_RANGE,
+                         RBFT_SET_COLOR_LINTHRESH);
 }
 
 /* The read options and classification of two descriptions agree. */
@@ -185,6 +188,9 @@ static void check_same(const rbft_desc *a, const rbft_desc *b)
         assert_true(a->color_range[0] == b->color_range[0]);
         assert_true(a->color_range[1] == b->color_range[1]);
     }
+    assert_int_equal(a->color_scale, b->color_scale);
+    if (rbft_set_has(a->set, RBFT_SET_COLOR_LINTHRESH))
+        assert_true(a->color_linthresh == b->color_linthresh);
 }
 
 static void test_round_trip_text(void **state)
