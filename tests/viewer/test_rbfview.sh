@@ -199,6 +199,29 @@ expect_rc 0 "set kernel, buffer_len, opacity" run_view $SMALL --script "$D/setke
 expect_rc 2 "--sigma 2000" "$V" $SMALL --sigma 2000
 has "must be in (0, 1000\]" "rbfview --sigma 2000: the library's range"
 
+# window-shot waits for its own frame: the actions after it (lighting, sigma) do not
+# reach the capture, which is then the file a script ending at it writes; the overlay
+# is hidden (key h), as its FPS and timing lines differ from run to run.
+printf 'wait\nkey h\nwait\nwindow-shot %s/ws_alone.png\nquit\n' "$D" >"$D/ws1.txt"
+printf 'wait\nkey h\nwait\nwindow-shot %s/ws_then.png\nkey l\nset sigma 3\nwait\nwindow-shot %s/ws_lit.png\nquit\n' "$D" "$D" >"$D/ws2.txt"
+expect_rc 0 "window-shot alone" run_view $SMALL --script "$D/ws1.txt"
+expect_rc 0 "window-shot, then more actions" run_view $SMALL --script "$D/ws2.txt"
+cp "$D/ws_then.png" "$D/ws_then1.png"
+expect_rc 0 "window-shot, then more actions (again)" run_view $SMALL --script "$D/ws2.txt"
+same "$D/ws_alone.png" "$D/ws_then.png" "window-shot shows its own frame, not the later actions'"
+same "$D/ws_then1.png" "$D/ws_then.png" "two runs of one script: the same window-shot bytes"
+differ "$D/ws_then.png" "$D/ws_lit.png" "the later window-shot shows the lit view"
+
+# The overlay names the fields by element (water: H is field 1, O field 2), not by number
+# alone; rbfview prints the overlay's lines (but the timings) with each window-shot. A
+# setting changed after a window-shot is not in it (the old race: SIGMA 3 in the first).
+printf 'wait\nwindow-shot %s/names.png\nset sigma 3\nkey F2\nwait\nwindow-shot %s/names2.png\nquit\n' "$D" "$D" >"$D/names.txt"
+expect_rc 0 "overlay of water" run_view --file "$DATA/water.pdb" --width 160 --height 120 --threads 2 --script "$D/names.txt"
+has "FIELDS 1 H+  2 O+" "the overlay names H and O"
+has "FIELDS 1 H+  2 O-" "and says which is hidden"
+sed -n '/names.png/,/names2.png/p' "$D/out.txt" | grep -q "SIGMA 2 " && pass "the first window-shot's overlay has the sigma of its own frame" || { fail "window-shot's overlay has a later sigma"; cat "$D/out.txt"; }
+sed -n '/names2.png/,$p' "$D/out.txt" | grep -q "SIGMA 3 " && pass "the second has the new sigma" || fail "second window-shot: no SIGMA 3"
+
 if [ "$fails" -eq 0 ]; then echo "rbfview: all passed"; exit 0; fi
 echo "rbfview: $fails failed"
 exit 1

@@ -202,12 +202,14 @@ static void overlay_text(const rbfv_viewer *v, char *out, size_t cap)
     const rbf_render_params *p = &v->desc.params;
     const rbfv_frame *f = &v->shown;
     double sec = f->stats.ms * 1e-3, rate = fps(v);
-    char fields[64] = "", res[96];
+    char fields[192] = "", res[96];
     uint32_t k;
     size_t len = 0;
-    for (k = 0; k < v->num_fields && k < 8 && len + 4 < sizeof fields; ++k)
-        len += (size_t)snprintf(fields + len, sizeof fields - len, "%s%u%s", k ? " " : "",
-                                k + 1, v->hidden >> k & 1 ? "-" : "+");
+    /* the F key's number, the field's element or type name where it has one, shown (+) or not */
+    for (k = 0; k < v->num_fields && k < 8 && len + 24 < sizeof fields; ++k)
+        len += (size_t)snprintf(fields + len, sizeof fields - len, "%s%u%s%.15s%s", k ? "  " : "",
+                                k + 1, v->field_names[k][0] ? " " : "", v->field_names[k],
+                                v->hidden >> k & 1 ? "-" : "+");
     if (rbfv_is_refined(v))
         snprintf(res, sizeof res, "%dX%d FULL", f->width, f->height);
     else
@@ -300,6 +302,16 @@ static void draw(rbfv_viewer *v)
     }
     if (v->window_shot[0]) {
         capture_window(v, v->window_shot);
+        if (v->show_overlay && v->have_shown) { /* what the overlay says, for scripts */
+            char text[2048];
+            const char *line;
+            overlay_text(v, text, sizeof text);
+            line = strchr(text, '\n'); /* all but the first line, the timings */
+            while (line && line[1]) {
+                printf("overlay     %.*s\n", (int)strcspn(line + 1, "\n"), line + 1);
+                line = strchr(line + 1, '\n');
+            }
+        }
         v->window_shot[0] = '\0';
     }
     SDL_RenderPresent(v->ren);

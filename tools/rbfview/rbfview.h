@@ -43,6 +43,7 @@ typedef struct rbfv_viewer {
     rbft_analysis *analysis; /* colour by attribute, ball colours: what desc.params points at */
     size_t num_particles;
     uint32_t num_fields;
+    char field_names[8][16]; /* the overlay's: the first fields' element or type names */
     rbft_desc desc;        /* what a full-quality frame renders (desc.tfns: see tf_*) */
     rbft_desc source;      /* the source switched to (open, scene, a dropped file) */
     int has_source;

@@ -427,6 +427,11 @@ static void install_desc(rbfv_viewer *v, loaded *b)
         memcpy(v->desc.color_by, kept.color_by, sizeof kept.color_by);
         memcpy(v->desc.color_map, kept.color_map, sizeof kept.color_map);
         memcpy(v->desc.color_range, kept.color_range, sizeof kept.color_range);
+        v->desc.color_scale = kept.color_scale, v->desc.color_linthresh = kept.color_linthresh;
+        rbft_set_remove(&v->desc.set, RBFT_SET_COLOR_LINTHRESH);
+        if (rbft_set_has(kept.set, RBFT_SET_COLOR_LINTHRESH))
+            rbft_set_add(&v->desc.set, RBFT_SET_COLOR_LINTHRESH);
+        rbft_set_add(&v->desc.set, RBFT_SET_COLOR_SCALE);
         memcpy(v->desc.sphere_colors, kept.sphere_colors, sizeof kept.sphere_colors);
         v->desc.num_sphere_colors = kept.num_sphere_colors;
         rbft_set_remove(&v->desc.set, RBFT_SET_COLOR_RANGE);
@@ -473,6 +478,9 @@ static void install(rbfv_viewer *v, const rbft_desc *src, loaded *b)
         strcpy(v->traj_file, b->base.file);
     v->num_particles = b->p.n;
     v->num_fields = b->p.num_fields;
+    for (uint32_t f = 0; f < 8; ++f) /* names ("O", "type 2"), or "" */
+        snprintf(v->field_names[f], sizeof v->field_names[f], "%s",
+                 f < b->p.num_fields ? b->p.field_names[f] : "");
     rbft_particles_free(&b->p); /* the scene holds its own copy */
     if (src && src != &v->source) {
         v->source = *src;

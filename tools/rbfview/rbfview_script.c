@@ -10,7 +10,8 @@
  *   wait                        until the full-quality frame of the view is shown
  *   screenshot PATH             wait, then write that frame (PNG/EXR/PFM)
  *   save-scene PATH             the JSON scene file of the view
- *   window-shot PATH            wait, then write the window as shown (overlay too)
+ *   window-shot PATH            wait, then write the window as shown (overlay too); the
+ *                               next line runs once it is written
  *   spin MS                     orbit continuously for MS ms, then print the frame
  *                               rate and frame times while moving
  *   resize W H | sleep MS | frame N | next | prev
@@ -37,6 +38,7 @@ struct rbfv_script {
     double spin_start, spin_until; /* `spin` in progress when spin_until > 0 */
     double spin_cpu_start;         /* process CPU time at its start, ms */
     const char *path;
+    int shot_pending;              /* `window-shot` asked for; the script waits for the capture */
 };
 
 rbfv_script *rbfv_script_load(const char *path)
@@ -271,10 +273,20 @@ static int viewer_action(rbfv_script *s, rbfv_viewer *v, const char *cmd, const 
     } else if (strcmp(cmd, "screenshot") == 0 && n == 2) {
         rc = rbfv_write_screenshot(v, a);
     } else if (strcmp(cmd, "window-shot") == 0 && n == 2) {
+        /* the capture is made by the next draw: the actions after this line wait for it,
+         * else they would change what it shows (two runs, two different files) */
+        if (s->shot_pending) {
+            if (v->window_shot[0])
+                return HOLD;
+            s->shot_pending = 0;
+            return rc;
+        }
         if (strlen(a) >= sizeof v->window_shot)
             return fail(s, "path too long");
         strcpy(v->window_shot, a);
         v->redraw = 1;
+        s->shot_pending = 1;
+        return HOLD;
     } else if (strcmp(cmd, "save-scene") == 0 && n == 2) {
         rc = rbfv_save_scene(v, a);
     } else if (strcmp(cmd, "resize") == 0 && n == 3 && ia >= 16 && ib >= 16) {
