@@ -7,7 +7,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "attribute_magnitude.h"
 #include "cli_parse.h"
+#include "particle_io.h"
 
 /* Index of s in names[0..count), or -1. */
 static int pick(const char *s, const char *const *names, int count)
@@ -45,7 +47,7 @@ rbft_status rbft_format_check(const char *format, rbft_error *err)
     return RBFT_OK;
 }
 
-static rbft_status status_from_io(rbf_status st)
+rbft_status rbft_status_from_io(rbf_status st)
 {
     switch ((int)st) {
     case RBF_ERR_NULL_ARGUMENT:
@@ -58,7 +60,7 @@ static rbft_status status_from_io(rbf_status st)
 }
 
 /* Hands d's arrays over to out (rbft_particles_free releases them with free()). */
-static rbft_status take_data(const char *path, rbf_particle_data *dp, rbft_particles *out,
+rbft_status rbft_take_data(const char *path, rbf_particle_data *dp, rbft_particles *out,
                              rbft_error *err)
 {
     rbf_particle_data d = *dp;
@@ -127,8 +129,8 @@ rbf_status rbft_particles_apply(const rbft_particles *p, rbf_scene *scene)
     return rbf_particle_data_apply(&d, scene);
 }
 
-static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
-                           rbft_particles *out, rbft_error *err)
+static rbft_status load_one(const char *path, rbf_format format, const rbf_read_options *opt,
+                            rbft_particles *out, rbft_error *err)
 {
     rbf_read_options o = opt ? *opt : rbf_read_options_default();
     rbf_particle_data d;
@@ -139,9 +141,70 @@ static rbft_status load_io(const char *path, rbf_format format, const rbf_read_o
         o.max_particles = (size_t)RBFT_MAX_PARTICLES;
     memset(&ioe, 0, sizeof ioe);
     if (rbf_read_particles(path, &o, &d, &ioe) != RBF_OK)
-        return rbft_fail(err, status_from_io(ioe.status), "%s",
+        return rbft_fail(err, rbft_status_from_io(ioe.status), "%s",
                          rbf_io_error_format(&ioe, buf, sizeof buf));
-    return take_data(path, &d, out, err);
+    return rbft_take_data(path, &d, out, err);
+}
+
+/* The component reads of a magnitude agree on the particles: the same file,
+ * the same options but the column. */
+rbft_status rbft_same_particles(const char *path, const char *column, size_t n, size_t m,
+                                  rbft_error *err)
+{
+    if (n == m)
+        return RBFT_OK;
+    return rbft_fail(err, RBFT_ERR_FORMAT, "%s: reading column '%s' gave %zu particles, the "
+                     "first component %zu", path, column, m, n);
+}
+
+/* attribute_column '|A,B,C|' or '|v|': one read per component, the attribute
+ * their magnitude (attribute_magnitude.h); '|v|' is vx, vy, vz, else v[0..2]. */
+static rbft_status load_magnitude(const char *path, rbf_format format, const rbf_read_options *opt,
+                                  rbft_particles *out, rbft_error *err)
+{
+    char comps[RBFT_MAGNITUDE_MAX][RBFT_MAGNITUDE_NAME];
+    rbf_read_options o = *opt;
+    rbft_status st = RBFT_ERR_ARGUMENT;
+    double *acc = NULL;
+    int count = 0, k, alt;
+    for (alt = 0; rbft_magnitude_components(opt->attribute_column, alt, comps, &count); ++alt) {
+        rbft_error e;
+        o.attribute_column = comps[0];
+        st = load_one(path, format, &o, out, alt == 0 ? err : &e);
+        if (st == RBFT_OK || st != RBFT_ERR_ARGUMENT)
+            break;
+    }
+    if (st != RBFT_OK)
+        return st; /* the first spelling's error: it names the file's columns */
+    acc = (double *)calloc(out->n ? out->n : 1, sizeof *acc);
+    if (!acc) {
+        rbft_particles_free(out);
+        return rbft_fail(err, RBFT_ERR_MEMORY, "%s: cannot allocate a magnitude", path);
+    }
+    rbft_magnitude_accumulate(acc, out->attribute, out->n);
+    for (k = 1; k < count && st == RBFT_OK; ++k) {
+        rbft_particles c;
+        o.attribute_column = comps[k];
+        if ((st = load_one(path, format, &o, &c, err)) == RBFT_OK) {
+            if ((st = rbft_same_particles(path, comps[k], out->n, c.n, err)) == RBFT_OK)
+                rbft_magnitude_accumulate(acc, c.attribute, c.n);
+            rbft_particles_free(&c);
+        }
+    }
+    if (st == RBFT_OK)
+        rbft_magnitude_finish(out->attribute, acc, out->n);
+    else
+        rbft_particles_free(out);
+    free(acc);
+    return st;
+}
+
+static rbft_status load_io(const char *path, rbf_format format, const rbf_read_options *opt,
+                           rbft_particles *out, rbft_error *err)
+{
+    if (opt && rbft_magnitude_parse(opt->attribute_column, NULL, NULL))
+        return load_magnitude(path, format, opt, out, err);
+    return load_one(path, format, opt, out, err);
 }
 
 rbft_status rbft_load_particles(const char *path, const char *format,
@@ -260,88 +323,6 @@ rbft_status rbft_particles_check(const rbft_particles *p, const char *source, rb
                          (double)p->value);
     }
     return RBFT_OK;
-}
-
-/* ------------------------------------------------------------ trajectories */
-/* rbfvol_io's trajectories (one indexing pass, then a seek per frame); raw
- * .rbfp files are one frame. */
-struct rbft_trajectory {
-    const char *path;
-    rbf_read_options opt;
-    rbf_trajectory *io;
-    size_t frames;
-};
-
-rbft_status rbft_trajectory_open(const char *path, const char *format,
-                                 const rbf_read_options *opt, rbft_trajectory **out,
-                                 size_t *frames, rbft_error *err)
-{
-    rbft_trajectory *t;
-    int k;
-    rbft_status st;
-    if (!path || !out || !frames)
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "trajectory: NULL argument");
-    *out = NULL;
-    *frames = 0;
-    if ((st = rbft_format_check(format ? format : "auto", err)) != RBFT_OK)
-        return st;
-    t = (rbft_trajectory *)calloc(1, sizeof *t);
-    if (!t)
-        return rbft_fail(err, RBFT_ERR_MEMORY, "trajectory: out of memory");
-    t->path = path;
-    t->opt = opt ? *opt : rbf_read_options_default();
-    k = rbf_format_from_name(format ? format : "auto");
-    {
-        rbf_io_error ioe;
-        char buf[600];
-        t->opt.format = (rbf_format)k;
-        if (t->opt.max_particles > RBFT_MAX_PARTICLES)
-            t->opt.max_particles = (size_t)RBFT_MAX_PARTICLES;
-        memset(&ioe, 0, sizeof ioe);
-        if (rbf_trajectory_open(path, &t->opt, &t->io, &ioe) != RBF_OK) {
-            free(t);
-            return rbft_fail(err, status_from_io(ioe.status), "%s",
-                             rbf_io_error_format(&ioe, buf, sizeof buf));
-        }
-        t->frames = rbf_trajectory_frames(t->io);
-    }
-    *frames = t->frames;
-    *out = t;
-    return RBFT_OK;
-}
-
-rbft_status rbft_trajectory_read(rbft_trajectory *t, size_t frame, rbft_particles *out,
-                                 rbft_error *err)
-{
-    rbf_particle_data d;
-    rbf_io_error ioe;
-    char buf[600];
-    if (!t || !out)
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "trajectory: NULL argument");
-    memset(out, 0, sizeof *out);
-    if (frame >= t->frames)
-        return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s: frame %zu of %zu (frames count from 0)",
-                         t->path, frame, t->frames);
-    memset(&ioe, 0, sizeof ioe);
-    if (rbf_trajectory_read(t->io, frame, &d, &ioe) != RBF_OK)
-        return rbft_fail(err, status_from_io(ioe.status), "%s",
-                         rbf_io_error_format(&ioe, buf, sizeof buf));
-    if (frame > 0)
-        d.virtual_sites = 0; /* said once, with frame 0 */
-    return take_data(t->path, &d, out, err);
-}
-
-const char *rbft_trajectory_warning(const rbft_trajectory *t)
-{
-    return t ? rbf_trajectory_warning(t->io) : NULL;
-}
-
-void rbft_trajectory_close(rbft_trajectory *t)
-{
-    if (!t)
-        return;
-    rbf_trajectory_close(t->io);
-    free(t);
 }
 
 /* ------------------------------------------------------------ command line */

@@ -100,6 +100,8 @@ enum rbft_set_item {
     RBFT_SET_TOPOLOGY = 68, /* scene.read.topology */
     RBFT_SET_WRAP = 69, /* scene.read.wrap */
     RBFT_SET_REPLICATE = 70, /* scene.read.replicate */
+    RBFT_SET_COLOR_SCALE = 71, /* attribute.scale */
+    RBFT_SET_COLOR_LINTHRESH = 72, /* attribute.linthresh */
     RBFT_SET_COUNT
 };
 /* the set must hold every item (a negative array size stops the build otherwise) */
@@ -154,6 +156,8 @@ typedef struct rbft_desc {
     char color_by[64];            /* attribute source: "" off; x, y, z, value, radius, ... */
     char color_map[RBFT_PATH_LEN]; /* its colour map ("" = viridis) */
     float color_range[2];         /* with RBFT_SET_COLOR_RANGE; else the source's min:max */
+    int color_scale;              /* rbft_scale (attribute_scale.h), RBFT_SET_COLOR_SCALE */
+    float color_linthresh;        /* symlog's threshold, with RBFT_SET_COLOR_LINTHRESH */
     char output[RBFT_PATH_LEN];   /* "" = no image */
     /* a trajectory (--all-frames): frames frame_first .. frame_last (UINT32_MAX: to the
      * end) to numbered images, and the MP4 made of them ("" = none) at fps */
