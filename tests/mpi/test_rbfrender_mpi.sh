@@ -4,7 +4,10 @@
 # .rbfp file (written by rbfrender from a generated scene), a PDB file and an
 # HDF5 snapshot:
 # rank 0's PFM image equals rbfrender's to 1e-5 per float (alpha-ext 1, so no
-# early termination differs between bricks). Then the failures: a refused
+# early termination differs between bricks). With --verbose every rank says
+# what it read: for .rbfp and HDF5 each rank exactly its slice
+# [N r / NP, N (r + 1) / NP), the counts adding to N (N as rbfrender reports
+# it); for PDB (read whole) rank 0 all N and the others received theirs. Then the failures: a refused
 # option and a missing file make every rank exit non-zero, with the message.
 set -u
 np=$1 render=$2 render_mpi=$3 data=$4
@@ -40,27 +43,56 @@ PY
 "$render" --quiet --scene clustered --n 20000 --seed 7 --write-raw "$tmp/cloud.rbfp" ||
   fail "rbfrender could not write the raw file"
 
-# case NAME OPTIONS...: both programs, the same options
+# slices READS N LOG: LOG's "rank R: read particles [a, b) of N" lines; READS
+# "slice": one per rank, a = N R / np, b = N (R + 1) / np, counts adding to N;
+# "whole": rank 0 read [0, N), every other rank received its part, none read
+check_slices() {
+  awk -v np="$np" -v n="$2" -v how="$1" '
+    /^rank [0-9]+: read particles \[/ {
+      r = $2 + 0; split($0, f, /[][,)]/); a = f[2] + 0; b = f[3] + 0; of = $NF + 0
+      if (r in seen) { print "rank " r " read twice"; bad = 1 }
+      seen[r] = 1; lines++; total += b - a
+      if (of != n) { print "rank " r " says N = " of ", rbfrender " n; bad = 1 }
+      if (how == "slice" && (a != int(n * r / np) || b != int(n * (r + 1) / np))) {
+        print "rank " r " read [" a ", " b "), its slice is [" int(n * r / np) ", " \
+              int(n * (r + 1) / np) ")"; bad = 1 }
+      if (how == "whole" && (r != 0 || a != 0 || b != n)) {
+        print "rank " r " read [" a ", " b ") of a file read whole by rank 0"; bad = 1 }
+    }
+    /^rank [0-9]+: received particles/ { received++ }
+    END {
+      want = how == "slice" ? np : 1
+      if (lines != want) { print lines " ranks read, expected " want; bad = 1 }
+      if (total != n) { print "the ranks read " total " particles of " n; bad = 1 }
+      if (how == "whole" && received != np - 1) { print received " ranks received"; bad = 1 }
+      exit bad
+    }' "$3"
+}
+
+# case NAME READS OPTIONS...: both programs, the same options; READS as check_slices
 case_() {
-  name=$1
-  shift
-  "$render" --quiet "$@" -o "$tmp/$name.ref.pfm" || fail "$name: rbfrender failed"
-  "$MPIEXEC" -np "$np" $MPIFLAGS "$render_mpi" --quiet "$@" -o "$tmp/$name.mpi.pfm" ||
-    fail "$name: rbfrender-mpi at $np ranks failed"
+  name=$1 reads=$2
+  shift 2
+  "$render" "$@" -o "$tmp/$name.ref.pfm" > "$tmp/$name.ref.log" || fail "$name: rbfrender failed"
+  n=$(awk '$1 == "particles" { print $2 + 0; exit }' "$tmp/$name.ref.log")
+  "$MPIEXEC" -np "$np" $MPIFLAGS "$render_mpi" --quiet --verbose "$@" -o "$tmp/$name.mpi.pfm" \
+    2> "$tmp/$name.mpi.err" || fail "$name: rbfrender-mpi at $np ranks failed"
   compare "$tmp/$name.ref.pfm" "$tmp/$name.mpi.pfm" || fail "$name: the images differ"
-  echo "ok $name at $np ranks"
+  check_slices "$reads" "$n" "$tmp/$name.mpi.err" ||
+    fail "$name: the ranks did not read what they should: $(cat "$tmp/$name.mpi.err")"
+  echo "ok $name at $np ranks, N = $n, read: $reads"
 }
 MPIEXEC=$1
 shift
 MPIFLAGS="$*"
 
-case_ raw --file "$tmp/cloud.rbfp" --width 96 --height 80 --alpha-ext 1 --threads 1
-case_ raw_ortho --file "$tmp/cloud.rbfp" --width 64 --height 64 --alpha-ext 1 --view z \
+case_ raw slice --file "$tmp/cloud.rbfp" --width 96 --height 80 --alpha-ext 1 --threads 1
+case_ raw_ortho slice --file "$tmp/cloud.rbfp" --width 64 --height 64 --alpha-ext 1 --view z \
   --colormap viridis --threads 1
-case_ pdb --file "$data/charmm_adk.pdb" --no-spheres --no-light --width 80 --height 72 \
+case_ pdb whole --file "$data/charmm_adk.pdb" --no-spheres --no-light --width 80 --height 72 \
   --alpha-ext 1 --threads 1
 # an HDF5 snapshot with a Density: both programs colour by it
-case_ hdf5 --file "$data/snap_gadget.hdf5" --width 48 --height 40 --alpha-ext 1 --threads 1
+case_ hdf5 slice --file "$data/snap_gadget.hdf5" --width 48 --height 40 --alpha-ext 1 --threads 1
 
 # every_rank_fails CODE PATTERN OPTIONS...: each rank's exit status recorded
 every_rank_fails() {

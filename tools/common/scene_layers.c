@@ -95,6 +95,23 @@ void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n)
             rbft_desc_merge(d, layers[i]);
 }
 
+rbft_status rbft_desc_fit_spec(const rbft_desc *d, const char *view, double aspect,
+                               rbf_camera_fit_spec *spec, rbft_error *err)
+{
+    /* an up given with both eye and look-at is theirs, not the fit's */
+    int own_up = rbft_set_has(d->set, RBFT_SET_UP) &&
+                 !(rbft_set_has(d->set, RBFT_SET_EYE) && rbft_set_has(d->set, RBFT_SET_LOOK_AT));
+    *spec = rbf_camera_fit_spec_default();
+    if (rbf_camera_fit_view(view ? view : "iso", own_up ? d->camera.up : NULL, spec) != RBF_OK)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());
+    if (rbft_set_has(d->set, RBFT_SET_PROJECTION))
+        spec->projection = d->camera.projection;
+    if (rbft_set_has(d->set, RBFT_SET_FOVY))
+        spec->fovy_degrees = d->camera.fovy_degrees;
+    spec->aspect = aspect;
+    return RBFT_OK;
+}
+
 rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const char *view,
                              double aspect, rbft_preset *out, size_t *outliers, rbft_error *err)
 {
@@ -104,19 +121,12 @@ rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const 
                          : rbft_particles_preset(p, out, err);
     /* a file's view is fitted to its supports (not just the centres); a
      * generator's preset is kept unless a view or an up is asked for */
-    /* an up given with both eye and look-at is theirs, not the fit's */
     int own_up = rbft_set_has(d->set, RBFT_SET_UP) &&
                  !(rbft_set_has(d->set, RBFT_SET_EYE) && rbft_set_has(d->set, RBFT_SET_LOOK_AT));
     if (st == RBFT_OK && (d->source == RBFT_SOURCE_FILE || view || own_up)) {
-        rbf_camera_fit_spec spec = rbf_camera_fit_spec_default();
-        const double *up = own_up ? d->camera.up : NULL;
-        if (rbf_camera_fit_view(view ? view : "iso", up, &spec) != RBF_OK)
-            return rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());
-        if (rbft_set_has(d->set, RBFT_SET_PROJECTION))
-            spec.projection = d->camera.projection;
-        if (rbft_set_has(d->set, RBFT_SET_FOVY))
-            spec.fovy_degrees = d->camera.fovy_degrees;
-        spec.aspect = aspect;
+        rbf_camera_fit_spec spec;
+        if ((st = rbft_desc_fit_spec(d, view, aspect, &spec, err)) != RBFT_OK)
+            return st;
         if (rbf_camera_fit(p->n, p->xyz, p->radii, p->radius, d->params.sigma, &spec,
                            &out->camera, &far) != RBF_OK)
             st = rbft_fail(err, RBFT_ERR_ARGUMENT, "%s", rbf_last_error());

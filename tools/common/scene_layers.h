@@ -37,6 +37,13 @@ void rbft_desc_stack(rbft_desc *d, const rbft_desc *const *layers, int n);
 rbft_status rbft_desc_preset(const rbft_desc *d, const rbft_particles *p, const char *view,
                              double aspect, rbft_preset *out, size_t *outliers, rbft_error *err);
 
+/* The camera-fit spec rbft_desc_preset fits a file with: the named view (NULL:
+ * "iso") with d's up, projection and fovy where d gives them, at this aspect.
+ * For a caller that fits collectively (rbfrender-mpi). RBFT_ERR_ARGUMENT on a
+ * bad view. */
+rbft_status rbft_desc_fit_spec(const rbft_desc *d, const char *view, double aspect,
+                               rbf_camera_fit_spec *spec, rbft_error *err);
+
 /* 1 if d's source is a file of atoms with elements or types (xyz, pdb, gro,
  * lammps, lammps-data, poscar, xdatcar, mmcif) rendered as a volume: its first picture
  * has balls and lighting unless d (or the command line) says otherwise. */

@@ -30,45 +30,54 @@ static rbft_status from_io(rbf_status st, const rbf_io_error *ioe, rbft_error *e
                          ? " (give --range LO:HI, or check the camera)" : "");
 }
 
-/* Samples Phi through d's camera and finds the range (want_auto) and the peak. */
-static rbft_status from_samples(const rbft_particles *p, rbft_desc *d, int want_auto,
-                                float range[2], float (*ranges)[2], float *a_max,
-                                rbft_classify_report *rep, rbft_error *err)
+/* Samples Phi through d's camera (or takes the caller's samples `given` of all
+ * particles, whose values have both signs when given_signed) and finds the
+ * range (want_auto) and the peak. */
+static rbft_status from_samples(const rbft_particles *p, const rbf_phi_samples *given,
+                                int given_signed, rbft_desc *d, int want_auto, float range[2],
+                                float (*ranges)[2], float *a_max, rbft_classify_report *rep,
+                                rbft_error *err)
 {
     const rbf_particle_data view = rbft_particles_view(p);
-    const int nf = (int)p->num_fields, values_signed = rbf_particle_values_signed(&view);
-    rbf_phi_samples smp;
+    const int nf = (int)p->num_fields;
+    const int values_signed = given ? given_signed : rbf_particle_values_signed(&view);
+    rbf_phi_samples own;
+    const rbf_phi_samples *smp = given ? given : &own;
     rbf_io_error ioe;
-    rbf_status st;
-    st = rbf_phi_sample(&view, &d->camera, d->params.width, d->params.height, d->params.sigma,
-                        d->params.kappa, RBF_PHI_RAYS, RBF_PHI_STEPS, &smp, &ioe);
+    rbf_status st = RBF_OK;
+    memset(&own, 0, sizeof own);
+    if (!given)
+        st = rbf_phi_sample(&view, &d->camera, d->params.width, d->params.height,
+                            d->params.sigma, d->params.kappa, RBF_PHI_RAYS, RBF_PHI_STEPS, &own,
+                            &ioe);
     if (st != RBF_OK)
         return from_io(st, &ioe, err);
     if (want_auto) {
-        st = rbf_auto_ranges(&smp, nf, values_signed, d->log_scale, range, ranges,
+        st = rbf_auto_ranges(smp, nf, values_signed, d->log_scale, range, ranges,
                              &rep->is_signed, &ioe);
         if (st != RBF_OK) { /* nothing to measure: RBFT_ERR_ARGUMENT */
-            rbf_phi_samples_free(&smp);
+            rbf_phi_samples_free(&own);
             return from_io(st, &ioe, err);
         }
         rep->per_field = nf > 1;
     }
     if (!(range[1] > range[0]) || (d->log_scale && !(range[0] > 0.0f))) {
-        rbf_phi_samples_free(&smp);
+        rbf_phi_samples_free(&own);
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "--range %g:%g%s", (double)range[0],
                          (double)range[1],
                          d->log_scale ? ": --log needs 0 < LO < HI" : ": need LO < HI");
     }
-    *a_max = rbf_auto_peak(&smp, (const float (*)[2])ranges, nf, d->log_scale);
+    *a_max = rbf_auto_peak(smp, (const float (*)[2])ranges, nf, d->log_scale);
     rep->sampled = 1;
-    rep->samples = smp.count;
-    rbf_phi_samples_free(&smp);
+    rep->samples = smp->count;
+    rbf_phi_samples_free(&own);
     return RBFT_OK;
 }
 
-rbft_status rbft_classify_from_data(const rbft_classify_request *req, rbft_set scene_file_set,
-                                    const rbft_preset *preset, const rbft_particles *p,
-                                    rbft_desc *d, rbft_classify_report *rep, rbft_error *err)
+static rbft_status classify(const rbft_classify_request *req, rbft_set scene_file_set,
+                            const rbft_preset *preset, const rbft_particles *p,
+                            const rbf_phi_samples *given, int given_signed, rbft_desc *d,
+                            rbft_classify_report *rep, rbft_error *err)
 {
     const int from_request =
         rbft_set_any(req->given, RBFT_SET_OF(RBFT_SET_COLORMAP, RBFT_SET_RANGE, RBFT_SET_LOG)) ||
@@ -105,7 +114,7 @@ rbft_status rbft_classify_from_data(const rbft_classify_request *req, rbft_set s
         rep->per_field = 1;
     }
     if (want_auto || d->source == RBFT_SOURCE_FILE) {
-        st = from_samples(p, d, want_auto, range, ranges, &a_max, rep, err);
+        st = from_samples(p, given, given_signed, d, want_auto, range, ranges, &a_max, rep, err);
         if (st != RBFT_OK)
             return st;
         memcpy(rep->range, range, sizeof range);
@@ -125,4 +134,22 @@ rbft_status rbft_classify_from_data(const rbft_classify_request *req, rbft_set s
     d->set = rbft_set_union(d->set, RBFT_SET_OF(RBFT_SET_TFNS, RBFT_SET_COLORMAP, RBFT_SET_RANGE,
                                                 RBFT_SET_FIELD_RANGES));
     return RBFT_OK;
+}
+
+rbft_status rbft_classify_from_data(const rbft_classify_request *req, rbft_set scene_file_set,
+                                    const rbft_preset *preset, const rbft_particles *p,
+                                    rbft_desc *d, rbft_classify_report *rep, rbft_error *err)
+{
+    return classify(req, scene_file_set, preset, p, NULL, 0, d, rep, err);
+}
+
+rbft_status rbft_classify_from_samples(const rbft_classify_request *req,
+                                       rbft_set scene_file_set, const rbft_preset *preset,
+                                       const rbft_particles *p, const rbf_phi_samples *samples,
+                                       int values_signed, rbft_desc *d,
+                                       rbft_classify_report *rep, rbft_error *err)
+{
+    if (!samples)
+        return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: NULL samples");
+    return classify(req, scene_file_set, preset, p, samples, values_signed, d, rep, err);
 }

@@ -50,6 +50,16 @@ rbft_status rbft_classify_from_data(const rbft_classify_request *req, rbft_set s
                                     const rbft_preset *preset, const rbft_particles *p,
                                     rbft_desc *d, rbft_classify_report *report, rbft_error *err);
 
+/* rbft_classify_from_data with Phi already sampled from all particles
+ * (samples: rbf_phi_sample's through d's camera, e.g. summed over the ranks of
+ * an MPI job; values_signed: rbf_particle_values_signed of all particles); p
+ * gives only the number of fields and their names (any rows of the file). */
+rbft_status rbft_classify_from_samples(const rbft_classify_request *req,
+                                       rbft_set scene_file_set, const rbft_preset *preset,
+                                       const rbft_particles *p, const rbf_phi_samples *samples,
+                                       int values_signed, rbft_desc *d,
+                                       rbft_classify_report *rep, rbft_error *err);
+
 #ifdef __cplusplus
 }
 #endif

@@ -2,7 +2,9 @@
  * a built-in scene) over the ranks of an MPI job (docs/distributed.md, "The
  * command line"). `mpirun -np N rbfrender-mpi --file F ... -o out.png`.
  *
- * Rank 0 reads the whole file through the tools' loader (any format it reads),
+ * A .rbfp, .npy or HDF5 file: every rank reads its own slice and the choices
+ * below are made collectively with the same result (rbfrender_mpi_parallel.c).
+ * Any other format: rank 0 reads the whole file through the tools' loader,
  * chooses the camera (the library's fit, rbft_desc_preset) and the transfer
  * functions (rbft_classify_from_data) exactly as rbfrender does, broadcasts
  * them and scatters contiguous slices of the particles; rbf_mpi_decompose
@@ -33,19 +35,17 @@
 #include "scenes.h"
 #include "tfn_from_data.h"
 
-#define DEFAULT_SIZE 1024 /* rbfrender's default image side */
-
 static int rank;
 
 /* The worst exit code over the ranks: every rank stops together. */
-static int agree(int rc)
+int rbfrm_agree(int rc)
 {
     int worst = rc;
     MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
     return worst;
 }
 
-static int fail(const char *msg, int rc)
+int rbfrm_fail(const char *msg, int rc)
 {
     fprintf(stderr, "rbfrender-mpi: rank %d: %s\n", rank, msg);
     return rc;
@@ -82,7 +82,29 @@ static rbft_status load(rbft_desc *d, rbft_particles *p, rbft_error *e)
     return rbft_load_particles(d->file, d->format, &ro, p, e);
 }
 
-/* Rank 0: read, fit the camera, classify, exactly as rbfrender. */
+/* Every rank: d = the command line's description; rank 0 checks what needs
+ * no particles. 0 or the agreed exit code. */
+static int describe(const rbfrm_options *o, rbft_desc *d)
+{
+    const rbft_desc *layers[1];
+    rbft_error e;
+    int rc = 0;
+    layers[0] = &o->d;
+    rbft_desc_stack(d, layers, 1);
+    if (rank != 0)
+        return rbfrm_agree(0);
+    if (d->output[0] && rbft_check_image_output(d->output, "-o", &e) != RBFT_OK)
+        rc = rbfrm_fail(e.message, e.status == RBFT_ERR_IO ? EXIT_LIB : EXIT_USAGE);
+    else if (!d->output[0])
+        rc = rbfrm_fail("no output image: give -o PATH", EXIT_USAGE);
+    else if (rbft_desc_molecular(d) && !(o->no_light && o->no_spheres))
+        rc = rbfrm_fail("a molecular file gets balls and lighting in rbfrender, which "
+                        "rbfrender-mpi does not carry over: give --no-spheres --no-light (to "
+                        "both programs)", EXIT_USAGE);
+    return rbfrm_agree(rc);
+}
+
+/* Rank 0: read the whole file, fit the camera, classify, exactly as rbfrender. */
 static int prepare(const rbfrm_options *o, rbft_desc *d, rbft_particles *l)
 {
     const rbft_desc *layers[1];
@@ -95,39 +117,32 @@ static int prepare(const rbfrm_options *o, rbft_desc *d, rbft_particles *l)
     rbft_desc none; /* no scene file: its layer is empty, as in rbfrender */
     rbft_desc_init(&none);
     layers[0] = &o->d;
-    rbft_desc_stack(d, layers, 1);
-    if (d->output[0] && rbft_check_image_output(d->output, "-o", &e) != RBFT_OK)
-        return fail(e.message, e.status == RBFT_ERR_IO ? EXIT_LIB : EXIT_USAGE);
-    if (!d->output[0])
-        return fail("no output image: give -o PATH", EXIT_USAGE);
-    if (rbft_desc_molecular(d) && !(o->no_light && o->no_spheres))
-        return fail("a molecular file gets balls and lighting in rbfrender, which rbfrender-mpi "
-                    "does not carry over: give --no-spheres --no-light (to both programs)",
-                    EXIT_USAGE);
     if (load(d, l, &e) != RBFT_OK)
-        return fail(e.message, e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB);
+        return rbfrm_fail(e.message, e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB);
     src = d->source == RBFT_SOURCE_FILE ? d->file : "scene";
     if (rbft_particles_check(l, src, &e) != RBFT_OK)
-        return fail(e.message, EXIT_LIB);
+        return rbfrm_fail(e.message, EXIT_LIB);
+    if (o->verbose)
+        fprintf(stderr, "rank 0: read particles [0, %zu) of %zu\n", l->n, l->n);
     if (l->attribute) { /* read for --color-by only, which is refused */
         free(l->attribute);
         l->attribute = NULL;
     }
-    if (rbft_desc_preset(d, l, o->view, rbft_desc_aspect(d, DEFAULT_SIZE), &preset, &outliers,
+    if (rbft_desc_preset(d, l, o->view, rbft_desc_aspect(d, RBFRM_DEFAULT_SIZE), &preset, &outliers,
                          &e) != RBFT_OK)
-        return fail(e.message, EXIT_LIB);
-    rbft_desc_on_preset(d, &preset, DEFAULT_SIZE, DEFAULT_SIZE, layers, 1, d);
+        return rbfrm_fail(e.message, EXIT_LIB);
+    rbft_desc_on_preset(d, &preset, RBFRM_DEFAULT_SIZE, RBFRM_DEFAULT_SIZE, layers, 1, d);
     if ((o->orbit[0] != 0.0 || o->orbit[1] != 0.0 || o->orbit[2] != 0.0 || o->orbit[3] != 1.0) &&
         !rbft_camera_orbit(&d->camera, o->orbit[0], o->orbit[1], o->orbit[2], o->orbit[3]))
-        return fail("cannot orbit: the camera eye equals its look-at point", EXIT_USAGE);
+        return rbfrm_fail("cannot orbit: the camera eye equals its look-at point", EXIT_USAGE);
     if (rbft_particles_check_kappa(l, d->params.kappa, src, &e) != RBFT_OK)
-        return fail(e.message, EXIT_LIB);
+        return rbfrm_fail(e.message, EXIT_LIB);
     req.given = o->d.set;
     req.range_auto = o->range_auto;
     if (rbft_classify_from_data(&req, none.set, &preset, l, d, &rep, &e) != RBFT_OK)
-        return fail(e.message, e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB);
+        return rbfrm_fail(e.message, e.status == RBFT_ERR_ARGUMENT ? EXIT_USAGE : EXIT_LIB);
     if ((uint32_t)d->tfns.count != l->num_fields)
-        return fail("the transfer functions do not match the fields", EXIT_USAGE);
+        return rbfrm_fail("the transfer functions do not match the fields", EXIT_USAGE);
     if (!o->quiet && rep.sampled)
         printf("classify    range %g:%g\n", (double)rep.range[0], (double)rep.range[1]);
     return 0;
@@ -186,9 +201,9 @@ typedef struct job {
     rbf_mpi_stats stats;
 } job;
 
-/* Rank 0's decision (d, l) to every rank: the shared block, then the points of
+/* Rank 0's decision (d, l, of n_total particles) to every rank: the shared block, then the points of
  * the transfer functions. 0 or the agreed exit code. */
-static int share(const rbft_desc *d, const rbft_particles *l, job *j)
+static int share(const rbft_desc *d, const rbft_particles *l, size_t n_total, job *j)
 {
     shared *s = &j->s;
     int k, total_points = 0, rc;
@@ -202,7 +217,7 @@ static int share(const rbft_desc *d, const rbft_particles *l, job *j)
         s->num_tfns = rbft_tfns_view(&d->tfns, j->tfns);
         for (k = 0; k < s->num_tfns; ++k)
             s->tfn_points[k] = j->tfns[k].num_points;
-        s->n = l->n;
+        s->n = n_total;
         s->num_fields = l->num_fields;
         s->has_radii = l->radii != NULL;
         s->has_values = l->values != NULL;
@@ -218,7 +233,7 @@ static int share(const rbft_desc *d, const rbft_particles *l, job *j)
         for (k = 0, total_points = 0; k < s->num_tfns; total_points += j->tfns[k++].num_points)
             memcpy(j->points + total_points, j->tfns[k].points,
                    (size_t)j->tfns[k].num_points * sizeof *j->points);
-    rc = agree(j->points ? 0 : fail("out of memory for the transfer functions", EXIT_LIB));
+    rc = rbfrm_agree(j->points ? 0 : rbfrm_fail("out of memory for the transfer functions", EXIT_LIB));
     if (rc)
         return rc;
     MPI_Bcast(j->points, (int)((size_t)total_points * sizeof *j->points), MPI_BYTE, 0,
@@ -239,7 +254,7 @@ static int scatter_slices(rbft_particles *l, int size, job *j)
     size_t i;
     /* MPI counts are ints, so a slice is limited to 2^31 / 3 */
     if (s->n / (unsigned long long)size + 1 > (unsigned long long)INT_MAX / 3)
-        return fail("too many particles per rank for MPI_Scatterv's int counts: use more ranks",
+        return rbfrm_fail("too many particles per rank for MPI_Scatterv's int counts: use more ranks",
                     EXIT_LIB);
     j->mine = slice_begin(s->n, rank + 1, size) - slice_begin(s->n, rank, size);
     j->xyz_f = (float *)malloc((3 * j->mine + 1) * sizeof *j->xyz_f);
@@ -247,9 +262,9 @@ static int scatter_slices(rbft_particles *l, int size, job *j)
     j->radii = s->has_radii ? (float *)malloc((j->mine + 1) * sizeof *j->radii) : NULL;
     j->values = s->has_values ? (float *)malloc((j->mine + 1) * sizeof *j->values) : NULL;
     j->fields = s->has_fields ? (uint32_t *)malloc((j->mine + 1) * sizeof *j->fields) : NULL;
-    rc = agree(!j->xyz_f || !j->xyz || (s->has_radii && !j->radii) ||
+    rc = rbfrm_agree(!j->xyz_f || !j->xyz || (s->has_radii && !j->radii) ||
                        (s->has_values && !j->values) || (s->has_fields && !j->fields)
-                   ? fail("out of memory for the particle slice", EXIT_LIB)
+                   ? rbfrm_fail("out of memory for the particle slice", EXIT_LIB)
                    : 0);
     if (rc)
         return rc;
@@ -257,8 +272,8 @@ static int scatter_slices(rbft_particles *l, int size, job *j)
         (s->has_radii && !scatter(l->radii, 1, MPI_FLOAT, j->radii, s->n, size)) ||
         (s->has_values && !scatter(l->values, 1, MPI_FLOAT, j->values, s->n, size)) ||
         (s->has_fields && !scatter(l->fields, 1, MPI_UINT32_T, j->fields, s->n, size)))
-        rc = fail("scattering the particles failed", EXIT_LIB);
-    rc = agree(rc);
+        rc = rbfrm_fail("scattering the particles failed", EXIT_LIB);
+    rc = rbfrm_agree(rc);
     if (rc)
         return rc;
     rbft_particles_free(l); /* rank 0 drops the whole file before the decomposition */
@@ -266,6 +281,28 @@ static int scatter_slices(rbft_particles *l, int size, job *j)
         j->xyz[i] = j->xyz_f[i];
     free(j->xyz_f);
     j->xyz_f = NULL;
+    return 0;
+}
+
+/* This rank's own slice l (read by it) as the job's: the arrays taken over,
+ * positions in double for the decomposition. 0 or the exit code. */
+static int own_slice(rbft_particles *l, job *j)
+{
+    size_t i;
+    int rc;
+    j->mine = l->n;
+    j->xyz = (double *)malloc((3 * j->mine + 1) * sizeof *j->xyz);
+    rc = rbfrm_agree(j->xyz ? 0 : rbfrm_fail("out of memory for the particle slice", EXIT_LIB));
+    if (rc)
+        return rc;
+    for (i = 0; i < 3 * j->mine; ++i)
+        j->xyz[i] = l->xyz[i];
+    j->radii = l->radii;
+    j->values = l->values;
+    j->fields = l->fields;
+    l->radii = l->values = NULL;
+    l->fields = NULL;
+    rbft_particles_free(l);
     return 0;
 }
 
@@ -299,8 +336,8 @@ static int render(job *j)
     free(j->xyz);
     j->xyz = NULL;
     if (rank == 0 && rbf_framebuffer_create(s->params.width, s->params.height, &j->fb) != RBF_OK)
-        rc = fail(rbf_last_error(), EXIT_LIB);
-    rc = agree(rc);
+        rc = rbfrm_fail(rbf_last_error(), EXIT_LIB);
+    rc = rbfrm_agree(rc);
     if (rc)
         return rc;
     st = rbf_mpi_render(MPI_COMM_WORLD, j->domain, j->scene, &s->camera, j->tfns, s->num_tfns,
@@ -320,7 +357,7 @@ static int write_image(const rbfrm_options *o, const rbft_desc *d, const job *j,
     memcpy(io.background, j->s.params.background, sizeof io.background);
     if (rbf_image_write(d->output, rbf_framebuffer_pixels(j->fb), j->s.params.width,
                         j->s.params.height, &io) != RBF_OK)
-        return fail(rbf_last_error(), EXIT_LIB);
+        return rbfrm_fail(rbf_last_error(), EXIT_LIB);
     if (!o->quiet)
         printf("ranks       %d, particles %llu, render %.2f ms max / %.2f mean, "
                "composite %.2f ms\nwrote       %s\n",
@@ -335,6 +372,7 @@ int main(int argc, char **argv)
     rbfrm_options o;
     rbft_desc d;
     rbft_particles l;
+    size_t n_total = 0;
     int size, rc;
 
     MPI_Init(&argc, &argv);
@@ -342,23 +380,37 @@ int main(int argc, char **argv)
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     memset(&l, 0, sizeof l);
     rbft_desc_init(&d);
-    rc = agree(rbfrm_parse_args(argc, argv, rank, &o)); /* the same argv on every rank */
+    rc = rbfrm_agree(rbfrm_parse_args(argc, argv, rank, &o)); /* the same argv on every rank */
     if (rc) {
         MPI_Finalize();
         return rc < 0 ? 0 : rc;
     }
-    /* Rank 0 reads and decides; the others wait for the verdict. */
-    if (rank == 0)
-        rc = prepare(&o, &d, &l);
-    rc = agree(rc);
-    if (!rc)
-        rc = share(&d, &l, &j);
-    if (!rc)
-        rc = scatter_slices(&l, size, &j);
+    /* Every rank reads its own slice where the format allows (n_total then
+     * the file's count); else rank 0 reads and decides, and scatters. */
+    rc = describe(&o, &d);
+    if (!rc && rbfrm_reads_in_parallel(&d))
+        rc = rbfrm_prepare_parallel(&o, &d, &l, rank, size, &n_total);
+    if (!rc && n_total) {
+        rc = share(&d, &l, n_total, &j);
+        if (!rc)
+            rc = own_slice(&l, &j);
+    } else if (!rc) {
+        if (rank == 0)
+            rc = prepare(&o, &d, &l);
+        rc = rbfrm_agree(rc);
+        if (!rc)
+            rc = share(&d, &l, l.n, &j);
+        if (!rc)
+            rc = scatter_slices(&l, size, &j);
+        if (!rc && rank != 0 && o.verbose)
+            fprintf(stderr, "rank %d: received particles [%zu, %zu) of %llu from rank 0\n",
+                    rank, slice_begin(j.s.n, rank, size), slice_begin(j.s.n, rank + 1, size),
+                    j.s.n);
+    }
     if (!rc)
         rc = render(&j);
     if (!rc)
-        rc = agree(rank == 0 ? write_image(&o, &d, &j, size) : 0);
+        rc = rbfrm_agree(rank == 0 ? write_image(&o, &d, &j, size) : 0);
     rbft_particles_free(&l);
     rbf_framebuffer_release(j.fb);
     rbf_scene_release(j.scene);

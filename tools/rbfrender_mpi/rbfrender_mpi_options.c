@@ -60,7 +60,8 @@ static void usage(void)
     printf("usage: mpirun -np N rbfrender-mpi [options] -o IMAGE\n"
            "rbfrender's volume render of one frame, spread over the ranks of an MPI job;\n"
            "the same options give the same image (docs/distributed.md).\n"
-           "  --file PATH | --scene NAME --n N --seed S   the particles (rank 0 reads them)\n"
+           "  --file PATH | --scene NAME --n N --seed S   the particles (each rank reads its slice\n"
+           "             of a .rbfp, .npy or HDF5 file; rank 0 reads other formats)\n"
            "%s"
            "  --projection --eye --look-at --up --fovy --ortho-height --view\n"
            "  --azimuth --elevation --roll --zoom       the camera, as rbfrender\n"
@@ -68,7 +69,8 @@ static void usage(void)
            "  --isa I --exp M --kernel K --background R,G,B,A --bvh-quality Q --leaf-size N\n"
            "  --no-light --no-spheres   (required for molecular files: rbfrender's balls\n"
            "                            and lighting are not carried over)\n"
-           "  --quiet   -o, --output PATH (.png | .exr | .pfm | .raw)\n",
+           "  --quiet   -o, --output PATH (.png | .exr | .pfm | .raw)\n"
+           "  --verbose   each rank says which particles it read (stderr)\n",
            rbft_read_options_help());
     printf("Numeric render parameters (the library's ranges):\n");
     rbft_param_options_help(stdout, NULL);
@@ -257,6 +259,8 @@ static int apply_option(rbfrm_options *o, const char *name, const char *arg)
         o->no_spheres = 1;
     } else if (strcmp(name, "quiet") == 0) {
         o->quiet = 1;
+    } else if (strcmp(name, "verbose") == 0) {
+        o->verbose = 1;
     } else if (rbft_read_option_arity(name) >= 0) {
         if (rbft_desc_read_option(d, name, arg, &e) != RBFT_OK)
             return usage_error("%s", e.message);
@@ -268,7 +272,8 @@ static int apply_option(rbfrm_options *o, const char *name, const char *arg)
 
 static int takes_no_value(const char *name)
 {
-    static const char *const flags[] = {"log", "no-light", "no-spheres", "quiet", "help"};
+    static const char *const flags[] = {"log",   "no-light", "no-spheres",
+                                        "quiet", "verbose",  "help"};
     for (size_t i = 0; i < sizeof flags / sizeof flags[0]; ++i)
         if (strcmp(name, flags[i]) == 0)
             return 1;
