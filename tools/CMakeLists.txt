@@ -76,7 +76,8 @@ target_link_libraries(rbfrender PRIVATE rbftools rbfvol Threads::Threads m)
 # (docs/distributed.md), only where librbfvol_mpi is built.
 if(TARGET rbfvol_mpi)
   add_executable(rbfrender-mpi rbfrender_mpi/rbfrender_mpi.c
-    rbfrender_mpi/rbfrender_mpi_options.c rbfrender_mpi/rbfrender_mpi_parallel.c)
+    rbfrender_mpi/rbfrender_mpi_options.c rbfrender_mpi/rbfrender_mpi_parallel.c
+    rbfrender_mpi/rbfrender_mpi_agree.c)
   target_include_directories(rbfrender-mpi PRIVATE rbfrender_mpi)
   target_link_libraries(rbfrender-mpi PRIVATE rbftools rbfvol_mpi rbfvol m)
 endif()

@@ -74,7 +74,7 @@ static rbft_status from_samples(const rbft_particles *p, const rbf_phi_samples *
     return RBFT_OK;
 }
 
-static rbft_status classify(const rbft_classify_request *req, rbft_set scene_file_set,
+static rbft_status classify_with(const rbft_classify_request *req, rbft_set scene_file_set,
                             const rbft_preset *preset, const rbft_particles *p,
                             const rbf_phi_samples *given, int given_signed, rbft_desc *d,
                             rbft_classify_report *rep, rbft_error *err)
@@ -140,7 +140,7 @@ rbft_status rbft_classify_from_data(const rbft_classify_request *req, rbft_set s
                                     const rbft_preset *preset, const rbft_particles *p,
                                     rbft_desc *d, rbft_classify_report *rep, rbft_error *err)
 {
-    return classify(req, scene_file_set, preset, p, NULL, 0, d, rep, err);
+    return classify_with(req, scene_file_set, preset, p, NULL, 0, d, rep, err);
 }
 
 rbft_status rbft_classify_from_samples(const rbft_classify_request *req,
@@ -151,5 +151,5 @@ rbft_status rbft_classify_from_samples(const rbft_classify_request *req,
 {
     if (!samples)
         return rbft_fail(err, RBFT_ERR_ARGUMENT, "classification: NULL samples");
-    return classify(req, scene_file_set, preset, p, samples, values_signed, d, rep, err);
+    return classify_with(req, scene_file_set, preset, p, samples, values_signed, d, rep, err);
 }

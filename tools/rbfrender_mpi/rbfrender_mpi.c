@@ -37,20 +37,6 @@
 
 static int rank;
 
-/* The worst exit code over the ranks: every rank stops together. */
-int rbfrm_agree(int rc)
-{
-    int worst = rc;
-    MPI_Allreduce(&rc, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-    return worst;
-}
-
-int rbfrm_fail(const char *msg, int rc)
-{
-    fprintf(stderr, "rbfrender-mpi: rank %d: %s\n", rank, msg);
-    return rc;
-}
-
 /* What rank 0 decided, broadcast as one block so every rank renders with the
  * same parameters (rbf_mpi_render checks it again by hashing). */
 typedef struct shared {

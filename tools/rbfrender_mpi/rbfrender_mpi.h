@@ -1,6 +1,7 @@
 /* rbfrender-mpi's internals shared by its files:
  *   rbfrender_mpi.c          main: rank 0 reads and decides, the ranks render
  *   rbfrender_mpi_parallel.c every rank reads its slice, decisions collective
+ *   rbfrender_mpi_agree.c    the exit code agreed over the ranks
  *   rbfrender_mpi_options.c  the command line (rbfrender's options that carry
  *                            over; the others refused by name) */
 #ifndef RBFRENDER_MPI_H
