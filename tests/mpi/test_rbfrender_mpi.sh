@@ -1,11 +1,11 @@
 #!/bin/sh
 # usage: test_rbfrender_mpi.sh NP RBFRENDER RBFRENDER_MPI DATA_DIR MPIEXEC [MPI FLAGS...]
 # rbfrender-mpi at NP ranks against rbfrender with the same options, on a raw
-# .rbfp file (written by rbfrender from a generated scene), a PDB file and an
-# HDF5 snapshot:
+# .rbfp file (written by rbfrender from a generated scene), a PDB file, an
+# HDF5 snapshot and a .npy file:
 # rank 0's PFM image equals rbfrender's to 1e-5 per float (alpha-ext 1, so no
 # early termination differs between bricks). With --verbose every rank says
-# what it read: for .rbfp and HDF5 each rank exactly its slice
+# what it read: for .rbfp, HDF5 and .npy each rank exactly its slice
 # [N r / NP, N (r + 1) / NP), the counts adding to N (N as rbfrender reports
 # it); for PDB (read whole) rank 0 all N and the others received theirs. Then the failures: a refused
 # option and a missing file make every rank exit non-zero, with the message.
@@ -93,6 +93,9 @@ case_ pdb whole --file "$data/charmm_adk.pdb" --no-spheres --no-light --width 80
   --alpha-ext 1 --threads 1
 # an HDF5 snapshot with a Density: both programs colour by it
 case_ hdf5 slice --file "$data/snap_gadget.hdf5" --width 48 --height 40 --alpha-ext 1 --threads 1
+# a .npy file of positions with its values beside it: both read by offsets
+case_ npy slice --file "$data/points16.npy" --npy-values "$data/values16.npy" --width 48 \
+  --height 40 --alpha-ext 1 --threads 1
 
 # every_rank_fails CODE PATTERN OPTIONS...: each rank's exit status recorded
 every_rank_fails() {
