@@ -94,14 +94,17 @@ case_ pdb whole --file "$data/charmm_adk.pdb" --no-spheres --no-light --width 80
 # an HDF5 snapshot with a Density: both programs colour by it
 case_ hdf5 slice --file "$data/snap_gadget.hdf5" --width 48 --height 40 --alpha-ext 1 --threads 1
 # signed values whose negatives are all in the last slice (the file's last 5 of
-# 3000 particles): the both-signs test (a symmetric range, the diverging map)
-# needs every rank's values, not rank 0's slice
+# 3000 particles, a small blob of its own whose Phi < 0 is too weak to count as
+# signed by itself): the both-signs test (a symmetric range, the diverging
+# map) needs every rank's values, not rank 0's slice
 python3 - "$tmp/signed.rbfp" <<'PY' || fail "cannot write the signed .rbfp"
 import random, struct, sys
 n = 3000
 rnd = random.Random(5)
-xyz = [rnd.uniform(-1.0, 1.0) for _ in range(3 * n)]
-values = [rnd.uniform(0.2, 1.0) for _ in range(n - 5)] + [-0.3] * 5
+xyz = [rnd.uniform(-1.0, 0.6) for _ in range(3 * (n - 5))]
+for k in range(5):
+    xyz += [0.9 + 0.02 * k, 0.9, 0.9]
+values = [rnd.uniform(0.2, 1.0) for _ in range(n - 5)] + [-0.01] * 5
 with open(sys.argv[1], 'wb') as f:
     f.write(b'RBFP' + struct.pack('<IQII', 1, n, 2, 1) + struct.pack('<ff', 0.12, 1.0))
     f.write(struct.pack('<%df' % (3 * n), *xyz) + struct.pack('<%df' % n, *values))
