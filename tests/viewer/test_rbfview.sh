@@ -15,8 +15,10 @@ V="$1"; R="$2"; DATA="$3"; D="$4"
 command -v Xvfb >/dev/null 2>&1 || { echo "Xvfb missing: run tools/scripts/setup.sh"; exit 1; }
 # One virtual X server for the whole test, on a free display (-displayfd), so
 # that parallel tests do not collide (xvfb-run's clean-up also failed now and
-# then when a session exited at once).
-Xvfb -displayfd 3 -screen 0 800x600x24 -nolisten tcp 3>"$D/display" 2>"$D/xvfb.log" &
+# then when a session exited at once). -noreset: by default the server resets when
+# its last client leaves, and a session started during that reset (seen under load)
+# finds no display.
+Xvfb -displayfd 3 -screen 0 800x600x24 -nolisten tcp -noreset 3>"$D/display" 2>"$D/xvfb.log" &
 XPID=$!
 trap 'kill $XPID 2>/dev/null' EXIT
 i=0
