@@ -30,7 +30,7 @@ mkdir -p "$OUT"
 # and every code is named there (rbf_status_name).
 IO_SRCS="$ROOT/lib/runtime/error.c"
 for f in "$ROOT"/lib/io/*.c; do
-  case "$(basename "$f")" in apply.c|field_sample.c) ;; *) IO_SRCS="$IO_SRCS $f" ;; esac
+  case "$(basename "$f")" in apply.c|field_sample.c|field_sample_shared.c) ;; *) IO_SRCS="$IO_SRCS $f" ;; esac
 done
 HDF5_CFLAGS=$(pkg-config --cflags hdf5 2>/dev/null || echo "-I/usr/include/hdf5/serial")
 HDF5_LIBS=$(pkg-config --libs hdf5 2>/dev/null || echo "-L/usr/lib/x86_64-linux-gnu/hdf5/serial -lhdf5")
@@ -48,14 +48,16 @@ FLAGS="-std=c99 -g -O1 -Wall -Wextra -Werror -fno-sanitize-recover=undefined -I$
 export LSAN_OPTIONS="suppressions=$HERE/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 JOBS=${FUZZ_JOBS:-$(nproc 2>/dev/null || echo 1)}
 
-# Each source once, instrumented (fuzzer-no-link: the coverage counters without
-# libFuzzer's main), into $OUT/obj; a target is its harness plus these objects.
+# Each source once per run, instrumented (fuzzer-no-link: the coverage counters
+# without libFuzzer's main), into $OUT/obj; a target is its harness plus these
+# objects. Never kept from an earlier run: a changed header would not show.
+rm -rf "$OUT/obj"
 mkdir -p "$OUT/obj"
-objects() {  # objects SRC... : prints the object of each source, compiling it if needed
+objects() {  # objects SRC... : compiles each source once, prints its object
   local src obj
   for src in "$@"; do
     obj="$OUT/obj/$(echo "${src#"$ROOT"/}" | tr / _).o"
-    if [ ! -f "$obj" ] || [ "$src" -nt "$obj" ]; then
+    if [ ! -f "$obj" ]; then
       # shellcheck disable=SC2086
       $CC $FLAGS -fsanitize=fuzzer-no-link,$SAN -c -o "$obj" "$src"
     fi
