@@ -456,14 +456,8 @@ nb::tuple scene::render(nb::tuple camera, std::vector<tfn_in> tfns, nb::dict par
     std::vector<std::vector<rbf_tfn_point>> points(tfns.size());
     std::vector<rbf_tfn> tf(tfns.size());
     for (size_t m = 0; m < tfns.size(); ++m) {
-        const float *row = tfns[m].data();
-        points[m].resize(tfns[m].shape(0));
-        for (size_t j = 0; j < points[m].size(); ++j, row += 5) {
-            points[m][j].x = row[0];
-            std::memcpy(points[m][j].rgba, row + 1, 4 * sizeof(float));
-        }
-        tf[m].points = points[m].data();
-        tf[m].num_points = (int)points[m].size();
+        points[m] = tfn_points(tfns[m]);
+        tf[m] = {points[m].data(), (int)points[m].size()};
     }
 
     rbf_framebuffer *fb = nullptr;
